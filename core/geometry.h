@@ -1,0 +1,56 @@
+// SE(3) helpers: theta-u, the rotation block of M, poses and their composition.
+//
+// Convention (docs/conventions.md): the pose (R, t) of a frame F_k expressed in a frame F_* maps coordinates
+// X_* = R X_k + t. The planner state is Y = [t ; theta*u] with theta-u taken of R. The camera twist
+// Tc = (v, w) is expressed in the current camera frame, so dt/dt = R v and dR/dt = R [w]x.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/types.h"
+
+namespace vsplan {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& w);
+
+// Rodrigues' formula; accurate near theta = 0 (series) and valid up to theta = pi and beyond.
+Eigen::Matrix3d ThetaUToRotation(const Eigen::Vector3d& theta_u);
+// Inverse of ThetaUToRotation with theta in [0, pi]; robust near 0 and near pi.
+Eigen::Vector3d RotationToThetaU(const Eigen::Matrix3d& R);
+
+// Right Jacobian of SO(3): w = Jr(theta_u) * d(theta_u)/dt when dR/dt = R [w]x.
+// This is the rotation block of M, the paper's L_w^{-1} with the sign of the [u]x term fixed by our
+// convention: Jr = I - ((1 - cos th)/th) [u]x + (1 - sin(th)/th) [u]x^2.
+Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& theta_u);
+// Closed-form inverse: Jr^{-1} = I + (th/2) [u]x + (1 - (th/2) cot(th/2)) [u]x^2.
+Eigen::Matrix3d RightJacobianSO3Inverse(const Eigen::Vector3d& theta_u);
+
+struct Pose {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+
+  static Pose FromThetaU(const Eigen::Vector3d& t, const Eigen::Vector3d& theta_u) {
+    return Pose{ThetaUToRotation(theta_u), t};
+  }
+  // this * other: (aTb * bTc) = aTc.
+  Pose operator*(const Pose& o) const { return Pose{R * o.R, R * o.t + t}; }
+  Pose Inverse() const { return Pose{R.transpose(), -R.transpose() * t}; }
+  Eigen::Vector3d Apply(const Eigen::Vector3d& x) const { return R * x + t; }
+  Eigen::Matrix4d Matrix() const;
+};
+
+// Planner state Y = [t ; theta-u] <-> pose of the camera in the desired frame.
+Vector6d PoseToY(const Pose& p);
+Pose YToPose(const Vector6d& Y);
+
+// M of eq. (10)/(20): Tc = M(Y) dY/dt, M = blockdiag(s * R^T, Jr(theta_u)), s = 1 for the known target
+// (eq. 10) and s = d* for the scaled state of an unknown target (eq. 20).
+Matrix6d MMatrix(const Vector6d& Y, double translation_scale = 1.0);
+// Closed-form inverse of MMatrix.
+Matrix6d MMatrixInverse(const Vector6d& Y, double translation_scale = 1.0);
+
+// Exact integration of a constant twist (v, w), in the moving frame, over dt_s: returns the pose increment
+// T(dt) = exp(dt [twist]) so that the new pose is old * T(dt).
+Pose ExpTwist(const Vector6d& twist, double dt_s);
+
+}  // namespace vsplan

@@ -1,0 +1,124 @@
+// The common planning interface: a problem, a termination condition, a result value, and a registry that
+// builds planners by name.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/geometry.h"
+#include "core/options.h"
+#include "core/robot.h"
+#include "core/status.h"
+#include "core/types.h"
+
+namespace vsplan {
+
+// What a planner may know. Everything here is the planner's (estimated) view of the world: the estimated
+// camera, the estimated poses, the measured images. The true camera is the simulator's alone.
+struct PlanningProblem {
+  Camera camera;                 // estimated intrinsics, used for every prediction
+  bool target_known = true;      // known target: model points and poses are available
+  Points3 points_target;         // model points in F_o, metres (known target)
+  Pose desired_T_target;         // *T_o: the target in the desired camera frame (known target)
+  Pose initial_in_desired;       // (R_i, t_i): the initial camera in F*, X* = R_i X_i + t_i
+  ImageVec initial_image_px;     // measured initial image s_i
+  ImageVec desired_image_px;     // measured desired image s*
+  const RobotModel* robot = nullptr;  // optional arm (not owned); joint limits and the joint path need it
+  Joints q_initial = Joints::Zero();  // joints at the initial pose
+  int n_points() const { return static_cast<int>(points_target.cols()); }
+};
+
+// Composable termination: wall time, iteration count, and an optional callback; whichever fires first.
+struct Termination {
+  double max_time_s = std::numeric_limits<double>::infinity();
+  long max_iterations = std::numeric_limits<long>::max();
+  std::function<bool()> cancel;  // returns true to stop
+
+  // Starts the clock; planners call Started() once and then Reached(iteration) in their loop.
+  void Start() { start_ = std::chrono::steady_clock::now(); }
+  double ElapsedS() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  bool TimeUp() const { return ElapsedS() > max_time_s || (cancel && cancel()); }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// How the closed loop uses a plan.
+enum class ControlLaw {
+  kTracking,       // the paper's law: e = Lhat^+ (s - s*(t)), Tc = -lambda e + Lhat^+ ds*/dt, Lhat on the plan
+  kIbvsConstant,   // classical IBVS, constant reference s*, Tc = -lambda Lhat^+ (s - s*)
+  kPbvs,           // classical PBVS: v = -lambda R^T t, w = -lambda theta u from the estimated pose
+};
+// Where classical IBVS evaluates Lhat.
+enum class InteractionAt { kCurrent, kDesired, kMean };
+
+const char* ToString(ControlLaw c);
+const char* ToString(InteractionAt c);
+
+struct PlanResult {
+  Status status = Status::kPlanningFailed;
+  std::string message;
+  ControlLaw control = ControlLaw::kTracking;
+  InteractionAt interaction = InteractionAt::kCurrent;  // classical IBVS only
+  bool feed_forward = true;                             // tracking law: use the Lhat^+ ds*/dt term
+
+  // The discrete path, one entry per pose k = 0..N-1 (empty for the unplanned controllers).
+  std::vector<Vector6d> poses_Y;     // Y_k = [t_k ; theta-u_k], camera in F*
+  std::vector<ImageVec> image_px;    // planned s_k (estimated camera)
+  std::vector<PointVec> depths;      // Z_k (known target) or rho_k (unknown target)
+  std::vector<Joints> joints;        // q_k by eq. (10), empty without a robot
+  std::vector<Vector6d> force_attractive;  // per step: F_Y, F_s, F_q (before gamma, chi)
+  std::vector<Vector6d> force_visibility;
+  std::vector<Vector6d> force_joints;
+
+  long iterations = 0;
+  int escapes = 0;            // local-minimum escapes tried
+  double plan_time_ms = 0.0;
+  double final_distance = 0.0;  // ||Y_N|| at the end (0 when the goal was reached)
+
+  bool IsSolutionUsable() const { return status == Status::kSuccess; }
+  std::string BriefReport() const;
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  // Never throws; bad input comes back as kInvalidInput with a message.
+  virtual PlanResult Solve(const PlanningProblem& problem, const Termination& termination) = 0;
+};
+
+using PlannerFactory = std::function<std::unique_ptr<Planner>(const Options&, std::string* error)>;
+
+struct PlannerSpec {
+  std::string name;
+  std::string description;               // one line, shown by `vsplan list planners --verbose`
+  std::vector<std::string> option_keys;  // the options it accepts; others are rejected by name
+  PlannerFactory factory;
+};
+
+class Registry {
+ public:
+  // False if the name is taken or empty.
+  bool Add(PlannerSpec spec);
+  const PlannerSpec* Find(const std::string& name) const;
+  // nullptr with *error set for an unknown name, an unknown option or an invalid value.
+  std::unique_ptr<Planner> Create(const std::string& name, const Options& options, std::string* error) const;
+  std::vector<std::string> Names() const;  // sorted
+
+ private:
+  std::vector<PlannerSpec> specs_;
+};
+
+// The registry with every built-in planner (planners/register_all.cc).
+const Registry& BuiltinRegistry();
+Registry* MutableBuiltinRegistry();
+
+}  // namespace vsplan

@@ -1,0 +1,76 @@
+// Eye-in-hand serial arms with joint limits: forward kinematics to the camera and the camera Jacobian.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry.h"
+#include "core/types.h"
+
+namespace vsplan {
+
+enum class JointType { kRevolute, kPrismatic };
+
+// One joint in standard Denavit-Hartenberg form: the transform from link i-1 to link i is
+// Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha), with theta = q + theta_offset (revolute) or
+// d = q + d_offset (prismatic).
+struct DhJoint {
+  JointType type = JointType::kRevolute;
+  double a_m = 0.0;
+  double alpha_rad = 0.0;
+  double d_m = 0.0;          // constant d for a revolute joint, offset added to q for a prismatic one
+  double theta_rad = 0.0;    // offset added to q for a revolute joint, constant theta for a prismatic one
+  double q_min = 0.0;        // joint limits: rad (revolute) or m (prismatic)
+  double q_max = 0.0;
+};
+
+using Joints = Vector6d;
+
+// A 6-DOF eye-in-hand arm. The camera frame is reached as base -> (6 DH joints) -> flange -> hand-eye eMc.
+class RobotModel {
+ public:
+  RobotModel() = default;
+  RobotModel(std::string name, std::array<DhJoint, 6> joints, Pose flange_T_camera);
+
+  const std::string& name() const { return name_; }
+  const std::array<DhJoint, 6>& joints() const { return joints_; }
+  const Pose& hand_eye() const { return eMc_; }
+  void set_hand_eye(const Pose& eMc) { eMc_ = eMc; }
+
+  Joints q_min() const;
+  Joints q_max() const;
+
+  // Pose of the camera in the robot base frame: X_base = bTc X_c.
+  Pose CameraPose(const Joints& q) const;
+  // 6 x 6 Jacobian J with Tc = J qdot, the camera twist (v, w) expressed in the camera frame.
+  Matrix6d CameraJacobian(const Joints& q) const;
+
+  // q' = (2 q - q_max - q_min) / (q_max - q_min), in [-1, 1] inside the limits.
+  Joints Normalise(const Joints& q) const;
+  // d q' / d q (diagonal).
+  Vector6d NormaliseScale() const;
+  // min over joints of min(q - q_min, q_max - q) / (q_max - q_min): the joint-margin metric.
+  double MinJointMargin(const Joints& q) const;
+  bool WithinLimits(const Joints& q) const;
+
+  // Damped Newton inverse kinematics: joints whose camera pose is bTc_goal, starting from q_start.
+  // Returns false if it does not converge to 1e-10 (m, rad) or leaves the limits.
+  bool InverseKinematics(const Pose& bTc_goal, const Joints& q_start, Joints* q_out) const;
+
+  bool IsValid(std::string* error) const;
+
+ private:
+  std::string name_;
+  std::array<DhJoint, 6> joints_{};
+  Pose eMc_;
+};
+
+// Shipped models, documented in docs/robots.md: "viper850" (6R anthropomorphic) and "afma6" (gantry:
+// 3 prismatic + 3 revolute). Returns false for an unknown name.
+bool MakeRobot(const std::string& name, RobotModel* robot);
+std::vector<std::string> RobotNames();
+
+}  // namespace vsplan

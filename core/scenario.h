@@ -1,0 +1,68 @@
+// Scenario files (YAML): everything one run needs. Every key, its unit and its default: docs/scenario.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/geometry.h"
+#include "core/options.h"
+#include "core/robot.h"
+#include "core/types.h"
+
+namespace vsplan {
+
+struct Scenario {
+  std::string source;       // file the scenario came from (for messages)
+  std::string name;         // `name`, default: the file's stem
+  std::string description;  // `description`, free text
+
+  Camera camera_true;       // `camera`: the camera the simulator observes with
+  Camera camera_estimated;  // `estimated_camera`: what planners and controllers use (default: the true one)
+
+  std::string target_kind;  // `target.kind`: planar4 | three_planes9 | points
+  Points3 points_target;    // model points in F_o, metres
+
+  Pose desired_T_target;    // `desired`: the target in the desired camera frame, *T_o
+  Pose initial_in_desired;  // `initial`: the initial camera in the desired camera frame (R_i, t_i)
+
+  bool has_robot = false;   // `robot.model` != none
+  RobotModel robot;
+  Joints q_initial = Joints::Zero();  // `robot.q_initial_rad`, or solved by IK from `robot.target_in_base`
+  Pose base_T_target;                 // the target in the robot base frame (derived when q_initial is given)
+
+  std::string planner = "potential_field";  // `planner.name`
+  Options planner_options;                  // `planner.options` (a flat map, values as strings)
+  double plan_max_time_s = 30.0;            // `planner.max_time_s`
+  long plan_max_iterations = 1000000;       // `planner.max_iterations`
+
+  double gain = 1.0;            // `control.gain`, lambda, 1/s
+  double period_s = 0.04;       // `control.period_s`, sampling period T, also the spline knot spacing
+  bool feed_forward = true;     // `control.feed_forward`: the Lhat^+ ds*/dt term of the tracking law
+
+  double noise_sigma_px = 0.0;  // `noise.sigma_px`: Gaussian pixel noise on every measurement
+  std::uint64_t noise_seed = 1; // `noise.seed`
+
+  double convergence_px = 0.5;  // `stop.convergence_px`: success when every point is this close to s*
+  double extra_time_s = 20.0;   // `stop.extra_time_s`: time allowed after the reference ends
+  double max_time_s = 0.0;      // `stop.max_time_s`: hard limit for unplanned controllers (0: 60 s)
+
+  bool IsValid(std::string* error) const;
+};
+
+// Parses `path`, applies the overrides ("key.path=value", as given to --set) on the YAML tree before reading
+// it, and validates. On failure returns false and sets *error to one line "FILE: KEY: problem".
+bool LoadScenario(const std::string& path, const std::vector<std::string>& overrides, Scenario* out,
+                  std::string* error);
+// The same from YAML text (tests); `source` names it in messages.
+bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
+                            const std::vector<std::string>& overrides, Scenario* out, std::string* error);
+
+// The built-in targets (metres, in F_o): the paper's planar square of 4 points (side `size_m`, centred,
+// Z = 0) and 9 points on three planes.
+Points3 PlanarFourPoints(double size_m);
+Points3 ThreePlanesNinePoints(double size_m);
+
+}  // namespace vsplan

@@ -1,0 +1,35 @@
+#include "core/status.h"
+
+namespace vsplan {
+
+namespace {
+constexpr Status kAll[] = {Status::kSuccess,       Status::kFeatureLost,    Status::kJointLimit,
+                           Status::kLocalMinimum,  Status::kNotConverged,   Status::kPlanningFailed,
+                           Status::kTimeout,       Status::kInvalidInput};
+}
+
+const char* ToString(Status s) {
+  switch (s) {
+    case Status::kSuccess: return "success";
+    case Status::kFeatureLost: return "feature_lost";
+    case Status::kJointLimit: return "joint_limit";
+    case Status::kLocalMinimum: return "local_minimum";
+    case Status::kNotConverged: return "not_converged";
+    case Status::kPlanningFailed: return "planning_failed";
+    case Status::kTimeout: return "timeout";
+    case Status::kInvalidInput: return "invalid_input";
+  }
+  return "invalid_input";
+}
+
+bool FromString(const std::string& name, Status* s) {
+  for (Status c : kAll) {
+    if (name == ToString(c)) {
+      *s = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace vsplan

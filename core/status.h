@@ -1,0 +1,24 @@
+// Outcome codes shared by planners, the simulator and the command line.
+#pragma once
+
+#include <string>
+
+namespace vsplan {
+
+// The names are the `status` metric of docs/metrics.md; ToString/FromString are what CSV and the CLI use.
+enum class Status {
+  kSuccess,         // planned to the goal / converged to the desired image
+  kFeatureLost,     // a point left the image (or went behind the camera) during tracking
+  kJointLimit,      // a joint reached its limit (hard stop) during tracking
+  kLocalMinimum,    // the potential field stopped making progress and the escape failed
+  kNotConverged,    // time or iteration limit reached without convergence
+  kPlanningFailed,  // the planner could not produce a usable path (e.g. a step left the image)
+  kTimeout,         // the planner's termination condition (wall time) fired first
+  kInvalidInput,    // the problem itself is malformed or impossible
+};
+
+const char* ToString(Status s);
+// Returns false (and leaves *s untouched) on an unknown name.
+bool FromString(const std::string& name, Status* s);
+
+}  // namespace vsplan
