@@ -43,14 +43,18 @@ target_compile_options(vsplan_core PRIVATE ${VSPLAN_WARNINGS})
 # planners/: one folder per family, each with an explicit Register...(Registry*) call.
 add_library(vsplan_planners
   planners/potential_field/potential_field.cc
+  planners/classic/classic.cc
   planners/register_all.cc
 )
 target_link_libraries(vsplan_planners PUBLIC vsplan_core)
 target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
 
-# bench/: the command line.
-add_executable(vsplan bench/main.cc bench/cli.cc)
-target_link_libraries(vsplan PRIVATE vsplan_planners CLI11::CLI11)
+# bench/: the command line and the writers.
+add_library(vsplan_bench bench/cli.cc bench/writers.cc)
+target_link_libraries(vsplan_bench PUBLIC vsplan_planners PRIVATE CLI11::CLI11)
+target_compile_options(vsplan_bench PRIVATE ${VSPLAN_WARNINGS})
+add_executable(vsplan bench/main.cc)
+target_link_libraries(vsplan PRIVATE vsplan_bench)
 target_compile_options(vsplan PRIVATE ${VSPLAN_WARNINGS})
 
 if(VSPLAN_BUILD_TESTS)

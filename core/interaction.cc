@@ -1,6 +1,7 @@
 #include "core/interaction.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 
 namespace vsplan {
 
@@ -33,6 +34,16 @@ bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x)
   if (!(d.minCoeff() > 1e-12 * d.maxCoeff())) return false;
   *x = ldlt.solve(Ltb);
   return x->allFinite();
+}
+
+Matrix6d PseudoInverse6(const Matrix6d& A, double tol) {
+  Eigen::JacobiSVD<Matrix6d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vector6d sv = svd.singularValues();
+  Vector6d inv = Vector6d::Zero();
+  for (int i = 0; i < 6; ++i) {
+    if (sv(i) > tol * sv(0)) inv(i) = 1.0 / sv(i);
+  }
+  return svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
 }
 
 }  // namespace vsplan

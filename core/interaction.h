@@ -20,4 +20,7 @@ void StackedInteraction(const Camera& cam, const ImageVec& s, const PointVec& Z,
 // Returns false when L^T L is numerically singular.
 bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x);
 
+// Moore-Penrose pseudo-inverse of a 6 x 6 matrix by SVD (singular values below tol * max are dropped).
+Matrix6d PseudoInverse6(const Matrix6d& A, double tol = 1e-10);
+
 }  // namespace vsplan

@@ -4,7 +4,7 @@ include(GoogleTest)
 # One executable per area, so a change rebuilds little; ctest runs them all.
 function(vsplan_test name)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE vsplan_planners GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE vsplan_bench GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${VSPLAN_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSPLAN_BINARY="$<TARGET_FILE:vsplan>")

@@ -1,0 +1,194 @@
+#include "bench/writers.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace vsplan {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+bool Close(std::ofstream& f, const std::string& path, std::string* error) {
+  f.close();
+  if (!f) {
+    *error = path + ": write failed";
+    return false;
+  }
+  return true;
+}
+
+void PointHeader(std::ostream& os, int n, const char* prefix) {
+  for (int j = 1; j <= n; ++j) os << ',' << prefix << "u" << j << "_px," << prefix << "v" << j << "_px";
+}
+
+}  // namespace
+
+std::string JsonEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      o += buf;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std::string& path, std::string* error) {
+  std::ofstream f(path);
+  if (!f) {
+    *error = path + ": cannot open for writing";
+    return false;
+  }
+  const RunRecord& r = run.record;
+  const int n = r.s_px.empty() ? 0 : static_cast<int>(r.s_px[0].size() / 2);
+  f << "t_s";
+  PointHeader(f, n, "");
+  PointHeader(f, n, "ref_");
+  f << ",tx_m,ty_m,tz_m,tux_rad,tuy_rad,tuz_rad,vx_mps,vy_mps,vz_mps,wx_radps,wy_radps,wz_radps";
+  if (robot) {
+    for (int i = 1; i <= 6; ++i) f << ",q" << i << "_norm";
+  }
+  f << '\n';
+  for (size_t k = 0; k < r.t_s.size(); ++k) {
+    f << Num(r.t_s[k]);
+    for (int i = 0; i < 2 * n; ++i) f << ',' << Num(r.s_px[k](i));
+    for (int i = 0; i < 2 * n; ++i) f << ',' << Num(r.s_ref_px[k](i));
+    const Vector6d Y = PoseToY(r.camera_in_desired[k]);
+    for (int i = 0; i < 6; ++i) f << ',' << Num(Y(i));
+    for (int i = 0; i < 6; ++i) f << ',' << Num(r.twist[k](i));
+    if (robot) {
+      const Joints qn = robot->Normalise(r.q[k]);
+      for (int i = 0; i < 6; ++i) f << ',' << Num(qn(i));
+    }
+    f << '\n';
+  }
+  return Close(f, path, error);
+}
+
+bool WritePlanCsv(const RunOutput& run, const RobotModel* robot, const std::string& path, std::string* error) {
+  std::ofstream f(path);
+  if (!f) {
+    *error = path + ": cannot open for writing";
+    return false;
+  }
+  const PlanResult& p = run.plan;
+  const int n = p.image_px.empty() ? 0 : static_cast<int>(p.image_px[0].size() / 2);
+  f << "k,tx_m,ty_m,tz_m,tux_rad,tuy_rad,tuz_rad";
+  PointHeader(f, n, "");
+  for (int j = 1; j <= n; ++j) f << ",Z" << j << "_m";
+  const bool joints = robot && !p.joints.empty();
+  if (joints) {
+    for (int i = 1; i <= 6; ++i) f << ",q" << i << "_norm";
+  }
+  for (const char* name : {"Fa", "Fs", "Fq"}) {
+    for (int i = 1; i <= 6; ++i) f << ',' << name << i;
+  }
+  f << '\n';
+  for (size_t k = 0; k < p.poses_Y.size(); ++k) {
+    f << k;
+    for (int i = 0; i < 6; ++i) f << ',' << Num(p.poses_Y[k](i));
+    for (int i = 0; i < 2 * n; ++i) f << ',' << Num(p.image_px[k](i));
+    for (int i = 0; i < n; ++i) f << ',' << Num(p.depths[k](i));
+    if (joints) {
+      const Joints qn = robot->Normalise(p.joints[k]);
+      for (int i = 0; i < 6; ++i) f << ',' << Num(qn(i));
+    }
+    for (const auto* F : {&p.force_attractive, &p.force_visibility, &p.force_joints}) {
+      for (int i = 0; i < 6; ++i) f << ',' << Num((*F)[k](i));
+    }
+    f << '\n';
+  }
+  return Close(f, path, error);
+}
+
+bool WriteSummaryJson(const RunSummary& s, const std::string& path, std::string* error) {
+  std::ofstream f(path);
+  if (!f) {
+    *error = path + ": cannot open for writing";
+    return false;
+  }
+  f << "{\n  \"scenario\": \"" << JsonEscape(s.scenario) << "\",\n  \"planner\": \"" << JsonEscape(s.planner)
+    << "\",\n  \"options\": \"" << JsonEscape(s.options) << "\",\n  \"message\": \"" << JsonEscape(s.message) << '"';
+  for (const auto& kv : s.Columns()) {
+    f << ",\n  \"" << kv.first << "\": ";
+    const bool is_text = kv.first == "status" || kv.first == "plan_status";
+    if (is_text) {
+      f << '"' << kv.second << '"';
+    } else {
+      f << (kv.second.empty() ? "null" : kv.second);
+    }
+  }
+  f << "\n}\n";
+  return Close(f, path, error);
+}
+
+bool WriteFolderAtomically(const std::string& dir, const std::function<bool(const std::string&, std::string*)>& write,
+                           std::string* error) {
+  std::error_code ec;
+  fs::path target = fs::absolute(dir, ec);
+  if (ec) {
+    *error = dir + ": " + ec.message();
+    return false;
+  }
+  target = target.lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  const fs::path parent = target.parent_path();
+  fs::create_directories(parent, ec);
+  if (ec) {
+    *error = parent.string() + ": cannot create: " + ec.message();
+    return false;
+  }
+  const std::string tag = ".tmp-" + std::to_string(::getpid());
+  const fs::path tmp = parent / (target.filename().string() + tag);
+  fs::remove_all(tmp, ec);
+  fs::create_directory(tmp, ec);
+  if (ec) {
+    *error = tmp.string() + ": cannot create: " + ec.message();
+    return false;
+  }
+  if (!write(tmp.string(), error)) {
+    fs::remove_all(tmp, ec);
+    return false;
+  }
+  const fs::path old = parent / (target.filename().string() + ".old-" + std::to_string(::getpid()));
+  const bool existed = fs::exists(target, ec);
+  if (existed) {
+    fs::rename(target, old, ec);
+    if (ec) {
+      *error = target.string() + ": cannot replace: " + ec.message();
+      fs::remove_all(tmp, ec);
+      return false;
+    }
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    *error = target.string() + ": cannot write: " + ec.message();
+    fs::remove_all(tmp, ec);
+    if (existed) fs::rename(old, target, ec);
+    return false;
+  }
+  if (existed) fs::remove_all(old, ec);
+  return true;
+}
+
+}  // namespace vsplan

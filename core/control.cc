@@ -1,0 +1,104 @@
+#include "core/control.h"
+
+#include "core/interaction.h"
+
+namespace vsplan {
+
+void ReferenceTrajectory::Evaluate(double t_s, ImageVec* s, ImageVec* ds, PointVec* Z) const {
+  s->resize(image.dim());
+  if (ds) ds->resize(image.dim());
+  image.Evaluate(t_s, s->data(), ds ? ds->data() : nullptr);
+  if (Z) {
+    Z->resize(depth.dim());
+    depth.Evaluate(t_s, Z->data(), nullptr);
+  }
+}
+
+bool BuildReference(const PlanResult& plan, double period_s, ReferenceTrajectory* ref, std::string* error) {
+  const int N = static_cast<int>(plan.image_px.size());
+  if (N < 2 || static_cast<int>(plan.depths.size()) != N) {
+    if (error) *error = "reference: the plan has fewer than 2 poses";
+    return false;
+  }
+  const int d = static_cast<int>(plan.image_px[0].size());
+  Eigen::MatrixXd S(N, d), Z(N, d / 2);
+  for (int k = 0; k < N; ++k) {
+    S.row(k) = plan.image_px[k].transpose();
+    Z.row(k) = plan.depths[k].transpose();
+  }
+  return ref->image.Fit(period_s, S, error) && ref->depth.Fit(period_s, Z, error);
+}
+
+bool RefinePoseGaussNewton(const Camera& cam, const Points3& X_o, const ImageVec& s_px, Pose* cTo,
+                           int max_iterations) {
+  ImageVec s;
+  PointVec Z;
+  InteractionMat L;
+  for (int it = 0; it < max_iterations; ++it) {
+    if (!ProjectPoints(cam, *cTo, X_o, &s, &Z)) return false;
+    const ImageVec r = s - s_px;
+    StackedInteraction(cam, s, Z, &L);
+    // The image moves by L * delta when the camera moves by the twist delta; choose delta to cancel r.
+    Vector6d delta;
+    if (!PseudoInverseSolve(L, r, &delta)) return false;
+    delta = -delta;
+    *cTo = ExpTwist(delta, 1.0).Inverse() * *cTo;
+    if (delta.norm() < 1e-12) return true;
+  }
+  return ProjectPoints(cam, *cTo, X_o, &s, &Z);
+}
+
+bool Controller::Compute(double t_s, const ImageVec& s_measured, const PointVec& Z_current, Vector6d* twist) {
+  const ControllerSetup& c = setup_;
+  InteractionMat L;
+  switch (c.law) {
+    case ControlLaw::kTracking: {
+      // e = Lhat^+ (s - s*(t)), Tc = -lambda e + Lhat^+ ds*/dt, Lhat = L(s*(t), Z*(t)) (section VI).
+      ImageVec s_ref, ds_ref;
+      PointVec Z_ref;
+      c.reference->Evaluate(t_s, &s_ref, &ds_ref, &Z_ref);
+      StackedInteraction(c.camera, s_ref, Z_ref, &L);
+      ImageVec b = -c.gain * (s_measured - s_ref);
+      if (c.feed_forward) b += ds_ref;
+      return PseudoInverseSolve(L, b, twist);
+    }
+    case ControlLaw::kIbvsConstant: {
+      // Tc = -lambda Lhat^+ (s - s*), Lhat at the current, desired or mean features.
+      if (c.interaction == InteractionAt::kCurrent) {
+        StackedInteraction(c.camera, s_measured, Z_current, &L);
+      } else if (c.interaction == InteractionAt::kDesired) {
+        StackedInteraction(c.camera, c.desired_image_px, c.desired_depth_m, &L);
+      } else {
+        InteractionMat L2;
+        StackedInteraction(c.camera, s_measured, Z_current, &L);
+        StackedInteraction(c.camera, c.desired_image_px, c.desired_depth_m, &L2);
+        L = 0.5 * (L + L2);
+      }
+      const ImageVec b = -c.gain * (s_measured - c.desired_image_px);
+      return PseudoInverseSolve(L, b, twist);
+    }
+    case ControlLaw::kPbvs: {
+      if (!RefinePoseGaussNewton(c.camera, c.points_target, s_measured, &cTo_estimate_)) return false;
+      // Current camera in F*: *T_o * (cT_o)^{-1}; v = -lambda R^T t, w = -lambda theta u.
+      const Pose P = c.desired_T_target * cTo_estimate_.Inverse();
+      twist->head<3>() = -c.gain * P.R.transpose() * P.t;
+      twist->tail<3>() = -c.gain * RotationToThetaU(P.R);
+      return true;
+    }
+  }
+  return false;
+}
+
+ImageVec Controller::GoalImage() const {
+  if (setup_.law == ControlLaw::kTracking) return ReferenceAt(setup_.reference->duration_s());
+  return setup_.desired_image_px;
+}
+
+ImageVec Controller::ReferenceAt(double t_s) const {
+  if (setup_.law != ControlLaw::kTracking) return setup_.desired_image_px;
+  ImageVec s;
+  setup_.reference->Evaluate(t_s, &s, nullptr, nullptr);
+  return s;
+}
+
+}  // namespace vsplan

@@ -1,0 +1,62 @@
+// Control laws (section VI): the paper's tracking law with feed-forward, classical IBVS with a constant
+// reference, and PBVS. All of them see only the estimated camera and the measured image.
+#pragma once
+
+#include <string>
+
+#include "core/camera.h"
+#include "core/planner.h"
+#include "core/spline.h"
+#include "core/types.h"
+
+namespace vsplan {
+
+// s*(t) and Z*(t) as C2 curves through the planned samples at t_k = k T.
+struct ReferenceTrajectory {
+  NaturalCubicSpline image;   // 2n components, pixels
+  NaturalCubicSpline depth;   // n components, metres
+  double duration_s() const { return image.duration(); }
+  // s*(t), ds*/dt and Z*(t).
+  void Evaluate(double t_s, ImageVec* s, ImageVec* ds, PointVec* Z) const;
+};
+
+bool BuildReference(const PlanResult& plan, double period_s, ReferenceTrajectory* ref, std::string* error);
+
+// Pose of the camera from the image of known model points by Gauss-Newton on the reprojection error
+// (estimated camera), starting from *cTo; used by PBVS. Returns false if it does not converge.
+bool RefinePoseGaussNewton(const Camera& cam, const Points3& X_o, const ImageVec& s_px, Pose* cTo,
+                           int max_iterations = 20);
+
+struct ControllerSetup {
+  Camera camera;               // estimated camera
+  double gain = 1.0;           // lambda, 1/s
+  ControlLaw law = ControlLaw::kTracking;
+  InteractionAt interaction = InteractionAt::kCurrent;
+  bool feed_forward = true;
+  const ReferenceTrajectory* reference = nullptr;  // tracking law
+  ImageVec desired_image_px;   // constant reference s* (classical laws)
+  PointVec desired_depth_m;    // Z* at the desired pose (Lhat at the desired features)
+  Points3 points_target;       // known model (PBVS)
+  Pose desired_T_target;       // *T_o (PBVS)
+};
+
+class Controller {
+ public:
+  explicit Controller(ControllerSetup setup) : setup_(std::move(setup)) {}
+  // Initial pose estimate for PBVS (the planner's knowledge of the initial pose).
+  void SetInitialPose(const Pose& cTo) { cTo_estimate_ = cTo; }
+  // The camera twist for the measured image s at time t. Z_current is the depth of each point used by
+  // classical IBVS with Lhat at the current features (the simulator passes the true depths). Returns false if
+  // the law is undefined (rank-deficient Lhat, failed pose estimate).
+  bool Compute(double t_s, const ImageVec& s_measured, const PointVec& Z_current, Vector6d* twist);
+  // The image the law drives to: the end of the reference (tracking) or s*.
+  ImageVec GoalImage() const;
+  // The reference at t (the constant s* for the classical laws).
+  ImageVec ReferenceAt(double t_s) const;
+
+ private:
+  ControllerSetup setup_;
+  Pose cTo_estimate_;
+};
+
+}  // namespace vsplan

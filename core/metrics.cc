@@ -1,0 +1,108 @@
+#include "core/metrics.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace vsplan {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+double MaxPointDistance(const ImageVec& a, const ImageVec& b) {
+  double m = 0.0;
+  for (int j = 0; j < a.size() / 2; ++j) m = std::max(m, (a.segment<2>(2 * j) - b.segment<2>(2 * j)).norm());
+  return m;
+}
+}  // namespace
+
+RunSummary::RunSummary()
+    : planned_min_margin_px(kNaN), tracked_min_margin_px(kNaN), planned_min_joint_margin(kNaN),
+      tracked_min_joint_margin(kNaN), max_tracking_error_px(kNaN), rms_tracking_error_px(kNaN),
+      final_error_px(kNaN), camera_path_length_m(kNaN), camera_rotation_deg(kNaN), straightness(kNaN),
+      plan_time_ms(kNaN), sim_time_ms(kNaN) {}
+
+std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
+  return {{"status", ToString(status)},
+          {"plan_status", ToString(plan_status)},
+          {"planned_min_margin_px", Num(planned_min_margin_px)},
+          {"tracked_min_margin_px", Num(tracked_min_margin_px)},
+          {"planned_min_joint_margin", Num(planned_min_joint_margin)},
+          {"tracked_min_joint_margin", Num(tracked_min_joint_margin)},
+          {"max_tracking_error_px", Num(max_tracking_error_px)},
+          {"rms_tracking_error_px", Num(rms_tracking_error_px)},
+          {"final_error_px", Num(final_error_px)},
+          {"camera_path_length_m", Num(camera_path_length_m)},
+          {"camera_rotation_deg", Num(camera_rotation_deg)},
+          {"straightness", Num(straightness)},
+          {"plan_time_ms", Num(plan_time_ms)},
+          {"sim_time_ms", Num(sim_time_ms)},
+          {"n_poses", std::to_string(n_poses)},
+          {"iterations", std::to_string(iterations)}};
+}
+
+void ComputeMetrics(const PlanResult& plan, const RunRecord* rec, const Camera& planner_camera,
+                    const Camera& true_camera, const RobotModel* robot, const ImageVec& desired_image_true_px,
+                    RunSummary* out) {
+  out->plan_status = plan.status;
+  out->plan_time_ms = plan.plan_time_ms;
+  out->n_poses = static_cast<long>(plan.poses_Y.size());
+  out->iterations = plan.iterations;
+  if (!plan.image_px.empty()) {
+    double m = std::numeric_limits<double>::infinity();
+    for (const auto& s : plan.image_px) m = std::min(m, planner_camera.MinMarginPx(s));
+    out->planned_min_margin_px = m;
+  }
+  if (robot != nullptr && !plan.joints.empty()) {
+    double m = std::numeric_limits<double>::infinity();
+    for (const auto& q : plan.joints) m = std::min(m, robot->MinJointMargin(q));
+    out->planned_min_joint_margin = m;
+  }
+  if (rec == nullptr || rec->t_s.empty()) return;
+  out->sim_time_ms = rec->sim_time_ms;
+  double margin = std::numeric_limits<double>::infinity();
+  for (const auto& s : rec->s_px) margin = std::min(margin, true_camera.MinMarginPx(s));
+  out->tracked_min_margin_px = margin;
+  if (robot != nullptr && !rec->q.empty()) {
+    double m = std::numeric_limits<double>::infinity();
+    for (const auto& q : rec->q) m = std::min(m, robot->MinJointMargin(q));
+    out->tracked_min_joint_margin = m;
+  }
+  if (plan.control == ControlLaw::kTracking) {
+    double mx = 0.0, sum2 = 0.0;
+    long count = 0;
+    for (size_t k = 0; k < rec->s_px.size(); ++k) {
+      const ImageVec& s = rec->s_px[k];
+      const ImageVec& r = rec->s_ref_px[k];
+      for (int j = 0; j < s.size() / 2; ++j) {
+        const double d = (s.segment<2>(2 * j) - r.segment<2>(2 * j)).norm();
+        mx = std::max(mx, d);
+        sum2 += d * d;
+        ++count;
+      }
+    }
+    out->max_tracking_error_px = mx;
+    out->rms_tracking_error_px = std::sqrt(sum2 / std::max<long>(count, 1));
+  }
+  out->final_error_px = MaxPointDistance(rec->s_px.back(), desired_image_true_px);
+  double len = 0.0, rot = 0.0;
+  for (size_t k = 1; k < rec->camera_in_desired.size(); ++k) {
+    const Pose& a = rec->camera_in_desired[k - 1];
+    const Pose& b = rec->camera_in_desired[k];
+    len += (b.t - a.t).norm();
+    rot += RotationToThetaU(a.R.transpose() * b.R).norm();
+  }
+  out->camera_path_length_m = len;
+  out->camera_rotation_deg = rot * 180.0 / M_PI;
+  const double chord = (rec->camera_in_desired.back().t - rec->camera_in_desired.front().t).norm();
+  out->straightness = chord > 1e-9 ? len / chord : kNaN;
+}
+
+}  // namespace vsplan

@@ -1,0 +1,47 @@
+// The closed loop: a camera on an arm (or free-flying) looks at the target through the TRUE camera; the
+// controller works with the ESTIMATED camera; measurements carry seeded Gaussian pixel noise.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/control.h"
+#include "core/robot.h"
+#include "core/status.h"
+
+namespace vsplan {
+
+struct SimSetup {
+  Camera camera_true;
+  Points3 points_target;
+  Pose desired_T_target;         // *T_o (true): defines F*, in which camera poses are reported
+  Pose initial_in_desired;       // initial camera pose in F* (free-flying camera)
+  const RobotModel* robot = nullptr;  // with an arm: the camera pose comes from the joints
+  Pose base_T_target;            // the target in the robot base frame
+  Joints q_initial = Joints::Zero();
+  double period_s = 0.04;
+  double noise_sigma_px = 0.0;
+  std::uint64_t noise_seed = 1;
+  double convergence_px = 0.5;   // success: every point within this of the controller's goal image...
+  double settle_after_s = 0.0;   // ...at a time t >= settle_after_s (the end of the reference)
+  double max_time_s = 60.0;      // not_converged after this
+};
+
+struct RunRecord {
+  Status status = Status::kNotConverged;
+  std::string message;
+  std::vector<double> t_s;
+  std::vector<ImageVec> s_px;       // noiseless true image of each point
+  std::vector<ImageVec> s_ref_px;   // reference s*(t) (constant s* for the classical laws)
+  std::vector<Pose> camera_in_desired;
+  std::vector<Vector6d> twist;      // commanded camera twist (v m/s, w rad/s), camera frame
+  std::vector<Joints> q;            // joints (empty for a free-flying camera)
+  double sim_time_ms = 0.0;
+};
+
+// Runs the loop until convergence, a lost point (feature_lost), a joint at its limit (joint_limit), a failed
+// control law (planning_failed) or the time limit (not_converged).
+RunRecord Simulate(const SimSetup& setup, Controller* controller);
+
+}  // namespace vsplan

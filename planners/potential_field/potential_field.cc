@@ -1,0 +1,380 @@
+#include "planners/potential_field/potential_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/LU>
+
+#include "core/interaction.h"
+
+namespace vsplan {
+
+const char* ToString(Barrier b) { return b == Barrier::kProduct ? "product" : "per_feature"; }
+
+bool FromString(const std::string& name, Barrier* b) {
+  if (name == "product") {
+    *b = Barrier::kProduct;
+  } else if (name == "per_feature") {
+    *b = Barrier::kPerFeature;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool PotentialFieldOptions::IsValid(std::string* error) const {
+  std::ostringstream os;
+  if (!(gamma >= 0.0 && std::isfinite(gamma))) os << "gamma must be >= 0, got " << gamma;
+  else if (!(chi >= 0.0 && std::isfinite(chi))) os << "chi must be >= 0, got " << chi;
+  else if (!(alpha_px > 0.0 && std::isfinite(alpha_px))) os << "alpha_px must be > 0, got " << alpha_px;
+  else if (!(joint_influence > 0.0 && joint_influence < 0.5)) os << "joint_influence must be in (0, 0.5), got " << joint_influence;
+  else if (n_poses < 2) os << "n_poses must be >= 2, got " << n_poses;
+  else if (stall_window < 2) os << "stall_window must be >= 2, got " << stall_window;
+  else if (!(stall_progress > 0.0 && stall_progress < 1.0)) os << "stall_progress must be in (0, 1), got " << stall_progress;
+  else if (!(escape_factor >= 1.0)) os << "escape_factor must be >= 1, got " << escape_factor;
+  else if (max_escapes < 0) os << "max_escapes must be >= 0, got " << max_escapes;
+  else if (max_steps_factor < 1) os << "max_steps_factor must be >= 1, got " << max_steps_factor;
+  else if (max_step_halvings < 0) os << "max_step_halvings must be >= 0, got " << max_step_halvings;
+  else return true;
+  if (error) *error = os.str();
+  return false;
+}
+
+std::vector<std::string> PotentialFieldOptions::Keys() {
+  return {"gamma",       "chi",          "alpha_px",      "joint_influence", "n_poses",          "barrier",
+          "stall_window", "stall_progress", "escape_factor", "max_escapes",   "max_steps_factor", "max_step_halvings"};
+}
+
+bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error) {
+  PotentialFieldOptions p;
+  std::string barrier;
+  o.GetString("barrier", ToString(p.barrier), &barrier);
+  if (!FromString(barrier, &p.barrier)) {
+    if (error) *error = "option 'barrier': expected product or per_feature, got '" + barrier + "'";
+    return false;
+  }
+  const bool ok = o.GetDouble("gamma", p.gamma, &p.gamma, error) && o.GetDouble("chi", p.chi, &p.chi, error) &&
+                  o.GetDouble("alpha_px", p.alpha_px, &p.alpha_px, error) &&
+                  o.GetDouble("joint_influence", p.joint_influence, &p.joint_influence, error) &&
+                  o.GetInt("n_poses", p.n_poses, &p.n_poses, error) &&
+                  o.GetInt("stall_window", p.stall_window, &p.stall_window, error) &&
+                  o.GetDouble("stall_progress", p.stall_progress, &p.stall_progress, error) &&
+                  o.GetDouble("escape_factor", p.escape_factor, &p.escape_factor, error) &&
+                  o.GetInt("max_escapes", p.max_escapes, &p.max_escapes, error) &&
+                  o.GetInt("max_steps_factor", p.max_steps_factor, &p.max_steps_factor, error) &&
+                  o.GetInt("max_step_halvings", p.max_step_halvings, &p.max_step_halvings, error);
+  if (!ok || !p.IsValid(error)) return false;
+  *out = p;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Barriers. Features are normalised so that the admissible box is |f_i| < 1 and the band |f_i| > b_i.
+// In these units the paper's log term of (12)/(13), log prod (1 - f/f_max)(1 - f/f_min) with f_min = -1,
+// f_max = 1, is sum_i log(1 - f_i^2), and its v is prod_i (f_i - b_i)(f_i + b_i) = prod_i (f_i^2 - b_i^2).
+template <typename Vec>
+double BarrierPotential(Barrier kind, const Vec& f, const Vec& b, Vec* grad) {
+  const int n = static_cast<int>(f.size());
+  grad->setZero(n);
+  bool any_in_band = false;
+  for (int i = 0; i < n; ++i) any_in_band = any_in_band || std::abs(f(i)) > b(i);
+  if (!any_in_band) return 0.0;
+  if (kind == Barrier::kPerFeature) {
+    double V = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(f(i)) <= b(i)) continue;
+      const double w = f(i) * f(i) - b(i) * b(i);  // > 0 in the band
+      const double g = 1.0 - f(i) * f(i);          // > 0 inside the image
+      const double lg = std::log(g);
+      V += -w * w * lg;
+      (*grad)(i) = -2.0 * w * (2.0 * f(i)) * lg - w * w * (-2.0 * f(i) / g);
+    }
+    return V;
+  }
+  // Product form (the paper's): V = -v^2 log P. dv/df_i uses the product of the other factors (prefix and
+  // suffix products, no division), so it stays finite when one factor is exactly zero.
+  double logP = 0.0;
+  for (int i = 0; i < n; ++i) logP += std::log(1.0 - f(i) * f(i));
+  Vec prefix(n), suffix(n);
+  double acc = 1.0;
+  for (int i = 0; i < n; ++i) {
+    prefix(i) = acc;
+    acc *= f(i) * f(i) - b(i) * b(i);
+  }
+  const double v = acc;
+  acc = 1.0;
+  for (int i = n - 1; i >= 0; --i) {
+    suffix(i) = acc;
+    acc *= f(i) * f(i) - b(i) * b(i);
+  }
+  for (int i = 0; i < n; ++i) {
+    const double dv = 2.0 * f(i) * prefix(i) * suffix(i);
+    const double dlogP = -2.0 * f(i) / (1.0 - f(i) * f(i));
+    (*grad)(i) = -2.0 * v * dv * logP - v * v * dlogP;
+  }
+  return -v * v * logP;
+}
+
+template double BarrierPotential<ImageVec>(Barrier, const ImageVec&, const ImageVec&, ImageVec*);
+template double BarrierPotential<Vector6d>(Barrier, const Vector6d&, const Vector6d&, Vector6d*);
+
+// ---------------------------------------------------------------------------------------------------------
+void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Vector6d& Y,
+                   const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out) {
+  const Camera& cam = problem.camera;
+  const int n = problem.n_points();
+  const Pose cam_in_desired = YToPose(Y);
+  const Pose kTo = cam_in_desired.Inverse() * problem.desired_T_target;
+  out->in_front = ProjectPoints(cam, kTo, problem.points_target, &out->s_px, &out->Z_m);
+  out->attractive = -Y;  // eq. (11): V_Y = 1/2 ||Y||^2
+  out->visibility.setZero();
+  out->joints.setZero();
+  out->V_s = out->V_q = 0.0;
+  out->ok = true;
+
+  // Normalised image coordinates f = (u - W/2) / (W/2), (v - H/2) / (H/2): the border is |f| = 1.
+  const double hu = 0.5 * cam.width_px, hv = 0.5 * cam.height_px;
+  out->inside = true;
+  for (int j = 0; j < n; ++j) {
+    const double fu = (out->s_px(2 * j) - hu) / hu, fv = (out->s_px(2 * j + 1) - hv) / hv;
+    out->inside = out->inside && std::abs(fu) < 1.0 && std::abs(fv) < 1.0;
+  }
+
+  const bool need_M = (want_visibility || want_joints);
+  if (!need_M) return;
+  const Matrix6d Minv = MMatrixInverse(Y);
+
+  if (want_visibility && out->in_front && out->inside) {
+    ImageVec f(2 * n), b(2 * n), grad(2 * n);
+    for (int j = 0; j < n; ++j) {
+      f(2 * j) = (out->s_px(2 * j) - hu) / hu;
+      f(2 * j + 1) = (out->s_px(2 * j + 1) - hv) / hv;
+      b(2 * j) = 1.0 - opt.alpha_px / hu;
+      b(2 * j + 1) = 1.0 - opt.alpha_px / hv;
+    }
+    out->V_s = BarrierPotential(opt.barrier, f, b, &grad);
+    if (out->V_s > 0.0) {
+      // F_s = -(L' M)^+ grad V_s = -M^{-1} L'^+ grad V_s (eq. 14), L' the interaction of f.
+      InteractionMat L;
+      StackedInteraction(cam, out->s_px, out->Z_m, &L);
+      for (int j = 0; j < n; ++j) {
+        L.row(2 * j) /= hu;
+        L.row(2 * j + 1) /= hv;
+      }
+      Vector6d x;
+      if (PseudoInverseSolve(L, grad, &x)) {
+        out->visibility = -Minv * x;
+      } else {
+        out->ok = false;
+      }
+    }
+  }
+
+  if (want_joints && problem.robot != nullptr) {
+    const RobotModel& robot = *problem.robot;
+    const Joints qn = robot.Normalise(q);
+    const Vector6d b = Vector6d::Constant(1.0 - 2.0 * opt.joint_influence);
+    bool inside_limits = true;
+    for (int i = 0; i < 6; ++i) inside_limits = inside_limits && std::abs(qn(i)) < 1.0;
+    if (inside_limits) {
+      Vector6d grad;
+      out->V_q = BarrierPotential(opt.barrier, qn, b, &grad);
+      if (out->V_q > 0.0) {
+        // F_q = -(dq'/dY)^+ grad V_q with dq'/dY = D J^{-1} M (eq. 12 in normalised joints q' = D q + c):
+        // its inverse is M^{-1} J D^{-1}.
+        const Matrix6d J = robot.CameraJacobian(q);
+        const Vector6d D = robot.NormaliseScale();
+        out->joints = -Minv * (J * grad.cwiseQuotient(D));
+      }
+    } else {
+      out->ok = false;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+namespace {
+
+bool ValidateProblem(const PlanningProblem& p, std::string* why) {
+  std::string e;
+  if (!p.camera.IsValid(&e)) {
+    *why = "camera: " + e;
+    return false;
+  }
+  if (!p.target_known) {
+    *why = "this planner build handles a known target only";
+    return false;
+  }
+  if (p.n_points() < 4 || p.n_points() > kMaxPoints) {
+    *why = "needs 4 to " + std::to_string(kMaxPoints) + " target points, got " + std::to_string(p.n_points());
+    return false;
+  }
+  if (!p.points_target.allFinite() || !p.desired_T_target.Matrix().allFinite() ||
+      !p.initial_in_desired.Matrix().allFinite() || !p.q_initial.allFinite()) {
+    *why = "non-finite input";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
+  Termination termination = termination_in;
+  termination.Start();
+  PlanResult r;
+  r.control = ControlLaw::kTracking;
+  std::string why;
+  if (!ValidateProblem(problem, &why)) {
+    r.status = Status::kInvalidInput;
+    r.message = why;
+    return r;
+  }
+  const PotentialFieldOptions& opt = options_;
+  const bool use_vis = opt.gamma > 0.0;
+  const bool use_joints = opt.chi > 0.0 && problem.robot != nullptr;
+  const bool has_robot = problem.robot != nullptr;
+
+  Vector6d Y = PoseToY(problem.initial_in_desired);
+  const double eps = Y.norm() / opt.n_poses;
+  const long max_steps = std::min<long>(termination.max_iterations, long(opt.max_steps_factor) * opt.n_poses);
+  const size_t cap = static_cast<size_t>(std::min<long>(max_steps, 200000)) + 2;
+  r.poses_Y.reserve(cap);
+  r.image_px.reserve(cap);
+  r.depths.reserve(cap);
+  r.force_attractive.reserve(cap);
+  r.force_visibility.reserve(cap);
+  r.force_joints.reserve(cap);
+  if (has_robot) r.joints.reserve(cap);
+
+  Joints q = problem.q_initial;
+  double gamma = opt.gamma, chi = opt.chi;
+  ForceTerms ft;
+  auto record = [&](const Vector6d& Yk, const Joints& qk, const ForceTerms& f) {
+    r.poses_Y.push_back(Yk);
+    r.image_px.push_back(f.s_px);
+    r.depths.push_back(f.Z_m);
+    r.force_attractive.push_back(f.attractive);
+    r.force_visibility.push_back(f.visibility);
+    r.force_joints.push_back(f.joints);
+    if (has_robot) r.joints.push_back(qk);
+  };
+  auto finish = [&](Status s, std::string msg) {
+    r.status = s;
+    r.message = std::move(msg);
+    r.final_distance = r.poses_Y.empty() ? Y.norm() : r.poses_Y.back().norm();
+    r.plan_time_ms = 1e3 * termination.ElapsedS();
+    return r;
+  };
+
+  if (eps == 0.0) {  // already at the goal
+    ComputeForces(problem, opt, Y, q, false, false, &ft);
+    record(Y, q, ft);
+    return finish(Status::kSuccess, "initial pose is the desired pose");
+  }
+
+  ComputeForces(problem, opt, Y, q, use_vis, use_joints, &ft);
+  if (use_vis && !(ft.in_front && ft.inside)) {
+    record(Y, q, ft);
+    return finish(Status::kInvalidInput, "a target point is outside the initial image or behind the camera");
+  }
+  double best = Y.norm();
+  double window_start_best = best;
+  long window_start = 0;
+
+  for (long k = 0;; ++k) {
+    record(Y, q, ft);
+    r.iterations = k;
+    if (Y.norm() <= eps) {
+      // Last step: reach Y* = 0 exactly (a step no longer than eps).
+      const Vector6d dY = -Y;
+      if (has_robot) q += PseudoInverse6(problem.robot->CameraJacobian(q)) * (MMatrix(Y) * dY);
+      Y.setZero();
+      ComputeForces(problem, opt, Y, q, false, false, &ft);
+      record(Y, q, ft);
+      r.iterations = k + 1;
+      return finish(Status::kSuccess, "");
+    }
+    if (k >= max_steps) {
+      return finish(Status::kNotConverged, "iteration limit " + std::to_string(max_steps) + " reached at ||Y|| = " +
+                                               std::to_string(Y.norm()));
+    }
+    if (termination.TimeUp()) return finish(Status::kTimeout, "time limit reached");
+
+    Vector6d F = ft.attractive + gamma * ft.visibility + chi * ft.joints;  // eq. (7)
+    const double Fn = F.norm();
+    if (!(Fn > 1e-12) || !ft.ok) {
+      if (!ft.ok) return finish(Status::kPlanningFailed, "rank-deficient interaction matrix or a joint beyond its limit");
+      return finish(Status::kLocalMinimum, "total force vanished at ||Y|| = " + std::to_string(Y.norm()));
+    }
+    // Transition (1), with the step halved while it would take a point out of the image.
+    double step = eps;
+    Vector6d Ynext;
+    Joints qnext = q;
+    ForceTerms fnext;
+    bool accepted = false;
+    for (int h = 0; h <= opt.max_step_halvings; ++h, step *= 0.5) {
+      Ynext = Y + step * F / Fn;
+      if (has_robot) {
+        // Joint path (10): q_{k+1} = q_k + J^+(q_k) M (Y_{k+1} - Y_k).
+        qnext = q + PseudoInverse6(problem.robot->CameraJacobian(q)) * (MMatrix(Y) * (Ynext - Y));
+      }
+      ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext);
+      if (!use_vis || (fnext.in_front && fnext.inside)) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) return finish(Status::kPlanningFailed, "no step keeps every point inside the image");
+    Y = Ynext;
+    q = qnext;
+    ft = fnext;
+
+    // Stagnation: over a window, the best ||Y|| must drop by a fraction of what free motion would give.
+    best = std::min(best, Y.norm());
+    if (k + 1 - window_start >= opt.stall_window) {
+      const double gained = window_start_best - best;
+      if (gained < opt.stall_progress * opt.stall_window * eps) {
+        if (r.escapes >= opt.max_escapes || (use_vis == false && use_joints == false)) {
+          return finish(Status::kLocalMinimum, "no progress over " + std::to_string(opt.stall_window) +
+                                                   " steps at ||Y|| = " + std::to_string(Y.norm()) + " after " +
+                                                   std::to_string(r.escapes) + " escapes");
+        }
+        // The paper's escape: raise gamma and chi.
+        ++r.escapes;
+        gamma *= opt.escape_factor;
+        chi *= opt.escape_factor;
+      }
+      window_start = k + 1;
+      window_start_best = best;
+    }
+  }
+}
+
+void RegisterPotentialField(Registry* registry) {
+  registry->Add(PlannerSpec{
+      "potential_field",
+      "Mezouar-Chaumette potential field: attraction to the goal, repulsion from the image border and joint limits",
+      PotentialFieldOptions::Keys(),
+      [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
+        PotentialFieldOptions p;
+        if (!PotentialFieldOptions::FromOptions(o, &p, error)) return nullptr;
+        return std::make_unique<PotentialFieldPlanner>("potential_field", p);
+      }});
+  std::vector<std::string> keys;
+  for (const auto& k : PotentialFieldOptions::Keys()) {
+    if (k != "gamma" && k != "chi") keys.push_back(k);
+  }
+  registry->Add(PlannerSpec{
+      "straight_line", "The potential field with both repulsions off (gamma = chi = 0): a straight camera path", keys,
+      [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
+        PotentialFieldOptions p;
+        if (!PotentialFieldOptions::FromOptions(o, &p, error)) return nullptr;
+        p.gamma = 0.0;
+        p.chi = 0.0;
+        return std::make_unique<PotentialFieldPlanner>("straight_line", p);
+      }});
+}
+
+}  // namespace vsplan

@@ -1,0 +1,77 @@
+// The potential-field planner of Mezouar & Chaumette (2002), section III: attraction to the goal pose (11),
+// repulsion from the image border (13)-(14) and from the joint limits (12), modified forces through the
+// pseudo-inverse, the transition (1) and the joint path (10).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/planner.h"
+
+namespace vsplan {
+
+// How the repulsive potentials combine their features (docs/potential_field.md).
+enum class Barrier {
+  kProduct,   // the paper's (12)/(13): V = -v^2 log prod(...), v one product over all features
+  kPerFeature // a sum of one-feature barriers, V = sum_i -(f_i^2 - b_i^2)^2 log(1 - f_i^2) outside the band
+};
+const char* ToString(Barrier b);
+bool FromString(const std::string& name, Barrier* b);
+
+struct PotentialFieldOptions {
+  double gamma = 1.0;              // weight of the visibility force F_s in (7)
+  double chi = 1.0;                // weight of the joint-limit force F_q in (7)
+  double alpha_px = 20.0;          // influence distance of the image border, pixels
+  double joint_influence = 0.1;    // l_j as a fraction of each joint's range
+  int n_poses = 500;               // step length eps = ||Y_i|| / n_poses (the straight path has n_poses + 1 poses)
+  Barrier barrier = Barrier::kPerFeature;  // see Barrier
+  int stall_window = 100;          // steps over which progress towards Y* = 0 is measured
+  double stall_progress = 0.02;    // a window gaining less than this fraction of (window * eps) is a stall
+  double escape_factor = 2.0;      // gamma and chi are multiplied by this at each escape attempt
+  int max_escapes = 3;             // stalls allowed before reporting local_minimum
+  int max_steps_factor = 20;       // iteration limit = max_steps_factor * n_poses
+  int max_step_halvings = 12;      // a step that takes a point out of the image is halved up to this often
+
+  bool IsValid(std::string* error) const;
+  // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature").
+  static bool FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error);
+  static std::vector<std::string> Keys();
+};
+
+class PotentialFieldPlanner final : public Planner {
+ public:
+  PotentialFieldPlanner(std::string name, PotentialFieldOptions options)
+      : name_(std::move(name)), options_(options) {}
+  std::string name() const override { return name_; }
+  PlanResult Solve(const PlanningProblem& problem, const Termination& termination) override;
+
+ private:
+  std::string name_;
+  PotentialFieldOptions options_;
+};
+
+// The repulsive potential of one feature set in normalised units: features f_i with |f_i| < 1 inside the
+// admissible box, band edges b_i (0 < b_i < 1). Returns V and writes dV/df into *grad (same size as f).
+// Exposed for the finite-difference tests.
+template <typename Vec>
+double BarrierPotential(Barrier kind, const Vec& f, const Vec& b, Vec* grad);
+
+// The three forces at one pose (exposed for tests and the microbenchmark). The visibility force is
+// -(L' M)^+ grad V_s, the joint force -(dq'/dY)^+ grad V_q, both in Y units; q is used only with a robot.
+struct ForceTerms {
+  Vector6d attractive = Vector6d::Zero();
+  Vector6d visibility = Vector6d::Zero();
+  Vector6d joints = Vector6d::Zero();
+  ImageVec s_px;   // image at this pose (estimated camera)
+  PointVec Z_m;    // depths at this pose
+  double V_s = 0.0, V_q = 0.0;
+  bool in_front = true;   // every point in front of the camera
+  bool inside = true;     // every point strictly inside the image
+  bool ok = true;         // the pseudo-inverses were well defined
+};
+void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Vector6d& Y,
+                   const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out);
+
+void RegisterPotentialField(Registry* registry);
+
+}  // namespace vsplan

@@ -1,0 +1,105 @@
+#include "core/camera.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/QR>
+
+#include "core/interaction.h"
+
+namespace vsplan {
+namespace {
+
+Camera SkewedCamera() {
+  Camera c;
+  c.au = 810.0;
+  c.av = 790.0;
+  c.auv = 3.5;
+  c.u0 = 318.0;
+  c.v0 = 243.0;
+  return c;
+}
+
+TEST(Camera, PixelNormalisedRoundTripWithSkew) {
+  const Camera c = SkewedCamera();
+  const Eigen::Vector2d m(0.12, -0.07);
+  const Eigen::Vector2d p = c.NormalisedToPixel(m);
+  EXPECT_LT((c.PixelToNormalised(p) - m).norm(), 1e-15);
+  const Eigen::Vector3d pk = c.K() * Eigen::Vector3d(m.x(), m.y(), 1.0);
+  EXPECT_LT((pk.head<2>() - p).norm(), 1e-12);
+}
+
+TEST(Camera, MarginIsSignedDistanceToNearestBorder) {
+  Camera c;
+  EXPECT_DOUBLE_EQ(c.MarginPx({320, 240}), 240.0);
+  EXPECT_DOUBLE_EQ(c.MarginPx({5, 240}), 5.0);
+  EXPECT_DOUBLE_EQ(c.MarginPx({-3, 240}), -3.0);
+  EXPECT_DOUBLE_EQ(c.MarginPx({320, 479}), 1.0);
+}
+
+TEST(Camera, WithErrorScalesEveryIntrinsic) {
+  const Camera c = SkewedCamera().WithError(40.0);
+  EXPECT_DOUBLE_EQ(c.au, 810.0 * 1.4);
+  EXPECT_DOUBLE_EQ(c.auv, 3.5 * 1.4);
+  EXPECT_DOUBLE_EQ(c.v0, 243.0 * 1.4);
+}
+
+TEST(Camera, InvalidIntrinsicsAreNamed) {
+  Camera c;
+  c.au = -1.0;
+  std::string e;
+  EXPECT_FALSE(c.IsValid(&e));
+  EXPECT_NE(e.find("a_u"), std::string::npos);
+}
+
+// The pixel motion under a small camera twist (target fixed) must be L * twist.
+TEST(Interaction, MatchesFiniteDifferenceOfTheProjection) {
+  const Camera c = SkewedCamera();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    Points3 X(3, 5);
+    for (int j = 0; j < 5; ++j) X.col(j) = Eigen::Vector3d(0.3 * U(rng), 0.3 * U(rng), 0.8 + 0.5 * U(rng) + 0.5);
+    const Pose cTo;  // the points are given in the camera frame
+    Vector6d tw;
+    for (int k = 0; k < 6; ++k) tw(k) = U(rng);
+    const double h = 1e-6;
+    ImageVec sp, sm, s;
+    PointVec Z;
+    ASSERT_TRUE(ProjectPoints(c, ExpTwist(tw, h).Inverse() * cTo, X, &sp, nullptr));
+    ASSERT_TRUE(ProjectPoints(c, ExpTwist(tw, -h).Inverse() * cTo, X, &sm, nullptr));
+    ASSERT_TRUE(ProjectPoints(c, cTo, X, &s, &Z));
+    InteractionMat L;
+    StackedInteraction(c, s, Z, &L);
+    const ImageVec fd = (sp - sm) / (2 * h);
+    ASSERT_LT((fd - L * tw).cwiseAbs().maxCoeff(), 1e-4) << "case " << i;  // pixels per unit twist
+  }
+}
+
+TEST(Interaction, PseudoInverseSolveAgreesWithSvdAndRejectsRankDeficiency) {
+  const Camera c;
+  Points3 X(3, 4);
+  X << -0.1, 0.1, 0.1, -0.1, -0.1, -0.1, 0.1, 0.1, 1.0, 1.1, 0.9, 1.0;
+  ImageVec s;
+  PointVec Z;
+  ProjectPoints(c, Pose{}, X, &s, &Z);
+  InteractionMat L;
+  StackedInteraction(c, s, Z, &L);
+  ImageVec b(8);
+  b << 1, -2, 3, 0.5, -1, 2, 0.1, 0.3;
+  Vector6d x;
+  ASSERT_TRUE(PseudoInverseSolve(L, b, &x));
+  const Eigen::MatrixXd Ld = L;
+  const Eigen::VectorXd ref = Ld.completeOrthogonalDecomposition().solve(Eigen::VectorXd(b));
+  EXPECT_LT((x - ref).norm(), 1e-9 * ref.norm());
+  // One point repeated four times: rank 2 < 6.
+  Points3 Y(3, 4);
+  for (int j = 0; j < 4; ++j) Y.col(j) = X.col(0);
+  ProjectPoints(c, Pose{}, Y, &s, &Z);
+  StackedInteraction(c, s, Z, &L);
+  EXPECT_FALSE(PseudoInverseSolve(L, b, &x));
+}
+
+}  // namespace
+}  // namespace vsplan
