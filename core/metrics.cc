@@ -16,6 +16,13 @@ std::string Num(double v) {
   return buf;
 }
 
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double L2 = ab.squaredNorm();
+  const double u = L2 > 0.0 ? std::min(1.0, std::max(0.0, (p - a).dot(ab) / L2)) : 0.0;
+  return (p - (a + u * ab)).norm();
+}
+
 double MaxPointDistance(const ImageVec& a, const ImageVec& b) {
   double m = 0.0;
   for (int j = 0; j < a.size() / 2; ++j) m = std::max(m, (a.segment<2>(2 * j) - b.segment<2>(2 * j)).norm());
@@ -26,7 +33,7 @@ double MaxPointDistance(const ImageVec& a, const ImageVec& b) {
 RunSummary::RunSummary()
     : planned_min_margin_px(kNaN), tracked_min_margin_px(kNaN), planned_min_joint_margin(kNaN),
       tracked_min_joint_margin(kNaN), max_tracking_error_px(kNaN), rms_tracking_error_px(kNaN),
-      final_error_px(kNaN), camera_path_length_m(kNaN), camera_rotation_deg(kNaN), straightness(kNaN),
+      final_error_px(kNaN), max_line_deviation_px(kNaN), camera_path_length_m(kNaN), camera_rotation_deg(kNaN), straightness(kNaN),
       plan_time_ms(kNaN), sim_time_ms(kNaN) {}
 
 std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
@@ -39,6 +46,7 @@ std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
           {"max_tracking_error_px", Num(max_tracking_error_px)},
           {"rms_tracking_error_px", Num(rms_tracking_error_px)},
           {"final_error_px", Num(final_error_px)},
+          {"max_line_deviation_px", Num(max_line_deviation_px)},
           {"camera_path_length_m", Num(camera_path_length_m)},
           {"camera_rotation_deg", Num(camera_rotation_deg)},
           {"straightness", Num(straightness)},
@@ -92,6 +100,14 @@ void ComputeMetrics(const PlanResult& plan, const RunRecord* rec, const Camera& 
     out->rms_tracking_error_px = std::sqrt(sum2 / std::max<long>(count, 1));
   }
   out->final_error_px = MaxPointDistance(rec->s_px.back(), desired_image_true_px);
+  double dev = 0.0;
+  const ImageVec& s0 = rec->s_px.front();
+  for (const auto& s : rec->s_px) {
+    for (int j = 0; j < s.size() / 2; ++j) {
+      dev = std::max(dev, SegmentDistance(s.segment<2>(2 * j), s0.segment<2>(2 * j), desired_image_true_px.segment<2>(2 * j)));
+    }
+  }
+  out->max_line_deviation_px = dev;
   double len = 0.0, rot = 0.0;
   for (size_t k = 1; k < rec->camera_in_desired.size(); ++k) {
     const Pose& a = rec->camera_in_desired[k - 1];

@@ -25,6 +25,7 @@ struct RunSummary {
   double max_tracking_error_px;
   double rms_tracking_error_px;
   double final_error_px;
+  double max_line_deviation_px;  // max distance of a tracked point to its straight initial-desired image segment
   double camera_path_length_m;
   double camera_rotation_deg;
   double straightness;

@@ -66,6 +66,18 @@ std::unique_ptr<Planner> Registry::Create(const std::string& name, const Options
   return p;
 }
 
+Options Registry::AcceptedOptions(const std::string& name, const Options& options) const {
+  const PlannerSpec* spec = Find(name);
+  if (spec == nullptr) return options;
+  Options kept;
+  for (const auto& kv : options.values()) {
+    if (std::find(spec->option_keys.begin(), spec->option_keys.end(), kv.first) != spec->option_keys.end()) {
+      kept.Set(kv.first, kv.second);
+    }
+  }
+  return kept;
+}
+
 std::vector<std::string> Registry::Names() const {
   std::vector<std::string> n;
   for (const auto& s : specs_) n.push_back(s.name);

@@ -112,6 +112,9 @@ class Registry {
   // nullptr with *error set for an unknown name, an unknown option or an invalid value.
   std::unique_ptr<Planner> Create(const std::string& name, const Options& options, std::string* error) const;
   std::vector<std::string> Names() const;  // sorted
+  // The subset of `options` that planner `name` accepts (all of them for an unknown name): used when a run
+  // swaps the scenario's planner for another one, so that shared keys (n_poses, alpha_px) carry over.
+  Options AcceptedOptions(const std::string& name, const Options& options) const;
 
  private:
   std::vector<PlannerSpec> specs_;

@@ -31,7 +31,9 @@ PlanningProblem MakeProblem(const Scenario& sc) {
 bool RunScenario(const Scenario& sc, const Registry& registry, const std::string& planner_name, RunOutput* out,
                  std::string* error) {
   const std::string name = planner_name.empty() ? sc.planner : planner_name;
-  auto planner = registry.Create(name, sc.planner_options, error);
+  // planner.options belong to planner.name; another planner keeps only the keys it accepts.
+  const Options options = name == sc.planner ? sc.planner_options : registry.AcceptedOptions(name, sc.planner_options);
+  auto planner = registry.Create(name, options, error);
   if (!planner) return false;
   out->problem = MakeProblem(sc);
   Termination term;
@@ -43,7 +45,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   RunSummary& sum = out->summary;
   sum.scenario = sc.name;
   sum.planner = name;
-  sum.options = sc.planner_options.ToString();
+  sum.options = options.ToString();
   const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
   out->simulated = false;
   if (!out->plan.IsSolutionUsable()) {

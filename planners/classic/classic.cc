@@ -32,6 +32,48 @@ class UnplannedController final : public Planner {
   InteractionAt at_;
 };
 
+// The paper's Fig. 10(c) reference: every point on the straight image segment from its measured initial to
+// its measured desired position, depths interpolated linearly between the known initial and desired depths.
+// Not always physically valid (the paper says so); it serves the robustness comparison.
+class ImageLinePlanner final : public Planner {
+ public:
+  explicit ImageLinePlanner(int n_poses) : n_poses_(n_poses) {}
+  std::string name() const override { return "image_line"; }
+  PlanResult Solve(const PlanningProblem& p, const Termination& termination_in) override {
+    Termination termination = termination_in;
+    termination.Start();
+    PlanResult r;
+    r.control = ControlLaw::kTracking;
+    const int n = p.n_points();
+    if (n < 4 || p.initial_image_px.size() != 2 * n || p.desired_image_px.size() != 2 * n) {
+      r.status = Status::kInvalidInput;
+      r.message = "needs the model and both images of at least 4 points";
+      return r;
+    }
+    PointVec Zi, Zd;
+    const Pose iTo = p.initial_in_desired.Inverse() * p.desired_T_target;
+    const bool front = ProjectPoints(p.camera, iTo, p.points_target, nullptr, &Zi) &&
+                       ProjectPoints(p.camera, p.desired_T_target, p.points_target, nullptr, &Zd);
+    if (!front) {
+      r.status = Status::kInvalidInput;
+      r.message = "a target point is behind the initial or the desired camera";
+      return r;
+    }
+    for (int k = 0; k <= n_poses_; ++k) {
+      const double a = double(k) / n_poses_;
+      r.image_px.push_back((1.0 - a) * p.initial_image_px + a * p.desired_image_px);
+      r.depths.push_back((1.0 - a) * Zi + a * Zd);
+    }
+    r.iterations = n_poses_;
+    r.status = Status::kSuccess;
+    r.plan_time_ms = 1e3 * termination.ElapsedS();
+    return r;
+  }
+
+ private:
+  int n_poses_;
+};
+
 }  // namespace
 
 void RegisterClassic(Registry* registry) {
@@ -51,6 +93,18 @@ void RegisterClassic(Registry* registry) {
           return nullptr;
         }
         return std::make_unique<UnplannedController>("ibvs_classic", ControlLaw::kIbvsConstant, a);
+      }});
+  registry->Add(PlannerSpec{
+      "image_line", "Straight image lines from the measured initial to the desired image (the paper's Fig. 10c)",
+      {"n_poses"},
+      [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
+        int n = 500;
+        if (!o.GetInt("n_poses", 500, &n, error)) return nullptr;
+        if (n < 2) {
+          *error = "option 'n_poses' must be >= 2, got " + std::to_string(n);
+          return nullptr;
+        }
+        return std::make_unique<ImageLinePlanner>(n);
       }});
   registry->Add(PlannerSpec{
       "pbvs", "Classical PBVS: v = -lambda R^T t, w = -lambda theta u, pose estimated from the current image", {},

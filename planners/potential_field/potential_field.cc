@@ -286,7 +286,7 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
   for (long k = 0;; ++k) {
     record(Y, q, ft);
     r.iterations = k;
-    if (Y.norm() <= eps) {
+    if (Y.norm() <= eps * (1.0 + 1e-9)) {
       // Last step: reach Y* = 0 exactly (a step no longer than eps).
       const Vector6d dY = -Y;
       if (has_robot) q += PseudoInverse6(problem.robot->CameraJacobian(q)) * (MMatrix(Y) * dY);
@@ -321,12 +321,14 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
         qnext = q + PseudoInverse6(problem.robot->CameraJacobian(q)) * (MMatrix(Y) * (Ynext - Y));
       }
       ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext);
-      if (!use_vis || (fnext.in_front && fnext.inside)) {
+      const bool image_ok = !use_vis || (fnext.in_front && fnext.inside);
+      const bool joints_ok = !use_joints || fnext.ok;  // ok is false once a joint is at or beyond its limit
+      if (image_ok && joints_ok) {
         accepted = true;
         break;
       }
     }
-    if (!accepted) return finish(Status::kPlanningFailed, "no step keeps every point inside the image");
+    if (!accepted) return finish(Status::kPlanningFailed, "no step keeps every point inside the image and every joint within its limits");
     Y = Ynext;
     q = qnext;
     ft = fnext;

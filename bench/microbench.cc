@@ -1,0 +1,103 @@
+// Google Benchmark microbenchmarks of the planner's inner loop and of one tracking-control step.
+// Run: build/vsplan_microbench [--benchmark_repetitions=10 --benchmark_report_aggregates_only=true]
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <iostream>
+
+#include "core/control.h"
+#include "core/interaction.h"
+#include "core/run.h"
+#include "core/scenario.h"
+#include "planners/potential_field/potential_field.h"
+
+namespace vsplan {
+namespace {
+
+Scenario Load(const char* name) {
+  Scenario sc;
+  std::string error;
+  const std::string path = std::string(VSPLAN_SOURCE_DIR) + "/bench/scenarios/paper/" + name + ".yaml";
+  if (!LoadScenario(path, {}, &sc, &error)) {
+    std::cerr << error << '\n';
+    std::exit(2);
+  }
+  return sc;
+}
+
+// One potential-field step with n = 4 points and both potentials active: the forces (projection, L, M,
+// barrier gradients, pseudo-inverses, robot Jacobian), the transition (1) and the joint path (10).
+// The influence distances are widened so that both repulsions are non-zero at every pose.
+void BM_PotentialFieldStep(benchmark::State& state) {
+  const Scenario sc = Load("joint_limits");
+  const PlanningProblem p = MakeProblem(sc);
+  PotentialFieldOptions opt;
+  opt.alpha_px = 200.0;
+  opt.joint_influence = 0.45;
+  const Vector6d Y0 = PoseToY(p.initial_in_desired);
+  Vector6d Y = Y0;
+  Joints q = p.q_initial;
+  ForceTerms ft;
+  const double eps = Y0.norm() / 500;
+  long active = 0;
+  for (auto _ : state) {
+    ComputeForces(p, opt, Y, q, true, true, &ft);
+    const Vector6d F = ft.attractive + ft.visibility + ft.joints;
+    const Vector6d Yn = Y + eps * F / F.norm();
+    const Joints qn = q + PseudoInverse6(p.robot->CameraJacobian(q)) * (MMatrix(Y) * (Yn - Y));
+    benchmark::DoNotOptimize(qn);
+    active += (ft.V_s > 0.0 && ft.V_q > 0.0);
+    // Stay near the start so that every iteration does the same work.
+    Y = Y0 + 1e-3 * (Yn - Y0);
+    q = p.q_initial;
+  }
+  state.counters["both_active_fraction"] = double(active) / state.iterations();
+}
+BENCHMARK(BM_PotentialFieldStep);
+
+// A whole plan of the paper's known planar case (500-pose step length; about 610 poses with repulsion).
+void BM_PotentialFieldPlan500(benchmark::State& state) {
+  const Scenario sc = Load("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
+  long poses = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner->Solve(p, Termination{});
+    poses = static_cast<long>(r.poses_Y.size());
+    benchmark::DoNotOptimize(r.poses_Y.data());
+  }
+  state.counters["poses"] = poses;
+}
+BENCHMARK(BM_PotentialFieldPlan500)->Unit(benchmark::kMillisecond);
+
+// One step of the tracking law: spline evaluation of s*(t), ds*/dt and Z*(t), Lhat, and the pseudo-inverse.
+void BM_TrackingControlStep(benchmark::State& state) {
+  const Scenario sc = Load("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
+  const PlanResult plan = planner->Solve(p, Termination{});
+  ReferenceTrajectory ref;
+  BuildReference(plan, sc.period_s, &ref, &e);
+  ControllerSetup cs;
+  cs.camera = sc.camera_estimated;
+  cs.reference = &ref;
+  Controller c(cs);
+  const ImageVec s = plan.image_px[plan.image_px.size() / 2];
+  const PointVec Z = plan.depths[plan.depths.size() / 2];
+  Vector6d tw;
+  double t = 0.0;
+  for (auto _ : state) {
+    c.Compute(t, s, Z, &tw);
+    benchmark::DoNotOptimize(tw);
+    t += 1e-4;
+    if (t > ref.duration_s()) t = 0.0;
+  }
+}
+BENCHMARK(BM_TrackingControlStep);
+
+}  // namespace
+}  // namespace vsplan
+
+BENCHMARK_MAIN();

@@ -1,0 +1,322 @@
+#include "core/robot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+namespace vsplan {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+
+// Inverse kinematics settings (docs/robots.md).
+constexpr int kIkMaxIterations = 200;
+constexpr double kIkTolerance = 1e-10;  // on |translation error| (m) and |rotation error| (rad)
+constexpr double kIkMaxStepRad = 0.5;   // largest joint change per step (rad, or m for a prismatic joint)
+constexpr double kIkLambdaInit = 1e-4;  // initial Levenberg-Marquardt damping lambda
+constexpr double kIkLambdaMin = 1e-14;
+constexpr double kIkLambdaMax = 1e8;
+
+// Standard Denavit-Hartenberg link transform
+//   A_i = Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha)
+//       = [ c_th  -s_th c_al   s_th s_al   a c_th ]
+//         [ s_th   c_th c_al  -c_th s_al   a s_th ]
+//         [  0       s_al        c_al        d    ]
+// with theta = q + theta_offset (revolute) or d = q + d_offset (prismatic).
+Pose DhTransform(const DhJoint& j, double q) {
+  const bool revolute = j.type == JointType::kRevolute;
+  const double theta = revolute ? q + j.theta_rad : j.theta_rad;
+  const double d = revolute ? j.d_m : q + j.d_m;
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double ca = std::cos(j.alpha_rad), sa = std::sin(j.alpha_rad);
+  Pose A;
+  A.R << ct, -st * ca, st * sa,  //
+      st, ct * ca, -ct * sa,     //
+      0.0, sa, ca;
+  A.t << j.a_m * ct, j.a_m * st, d;
+  return A;
+}
+
+bool AllFinite(const DhJoint& j) {
+  return std::isfinite(j.a_m) && std::isfinite(j.alpha_rad) && std::isfinite(j.d_m) && std::isfinite(j.theta_rad) &&
+         std::isfinite(j.q_min) && std::isfinite(j.q_max);
+}
+
+// Pose error of `current` w.r.t. `goal` as the twist xi, in the current camera frame, with
+// current * exp(xi) = goal: w = theta-u(R^T R_goal), v = V(w)^{-1} R^T (t_goal - t), where
+// V(w) = Jl(w) = Jr(-w) is the translation block of exp on SE(3) (see ExpTwist in core/geometry.cc).
+Vector6d PoseError(const Pose& current, const Pose& goal) {
+  const Eigen::Vector3d w = RotationToThetaU(current.R.transpose() * goal.R);
+  const Eigen::Vector3d p = current.R.transpose() * (goal.t - current.t);
+  Vector6d xi;
+  xi << RightJacobianSO3Inverse(-w) * p, w;
+  return xi;
+}
+
+bool Converged(const Vector6d& e) { return e.head<3>().norm() <= kIkTolerance && e.tail<3>().norm() <= kIkTolerance; }
+
+std::string Num(double x) {
+  std::ostringstream os;
+  os.precision(10);
+  os << x;
+  return os.str();
+}
+
+}  // namespace
+
+RobotModel::RobotModel(std::string name, std::array<DhJoint, 6> joints, Pose flange_T_camera)
+    : name_(std::move(name)), joints_(joints), eMc_(flange_T_camera) {}
+
+Joints RobotModel::q_min() const {
+  Joints q;
+  for (int i = 0; i < 6; ++i) q(i) = joints_[static_cast<size_t>(i)].q_min;
+  return q;
+}
+
+Joints RobotModel::q_max() const {
+  Joints q;
+  for (int i = 0; i < 6; ++i) q(i) = joints_[static_cast<size_t>(i)].q_max;
+  return q;
+}
+
+// bTc(q) = A_1(q_1) ... A_6(q_6) eMc.
+Pose RobotModel::CameraPose(const Joints& q) const {
+  Pose T;
+  for (int i = 0; i < 6; ++i) T = T * DhTransform(joints_[static_cast<size_t>(i)], q(i));
+  return T * eMc_;
+}
+
+// Geometric Jacobian in the base frame (e.g. Siciliano et al., Robotics, sec. 3.1.3): for joint i, with z_{i-1}
+// and o_{i-1} the axis and origin of DH frame i-1 in the base frame and p the camera origin,
+//   revolute:  J_v = z_{i-1} x (p - o_{i-1}),  J_w = z_{i-1}
+//   prismatic: J_v = z_{i-1},                  J_w = 0.
+// It gives (dt/dt, w_base). The camera-frame twist is v = R^T dt/dt, w = R^T w_base (dR/dt = [w_base]x R =
+// R [w]x), so J_camera = blockdiag(R^T, R^T) J_base.
+Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
+  Eigen::Matrix<double, 3, 6> axes, origins;  // column i: z_{i-1} and o_{i-1} in the base frame
+  Pose T;
+  for (int i = 0; i < 6; ++i) {
+    axes.col(i) = T.R.col(2);
+    origins.col(i) = T.t;
+    T = T * DhTransform(joints_[static_cast<size_t>(i)], q(i));
+  }
+  const Pose bTc = T * eMc_;
+  const Eigen::Matrix3d Rt = bTc.R.transpose();
+  Matrix6d J;
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Vector3d z = axes.col(i);
+    if (joints_[static_cast<size_t>(i)].type == JointType::kRevolute) {
+      J.block<3, 1>(0, i) = Rt * z.cross(bTc.t - origins.col(i));
+      J.block<3, 1>(3, i) = Rt * z;
+    } else {
+      J.block<3, 1>(0, i) = Rt * z;
+      J.block<3, 1>(3, i).setZero();
+    }
+  }
+  return J;
+}
+
+Joints RobotModel::Normalise(const Joints& q) const {
+  const Joints lo = q_min(), hi = q_max();
+  return (2.0 * q - hi - lo).cwiseQuotient(hi - lo);
+}
+
+Vector6d RobotModel::NormaliseScale() const { return (2.0 * Vector6d::Ones()).cwiseQuotient(q_max() - q_min()); }
+
+double RobotModel::MinJointMargin(const Joints& q) const {
+  double m = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 6; ++i) {
+    const DhJoint& j = joints_[static_cast<size_t>(i)];
+    const double margin = std::min(q(i) - j.q_min, j.q_max - q(i)) / (j.q_max - j.q_min);
+    m = std::min(m, margin);
+  }
+  return m;
+}
+
+bool RobotModel::WithinLimits(const Joints& q) const {
+  for (int i = 0; i < 6; ++i) {
+    const DhJoint& j = joints_[static_cast<size_t>(i)];
+    if (!(q(i) >= j.q_min && q(i) <= j.q_max)) return false;  // also rejects NaN
+  }
+  return true;
+}
+
+// Levenberg-Marquardt (damped least squares) on the camera-frame pose error xi of PoseError:
+//   dq = J^T (J J^T + lambda I)^{-1} xi,
+// J = CameraJacobian(q) (to first order xi(q + dq) = xi(q) - J dq). A step is kept only if it lowers |xi|^2;
+// lambda is divided by 10 after a kept step and multiplied by 10 after a rejected one.
+bool RobotModel::InverseKinematics(const Pose& bTc_goal, const Joints& q_start, Joints* q_out) const {
+  if (q_out == nullptr || !q_start.allFinite() || !bTc_goal.R.allFinite() || !bTc_goal.t.allFinite()) return false;
+  Joints q = q_start;
+  Vector6d e = PoseError(CameraPose(q), bTc_goal);
+  double cost = e.squaredNorm();
+  double lambda = kIkLambdaInit;
+  bool converged = Converged(e);
+  for (int it = 0; it < kIkMaxIterations && !converged; ++it) {
+    const Matrix6d J = CameraJacobian(q);
+    const Matrix6d A = J * J.transpose() + lambda * Matrix6d::Identity();
+    Joints dq = J.transpose() * A.ldlt().solve(e);
+    const double step = dq.cwiseAbs().maxCoeff();
+    if (!std::isfinite(step)) return false;
+    if (step > kIkMaxStepRad) dq *= kIkMaxStepRad / step;
+    const Joints q_new = q + dq;
+    const Vector6d e_new = PoseError(CameraPose(q_new), bTc_goal);
+    const double cost_new = e_new.squaredNorm();
+    if (cost_new < cost) {
+      q = q_new;
+      e = e_new;
+      cost = cost_new;
+      lambda = std::max(lambda * 0.1, kIkLambdaMin);
+      converged = Converged(e);
+    } else {
+      lambda *= 10.0;
+      if (lambda > kIkLambdaMax) break;
+    }
+  }
+  if (!converged) return false;
+  // A revolute joint may have converged one turn away from its range: the same pose is reached at q +- 2 pi k.
+  for (int i = 0; i < 6; ++i) {
+    const DhJoint& j = joints_[static_cast<size_t>(i)];
+    if (j.type != JointType::kRevolute || (q(i) >= j.q_min && q(i) <= j.q_max)) continue;
+    bool found = false;
+    double best = q(i);
+    for (int k = -3; k <= 3; ++k) {  // the in-range equivalent nearest to the start
+      const double c = q(i) + kTwoPi * k;
+      if (c < j.q_min || c > j.q_max) continue;
+      if (!found || std::abs(c - q_start(i)) < std::abs(best - q_start(i))) best = c;
+      found = true;
+    }
+    q(i) = best;
+  }
+  if (!WithinLimits(q)) return false;
+  *q_out = q;
+  return true;
+}
+
+bool RobotModel::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& msg) {
+    if (error != nullptr) *error = msg;
+    return false;
+  };
+  if (name_.empty()) return fail("robot name must not be empty");
+  for (int i = 0; i < 6; ++i) {
+    const DhJoint& j = joints_[static_cast<size_t>(i)];
+    const std::string who = "joint " + std::to_string(i + 1) + ": ";
+    if (!AllFinite(j)) return fail(who + "DH parameters and limits must be finite");
+    if (!(j.q_max > j.q_min)) {
+      return fail(who + "q_max must be > q_min, got q_min = " + Num(j.q_min) + ", q_max = " + Num(j.q_max));
+    }
+  }
+  const Eigen::Matrix3d& R = eMc_.R;
+  if (!R.allFinite() || !eMc_.t.allFinite()) return fail("hand-eye eMc must be finite");
+  const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (ortho > 1e-9 || R.determinant() <= 0.0) {
+    return fail("hand-eye eMc rotation must be orthonormal with det +1 (|R^T R - I|_max = " + Num(ortho) +
+                ", det = " + Num(R.determinant()) + ")");
+  }
+  return true;
+}
+
+namespace {
+
+DhJoint Revolute(double a_m, double alpha_rad, double d_m, double theta_offset_rad, double q_min, double q_max) {
+  DhJoint j;
+  j.type = JointType::kRevolute;
+  j.a_m = a_m;
+  j.alpha_rad = alpha_rad;
+  j.d_m = d_m;
+  j.theta_rad = theta_offset_rad;
+  j.q_min = q_min;
+  j.q_max = q_max;
+  return j;
+}
+
+DhJoint Prismatic(double a_m, double alpha_rad, double d_offset_m, double theta_rad, double q_min, double q_max) {
+  DhJoint j;
+  j.type = JointType::kPrismatic;
+  j.a_m = a_m;
+  j.alpha_rad = alpha_rad;
+  j.d_m = d_offset_m;
+  j.theta_rad = theta_rad;
+  j.q_min = q_min;
+  j.q_max = q_max;
+  return j;
+}
+
+// Rotation about y by angle a.
+Eigen::Matrix3d RotY(double a) {
+  Eigen::Matrix3d R;
+  R << std::cos(a), 0.0, std::sin(a),  //
+      0.0, 1.0, 0.0,                   //
+      -std::sin(a), 0.0, std::cos(a);
+  return R;
+}
+
+// docs/robots.md, "viper850". Lengths a1, a2, a3, d1, d4, d6 and the limits are the published values ViSP uses
+// for vpViper850; the DH rows reproduce ViSP's closed-form vpViper::get_fMe with all offsets 0 (ViSP's a3
+// enters that model with a minus sign, hence a = -0.090 on joint 3).
+RobotModel MakeViper850() {
+  const double h = kPi / 2.0;
+  const std::array<DhJoint, 6> j = {
+      Revolute(0.075, -h, 0.335, 0.0, -2.9671, 2.9671),   // q1: base yaw, about the vertical z_0
+      Revolute(0.365, 0.0, 0.0, 0.0, -3.3161, 0.7854),    // q2: shoulder
+      Revolute(-0.090, h, 0.0, 0.0, -0.5061, 4.4680),     // q3: elbow
+      Revolute(0.0, -h, 0.405, 0.0, -3.3161, 3.3161),     // q4: forearm roll
+      Revolute(0.0, h, 0.0, 0.0, -2.0944, 2.0944),        // q5: wrist pitch
+      Revolute(0.0, 0.0, 0.080, 0.0, -6.2832, 6.2832),    // q6: flange roll
+  };
+  // Camera looking along the flange z axis, 5 cm out along it and 3 cm off-axis along flange y (our choice).
+  Pose eMc;
+  eMc.t = Eigen::Vector3d(0.0, 0.03, 0.05);
+  return RobotModel("viper850", j, eMc);
+}
+
+// docs/robots.md, "afma6". Limits are the published values ViSP uses for vpAfma6. Base = DH frame 0, which is
+// the gantry frame G = (X, Y, Z) with the axes renamed cyclically (x_0 = Y, y_0 = Z, z_0 = X) because the
+// first DH joint must translate along z_0. After joint 3, frame 3 is parallel to G; the wrist follows
+// vpAfma6::get_fMe with the 5-6 coupling set to 0 and our own wrist offset.
+RobotModel MakeAfma6() {
+  const double h = kPi / 2.0;
+  const std::array<DhJoint, 6> j = {
+      Prismatic(0.0, -h, 0.0, -h, -0.6501, 0.7001),    // q1: along X_G (= z_0)
+      Prismatic(0.0, -h, 0.0, h, -0.6001, 0.5201),     // q2: along Y_G (= x_0)
+      Prismatic(0.0, 0.0, 0.0, kPi, -0.5001, 0.4601),  // q3: along Z_G (= y_0), vertical, pointing down
+      Revolute(0.0, h, 0.0, h, -2.7301, 2.7301),       // q4: about Z_G
+      Revolute(0.0, h, 0.1, h, -0.1001, 2.4801),       // q5: about the horizontal Rz(q4) X_G; 0.1 m wrist offset
+      Revolute(0.0, 0.0, 0.0, 0.0, -1.5901, 1.5901),   // q6: flange roll
+  };
+  // Camera optical axis at 45 deg from the flange z axis, in the flange x-z plane, 0.20 m out along the flange
+  // z axis: eRc = Rot_y(pi/4), so that at the home q = (0, 0, 0, 0, pi/4, 0) the camera looks along +Z_G
+  // (down) while the wrist stays away from its q5 = pi/2 singularity (our choice).
+  Pose eMc;
+  eMc.R = RotY(h / 2.0);
+  eMc.t = Eigen::Vector3d(0.0, 0.0, 0.20);
+  return RobotModel("afma6", j, eMc);
+}
+
+}  // namespace
+
+bool MakeRobot(const std::string& name, RobotModel* robot) {
+  if (robot == nullptr) return false;
+  if (name == "viper850") {
+    *robot = MakeViper850();
+    return true;
+  }
+  if (name == "afma6") {
+    *robot = MakeAfma6();
+    return true;
+  }
+  return false;
+}
+
+std::vector<std::string> RobotNames() { return {"viper850", "afma6"}; }
+
+}  // namespace vsplan

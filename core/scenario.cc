@@ -1,0 +1,778 @@
+#include "core/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace vsplan {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMinDepthM = 1e-3;   // every target point must be at Z > this in both cameras
+constexpr double kRigidTol = 1e-6;    // tolerance on a rigid-transform matrix given in the file
+constexpr double kConsistencyTol = 1e-6;
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+std::string Describe(const YAML::Node& n) {
+  if (!n.IsDefined()) return "nothing";
+  switch (n.Type()) {
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(n.size());
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "an undefined value";
+  }
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The YAML / C spellings of NaN and infinity (".nan", ".inf", "-.Inf", "nan", "infinity", ...).
+bool IsNonFiniteSpelling(const std::string& text) {
+  std::string s = Lower(text);
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
+  if (!s.empty() && s[0] == '.') s.erase(0, 1);
+  return s == "nan" || s == "inf" || s == "infinity";
+}
+
+// Strict parse of a whole string as a finite double. Sets *problem on failure.
+bool ParseDouble(const YAML::Node& n, double* out, std::string* problem) {
+  if (!n.IsDefined() || !n.IsScalar()) {
+    *problem = "expected a number, got " + Describe(n);
+    return false;
+  }
+  const std::string& s = n.Scalar();
+  if (IsNonFiniteSpelling(s)) {
+    *problem = "expected a finite number, got '" + s + "'";
+    return false;
+  }
+  const char* b = s.c_str();
+  char* e = nullptr;
+  errno = 0;
+  const double v = std::strtod(b, &e);
+  if (s.empty() || e == b || *e != '\0' || std::isspace(static_cast<unsigned char>(s[0]))) {
+    *problem = "expected a number, got '" + s + "'";
+    return false;
+  }
+  if (errno == ERANGE || !std::isfinite(v)) {
+    *problem = "expected a finite number, got '" + s + "'";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+// Reads the YAML tree with key paths for the messages. The first failure is kept in error().
+class Reader {
+ public:
+  const std::string& error() const { return error_; }
+
+  bool Fail(const std::string& key, const std::string& problem) {
+    if (error_.empty()) error_ = key + ": " + problem;
+    return false;
+  }
+
+  bool FailWith(const std::string& key_and_problem) {
+    if (error_.empty()) error_ = key_and_problem;
+    return false;
+  }
+
+  bool RequireMap(const YAML::Node& n, const std::string& key) {
+    if (n.IsDefined() && n.IsMap()) return true;
+    return Fail(key, "expected a map, got " + Describe(n));
+  }
+
+  // `map` must be a map whose keys are all in `allowed`, each once.
+  bool CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) {
+    if (!RequireMap(map, path.empty() ? "(top level)" : path)) return false;
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) return Fail(path.empty() ? "(top level)" : path, "keys must be plain names");
+      const std::string key = kv.first.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string known;
+        for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+        return Fail(Join(path, key), "unknown key (expected one of: " + known + ")");
+      }
+      if (!seen.insert(key).second) return Fail(Join(path, key), "duplicate key");
+    }
+    return true;
+  }
+
+  bool Number(const YAML::Node& n, const std::string& key, double* out, const std::string& where = "") {
+    std::string problem;
+    if (ParseDouble(n, out, &problem)) return true;
+    return Fail(key, where + problem);
+  }
+
+  // An integer in [lo, hi]; an integral value written as a float ("1e6") is accepted.
+  bool Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi, long long* out) {
+    if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an integer, got " + Describe(n));
+    const std::string& s = n.Scalar();
+    const char* b = s.c_str();
+    char* e = nullptr;
+    errno = 0;
+    long long v = std::strtoll(b, &e, 10);
+    if (s.empty() || e == b || *e != '\0' || errno == ERANGE) {
+      std::string problem;
+      double d = 0.0;
+      if (!ParseDouble(n, &d, &problem) || d != std::floor(d) || std::fabs(d) > 9007199254740992.0) {
+        return Fail(key, "expected an integer, got '" + s + "'");
+      }
+      v = static_cast<long long>(d);
+    }
+    if (v < lo || v > hi) {
+      return Fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
+    }
+    *out = v;
+    return true;
+  }
+
+  bool Unsigned64(const YAML::Node& n, const std::string& key, std::uint64_t* out) {
+    if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an unsigned integer, got " + Describe(n));
+    const std::string& s = n.Scalar();
+    const char* b = s.c_str();
+    char* e = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(b, &e, 10);
+    if (s.empty() || !std::isdigit(static_cast<unsigned char>(s[0])) || *e != '\0' || errno == ERANGE) {
+      return Fail(key, "expected an unsigned integer, got '" + s + "'");
+    }
+    *out = static_cast<std::uint64_t>(v);
+    return true;
+  }
+
+  bool Bool(const YAML::Node& n, const std::string& key, bool* out) {
+    bool b = false;
+    if (n.IsDefined() && n.IsScalar() && YAML::convert<bool>::decode(n, b)) {
+      *out = b;
+      return true;
+    }
+    return Fail(key, "expected true or false, got " + Describe(n));
+  }
+
+  bool String(const YAML::Node& n, const std::string& key, std::string* out) {
+    if (n.IsDefined() && n.IsScalar()) {
+      *out = n.Scalar();
+      return true;
+    }
+    return Fail(key, "expected a string, got " + Describe(n));
+  }
+
+  // A list of exactly `count` finite numbers. `where` prefixes the problem ("point 3: ").
+  bool Numbers(const YAML::Node& n, const std::string& key, int count, double* out, const std::string& where = "") {
+    if (!n.IsDefined() || !n.IsSequence() || static_cast<int>(n.size()) != count) {
+      return Fail(key, where + "expected a list of " + std::to_string(count) + " numbers, got " + Describe(n));
+    }
+    for (int i = 0; i < count; ++i) {
+      if (!Number(n[i], key, &out[i], where + "element " + std::to_string(i + 1) + ": ")) return false;
+    }
+    return true;
+  }
+
+  // A list of `rows` lists of `cols` numbers.
+  bool Matrix(const YAML::Node& n, const std::string& key, int rows, int cols, Eigen::MatrixXd* out) {
+    const std::string shape = std::to_string(rows) + " rows of " + std::to_string(cols) + " numbers";
+    if (!n.IsDefined() || !n.IsSequence() || static_cast<int>(n.size()) != rows) {
+      return Fail(key, "expected a list of " + shape + ", got " + Describe(n));
+    }
+    out->resize(rows, cols);
+    for (int r = 0; r < rows; ++r) {
+      Eigen::VectorXd row(cols);
+      if (!Numbers(n[r], key, cols, row.data(), "row " + std::to_string(r + 1) + ": ")) return false;
+      out->row(r) = row.transpose();
+    }
+    return true;
+  }
+
+  template <int N>
+  bool Vector(const YAML::Node& n, const std::string& key, Eigen::Matrix<double, N, 1>* out) {
+    return Numbers(n, key, N, out->data());
+  }
+
+  // A pose map (keys already checked by the caller): either `matrix` (4 x 4 rigid transform) or
+  // `translation_m` | `translation_mm` (required) with `theta_u_deg` (default 0).
+  bool ReadPose(const YAML::Node& m, const std::string& path, Pose* out) {
+    const YAML::Node mat = m["matrix"], tm = m["translation_m"], tmm = m["translation_mm"], tu = m["theta_u_deg"];
+    if (mat.IsDefined()) {
+      if (tm.IsDefined() || tmm.IsDefined() || tu.IsDefined()) {
+        return Fail(path, "give either matrix or translation/theta_u_deg, not both");
+      }
+      Eigen::MatrixXd M;
+      if (!Matrix(mat, Join(path, "matrix"), 4, 4, &M)) return false;
+      return RigidFromMatrix(M, Join(path, "matrix"), out);
+    }
+    if (tm.IsDefined() && tmm.IsDefined()) return Fail(path, "give translation_m or translation_mm, not both");
+    if (!tm.IsDefined() && !tmm.IsDefined()) {
+      return Fail(Join(path, "translation_m"), "missing required key (or translation_mm, or matrix)");
+    }
+    Eigen::Vector3d t, theta_u_deg = Eigen::Vector3d::Zero();
+    if (tm.IsDefined() && !Vector<3>(tm, Join(path, "translation_m"), &t)) return false;
+    if (tmm.IsDefined()) {
+      if (!Vector<3>(tmm, Join(path, "translation_mm"), &t)) return false;
+      t *= 1e-3;
+    }
+    if (tu.IsDefined() && !Vector<3>(tu, Join(path, "theta_u_deg"), &theta_u_deg)) return false;
+    *out = Pose::FromThetaU(t, theta_u_deg * (kPi / 180.0));
+    return true;
+  }
+
+  bool RigidFromMatrix(const Eigen::MatrixXd& M, const std::string& key, Pose* out) {
+    const Eigen::RowVector4d last(0.0, 0.0, 0.0, 1.0);
+    const double last_err = (M.row(3) - last).cwiseAbs().maxCoeff();
+    if (last_err > kRigidTol) return Fail(key, "last row must be 0 0 0 1");
+    const Eigen::Matrix3d R = M.block<3, 3>(0, 0);
+    const double orth_err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (orth_err > kRigidTol) {
+      return Fail(key, "the rotation block is not orthonormal (max |R^T R - I| = " + Num(orth_err) + ")");
+    }
+    const double det = R.determinant();
+    if (std::fabs(det - 1.0) > kRigidTol) {
+      return Fail(key, "the rotation block must have determinant +1, got " + Num(det));
+    }
+    // Project onto SO(3) so the residual (<= 1e-6) does not accumulate downstream.
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    out->R = svd.matrixU() * svd.matrixV().transpose();
+    out->t = M.block<3, 1>(0, 3);
+    return true;
+  }
+
+  // Reads `intrinsics` ({au, av, auv, u0, v0}; missing ones keep the value in *cam) or `matrix` (3 x 3 K)
+  // from the camera map `m`.
+  bool ReadIntrinsics(const YAML::Node& m, const std::string& path, Camera* cam) {
+    const YAML::Node intr = m["intrinsics"], mat = m["matrix"];
+    if (intr.IsDefined() && mat.IsDefined()) return Fail(path, "give intrinsics or matrix, not both");
+    if (intr.IsDefined()) {
+      const std::string ip = Join(path, "intrinsics");
+      if (!CheckKeys(intr, ip, {"au", "av", "auv", "u0", "v0"})) return false;
+      const std::pair<const char*, double*> fields[] = {
+          {"au", &cam->au}, {"av", &cam->av}, {"auv", &cam->auv}, {"u0", &cam->u0}, {"v0", &cam->v0}};
+      for (const auto& f : fields) {
+        const YAML::Node v = intr[f.first];
+        if (v.IsDefined() && !Number(v, Join(ip, f.first), f.second)) return false;
+      }
+    }
+    if (mat.IsDefined()) {
+      const std::string mp = Join(path, "matrix");
+      Eigen::MatrixXd K;
+      if (!Matrix(mat, mp, 3, 3, &K)) return false;
+      if (K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0) {
+        return Fail(mp, "expected [[au, auv, u0], [0, av, v0], [0, 0, 1]]");
+      }
+      cam->au = K(0, 0);
+      cam->auv = K(0, 1);
+      cam->u0 = K(0, 2);
+      cam->av = K(1, 1);
+      cam->v0 = K(1, 2);
+    }
+    return true;
+  }
+
+ private:
+  std::string error_;
+};
+
+const std::vector<std::string> kPoseKeys = {"translation_m", "translation_mm", "theta_u_deg", "matrix"};
+
+std::vector<std::string> WithPoseKeys(std::vector<std::string> extra) {
+  extra.insert(extra.end(), kPoseKeys.begin(), kPoseKeys.end());
+  return extra;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+// "a.b.c=value": sets root.a.b.c to the YAML value, creating the intermediate maps.
+bool ApplyOverride(YAML::Node* root, const std::string& ov, std::string* err) {
+  const std::string name = "--set '" + ov + "'";
+  const auto eq = ov.find('=');
+  std::vector<std::string> parts;
+  if (eq != std::string::npos) {
+    std::stringstream ss(Trim(ov.substr(0, eq)));
+    std::string part;
+    while (std::getline(ss, part, '.')) parts.push_back(Trim(part));
+    const std::string key = Trim(ov.substr(0, eq));
+    if (!key.empty() && key.back() == '.') parts.push_back("");
+  }
+  if (eq == std::string::npos || parts.empty() ||
+      std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
+    *err = name + ": expected key.path=value";
+    return false;
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(ov.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    *err = name + ": the value is not valid YAML (" + e.msg + ")";
+    return false;
+  }
+  if (!root->IsDefined() || root->IsNull()) root->reset(YAML::Node(YAML::NodeType::Map));
+  if (!root->IsMap()) {
+    *err = name + ": the document is not a map";
+    return false;
+  }
+  YAML::Node cur;
+  cur.reset(*root);
+  std::string path;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    path = Join(path, parts[i]);
+    YAML::Node child = cur[parts[i]];
+    if (!child.IsDefined() || child.IsNull()) {
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      child.reset(cur[parts[i]]);
+    } else if (!child.IsMap()) {
+      *err = name + ": " + path + " is not a map";
+      return false;
+    }
+    cur.reset(child);
+  }
+  cur[parts.back()] = value;
+  return true;
+}
+
+std::string JointUnit(const DhJoint& j) { return j.type == JointType::kPrismatic ? " m" : " rad"; }
+
+// "" when q is inside the limits, else "joint 3 = 2.9 rad is outside its limits [-2.8, 2.8]".
+std::string JointLimitProblem(const RobotModel& robot, const Joints& q) {
+  for (int i = 0; i < 6; ++i) {
+    const DhJoint& j = robot.joints()[static_cast<size_t>(i)];
+    if (!std::isfinite(q(i)) || q(i) < j.q_min || q(i) > j.q_max) {
+      return "joint " + std::to_string(i + 1) + " = " + Num(q(i)) + JointUnit(j) + " is outside its limits [" +
+             Num(j.q_min) + ", " + Num(j.q_max) + "]";
+    }
+  }
+  return "";
+}
+
+bool PoseIsRigid(const Pose& p) {
+  return p.R.allFinite() && p.t.allFinite() &&
+         (p.R.transpose() * p.R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= kRigidTol &&
+         p.R.determinant() > 0.0;
+}
+
+// "" when every point is at Z > kMinDepthM in the camera cTo, else the problem for point j (1-based).
+std::string DepthProblem(const Pose& cTo, const Points3& X, const std::string& camera_name) {
+  for (int j = 0; j < X.cols(); ++j) {
+    const double Z = cTo.Apply(X.col(j)).z();
+    if (!(Z > kMinDepthM)) {
+      return "target point " + std::to_string(j + 1) + (Z <= 0.0 ? " is behind the " : " is too close to the ") +
+             camera_name + " camera (Z = " + Num(Z) + " m, must be > " + Num(kMinDepthM) + " m)";
+    }
+  }
+  return "";
+}
+
+bool ReadScenario(const YAML::Node& document, const std::string& source, Scenario* sc, Reader* rd) {
+  // An empty document is an empty map: the first message is then the first missing required key.
+  const YAML::Node root = document.IsNull() ? YAML::Node(YAML::NodeType::Map) : document;
+  if (!rd->CheckKeys(root, "", {"name", "description", "camera", "estimated_camera", "target", "desired", "initial",
+                                "robot", "planner", "control", "noise", "stop"})) {
+    return false;
+  }
+  sc->source = source;
+
+  // name, description
+  sc->name = std::filesystem::path(source).stem().string();
+  if (root["name"].IsDefined()) {
+    if (!rd->String(root["name"], "name", &sc->name)) return false;
+    if (sc->name.empty()) return rd->Fail("name", "must not be empty");
+  }
+  if (root["description"].IsDefined() && !rd->String(root["description"], "description", &sc->description)) {
+    return false;
+  }
+
+  // camera (required)
+  const YAML::Node cam = root["camera"];
+  if (!cam.IsDefined()) return rd->Fail("camera", "missing required key");
+  if (!rd->CheckKeys(cam, "camera", {"width_px", "height_px", "intrinsics", "matrix"})) return false;
+  {
+    long long w = sc->camera_true.width_px, h = sc->camera_true.height_px;
+    if (cam["width_px"].IsDefined() && !rd->Integer(cam["width_px"], "camera.width_px", 1, INT_MAX, &w)) return false;
+    if (cam["height_px"].IsDefined() && !rd->Integer(cam["height_px"], "camera.height_px", 1, INT_MAX, &h)) {
+      return false;
+    }
+    sc->camera_true.width_px = static_cast<int>(w);
+    sc->camera_true.height_px = static_cast<int>(h);
+  }
+  if (!rd->ReadIntrinsics(cam, "camera", &sc->camera_true)) return false;
+
+  // estimated_camera (optional): error_percent, or explicit intrinsics (missing ones: the true camera's).
+  sc->camera_estimated = sc->camera_true;
+  const YAML::Node est = root["estimated_camera"];
+  if (est.IsDefined()) {
+    if (!rd->CheckKeys(est, "estimated_camera", {"error_percent", "intrinsics", "matrix"})) return false;
+    if (est["error_percent"].IsDefined()) {
+      if (est["intrinsics"].IsDefined() || est["matrix"].IsDefined()) {
+        return rd->Fail("estimated_camera", "give error_percent or intrinsics, not both");
+      }
+      double p = 0.0;
+      if (!rd->Number(est["error_percent"], "estimated_camera.error_percent", &p)) return false;
+      sc->camera_estimated = sc->camera_true.WithError(p);
+    } else if (!rd->ReadIntrinsics(est, "estimated_camera", &sc->camera_estimated)) {
+      return false;
+    }
+  }
+
+  // target (required)
+  const YAML::Node tg = root["target"];
+  if (!tg.IsDefined()) return rd->Fail("target", "missing required key");
+  if (!rd->CheckKeys(tg, "target", {"kind", "size_m", "points_m"})) return false;
+  if (!tg["kind"].IsDefined()) return rd->Fail("target.kind", "missing required key");
+  if (!rd->String(tg["kind"], "target.kind", &sc->target_kind)) return false;
+  if (sc->target_kind == "planar4" || sc->target_kind == "three_planes9") {
+    if (tg["points_m"].IsDefined()) return rd->Fail("target.points_m", "only allowed with kind: points");
+    double size = 0.2;
+    if (tg["size_m"].IsDefined() && !rd->Number(tg["size_m"], "target.size_m", &size)) return false;
+    if (!(size > 0.0)) return rd->Fail("target.size_m", "must be > 0, got " + Num(size));
+    sc->points_target = sc->target_kind == "planar4" ? PlanarFourPoints(size) : ThreePlanesNinePoints(size);
+  } else if (sc->target_kind == "points") {
+    if (tg["size_m"].IsDefined()) {
+      return rd->Fail("target.size_m", "only used by the built-in kinds (planar4, three_planes9)");
+    }
+    const YAML::Node pts = tg["points_m"];
+    if (!pts.IsDefined()) return rd->Fail("target.points_m", "missing required key (kind: points)");
+    if (!pts.IsSequence()) return rd->Fail("target.points_m", "expected a list of [x, y, z], got " + Describe(pts));
+    const int n = static_cast<int>(pts.size());
+    if (n < 4 || n > kMaxPoints) {
+      return rd->Fail("target.points_m",
+                      "expected 4 to " + std::to_string(kMaxPoints) + " points, got " + std::to_string(n));
+    }
+    sc->points_target.resize(3, n);
+    for (int j = 0; j < n; ++j) {
+      Eigen::Vector3d p;
+      if (!rd->Numbers(pts[j], "target.points_m", 3, p.data(), "point " + std::to_string(j + 1) + ": ")) {
+        return false;
+      }
+      sc->points_target.col(j) = p;
+    }
+  } else {
+    return rd->Fail("target.kind", "expected planar4, three_planes9 or points, got '" + sc->target_kind + "'");
+  }
+
+  // desired (required): *T_o
+  const YAML::Node des = root["desired"];
+  if (!des.IsDefined()) return rd->Fail("desired", "missing required key");
+  if (!rd->CheckKeys(des, "desired", kPoseKeys)) return false;
+  if (!rd->ReadPose(des, "desired", &sc->desired_T_target)) return false;
+
+  // initial (required)
+  const YAML::Node ini = root["initial"];
+  if (!ini.IsDefined()) return rd->Fail("initial", "missing required key");
+  if (!rd->CheckKeys(ini, "initial", WithPoseKeys({"frame"}))) return false;
+  std::string frame = "camera_in_desired";
+  if (ini["frame"].IsDefined() && !rd->String(ini["frame"], "initial.frame", &frame)) return false;
+  Pose initial_pose;
+  if (!rd->ReadPose(ini, "initial", &initial_pose)) return false;
+  if (frame == "camera_in_desired") {
+    sc->initial_in_desired = initial_pose;
+  } else if (frame == "target_in_camera") {
+    sc->initial_in_desired = sc->desired_T_target * initial_pose.Inverse();
+  } else {
+    return rd->Fail("initial.frame", "expected camera_in_desired or target_in_camera, got '" + frame + "'");
+  }
+  const Pose initial_T_target = sc->initial_in_desired.Inverse() * sc->desired_T_target;
+
+  // robot (optional)
+  const YAML::Node rb = root["robot"];
+  if (rb.IsDefined()) {
+    if (!rd->CheckKeys(rb, "robot", {"model", "q_initial_rad", "target_in_base", "q_seed_rad"})) return false;
+    std::string model = "none";
+    if (rb["model"].IsDefined() && !rd->String(rb["model"], "robot.model", &model)) return false;
+    const YAML::Node qi = rb["q_initial_rad"], tib = rb["target_in_base"], seed = rb["q_seed_rad"];
+    if (model == "none") {
+      for (const char* k : {"q_initial_rad", "target_in_base", "q_seed_rad"}) {
+        if (rb[k].IsDefined()) return rd->Fail(Join("robot", k), "needs a robot.model other than none");
+      }
+    } else {
+      if (!MakeRobot(model, &sc->robot)) {
+        std::string known = "none";
+        for (const auto& r : RobotNames()) known += ", " + r;
+        return rd->Fail("robot.model", "unknown robot '" + model + "' (known: " + known + ")");
+      }
+      sc->has_robot = true;
+      std::string problem;
+      if (!sc->robot.IsValid(&problem)) return rd->Fail("robot.model", problem);
+      if (qi.IsDefined() && tib.IsDefined()) return rd->Fail("robot", "give q_initial_rad or target_in_base, not both");
+      if (!qi.IsDefined() && !tib.IsDefined()) {
+        return rd->Fail("robot.q_initial_rad", "missing required key (or robot.target_in_base)");
+      }
+      if (seed.IsDefined() && !tib.IsDefined()) {
+        return rd->Fail("robot.q_seed_rad", "only used with robot.target_in_base");
+      }
+      if (qi.IsDefined()) {
+        if (!rd->Vector<6>(qi, "robot.q_initial_rad", &sc->q_initial)) return false;
+        problem = JointLimitProblem(sc->robot, sc->q_initial);
+        if (!problem.empty()) return rd->Fail("robot.q_initial_rad", problem);
+        sc->base_T_target = sc->robot.CameraPose(sc->q_initial) * initial_T_target;
+      } else {
+        if (!rd->CheckKeys(tib, "robot.target_in_base", kPoseKeys)) return false;
+        if (!rd->ReadPose(tib, "robot.target_in_base", &sc->base_T_target)) return false;
+        Joints q_seed = 0.5 * (sc->robot.q_min() + sc->robot.q_max());
+        if (seed.IsDefined()) {
+          if (!rd->Vector<6>(seed, "robot.q_seed_rad", &q_seed)) return false;
+          problem = JointLimitProblem(sc->robot, q_seed);
+          if (!problem.empty()) return rd->Fail("robot.q_seed_rad", problem);
+        }
+        const Pose bTc_initial = sc->base_T_target * initial_T_target.Inverse();
+        Joints q;
+        if (!sc->robot.InverseKinematics(bTc_initial, q_seed, &q) || !sc->robot.WithinLimits(q)) {
+          return rd->Fail("robot.target_in_base",
+                          "the initial camera pose is not reachable within the joint limits (inverse kinematics "
+                          "from the seed did not converge)");
+        }
+        sc->q_initial = q;
+      }
+    }
+  }
+
+  // planner
+  const YAML::Node pl = root["planner"];
+  if (pl.IsDefined()) {
+    if (!rd->CheckKeys(pl, "planner", {"name", "options", "max_time_s", "max_iterations"})) return false;
+    if (pl["name"].IsDefined() && !rd->String(pl["name"], "planner.name", &sc->planner)) return false;
+    const YAML::Node opts = pl["options"];
+    if (opts.IsDefined()) {
+      if (!rd->RequireMap(opts, "planner.options")) return false;
+      std::set<std::string> seen;
+      for (const auto& kv : opts) {
+        if (!kv.first.IsScalar()) return rd->Fail("planner.options", "keys must be plain names");
+        const std::string key = Join("planner.options", kv.first.Scalar());
+        if (!seen.insert(kv.first.Scalar()).second) return rd->Fail(key, "duplicate key");
+        if (!kv.second.IsScalar()) return rd->Fail(key, "expected a scalar value, got " + Describe(kv.second));
+        sc->planner_options.Set(kv.first.Scalar(), kv.second.Scalar());
+      }
+    }
+    if (pl["max_time_s"].IsDefined() && !rd->Number(pl["max_time_s"], "planner.max_time_s", &sc->plan_max_time_s)) {
+      return false;
+    }
+    if (pl["max_iterations"].IsDefined()) {
+      long long it = 0;
+      if (!rd->Integer(pl["max_iterations"], "planner.max_iterations", 1, LONG_MAX, &it)) return false;
+      sc->plan_max_iterations = static_cast<long>(it);
+    }
+  }
+
+  // control, noise, stop: flat maps of numbers (and one flag)
+  const YAML::Node ct = root["control"];
+  if (ct.IsDefined()) {
+    if (!rd->CheckKeys(ct, "control", {"gain", "period_s", "feed_forward"})) return false;
+    if (ct["gain"].IsDefined() && !rd->Number(ct["gain"], "control.gain", &sc->gain)) return false;
+    if (ct["period_s"].IsDefined() && !rd->Number(ct["period_s"], "control.period_s", &sc->period_s)) return false;
+    if (ct["feed_forward"].IsDefined() && !rd->Bool(ct["feed_forward"], "control.feed_forward", &sc->feed_forward)) {
+      return false;
+    }
+  }
+  const YAML::Node nz = root["noise"];
+  if (nz.IsDefined()) {
+    if (!rd->CheckKeys(nz, "noise", {"sigma_px", "seed"})) return false;
+    if (nz["sigma_px"].IsDefined() && !rd->Number(nz["sigma_px"], "noise.sigma_px", &sc->noise_sigma_px)) {
+      return false;
+    }
+    if (nz["seed"].IsDefined() && !rd->Unsigned64(nz["seed"], "noise.seed", &sc->noise_seed)) return false;
+  }
+  const YAML::Node st = root["stop"];
+  if (st.IsDefined()) {
+    if (!rd->CheckKeys(st, "stop", {"convergence_px", "extra_time_s", "max_time_s"})) return false;
+    const std::pair<const char*, double*> fields[] = {{"convergence_px", &sc->convergence_px},
+                                                      {"extra_time_s", &sc->extra_time_s},
+                                                      {"max_time_s", &sc->max_time_s}};
+    for (const auto& f : fields) {
+      if (st[f.first].IsDefined() && !rd->Number(st[f.first], Join("stop", f.first), f.second)) return false;
+    }
+  }
+
+  // The semantic checks (camera validity, depths, bounds, joint limits) live in Scenario::IsValid, whose
+  // messages are already "KEY: problem".
+  std::string problem;
+  if (!sc->IsValid(&problem)) return rd->FailWith(problem);
+  return true;
+}
+
+}  // namespace
+
+Points3 PlanarFourPoints(double size_m) {
+  const double h = 0.5 * size_m;
+  Points3 P(3, 4);
+  P << -h, h, h, -h,  //
+      -h, -h, h, h,   //
+      0.0, 0.0, 0.0, 0.0;
+  return P;
+}
+
+Points3 ThreePlanesNinePoints(double size_m) {
+  // In units of s/8, one point per row (docs/scenario.md):
+  //   plane A, Z = 0:             (-4,-4, 0) ( 4,-4, 0) ( 0, 0, 0)
+  //   plane B, Z = (X - s/4) / 2: ( 4,-2, 1) ( 4, 4, 1) ( 0, 4,-1)
+  //   plane C, Z = Y / 2 + s/8:   (-4, 0, 1) (-4, 4, 3) (-2, 2, 2)
+  static const double kUnits[9][3] = {{-4, -4, 0}, {4, -4, 0}, {0, 0, 0},  //
+                                      {4, -2, 1},  {4, 4, 1},  {0, 4, -1},  //
+                                      {-4, 0, 1},  {-4, 4, 3}, {-2, 2, 2}};
+  Points3 P(3, 9);
+  for (int j = 0; j < 9; ++j) P.col(j) = Eigen::Vector3d(kUnits[j][0], kUnits[j][1], kUnits[j][2]) * (size_m / 8.0);
+  return P;
+}
+
+bool Scenario::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& key, const std::string& problem) {
+    if (error) *error = key + ": " + problem;
+    return false;
+  };
+  std::string problem;
+  if (!camera_true.IsValid(&problem)) return fail("camera", problem);
+  if (!camera_estimated.IsValid(&problem)) return fail("estimated_camera", problem);
+  if (camera_estimated.width_px != camera_true.width_px || camera_estimated.height_px != camera_true.height_px) {
+    return fail("estimated_camera", "the image size must be the true camera's");
+  }
+
+  const int n = static_cast<int>(points_target.cols());
+  if (n < 4 || n > kMaxPoints) {
+    return fail("target", "expected 4 to " + std::to_string(kMaxPoints) + " points, got " + std::to_string(n));
+  }
+  if (!points_target.allFinite()) return fail("target", "the points must be finite");
+
+  if (!PoseIsRigid(desired_T_target)) return fail("desired", "not a finite rigid transform");
+  if (!PoseIsRigid(initial_in_desired)) return fail("initial", "not a finite rigid transform");
+  problem = DepthProblem(desired_T_target, points_target, "desired");
+  if (!problem.empty()) return fail("desired", problem);
+  problem = DepthProblem(initial_in_desired.Inverse() * desired_T_target, points_target, "initial");
+  if (!problem.empty()) return fail("initial", problem);
+
+  if (has_robot) {
+    if (!robot.IsValid(&problem)) return fail("robot.model", problem);
+    problem = JointLimitProblem(robot, q_initial);
+    if (!problem.empty()) return fail("robot.q_initial_rad", problem);
+    if (!PoseIsRigid(base_T_target)) return fail("robot", "base_T_target is not a finite rigid transform");
+    const Pose predicted = robot.CameraPose(q_initial) * initial_in_desired.Inverse() * desired_T_target;
+    const double err = std::max((predicted.t - base_T_target.t).cwiseAbs().maxCoeff(),
+                                (predicted.R - base_T_target.R).cwiseAbs().maxCoeff());
+    if (!(err <= kConsistencyTol)) {
+      return fail("robot", "q_initial and base_T_target disagree on the initial pose (by " + Num(err) + ")");
+    }
+  }
+
+  if (planner.empty()) return fail("planner.name", "must not be empty");
+  if (!(plan_max_time_s > 0.0) || !std::isfinite(plan_max_time_s)) {
+    return fail("planner.max_time_s", "must be a finite number > 0, got " + Num(plan_max_time_s));
+  }
+  if (plan_max_iterations <= 0) {
+    return fail("planner.max_iterations", "must be > 0, got " + std::to_string(plan_max_iterations));
+  }
+  struct Bound {
+    const char* key;
+    double value;
+    bool strict;  // > 0 (true) or >= 0 (false)
+  };
+  const Bound bounds[] = {{"control.gain", gain, true},
+                          {"control.period_s", period_s, true},
+                          {"noise.sigma_px", noise_sigma_px, false},
+                          {"stop.convergence_px", convergence_px, true},
+                          {"stop.extra_time_s", extra_time_s, false},
+                          {"stop.max_time_s", max_time_s, false}};
+  for (const Bound& b : bounds) {
+    const bool ok = std::isfinite(b.value) && (b.strict ? b.value > 0.0 : b.value >= 0.0);
+    if (!ok) return fail(b.key, std::string("must be a finite number ") + (b.strict ? "> 0" : ">= 0") + ", got " +
+                                    Num(b.value));
+  }
+  return true;
+}
+
+bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
+                            const std::vector<std::string>& overrides, Scenario* out, std::string* error) {
+  std::string err;
+  bool ok = false;
+  try {
+    YAML::Node root = YAML::Load(yaml);
+    ok = true;
+    for (const std::string& ov : overrides) {
+      if (!ApplyOverride(&root, ov, &err)) {
+        ok = false;
+        break;
+      }
+    }
+    if (ok) {
+      Scenario sc;
+      Reader rd;
+      ok = ReadScenario(root, source, &sc, &rd);
+      if (ok && out) {
+        *out = sc;
+      } else if (!ok) {
+        err = rd.error();
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    ok = false;
+    err = e.mark.is_null() ? "invalid YAML: " + e.msg
+                           : "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                 std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg;
+  } catch (const std::exception& e) {
+    ok = false;
+    err = std::string("internal error while reading the scenario: ") + e.what();
+  } catch (...) {
+    ok = false;
+    err = "internal error while reading the scenario";
+  }
+  if (ok && !out) {
+    ok = false;
+    err = "no output scenario given";
+  }
+  if (!ok && error) *error = source + ": " + (err.empty() ? "invalid scenario" : err);
+  return ok;
+}
+
+bool LoadScenario(const std::string& path, const std::vector<std::string>& overrides, Scenario* out,
+                  std::string* error) {
+  std::string text;
+  bool readable = false;
+  try {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path, ec)) {
+      std::ifstream in(path, std::ios::binary);
+      if (in.is_open()) {
+        std::ostringstream ss;
+        ss << in.rdbuf();
+        readable = !in.bad();
+        text = ss.str();
+      }
+    }
+  } catch (const std::exception&) {
+    readable = false;
+  }
+  if (!readable) {
+    if (error) *error = path + ": cannot read the file";
+    return false;
+  }
+  return LoadScenarioFromString(text, path, overrides, out, error);
+}
+
+}  // namespace vsplan

@@ -1,0 +1,128 @@
+// The command line as a user meets it: exit codes, one-line messages, outputs written whole or not at all.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+namespace vsplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vsplan_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result Vsplan(const std::string& args) {
+    const std::string cmd = std::string(VSPLAN_BINARY) + " " + args + " > " + (dir_ / "stdout").string() + " 2> " +
+                            (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(dir_ / "stdout"), Slurp(dir_ / "stderr")};
+  }
+
+  // known_planar with one line replaced (or appended when `from` is empty).
+  fs::path Variant(const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = Slurp(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"));
+    if (from.empty()) {
+      text += to + "\n";
+    } else {
+      const size_t at = text.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      text.replace(at, from.size(), to);
+    }
+    const fs::path p = dir_ / (name + ".yaml");
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  void ExpectBadInput(const fs::path& scenario, const std::string& mention, const std::string& extra = "") {
+    const fs::path out = dir_ / "out";
+    const Result r = Vsplan("run " + scenario.string() + " " + extra + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(scenario.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      EXPECT_EQ(e.path().filename().string().find("out.tmp"), std::string::npos) << "left behind: " << e.path();
+    }
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, ListPlanners) {
+  const Result r = Vsplan("list planners");
+  EXPECT_EQ(r.code, 0);
+  for (const char* n : {"potential_field\n", "straight_line\n", "ibvs_classic\n", "pbvs\n", "image_line\n"}) {
+    EXPECT_NE(r.out.find(n), std::string::npos) << n;
+  }
+}
+
+TEST_F(Cli, RunWritesTheThreeFiles) {
+  const fs::path out = dir_ / "ok";
+  const Result r = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") + " --out " +
+                          out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string summary = Slurp(out / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"success\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"max_tracking_error_px\": "), std::string::npos);
+  const std::string traj = Slurp(out / "trajectory.csv");
+  EXPECT_EQ(traj.rfind("t_s,u1_px,v1_px", 0), 0u);
+  EXPECT_GT(std::count(traj.begin(), traj.end(), '\n'), 100);
+  EXPECT_TRUE(fs::exists(out / "plan.csv"));
+}
+
+TEST_F(Cli, MissingKey) { ExpectBadInput(Variant("missing", "desired:", "desire_typo:"), "desired"); }
+
+TEST_F(Cli, WrongType) { ExpectBadInput(Variant("type", "au: 800", "au: eight"), "camera.intrinsics.au"); }
+
+TEST_F(Cli, NaN) { ExpectBadInput(Variant("nan", "[0.08, 0.03, 0.47]", "[0.08, .nan, 0.47]"), "desired"); }
+
+TEST_F(Cli, UnknownPlanner) {
+  ExpectBadInput(Variant("planner", "name: potential_field", "name: potential_feld"), "potential_feld");
+}
+
+TEST_F(Cli, UnknownPlannerFromTheCommandLine) {
+  ExpectBadInput(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"), "nope", "--planner nope");
+}
+
+TEST_F(Cli, TargetBehindTheCamera) {
+  ExpectBadInput(Variant("behind", "[0.08, 0.03, 0.47]", "[0.08, 0.03, -0.47]"), "behind");
+}
+
+TEST_F(Cli, MalformedYaml) { ExpectBadInput(Variant("yaml", "", "camera: [unclosed"), "yaml"); }
+
+TEST_F(Cli, BadOverride) {
+  ExpectBadInput(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"), "control.gain",
+                 "--set control.gain=-1");
+}
+
+}  // namespace
+}  // namespace vsplan

@@ -1,0 +1,212 @@
+#include "planners/potential_field/potential_field.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/QR>
+
+#include "core/run.h"
+#include "test_util.h"
+
+namespace vsplan {
+namespace {
+
+using testing_util::LoadPaperScenario;
+
+PotentialFieldOptions Opts(const Scenario& sc) {
+  PotentialFieldOptions o;
+  std::string e;
+  EXPECT_TRUE(PotentialFieldOptions::FromOptions(sc.planner_options, &o, &e)) << e;
+  return o;
+}
+
+TEST(PotentialFieldOptions, DefaultsAreValidAndBadValuesAreNamed) {
+  std::string e;
+  EXPECT_TRUE(PotentialFieldOptions{}.IsValid(&e)) << e;
+  PotentialFieldOptions o;
+  Options bad;
+  bad.Set("alpha_px", "-3");
+  EXPECT_FALSE(PotentialFieldOptions::FromOptions(bad, &o, &e));
+  EXPECT_NE(e.find("alpha_px"), std::string::npos) << e;
+  Options typo;
+  typo.Set("gamma", "one");
+  EXPECT_FALSE(PotentialFieldOptions::FromOptions(typo, &o, &e));
+  EXPECT_NE(e.find("gamma"), std::string::npos) << e;
+  Options unknown;
+  unknown.Set("gama", "1");
+  EXPECT_EQ(BuiltinRegistry().Create("potential_field", unknown, &e), nullptr);
+  EXPECT_NE(e.find("gama"), std::string::npos) << e;
+}
+
+// dV/df of both barriers against central differences, features drawn in the band.
+TEST(Barrier, GradientMatchesFiniteDifference) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(-0.97, 0.97);
+  for (Barrier kind : {Barrier::kPerFeature, Barrier::kProduct}) {
+    for (int c = 0; c < 200; ++c) {
+      ImageVec f(8), b(8), g(8), gp(8);
+      for (int i = 0; i < 8; ++i) {
+        f(i) = U(rng);
+        b(i) = 0.8;
+      }
+      f(c % 8) = (c % 2 ? 1 : -1) * (0.85 + 0.1 * std::abs(U(rng)));  // at least one feature in the band
+      const double V = BarrierPotential(kind, f, b, &g);
+      ASSERT_GT(V, 0.0);
+      for (int i = 0; i < 8; ++i) {
+        const double h = 1e-7;
+        ImageVec fp = f, fm = f;
+        fp(i) += h;
+        fm(i) -= h;
+        const double fd = (BarrierPotential(kind, fp, b, &gp) - BarrierPotential(kind, fm, b, &gp)) / (2 * h);
+        ASSERT_NEAR(g(i), fd, 1e-6 * std::max(1.0, std::abs(fd))) << ToString(kind) << " case " << c << " i " << i;
+      }
+    }
+  }
+}
+
+TEST(Barrier, ZeroInsideTheAdmissibleSet) {
+  ImageVec f(4), b(4), g(4);
+  f << 0.1, -0.5, 0.79, -0.79;
+  b.setConstant(0.8);
+  EXPECT_EQ(BarrierPotential(Barrier::kProduct, f, b, &g), 0.0);
+  EXPECT_EQ(BarrierPotential(Barrier::kPerFeature, f, b, &g), 0.0);
+  EXPECT_EQ(g.norm(), 0.0);
+}
+
+// The visibility force is -(df/dY)^+ grad_f V_s, with df/dY measured by finite differences of the
+// normalised image under a change of Y: this checks L, M and the normalisation together.
+TEST(VisibilityForce, MatchesPseudoInverseOfFiniteDifferenceJacobian) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  const PotentialFieldOptions opt = Opts(sc);
+  const Vector6d Yi = PoseToY(p.initial_in_desired);
+  int checked = 0;
+  for (double a = 0.05; a < 1.0; a += 0.05) {  // poses along the straight path, where points enter the band
+    const Vector6d Y = (1.0 - a) * Yi;
+    ForceTerms ft;
+    ComputeForces(p, opt, Y, Joints::Zero(), true, false, &ft);
+    if (!(ft.V_s > 0.0) || !ft.inside) continue;
+    const int n = p.n_points();
+    const double hu = 0.5 * p.camera.width_px, hv = 0.5 * p.camera.height_px;
+    auto features = [&](const Vector6d& y) {
+      ForceTerms t;
+      ComputeForces(p, opt, y, Joints::Zero(), false, false, &t);
+      Eigen::VectorXd f(2 * n);
+      for (int j = 0; j < n; ++j) {
+        f(2 * j) = (t.s_px(2 * j) - hu) / hu;
+        f(2 * j + 1) = (t.s_px(2 * j + 1) - hv) / hv;
+      }
+      return f;
+    };
+    Eigen::MatrixXd Jf(2 * n, 6);
+    for (int i = 0; i < 6; ++i) {
+      Vector6d d = Vector6d::Zero();
+      d(i) = 1e-6;
+      Jf.col(i) = (features(Y + d) - features(Y - d)) / 2e-6;
+    }
+    const Eigen::VectorXd f0 = features(Y);
+    ImageVec f(2 * n), b(2 * n), g(2 * n);
+    for (int j = 0; j < 2 * n; ++j) {
+      f(j) = f0(j);
+      b(j) = 1.0 - opt.alpha_px / (j % 2 ? hv : hu);
+    }
+    BarrierPotential(opt.barrier, f, b, &g);
+    const Eigen::VectorXd expected = -Jf.completeOrthogonalDecomposition().solve(Eigen::VectorXd(g));
+    ASSERT_LT((expected - ft.visibility).norm(), 1e-5 * std::max(1.0, expected.norm())) << "a = " << a;
+    // And it lowers V_s.
+    ForceTerms moved;
+    ComputeForces(p, opt, Y + 1e-6 * ft.visibility / ft.visibility.norm(), Joints::Zero(), true, false, &moved);
+    EXPECT_LT(moved.V_s, ft.V_s);
+    ++checked;
+  }
+  EXPECT_GT(checked, 3);
+}
+
+TEST(StraightLine, CameraCentreStaysOnTheSegmentAndPointsLeaveTheImage) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  auto planner = BuiltinRegistry().Create(
+      "straight_line", BuiltinRegistry().AcceptedOptions("straight_line", sc.planner_options), &e);
+  ASSERT_NE(planner, nullptr) << e;
+  const PlanResult r = planner->Solve(p, Termination{});
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  const Eigen::Vector3d t0 = p.initial_in_desired.t;
+  double worst = 0.0, min_margin = 1e9;
+  for (size_t k = 0; k < r.poses_Y.size(); ++k) {
+    const Eigen::Vector3d t = r.poses_Y[k].head<3>();
+    // Distance from t to the segment [t0, 0].
+    const double u = std::min(1.0, std::max(0.0, t.dot(t0) / t0.squaredNorm()));
+    worst = std::max(worst, (t - u * t0).norm());
+    min_margin = std::min(min_margin, p.camera.MinMarginPx(r.image_px[k]));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(min_margin, 0.0);
+  EXPECT_EQ(r.poses_Y.back().norm(), 0.0);
+  EXPECT_EQ(static_cast<int>(r.poses_Y.size()), 500 + 1);
+}
+
+// Every success ends exactly at Y* = 0, with no step longer than eps; the path keeps every point inside.
+TEST(PotentialField, KnownPlanarSucceedsInsideTheImageWithHonestSteps) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
+  ASSERT_NE(planner, nullptr) << e;
+  const PlanResult r = planner->Solve(p, Termination{});
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  const double eps = PoseToY(p.initial_in_desired).norm() / Opts(sc).n_poses;
+  for (size_t k = 1; k < r.poses_Y.size(); ++k) {
+    ASSERT_LE((r.poses_Y[k] - r.poses_Y[k - 1]).norm(), eps * (1 + 1e-12)) << k;
+  }
+  EXPECT_EQ(r.poses_Y.back().norm(), 0.0);
+  double min_margin = 1e9;
+  for (const auto& s : r.image_px) min_margin = std::min(min_margin, p.camera.MinMarginPx(s));
+  EXPECT_GE(min_margin, 0.0);
+  // Same input, same path.
+  const PlanResult again = planner->Solve(p, Termination{});
+  ASSERT_EQ(again.poses_Y.size(), r.poses_Y.size());
+  for (size_t k = 0; k < r.poses_Y.size(); ++k) ASSERT_EQ(again.poses_Y[k], r.poses_Y[k]);
+}
+
+// A desired image with a point outside the image cannot be reached while keeping the points inside: the
+// planner must say so, and must not append the goal.
+TEST(PotentialField, InfeasibleGoalIsAnHonestFailure) {
+  Scenario sc = LoadPaperScenario("known_planar");
+  // Move the desired target 0.2 m to the right: a point of the desired image is outside the image.
+  sc.desired_T_target.t.x() += 0.2;
+  sc.initial_in_desired = Pose::FromThetaU({0.05, 0.0, -0.1}, {0.0, 0.0, 0.2});
+  PlanningProblem p = MakeProblem(sc);
+  ImageVec sd;
+  PointVec Z;
+  ProjectPoints(p.camera, p.desired_T_target, p.points_target, &sd, &Z);
+  ASSERT_LT(p.camera.MinMarginPx(sd), 0.0);
+  std::string e;
+  auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
+  ASSERT_NE(planner, nullptr) << e;
+  Termination term;
+  const PlanResult r = planner->Solve(p, term);
+  EXPECT_NE(r.status, Status::kSuccess) << r.BriefReport();
+  ASSERT_FALSE(r.poses_Y.empty());
+  EXPECT_GT(r.poses_Y.back().norm(), 0.0);
+  EXPECT_GT(r.final_distance, 0.0);
+}
+
+TEST(PotentialField, HonoursATinyTimeLimit) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  Options o = sc.planner_options;
+  o.Set("n_poses", "200000");
+  auto planner = BuiltinRegistry().Create("potential_field", o, &e);
+  ASSERT_NE(planner, nullptr) << e;
+  Termination term;
+  term.max_time_s = 1e-3;
+  const PlanResult r = planner->Solve(p, term);
+  EXPECT_EQ(r.status, Status::kTimeout) << r.BriefReport();
+}
+
+}  // namespace
+}  // namespace vsplan

@@ -1,0 +1,511 @@
+#include "core/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace vsplan {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// A complete scenario using every section.
+const char* kFull = R"(
+name: full_case
+description: every key given
+camera:
+  width_px: 800
+  height_px: 600
+  intrinsics: {au: 900, av: 910, auv: 1.5, u0: 400, v0: 300}
+estimated_camera:
+  error_percent: 10
+target:
+  kind: points
+  points_m: [[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [-0.1, 0.1, 0], [0, 0, 0.05]]
+desired:
+  translation_m: [0.01, -0.02, 0.5]
+  theta_u_deg: [10, -20, 30]
+initial:
+  frame: camera_in_desired
+  translation_mm: [100, -50, 20]
+  theta_u_deg: [0, 0, 45]
+planner:
+  name: my_planner
+  options: {gamma: 2, chi: 0.5, mode: fast}
+  max_time_s: 12.5
+  max_iterations: 5000
+control:
+  gain: 0.7
+  period_s: 0.02
+  feed_forward: false
+noise:
+  sigma_px: 0.25
+  seed: 42
+stop:
+  convergence_px: 0.3
+  extra_time_s: 5
+  max_time_s: 90
+)";
+
+// The smallest valid scenario: every optional key absent.
+const char* kMinimal = R"(
+camera: {}
+target: {kind: planar4}
+desired: {translation_m: [0, 0, 0.5]}
+initial: {translation_m: [0.05, 0, -0.1], theta_u_deg: [0, 0, 20]}
+)";
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the base scenario";
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+bool Load(const std::string& yaml, Scenario* sc, std::string* error, const std::vector<std::string>& overrides = {}) {
+  return LoadScenarioFromString(yaml, "bench/case.yaml", overrides, sc, error);
+}
+
+// Loading must fail with one line naming the source and containing every fragment.
+void ExpectError(const std::string& yaml, const std::vector<std::string>& fragments,
+                 const std::vector<std::string>& overrides = {}) {
+  Scenario sc;
+  std::string error;
+  EXPECT_FALSE(Load(yaml, &sc, &error, overrides));
+  EXPECT_EQ(error.rfind("bench/case.yaml: ", 0), 0u) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  for (const auto& f : fragments) EXPECT_NE(error.find(f), std::string::npos) << "'" << f << "' not in: " << error;
+}
+
+void ExpectPoseNear(const Pose& a, const Pose& b, double tol) {
+  EXPECT_LT((a.R - b.R).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((a.t - b.t).cwiseAbs().maxCoeff(), tol);
+}
+
+std::string Vec(const Eigen::VectorXd& v) {
+  std::ostringstream os;
+  os << std::setprecision(17) << "[";
+  for (int i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v(i);
+  os << "]";
+  return os.str();
+}
+
+TEST(ScenarioTest, FullScenarioFieldsAreAsWritten) {
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(kFull, &sc, &error)) << error;
+  EXPECT_EQ(sc.source, "bench/case.yaml");
+  EXPECT_EQ(sc.name, "full_case");
+  EXPECT_EQ(sc.description, "every key given");
+
+  EXPECT_EQ(sc.camera_true.width_px, 800);
+  EXPECT_EQ(sc.camera_true.height_px, 600);
+  EXPECT_DOUBLE_EQ(sc.camera_true.au, 900.0);
+  EXPECT_DOUBLE_EQ(sc.camera_true.av, 910.0);
+  EXPECT_DOUBLE_EQ(sc.camera_true.auv, 1.5);
+  EXPECT_DOUBLE_EQ(sc.camera_true.u0, 400.0);
+  EXPECT_DOUBLE_EQ(sc.camera_true.v0, 300.0);
+  // error_percent: 10 scales every intrinsic parameter by 1.1.
+  EXPECT_DOUBLE_EQ(sc.camera_estimated.au, 990.0);
+  EXPECT_DOUBLE_EQ(sc.camera_estimated.av, 1001.0);
+  EXPECT_DOUBLE_EQ(sc.camera_estimated.auv, 1.65);
+  EXPECT_DOUBLE_EQ(sc.camera_estimated.u0, 440.0);
+  EXPECT_DOUBLE_EQ(sc.camera_estimated.v0, 330.0);
+  EXPECT_EQ(sc.camera_estimated.width_px, 800);
+
+  EXPECT_EQ(sc.target_kind, "points");
+  ASSERT_EQ(sc.points_target.cols(), 5);
+  EXPECT_TRUE(sc.points_target.col(1).isApprox(Eigen::Vector3d(0.1, -0.1, 0.0)));
+  EXPECT_TRUE(sc.points_target.col(4).isApprox(Eigen::Vector3d(0.0, 0.0, 0.05)));
+
+  EXPECT_TRUE(sc.desired_T_target.t.isApprox(Eigen::Vector3d(0.01, -0.02, 0.5)));
+  EXPECT_LT((RotationToThetaU(sc.desired_T_target.R) - Eigen::Vector3d(10, -20, 30) * kDeg).norm(), 1e-12);
+  // translation_mm is millimetres.
+  EXPECT_TRUE(sc.initial_in_desired.t.isApprox(Eigen::Vector3d(0.1, -0.05, 0.02)));
+  EXPECT_LT((RotationToThetaU(sc.initial_in_desired.R) - Eigen::Vector3d(0, 0, 45) * kDeg).norm(), 1e-12);
+
+  EXPECT_FALSE(sc.has_robot);
+  EXPECT_EQ(sc.planner, "my_planner");
+  EXPECT_EQ(sc.planner_options.values().size(), 3u);
+  double gamma = 0.0;
+  ASSERT_TRUE(sc.planner_options.GetDouble("gamma", 0.0, &gamma, &error));
+  EXPECT_DOUBLE_EQ(gamma, 2.0);
+  std::string mode;
+  sc.planner_options.GetString("mode", "", &mode);
+  EXPECT_EQ(mode, "fast");
+  EXPECT_DOUBLE_EQ(sc.plan_max_time_s, 12.5);
+  EXPECT_EQ(sc.plan_max_iterations, 5000);
+  EXPECT_DOUBLE_EQ(sc.gain, 0.7);
+  EXPECT_DOUBLE_EQ(sc.period_s, 0.02);
+  EXPECT_FALSE(sc.feed_forward);
+  EXPECT_DOUBLE_EQ(sc.noise_sigma_px, 0.25);
+  EXPECT_EQ(sc.noise_seed, 42u);
+  EXPECT_DOUBLE_EQ(sc.convergence_px, 0.3);
+  EXPECT_DOUBLE_EQ(sc.extra_time_s, 5.0);
+  EXPECT_DOUBLE_EQ(sc.max_time_s, 90.0);
+  EXPECT_TRUE(sc.IsValid(&error)) << error;
+}
+
+TEST(ScenarioTest, DefaultsWhenOptionalKeysAreAbsent) {
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(kMinimal, &sc, &error)) << error;
+  EXPECT_EQ(sc.name, "case");  // the file stem of bench/case.yaml
+  EXPECT_EQ(sc.description, "");
+  const Camera def;
+  for (const Camera* c : {&sc.camera_true, &sc.camera_estimated}) {
+    EXPECT_EQ(c->width_px, 640);
+    EXPECT_EQ(c->height_px, 480);
+    EXPECT_DOUBLE_EQ(c->au, 800.0);
+    EXPECT_DOUBLE_EQ(c->av, 800.0);
+    EXPECT_DOUBLE_EQ(c->auv, 0.0);
+    EXPECT_DOUBLE_EQ(c->u0, 320.0);
+    EXPECT_DOUBLE_EQ(c->v0, 240.0);
+  }
+  EXPECT_EQ(sc.target_kind, "planar4");
+  ASSERT_EQ(sc.points_target.cols(), 4);
+  EXPECT_TRUE(sc.points_target.isApprox(PlanarFourPoints(0.2)));
+  EXPECT_TRUE(sc.desired_T_target.R.isIdentity(1e-15));  // theta_u_deg defaults to 0
+  EXPECT_FALSE(sc.has_robot);
+  EXPECT_EQ(sc.planner, "potential_field");
+  EXPECT_TRUE(sc.planner_options.values().empty());
+  EXPECT_DOUBLE_EQ(sc.plan_max_time_s, 30.0);
+  EXPECT_EQ(sc.plan_max_iterations, 1000000);
+  EXPECT_DOUBLE_EQ(sc.gain, 1.0);
+  EXPECT_DOUBLE_EQ(sc.period_s, 0.04);
+  EXPECT_TRUE(sc.feed_forward);
+  EXPECT_DOUBLE_EQ(sc.noise_sigma_px, 0.0);
+  EXPECT_EQ(sc.noise_seed, 1u);
+  EXPECT_DOUBLE_EQ(sc.convergence_px, 0.5);
+  EXPECT_DOUBLE_EQ(sc.extra_time_s, 20.0);
+  EXPECT_DOUBLE_EQ(sc.max_time_s, 0.0);
+}
+
+TEST(ScenarioTest, BuiltInTargetSizeAndIntrinsicMatrix) {
+  Scenario sc;
+  std::string error;
+  const std::string yaml = Replace(Replace(kMinimal, "target: {kind: planar4}", "target: {kind: three_planes9, size_m: 0.4}"),
+                                   "camera: {}", "camera: {matrix: [[700, 2, 310], [0, 710, 250], [0, 0, 1]]}");
+  ASSERT_TRUE(Load(yaml, &sc, &error)) << error;
+  EXPECT_TRUE(sc.points_target.isApprox(ThreePlanesNinePoints(0.4)));
+  EXPECT_DOUBLE_EQ(sc.camera_true.au, 700.0);
+  EXPECT_DOUBLE_EQ(sc.camera_true.auv, 2.0);
+  EXPECT_DOUBLE_EQ(sc.camera_true.u0, 310.0);
+  EXPECT_DOUBLE_EQ(sc.camera_true.av, 710.0);
+  EXPECT_DOUBLE_EQ(sc.camera_true.v0, 250.0);
+}
+
+TEST(ScenarioTest, ExplicitEstimatedIntrinsicsDefaultToTheTrueCamera) {
+  Scenario sc;
+  std::string error;
+  const std::string yaml = Replace(kMinimal, "camera: {}",
+                                   "camera: {intrinsics: {au: 850}}\nestimated_camera: {intrinsics: {u0: 300}}");
+  ASSERT_TRUE(Load(yaml, &sc, &error)) << error;
+  EXPECT_DOUBLE_EQ(sc.camera_estimated.au, 850.0);
+  EXPECT_DOUBLE_EQ(sc.camera_estimated.u0, 300.0);
+  EXPECT_DOUBLE_EQ(sc.camera_true.u0, 320.0);
+}
+
+TEST(ScenarioTest, MissingDesired) {
+  ExpectError(Replace(kMinimal, "desired: {translation_m: [0, 0, 0.5]}", ""), {"desired: missing required key"});
+}
+
+TEST(ScenarioTest, WrongTypeForIntrinsic) {
+  ExpectError(Replace(kFull, "au: 900", "au: abc"), {"camera.intrinsics.au: expected a number, got 'abc'"});
+  ExpectError(Replace(kFull, "au: 900", "au: {x: 1}"), {"camera.intrinsics.au: expected a number, got a map"});
+  ExpectError(Replace(kFull, "au: 900", "au: [1, 2]"), {"camera.intrinsics.au: expected a number"});
+  ExpectError(Replace(kFull, "au: 900", "au:"), {"camera.intrinsics.au: expected a number"});
+}
+
+TEST(ScenarioTest, NonFiniteNumbersAreRejected) {
+  ExpectError(Replace(kFull, "[0.01, -0.02, 0.5]", "[0.01, .nan, 0.5]"),
+              {"desired.translation_m", "element 2", "finite", ".nan"});
+  ExpectError(Replace(kFull, "[0.01, -0.02, 0.5]", "[0.01, nan, 0.5]"), {"desired.translation_m", "finite"});
+  ExpectError(Replace(kFull, "[0.01, -0.02, 0.5]", "[0.01, \"NaN\", 0.5]"), {"desired.translation_m", "finite"});
+  ExpectError(Replace(kFull, "gain: 0.7", "gain: .inf"), {"control.gain", "finite"});
+  ExpectError(Replace(kFull, "gain: 0.7", "gain: 1e999"), {"control.gain", "finite"});
+}
+
+TEST(ScenarioTest, UnknownKeysAreErrors) {
+  ExpectError(Replace(kFull, "camera:\n", "camera:\n  foo: 1\n"), {"camera.foo: unknown key"});
+  ExpectError(std::string(kMinimal) + "contorl: {gain: 2}\n", {"contorl: unknown key"});
+  ExpectError(Replace(kFull, "gain: 0.7", "gian: 0.7"), {"control.gian: unknown key"});
+  ExpectError(Replace(kFull, "au: 900", "au: 900, focal: 3"), {"camera.intrinsics.focal: unknown key"});
+  ExpectError(Replace(kFull, "gain: 0.7", "gain: 0.7\n  gain: 0.8"), {"control.gain: duplicate key"});
+}
+
+TEST(ScenarioTest, TargetBehindTheCameras) {
+  // The initial camera 1 m ahead of the desired one along its optical axis: the target (Z* = 0.5) is behind it.
+  ExpectError(Replace(kMinimal, "[0.05, 0, -0.1]", "[0, 0, 1.0]"),
+              {"initial: target point 1 is behind the initial camera (Z = -0.5 m"});
+  ExpectError(Replace(kMinimal, "[0, 0, 0.5]", "[0, 0, -0.3]"), {"desired: target point 1 is behind the desired camera"});
+}
+
+TEST(ScenarioTest, BadRigidMatrix) {
+  const std::string not_orthonormal =
+      "desired: {matrix: [[1, 0.1, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]]}";
+  ExpectError(Replace(kMinimal, "desired: {translation_m: [0, 0, 0.5]}", not_orthonormal),
+              {"desired.matrix", "orthonormal"});
+  const std::string reflection = "desired: {matrix: [[-1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]]}";
+  ExpectError(Replace(kMinimal, "desired: {translation_m: [0, 0, 0.5]}", reflection), {"desired.matrix", "determinant"});
+  const std::string last_row = "desired: {matrix: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 1, 1]]}";
+  ExpectError(Replace(kMinimal, "desired: {translation_m: [0, 0, 0.5]}", last_row), {"desired.matrix", "last row"});
+  const std::string short_row = "desired: {matrix: [[1, 0, 0, 0], [0, 1, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]]}";
+  ExpectError(Replace(kMinimal, "desired: {translation_m: [0, 0, 0.5]}", short_row), {"desired.matrix", "row 2"});
+}
+
+TEST(ScenarioTest, RigidMatrixIsAccepted) {
+  Scenario sc;
+  std::string error;
+  const std::string yaml = Replace(kMinimal, "desired: {translation_m: [0, 0, 0.5]}",
+                                   "desired: {matrix: [[0, -1, 0, 0.1], [1, 0, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]]}");
+  ASSERT_TRUE(Load(yaml, &sc, &error)) << error;
+  EXPECT_LT((RotationToThetaU(sc.desired_T_target.R) - Eigen::Vector3d(0, 0, 90 * kDeg)).norm(), 1e-12);
+  EXPECT_TRUE(sc.desired_T_target.t.isApprox(Eigen::Vector3d(0.1, 0, 0.5)));
+}
+
+TEST(ScenarioTest, TooShortList) {
+  ExpectError(Replace(kMinimal, "[0, 0, 0.5]", "[0, 0.5]"),
+              {"desired.translation_m: expected a list of 3 numbers, got a list of 2"});
+  ExpectError(Replace(kFull, "[0, 0, 0.05]]", "[0, 0]]"), {"target.points_m: point 5: expected a list of 3 numbers"});
+  ExpectError(Replace(kMinimal, "{kind: planar4}", "{kind: points, points_m: [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}"),
+              {"target.points_m: expected 4 to 32 points, got 3"});
+}
+
+TEST(ScenarioTest, OtherBounds) {
+  ExpectError(Replace(kFull, "gain: 0.7", "gain: 0"), {"control.gain", "> 0"});
+  ExpectError(Replace(kFull, "period_s: 0.02", "period_s: -1"), {"control.period_s", "> 0"});
+  ExpectError(Replace(kFull, "sigma_px: 0.25", "sigma_px: -0.1"), {"noise.sigma_px", ">= 0"});
+  ExpectError(Replace(kFull, "seed: 42", "seed: -3"), {"noise.seed", "unsigned integer"});
+  ExpectError(Replace(kFull, "convergence_px: 0.3", "convergence_px: 0"), {"stop.convergence_px"});
+  ExpectError(Replace(kFull, "extra_time_s: 5", "extra_time_s: -5"), {"stop.extra_time_s"});
+  ExpectError(Replace(kFull, "feed_forward: false", "feed_forward: maybe"), {"control.feed_forward", "true or false"});
+  ExpectError(Replace(kFull, "au: 900", "au: -900"), {"camera:", "a_u must be > 0"});
+  ExpectError(Replace(kFull, "width_px: 800", "width_px: 0"), {"camera.width_px"});
+  ExpectError(Replace(kFull, "max_iterations: 5000", "max_iterations: 2.5"), {"planner.max_iterations", "integer"});
+  ExpectError(Replace(kFull, "kind: points", "kind: cube"), {"target.kind", "cube"});
+  ExpectError(Replace(kFull, "frame: camera_in_desired", "frame: world"), {"initial.frame", "world"});
+  ExpectError(Replace(kFull, "error_percent: 10", "error_percent: 10\n  intrinsics: {au: 1}"),
+              {"estimated_camera", "not both"});
+  ExpectError(Replace(kFull, "options: {gamma: 2,", "options: {gamma: [2],"), {"planner.options.gamma"});
+}
+
+TEST(ScenarioTest, MalformedYamlDoesNotThrow) {
+  Scenario sc;
+  std::string error;
+  EXPECT_NO_THROW(EXPECT_FALSE(Load("camera: [1, 2\n", &sc, &error)));
+  EXPECT_NE(error.find("bench/case.yaml: line"), std::string::npos) << error;
+  EXPECT_NO_THROW(EXPECT_FALSE(Load("- 1\n- 2\n", &sc, &error)));
+  EXPECT_NE(error.find("bench/case.yaml: "), std::string::npos) << error;
+  EXPECT_NO_THROW(EXPECT_FALSE(Load("", &sc, &error)));
+  EXPECT_NE(error.find("camera: missing required key"), std::string::npos) << error;
+  EXPECT_NO_THROW(EXPECT_FALSE(Load(std::string(kMinimal) + "camera: {}\n", &sc, &error)));
+}
+
+TEST(ScenarioTest, Overrides) {
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(kFull, &sc, &error,
+                   {"control.gain=2.5", "desired.translation_m=[0, 0, 0.6]", "noise.seed = 7",
+                    "planner.options.beta=3", "stop.max_time_s=0"}))
+      << error;
+  EXPECT_DOUBLE_EQ(sc.gain, 2.5);
+  EXPECT_TRUE(sc.desired_T_target.t.isApprox(Eigen::Vector3d(0, 0, 0.6)));
+  EXPECT_EQ(sc.noise_seed, 7u);
+  EXPECT_EQ(sc.planner_options.values().at("beta"), "3");
+  EXPECT_DOUBLE_EQ(sc.max_time_s, 0.0);
+
+  // New key paths: the sections are absent from kMinimal and get created.
+  ASSERT_TRUE(Load(kMinimal, &sc, &error, {"noise.sigma_px=0.5", "planner.options.gamma=4", "robot.model=none"}))
+      << error;
+  EXPECT_DOUBLE_EQ(sc.noise_sigma_px, 0.5);
+  EXPECT_EQ(sc.planner_options.values().at("gamma"), "4");
+
+  // An override is read like the file: a bad value fails with the key.
+  ExpectError(kMinimal, {"control.gain: expected a number, got 'fast'"}, {"control.gain=fast"});
+  ExpectError(kMinimal, {"desired.translation_m: expected a list of 3 numbers"}, {"desired.translation_m=0.5"});
+  ExpectError(kMinimal, {"camera.fov: unknown key"}, {"camera.fov=60"});
+}
+
+TEST(ScenarioTest, MalformedOverrides) {
+  ExpectError(kMinimal, {"--set 'abc': expected key.path=value"}, {"abc"});
+  ExpectError(kMinimal, {"--set '=5': expected key.path=value"}, {"=5"});
+  ExpectError(kMinimal, {"--set 'a..b=1': expected key.path=value"}, {"a..b=1"});
+  ExpectError(kMinimal, {"--set 'desired.translation_m.x=1'", "not a map"}, {"desired.translation_m.x=1"});
+  ExpectError(kMinimal, {"--set 'control.gain=[1'", "not valid YAML"}, {"control.gain=[1"});
+}
+
+TEST(ScenarioTest, TargetInCameraFrameGivesTheSameInitialPose) {
+  const Pose desired = Pose::FromThetaU(Eigen::Vector3d(0.02, -0.01, 0.6), Eigen::Vector3d(5, -3, 10) * kDeg);
+  const Pose initial = Pose::FromThetaU(Eigen::Vector3d(0.15, -0.05, -0.2), Eigen::Vector3d(10, 20, 60) * kDeg);
+  const Pose iTo = initial.Inverse() * desired;
+  auto yaml = [&](const std::string& frame, const Pose& p) {
+    return "camera: {}\ntarget: {kind: three_planes9}\ndesired: {translation_m: " + Vec(desired.t) +
+           ", theta_u_deg: " + Vec(RotationToThetaU(desired.R) / kDeg) + "}\ninitial: {frame: " + frame +
+           ", translation_m: " + Vec(p.t) + ", theta_u_deg: " + Vec(RotationToThetaU(p.R) / kDeg) + "}\n";
+  };
+  Scenario a, b;
+  std::string error;
+  ASSERT_TRUE(Load(yaml("camera_in_desired", initial), &a, &error)) << error;
+  ASSERT_TRUE(Load(yaml("target_in_camera", iTo), &b, &error)) << error;
+  ExpectPoseNear(a.initial_in_desired, initial, 1e-12);
+  ExpectPoseNear(b.initial_in_desired, a.initial_in_desired, 1e-12);
+  // The paper's relation: R_i = *R_o iR_o^T, t_i = -R_i it_o + *t_o.
+  const Eigen::Matrix3d Ri = desired.R * iTo.R.transpose();
+  EXPECT_LT((b.initial_in_desired.R - Ri).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((b.initial_in_desired.t - (-Ri * iTo.t + desired.t)).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Joints strictly inside the limits of `robot`, away from the middle.
+Joints InsideJoints(const RobotModel& robot) {
+  const Joints mid = 0.5 * (robot.q_min() + robot.q_max()), range = robot.q_max() - robot.q_min();
+  Vector6d f;
+  f << 0.10, -0.12, 0.08, 0.15, -0.10, 0.05;
+  return mid + (f.array() * range.array()).matrix();
+}
+
+TEST(ScenarioTest, RobotWithInitialJoints) {
+  RobotModel robot;
+  ASSERT_TRUE(MakeRobot("viper850", &robot));
+  const Joints q = InsideJoints(robot);
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(std::string(kMinimal) + "robot: {model: viper850, q_initial_rad: " + Vec(q) + "}\n", &sc, &error))
+      << error;
+  EXPECT_TRUE(sc.has_robot);
+  EXPECT_EQ(sc.robot.name(), "viper850");
+  EXPECT_LT((sc.q_initial - q).cwiseAbs().maxCoeff(), 1e-15);
+  // bTo = bTc(q_i) * iT_o.
+  ExpectPoseNear(sc.base_T_target, robot.CameraPose(q) * sc.initial_in_desired.Inverse() * sc.desired_T_target, 1e-12);
+  EXPECT_TRUE(sc.IsValid(&error)) << error;
+}
+
+TEST(ScenarioTest, RobotJointOutOfLimits) {
+  RobotModel robot;
+  ASSERT_TRUE(MakeRobot("viper850", &robot));
+  Joints q = InsideJoints(robot);
+  q(2) = robot.q_max()(2) + 0.5;
+  ExpectError(std::string(kMinimal) + "robot: {model: viper850, q_initial_rad: " + Vec(q) + "}\n",
+              {"robot.q_initial_rad: joint 3 = ", "outside its limits"});
+  ExpectError(std::string(kMinimal) + "robot: {model: viper850, q_initial_rad: [0, 0, 0]}\n",
+              {"robot.q_initial_rad: expected a list of 6 numbers"});
+  ExpectError(std::string(kMinimal) + "robot: {model: puma560, q_initial_rad: [0, 0, 0, 0, 0, 0]}\n",
+              {"robot.model: unknown robot 'puma560'"});
+  ExpectError(std::string(kMinimal) + "robot: {model: viper850}\n", {"robot.q_initial_rad: missing required key"});
+  ExpectError(std::string(kMinimal) + "robot: {q_initial_rad: [0, 0, 0, 0, 0, 0]}\n", {"robot.q_initial_rad"});
+}
+
+TEST(ScenarioTest, TargetInBaseSolvedByInverseKinematics) {
+  RobotModel robot;
+  ASSERT_TRUE(MakeRobot("viper850", &robot));
+  const Joints q = InsideJoints(robot);
+  Scenario ref;
+  std::string error;
+  ASSERT_TRUE(Load(std::string(kMinimal) + "robot: {model: viper850, q_initial_rad: " + Vec(q) + "}\n", &ref, &error))
+      << error;
+  const Pose bTo = ref.base_T_target;
+  const Joints seed = q + Joints::Constant(0.03);
+  const std::string robot_yaml = "robot:\n  model: viper850\n  target_in_base: {translation_m: " + Vec(bTo.t) +
+                                 ", theta_u_deg: " + Vec(RotationToThetaU(bTo.R) / kDeg) + "}\n  q_seed_rad: " +
+                                 Vec(seed) + "\n";
+  Scenario sc;
+  ASSERT_TRUE(Load(std::string(kMinimal) + robot_yaml, &sc, &error)) << error;
+  ExpectPoseNear(sc.base_T_target, bTo, 1e-12);
+  // The solved joints put the camera at the initial pose: bTc(q) * iT_o = bTo.
+  ExpectPoseNear(robot.CameraPose(sc.q_initial) * sc.initial_in_desired.Inverse() * sc.desired_T_target, bTo, 1e-8);
+  ExpectPoseNear(robot.CameraPose(sc.q_initial), robot.CameraPose(q), 1e-8);
+  EXPECT_TRUE(robot.WithinLimits(sc.q_initial));
+
+  // An unreachable target: the error names robot.target_in_base.
+  ExpectError(std::string(kMinimal) +
+                  "robot: {model: viper850, target_in_base: {translation_m: [50, 0, 0]}}\n",
+              {"robot.target_in_base:"});
+}
+
+TEST(ScenarioTest, LoadFromFile) {
+  const std::string path = ::testing::TempDir() + "scenario_test_file.yaml";
+  {
+    std::ofstream f(path);
+    f << kMinimal;
+  }
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(LoadScenario(path, {"control.gain=3"}, &sc, &error)) << error;
+  EXPECT_EQ(sc.name, "scenario_test_file");
+  EXPECT_EQ(sc.source, path);
+  EXPECT_DOUBLE_EQ(sc.gain, 3.0);
+  EXPECT_FALSE(LoadScenario(path, {"control.gain=x"}, &sc, &error));
+  EXPECT_EQ(error.rfind(path + ": control.gain: ", 0), 0u) << error;
+  std::remove(path.c_str());
+  EXPECT_FALSE(LoadScenario(path, {}, &sc, &error));
+  EXPECT_EQ(error.rfind(path + ": ", 0), 0u) << error;
+}
+
+TEST(ScenarioTest, IsValidChecksTheStruct) {
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(kMinimal, &sc, &error)) << error;
+  EXPECT_TRUE(sc.IsValid(&error)) << error;
+  Scenario bad = sc;
+  bad.gain = std::nan("");
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error.rfind("control.gain: ", 0), 0u) << error;
+  bad = sc;
+  bad.points_target = Points3(3, 2);
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error.rfind("target: ", 0), 0u) << error;
+}
+
+TEST(ScenarioTargetsTest, PlanarFourPoints) {
+  const Points3 P = PlanarFourPoints(0.3);
+  ASSERT_EQ(P.cols(), 4);
+  Eigen::Matrix<double, 3, 4> expected;
+  expected << -0.15, 0.15, 0.15, -0.15,  //
+      -0.15, -0.15, 0.15, 0.15,          //
+      0, 0, 0, 0;
+  EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(ScenarioTargetsTest, ThreePlanesNinePoints) {
+  const double s = 0.2;
+  const Points3 P = ThreePlanesNinePoints(s);
+  ASSERT_EQ(P.cols(), 9);
+  std::vector<Eigen::Vector3d> normals;
+  for (int plane = 0; plane < 3; ++plane) {
+    const Eigen::Vector3d a = P.col(3 * plane), b = P.col(3 * plane + 1), c = P.col(3 * plane + 2);
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    ASSERT_GT(n.norm(), 1e-3 * s * s) << "plane " << plane << " points are collinear";
+    normals.push_back(n.normalized());
+    // No point of another plane lies on this one (each plane holds exactly its 3 points).
+    for (int j = 0; j < 9; ++j) {
+      if (j / 3 != plane) {
+        EXPECT_GT(std::fabs(normals.back().dot(P.col(j) - a)), 1e-3 * s) << plane << " " << j;
+      }
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) EXPECT_GT(normals[i].cross(normals[j]).norm(), 0.1) << "parallel planes";
+  }
+  // No three of the nine points are collinear; all within `s` of the origin.
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_LE(P.col(i).norm(), s);
+    for (int j = i + 1; j < 9; ++j) {
+      for (int k = j + 1; k < 9; ++k) {
+        EXPECT_GT((P.col(j) - P.col(i)).cross(P.col(k) - P.col(i)).norm(), 1e-3 * s * s) << i << j << k;
+      }
+    }
+  }
+  // The first three points are on Z = 0.
+  EXPECT_LT(P.row(2).head<3>().cwiseAbs().maxCoeff(), 1e-15);
+}
+
+}  // namespace
+}  // namespace vsplan

@@ -1,0 +1,80 @@
+// The closed loop end to end on the shipped paper scenarios: the figures issue 2 is held to.
+#include <gtest/gtest.h>
+
+#include "core/run.h"
+#include "test_util.h"
+
+namespace vsplan {
+namespace {
+
+using testing_util::LoadPaperScenario;
+
+RunSummary RunIt(const Scenario& sc, const std::string& planner = "") {
+  RunOutput out;
+  std::string e;
+  EXPECT_TRUE(RunScenario(sc, BuiltinRegistry(), planner, &out, &e)) << e;
+  return out.summary;
+}
+
+bool IsNamedFailure(Status s) {
+  return s == Status::kFeatureLost || s == Status::kJointLimit || s == Status::kLocalMinimum ||
+         s == Status::kNotConverged || s == Status::kPlanningFailed;
+}
+
+TEST(KnownPlanar, PotentialFieldTracksInsideTheImage) {
+  const RunSummary s = RunIt(LoadPaperScenario("known_planar"));
+  EXPECT_EQ(s.status, Status::kSuccess) << s.message;
+  EXPECT_GE(s.planned_min_margin_px, 0.0);
+  EXPECT_GE(s.tracked_min_margin_px, 0.0);
+  EXPECT_LT(s.max_tracking_error_px, 5.0);
+  EXPECT_LT(s.final_error_px, 1.0);
+}
+
+TEST(KnownPlanar, StraightLineLosesPoints) {
+  const RunSummary s = RunIt(LoadPaperScenario("known_planar"), "straight_line");
+  EXPECT_LT(s.planned_min_margin_px, 0.0);
+  EXPECT_EQ(s.status, Status::kFeatureLost) << s.message;
+}
+
+TEST(KnownPlanar, ClassicalControllersFailWithANamedStatus) {
+  for (const char* name : {"ibvs_classic", "pbvs"}) {
+    const RunSummary s = RunIt(LoadPaperScenario("known_planar"), name);
+    EXPECT_TRUE(IsNamedFailure(s.status)) << name << ": " << ToString(s.status) << " " << s.message;
+  }
+}
+
+// Fig. 10: a constant reference with correct intrinsics moves the points on (nearly) straight lines; with a
+// 40% error the lines bend; the straight planned reference with the same error is followed.
+TEST(Fig10, PlannedReferenceIsRobustToIntrinsicErrors) {
+  const RunSummary exact = RunIt(LoadPaperScenario("fig10", {"estimated_camera.error_percent=0"}), "ibvs_classic");
+  const RunSummary bent = RunIt(LoadPaperScenario("fig10"), "ibvs_classic");
+  const RunSummary planned = RunIt(LoadPaperScenario("fig10"), "image_line");
+  EXPECT_EQ(exact.status, Status::kSuccess) << exact.message;
+  EXPECT_EQ(planned.status, Status::kSuccess) << planned.message;
+  EXPECT_LT(planned.max_line_deviation_px, 3.0);
+  EXPECT_GT(bent.max_line_deviation_px, 5.0 * planned.max_line_deviation_px);
+  EXPECT_GT(bent.max_line_deviation_px, 10.0);
+  std::cout << "fig10 max distance to the straight image line: constant s*, 0% error "
+            << exact.max_line_deviation_px << " px; constant s*, 40% " << bent.max_line_deviation_px
+            << " px; planned s*(t), 40% " << planned.max_line_deviation_px << " px\n";
+}
+
+TEST(Tracking, FeedForwardReducesTheTrackingError) {
+  const RunSummary with = RunIt(LoadPaperScenario("known_planar"));
+  const RunSummary without = RunIt(LoadPaperScenario("known_planar", {"control.feed_forward=false"}));
+  EXPECT_LT(with.max_tracking_error_px, without.max_tracking_error_px);
+}
+
+TEST(Noise, SameSeedSameNumbersOtherSeedOtherNumbers) {
+  const std::vector<std::string> base = {"noise.sigma_px=0.5", "noise.seed=7"};
+  const RunSummary a = RunIt(LoadPaperScenario("known_planar", base));
+  const RunSummary b = RunIt(LoadPaperScenario("known_planar", base));
+  const RunSummary c = RunIt(LoadPaperScenario("known_planar", {"noise.sigma_px=0.5", "noise.seed=8"}));
+  EXPECT_EQ(a.max_tracking_error_px, b.max_tracking_error_px);
+  EXPECT_EQ(a.final_error_px, b.final_error_px);
+  EXPECT_NE(a.max_tracking_error_px, c.max_tracking_error_px);
+  EXPECT_EQ(a.status, Status::kSuccess) << a.message;
+}
+
+}  // namespace
+}  // namespace vsplan
