@@ -15,6 +15,71 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# ---- BEGIN third-party deps for planners/estimators (OMPL, NLopt, Ceres, OpenCV) ----
+# Debian 12 packages: libompl-dev 1.5.2, libnlopt(-cxx)-dev 2.7.1, libceres-dev 2.1, libopencv-dev 4.6.
+# Everything is consumed through imported targets, so third-party headers are SYSTEM and only
+# reach the targets that link them. No global include_directories()/link_libraries().
+#
+# OMPL 1.5.2 ships no imported target, only OMPL_INCLUDE_DIRS / OMPL_LIBRARIES. OMPL_LIBRARIES also
+# names Boost .so files (serialization/filesystem/system, present only with the Boost -dev packages)
+# and a bare "ode": keep only entries that are existing files. libompl.so itself records its Boost and
+# ODE runtime libraries as DT_NEEDED, so the link works with or without the Boost -dev packages.
+find_package(ompl REQUIRED)
+set(_vsplan_ompl_libs "")
+set(_vsplan_ompl_core "")
+foreach(_lib IN LISTS OMPL_LIBRARIES)
+  if(EXISTS "${_lib}" AND NOT IS_DIRECTORY "${_lib}")
+    list(APPEND _vsplan_ompl_libs "${_lib}")
+    get_filename_component(_name "${_lib}" NAME)
+    if(_name MATCHES "^libompl\\.")
+      set(_vsplan_ompl_core "${_lib}")
+    endif()
+  endif()
+endforeach()
+if(NOT _vsplan_ompl_core)
+  message(FATAL_ERROR "OMPL: no existing libompl in OMPL_LIBRARIES='${OMPL_LIBRARIES}'")
+endif()
+# Drop the compiler's implicit dirs (/usr/include): -isystem /usr/include breaks #include_next.
+set(_vsplan_ompl_incs "")
+foreach(_dir IN LISTS OMPL_INCLUDE_DIRS)
+  if(IS_DIRECTORY "${_dir}" AND NOT _dir IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)
+    list(APPEND _vsplan_ompl_incs "${_dir}")
+  endif()
+endforeach()
+add_library(vsplan::ompl INTERFACE IMPORTED)
+set_target_properties(vsplan::ompl PROPERTIES
+  INTERFACE_INCLUDE_DIRECTORIES "${_vsplan_ompl_incs}"
+  INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_vsplan_ompl_incs}"
+  INTERFACE_LINK_LIBRARIES "${_vsplan_ompl_libs}")
+message(STATUS "OMPL ${OMPL_VERSION}: OMPL_LIBRARIES=${OMPL_LIBRARIES}; kept=${_vsplan_ompl_libs}")
+
+# NLopt: the C config (cmake/nlopt) and the C++ config (cmake/nlopt_cxx) share the package name NLopt.
+# Either target serves nlopt.hpp (a header-only wrapper over the C API in 2.7). Later code links
+# vsplan::nlopt, whichever target the config defined.
+find_package(NLopt REQUIRED CONFIG)
+if(TARGET NLopt::nlopt)
+  set(_vsplan_nlopt_target NLopt::nlopt)
+elseif(TARGET NLopt::nlopt_cxx)
+  set(_vsplan_nlopt_target NLopt::nlopt_cxx)
+else()
+  message(FATAL_ERROR "NLopt config at ${NLopt_DIR} defined neither NLopt::nlopt nor NLopt::nlopt_cxx")
+endif()
+add_library(vsplan::nlopt INTERFACE IMPORTED)
+set_target_properties(vsplan::nlopt PROPERTIES INTERFACE_LINK_LIBRARIES ${_vsplan_nlopt_target})
+message(STATUS "NLopt ${NLopt_VERSION}: ${_vsplan_nlopt_target} from ${NLopt_DIR}")
+
+# Ceres: Ceres::ceres (libceres.a on Debian); its config finds glog, gflags, SuiteSparse, BLAS/LAPACK.
+find_package(Ceres REQUIRED)
+if(NOT TARGET Ceres::ceres)
+  message(FATAL_ERROR "Ceres config at ${Ceres_DIR} defined no Ceres::ceres target")
+endif()
+
+# OpenCV: only the components we need, only as imported targets (never OpenCV_INCLUDE_DIRS).
+find_package(OpenCV REQUIRED COMPONENTS core calib3d)
+add_library(vsplan::opencv INTERFACE IMPORTED)
+set_target_properties(vsplan::opencv PROPERTIES INTERFACE_LINK_LIBRARIES "opencv_core;opencv_calib3d")
+# ---- END third-party deps ----
+
 # Our own code is -Wall -Wextra clean; third-party headers come in as SYSTEM through imported targets.
 set(VSPLAN_WARNINGS -Wall -Wextra)
 

@@ -20,3 +20,19 @@ vsplan_test(spline_test)
 vsplan_test(sim_test)
 vsplan_test(cli_test)
 add_dependencies(cli_test vsplan)
+
+# ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----
+# One object library per dependency, so each library's (SYSTEM) include dirs reach only its own file.
+add_executable(deps_test deps_test.cc)
+foreach(_dep IN ITEMS "ompl;vsplan::ompl" "nlopt;vsplan::nlopt" "ceres;Ceres::ceres" "opencv;vsplan::opencv")
+  list(GET _dep 0 _name)
+  list(GET _dep 1 _target)
+  add_library(deps_test_${_name} OBJECT deps_${_name}.cc)
+  target_link_libraries(deps_test_${_name} PRIVATE ${_target})
+  target_compile_options(deps_test_${_name} PRIVATE ${VSPLAN_WARNINGS})
+  target_link_libraries(deps_test PRIVATE deps_test_${_name})
+endforeach()
+target_link_libraries(deps_test PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_options(deps_test PRIVATE ${VSPLAN_WARNINGS})
+gtest_discover_tests(deps_test DISCOVERY_TIMEOUT 60)
+# ---- END deps_test ----

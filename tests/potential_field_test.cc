@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <Eigen/QR>
 
 #include "core/run.h"
@@ -206,6 +207,69 @@ TEST(PotentialField, HonoursATinyTimeLimit) {
   term.max_time_s = 1e-3;
   const PlanResult r = planner->Solve(p, term);
   EXPECT_EQ(r.status, Status::kTimeout) << r.BriefReport();
+}
+
+}  // namespace
+}  // namespace vsplan
+
+namespace vsplan {
+namespace {
+
+// The joint-limit force is -(dq'/dY)^+ grad_q' V_q, with dq'/dY measured by finite differences of the
+// inverse kinematics of the camera pose: this checks J, M, the normalisation and the sign together.
+TEST(JointForce, MatchesPseudoInverseOfFiniteDifferenceJacobian) {
+  for (const char* model : {"viper850", "afma6"}) {
+    Scenario sc = testing_util::LoadPaperScenario("joint_limits");
+    ASSERT_TRUE(MakeRobot(model, &sc.robot));
+    const PlanningProblem p0 = MakeProblem(sc);
+    PotentialFieldOptions opt;
+    opt.joint_influence = 0.45;  // a wide band, so that V_q > 0 at the configurations drawn below
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> U(-0.6, 0.6);
+    int checked = 0;
+    for (int c = 0; c < 100 && checked < 10; ++c) {
+      Joints q0;
+      const Joints lo = sc.robot.q_min(), hi = sc.robot.q_max();
+      for (int i = 0; i < 6; ++i) q0(i) = 0.5 * (lo(i) + hi(i)) + U(rng) * (hi(i) - lo(i));
+      if (model == std::string("viper850") && (std::abs(q0(2) - 1.79) < 0.5 || std::abs(q0(4)) < 0.4)) continue;
+      if (model == std::string("afma6") && std::abs(q0(4) - M_PI / 2) < 0.4) continue;
+      // Place F* so that the camera at q0 is at Y = Y0 in it: bT* = bTc(q0) * YToPose(Y0)^{-1}.
+      Vector6d Y0;
+      Y0 << 0.1, -0.05, 0.2, 0.3, -0.2, 0.4;
+      const Pose base_T_desired = sc.robot.CameraPose(q0) * YToPose(Y0).Inverse();
+      auto qn_of = [&](const Vector6d& Y, Joints* qn) {
+        Joints q;
+        if (!sc.robot.InverseKinematics(base_T_desired * YToPose(Y), q0, &q)) return false;
+        *qn = sc.robot.Normalise(q);
+        return true;
+      };
+      Matrix6d Jq;
+      bool ok = true;
+      for (int i = 0; i < 6 && ok; ++i) {
+        Vector6d d = Vector6d::Zero();
+        d(i) = 1e-6;
+        Joints a = Joints::Zero(), b = Joints::Zero();
+        ok = qn_of(Y0 + d, &a) && qn_of(Y0 - d, &b);
+        Jq.col(i) = (a - b) / 2e-6;
+      }
+      if (!ok) continue;
+      PlanningProblem p = p0;
+      p.robot = &sc.robot;
+      ForceTerms ft;
+      ComputeForces(p, opt, Y0, q0, false, true, &ft);
+      if (!(ft.V_q > 0.0)) continue;
+      Vector6d grad;
+      const Joints qn = sc.robot.Normalise(q0);
+      const Vector6d band = Vector6d::Constant(1.0 - 2.0 * opt.joint_influence);
+      BarrierPotential(opt.barrier, qn, band, &grad);
+      const Vector6d expected = -Jq.fullPivLu().solve(grad);
+      ASSERT_LT((expected - ft.joints).norm(), 1e-3 * std::max(1.0, expected.norm()))
+          << model << " case " << c << "\n expected " << expected.transpose() << "\n got      " << ft.joints.transpose()
+          << "\n q0 " << q0.transpose();
+      ++checked;
+    }
+    EXPECT_GE(checked, 5) << model;
+  }
 }
 
 }  // namespace
