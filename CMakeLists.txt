@@ -111,7 +111,20 @@ add_library(vsplan_planners
   planners/classic/classic.cc
   planners/register_all.cc
 )
-target_link_libraries(vsplan_planners PUBLIC vsplan_core)
+target_link_libraries(vsplan_planners PUBLIC vsplan_core PRIVATE vsplan_ompl_planners vsplan_nlopt_planners)
+
+# OMPL and NLopt are linked only by their planner folders.
+add_library(vsplan_ompl_planners STATIC planners/ompl/ompl_planners.cc)
+target_link_libraries(vsplan_ompl_planners PUBLIC vsplan_core PRIVATE vsplan::ompl)
+target_compile_options(vsplan_ompl_planners PRIVATE ${VSPLAN_WARNINGS})
+add_library(vsplan_nlopt_planners STATIC planners/nlopt/nlopt_planners.cc)
+target_link_libraries(vsplan_nlopt_planners PUBLIC vsplan_core PRIVATE vsplan::nlopt)
+target_compile_options(vsplan_nlopt_planners PRIVATE ${VSPLAN_WARNINGS})
+
+# estimators/: pose, homography, fundamental matrix and scaled reconstruction (OpenCV + Ceres inside only).
+add_library(vsplan_estimators STATIC estimators/estimators_version.cc)
+target_link_libraries(vsplan_estimators PUBLIC vsplan_core PRIVATE Ceres::ceres vsplan::opencv)
+target_compile_options(vsplan_estimators PRIVATE ${VSPLAN_WARNINGS})
 target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
 
 # bench/: the command line and the writers.

@@ -30,6 +30,7 @@ struct PlanningProblem {
   ImageVec desired_image_px;     // measured desired image s*
   const RobotModel* robot = nullptr;  // optional arm (not owned); joint limits and the joint path need it
   Joints q_initial = Joints::Zero();  // joints at the initial pose
+  Pose base_T_desired;                // F* in the robot base frame (with a robot): bTc(q) = base_T_desired * pose(Y)
   int n_points() const { return static_cast<int>(points_target.cols()); }
 };
 

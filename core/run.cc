@@ -24,6 +24,7 @@ PlanningProblem MakeProblem(const Scenario& sc) {
   if (sc.has_robot) {
     p.robot = &sc.robot;
     p.q_initial = sc.q_initial;
+    p.base_T_desired = sc.base_T_target * sc.desired_T_target.Inverse();
   }
   return p;
 }

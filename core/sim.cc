@@ -80,8 +80,8 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
       int joint = 0;
       for (int i = 0; i < 6; ++i) {
         if (qn(i) <= lo(i) || qn(i) >= hi(i)) {
+          if (!hit) joint = i;  // the message names the first joint at a limit
           hit = true;
-          joint = i;
           qn(i) = std::min(std::max(qn(i), lo(i)), hi(i));
         }
       }

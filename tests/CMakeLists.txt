@@ -18,6 +18,7 @@ vsplan_test(scenario_test)
 vsplan_test(potential_field_test)
 vsplan_test(spline_test)
 vsplan_test(sim_test)
+vsplan_test(alloc_test)
 vsplan_test(cli_test)
 add_dependencies(cli_test vsplan)
 

@@ -78,3 +78,38 @@ TEST(Noise, SameSeedSameNumbersOtherSeedOtherNumbers) {
 
 }  // namespace
 }  // namespace vsplan
+
+namespace vsplan {
+namespace {
+
+// The paper's Figs. 20-21: without the joint potential joint 5 reaches its limit; with both it does not.
+TEST(JointLimits, OnlyBothPotentialsKeepTheJointsInside) {
+  const RunSummary both = RunIt(testing_util::LoadPaperScenario("joint_limits"));
+  const RunSummary straight = RunIt(testing_util::LoadPaperScenario("joint_limits"), "straight_line");
+  const RunSummary vis = RunIt(testing_util::LoadPaperScenario("joint_limits", {"planner.options.chi=0"}));
+  EXPECT_EQ(both.status, Status::kSuccess) << both.message;
+  EXPECT_GE(both.planned_min_joint_margin, 0.0);
+  EXPECT_GE(both.tracked_min_joint_margin, 0.0);
+  EXPECT_GE(both.tracked_min_margin_px, 0.0);
+  EXPECT_LT(both.max_tracking_error_px, 5.0);
+  for (const RunSummary* s : {&straight, &vis}) {
+    EXPECT_EQ(s->status, Status::kJointLimit) << s->message;
+    EXPECT_LT(s->planned_min_joint_margin, 0.0);
+    EXPECT_NE(s->message.find("joint 5"), std::string::npos) << s->message;
+  }
+}
+
+// A joint path through the stretched-elbow singularity of the viper850 is refused, not followed.
+TEST(JointLimits, PlannerRefusesASingularJointPath) {
+  Scenario sc = testing_util::LoadPaperScenario("joint_limits");
+  // Start with the elbow 0.01 rad from stretched (q3 = 1.79 rad), keeping the same initial camera view.
+  const Pose iTo = sc.robot.CameraPose(sc.q_initial).Inverse() * sc.base_T_target;
+  sc.q_initial(2) = 1.7895;
+  sc.base_T_target = sc.robot.CameraPose(sc.q_initial) * iTo;
+  const RunSummary s = RunIt(sc);
+  EXPECT_EQ(s.plan_status, Status::kPlanningFailed) << s.message;
+  EXPECT_NE(s.message.find("singularity"), std::string::npos) << s.message;
+}
+
+}  // namespace
+}  // namespace vsplan

@@ -36,6 +36,7 @@ bool PotentialFieldOptions::IsValid(std::string* error) const {
   else if (max_escapes < 0) os << "max_escapes must be >= 0, got " << max_escapes;
   else if (max_steps_factor < 1) os << "max_steps_factor must be >= 1, got " << max_steps_factor;
   else if (max_step_halvings < 0) os << "max_step_halvings must be >= 0, got " << max_step_halvings;
+  else if (!(min_jacobian_ratio >= 0.0 && min_jacobian_ratio < 1.0)) os << "min_jacobian_ratio must be in [0, 1), got " << min_jacobian_ratio;
   else return true;
   if (error) *error = os.str();
   return false;
@@ -43,7 +44,8 @@ bool PotentialFieldOptions::IsValid(std::string* error) const {
 
 std::vector<std::string> PotentialFieldOptions::Keys() {
   return {"gamma",       "chi",          "alpha_px",      "joint_influence", "n_poses",          "barrier",
-          "stall_window", "stall_progress", "escape_factor", "max_escapes",   "max_steps_factor", "max_step_halvings"};
+          "stall_window", "stall_progress", "escape_factor", "max_escapes",   "max_steps_factor", "max_step_halvings",
+          "min_jacobian_ratio"};
 }
 
 bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error) {
@@ -63,7 +65,8 @@ bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions*
                   o.GetDouble("escape_factor", p.escape_factor, &p.escape_factor, error) &&
                   o.GetInt("max_escapes", p.max_escapes, &p.max_escapes, error) &&
                   o.GetInt("max_steps_factor", p.max_steps_factor, &p.max_steps_factor, error) &&
-                  o.GetInt("max_step_halvings", p.max_step_halvings, &p.max_step_halvings, error);
+                  o.GetInt("max_step_halvings", p.max_step_halvings, &p.max_step_halvings, error) &&
+                  o.GetDouble("min_jacobian_ratio", p.min_jacobian_ratio, &p.min_jacobian_ratio, error);
   if (!ok || !p.IsValid(error)) return false;
   *out = p;
   return true;
@@ -196,6 +199,20 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 // ---------------------------------------------------------------------------------------------------------
 namespace {
 
+// Joint step of eq. (10), q_{k+1} - q_k = J^{-1}(q_k) M(Y_k) (Y_{k+1} - Y_k), by LU (J is square). Returns
+// false when J is near-singular: |det J| / prod_i ||J_i|| (Hadamard's ratio, 1 for orthogonal columns, 0 at
+// a singularity) below min_ratio. A path through a singularity is not one an arm can follow.
+bool JointStep(const RobotModel& robot, const Joints& q, const Vector6d& Y, const Vector6d& dY, double min_ratio,
+               Joints* dq) {
+  const Matrix6d J = robot.CameraJacobian(q);
+  const Eigen::PartialPivLU<Matrix6d> lu(J);
+  double norms = 1.0;
+  for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
+  if (!(std::abs(lu.determinant()) >= min_ratio * norms)) return false;
+  *dq = lu.solve(MMatrix(Y) * dY);
+  return true;
+}
+
 bool ValidateProblem(const PlanningProblem& p, std::string* why) {
   std::string e;
   if (!p.camera.IsValid(&e)) {
@@ -289,7 +306,11 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     if (Y.norm() <= eps * (1.0 + 1e-9)) {
       // Last step: reach Y* = 0 exactly (a step no longer than eps).
       const Vector6d dY = -Y;
-      if (has_robot) q += PseudoInverse6(problem.robot->CameraJacobian(q)) * (MMatrix(Y) * dY);
+      Joints dq = Joints::Zero();
+      if (has_robot && !JointStep(*problem.robot, q, Y, dY, opt.min_jacobian_ratio, &dq)) {
+        return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm");
+      }
+      q += dq;
       Y.setZero();
       ComputeForces(problem, opt, Y, q, false, false, &ft);
       record(Y, q, ft);
@@ -318,7 +339,12 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
       Ynext = Y + step * F / Fn;
       if (has_robot) {
         // Joint path (10): q_{k+1} = q_k + J^+(q_k) M (Y_{k+1} - Y_k).
-        qnext = q + PseudoInverse6(problem.robot->CameraJacobian(q)) * (MMatrix(Y) * (Ynext - Y));
+        Joints dq;
+        if (!JointStep(*problem.robot, q, Y, Ynext - Y, opt.min_jacobian_ratio, &dq)) {
+          return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm at ||Y|| = " +
+                                                     std::to_string(Y.norm()));
+        }
+        qnext = q + dq;
       }
       ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext);
       const bool image_ok = !use_vis || (fnext.in_front && fnext.inside);

@@ -30,6 +30,7 @@ struct PotentialFieldOptions {
   double escape_factor = 2.0;      // gamma and chi are multiplied by this at each escape attempt
   int max_escapes = 3;             // stalls allowed before reporting local_minimum
   int max_steps_factor = 20;       // iteration limit = max_steps_factor * n_poses
+  double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i|| below this ends the plan: a singular joint path
   int max_step_halvings = 12;      // a step that takes a point out of the image is halved up to this often
 
   bool IsValid(std::string* error) const;

@@ -1,0 +1,7 @@
+#include "planners/ompl/ompl_planners.h"
+
+namespace vsplan {
+
+void RegisterOmpl(Registry*) {}
+
+}  // namespace vsplan

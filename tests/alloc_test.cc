@@ -1,0 +1,85 @@
+// No heap allocation inside a planner step or a control step: malloc is interposed and counted.
+#include <dlfcn.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "core/control.h"
+#include "core/run.h"
+#include "planners/potential_field/potential_field.h"
+#include "test_util.h"
+
+namespace {
+std::atomic<long> g_mallocs{0};
+bool g_counting = false;
+}  // namespace
+
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* malloc(size_t n) {
+  if (g_counting) g_mallocs.fetch_add(1);
+  return __libc_malloc(n);
+}
+
+namespace vsplan {
+namespace {
+
+TEST(NoHeap, MallocCounterSeesAnAllocation) {
+  g_mallocs = 0;
+  g_counting = true;
+  void* p = std::malloc(64);
+  g_counting = false;
+  std::free(p);
+  EXPECT_EQ(g_mallocs.load(), 1);
+}
+
+TEST(NoHeap, PotentialFieldStepWithBothPotentials) {
+  const Scenario sc = testing_util::LoadPaperScenario("joint_limits");
+  const PlanningProblem p = MakeProblem(sc);
+  PotentialFieldOptions opt;
+  opt.alpha_px = 200.0;  // both repulsions active
+  opt.joint_influence = 0.45;
+  Vector6d Y = PoseToY(p.initial_in_desired);
+  Joints q = p.q_initial;
+  ForceTerms ft;
+  ComputeForces(p, opt, Y, q, true, true, &ft);  // warm-up outside the counted region
+  g_mallocs = 0;
+  g_counting = true;
+  for (int k = 0; k < 100; ++k) {
+    ComputeForces(p, opt, Y, q, true, true, &ft);
+    const Vector6d F = ft.attractive + ft.visibility + ft.joints;
+    Y += 1e-4 * F / F.norm();
+  }
+  g_counting = false;
+  EXPECT_GT(ft.V_s, 0.0);
+  EXPECT_GT(ft.V_q, 0.0);
+  EXPECT_EQ(g_mallocs.load(), 0);
+}
+
+TEST(NoHeap, TrackingControlStep) {
+  const Scenario sc = testing_util::LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
+  const PlanResult plan = planner->Solve(p, Termination{});
+  ReferenceTrajectory ref;
+  ASSERT_TRUE(BuildReference(plan, sc.period_s, &ref, &e)) << e;
+  ControllerSetup cs;
+  cs.camera = sc.camera_estimated;
+  cs.reference = &ref;
+  Controller c(cs);
+  const ImageVec s = plan.image_px[10];
+  const PointVec Z = plan.depths[10];
+  Vector6d tw;
+  g_mallocs = 0;
+  g_counting = true;
+  bool ok = true;
+  for (int k = 0; k < 100; ++k) ok = ok && c.Compute(0.4 + 0.01 * k, s, Z, &tw);
+  g_counting = false;
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(g_mallocs.load(), 0);
+}
+
+}  // namespace
+}  // namespace vsplan
