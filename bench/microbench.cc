@@ -26,7 +26,9 @@ Scenario Load(const char* name) {
 }
 
 // One potential-field step with n = 4 points and both potentials active: the forces (projection, L, M,
-// barrier gradients, pseudo-inverses, robot Jacobian), the transition (1) and the joint path (10).
+// barrier gradients, pseudo-inverses, robot Jacobian), the transition (1) and the joint path (10) exactly as
+// the planner does them (the planner evaluates the robot Jacobian once per step: in the joint force at the
+// new pose and in the joint step).
 // The influence distances are widened so that both repulsions are non-zero at every pose.
 void BM_PotentialFieldStep(benchmark::State& state) {
   const Scenario sc = Load("joint_limits");
@@ -44,8 +46,9 @@ void BM_PotentialFieldStep(benchmark::State& state) {
     ComputeForces(p, opt, Y, q, true, true, &ft);
     const Vector6d F = ft.attractive + ft.visibility + ft.joints;
     const Vector6d Yn = Y + eps * F / F.norm();
-    const Joints qn = q + PseudoInverse6(p.robot->CameraJacobian(q)) * (MMatrix(Y) * (Yn - Y));
-    benchmark::DoNotOptimize(qn);
+    Joints dq;
+    JointStep(ft.J_q, Y, Yn - Y, opt.min_jacobian_ratio, &dq);
+    benchmark::DoNotOptimize(dq);
     active += (ft.V_s > 0.0 && ft.V_q > 0.0);
     // Stay near the start so that every iteration does the same work.
     Y = Y0 + 1e-3 * (Yn - Y0);

@@ -135,6 +135,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
   out->joints.setZero();
   out->V_s = out->V_q = 0.0;
   out->ok = true;
+  out->has_J = false;
 
   // Normalised image coordinates f = (u - W/2) / (W/2), (v - H/2) / (H/2): the border is |f| = 1.
   const double hu = 0.5 * cam.width_px, hv = 0.5 * cam.height_px;
@@ -186,9 +187,10 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
       if (out->V_q > 0.0) {
         // F_q = -(dq'/dY)^+ grad V_q with dq'/dY = D J^{-1} M (eq. 12 in normalised joints q' = D q + c):
         // its inverse is M^{-1} J D^{-1}.
-        const Matrix6d J = robot.CameraJacobian(q);
+        out->J_q = robot.CameraJacobian(q);
+        out->has_J = true;
         const Vector6d D = robot.NormaliseScale();
-        out->joints = -Minv * (J * grad.cwiseQuotient(D));
+        out->joints = -Minv * (out->J_q * grad.cwiseQuotient(D));
       }
     } else {
       out->ok = false;
@@ -197,14 +199,10 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 }
 
 // ---------------------------------------------------------------------------------------------------------
-namespace {
-
 // Joint step of eq. (10), q_{k+1} - q_k = J^{-1}(q_k) M(Y_k) (Y_{k+1} - Y_k), by LU (J is square). Returns
 // false when J is near-singular: |det J| / prod_i ||J_i|| (Hadamard's ratio, 1 for orthogonal columns, 0 at
 // a singularity) below min_ratio. A path through a singularity is not one an arm can follow.
-bool JointStep(const RobotModel& robot, const Joints& q, const Vector6d& Y, const Vector6d& dY, double min_ratio,
-               Joints* dq) {
-  const Matrix6d J = robot.CameraJacobian(q);
+bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq) {
   const Eigen::PartialPivLU<Matrix6d> lu(J);
   double norms = 1.0;
   for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
@@ -212,6 +210,8 @@ bool JointStep(const RobotModel& robot, const Joints& q, const Vector6d& Y, cons
   *dq = lu.solve(MMatrix(Y) * dY);
   return true;
 }
+
+namespace {
 
 bool ValidateProblem(const PlanningProblem& p, std::string* why) {
   std::string e;
@@ -307,7 +307,8 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
       // Last step: reach Y* = 0 exactly (a step no longer than eps).
       const Vector6d dY = -Y;
       Joints dq = Joints::Zero();
-      if (has_robot && !JointStep(*problem.robot, q, Y, dY, opt.min_jacobian_ratio, &dq)) {
+      if (has_robot && !JointStep(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q), Y, dY,
+                                  opt.min_jacobian_ratio, &dq)) {
         return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm");
       }
       q += dq;
@@ -335,12 +336,13 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     Joints qnext = q;
     ForceTerms fnext;
     bool accepted = false;
+    const Matrix6d J = has_robot ? (ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q)) : Matrix6d::Identity();
     for (int h = 0; h <= opt.max_step_halvings; ++h, step *= 0.5) {
       Ynext = Y + step * F / Fn;
       if (has_robot) {
         // Joint path (10): q_{k+1} = q_k + J^+(q_k) M (Y_{k+1} - Y_k).
         Joints dq;
-        if (!JointStep(*problem.robot, q, Y, Ynext - Y, opt.min_jacobian_ratio, &dq)) {
+        if (!JointStep(J, Y, Ynext - Y, opt.min_jacobian_ratio, &dq)) {
           return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm at ||Y|| = " +
                                                      std::to_string(Y.norm()));
         }

@@ -65,6 +65,8 @@ struct ForceTerms {
   Vector6d joints = Vector6d::Zero();
   ImageVec s_px;   // image at this pose (estimated camera)
   PointVec Z_m;    // depths at this pose
+  Matrix6d J_q = Matrix6d::Zero();  // robot Jacobian at q, when the joint force needed it (reused by the joint step)
+  bool has_J = false;
   double V_s = 0.0, V_q = 0.0;
   bool in_front = true;   // every point in front of the camera
   bool inside = true;     // every point strictly inside the image
@@ -72,6 +74,10 @@ struct ForceTerms {
 };
 void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Vector6d& Y,
                    const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out);
+
+// Joint step of eq. (10): dq = J^{-1}(q) M(Y) dY by LU; false when J is near-singular (Hadamard ratio
+// |det J| / prod ||J_i|| below min_ratio).
+bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq);
 
 void RegisterPotentialField(Registry* registry);
 
