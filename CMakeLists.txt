@@ -117,12 +117,16 @@ target_link_libraries(vsplan_planners PUBLIC vsplan_core PRIVATE vsplan_ompl_pla
 add_library(vsplan_ompl_planners STATIC planners/ompl/ompl_planners.cc)
 target_link_libraries(vsplan_ompl_planners PUBLIC vsplan_core PRIVATE vsplan::ompl)
 target_compile_options(vsplan_ompl_planners PRIVATE ${VSPLAN_WARNINGS})
-add_library(vsplan_nlopt_planners STATIC planners/nlopt/nlopt_planners.cc)
+add_library(vsplan_nlopt_planners STATIC planners/nlopt/nlopt_planners.cc planners/nlopt/trajectory_model.cc)
 target_link_libraries(vsplan_nlopt_planners PUBLIC vsplan_core PRIVATE vsplan::nlopt)
 target_compile_options(vsplan_nlopt_planners PRIVATE ${VSPLAN_WARNINGS})
 
 # estimators/: pose, homography, fundamental matrix and scaled reconstruction (OpenCV + Ceres inside only).
-add_library(vsplan_estimators STATIC estimators/estimators_version.cc)
+add_library(vsplan_estimators STATIC
+  estimators/pose.cc
+  estimators/homography.cc
+  estimators/reconstruction.cc
+)
 target_link_libraries(vsplan_estimators PUBLIC vsplan_core PRIVATE Ceres::ceres vsplan::opencv)
 target_compile_options(vsplan_estimators PRIVATE ${VSPLAN_WARNINGS})
 target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
@@ -146,4 +150,11 @@ if(VSPLAN_BUILD_BENCHMARKS)
   target_link_libraries(vsplan_microbench PRIVATE vsplan_planners benchmark::benchmark)
   target_compile_definitions(vsplan_microbench PRIVATE VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(vsplan_microbench PRIVATE ${VSPLAN_WARNINGS})
+endif()
+
+# Microbenchmarks of the estimators (linear step and Ceres refinement separately).
+if(VSPLAN_BUILD_BENCHMARKS)
+  add_executable(vsplan_estimators_bench bench/estimators_bench.cc)
+  target_link_libraries(vsplan_estimators_bench PRIVATE vsplan_estimators benchmark::benchmark)
+  target_compile_options(vsplan_estimators_bench PRIVATE ${VSPLAN_WARNINGS})
 endif()

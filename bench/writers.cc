@@ -65,6 +65,7 @@ bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std
   PointHeader(f, n, "");
   PointHeader(f, n, "ref_");
   f << ",tx_m,ty_m,tz_m,tux_rad,tuy_rad,tuz_rad,vx_mps,vy_mps,vz_mps,wx_radps,wy_radps,wz_radps";
+  f << ",real_vx_mps,real_vy_mps,real_vz_mps,real_wx_radps,real_wy_radps,real_wz_radps";
   if (robot) {
     for (int i = 1; i <= 6; ++i) f << ",q" << i << "_norm";
   }
@@ -76,6 +77,7 @@ bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std
     const Vector6d Y = PoseToY(r.camera_in_desired[k]);
     for (int i = 0; i < 6; ++i) f << ',' << Num(Y(i));
     for (int i = 0; i < 6; ++i) f << ',' << Num(r.twist[k](i));
+    for (int i = 0; i < 6; ++i) f << ',' << Num(r.twist_realised[k](i));
     if (robot) {
       const Joints qn = robot->Normalise(r.q[k]);
       for (int i = 0; i < 6; ++i) f << ',' << Num(qn(i));

@@ -34,6 +34,16 @@ Camera Camera::WithError(double percent) const {
   return c;
 }
 
+Camera Camera::WithErrors(double au_pc, double av_pc, double auv_pc, double u0_pc, double v0_pc) const {
+  Camera c = *this;
+  c.au *= 1.0 + au_pc / 100.0;
+  c.av *= 1.0 + av_pc / 100.0;
+  c.auv *= 1.0 + auv_pc / 100.0;
+  c.u0 *= 1.0 + u0_pc / 100.0;
+  c.v0 *= 1.0 + v0_pc / 100.0;
+  return c;
+}
+
 bool Camera::IsValid(std::string* error) const {
   std::ostringstream os;
   if (!(std::isfinite(au) && std::isfinite(av) && std::isfinite(auv) && std::isfinite(u0) && std::isfinite(v0))) {

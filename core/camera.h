@@ -39,6 +39,8 @@ struct Camera {
   // This camera with every intrinsic parameter (a_u, a_v, a_uv, u0, v0) scaled by (1 + percent/100):
   // the paper's "error of x% on the intrinsic parameters".
   Camera WithError(double percent) const;
+  // The same with one percentage per parameter.
+  Camera WithErrors(double au_pc, double av_pc, double auv_pc, double u0_pc, double v0_pc) const;
   bool IsValid(std::string* error) const;
 };
 

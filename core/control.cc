@@ -48,16 +48,21 @@ bool RefinePoseGaussNewton(const Camera& cam, const Points3& X_o, const ImageVec
   return ProjectPoints(cam, *cTo, X_o, &s, &Z);
 }
 
-bool Controller::Compute(double t_s, const ImageVec& s_measured, const PointVec& Z_current, Vector6d* twist) {
+bool Controller::Compute(double t_s, const ImageVec& s_measured, const PointVec& Z_current_in, Vector6d* twist) {
   const ControllerSetup& c = setup_;
   InteractionMat L;
+  const bool depth_error = c.depth_scale != 1.0 || c.depth_bias_m != 0.0;
+  auto disturb = [&](const PointVec& Z) -> PointVec {
+    return depth_error ? PointVec((c.depth_scale * Z.array() + c.depth_bias_m).matrix()) : Z;
+  };
+  const PointVec Z_current = disturb(Z_current_in);
   switch (c.law) {
     case ControlLaw::kTracking: {
       // e = Lhat^+ (s - s*(t)), Tc = -lambda e + Lhat^+ ds*/dt, Lhat = L(s*(t), Z*(t)) (section VI).
       ImageVec s_ref, ds_ref;
       PointVec Z_ref;
       c.reference->Evaluate(t_s, &s_ref, &ds_ref, &Z_ref);
-      StackedInteraction(c.camera, s_ref, Z_ref, &L);
+      StackedInteraction(c.camera, s_ref, disturb(Z_ref), &L);
       ImageVec b = -c.gain * (s_measured - s_ref);
       if (c.feed_forward) b += ds_ref;
       return PseudoInverseSolve(L, b, twist);
@@ -67,11 +72,11 @@ bool Controller::Compute(double t_s, const ImageVec& s_measured, const PointVec&
       if (c.interaction == InteractionAt::kCurrent) {
         StackedInteraction(c.camera, s_measured, Z_current, &L);
       } else if (c.interaction == InteractionAt::kDesired) {
-        StackedInteraction(c.camera, c.desired_image_px, c.desired_depth_m, &L);
+        StackedInteraction(c.camera, c.desired_image_px, disturb(c.desired_depth_m), &L);
       } else {
         InteractionMat L2;
         StackedInteraction(c.camera, s_measured, Z_current, &L);
-        StackedInteraction(c.camera, c.desired_image_px, c.desired_depth_m, &L2);
+        StackedInteraction(c.camera, c.desired_image_px, disturb(c.desired_depth_m), &L2);
         L = 0.5 * (L + L2);
       }
       const ImageVec b = -c.gain * (s_measured - c.desired_image_px);

@@ -38,6 +38,8 @@ struct ControllerSetup {
   PointVec desired_depth_m;    // Z* at the desired pose (Lhat at the desired features)
   Points3 points_target;       // known model (PBVS)
   Pose desired_T_target;       // *T_o (PBVS)
+  double depth_scale = 1.0;    // depth error: every depth in Lhat is depth_scale * Z + depth_bias_m
+  double depth_bias_m = 0.0;
 };
 
 class Controller {

@@ -34,7 +34,7 @@ RunSummary::RunSummary()
     : planned_min_margin_px(kNaN), tracked_min_margin_px(kNaN), planned_min_joint_margin(kNaN),
       tracked_min_joint_margin(kNaN), max_tracking_error_px(kNaN), rms_tracking_error_px(kNaN),
       final_error_px(kNaN), max_line_deviation_px(kNaN), camera_path_length_m(kNaN), camera_rotation_deg(kNaN), straightness(kNaN),
-      plan_time_ms(kNaN), sim_time_ms(kNaN) {}
+      max_twist_error(kNaN), plan_time_ms(kNaN), sim_time_ms(kNaN) {}
 
 std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
   return {{"status", ToString(status)},
@@ -50,6 +50,7 @@ std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
           {"camera_path_length_m", Num(camera_path_length_m)},
           {"camera_rotation_deg", Num(camera_rotation_deg)},
           {"straightness", Num(straightness)},
+          {"max_twist_error", Num(max_twist_error)},
           {"plan_time_ms", Num(plan_time_ms)},
           {"sim_time_ms", Num(sim_time_ms)},
           {"n_poses", std::to_string(n_poses)},
@@ -75,6 +76,7 @@ void ComputeMetrics(const PlanResult& plan, const RunRecord* rec, const Camera& 
   }
   if (rec == nullptr || rec->t_s.empty()) return;
   out->sim_time_ms = rec->sim_time_ms;
+  out->max_twist_error = rec->max_twist_error;
   double margin = std::numeric_limits<double>::infinity();
   for (const auto& s : rec->s_px) margin = std::min(margin, true_camera.MinMarginPx(s));
   out->tracked_min_margin_px = margin;

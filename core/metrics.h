@@ -29,6 +29,7 @@ struct RunSummary {
   double camera_path_length_m;
   double camera_rotation_deg;
   double straightness;
+  double max_twist_error;  // max ||commanded - realised camera twist|| (limits, saturation, hand-eye error)
   double plan_time_ms;
   double sim_time_ms;
   long n_poses = 0;

@@ -67,6 +67,8 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, nullptr, &cs.desired_depth_m);
   cs.points_target = sc.points_target;
   cs.desired_T_target = sc.desired_T_target;
+  cs.depth_scale = sc.disturbances.depth_scale;
+  cs.depth_bias_m = sc.disturbances.depth_bias_m;
   double settle = 0.0, max_time = sc.max_time_s > 0.0 ? sc.max_time_s : 60.0;
   if (cs.law == ControlLaw::kTracking) {
     std::string why;
@@ -89,6 +91,14 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sim.desired_T_target = sc.desired_T_target;
   sim.initial_in_desired = sc.initial_in_desired;
   sim.robot = robot;
+  // Hand-eye error: the arm as it is differs from the model the controller (and the planner) use.
+  RobotModel robot_true;
+  if (robot != nullptr) {
+    robot_true = *robot;
+    robot_true.set_hand_eye(robot->hand_eye() * sc.disturbances.hand_eye_error);
+    sim.robot_true = &robot_true;
+  }
+  sim.disturbances = sc.disturbances;
   sim.base_T_target = sc.base_T_target;
   sim.q_initial = sc.q_initial;
   sim.period_s = sc.period_s;

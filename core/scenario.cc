@@ -397,7 +397,7 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   // An empty document is an empty map: the first message is then the first missing required key.
   const YAML::Node root = document.IsNull() ? YAML::Node(YAML::NodeType::Map) : document;
   if (!rd->CheckKeys(root, "", {"name", "description", "camera", "estimated_camera", "target", "desired", "initial",
-                                "robot", "planner", "control", "noise", "stop"})) {
+                                "robot", "planner", "control", "noise", "stop", "disturbances"})) {
     return false;
   }
   sc->source = source;
@@ -431,11 +431,25 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   sc->camera_estimated = sc->camera_true;
   const YAML::Node est = root["estimated_camera"];
   if (est.IsDefined()) {
-    if (!rd->CheckKeys(est, "estimated_camera", {"error_percent", "intrinsics", "matrix"})) return false;
-    if (est["error_percent"].IsDefined()) {
-      if (est["intrinsics"].IsDefined() || est["matrix"].IsDefined()) {
-        return rd->Fail("estimated_camera", "give error_percent or intrinsics, not both");
+    if (!rd->CheckKeys(est, "estimated_camera", {"error_percent", "errors_percent", "intrinsics", "matrix"})) {
+      return false;
+    }
+    const int forms = est["error_percent"].IsDefined() + est["errors_percent"].IsDefined() +
+                      (est["intrinsics"].IsDefined() || est["matrix"].IsDefined());
+    if (forms > 1) return rd->Fail("estimated_camera", "give one of error_percent, errors_percent or intrinsics");
+    if (est["errors_percent"].IsDefined()) {
+      const YAML::Node e = est["errors_percent"];
+      if (!rd->CheckKeys(e, "estimated_camera.errors_percent", {"au", "av", "auv", "u0", "v0"})) return false;
+      double pc[5] = {0, 0, 0, 0, 0};
+      const char* names[5] = {"au", "av", "auv", "u0", "v0"};
+      for (int i = 0; i < 5; ++i) {
+        if (e[names[i]].IsDefined() &&
+            !rd->Number(e[names[i]], Join("estimated_camera.errors_percent", names[i]), &pc[i])) {
+          return false;
+        }
       }
+      sc->camera_estimated = sc->camera_true.WithErrors(pc[0], pc[1], pc[2], pc[3], pc[4]);
+    } else if (est["error_percent"].IsDefined()) {
       double p = 0.0;
       if (!rd->Number(est["error_percent"], "estimated_camera.error_percent", &p)) return false;
       sc->camera_estimated = sc->camera_true.WithError(p);
@@ -595,7 +609,10 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   }
   const YAML::Node nz = root["noise"];
   if (nz.IsDefined()) {
-    if (!rd->CheckKeys(nz, "noise", {"sigma_px", "seed"})) return false;
+    if (!rd->CheckKeys(nz, "noise", {"sigma_px", "seed", "quantise"})) return false;
+    if (nz["quantise"].IsDefined() && !rd->Bool(nz["quantise"], "noise.quantise", &sc->disturbances.quantise)) {
+      return false;
+    }
     if (nz["sigma_px"].IsDefined() && !rd->Number(nz["sigma_px"], "noise.sigma_px", &sc->noise_sigma_px)) {
       return false;
     }
@@ -609,6 +626,58 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
                                                       {"max_time_s", &sc->max_time_s}};
     for (const auto& f : fields) {
       if (st[f.first].IsDefined() && !rd->Number(st[f.first], Join("stop", f.first), f.second)) return false;
+    }
+  }
+
+  // disturbances (optional; docs/simulation.md)
+  const YAML::Node ds = root["disturbances"];
+  if (ds.IsDefined()) {
+    Disturbances& d = sc->disturbances;
+    if (!rd->CheckKeys(ds, "disturbances",
+                       {"depth_scale", "depth_bias_m", "hand_eye_error", "frame_period_s", "latency_periods",
+                        "velocity_limits", "acceleration_limits", "limit_mode"})) {
+      return false;
+    }
+    const std::pair<const char*, double*> nums[] = {
+        {"depth_scale", &d.depth_scale}, {"depth_bias_m", &d.depth_bias_m}, {"frame_period_s", &d.frame_period_s}};
+    for (const auto& f : nums) {
+      if (ds[f.first].IsDefined() && !rd->Number(ds[f.first], Join("disturbances", f.first), f.second)) return false;
+    }
+    if (ds["latency_periods"].IsDefined()) {
+      long long k = 0;
+      if (!rd->Integer(ds["latency_periods"], "disturbances.latency_periods", 0, 1000, &k)) return false;
+      d.latency_periods = static_cast<int>(k);
+    }
+    if (ds["hand_eye_error"].IsDefined()) {
+      const YAML::Node he = ds["hand_eye_error"];
+      if (!rd->CheckKeys(he, "disturbances.hand_eye_error", WithPoseKeys({}))) return false;
+      if (!rd->ReadPose(he, "disturbances.hand_eye_error", &d.hand_eye_error)) return false;
+    }
+    struct Limits {
+      const char* section;
+      const char* keys[3];
+      double* out[3];
+    };
+    const Limits limits[] = {
+        {"velocity_limits", {"linear_mps", "angular_radps", "joint"}, {&d.max_linear_mps, &d.max_angular_radps, &d.max_joint_velocity}},
+        {"acceleration_limits", {"linear_mps2", "angular_radps2", "joint"},
+         {&d.max_linear_mps2, &d.max_angular_radps2, &d.max_joint_acceleration}}};
+    for (const Limits& l : limits) {
+      const YAML::Node n = ds[l.section];
+      if (!n.IsDefined()) continue;
+      const std::string path = Join("disturbances", l.section);
+      if (!rd->CheckKeys(n, path, {l.keys[0], l.keys[1], l.keys[2]})) return false;
+      for (int i = 0; i < 3; ++i) {
+        if (n[l.keys[i]].IsDefined() && !rd->Number(n[l.keys[i]], Join(path, l.keys[i]), l.out[i])) return false;
+      }
+    }
+    if (ds["limit_mode"].IsDefined()) {
+      std::string mode;
+      if (!rd->String(ds["limit_mode"], "disturbances.limit_mode", &mode)) return false;
+      if (mode != "scale" && mode != "clip") {
+        return rd->Fail("disturbances.limit_mode", "expected scale or clip, got '" + mode + "'");
+      }
+      d.limit_clip = mode == "clip";
     }
   }
 
@@ -681,6 +750,8 @@ bool Scenario::IsValid(std::string* error) const {
     }
   }
 
+  if (!std::isfinite(disturbances.depth_bias_m)) return fail("disturbances.depth_bias_m", "must be finite");
+  if (!PoseIsRigid(disturbances.hand_eye_error)) return fail("disturbances.hand_eye_error", "not a rigid transform");
   if (planner.empty()) return fail("planner.name", "must not be empty");
   if (!(plan_max_time_s > 0.0) || !std::isfinite(plan_max_time_s)) {
     return fail("planner.max_time_s", "must be a finite number > 0, got " + Num(plan_max_time_s));
@@ -698,7 +769,15 @@ bool Scenario::IsValid(std::string* error) const {
                           {"noise.sigma_px", noise_sigma_px, false},
                           {"stop.convergence_px", convergence_px, true},
                           {"stop.extra_time_s", extra_time_s, false},
-                          {"stop.max_time_s", max_time_s, false}};
+                          {"stop.max_time_s", max_time_s, false},
+                          {"disturbances.depth_scale", disturbances.depth_scale, true},
+                          {"disturbances.frame_period_s", disturbances.frame_period_s, false},
+                          {"disturbances.velocity_limits.linear_mps", disturbances.max_linear_mps, false},
+                          {"disturbances.velocity_limits.angular_radps", disturbances.max_angular_radps, false},
+                          {"disturbances.velocity_limits.joint", disturbances.max_joint_velocity, false},
+                          {"disturbances.acceleration_limits.linear_mps2", disturbances.max_linear_mps2, false},
+                          {"disturbances.acceleration_limits.angular_radps2", disturbances.max_angular_radps2, false},
+                          {"disturbances.acceleration_limits.joint", disturbances.max_joint_acceleration, false}};
   for (const Bound& b : bounds) {
     const bool ok = std::isfinite(b.value) && (b.strict ? b.value > 0.0 : b.value >= 0.0);
     if (!ok) return fail(b.key, std::string("must be a finite number ") + (b.strict ? "> 0" : ">= 0") + ", got " +

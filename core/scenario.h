@@ -14,6 +14,22 @@
 
 namespace vsplan {
 
+// Disturbances of the closed loop (docs/simulation.md). Every default means "none" and leaves a run
+// bit-identical to a run without the key.
+struct Disturbances {
+  double depth_scale = 1.0;   // `disturbances.depth_scale`: depths used by the controllers = scale * Z + bias
+  double depth_bias_m = 0.0;  // `disturbances.depth_bias_m`
+  Pose hand_eye_error;        // `disturbances.hand_eye_error`: true eMc = estimated eMc * error
+  double frame_period_s = 0.0;  // `disturbances.frame_period_s`: a new image every this long (0: every period)
+  int latency_periods = 0;      // `disturbances.latency_periods`: the image used at step k is from step k - this
+  bool quantise = false;        // `noise.quantise`: measurements rounded to whole pixels (after the noise)
+  // Velocity and acceleration limits (0: none). Camera limits act on the commanded twist; joint limits on
+  // qdot = J^+ Tc. `limit_mode`: scale (the whole vector, keeping its direction) or clip (each axis).
+  double max_linear_mps = 0.0, max_angular_radps = 0.0, max_joint_velocity = 0.0;  // rad/s or m/s per joint
+  double max_linear_mps2 = 0.0, max_angular_radps2 = 0.0, max_joint_acceleration = 0.0;
+  bool limit_clip = false;      // false: scale (default), true: clip per axis
+};
+
 struct Scenario {
   std::string source;       // file the scenario came from (for messages)
   std::string name;         // `name`, default: the file's stem
@@ -44,6 +60,8 @@ struct Scenario {
 
   double noise_sigma_px = 0.0;  // `noise.sigma_px`: Gaussian pixel noise on every measurement
   std::uint64_t noise_seed = 1; // `noise.seed`
+
+  Disturbances disturbances;
 
   double convergence_px = 0.5;  // `stop.convergence_px`: success when every point is this close to s*
   double extra_time_s = 20.0;   // `stop.extra_time_s`: time allowed after the reference ends

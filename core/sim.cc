@@ -1,37 +1,84 @@
 #include "core/sim.h"
 
 #include <chrono>
+#include <cmath>
 #include <random>
 
 #include "core/interaction.h"
 
 namespace vsplan {
 
+namespace {
+
+// Limits a 6-vector of two 3-D halves (linear, angular) to the norms / per-axis bounds a and b (0: no limit):
+// scale keeps the direction of the whole vector, clip bounds each axis.
+Vector6d LimitTwist(const Vector6d& x, double a, double b, bool clip) {
+  if (a <= 0.0 && b <= 0.0) return x;
+  Vector6d y = x;
+  if (clip) {
+    for (int i = 0; i < 3; ++i) {
+      if (a > 0.0) y(i) = std::max(-a, std::min(a, y(i)));
+      if (b > 0.0) y(3 + i) = std::max(-b, std::min(b, y(3 + i)));
+    }
+    return y;
+  }
+  double f = 1.0;
+  const double nv = x.head<3>().norm(), nw = x.tail<3>().norm();
+  if (a > 0.0 && nv > a) f = std::min(f, a / nv);
+  if (b > 0.0 && nw > b) f = std::min(f, b / nw);
+  return f * x;
+}
+
+// The same for joint vectors with one bound for every joint.
+Joints LimitJoints(const Joints& x, double a, bool clip) {
+  if (a <= 0.0) return x;
+  if (clip) return x.cwiseMax(-a).cwiseMin(a);
+  const double m = x.cwiseAbs().maxCoeff();
+  return m > a ? Joints(x * (a / m)) : x;
+}
+
+struct Capture {
+  int step = 0;
+  ImageVec s;  // measured image
+  PointVec Z;  // true depths at the capture
+};
+
+}  // namespace
+
 RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   const auto start = std::chrono::steady_clock::now();
+  const Disturbances& d = sim.disturbances;
   RunRecord rec;
   std::mt19937_64 rng(sim.noise_seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   const ImageVec goal = controller->GoalImage();
+  const RobotModel* robot_true = sim.robot_true != nullptr ? sim.robot_true : sim.robot;
+  const int frame_every = d.frame_period_s > 0.0 ? std::max(1, int(std::lround(d.frame_period_s / sim.period_s))) : 1;
 
   Joints q = sim.q_initial;
+  Joints qdot_prev = Joints::Zero();
   Pose cam_in_desired = sim.initial_in_desired;  // free-flying camera state
   const int n_steps = static_cast<int>(std::ceil(sim.max_time_s / sim.period_s));
-  ImageVec s, s_meas;
+  ImageVec s;
   PointVec Z;
-  Vector6d Tc = Vector6d::Zero();
+  Vector6d Tc = Vector6d::Zero(), applied_prev = Vector6d::Zero();
+  std::vector<Capture> captures;  // in capture order; the controller sees the newest at step <= k - latency
   auto finish = [&](Status st, std::string msg) {
     rec.status = st;
     rec.message = std::move(msg);
     rec.sim_time_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return rec;
   };
+  auto stop_sample = [&]() {
+    rec.twist.push_back(Vector6d::Zero());
+    rec.twist_realised.push_back(Vector6d::Zero());
+  };
 
   for (int k = 0;; ++k) {
     const double t = k * sim.period_s;
     Pose cTo;
     if (sim.robot != nullptr) {
-      const Pose bTc = sim.robot->CameraPose(q);
+      const Pose bTc = robot_true->CameraPose(q);
       cTo = bTc.Inverse() * sim.base_T_target;
       cam_in_desired = sim.desired_T_target * cTo.Inverse();
     } else {
@@ -44,36 +91,68 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
     rec.camera_in_desired.push_back(cam_in_desired);
     if (sim.robot != nullptr) rec.q.push_back(q);
     if (!in_front) {
-      rec.twist.push_back(Vector6d::Zero());
+      stop_sample();
       return finish(Status::kFeatureLost, "a point went behind the camera at t = " + std::to_string(t) + " s");
     }
     if (sim.camera_true.MinMarginPx(s) < 0.0) {
-      rec.twist.push_back(Vector6d::Zero());
+      stop_sample();
       return finish(Status::kFeatureLost, "a point left the image at t = " + std::to_string(t) + " s");
     }
     double err = 0.0;
     for (int j = 0; j < s.size() / 2; ++j) err = std::max(err, (s.segment<2>(2 * j) - goal.segment<2>(2 * j)).norm());
     if (t >= sim.settle_after_s && err < sim.convergence_px) {
-      rec.twist.push_back(Vector6d::Zero());
+      stop_sample();
       return finish(Status::kSuccess, "");
     }
     if (k >= n_steps) {
-      rec.twist.push_back(Vector6d::Zero());
+      stop_sample();
       return finish(Status::kNotConverged, "time limit " + std::to_string(sim.max_time_s) + " s reached, error " +
                                                std::to_string(err) + " px");
     }
-    s_meas = s;
-    if (sim.noise_sigma_px > 0.0) {
-      for (int i = 0; i < s_meas.size(); ++i) s_meas(i) += sim.noise_sigma_px * noise(rng);
+    // The camera takes an image every frame_every periods; noise, then quantisation.
+    if (k % frame_every == 0) {
+      Capture c{k, s, Z};
+      if (sim.noise_sigma_px > 0.0) {
+        for (int i = 0; i < c.s.size(); ++i) c.s(i) += sim.noise_sigma_px * noise(rng);
+      }
+      if (d.quantise) c.s = c.s.array().round().matrix();
+      captures.push_back(c);
     }
-    if (!controller->Compute(t, s_meas, Z, &Tc) || !Tc.allFinite()) {
-      rec.twist.push_back(Vector6d::Zero());
+    // The newest image that has arrived (taken at a step <= k - latency); none yet: the camera stays still.
+    const Capture* seen = nullptr;
+    for (auto it = captures.rbegin(); it != captures.rend(); ++it) {
+      if (it->step <= k - d.latency_periods) {
+        seen = &*it;
+        break;
+      }
+    }
+    if (seen == nullptr) {
+      Tc.setZero();
+    } else if (!controller->Compute(t, seen->s, seen->Z, &Tc) || !Tc.allFinite()) {
+      stop_sample();
       return finish(Status::kPlanningFailed, "the control law is undefined at t = " + std::to_string(t) + " s");
     }
+    if (seen != nullptr) captures.erase(captures.begin(), captures.begin() + (seen - captures.data()));
     rec.twist.push_back(Tc);
+    // Camera velocity and acceleration limits on the commanded twist.
+    Vector6d applied = LimitTwist(Tc, d.max_linear_mps, d.max_angular_radps, d.limit_clip);
+    if (d.max_linear_mps2 > 0.0 || d.max_angular_radps2 > 0.0) {
+      applied = applied_prev + LimitTwist(applied - applied_prev, d.max_linear_mps2 * sim.period_s,
+                                          d.max_angular_radps2 * sim.period_s, d.limit_clip);
+    }
+    applied_prev = applied;
     if (sim.robot != nullptr) {
-      // qdot = J^+ Tc, held over the period (a velocity-controlled arm); the limits are hard stops.
-      const Joints qdot = PseudoInverse6(sim.robot->CameraJacobian(q)) * Tc;
+      // qdot = J^+ Tc with the controller's arm model, held over the period (a velocity-controlled arm);
+      // joint velocity and acceleration limits; the joint limits are hard stops.
+      Joints qdot = PseudoInverse6(sim.robot->CameraJacobian(q)) * applied;
+      qdot = LimitJoints(qdot, d.max_joint_velocity, d.limit_clip);
+      if (d.max_joint_acceleration > 0.0) {
+        qdot = qdot_prev + LimitJoints(qdot - qdot_prev, d.max_joint_acceleration * sim.period_s, d.limit_clip);
+      }
+      qdot_prev = qdot;
+      const Vector6d realised = robot_true->CameraJacobian(q) * qdot;
+      rec.twist_realised.push_back(realised);
+      rec.max_twist_error = std::max(rec.max_twist_error, (realised - Tc).norm());
       Joints qn = q + sim.period_s * qdot;
       const Joints lo = sim.robot->q_min(), hi = sim.robot->q_max();
       bool hit = false;
@@ -87,20 +166,23 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
       }
       q = qn;
       if (hit) {
-        const Pose bTc = sim.robot->CameraPose(q);
+        const Pose bTc = robot_true->CameraPose(q);
+        const Pose cTo_hit = bTc.Inverse() * sim.base_T_target;
         rec.t_s.push_back(t + sim.period_s);
-        ProjectPoints(sim.camera_true, bTc.Inverse() * sim.base_T_target, sim.points_target, &s, &Z);
+        ProjectPoints(sim.camera_true, cTo_hit, sim.points_target, &s, &Z);
         rec.s_px.push_back(s);
         rec.s_ref_px.push_back(controller->ReferenceAt(t + sim.period_s));
-        rec.camera_in_desired.push_back(sim.desired_T_target * (bTc.Inverse() * sim.base_T_target).Inverse());
+        rec.camera_in_desired.push_back(sim.desired_T_target * cTo_hit.Inverse());
         rec.q.push_back(q);
-        rec.twist.push_back(Vector6d::Zero());
+        stop_sample();
         return finish(Status::kJointLimit, "joint " + std::to_string(joint + 1) + " reached its limit at t = " +
                                                std::to_string(t + sim.period_s) + " s");
       }
     } else {
       // Exact integration of the constant twist over the period.
-      cam_in_desired = cam_in_desired * ExpTwist(Tc, sim.period_s);
+      rec.twist_realised.push_back(applied);
+      rec.max_twist_error = std::max(rec.max_twist_error, (applied - Tc).norm());
+      cam_in_desired = cam_in_desired * ExpTwist(applied, sim.period_s);
     }
   }
 }

@@ -8,6 +8,7 @@
 
 #include "core/control.h"
 #include "core/robot.h"
+#include "core/scenario.h"
 #include "core/status.h"
 
 namespace vsplan {
@@ -17,7 +18,8 @@ struct SimSetup {
   Points3 points_target;
   Pose desired_T_target;         // *T_o (true): defines F*, in which camera poses are reported
   Pose initial_in_desired;       // initial camera pose in F* (free-flying camera)
-  const RobotModel* robot = nullptr;  // with an arm: the camera pose comes from the joints
+  const RobotModel* robot = nullptr;       // with an arm: the model the controller uses (J^+ of the twist)
+  const RobotModel* robot_true = nullptr;  // the arm as it is (hand-eye error); null: the same as robot
   Pose base_T_target;            // the target in the robot base frame
   Joints q_initial = Joints::Zero();
   double period_s = 0.04;
@@ -26,6 +28,7 @@ struct SimSetup {
   double convergence_px = 0.5;   // success: every point within this of the controller's goal image...
   double settle_after_s = 0.0;   // ...at a time t >= settle_after_s (the end of the reference)
   double max_time_s = 60.0;      // not_converged after this
+  Disturbances disturbances;     // depth errors are applied by the controller, the rest here
 };
 
 struct RunRecord {
@@ -36,6 +39,8 @@ struct RunRecord {
   std::vector<ImageVec> s_ref_px;   // reference s*(t) (constant s* for the classical laws)
   std::vector<Pose> camera_in_desired;
   std::vector<Vector6d> twist;      // commanded camera twist (v m/s, w rad/s), camera frame
+  std::vector<Vector6d> twist_realised;  // the twist the camera really had over the period (limits, arm)
+  double max_twist_error = 0.0;     // max over time of ||commanded - realised|| (m/s and rad/s mixed)
   std::vector<Joints> q;            // joints (empty for a free-flying camera)
   double sim_time_ms = 0.0;
 };

@@ -21,6 +21,10 @@ vsplan_test(sim_test)
 vsplan_test(alloc_test)
 vsplan_test(cli_test)
 add_dependencies(cli_test vsplan)
+vsplan_test(estimators_test)
+target_link_libraries(estimators_test PRIVATE vsplan_estimators)
+vsplan_test(nlopt_test)
+vsplan_test(ompl_test)
 
 # ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----
 # One object library per dependency, so each library's (SYSTEM) include dirs reach only its own file.

@@ -294,7 +294,7 @@ TEST(ScenarioTest, OtherBounds) {
   ExpectError(Replace(kFull, "kind: points", "kind: cube"), {"target.kind", "cube"});
   ExpectError(Replace(kFull, "frame: camera_in_desired", "frame: world"), {"initial.frame", "world"});
   ExpectError(Replace(kFull, "error_percent: 10", "error_percent: 10\n  intrinsics: {au: 1}"),
-              {"estimated_camera", "not both"});
+              {"estimated_camera", "give one of"});
   ExpectError(Replace(kFull, "options: {gamma: 2,", "options: {gamma: [2],"), {"planner.options.gamma"});
 }
 

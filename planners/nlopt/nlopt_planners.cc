@@ -1,7 +1,433 @@
 #include "planners/nlopt/nlopt_planners.h"
 
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <new>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlopt.hpp>
+
+#include "planners/nlopt/trajectory_model.h"
+
 namespace vsplan {
 
-void RegisterNlopt(Registry*) {}
+using nlopt_traj::ModelSettings;
+using nlopt_traj::PathCost;
+using nlopt_traj::TrajectoryModel;
+using nlopt_traj::Violation;
+
+bool NloptPlannerOptions::IsValid(std::string* error) const {
+  std::ostringstream os;
+  PathCost c;
+  if (max_eval < 1) os << "max_eval must be >= 1, got " << max_eval;
+  else if (!(time_s > 0.0 && std::isfinite(time_s))) os << "time_s must be a finite number > 0, got " << time_s;
+  else if (!(xtol_rel >= 0.0 && xtol_rel < 1.0)) os << "xtol_rel must be in [0, 1), got " << xtol_rel;
+  else if (n_ctrl < 2 || n_ctrl > 40) os << "n_ctrl must be in [2, 40], got " << n_ctrl;
+  else if (n_samples < 2 || n_samples > 2000) os << "n_samples must be in [2, 2000], got " << n_samples;
+  else if (!nlopt_traj::FromString(cost, &c)) os << "option 'cost': expected length or energy, got '" << cost << "'";
+  else if (!(alpha_px >= 0.0 && std::isfinite(alpha_px))) os << "alpha_px must be >= 0, got " << alpha_px;
+  else if (!(joint_margin >= 0.0 && joint_margin < 0.5)) os << "joint_margin must be in [0, 0.5), got " << joint_margin;
+  else if (n_poses < 2) os << "n_poses must be >= 2, got " << n_poses;
+  else if (!(min_jacobian_ratio >= 0.0 && min_jacobian_ratio < 1.0)) os << "min_jacobian_ratio must be in [0, 1), got " << min_jacobian_ratio;
+  else return true;
+  if (error) *error = os.str();
+  return false;
+}
+
+std::vector<std::string> NloptPlannerOptions::Keys() {
+  return {"max_eval", "time_s",       "xtol_rel", "n_ctrl",  "n_samples",
+          "cost",     "alpha_px",     "joint_margin", "n_poses", "min_jacobian_ratio"};
+}
+
+bool NloptPlannerOptions::FromOptions(const Options& o, NloptPlannerOptions* out, std::string* error) {
+  NloptPlannerOptions p;
+  o.GetString("cost", p.cost, &p.cost);
+  const bool ok = o.GetInt("max_eval", p.max_eval, &p.max_eval, error) &&
+                  o.GetDouble("time_s", p.time_s, &p.time_s, error) &&
+                  o.GetDouble("xtol_rel", p.xtol_rel, &p.xtol_rel, error) &&
+                  o.GetInt("n_ctrl", p.n_ctrl, &p.n_ctrl, error) &&
+                  o.GetInt("n_samples", p.n_samples, &p.n_samples, error) &&
+                  o.GetDouble("alpha_px", p.alpha_px, &p.alpha_px, error) &&
+                  o.GetDouble("joint_margin", p.joint_margin, &p.joint_margin, error) &&
+                  o.GetInt("n_poses", p.n_poses, &p.n_poses, error) &&
+                  o.GetDouble("min_jacobian_ratio", p.min_jacobian_ratio, &p.min_jacobian_ratio, error);
+  if (!ok || !p.IsValid(error)) return false;
+  *out = p;
+  return true;
+}
+
+namespace {
+
+const char* AlgorithmName(NloptAlgorithm a) {
+  switch (a) {
+    case NloptAlgorithm::kSlsqp: return "nlopt_slsqp";
+    case NloptAlgorithm::kCobyla: return "nlopt_cobyla";
+    case NloptAlgorithm::kAuglag: return "nlopt_auglag";
+  }
+  return "nlopt";
+}
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// Callback state shared by the objective and the constraints: NLopt asks for both at the same x, so the model
+// is evaluated once per x (and its finite-difference Jacobian once per x when a gradient is wanted).
+struct Search {
+  const TrajectoryModel* model = nullptr;
+  const Termination* termination = nullptr;
+  double pad = 0.0;
+  double feasible_tol = 1e-6;  // constraint units
+  int n = 0, mc = 0;
+
+  bool cached = false, cached_grad = false;
+  std::vector<double> x, g, grad_cost, jac;  // jac row-major mc x n
+  double cost = 0.0;
+
+  long n_evals = 0;        // objective calls by NLopt
+  long n_model = 0;        // model evaluations, finite differences included
+  bool stopped_by_termination = false;
+
+  bool have_feasible = false;
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::vector<double> best_x;
+  double least_violation = std::numeric_limits<double>::infinity();
+  std::vector<double> least_x;
+
+  void Init(const TrajectoryModel* m, const Termination* t) {
+    model = m;
+    termination = t;
+    n = m->n_vars();
+    mc = m->n_constraints();
+    x.assign(n, 0.0);
+    g.assign(mc, 0.0);
+    grad_cost.assign(n, 0.0);
+    jac.assign(static_cast<size_t>(mc) * n, 0.0);
+  }
+
+  void Ensure(const double* xin, bool need_grad) {
+    if (!cached || std::memcmp(xin, x.data(), sizeof(double) * n) != 0) {
+      std::copy(xin, xin + n, x.begin());
+      model->Evaluate(x.data(), pad, &cost, g.data());
+      ++n_model;
+      cached = true;
+      cached_grad = false;
+      double viol = 0.0;
+      bool finite = std::isfinite(cost);
+      for (double gi : g) {
+        finite = finite && std::isfinite(gi);
+        viol = std::max(viol, gi);
+      }
+      if (!finite) viol = std::numeric_limits<double>::infinity();
+      if (finite && viol <= feasible_tol && cost < best_cost) {
+        have_feasible = true;
+        best_cost = cost;
+        best_x = x;
+      }
+      if (viol < least_violation) {
+        least_violation = viol;
+        least_x = x;
+      }
+    }
+    if (need_grad && !cached_grad) {
+      // Central differences, h_i = cbrt(eps) max(1, |x_i|), over the representable step (x + h) - (x - h).
+      const double h0 = std::cbrt(DBL_EPSILON);
+      std::vector<double> xp = x, gp(mc), gm(mc);
+      for (int i = 0; i < n; ++i) {
+        const double h = h0 * std::max(1.0, std::abs(x[i]));
+        const double a = x[i] + h, b = x[i] - h, d = a - b;
+        double cp = 0.0, cm = 0.0;
+        xp[i] = a;
+        model->Evaluate(xp.data(), pad, &cp, gp.data());
+        xp[i] = b;
+        model->Evaluate(xp.data(), pad, &cm, gm.data());
+        xp[i] = x[i];
+        n_model += 2;
+        grad_cost[i] = (cp - cm) / d;
+        for (int c = 0; c < mc; ++c) jac[static_cast<size_t>(c) * n + i] = (gp[c] - gm[c]) / d;
+      }
+      cached_grad = true;
+    }
+  }
+};
+
+double Objective(unsigned n, const double* x, double* grad, void* data) {
+  auto* S = static_cast<Search*>(data);
+  ++S->n_evals;
+  if (S->termination->TimeUp()) {
+    S->stopped_by_termination = true;
+    throw nlopt::forced_stop();
+  }
+  S->Ensure(x, grad != nullptr);
+  if (grad != nullptr) std::copy(S->grad_cost.begin(), S->grad_cost.end(), grad);
+  (void)n;
+  return S->cost;
+}
+
+void Constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  auto* S = static_cast<Search*>(data);
+  S->Ensure(x, grad != nullptr);
+  std::copy(S->g.begin(), S->g.end(), result);
+  if (grad != nullptr) std::copy(S->jac.begin(), S->jac.end(), grad);
+  (void)m;
+  (void)n;
+}
+
+bool ValidateProblem(const PlanningProblem& p, std::string* why) {
+  std::string e;
+  if (!p.camera.IsValid(&e)) {
+    *why = "camera: " + e;
+    return false;
+  }
+  if (!p.target_known) {
+    *why = "this planner build handles a known target only";
+    return false;
+  }
+  if (p.n_points() < 4 || p.n_points() > kMaxPoints) {
+    *why = "needs 4 to " + std::to_string(kMaxPoints) + " target points, got " + std::to_string(p.n_points());
+    return false;
+  }
+  if (!p.points_target.allFinite() || !p.desired_T_target.Matrix().allFinite() ||
+      !p.initial_in_desired.Matrix().allFinite() || !p.q_initial.allFinite()) {
+    *why = "non-finite input";
+    return false;
+  }
+  return true;
+}
+
+// Image margin (px) of the target seen from the camera at Y; -inf when a point is at Z <= 1e-3 m.
+double EndMargin(const PlanningProblem& p, const Vector6d& Y) {
+  ImageVec s;
+  PointVec Z;
+  if (!ProjectPoints(p.camera, YToPose(Y).Inverse() * p.desired_T_target, p.points_target, &s, &Z, 1e-3)) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  return p.camera.MinMarginPx(s);
+}
+
+class NloptPlanner final : public Planner {
+ public:
+  NloptPlanner(NloptAlgorithm algorithm, NloptPlannerOptions options) : algorithm_(algorithm), options_(options) {}
+  std::string name() const override { return AlgorithmName(algorithm_); }
+  PlanResult Solve(const PlanningProblem& problem, const Termination& termination) override;
+
+ private:
+  NloptAlgorithm algorithm_;
+  NloptPlannerOptions options_;
+};
+
+PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
+  Termination term = termination_in;
+  term.Start();
+  PlanResult r;
+  r.control = ControlLaw::kTracking;
+  const NloptPlannerOptions& opt = options_;
+  auto finish = [&](Status s, std::string msg) {
+    r.status = s;
+    r.message = name() + ": " + msg;
+    r.final_distance = r.poses_Y.empty() ? 0.0 : r.poses_Y.back().norm();
+    r.plan_time_ms = 1e3 * term.ElapsedS();
+    return r;
+  };
+  std::string why;
+  if (!ValidateProblem(problem, &why)) return finish(Status::kInvalidInput, why);
+  const Camera& cam = problem.camera;
+  if (!(opt.alpha_px < 0.5 * std::min(cam.width_px, cam.height_px))) {
+    return finish(Status::kInvalidInput, "alpha_px = " + Num(opt.alpha_px) + " leaves no admissible image region");
+  }
+  const Vector6d Yi = PoseToY(problem.initial_in_desired);
+
+  // Ends of the path: fixed images, the fixed initial joints.
+  std::string notes;
+  const double m_i = EndMargin(problem, Yi), m_d = EndMargin(problem, Vector6d::Zero());
+  if (!(m_i > 0.0)) return finish(Status::kInvalidInput, "a target point is outside the initial image or behind the camera");
+  ModelSettings ms;
+  ms.n_ctrl = opt.n_ctrl;
+  ms.n_samples = opt.n_samples;
+  PathCost cost_kind = PathCost::kLength;
+  nlopt_traj::FromString(opt.cost, &cost_kind);
+  ms.cost = cost_kind;
+  ms.alpha_px = opt.alpha_px;
+  ms.joint_margin = opt.joint_margin;
+  ms.min_jacobian_ratio = opt.min_jacobian_ratio;
+  const bool desired_outside = !(m_d > 0.0);
+  if (!desired_outside && std::min(m_i, m_d) < opt.alpha_px) {
+    ms.alpha_px = 0.5 * std::min(m_i, m_d);
+    notes += "; alpha lowered to " + Num(ms.alpha_px) + " px (an end image is " + Num(std::min(m_i, m_d)) +
+             " px from the border)";
+  }
+  bool start_singular = false;
+  if (problem.robot != nullptr) {
+    const double jm0 = problem.robot->MinJointMargin(problem.q_initial);
+    if (!(jm0 > 0.0)) return finish(Status::kInvalidInput, "q_initial is at or beyond a joint limit");
+    if (jm0 < opt.joint_margin) {
+      ms.joint_margin = 0.5 * jm0;
+      notes += "; joint margin lowered to " + Num(ms.joint_margin) + " (q_initial is " + Num(jm0) + " from a limit)";
+    }
+    double ratio = 0.0;
+    Joints dq;
+    nlopt_traj::JointStep(*problem.robot, problem.q_initial, Yi, Vector6d::Zero(), &ratio, &dq);
+    start_singular = ratio < opt.min_jacobian_ratio;
+  }
+  const TrajectoryModel model(problem, ms);
+  const int n = model.n_vars();
+  std::vector<double> x(n, 0.0);  // the straight path
+
+  if (Yi.norm() == 0.0) {
+    model.Output(x.data(), 1, &r);
+    r.poses_Y.resize(1);
+    r.image_px.resize(1);
+    r.depths.resize(1);
+    if (!r.joints.empty()) r.joints.resize(1);
+    return finish(Status::kSuccess, "initial pose is the desired pose");
+  }
+  if (desired_outside || start_singular) {
+    const Violation v = model.Output(x.data(), opt.n_poses, &r);
+    return finish(Status::kPlanningFailed,
+                  std::string(desired_outside ? "a target point is outside the desired image or behind the camera"
+                                              : "the arm is near-singular at q_initial") +
+                      ": no admissible path exists; the straight path is returned unoptimised; " + v.ToString());
+  }
+
+  Search S;
+  S.Init(&model, &term);
+  const double bound = Yi.norm() + 1.0;
+  const std::vector<double> lb(n, -bound), ub(n, bound);
+  const std::vector<double> tol(model.n_constraints(), S.feasible_tol);
+
+  Violation v;
+  std::string result_text = "not run";
+  nlopt::result last = nlopt::FAILURE;
+  int rounds = 0;
+  constexpr int kMaxRounds = 3;
+  std::vector<double> chosen = x;
+  for (; rounds < kMaxRounds;) {
+    ++rounds;
+    const long evals_left = std::min<long>(opt.max_eval, term.max_iterations) - S.n_evals;
+    const double time_left = std::min(opt.time_s, term.max_time_s) - term.ElapsedS();
+    if (evals_left <= 0 || time_left <= 0.0) {
+      --rounds;
+      break;
+    }
+    // Restart the bookkeeping of the best point for this pad (the constraints changed).
+    S.cached = false;
+    S.have_feasible = false;
+    S.best_cost = std::numeric_limits<double>::infinity();
+    S.least_violation = std::numeric_limits<double>::infinity();
+    S.best_x.clear();
+    S.least_x.clear();
+    std::vector<double> xr = x;
+    try {
+      nlopt::algorithm a = nlopt::LD_SLSQP;
+      if (algorithm_ == NloptAlgorithm::kCobyla) a = nlopt::LN_COBYLA;
+      if (algorithm_ == NloptAlgorithm::kAuglag) a = nlopt::AUGLAG;
+      nlopt::opt o(a, n);
+      o.set_lower_bounds(lb);
+      o.set_upper_bounds(ub);
+      o.set_min_objective(Objective, &S);
+      o.add_inequality_mconstraint(Constraints, &S, tol);
+      o.set_xtol_rel(opt.xtol_rel);
+      o.set_maxeval(static_cast<int>(std::min<long>(evals_left, std::numeric_limits<int>::max())));
+      o.set_maxtime(time_left);
+      if (algorithm_ == NloptAlgorithm::kCobyla) {
+        o.set_initial_step(std::vector<double>(n, 0.1 * std::max(0.1, Yi.norm())));
+      }
+      if (algorithm_ == NloptAlgorithm::kAuglag) {
+        nlopt::opt local(nlopt::LD_LBFGS, n);
+        local.set_xtol_rel(opt.xtol_rel);
+        local.set_ftol_rel(1e-10);
+        o.set_local_optimizer(local);
+      }
+      double f = 0.0;
+      last = o.optimize(xr, f);
+      result_text = nlopt_result_to_string(static_cast<nlopt_result>(last));
+    } catch (const nlopt::roundoff_limited&) {
+      last = nlopt::ROUNDOFF_LIMITED;
+      result_text = "ROUNDOFF_LIMITED";
+    } catch (const nlopt::forced_stop&) {
+      last = nlopt::FORCED_STOP;
+      result_text = S.stopped_by_termination ? "FORCED_STOP (termination)" : "FORCED_STOP";
+    } catch (const std::invalid_argument& e) {
+      last = nlopt::INVALID_ARGS;
+      result_text = std::string("INVALID_ARGS (") + e.what() + ")";
+    } catch (const std::bad_alloc&) {
+      last = nlopt::OUT_OF_MEMORY;
+      result_text = "OUT_OF_MEMORY";
+    } catch (const std::runtime_error& e) {
+      last = nlopt::FAILURE;
+      result_text = std::string("FAILURE (") + e.what() + ")";
+    } catch (const std::exception& e) {
+      last = nlopt::FAILURE;
+      result_text = std::string("FAILURE (") + e.what() + ")";
+    }
+    const bool sample_feasible = S.have_feasible;
+    if (sample_feasible) {
+      chosen = S.best_x;
+    } else if (!S.least_x.empty()) {
+      chosen = S.least_x;
+    } else {
+      chosen = x;
+    }
+    v = model.Output(chosen.data(), opt.n_poses, &r);
+    if (v.Ok() || !sample_feasible || S.stopped_by_termination) break;
+    // Feasible at the samples, not between them: tighten the samples and restart from this point.
+    S.pad += 1.5 * v.MaxScaled() + 0.05;
+    x = chosen;
+  }
+
+  r.iterations = S.n_evals;
+  double straight_cost = 0.0;
+  const std::vector<double> zero(n, 0.0);
+  model.Evaluate(zero.data(), 0.0, &straight_cost, nullptr);
+  double final_cost = 0.0;
+  model.Evaluate(chosen.data(), 0.0, &final_cost, nullptr);
+  std::ostringstream msg;
+  msg << result_text << " after " << S.n_evals << " evaluations (" << S.n_model << " with finite differences), "
+      << rounds << (rounds == 1 ? " round" : " rounds") << ", pad " << Num(S.pad) << "; " << opt.cost << " "
+      << Num(final_cost) << " (straight " << Num(straight_cost) << "); " << v.ToString() << notes;
+  if (v.Ok()) return finish(Status::kSuccess, msg.str());
+  const bool out_of_budget = last == nlopt::MAXEVAL_REACHED || last == nlopt::MAXTIME_REACHED;
+  if (S.stopped_by_termination || term.ElapsedS() > term.max_time_s) {
+    return finish(Status::kTimeout, msg.str() + "; the path breaks a constraint");
+  }
+  if (out_of_budget) return finish(Status::kNotConverged, msg.str() + "; the path breaks a constraint");
+  return finish(Status::kPlanningFailed, msg.str() + "; the path breaks a constraint");
+}
+
+}  // namespace
+
+void RegisterNlopt(Registry* registry) {
+  struct Entry {
+    NloptAlgorithm a;
+    const char* description;
+  };
+  const Entry entries[] = {
+      {NloptAlgorithm::kSlsqp,
+       "NLopt SLSQP trajectory optimisation: B-spline correction to the straight Y path, sampled image/joint "
+       "constraints, finite-difference gradients"},
+      {NloptAlgorithm::kCobyla,
+       "NLopt COBYLA trajectory optimisation (derivative-free), same path model and constraints as nlopt_slsqp"},
+      {NloptAlgorithm::kAuglag,
+       "NLopt augmented Lagrangian (AUGLAG + LBFGS) trajectory optimisation, same model as nlopt_slsqp"},
+  };
+  for (const Entry& e : entries) {
+    const NloptAlgorithm a = e.a;
+    registry->Add(PlannerSpec{AlgorithmName(a), e.description, NloptPlannerOptions::Keys(),
+                              [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
+                                NloptPlannerOptions p;
+                                if (!NloptPlannerOptions::FromOptions(o, &p, error)) return nullptr;
+                                return std::make_unique<NloptPlanner>(a, p);
+                              }});
+  }
+}
 
 }  // namespace vsplan

@@ -1,10 +1,66 @@
-// NLopt trajectory optimisation behind the common interface (issue 4): nlopt_slsqp, nlopt_cobyla, ...
+// NLopt trajectory optimisation behind the common interface (issue 4): nlopt_slsqp, nlopt_cobyla, nlopt_auglag.
 // NLopt headers stay inside planners/nlopt/*.cc.
+//
+// Decision variables. The camera path in Y = [t ; theta-u] (camera in F*, docs/conventions.md) is the straight
+// path plus a correction that vanishes at both ends:
+//     Y(s) = (1 - s) Y_i + c(s),   s in [0, 1],   c(s) = sum_{j=1..K} P_j N_j(s),
+// N_0 .. N_{K+1} the clamped uniform cubic B-spline basis (planners/nlopt/trajectory_model.h), P_0 = P_{K+1} = 0,
+// so Y(0) = Y_i and Y(1) = 0 exactly (the basis is exactly 0/1 at the ends), and Y is C2. K = n_ctrl control
+// points per component of Y: 6 K variables, in m (translation) and rad (theta-u), all 0 at the start (the
+// straight path), each bounded by |P| <= ||Y_i|| + 1.
+//
+// Cost (`cost`): `length` = integral of ||dY/ds|| ds (mixed m/rad norm), `energy` = integral of ||dY/ds||^2 ds,
+// Simpson on the fine sampling (r m steps, r = ceil(240 / m) made even). Length is flat along reparametrisations
+// of the same curve; energy is a strictly convex quadratic (||Y_i||^2 + integral ||c'||^2).
+//
+// Constraints (vector-valued, add_inequality_mconstraint), per sample s_j = j/m, j = 1..m, each the maximum over
+// the fine poses of (s_{j-1}, s_j]: every point at least alpha px inside the image (one smooth constraint per
+// image coordinate, ~px), in front (Z > 1e-3 m, mm), and with an arm every joint within its limits minus
+// joint_margin (one per joint, ~percent of range) along the joint path integrated by (10) on the fine sampling
+// from q_initial, and |det J| / prod ||J_i|| >= min_jacobian_ratio (the potential field's singularity test).
+// If an end of the path is closer to a limit than alpha_px (joint_margin), the margin is lowered to half the
+// end's margin and the message says so; a point outside the initial image (or q_initial beyond a limit) is
+// invalid_input, a point outside the desired image is planning_failed without optimisation.
+//
+// Gradients (nlopt_slsqp, nlopt_auglag): central finite differences of cost and constraints together, step
+// h_i = cbrt(DBL_EPSILON) max(1, |x_i|) ~ 6.1e-6 (x in m / rad), divided by the representable (x+h) - (x-h).
+// nlopt_cobyla uses no gradient.
+//
+// Output. The best sample-feasible point found (lowest cost; else the least violating one) is sampled at
+// n_poses + 1 poses equally spaced in s, the joints integrated by (10) on those poses, and every constraint is
+// re-checked at every pose. If the dense check fails while the samples pass, the sampled constraints are
+// tightened by a pad (1.5 x the violation + 0.05, in constraint units) and the search restarts from that point
+// (at most 3 rounds in all, within max_eval and time_s). A path that breaks a constraint is never a success:
+// planning_failed, not_converged (NLopt stopped on max_eval / time_s) or timeout (the Termination fired).
+// `iterations` = objective evaluations requested by NLopt (finite-difference evaluations not counted; the
+// message gives both). Deterministic: no randomness; only a binding time limit can change the result.
 #pragma once
+
+#include <string>
+#include <vector>
 
 #include "core/planner.h"
 
 namespace vsplan {
+
+enum class NloptAlgorithm { kSlsqp, kCobyla, kAuglag };
+
+struct NloptPlannerOptions {
+  int max_eval = 3000;          // NLopt objective evaluations, over all rounds (also bounded by the Termination)
+  double time_s = 2.0;          // wall time, s (also bounded by the Termination)
+  double xtol_rel = 1e-6;       // NLopt relative tolerance on the variables
+  int n_ctrl = 4;               // K, free B-spline control points per component of Y (6 K variables)
+  int n_samples = 60;           // m, constraint samples along the path
+  std::string cost = "length";  // "length" or "energy"
+  double alpha_px = 20.0;       // image margin, px
+  double joint_margin = 0.02;   // joint margin, fraction of each joint's range
+  int n_poses = 500;            // output poses - 1
+  double min_jacobian_ratio = 5e-3;  // singularity threshold on |det J| / prod ||J_i|| (as potential_field)
+
+  bool IsValid(std::string* error) const;
+  static bool FromOptions(const Options& o, NloptPlannerOptions* out, std::string* error);
+  static std::vector<std::string> Keys();
+};
 
 void RegisterNlopt(Registry* registry);
 

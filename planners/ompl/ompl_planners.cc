@@ -1,7 +1,692 @@
+// OMPL sampling planners (issue 4). See ompl_planners.h for the spaces, the validity rules, the options and
+// the statuses.
 #include "planners/ompl/ompl_planners.h"
 
-namespace vsplan {
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
-void RegisterOmpl(Registry*) {}
+#include <Eigen/LU>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/objectives/StateCostIntegralObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
+#include <ompl/util/RandomNumbers.h>
+
+namespace vsplan {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+enum class Algorithm { kRRTConnect, kRRTstar, kPRMstar, kBITstar };
+enum class Objective { kLength, kLengthClearance };
+
+constexpr double kMinDepthM = 1e-3;         // a point is in front when Z > 1e-3 m
+constexpr double kBaseResolution = 0.002;   // base motion-check step, fraction of the maximum extent
+constexpr double kMinStepFraction = 1e-6;   // smallest halved step, fraction of the base step
+constexpr double kClearanceOffset = 0.05;   // c + 0.05 in the clearance cost 1 / (c + 0.05)
+constexpr int kRandomIkSeeds = 48;
+
+struct OmplOptions {
+  Algorithm algorithm = Algorithm::kRRTConnect;
+  double time_s = 1.0;
+  int seed = 1;
+  double range = 0.0;
+  Objective objective = Objective::kLength;
+  double clearance_weight = 0.1;
+  bool simplify = true;
+  int n_poses = 500;
+  double alpha_px = 20.0;
+  double joint_margin = 0.02;
+  double box_margin = 0.5;
+  double min_jacobian_ratio = 5e-3;
+
+  static std::vector<std::string> Keys(Algorithm a) {
+    std::vector<std::string> k = {"time_s",  "seed",     "objective", "clearance_weight",   "simplify",  "n_poses",
+                                  "alpha_px", "joint_margin", "box_margin", "min_jacobian_ratio"};
+    if (a == Algorithm::kRRTConnect || a == Algorithm::kRRTstar) k.push_back("range");
+    return k;
+  }
+
+  static bool FromOptions(Algorithm a, const Options& o, OmplOptions* out, std::string* error) {
+    OmplOptions p;
+    p.algorithm = a;
+    std::string objective;
+    o.GetString("objective", "length", &objective);
+    if (objective == "length") {
+      p.objective = Objective::kLength;
+    } else if (objective == "length_clearance") {
+      p.objective = Objective::kLengthClearance;
+    } else {
+      *error = "option 'objective': expected length or length_clearance, got '" + objective + "'";
+      return false;
+    }
+    const bool ok = o.GetDouble("time_s", p.time_s, &p.time_s, error) && o.GetInt("seed", p.seed, &p.seed, error) &&
+                    o.GetDouble("range", p.range, &p.range, error) &&
+                    o.GetDouble("clearance_weight", p.clearance_weight, &p.clearance_weight, error) &&
+                    o.GetBool("simplify", p.simplify, &p.simplify, error) &&
+                    o.GetInt("n_poses", p.n_poses, &p.n_poses, error) &&
+                    o.GetDouble("alpha_px", p.alpha_px, &p.alpha_px, error) &&
+                    o.GetDouble("joint_margin", p.joint_margin, &p.joint_margin, error) &&
+                    o.GetDouble("box_margin", p.box_margin, &p.box_margin, error) &&
+                    o.GetDouble("min_jacobian_ratio", p.min_jacobian_ratio, &p.min_jacobian_ratio, error);
+    if (!ok) return false;
+    std::ostringstream os;
+    if (!(p.time_s > 0.0)) os << "time_s must be > 0, got " << p.time_s;
+    else if (p.seed < 1) os << "seed must be >= 1 (OMPL ignores 0), got " << p.seed;
+    else if (!(p.range >= 0.0)) os << "range must be >= 0 (0: OMPL's default), got " << p.range;
+    else if (!(p.clearance_weight >= 0.0)) os << "clearance_weight must be >= 0, got " << p.clearance_weight;
+    else if (p.n_poses < 2) os << "n_poses must be >= 2, got " << p.n_poses;
+    else if (!(p.alpha_px > 0.0)) os << "alpha_px must be > 0, got " << p.alpha_px;
+    else if (!(p.joint_margin >= 0.0 && p.joint_margin < 0.5)) os << "joint_margin must be in [0, 0.5), got " << p.joint_margin;
+    else if (!(p.box_margin > 0.0)) os << "box_margin must be > 0, got " << p.box_margin;
+    else if (!(p.min_jacobian_ratio >= 0.0 && p.min_jacobian_ratio < 1.0)) os << "min_jacobian_ratio must be in [0, 1), got " << p.min_jacobian_ratio;
+    else {
+      *out = p;
+      return true;
+    }
+    *error = os.str();
+    return false;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------------------
+// The geometry of one problem, independent of OMPL: a state x is Y (free flyer) or q (arm).
+class Model {
+ public:
+  Model(const PlanningProblem& p, const OmplOptions& o) : p_(p), o_(o), arm_(p.robot != nullptr) {
+    if (arm_) desired_T_base_ = p.base_T_desired.Inverse();
+    max_step_px_ = 0.5 * o.alpha_px;
+    half_min_px_ = 0.5 * std::min(p.camera.width_px, p.camera.height_px);
+  }
+
+  bool arm() const { return arm_; }
+  void SetBounds(const Vector6d& lo, const Vector6d& hi) {
+    lo_ = lo;
+    hi_ = hi;
+  }
+  const Vector6d& lo() const { return lo_; }
+  const Vector6d& hi() const { return hi_; }
+  void SetBaseStep(double step) { base_step_ = step; }
+
+  Pose CameraInDesired(const Vector6d& x) const {
+    return arm_ ? desired_T_base_ * p_.robot->CameraPose(x) : YToPose(x);
+  }
+  // Image and depths at x; false when a point is at Z <= 1e-3 m.
+  bool Image(const Vector6d& x, ImageVec* s, PointVec* Z) const {
+    const Pose kTo = CameraInDesired(x).Inverse() * p_.desired_T_target;
+    return ProjectPoints(p_.camera, kTo, p_.points_target, s, Z, kMinDepthM);
+  }
+  bool InBounds(const Vector6d& x) const {
+    for (int i = 0; i < 6; ++i) {
+      if (!(x(i) >= lo_(i) && x(i) <= hi_(i))) return false;
+    }
+    return true;
+  }
+  bool JacobianOk(const Vector6d& q) const {
+    if (!arm_) return true;
+    const Matrix6d J = p_.robot->CameraJacobian(q);
+    double norms = 1.0;
+    for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
+    return std::abs(Eigen::PartialPivLU<Matrix6d>(J).determinant()) >= o_.min_jacobian_ratio * norms;
+  }
+  // Full validity check; *s receives the image when every point is in front.
+  bool Valid(const Vector6d& x, ImageVec* s) const {
+    PointVec Z;
+    if (!InBounds(x) || !Image(x, s, &Z)) return false;
+    return p_.camera.MinMarginPx(*s) >= o_.alpha_px && JacobianOk(x);
+  }
+  bool Valid(const Vector6d& x) const {
+    ImageVec s;
+    return Valid(x, &s);
+  }
+  // Pixels beyond the alpha band (negative inside it or outside the image; -inf behind the camera).
+  double ClearancePx(const Vector6d& x) const {
+    ImageVec s;
+    PointVec Z;
+    if (!Image(x, &s, &Z)) return -std::numeric_limits<double>::infinity();
+    return p_.camera.MinMarginPx(s) - o_.alpha_px;
+  }
+  double ClearanceCost(const Vector6d& x) const {
+    const double c = std::max(0.0, ClearancePx(x)) / half_min_px_;
+    return 1.0 / (c + kClearanceOffset);
+  }
+  // Why x is not valid, for messages.
+  std::string WhyInvalid(const Vector6d& x) const {
+    std::ostringstream os;
+    ImageVec s;
+    PointVec Z;
+    if (!InBounds(x)) {
+      if (arm_) {
+        for (int i = 0; i < 6; ++i) {
+          if (!(x(i) >= lo_(i) && x(i) <= hi_(i))) {
+            os << "joint " << i + 1 << " = " << x(i) << " is outside [" << lo_(i) << ", " << hi_(i)
+               << "] (the limits shrunk by joint_margin = " << o_.joint_margin << ")";
+            break;
+          }
+        }
+      } else {
+        os << "outside the planning box";
+      }
+    } else if (!Image(x, &s, &Z)) {
+      os << "a point is behind the camera (Z <= " << kMinDepthM << " m)";
+    } else if (p_.camera.MinMarginPx(s) < o_.alpha_px) {
+      os << "a point is " << p_.camera.MinMarginPx(s) << " px from the image border, alpha_px = " << o_.alpha_px;
+    } else if (!JacobianOk(x)) {
+      os << "the arm is at a singularity (|det J| / prod ||J_i|| < " << o_.min_jacobian_ratio << ")";
+    } else {
+      os << "valid";
+    }
+    return os.str();
+  }
+
+  // The segment a -> b (linear interpolation in state coordinates), a assumed valid. Walks from a with the
+  // base step, halving a step while some image point moves by more than alpha_px / 2 between two checked
+  // states. *last_valid_t receives the fraction of the segment known valid.
+  bool CheckSegment(const Vector6d& a, const Vector6d& b, double* last_valid_t) const {
+    *last_valid_t = 0.0;
+    ImageVec s_prev, s;
+    PointVec Z;
+    if (!Image(a, &s_prev, &Z)) return false;
+    const double len = (b - a).norm();
+    if (!(len > 0.0)) {
+      const bool v = Valid(b);
+      if (v) *last_valid_t = 1.0;
+      return v;
+    }
+    const double dt0 = std::min(1.0, base_step_ / len);
+    const double dt_min = dt0 * kMinStepFraction;
+    double t = 0.0, dt = dt0;
+    const int n = p_.n_points();
+    while (t < 1.0) {
+      const double tn = std::min(1.0, t + dt);
+      const Vector6d x = tn >= 1.0 ? b : Vector6d(a + tn * (b - a));
+      if (!Valid(x, &s)) {
+        *last_valid_t = t;
+        return false;
+      }
+      double disp = 0.0;
+      for (int j = 0; j < n; ++j) disp = std::max(disp, (s.segment<2>(2 * j) - s_prev.segment<2>(2 * j)).norm());
+      if (disp > max_step_px_) {
+        if (dt <= dt_min) {  // the image moves too fast to be checked: refuse the motion
+          *last_valid_t = t;
+          return false;
+        }
+        dt *= 0.5;
+        continue;
+      }
+      t = tn;
+      s_prev = s;
+      dt = std::min(dt0, 2.0 * dt);
+    }
+    *last_valid_t = 1.0;
+    return true;
+  }
+
+  // Camera pose in F* as Y for every state of a path. Free flyer: the states themselves. Arm: PoseToY of the
+  // forward kinematics, made continuous through theta = pi by choosing, from the last state backwards, the
+  // equivalent theta-u (theta - 2 pi or theta + 2 pi along the same axis) nearest to its successor.
+  std::vector<Vector6d> PathY(const std::vector<Vector6d>& xs) const {
+    if (!arm_) return xs;
+    std::vector<Vector6d> ys(xs.size());
+    for (size_t k = 0; k < xs.size(); ++k) ys[k] = PoseToY(CameraInDesired(xs[k]));
+    for (size_t k = ys.size(); k-- > 1;) {
+      const Eigen::Vector3d next = ys[k].tail<3>();
+      const Eigen::Vector3d tu = ys[k - 1].tail<3>();
+      const double th = tu.norm();
+      if (th < 1e-9) continue;
+      const Eigen::Vector3d u = tu / th;
+      Eigen::Vector3d best = tu;
+      for (const double alt : {th - 2.0 * M_PI, th + 2.0 * M_PI}) {
+        const Eigen::Vector3d c = alt * u;
+        if ((c - next).norm() < (best - next).norm()) best = c;
+      }
+      ys[k - 1].tail<3>() = best;
+    }
+    return ys;
+  }
+
+ private:
+  const PlanningProblem& p_;
+  OmplOptions o_;
+  bool arm_;
+  Pose desired_T_base_;
+  Vector6d lo_ = Vector6d::Zero(), hi_ = Vector6d::Zero();
+  double base_step_ = 1e-3;
+  double max_step_px_ = 10.0;
+  double half_min_px_ = 240.0;
+};
+
+Vector6d ToVec(const ob::State* s) {
+  const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+  Vector6d x;
+  for (int i = 0; i < 6; ++i) x(i) = v[i];
+  return x;
+}
+
+class ValidityChecker : public ob::StateValidityChecker {
+ public:
+  ValidityChecker(const ob::SpaceInformationPtr& si, const Model* m) : ob::StateValidityChecker(si), m_(m) {
+    specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+  }
+  bool isValid(const ob::State* s) const override { return m_->Valid(ToVec(s)); }
+  double clearance(const ob::State* s) const override { return m_->ClearancePx(ToVec(s)); }
+
+ private:
+  const Model* m_;
+};
+
+class MotionValidator : public ob::MotionValidator {
+ public:
+  MotionValidator(const ob::SpaceInformationPtr& si, const Model* m) : ob::MotionValidator(si), m_(m) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const Vector6d b = ToVec(s2);
+    double t = 0.0;
+    // Reject cheaply on the end state first (as OMPL's DiscreteMotionValidator does).
+    const bool ok = m_->Valid(b) && m_->CheckSegment(ToVec(s1), b, &t);
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+    double t = 0.0;
+    const bool ok = m_->CheckSegment(ToVec(s1), ToVec(s2), &t);
+    if (!ok) {
+      if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, t, last_valid.first);
+      last_valid.second = t;
+    }
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+
+ private:
+  const Model* m_;
+};
+
+// Integral of 1 / (c + 0.05) along the path, c the normalised clearance beyond the alpha band.
+class ClearanceObjective : public ob::StateCostIntegralObjective {
+ public:
+  ClearanceObjective(const ob::SpaceInformationPtr& si, const Model* m)
+      : ob::StateCostIntegralObjective(si, false), m_(m) {}
+  ob::Cost stateCost(const ob::State* s) const override { return ob::Cost(m_->ClearanceCost(ToVec(s))); }
+
+ private:
+  const Model* m_;
+};
+
+bool ValidateProblem(const PlanningProblem& p, std::string* why) {
+  std::string e;
+  if (!p.camera.IsValid(&e)) {
+    *why = "camera: " + e;
+    return false;
+  }
+  if (!p.target_known) {
+    *why = "the OMPL planners handle a known target only";
+    return false;
+  }
+  if (p.n_points() < 4 || p.n_points() > kMaxPoints) {
+    *why = "needs 4 to " + std::to_string(kMaxPoints) + " target points, got " + std::to_string(p.n_points());
+    return false;
+  }
+  if (!p.points_target.allFinite() || !p.desired_T_target.Matrix().allFinite() ||
+      !p.initial_in_desired.Matrix().allFinite() || !p.q_initial.allFinite() ||
+      (p.robot != nullptr && !p.base_T_desired.Matrix().allFinite())) {
+    *why = "non-finite input";
+    return false;
+  }
+  return true;
+}
+
+// OMPL's seed is process-global (ompl::RNG::setSeed): one OMPL plan at a time.
+std::mutex& OmplMutex() {
+  static std::mutex m;
+  return m;
+}
+
+const char* AlgorithmName(Algorithm a) {
+  switch (a) {
+    case Algorithm::kRRTConnect: return "ompl_rrtconnect";
+    case Algorithm::kRRTstar: return "ompl_rrtstar";
+    case Algorithm::kPRMstar: return "ompl_prmstar";
+    case Algorithm::kBITstar: return "ompl_bitstar";
+  }
+  return "ompl";
+}
+
+class OmplPlanner final : public Planner {
+ public:
+  explicit OmplPlanner(OmplOptions o) : o_(o) {}
+  std::string name() const override { return AlgorithmName(o_.algorithm); }
+  PlanResult Solve(const PlanningProblem& problem, const Termination& termination) override;
+
+ private:
+  PlanResult SolveLocked(const PlanningProblem& problem, Termination* term);
+  OmplOptions o_;
+};
+
+PlanResult OmplPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
+  std::lock_guard<std::mutex> lock(OmplMutex());
+  Termination term = termination_in;
+  term.Start();
+  PlanResult r;
+  try {
+    r = SolveLocked(problem, &term);
+  } catch (const ompl::Exception& e) {
+    r = PlanResult();
+    r.status = Status::kPlanningFailed;
+    r.message = std::string("OMPL exception: ") + e.what();
+  } catch (const std::exception& e) {
+    r = PlanResult();
+    r.status = Status::kPlanningFailed;
+    r.message = std::string("exception: ") + e.what();
+  } catch (...) {
+    r = PlanResult();
+    r.status = Status::kPlanningFailed;
+    r.message = "unknown exception";
+  }
+  r.control = ControlLaw::kTracking;
+  r.plan_time_ms = 1e3 * term.ElapsedS();
+  return r;
+}
+
+PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination* term) {
+  PlanResult r;
+  r.control = ControlLaw::kTracking;
+  r.final_distance = PoseToY(problem.initial_in_desired).norm();
+  auto finish = [&r](Status s, std::string msg) {
+    r.status = s;
+    r.message = std::move(msg);
+    return r;
+  };
+  std::string why;
+  if (!ValidateProblem(problem, &why)) return finish(Status::kInvalidInput, why);
+
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::msg::noOutputHandler();
+
+  Model model(problem, o_);
+  const bool arm = model.arm();
+  Vector6d x_start, x_goal, lo, hi;
+  if (arm) {
+    const RobotModel& robot = *problem.robot;
+    const Joints qmin = robot.q_min(), qmax = robot.q_max();
+    lo = qmin + o_.joint_margin * (qmax - qmin);
+    hi = qmax - o_.joint_margin * (qmax - qmin);
+    model.SetBounds(lo, hi);
+    x_start = problem.q_initial;
+  } else {
+    x_start = PoseToY(problem.initial_in_desired);
+    x_goal.setZero();
+    lo = x_start.cwiseMin(x_goal) - Vector6d::Constant(o_.box_margin);
+    hi = x_start.cwiseMax(x_goal) + Vector6d::Constant(o_.box_margin);
+    model.SetBounds(lo, hi);
+  }
+  if (!model.Valid(x_start)) return finish(Status::kInvalidInput, "invalid start: " + model.WhyInvalid(x_start));
+  {  // The goal image does not depend on the arm: check it before the inverse kinematics.
+    ImageVec s;
+    PointVec Z;
+    const bool front = ProjectPoints(problem.camera, problem.desired_T_target, problem.points_target, &s, &Z, kMinDepthM);
+    if (!front) return finish(Status::kInvalidInput, "invalid goal: a point is behind the desired camera");
+    if (problem.camera.MinMarginPx(s) < o_.alpha_px) {
+      std::ostringstream os;
+      os << "invalid goal: a point of the desired image is " << problem.camera.MinMarginPx(s)
+         << " px from the image border, alpha_px = " << o_.alpha_px;
+      return finish(Status::kInvalidInput, os.str());
+    }
+  }
+  if (arm) {
+    const RobotModel& robot = *problem.robot;
+    std::vector<Joints> seeds = {problem.q_initial, 0.5 * (lo + hi)};
+    std::mt19937_64 rng(20020501);  // fixed: the goal configuration does not depend on the `seed` option
+    for (int k = 0; k < kRandomIkSeeds; ++k) {
+      Joints q;
+      for (int i = 0; i < 6; ++i) q(i) = std::uniform_real_distribution<double>(lo(i), hi(i))(rng);
+      seeds.push_back(q);
+    }
+    bool found = false;
+    for (const Joints& seed : seeds) {
+      Joints q;
+      if (robot.InverseKinematics(problem.base_T_desired, seed, &q) && model.Valid(q)) {
+        x_goal = q;
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      return finish(Status::kPlanningFailed, "no inverse-kinematics solution of the desired pose inside the joint limits "
+                                           "(shrunk by joint_margin) and away from singularities, from " +
+                                               std::to_string(seeds.size()) + " seeds");
+    }
+  }
+
+  // Same seed => same sequence of RNG seeds for every RNG built from here on (space samplers, planner,
+  // simplifier). OMPL 1.5 reseeds its global seed generator on every call (the "already started" error it
+  // logs is silenced).
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(o_.seed));
+
+  auto space = std::make_shared<ob::RealVectorStateSpace>(6);
+  ob::RealVectorBounds bounds(6);
+  for (int i = 0; i < 6; ++i) {
+    bounds.setLow(i, lo(i));
+    bounds.setHigh(i, hi(i));
+  }
+  space->setBounds(bounds);
+  og::SimpleSetup ss(space);
+  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+  si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, &model));
+  si->setMotionValidator(std::make_shared<MotionValidator>(si, &model));
+  si->setStateValidityCheckingResolution(kBaseResolution);
+  model.SetBaseStep(kBaseResolution * space->getMaximumExtent());
+
+  ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
+  for (int i = 0; i < 6; ++i) {
+    start[i] = x_start(i);
+    goal[i] = x_goal(i);
+  }
+  ss.setStartAndGoalStates(start, goal);
+
+  ob::OptimizationObjectivePtr objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  if (o_.objective == Objective::kLengthClearance) {
+    auto multi = std::make_shared<ob::MultiOptimizationObjective>(si);
+    multi->addObjective(objective, 1.0);
+    multi->addObjective(std::make_shared<ClearanceObjective>(si, &model), o_.clearance_weight);
+    multi->lock();
+    // Admissible: the length term alone, the clearance term is >= 0.
+    multi->setCostToGoHeuristic(&ob::goalRegionCostToGo);
+    objective = multi;
+  }
+  ss.setOptimizationObjective(objective);
+
+  std::shared_ptr<og::RRTstar> rrtstar;
+  std::shared_ptr<og::PRMstar> prmstar;
+  std::shared_ptr<og::BITstar> bitstar;
+  switch (o_.algorithm) {
+    case Algorithm::kRRTConnect: {
+      auto p = std::make_shared<og::RRTConnect>(si);
+      if (o_.range > 0.0) p->setRange(o_.range);
+      ss.setPlanner(p);
+      break;
+    }
+    case Algorithm::kRRTstar: {
+      rrtstar = std::make_shared<og::RRTstar>(si);
+      if (o_.range > 0.0) rrtstar->setRange(o_.range);
+      ss.setPlanner(rrtstar);
+      break;
+    }
+    case Algorithm::kPRMstar:
+      prmstar = std::make_shared<og::PRMstar>(si);
+      ss.setPlanner(prmstar);
+      break;
+    case Algorithm::kBITstar:
+      bitstar = std::make_shared<og::BITstar>(si);
+      ss.setPlanner(bitstar);
+      break;
+  }
+  ss.setup();
+
+  const Termination& t = *term;
+  const double budget = std::min(o_.time_s, std::max(0.0, t.max_time_s - t.ElapsedS()));
+  const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(budget), ob::PlannerTerminationCondition([&t] { return t.TimeUp(); }));
+  const ob::PlannerStatus status = ss.solve(ptc);
+
+  if (rrtstar) {
+    r.iterations = rrtstar->numIterations();
+  } else if (prmstar) {
+    r.iterations = static_cast<long>(prmstar->milestoneCount());
+  } else if (bitstar) {
+    r.iterations = bitstar->numIterations();
+  } else {
+    ob::PlannerData pd(si);
+    ss.getPlanner()->getPlannerData(pd);
+    r.iterations = static_cast<long>(pd.numVertices());
+  }
+
+  const auto st = static_cast<ob::PlannerStatus::StatusType>(status);
+  switch (st) {
+    case ob::PlannerStatus::EXACT_SOLUTION:
+    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+      break;
+    case ob::PlannerStatus::INVALID_START:
+      return finish(Status::kInvalidInput, "OMPL: invalid start state");
+    case ob::PlannerStatus::INVALID_GOAL:
+      return finish(Status::kInvalidInput, "OMPL: invalid goal state");
+    case ob::PlannerStatus::TIMEOUT: {
+      std::ostringstream os;
+      os << "no path found within " << budget << " s";
+      return finish(Status::kTimeout, os.str());
+    }
+    default:
+      return finish(Status::kPlanningFailed, "OMPL: " + status.asString());
+  }
+  if (!ss.haveSolutionPath()) return finish(Status::kPlanningFailed, "OMPL reported a solution but gave no path");
+  og::PathGeometric path = ss.getSolutionPath();
+  const bool exact = st == ob::PlannerStatus::EXACT_SOLUTION;
+  if (exact && o_.simplify && path.getStateCount() > 2) {
+    // Bounded by the simplifier's own loop caps (deterministic); only the Termination cuts it short.
+    ss.getPathSimplifier()->simplify(path, ob::PlannerTerminationCondition([&t] { return t.TimeUp(); }));
+  }
+  std::vector<Vector6d> xs;
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) xs.push_back(ToVec(path.getState(k)));
+  if (xs.empty()) return finish(Status::kPlanningFailed, "OMPL returned an empty path");
+  const bool reached = exact && (xs.back() - x_goal).norm() == 0.0;
+
+  // Resample to n_poses + 1 states equally spaced along the path (state-space arc length).
+  std::vector<double> cum(xs.size(), 0.0);
+  for (size_t k = 1; k < xs.size(); ++k) cum[k] = cum[k - 1] + (xs[k] - xs[k - 1]).norm();
+  const double L = cum.back();
+  const int N = o_.n_poses;
+  std::vector<Vector6d> dense(N + 1);
+  size_t seg = 0;
+  for (int k = 0; k <= N; ++k) {
+    if (k == 0) {
+      dense[k] = xs.front();
+      continue;
+    }
+    if (k == N) {
+      dense[k] = xs.back();
+      continue;
+    }
+    const double sk = L * k / N;
+    while (seg + 2 < xs.size() && cum[seg + 1] < sk) ++seg;
+    const double len = cum[seg + 1] - cum[seg];
+    const double a = len > 0.0 ? std::clamp((sk - cum[seg]) / len, 0.0, 1.0) : 0.0;
+    dense[k] = xs[seg] + a * (xs[seg + 1] - xs[seg]);
+  }
+  if (xs.size() == 1) std::fill(dense.begin(), dense.end(), xs.front());
+
+  // Fill the plan.
+  std::vector<Vector6d> ys = model.PathY(dense);
+  if (reached) {
+    if (!(ys.back().norm() < 1e-8)) {
+      std::ostringstream os;
+      os << "the goal joints do not give the desired pose (||Y|| = " << ys.back().norm() << ")";
+      return finish(Status::kPlanningFailed, os.str());
+    }
+    ys.back().setZero();
+  }
+  r.poses_Y.reserve(N + 1);
+  r.image_px.reserve(N + 1);
+  r.depths.reserve(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    ImageVec s;
+    PointVec Z;
+    if (k == N && reached) {
+      ProjectPoints(problem.camera, problem.desired_T_target, problem.points_target, &s, &Z, kMinDepthM);
+    } else {
+      model.Image(dense[k], &s, &Z);
+    }
+    r.poses_Y.push_back(ys[k]);
+    r.image_px.push_back(s);
+    r.depths.push_back(Z);
+    if (arm) r.joints.push_back(dense[k]);
+    r.force_attractive.push_back(Vector6d::Zero());
+    r.force_visibility.push_back(Vector6d::Zero());
+    r.force_joints.push_back(Vector6d::Zero());
+  }
+  r.final_distance = r.poses_Y.back().norm();
+
+  // Re-check every resampled state and every segment between consecutive ones.
+  for (int k = 0; k <= N; ++k) {
+    if (!model.Valid(dense[k])) {
+      return finish(Status::kPlanningFailed, "resampled pose " + std::to_string(k) + " is invalid: " + model.WhyInvalid(dense[k]));
+    }
+    double tv = 0.0;
+    if (k > 0 && !model.CheckSegment(dense[k - 1], dense[k], &tv)) {
+      return finish(Status::kPlanningFailed, "the motion between resampled poses " + std::to_string(k - 1) + " and " +
+                                               std::to_string(k) + " is invalid");
+    }
+  }
+  if (!exact) {
+    std::ostringstream os;
+    os << "OMPL found an approximate solution only: it ends at ||Y|| = " << r.final_distance
+       << " from the goal";
+    if (arm) os << " (joint-space distance " << (xs.back() - x_goal).norm() << ")";
+    return finish(Status::kNotConverged, os.str());
+  }
+  return finish(Status::kSuccess, "");
+}
+
+void Add(Registry* registry, Algorithm a, const char* description) {
+  registry->Add(PlannerSpec{AlgorithmName(a), description, OmplOptions::Keys(a),
+                            [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
+                              OmplOptions p;
+                              if (!OmplOptions::FromOptions(a, o, &p, error)) return nullptr;
+                              return std::make_unique<OmplPlanner>(p);
+                            }});
+}
+
+}  // namespace
+
+void RegisterOmpl(Registry* registry) {
+  Add(registry, Algorithm::kRRTConnect,
+      "OMPL RRTConnect in joint space (arm) or in Y (free camera); points kept alpha_px inside the image");
+  Add(registry, Algorithm::kRRTstar, "OMPL RRT* (anytime, uses all of time_s), same spaces and constraints");
+  Add(registry, Algorithm::kPRMstar, "OMPL PRM* (anytime, uses all of time_s), same spaces and constraints");
+  Add(registry, Algorithm::kBITstar, "OMPL BIT* (anytime, uses all of time_s), same spaces and constraints");
+}
 
 }  // namespace vsplan

@@ -1,5 +1,62 @@
 // OMPL sampling planners behind the common interface (issue 4): ompl_rrtconnect, ompl_rrtstar, ompl_prmstar,
-// ompl_bitstar. OMPL headers stay inside planners/ompl/*.cc.
+// ompl_bitstar (ompl::geometric::RRTConnect, RRTstar, PRMstar, BITstar, OMPL 1.5). OMPL headers stay inside
+// planners/ompl/*.cc; this header only registers the planners.
+//
+// Known target only (like potential_field). Two configuration spaces:
+//   - with an arm (problem.robot != nullptr): joint space, a 6-D box = the joint limits shrunk by
+//     joint_margin * (q_max - q_min) on each side. Start q_initial; goal = an inverse-kinematics solution of
+//     base_T_desired (seeds: q_initial, the mid-range, then 48 fixed pseudo-random seeds in the box; the first
+//     solution inside the box and valid is used, else planning_failed). Camera in F*:
+//     base_T_desired^-1 * robot.CameraPose(q).
+//   - without an arm (free-flying camera): Y = [t ; theta-u] (6-D RealVectorStateSpace), box = the bounding box
+//     of the segment [Y_i, 0] enlarged by box_margin on every axis (m for t, rad for theta-u, the mixed norm
+//     of docs/conventions.md). Start Y_i = PoseToY(initial_in_desired), goal Y* = 0.
+//
+// State validity: every point strictly in front (Z > 1e-3 m) and at least alpha_px inside the estimated
+// camera's image (Camera::MinMarginPx >= alpha_px); with an arm also inside the shrunk joint box and away from
+// a singularity (|det J| / prod_i ||J_i|| >= min_jacobian_ratio, the potential field's test).
+//
+// Motion validity (our own ompl::base::MotionValidator): the segment is walked from its start with a base step
+// of 0.002 * the space's maximum extent (setStateValidityCheckingResolution(0.002)), and a step is halved
+// (down to 1e-6 of the base step) until no image point moves by more than alpha_px / 2 between two checked
+// states. A point that is >= alpha_px inside at every checked state and moves <= alpha_px / 2 between them
+// cannot cross the border between two checks (to first order in the step), whatever the depth or the arm's
+// lever arm; the fixed 0.002 alone does not ensure this (in joint space 0.002 * extent is ~0.03 rad, which
+// moves the viper850's camera image by ~25-40 px).
+//
+// After solving: the path is simplified (option simplify, OMPL's PathSimplifier with the objective, bounded
+// by its own loop caps, cut by the Termination), then resampled to exactly n_poses + 1 states equally spaced
+// along the path (in Y, or in joint space then mapped to Y, which is made continuous through theta = pi), and
+// every resampled state and every segment between consecutive ones is re-checked; a violation is
+// planning_failed. The last pose is Y* = 0 exactly only for an exact solution (joint space: the IK residual,
+// <= 1e-10, is snapped to 0). Forces are not computed: the force vectors hold zeros (docs/cli.md).
+//
+// Statuses: EXACT_SOLUTION -> success; APPROXIMATE_SOLUTION -> not_converged (path kept, not simplified);
+// TIMEOUT -> timeout; INVALID_START / INVALID_GOAL (or our own checks of the start, the goal and the options
+// against the problem) -> invalid_input; IK failure, CRASH / ABORT / an exception, an invalid resampled path
+// -> planning_failed. OMPL's console output is silenced (LOG_NONE and no output handler).
+//
+// Options (keys; the `range` key only for the two RRTs):
+//   time_s 1          OMPL solve time (s); also cut by Termination::max_time_s / cancel. RRTConnect stops at its
+//                     first solution, the three others use the whole time. Simplification comes after.
+//   seed 1            >= 1; ompl::RNG::setSeed before the space is built. Same seed => same path for
+//                     ompl_rrtconnect (it stops at its first solution); the anytime planners' paths also depend
+//                     on how many iterations fit in time_s. OMPL 1.5's seed is process-global: Solve calls of
+//                     these planners are serialised by a process-wide mutex (the clock starts once it is held);
+//                     different seeds in parallel threads are not supported by OMPL itself.
+//   range 0           RRT step in state units (0: OMPL's default, 0.2 * maximum extent)
+//   objective length  `length` (path length) or `length_clearance` (path length + clearance_weight * the
+//                     integral of 1 / (c + 0.05), c = (margin - alpha_px) / (min(W, H) / 2), a
+//                     MultiOptimizationObjective)
+//   clearance_weight 0.1   >= 0, weight of the clearance term (length_clearance only)
+//   simplify true     simplify the path before resampling
+//   n_poses 500       >= 2; the plan has n_poses + 1 poses
+//   alpha_px 20       > 0, minimum distance of every point to the image border (px)
+//   joint_margin 0.02 in [0, 0.5), fraction of each joint's range removed at both ends (arm only)
+//   box_margin 0.5    > 0, enlargement of the Y box (free flyer only)
+//   min_jacobian_ratio 5e-3  in [0, 1), singularity threshold (arm only)
+// Termination::max_iterations is not used (OMPL's iterations differ per planner). `iterations` reports
+// RRTstar / BITstar numIterations(), PRMstar milestoneCount(), RRTConnect the number of tree vertices.
 #pragma once
 
 #include "core/planner.h"

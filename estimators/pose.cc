@@ -1,0 +1,249 @@
+#include "estimators/pose.h"
+
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/SVD>
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+namespace vsplan {
+namespace {
+
+// Singular values (decreasing) of the centred columns of P (D x n).
+template <int D>
+Eigen::Matrix<double, D, 1> CentredSingularValues(const Eigen::Matrix<double, D, Eigen::Dynamic>& P) {
+  const Eigen::Matrix<double, D, 1> c = P.rowwise().mean();
+  const Eigen::Matrix<double, D, Eigen::Dynamic> Q = P.colwise() - c;
+  Eigen::JacobiSVD<Eigen::Matrix<double, D, Eigen::Dynamic>> svd(Q);
+  return svd.singularValues();
+}
+
+// Number of distinct columns (distance > tol).
+int DistinctColumns(const Points3& X, double tol) {
+  int distinct = 0;
+  for (int j = 0; j < X.cols(); ++j) {
+    bool dup = false;
+    for (int i = 0; i < j && !dup; ++i) dup = (X.col(i) - X.col(j)).norm() <= tol;
+    if (!dup) ++distinct;
+  }
+  return distinct;
+}
+
+// Reprojection residual of the pinhole model (9) with the full intrinsics, px: 2 residuals, pose
+// parameters angle-axis (3) and translation (3), X_c = R X_o + t.
+struct ReprojectionResidual {
+  ReprojectionResidual(const Camera& cam, const Eigen::Vector3d& X, const Eigen::Vector2d& p)
+      : cam_(cam), X_(X), p_(p) {}
+  template <typename T>
+  bool operator()(const T* const aa, const T* const t, T* r) const {
+    const T X[3] = {T(X_.x()), T(X_.y()), T(X_.z())};
+    T Xc[3];
+    ceres::AngleAxisRotatePoint(aa, X, Xc);
+    Xc[0] += t[0];
+    Xc[1] += t[1];
+    Xc[2] += t[2];
+    if (!(ceres::abs(Xc[2]) > T(1e-12))) return false;  // on the focal plane: undefined
+    const T x = Xc[0] / Xc[2], y = Xc[1] / Xc[2];
+    r[0] = T(cam_.au) * x + T(cam_.auv) * y + T(cam_.u0) - T(p_.x());
+    r[1] = T(cam_.av) * y + T(cam_.v0) - T(p_.y());
+    return true;
+  }
+  Camera cam_;
+  Eigen::Vector3d X_;
+  Eigen::Vector2d p_;
+};
+
+void Fail(PoseEstimate* out, EstimateStatus s, const std::string& msg) {
+  out->status = s;
+  out->message = msg;
+  out->cTo = Pose{};
+}
+
+// Input checks shared by EstimatePose and RefinePose; sets out->planar.
+bool CheckInput(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                PoseEstimate* out) {
+  std::string err;
+  const int n = static_cast<int>(X_o.cols());
+  if (!cam.IsValid(&err)) {
+    Fail(out, EstimateStatus::kInvalidInput, "camera: " + err);
+    return false;
+  }
+  if (s_px.size() != 2 * n) {
+    std::ostringstream os;
+    os << "image has " << s_px.size() << " values for " << n << " points (expected " << 2 * n << ")";
+    Fail(out, EstimateStatus::kInvalidInput, os.str());
+    return false;
+  }
+  if (n < 4) {
+    Fail(out, EstimateStatus::kTooFewPoints, "pose needs >= 4 points, got " + std::to_string(n));
+    return false;
+  }
+  if (!X_o.allFinite() || !s_px.allFinite()) {
+    Fail(out, EstimateStatus::kInvalidInput, "model points and image must be finite");
+    return false;
+  }
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> P = X_o;
+  const Eigen::Vector3d sv = CentredSingularValues<3>(P);
+  if (!(sv(0) > 0.0) || sv(1) <= opt.collinear_tol * sv(0)) {
+    Fail(out, EstimateStatus::kCollinear, "model points are collinear");
+    return false;
+  }
+  Eigen::Matrix<double, 2, Eigen::Dynamic> img(2, n);
+  for (int j = 0; j < n; ++j) img.col(j) = s_px.segment<2>(2 * j);
+  const Eigen::Vector2d svi = CentredSingularValues<2>(img);
+  if (!(svi(0) > 0.0) || svi(1) <= opt.collinear_tol * svi(0)) {
+    Fail(out, EstimateStatus::kCollinear, "image points are collinear");
+    return false;
+  }
+  if (DistinctColumns(X_o, 1e-9 * sv(0)) < 4) {
+    Fail(out, EstimateStatus::kRankDeficient, "fewer than 4 distinct model points (duplicated points)");
+    return false;
+  }
+  out->planar = sv(2) <= opt.coplanar_tol * sv(0);
+  return true;
+}
+
+bool CheckInFront(const Camera& cam, const Points3& X_o, PoseEstimate* out) {
+  ImageVec s;
+  PointVec Z;
+  if (!ProjectPoints(cam, out->cTo, X_o, &s, &Z)) {
+    int j = 0;
+    while (j + 1 < Z.size() && Z(j) > 1e-6) ++j;
+    std::ostringstream os;
+    os << "point " << j << " is behind the camera in the estimate (Z = " << Z(j) << " m)";
+    Fail(out, EstimateStatus::kBehindCamera, os.str());
+    return false;
+  }
+  return true;
+}
+
+// Ceres refinement of out->cTo in place; fills rms_px_refined, iterations, status (kOk or kNotConverged).
+bool Refine(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+            PoseEstimate* out) {
+  const Eigen::Vector3d aa0 = RotationToThetaU(out->cTo.R);
+  double aa[3] = {aa0.x(), aa0.y(), aa0.z()};
+  double t[3] = {out->cTo.t.x(), out->cTo.t.y(), out->cTo.t.z()};
+  try {
+    ceres::Problem problem;
+    for (int j = 0; j < X_o.cols(); ++j) {
+      auto* cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 3, 3>(
+          new ReprojectionResidual(cam, X_o.col(j), s_px.segment<2>(2 * j)));
+      ceres::LossFunction* loss = opt.huber_px > 0.0 ? new ceres::HuberLoss(opt.huber_px) : nullptr;
+      problem.AddResidualBlock(cost, loss, aa, t);
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    so.max_num_iterations = opt.max_iterations;
+    so.function_tolerance = 1e-12;
+    so.gradient_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-12;
+    so.num_threads = 1;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    out->iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+    if (!summary.IsSolutionUsable()) {
+      out->status = EstimateStatus::kNotConverged;
+      out->message = "Ceres: " + summary.BriefReport();
+      return false;
+    }
+    // Levenberg-Marquardt only accepts cost decreases; keep the start if round-off ever says otherwise.
+    if (summary.final_cost <= summary.initial_cost) {
+      out->cTo = Pose{ThetaUToRotation(Eigen::Vector3d(aa[0], aa[1], aa[2])), Eigen::Vector3d(t[0], t[1], t[2])};
+    }
+    out->rms_px_refined = ReprojectionRmsPx(cam, X_o, s_px, out->cTo);
+    if (summary.termination_type == ceres::NO_CONVERGENCE) {
+      out->status = EstimateStatus::kNotConverged;
+      out->message = "Ceres: iteration limit reached (" + std::to_string(out->iterations) + ")";
+      return false;
+    }
+    return true;
+  } catch (const std::exception& e) {
+    out->status = EstimateStatus::kNotConverged;
+    out->message = std::string("Ceres threw: ") + e.what();
+  } catch (...) {
+    out->status = EstimateStatus::kNotConverged;
+    out->message = "Ceres threw an unknown exception";
+  }
+  return false;
+}
+
+}  // namespace
+
+double ReprojectionRmsPx(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const Pose& cTo) {
+  const int n = static_cast<int>(X_o.cols());
+  if (n == 0) return 0.0;
+  double sum = 0.0;
+  for (int j = 0; j < n; ++j) sum += (cam.Project(cTo.Apply(X_o.col(j))) - s_px.segment<2>(2 * j)).squaredNorm();
+  return std::sqrt(sum / n);
+}
+
+bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                  PoseEstimate* out) {
+  *out = PoseEstimate{};
+  if (!CheckInput(cam, X_o, s_px, opt, out)) return false;
+  const int n = static_cast<int>(X_o.cols());
+
+  // Linear / closed-form step (OpenCV): IPPE for a coplanar target, SQPnP otherwise (SQPnP also as fallback).
+  std::vector<cv::Point3d> object(n);
+  std::vector<cv::Point2d> image(n);
+  for (int j = 0; j < n; ++j) {
+    object[j] = cv::Point3d(X_o(0, j), X_o(1, j), X_o(2, j));
+    image[j] = cv::Point2d(s_px(2 * j), s_px(2 * j + 1));
+  }
+  const Eigen::Matrix3d A = cam.K();
+  const cv::Matx33d K(A(0, 0), A(0, 1), A(0, 2), A(1, 0), A(1, 1), A(1, 2), A(2, 0), A(2, 1), A(2, 2));
+  const cv::Mat dist = cv::Mat::zeros(1, 5, CV_64F);
+  cv::Vec3d rvec, tvec;
+  bool solved = false;
+  std::string cv_error;
+  const int methods[2] = {out->planar ? cv::SOLVEPNP_IPPE : cv::SOLVEPNP_SQPNP, cv::SOLVEPNP_SQPNP};
+  for (int m = 0; m < (out->planar ? 2 : 1) && !solved; ++m) {
+    try {
+      solved = cv::solvePnP(object, image, K, dist, rvec, tvec, false, methods[m]);
+    } catch (const cv::Exception& e) {
+      cv_error = e.what();
+    } catch (const std::exception& e) {
+      cv_error = e.what();
+    }
+  }
+  const Eigen::Vector3d r(rvec[0], rvec[1], rvec[2]), tt(tvec[0], tvec[1], tvec[2]);
+  if (!solved || !r.allFinite() || !tt.allFinite()) {
+    Fail(out, EstimateStatus::kRankDeficient,
+         "OpenCV solvePnP found no pose" + (cv_error.empty() ? std::string() : ": " + cv_error));
+    return false;
+  }
+  out->cTo = Pose{ThetaUToRotation(r), tt};
+  out->rms_px_linear = ReprojectionRmsPx(cam, X_o, s_px, out->cTo);
+  out->rms_px_refined = out->rms_px_linear;
+  out->status = EstimateStatus::kOk;
+
+  const bool refined = !opt.refine || Refine(cam, X_o, s_px, opt, out);
+  if (!CheckInFront(cam, X_o, out)) return false;
+  return refined;
+}
+
+bool RefinePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                const Pose& cTo_init, PoseEstimate* out) {
+  *out = PoseEstimate{};
+  if (!CheckInput(cam, X_o, s_px, opt, out)) return false;
+  if (!cTo_init.R.allFinite() || !cTo_init.t.allFinite()) {
+    Fail(out, EstimateStatus::kInvalidInput, "initial pose must be finite");
+    return false;
+  }
+  out->cTo = cTo_init;
+  out->rms_px_linear = ReprojectionRmsPx(cam, X_o, s_px, out->cTo);
+  out->rms_px_refined = out->rms_px_linear;
+  out->status = EstimateStatus::kOk;
+  const bool refined = Refine(cam, X_o, s_px, opt, out);
+  if (!CheckInFront(cam, X_o, out)) return false;
+  return refined;
+}
+
+}  // namespace vsplan

@@ -1,0 +1,49 @@
+// Pose of a known target from >= 4 model points and their image (section III of the paper).
+//
+// Linear/closed-form start by OpenCV (SOLVEPNP_IPPE for a coplanar target, SOLVEPNP_SQPNP otherwise, full
+// intrinsic matrix with the skew a_uv, no distortion), then Ceres refinement of the reprojection error of the
+// pinhole model (9) over the 6-DOF pose. Convention (docs/conventions.md): cTo maps X_c = R X_o + t.
+#pragma once
+
+#include <string>
+
+#include "core/camera.h"
+#include "core/geometry.h"
+#include "core/types.h"
+#include "estimators/estimate_status.h"
+
+namespace vsplan {
+
+struct PoseOptions {
+  bool refine = true;         // run the Ceres refinement after the linear step
+  double huber_px = 0.0;      // > 0: Huber loss of that scale (px) on each point's reprojection error
+  int max_iterations = 50;    // Ceres (Levenberg-Marquardt) iterations
+  // Degeneracy thresholds (relative to the point spread): singular-value ratios of the centred points.
+  double collinear_tol = 1e-8;  // second / first below this: collinear
+  double coplanar_tol = 1e-8;   // third / first below this: coplanar target, IPPE
+};
+
+struct PoseEstimate {
+  EstimateStatus status = EstimateStatus::kInvalidInput;
+  std::string message;        // empty on kOk
+  Pose cTo;                   // X_c = R X_o + t (identity on failure)
+  bool planar = false;        // the target was found coplanar (IPPE used)
+  double rms_px_linear = 0.0;   // sqrt(mean_j ||p_j - proj_j||^2), px, after the OpenCV step
+  double rms_px_refined = 0.0;  // the same after the refinement (= linear when refine is false)
+  int iterations = 0;         // Ceres iterations
+};
+
+// Linear (OpenCV) estimate then, when opt.refine, Ceres refinement. X_o: 3 x n model points (F_o, m);
+// s_px = [u1 v1 ... un vn]. Checks: n >= 4, finite input, model not collinear, image not collinear, >= 4
+// distinct model points, every point in front of the camera (Z > 0) in the estimate. Returns status == kOk.
+bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                  PoseEstimate* out);
+
+// The Ceres refinement alone, from cTo_init (same checks, rms_px_linear is that of cTo_init).
+bool RefinePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                const Pose& cTo_init, PoseEstimate* out);
+
+// sqrt(mean_j ||s_j - proj(cTo X_j)||^2), px (no depth check).
+double ReprojectionRmsPx(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const Pose& cTo);
+
+}  // namespace vsplan

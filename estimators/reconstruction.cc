@@ -1,0 +1,304 @@
+#include "estimators/reconstruction.h"
+
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include "estimators/homography.h"
+
+namespace vsplan {
+namespace {
+
+using Mat3 = Eigen::Matrix3d;
+using Vec3 = Eigen::Vector3d;
+
+Vec3 Hom(const ImageVec& s, int j) { return Vec3(s(2 * j), s(2 * j + 1), 1.0); }
+
+// m = A^{-1} p for an upper-triangular A (skew kept), without forming the inverse.
+Vec3 Normalised(const Camera& cam, double u, double v) {
+  const Eigen::Vector2d m = cam.PixelToNormalised(Eigen::Vector2d(u, v));
+  return Vec3(m.x(), m.y(), 1.0);
+}
+
+void SetMessage(std::string* message, const std::string& m) {
+  if (message) *message = m;
+}
+
+bool CheckImages(const Camera& cam, const ImageVec& a, const ImageVec& b, EstimateStatus* st, std::string* message) {
+  std::string err;
+  if (!cam.IsValid(&err)) {
+    *st = EstimateStatus::kInvalidInput;
+    SetMessage(message, "camera: " + err);
+    return false;
+  }
+  if (a.size() != b.size() || a.size() % 2 != 0) {
+    *st = EstimateStatus::kInvalidInput;
+    SetMessage(message, "the two images must have the same even size");
+    return false;
+  }
+  if (!a.allFinite() || !b.allFinite()) {
+    *st = EstimateStatus::kInvalidInput;
+    SetMessage(message, "image points must be finite");
+    return false;
+  }
+  return true;
+}
+
+bool FinitePose(const Mat3& R, const Vec3& t, EstimateStatus* st, std::string* message) {
+  if (!R.allFinite() || !t.allFinite()) {
+    *st = EstimateStatus::kInvalidInput;
+    SetMessage(message, "rotation and translation must be finite");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Mat3 HomographyFromScaledPose(const Camera& cam, const Mat3& R_k, const Vec3& t_dk, const Vec3& n_star) {
+  const Mat3 A = cam.K();
+  return A * (R_k.transpose() - R_k.transpose() * t_dk * n_star.transpose()) * A.inverse();  // eq. (22)
+}
+
+bool DecomposeHomography(const Camera& cam, const Mat3& G, const ImageVec& s_cur, const ImageVec& s_des,
+                         HomographyDecomposition* out) {
+  return DecomposeHomography(cam, G, s_cur, s_des, DecompositionOptions{}, out);
+}
+
+bool DecomposeHomography(const Camera& cam, const Mat3& G_any, const ImageVec& s_cur, const ImageVec& s_des,
+                         const DecompositionOptions& opt, HomographyDecomposition* out) {
+  *out = HomographyDecomposition{};
+  auto fail = [out](EstimateStatus s, const std::string& m) {
+    out->status = s;
+    out->message = m;
+    return false;
+  };
+  EstimateStatus st = EstimateStatus::kOk;
+  if (!CheckImages(cam, s_cur, s_des, &st, &out->message)) return fail(st, out->message);
+  const int n = static_cast<int>(s_cur.size() / 2);
+  if (n < 3) return fail(EstimateStatus::kTooFewPoints, "decomposition needs >= 3 points of the plane");
+  if (!G_any.allFinite()) return fail(EstimateStatus::kInvalidInput, "homography must be finite");
+  if (!opt.normal_prior.allFinite()) return fail(EstimateStatus::kInvalidInput, "normal prior must be finite");
+  Mat3 G, H;
+  std::string msg;
+  st = NormaliseHomography(cam, G_any, s_des, &G, &H, &msg);
+  if (st != EstimateStatus::kOk) return fail(st, msg);
+
+  std::vector<cv::Mat> Rs, ts, ns;
+  int count = 0;
+  try {
+    // H is already A^{-1} G A at the Euclidean scale: decompose it with K = I. OpenCV's convention is
+    // X_2 = R X_1 + t, plane n^T X_1 = d, H = R + t n^T / d; here camera 1 = F*, camera 2 = F_k.
+    const cv::Matx33d Hc(H(0, 0), H(0, 1), H(0, 2), H(1, 0), H(1, 1), H(1, 2), H(2, 0), H(2, 1), H(2, 2));
+    count = cv::decomposeHomographyMat(Hc, cv::Matx33d::eye(), Rs, ts, ns);
+  } catch (const std::exception& e) {
+    return fail(EstimateStatus::kRankDeficient, std::string("cv::decomposeHomographyMat threw: ") + e.what());
+  }
+  if (count <= 0 || count > 4 || static_cast<int>(Rs.size()) < count || static_cast<int>(ts.size()) < count ||
+      static_cast<int>(ns.size()) < count) {
+    return fail(EstimateStatus::kRankDeficient, "cv::decomposeHomographyMat returned no solution");
+  }
+  out->num_candidates = count;
+
+  std::vector<Vec3> m_des(n), m_cur(n);
+  for (int j = 0; j < n; ++j) {
+    m_des[j] = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
+    m_cur[j] = Normalised(cam, s_cur(2 * j), s_cur(2 * j + 1));
+  }
+  int best = -1, valid = 0;
+  double best_score = -2.0;
+  for (int c = 0; c < count; ++c) {
+    Mat3 Rcv;
+    Vec3 tcv, ncv;
+    for (int r = 0; r < 3; ++r) {
+      for (int k = 0; k < 3; ++k) Rcv(r, k) = Rs[c].at<double>(r, k);
+      tcv(r) = ts[c].at<double>(r, 0);
+      ncv(r) = ns[c].at<double>(r, 0);
+    }
+    // Ours: H = R_k^T - R_k^T t_dk n*^T, so R_k = R_cv^T, t_dk = -R_cv^T t_cv, n* = n_cv.
+    HomographyCandidate& cand = out->candidates[c];
+    cand.R = Rcv.transpose();
+    cand.t_d = -Rcv.transpose() * tcv;
+    cand.n = ncv.normalized();
+    if (!cand.R.allFinite() || !cand.t_d.allFinite() || !cand.n.allFinite()) continue;
+    // Rule 1: every point in front of F* (n*^T m* > 0) and of F_k ((1 - n*^T t_dk) n*^T R_k m_k > 0, eq. 19).
+    const double dk = 1.0 - cand.n.dot(cand.t_d);
+    bool front = true;
+    for (int j = 0; j < n && front; ++j) {
+      front = cand.n.dot(m_des[j]) > 0.0 && dk * cand.n.dot(cand.R * m_cur[j]) > 0.0;
+    }
+    cand.in_front = front;
+    cand.transfer_rms_px = SymmetricTransferRmsPx(HomographyFromScaledPose(cam, cand.R, cand.t_d, cand.n), s_cur,
+                                                  s_des);
+    // Rule 2: the normal faces the desired camera (Pi seen from the front by F*).
+    if (!front || !(cand.n.z() > 0.0)) continue;
+    ++valid;
+    // Rule 3: tie-break by the normal prior (default: the optical axis of F*).
+    const double score = cand.n.dot(opt.normal_prior);
+    if (score > best_score) {
+      best_score = score;
+      best = c;
+    }
+  }
+  if (best < 0) {
+    return fail(EstimateStatus::kBehindCamera,
+                "no decomposition candidate has every point in front of both cameras with n*_z > 0");
+  }
+  out->selected = best;
+  out->ambiguous = valid > 1;
+  out->R = out->candidates[best].R;
+  out->t_d = out->candidates[best].t_d;
+  out->n = out->candidates[best].n;
+  out->status = EstimateStatus::kOk;
+  return true;
+}
+
+EstimateStatus PlaneDistanceRatios(const Camera& cam, const Mat3& R_i, const Vec3& t_di, const Vec3& n_star,
+                                   const ImageVec& s_ini, const ImageVec& s_des, PointVec* ratios,
+                                   std::string* message) {
+  EstimateStatus st = EstimateStatus::kOk;
+  if (!CheckImages(cam, s_ini, s_des, &st, message) || !FinitePose(R_i, t_di, &st, message)) return st;
+  if (!n_star.allFinite()) {
+    SetMessage(message, "normal must be finite");
+    return EstimateStatus::kInvalidInput;
+  }
+  const int n = static_cast<int>(s_ini.size() / 2);
+  ratios->setZero(n);
+  const Mat3 G = HomographyFromScaledPose(cam, R_i, t_di, n_star);  // eq. (22) at k = i
+  const Vec3 b = cam.K() * (R_i.transpose() * t_di);                // A R_i^T t_di
+  for (int j = 0; j < n; ++j) {
+    const Vec3 p = Hom(s_ini, j);
+    const Vec3 c = (G * Hom(s_des, j)).cross(p);  // G_i p* x p_i
+    const Vec3 d = b.cross(p);                    // A R_i^T t_di x p_i
+    if (!(d.norm() > 1e-12 * (b.norm() * p.norm()) && b.norm() > 0.0)) {
+      std::ostringstream os;
+      os << "point " << j << ": A R_i^T t_di x p_i = 0 (no translation, or the point is at the epipole)";
+      SetMessage(message, os.str());
+      ratios->setZero(n);
+      return EstimateStatus::kRankDeficient;
+    }
+    // (24) x p_i: 0 = G_i p* x p_i + ratio (A R_i^T t_di x p_i), so ratio = -sign(c . d) ||c|| / ||d|| (eq. 25).
+    (*ratios)(j) = (c.dot(d) > 0.0 ? -1.0 : 1.0) * c.norm() / d.norm();
+  }
+  return EstimateStatus::kOk;
+}
+
+EstimateStatus DepthRatiosOnPlane(const Camera& cam, const Mat3& R_k, const Vec3& t_dk, const Vec3& n_star,
+                                  const ImageVec& s_k, PointVec* rho, std::string* message) {
+  EstimateStatus st = EstimateStatus::kOk;
+  if (!CheckImages(cam, s_k, s_k, &st, message) || !FinitePose(R_k, t_dk, &st, message)) return st;
+  const int n = static_cast<int>(s_k.size() / 2);
+  rho->setZero(n);
+  const double num = 1.0 - n_star.dot(t_dk);  // d_k / d*: distance of F_k to Pi over d*
+  st = EstimateStatus::kOk;
+  for (int j = 0; j < n; ++j) {
+    const double den = n_star.dot(R_k * Normalised(cam, s_k(2 * j), s_k(2 * j + 1)));
+    if (!(std::abs(den) > 1e-12)) {
+      SetMessage(message, "point " + std::to_string(j) + ": its ray is parallel to the plane");
+      rho->setZero(n);
+      return EstimateStatus::kRankDeficient;
+    }
+    (*rho)(j) = num / den;  // eq. (19), points of Pi
+    if (!((*rho)(j) > 0.0) && st == EstimateStatus::kOk) {
+      SetMessage(message, "point " + std::to_string(j) + " is behind the camera (rho <= 0)");
+      st = EstimateStatus::kBehindCamera;
+    }
+  }
+  return st;
+}
+
+EstimateStatus DepthRatiosOffPlane(const Camera& cam, const Mat3& R_k, const Vec3& t_dk, const ImageVec& s_k,
+                                   const ImageVec& s_des, PointVec* rho, std::string* message) {
+  EstimateStatus st = EstimateStatus::kOk;
+  if (!CheckImages(cam, s_k, s_des, &st, message) || !FinitePose(R_k, t_dk, &st, message)) return st;
+  const int n = static_cast<int>(s_k.size() / 2);
+  rho->setZero(n);
+  const Vec3 a = R_k.transpose() * t_dk;  // R_k^T t_dk: -(translation of F* seen in F_k) / d*
+  if (!(a.norm() > 1e-12)) {
+    SetMessage(message, "no translation: the depth of a point off the plane is not observable");
+    return EstimateStatus::kRankDeficient;
+  }
+  for (int j = 0; j < n; ++j) {
+    const Vec3 mk = Normalised(cam, s_k(2 * j), s_k(2 * j + 1));
+    const Vec3 w = R_k.transpose() * Normalised(cam, s_des(2 * j), s_des(2 * j + 1));  // R_k^T m*
+    const double den = a.cross(mk).norm();
+    if (!(den > 1e-12 * a.norm() * mk.norm())) {
+      SetMessage(message, "point " + std::to_string(j) + " is at the epipole");
+      rho->setZero(n);
+      return EstimateStatus::kRankDeficient;
+    }
+    const double sigma = a.cross(w).norm() / den;  // = Z_k / Z* (eq. 19)
+    const double den2 = (sigma * mk - w).norm();
+    if (!(den2 > 0.0)) {
+      SetMessage(message, "point " + std::to_string(j) + ": degenerate depth");
+      rho->setZero(n);
+      return EstimateStatus::kRankDeficient;
+    }
+    (*rho)(j) = sigma * a.norm() / den2;  // eq. (19), any point
+  }
+  return EstimateStatus::kOk;
+}
+
+EstimateStatus MakeScaledScene(const Camera& cam, const Vec3& n_star, const ImageVec& s_des,
+                               const PointVec& ratios, ScaledScene* scene, std::string* message) {
+  std::string err;
+  if (!cam.IsValid(&err)) {
+    SetMessage(message, "camera: " + err);
+    return EstimateStatus::kInvalidInput;
+  }
+  const int n = static_cast<int>(s_des.size() / 2);
+  if (s_des.size() % 2 != 0 || ratios.size() != n) {
+    SetMessage(message, "desired image and ratios sizes disagree");
+    return EstimateStatus::kInvalidInput;
+  }
+  if (!s_des.allFinite() || !ratios.allFinite() || !n_star.allFinite() || !(n_star.norm() > 0.0)) {
+    SetMessage(message, "inputs must be finite (and n* nonzero)");
+    return EstimateStatus::kInvalidInput;
+  }
+  scene->cam = cam;
+  scene->n_star = n_star.normalized();
+  scene->m_desired.resize(3, n);
+  scene->ratios = ratios;
+  scene->inv_rho_desired.resize(n);
+  for (int j = 0; j < n; ++j) {
+    scene->m_desired.col(j) = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
+    // d(M,Pi) = n*^T X* - d*  =>  d(M,Pi)/Z* = n*^T m* - d*/Z*  =>  d*/Z* = n*^T m* - ratio.
+    scene->inv_rho_desired(j) = scene->n_star.dot(scene->m_desired.col(j)) - ratios(j);
+    if (!(scene->inv_rho_desired(j) > 0.0)) {
+      SetMessage(message, "point " + std::to_string(j) + " would be behind the desired camera (d*/Z* <= 0)");
+      return EstimateStatus::kBehindCamera;
+    }
+  }
+  return EstimateStatus::kOk;
+}
+
+EstimateStatus PredictImage(const ScaledScene& scene, const Mat3& R_k, const Vec3& t_dk, ImageVec* s_k,
+                            PointVec* rho_k) {
+  const int n = static_cast<int>(scene.m_desired.cols());
+  s_k->resize(2 * n);
+  if (rho_k) rho_k->resize(n);
+  const Mat3 Rt = R_k.transpose();
+  EstimateStatus st = EstimateStatus::kOk;
+  for (int j = 0; j < n; ++j) {
+    const double w = scene.inv_rho_desired(j);  // d* / Z*_j
+    // A^{-1} (G_k p* + ratio A R_k^T t_dk) = R_k^T (m* - t_dk (n*^T m* - ratio)) = (Z_k / Z*) m_k  (eq. 22-24)
+    const Vec3 q = Rt * (scene.m_desired.col(j) - t_dk * w);
+    if (!(q.z() > 1e-12)) st = EstimateStatus::kBehindCamera;
+    if (q.z() != 0.0 && q.allFinite()) {
+      s_k->segment<2>(2 * j) = scene.cam.NormalisedToPixel(Eigen::Vector2d(q.x() / q.z(), q.y() / q.z()));
+      if (rho_k) (*rho_k)(j) = q.z() / w;  // Z_k / d* = (Z_k / Z*) (Z* / d*)
+    } else {  // on the focal plane, or non-finite pose: no image (never NaN)
+      s_k->segment<2>(2 * j).setZero();
+      if (rho_k) (*rho_k)(j) = 0.0;
+      st = EstimateStatus::kBehindCamera;
+    }
+  }
+  return st;
+}
+
+}  // namespace vsplan

@@ -1,0 +1,114 @@
+// Scaled Euclidean reconstruction from a plane homography (section IV, eq. 17-25): decomposition of H into
+// (R_k, t_dk = t_k / d*, n*), the per-point ratios d(M_j, Pi) / Z*_j (eq. 25), the depth ratios
+// rho_k^j = Z_k^j / d* (eq. 19) and the image of the points at any scaled pose (eq. 22-24).
+//
+// Convention: (R_k, t_k) is the pose of F_k in F* (X* = R_k X_k + t_k); Pi: n*^T X* = d* (d* > 0, n* unit);
+// H = R_k^T - R_k^T t_dk n*^T (eq. 18). Signed distance d(M_j, Pi) = n*^T X*_j - d* (> 0 beyond Pi as seen
+// from F*), the sign that makes (24) read mu p_k = G_k p* + (d(M_j, Pi) / Z*_j) A R_k^T t_dk.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/camera.h"
+#include "core/types.h"
+#include "estimators/estimate_status.h"
+
+namespace vsplan {
+
+// ---- Decomposition of the Euclidean homography (cv::decomposeHomographyMat) ----
+
+struct HomographyCandidate {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // R_k, pose rotation of F_k in F*
+  Eigen::Vector3d t_d = Eigen::Vector3d::Zero();    // t_dk = t_k / d*, in F*
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();     // n*, unit, in F*
+  bool in_front = false;            // every point in front of F* and of F_k
+  double transfer_rms_px = 0.0;     // symmetric transfer RMS of A (R^T - R^T t_d n^T) A^{-1}
+};
+
+struct DecompositionOptions {
+  // Tie-break between physically valid candidates: the largest n* . normal_prior. The default, the optical
+  // axis of F*, picks the plane seen most frontally by the desired camera.
+  Eigen::Vector3d normal_prior = Eigen::Vector3d::UnitZ();
+};
+
+struct HomographyDecomposition {
+  EstimateStatus status = EstimateStatus::kInvalidInput;
+  std::string message;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // selected R_k
+  Eigen::Vector3d t_d = Eigen::Vector3d::Zero();    // selected t_dk
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();     // selected n*
+  bool ambiguous = false;   // more than one candidate passed the physical tests (the tie-break decided)
+  int selected = -1;        // index in candidates
+  int num_candidates = 0;   // as returned by OpenCV (1, 2 or 4)
+  std::array<HomographyCandidate, 4> candidates;
+};
+
+// Selection rule among the (up to 4) candidates of cv::decomposeHomographyMat:
+//  1. keep the candidates for which every point j is in front of both cameras:
+//     F*: Z*_j = d* / (n*^T m*_j) > 0, i.e. n*^T m*_j > 0;
+//     F_k: Z_k^j = d* (1 - n*^T t_dk) / (n*^T R_k m_k^j) > 0 (eq. 19 on Pi), i.e. (1 - n*^T t_dk) n*^T R_k m_k^j > 0;
+//  2. of those, keep the ones whose normal faces the desired camera, n*_z > 0 (Pi seen from the front by F*);
+//  3. one left: it. Several left (the well-known twofold ambiguity of a planar scene; both reproduce G
+//     exactly, so their transfer errors agree to round-off and cannot separate them): the largest
+//     n* . opt.normal_prior, and ambiguous = true. None left: kBehindCamera.
+// G: p_k ~ G p* (any scale/sign, normalised by NormaliseHomography); the images give m* and m_k for the tests.
+bool DecomposeHomography(const Camera& cam, const Eigen::Matrix3d& G, const ImageVec& s_current_px,
+                         const ImageVec& s_desired_px, const DecompositionOptions& opt,
+                         HomographyDecomposition* out);
+bool DecomposeHomography(const Camera& cam, const Eigen::Matrix3d& G, const ImageVec& s_current_px,
+                         const ImageVec& s_desired_px, HomographyDecomposition* out);
+
+// G_k = A (R_k^T - R_k^T t_dk n*^T) A^{-1} (eq. 22).
+Eigen::Matrix3d HomographyFromScaledPose(const Camera& cam, const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk,
+                                         const Eigen::Vector3d& n_star);
+
+// ---- Per-point ratios ----
+
+// ratios_j = d(M_j, Pi) / Z*_j from the initial and desired images (eq. 25), with G_i built from (R_i, t_di, n*)
+// by (22) so that its scale is that of (24). Magnitude ||G_i p* x p_i|| / ||A R_i^T t_di x p_i||; sign from
+// (24) crossed with p_i: G_i p* x p_i = -ratio (A R_i^T t_di x p_i), taken from the dot product of the two
+// cross products (the paper's "first components", without the failure when a first component vanishes).
+// ~0 for the points of Pi. kRankDeficient when A R_i^T t_di x p_i ~ 0 (no translation, or p_i at the epipole).
+EstimateStatus PlaneDistanceRatios(const Camera& cam, const Eigen::Matrix3d& R_i, const Eigen::Vector3d& t_di,
+                                   const Eigen::Vector3d& n_star, const ImageVec& s_initial_px,
+                                   const ImageVec& s_desired_px, PointVec* ratios, std::string* message = nullptr);
+
+// rho_k^j = Z_k^j / d* for points of Pi (eq. 19, first form): rho = (1 - n*^T t_dk) / (n*^T R_k m_k).
+// (method.md writes n*^T R_k^T t_dk in the numerator; with t_dk expressed in F*, as here, it is n*^T t_dk.)
+// kBehindCamera when a rho is <= 0, kRankDeficient when n*^T R_k m_k ~ 0.
+EstimateStatus DepthRatiosOnPlane(const Camera& cam, const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk,
+                                  const Eigen::Vector3d& n_star, const ImageVec& s_k_px, PointVec* rho,
+                                  std::string* message = nullptr);
+
+// rho_k^j = Z_k^j / d* for any point (eq. 19, second form; needs a translation):
+// rho = sigma ||R_k^T t_dk|| / ||sigma m_k - R_k^T m*||, sigma = ||[R_k^T t_dk]x R_k^T m*|| / ||[R_k^T t_dk]x m_k||.
+// kRankDeficient when t_dk ~ 0 or a point is at the epipole.
+EstimateStatus DepthRatiosOffPlane(const Camera& cam, const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk,
+                                   const ImageVec& s_k_px, const ImageVec& s_desired_px, PointVec* rho,
+                                   std::string* message = nullptr);
+
+// ---- Image of the points at a scaled pose (eq. 22-24), for the planner ----
+
+// What (22)-(24) need, computed once: the desired image in normalised coordinates and the per-point ratios.
+struct ScaledScene {
+  Camera cam;                  // A (the estimated intrinsics)
+  Eigen::Vector3d n_star = Eigen::Vector3d::UnitZ();
+  Points3 m_desired;           // m*_j = A^{-1} p*_j, 3 x n
+  PointVec ratios;             // d(M_j, Pi) / Z*_j (0 on Pi)
+  PointVec inv_rho_desired;    // d* / Z*_j = n*^T m*_j - ratio_j (> 0)
+};
+
+// Checks sizes, finiteness and Z*_j > 0 (d* / Z*_j > 0). Allocation-free (bounded Eigen types).
+EstimateStatus MakeScaledScene(const Camera& cam, const Eigen::Vector3d& n_star, const ImageVec& s_desired_px,
+                               const PointVec& ratios, ScaledScene* scene, std::string* message = nullptr);
+
+// s_k = image of the points at the scaled pose (R_k, t_dk) by (24), mu p_k = G_k p* + ratio A R_k^T t_dk, and
+// optionally rho_k^j = Z_k^j / d*. Computed as A^{-1} times (24): Z_k/Z* m_k = R_k^T (m* - t_dk d*/Z*).
+// kBehindCamera (s_k still filled, finite) when a point is at Z_k <= 0. No heap allocation.
+EstimateStatus PredictImage(const ScaledScene& scene, const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk,
+                            ImageVec* s_k_px, PointVec* rho_k = nullptr);
+
+}  // namespace vsplan

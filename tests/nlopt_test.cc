@@ -1,0 +1,5 @@
+#include "planners/nlopt/nlopt_planners.h"
+
+#include <gtest/gtest.h>
+
+TEST(Nlopt, Placeholder) {}

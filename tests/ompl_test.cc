@@ -1,0 +1,276 @@
+// The OMPL sampling planners (issue 4) on the shipped paper scenarios: valid plans, tracked runs, honest
+// failures, reproducibility and time limits.
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/run.h"
+#include "test_util.h"
+
+namespace vsplan {
+namespace {
+
+using testing_util::LoadPaperScenario;
+
+const char* const kPlanners[] = {"ompl_rrtconnect", "ompl_rrtstar", "ompl_prmstar", "ompl_bitstar"};
+
+std::unique_ptr<Planner> Make(const std::string& name, const Options& o) {
+  std::string e;
+  auto p = BuiltinRegistry().Create(name, o, &e);
+  EXPECT_NE(p, nullptr) << e;
+  return p;
+}
+
+// The scenario's options that this planner accepts (alpha_px and n_poses carry over), plus extra ones.
+Options OptionsFor(const Scenario& sc, const std::string& name, const std::map<std::string, std::string>& extra = {}) {
+  Options o = BuiltinRegistry().AcceptedOptions(name, sc.planner_options);
+  for (const auto& kv : extra) o.Set(kv.first, kv.second);
+  return o;
+}
+
+Options Opt(const std::map<std::string, std::string>& m) { return Options(m); }
+
+bool AllFinite(const PlanResult& r) {
+  for (const auto& y : r.poses_Y) {
+    if (!y.allFinite()) return false;
+  }
+  for (const auto& s : r.image_px) {
+    if (!s.allFinite()) return false;
+  }
+  for (const auto& z : r.depths) {
+    if (!z.allFinite()) return false;
+  }
+  for (const auto& q : r.joints) {
+    if (!q.allFinite()) return false;
+  }
+  return std::isfinite(r.final_distance) && std::isfinite(r.plan_time_ms);
+}
+
+// Checks the shape and the constraints of a successful plan.
+void ExpectValidPlan(const PlanningProblem& p, const PlanResult& r, int n_poses, double alpha_px) {
+  ASSERT_EQ(r.status, Status::kSuccess) << r.BriefReport();
+  ASSERT_EQ(static_cast<int>(r.poses_Y.size()), n_poses + 1);
+  ASSERT_EQ(r.image_px.size(), r.poses_Y.size());
+  ASSERT_EQ(r.depths.size(), r.poses_Y.size());
+  EXPECT_EQ(r.control, ControlLaw::kTracking);
+  EXPECT_TRUE(AllFinite(r));
+  EXPECT_EQ(r.poses_Y.back().norm(), 0.0);
+  EXPECT_EQ(r.final_distance, 0.0);
+  EXPECT_LT((r.poses_Y.front() - PoseToY(p.initial_in_desired)).norm(), 1e-6);
+  for (const auto& s : r.image_px) EXPECT_GE(p.camera.MinMarginPx(s), alpha_px);
+  for (const auto& z : r.depths) EXPECT_GT(z.minCoeff(), 1e-3);
+  if (p.robot != nullptr) {
+    ASSERT_EQ(r.joints.size(), r.poses_Y.size());
+    EXPECT_EQ(r.joints.front(), p.q_initial);
+    for (const auto& q : r.joints) EXPECT_TRUE(p.robot->WithinLimits(q));
+    // The joints and the poses agree (forward kinematics).
+    for (size_t k = 0; k < r.joints.size(); k += 50) {
+      const Pose c = p.base_T_desired.Inverse() * p.robot->CameraPose(r.joints[k]);
+      const Pose y = YToPose(r.poses_Y[k]);
+      EXPECT_LT((c.t - y.t).norm(), 1e-6) << k;
+      EXPECT_LT((c.R - y.R).norm(), 1e-6) << k;
+    }
+  } else {
+    EXPECT_TRUE(r.joints.empty());
+    // Equally spaced in Y.
+    const double step = (r.poses_Y[1] - r.poses_Y[0]).norm();
+    for (size_t k = 1; k < r.poses_Y.size(); ++k) {
+      EXPECT_LE((r.poses_Y[k] - r.poses_Y[k - 1]).norm(), step * (1 + 1e-6) + 1e-12) << k;
+    }
+  }
+}
+
+RunSummary RunIt(const Scenario& sc, const std::string& planner) {
+  RunOutput out;
+  std::string e;
+  EXPECT_TRUE(RunScenario(sc, BuiltinRegistry(), planner, &out, &e)) << e;
+  return out.summary;
+}
+
+TEST(OmplOptions, BadValuesAndKeysAreRejectedByName) {
+  std::string e;
+  EXPECT_EQ(BuiltinRegistry().Create("ompl_rrtconnect", Opt({{"objective", "speed"}}), &e), nullptr);
+  EXPECT_NE(e.find("objective"), std::string::npos) << e;
+  EXPECT_NE(e.find("speed"), std::string::npos) << e;
+  EXPECT_EQ(BuiltinRegistry().Create("ompl_rrtstar", Opt({{"seed", "0"}}), &e), nullptr);
+  EXPECT_NE(e.find("seed"), std::string::npos) << e;
+  EXPECT_EQ(BuiltinRegistry().Create("ompl_bitstar", Opt({{"time_s", "-1"}}), &e), nullptr);
+  EXPECT_NE(e.find("time_s"), std::string::npos) << e;
+  EXPECT_EQ(BuiltinRegistry().Create("ompl_prmstar", Opt({{"range", "0.1"}}), &e), nullptr);
+  EXPECT_NE(e.find("range"), std::string::npos) << e;
+  EXPECT_EQ(BuiltinRegistry().Create("ompl_rrtconnect", Opt({{"simplify", "maybe"}}), &e), nullptr);
+  EXPECT_NE(e.find("simplify"), std::string::npos) << e;
+  for (const char* name : kPlanners) {
+    EXPECT_NE(BuiltinRegistry().Create(name, Options(), &e), nullptr) << name << ": " << e;
+  }
+  EXPECT_NE(BuiltinRegistry().Create("ompl_rrtconnect",
+                                     Opt({{"objective", "length_clearance"}, {"range", "0.3"}, {"seed", "3"}}), &e),
+            nullptr)
+      << e;
+}
+
+TEST(OmplRRTConnect, KnownPlanarFreeFlyerPlansAndTracks) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  ASSERT_EQ(p.robot, nullptr);
+  const Options o = OptionsFor(sc, "ompl_rrtconnect");
+  double alpha = 20.0;
+  if (o.Has("alpha_px")) alpha = std::stod(o.values().at("alpha_px"));
+  auto planner = Make("ompl_rrtconnect", o);
+  ASSERT_NE(planner, nullptr);
+  const PlanResult r = planner->Solve(p, Termination());
+  ExpectValidPlan(p, r, 500, alpha);
+
+  const RunSummary s = RunIt(sc, "ompl_rrtconnect");
+  EXPECT_EQ(s.plan_status, Status::kSuccess) << s.message;
+  EXPECT_EQ(s.status, Status::kSuccess) << s.message;
+  EXPECT_GE(s.planned_min_margin_px, 0.0);
+  EXPECT_LT(s.max_tracking_error_px, 5.0);
+  std::cout << "known_planar ompl_rrtconnect: plan " << s.plan_time_ms << " ms, margin " << s.planned_min_margin_px
+            << " px, tracking error " << s.max_tracking_error_px << " px, length " << s.camera_path_length_m
+            << " m\n";
+}
+
+TEST(OmplRRTConnect, JointLimitsArmPlansInJointSpaceAndTracks) {
+  const Scenario sc = LoadPaperScenario("joint_limits");
+  const PlanningProblem p = MakeProblem(sc);
+  ASSERT_NE(p.robot, nullptr);
+  const Options o = OptionsFor(sc, "ompl_rrtconnect");
+  double alpha = 20.0;
+  if (o.Has("alpha_px")) alpha = std::stod(o.values().at("alpha_px"));
+  auto planner = Make("ompl_rrtconnect", o);
+  ASSERT_NE(planner, nullptr);
+  const PlanResult r = planner->Solve(p, Termination());
+  ExpectValidPlan(p, r, 500, alpha);
+  for (const auto& q : r.joints) EXPECT_GE(p.robot->MinJointMargin(q), 0.02 - 1e-12);
+
+  const RunSummary s = RunIt(sc, "ompl_rrtconnect");
+  EXPECT_EQ(s.plan_status, Status::kSuccess) << s.message;
+  EXPECT_EQ(s.status, Status::kSuccess) << s.message;
+  EXPECT_GE(s.planned_min_margin_px, 0.0);
+  EXPECT_GE(s.planned_min_joint_margin, 0.0);
+  EXPECT_LT(s.max_tracking_error_px, 5.0);
+  std::cout << "joint_limits ompl_rrtconnect: plan " << s.plan_time_ms << " ms, margin " << s.planned_min_margin_px
+            << " px, joint margin " << s.planned_min_joint_margin << ", tracking error " << s.max_tracking_error_px
+            << " px\n";
+}
+
+TEST(OmplRRTConnect, InfeasibleGoalIsAnHonestFailure) {
+  for (const bool with_arm : {false, true}) {
+    Scenario sc = LoadPaperScenario(with_arm ? "joint_limits" : "known_planar");
+    // Move the desired target to the right (0.2 m; 0.5 m for the wide-angle camera of joint_limits): a point of
+    // the desired image is outside the image.
+    sc.desired_T_target.t.x() += with_arm ? 0.5 : 0.2;
+    const PlanningProblem p = MakeProblem(sc);
+    ImageVec sd;
+    PointVec Z;
+    ProjectPoints(p.camera, p.desired_T_target, p.points_target, &sd, &Z);
+    ASSERT_LT(p.camera.MinMarginPx(sd), 0.0);
+    auto planner = Make("ompl_rrtconnect", OptionsFor(sc, "ompl_rrtconnect", {{"time_s", "0.5"}}));
+    ASSERT_NE(planner, nullptr);
+    const PlanResult r = planner->Solve(p, Termination());
+    EXPECT_NE(r.status, Status::kSuccess) << r.BriefReport();
+    EXPECT_FALSE(r.IsSolutionUsable());
+    EXPECT_FALSE(r.message.empty());
+    EXPECT_TRUE(AllFinite(r)) << r.BriefReport();
+    EXPECT_GT(r.final_distance, 0.0);
+    for (const auto& y : r.poses_Y) EXPECT_TRUE(y.allFinite());
+    const RunSummary s = RunIt(sc, "ompl_rrtconnect");
+    EXPECT_NE(s.status, Status::kSuccess) << s.message;
+  }
+}
+
+TEST(OmplRRTConnect, SameSeedSamePath) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  const Options o = OptionsFor(sc, "ompl_rrtconnect", {{"seed", "7"}});
+  const PlanResult a = Make("ompl_rrtconnect", o)->Solve(p, Termination());
+  const PlanResult b = Make("ompl_rrtconnect", o)->Solve(p, Termination());
+  ASSERT_EQ(a.status, Status::kSuccess) << a.BriefReport();
+  ASSERT_EQ(b.status, Status::kSuccess) << b.BriefReport();
+  ASSERT_EQ(a.poses_Y.size(), b.poses_Y.size());
+  for (size_t k = 0; k < a.poses_Y.size(); ++k) ASSERT_EQ(a.poses_Y[k], b.poses_Y[k]) << k;
+  EXPECT_EQ(a.iterations, b.iterations);
+  // Another seed explores differently.
+  const PlanResult c = Make("ompl_rrtconnect", OptionsFor(sc, "ompl_rrtconnect", {{"seed", "8"}}))->Solve(p, Termination());
+  ASSERT_EQ(c.status, Status::kSuccess) << c.BriefReport();
+  bool differs = c.poses_Y.size() != a.poses_Y.size();
+  for (size_t k = 0; !differs && k < a.poses_Y.size(); ++k) differs = a.poses_Y[k] != c.poses_Y[k];
+  EXPECT_TRUE(differs);
+  // The joint-space planner too.
+  const Scenario sj = LoadPaperScenario("joint_limits");
+  const PlanningProblem pj = MakeProblem(sj);
+  const Options oj = OptionsFor(sj, "ompl_rrtconnect", {{"seed", "3"}});
+  const PlanResult ja = Make("ompl_rrtconnect", oj)->Solve(pj, Termination());
+  const PlanResult jb = Make("ompl_rrtconnect", oj)->Solve(pj, Termination());
+  ASSERT_EQ(ja.status, Status::kSuccess) << ja.BriefReport();
+  ASSERT_EQ(ja.joints.size(), jb.joints.size());
+  for (size_t k = 0; k < ja.joints.size(); ++k) ASSERT_EQ(ja.joints[k], jb.joints[k]) << k;
+}
+
+TEST(OmplTimeLimit, ShortTimeIsHonoured) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  // RRT* uses its whole budget: time_s = 0.05 s.
+  {
+    auto planner = Make("ompl_rrtstar", OptionsFor(sc, "ompl_rrtstar", {{"time_s", "0.05"}}));
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanResult r = planner->Solve(p, Termination());
+    const double wall_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(wall_ms, 50.0 + 150.0) << r.BriefReport();
+    EXPECT_LE(r.plan_time_ms, wall_ms);
+    EXPECT_GE(r.plan_time_ms, 45.0) << r.BriefReport();
+    EXPECT_TRUE(AllFinite(r));
+    std::cout << "rrtstar time_s = 0.05: " << r.BriefReport() << ", wall " << wall_ms << " ms\n";
+  }
+  // The Termination's max_time_s cuts a longer time_s.
+  {
+    auto planner = Make("ompl_prmstar", OptionsFor(sc, "ompl_prmstar", {{"time_s", "10"}}));
+    Termination term;
+    term.max_time_s = 0.05;
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanResult r = planner->Solve(p, term);
+    const double wall_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(wall_ms, 50.0 + 150.0) << r.BriefReport();
+    EXPECT_TRUE(AllFinite(r));
+  }
+}
+
+TEST(OmplPlanners, EachRunsOnKnownPlanarAndReportsAStatus) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  for (const char* name : kPlanners) {
+    for (const char* objective : {"length", "length_clearance"}) {
+      if (std::string(name) != "ompl_rrtconnect" && std::string(objective) == "length_clearance" &&
+          std::string(name) != "ompl_rrtstar") {
+        continue;  // keep the test short: the clearance objective on RRTConnect and RRT*
+      }
+      auto planner = Make(name, OptionsFor(sc, name, {{"time_s", "1"}, {"objective", objective}}));
+      ASSERT_NE(planner, nullptr);
+      const PlanResult r = planner->Solve(p, Termination());
+      EXPECT_TRUE(AllFinite(r)) << name;
+      EXPECT_FALSE(r.IsSolutionUsable() && r.poses_Y.empty()) << name;
+      EXPECT_LT(r.plan_time_ms, 1000.0 + 1500.0) << name;
+      if (r.status == Status::kSuccess) {
+        EXPECT_EQ(static_cast<int>(r.poses_Y.size()), 501) << name;
+        EXPECT_EQ(r.poses_Y.back().norm(), 0.0) << name;
+        for (const auto& s : r.image_px) EXPECT_GE(p.camera.MinMarginPx(s), 0.0) << name;
+      } else {
+        EXPECT_TRUE(r.status == Status::kNotConverged || r.status == Status::kTimeout ||
+                    r.status == Status::kPlanningFailed)
+            << name << ": " << r.BriefReport();
+        if (!r.poses_Y.empty()) {
+          EXPECT_GT(r.poses_Y.back().norm(), 0.0) << name;
+        }
+      }
+      std::cout << name << " (" << objective << "): " << r.BriefReport() << "\n";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vsplan
