@@ -66,10 +66,6 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     err << "vsplan: " << scenario_path << ": planner: " << error << '\n';
     return kExitBadInput;
   }
-  if (result.plan.status == Status::kInvalidInput) {
-    err << "vsplan: " << scenario_path << ": " << result.plan.message << '\n';
-    return kExitBadInput;
-  }
   const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
   const bool ok = WriteFolderAtomically(
       out_dir,

@@ -2,6 +2,8 @@
 
 #include <random>
 
+#include "core/control.h"
+
 namespace vsplan {
 
 PlanningProblem MakeProblem(const Scenario& sc) {
@@ -20,6 +22,17 @@ PlanningProblem MakeProblem(const Scenario& sc) {
     std::normal_distribution<double> g(0.0, sc.noise_sigma_px);
     for (int i = 0; i < p.initial_image_px.size(); ++i) p.initial_image_px(i) += g(rng);
     for (int i = 0; i < p.desired_image_px.size(); ++i) p.desired_image_px(i) += g(rng);
+  }
+  if (sc.poses_from_images) {
+    // The paper's known-target case: the poses the planner uses are estimated from the measured images with
+    // the estimated camera (Gauss-Newton on the reprojection error from the given poses). With a wrong
+    // camera they differ from the truth, but their images match the measurements.
+    Pose iTo_est = iTo, dTo_est = sc.desired_T_target;
+    if (RefinePoseGaussNewton(p.camera, sc.points_target, p.initial_image_px, &iTo_est, 50) &&
+        RefinePoseGaussNewton(p.camera, sc.points_target, p.desired_image_px, &dTo_est, 50)) {
+      p.desired_T_target = dTo_est;
+      p.initial_in_desired = dTo_est * iTo_est.Inverse();
+    }
   }
   if (sc.has_robot) {
     p.robot = &sc.robot;
@@ -105,6 +118,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sim.noise_sigma_px = sc.noise_sigma_px;
   sim.noise_seed = sc.noise_seed;
   sim.convergence_px = sc.convergence_px;
+  sim.desired_image_px = out->desired_image_true_px;
   sim.settle_after_s = settle;
   sim.max_time_s = max_time;
   out->record = Simulate(sim, &controller);

@@ -573,7 +573,15 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   // planner
   const YAML::Node pl = root["planner"];
   if (pl.IsDefined()) {
-    if (!rd->CheckKeys(pl, "planner", {"name", "options", "max_time_s", "max_iterations"})) return false;
+    if (!rd->CheckKeys(pl, "planner", {"name", "options", "max_time_s", "max_iterations", "poses"})) return false;
+    if (pl["poses"].IsDefined()) {
+      std::string src;
+      if (!rd->String(pl["poses"], "planner.poses", &src)) return false;
+      if (src != "given" && src != "from_images") {
+        return rd->Fail("planner.poses", "expected given or from_images, got '" + src + "'");
+      }
+      sc->poses_from_images = src == "from_images";
+    }
     if (pl["name"].IsDefined() && !rd->String(pl["name"], "planner.name", &sc->planner)) return false;
     const YAML::Node opts = pl["options"];
     if (opts.IsDefined()) {

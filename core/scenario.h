@@ -53,6 +53,9 @@ struct Scenario {
   Options planner_options;                  // `planner.options` (a flat map, values as strings)
   double plan_max_time_s = 30.0;            // `planner.max_time_s`
   long plan_max_iterations = 1000000;       // `planner.max_iterations`
+  // `planner.poses`: given (default: the planner knows the initial and desired poses) or from_images (they
+  // are estimated from the measured images with the estimated camera, as the paper did).
+  bool poses_from_images = false;
 
   double gain = 1.0;            // `control.gain`, lambda, 1/s
   double period_s = 0.04;       // `control.period_s`, sampling period T, also the spline knot spacing

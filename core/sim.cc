@@ -98,9 +98,18 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
       stop_sample();
       return finish(Status::kFeatureLost, "a point left the image at t = " + std::to_string(t) + " s");
     }
-    double err = 0.0;
+    double err = 0.0, err_desired = 0.0;
     for (int j = 0; j < s.size() / 2; ++j) err = std::max(err, (s.segment<2>(2 * j) - goal.segment<2>(2 * j)).norm());
-    if (t >= sim.settle_after_s && err < sim.convergence_px) {
+    if (sim.desired_image_px.size() == s.size()) {
+      for (int j = 0; j < s.size() / 2; ++j) {
+        err_desired = std::max(err_desired, (s.segment<2>(2 * j) - sim.desired_image_px.segment<2>(2 * j)).norm());
+      }
+    } else {
+      err_desired = err;
+    }
+    // With a wrong camera model the goal the law drives to (the end of the planned reference) and the desired
+    // image differ slightly; reaching either one ends the run.
+    if (t >= sim.settle_after_s && std::min(err, err_desired) < sim.convergence_px) {
       stop_sample();
       return finish(Status::kSuccess, "");
     }

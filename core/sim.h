@@ -25,7 +25,9 @@ struct SimSetup {
   double period_s = 0.04;
   double noise_sigma_px = 0.0;
   std::uint64_t noise_seed = 1;
-  double convergence_px = 0.5;   // success: every point within this of the controller's goal image...
+  ImageVec desired_image_px;     // the true desired image (optional): reaching it also counts as convergence
+  double convergence_px = 0.5;   // success: every point within this of the controller's goal image (or of
+                                 // desired_image_px)...
   double settle_after_s = 0.0;   // ...at a time t >= settle_after_s (the end of the reference)
   double max_time_s = 60.0;      // not_converged after this
   Disturbances disturbances;     // depth errors are applied by the controller, the rest here

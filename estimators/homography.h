@@ -22,7 +22,7 @@ namespace vsplan {
 
 struct HomographyOptions {
   bool refine = true;           // run the Ceres refinement after the linear step
-  int max_iterations = 50;      // Ceres (Levenberg-Marquardt) iterations
+  int max_iterations = 200;     // Ceres (Levenberg-Marquardt) iterations
   double collinear_tol = 1e-8;  // second / first singular value of the centred image points below this: collinear
   double rank_tol = 1e-10;      // singular values of the (normalised) linear system below rank_tol * largest: zero
 };

@@ -141,9 +141,9 @@ bool Refine(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const P
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;
     so.max_num_iterations = opt.max_iterations;
-    so.function_tolerance = 1e-12;
+    so.function_tolerance = 1e-10;
     so.gradient_tolerance = 1e-12;
-    so.parameter_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-10;
     so.num_threads = 1;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
@@ -174,6 +174,30 @@ bool Refine(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const P
   return false;
 }
 
+struct Candidate {
+  Pose cTo;
+  double rms = 0.0;
+  bool front = false;
+};
+
+bool InFront(const Points3& X_o, const Pose& cTo) {
+  for (int j = 0; j < X_o.cols(); ++j)
+    if (!(cTo.Apply(X_o.col(j)).z() > 1e-6)) return false;
+  return true;
+}
+
+// Smallest reprojection error among the candidates in front of the camera (among all when none is).
+int BestCandidate(const std::vector<Candidate>& c) {
+  int best = -1;
+  for (int pass = 0; pass < 2 && best < 0; ++pass) {
+    for (int i = 0; i < static_cast<int>(c.size()); ++i) {
+      if (pass == 0 && !c[i].front) continue;
+      if (best < 0 || c[i].rms < c[best].rms) best = i;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 double ReprojectionRmsPx(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const Pose& cTo) {
@@ -190,7 +214,9 @@ bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, c
   if (!CheckInput(cam, X_o, s_px, opt, out)) return false;
   const int n = static_cast<int>(X_o.cols());
 
-  // Linear / closed-form step (OpenCV): IPPE for a coplanar target, SQPnP otherwise (SQPnP also as fallback).
+  // Linear / closed-form step (OpenCV): IPPE (both of its solutions) for a coplanar target, SQPnP and EPnP
+  // otherwise (SQPnP also when IPPE fails). The linear estimate is the candidate of smallest reprojection
+  // error among those with every point in front of the camera.
   std::vector<cv::Point3d> object(n);
   std::vector<cv::Point2d> image(n);
   for (int j = 0; j < n; ++j) {
@@ -200,31 +226,66 @@ bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, c
   const Eigen::Matrix3d A = cam.K();
   const cv::Matx33d K(A(0, 0), A(0, 1), A(0, 2), A(1, 0), A(1, 1), A(1, 2), A(2, 0), A(2, 1), A(2, 2));
   const cv::Mat dist = cv::Mat::zeros(1, 5, CV_64F);
-  cv::Vec3d rvec, tvec;
-  bool solved = false;
+  std::vector<Candidate> cands;
   std::string cv_error;
-  const int methods[2] = {out->planar ? cv::SOLVEPNP_IPPE : cv::SOLVEPNP_SQPNP, cv::SOLVEPNP_SQPNP};
-  for (int m = 0; m < (out->planar ? 2 : 1) && !solved; ++m) {
+  auto run = [&](int method) {
     try {
-      solved = cv::solvePnP(object, image, K, dist, rvec, tvec, false, methods[m]);
-    } catch (const cv::Exception& e) {
+      std::vector<cv::Mat> rvecs, tvecs;
+      const int k = cv::solvePnPGeneric(object, image, K, dist, rvecs, tvecs, false,
+                                        static_cast<cv::SolvePnPMethod>(method));
+      for (int i = 0; i < k && i < static_cast<int>(rvecs.size()) && i < static_cast<int>(tvecs.size()); ++i) {
+        const Eigen::Vector3d r(rvecs[i].at<double>(0), rvecs[i].at<double>(1), rvecs[i].at<double>(2));
+        const Eigen::Vector3d t(tvecs[i].at<double>(0), tvecs[i].at<double>(1), tvecs[i].at<double>(2));
+        if (!r.allFinite() || !t.allFinite()) continue;
+        Candidate c;
+        c.cTo = Pose{ThetaUToRotation(r), t};
+        c.rms = ReprojectionRmsPx(cam, X_o, s_px, c.cTo);
+        c.front = InFront(X_o, c.cTo);
+        if (std::isfinite(c.rms)) cands.push_back(c);
+      }
+    } catch (const std::exception& e) {  // cv::Exception derives from std::exception
       cv_error = e.what();
-    } catch (const std::exception& e) {
-      cv_error = e.what();
+    } catch (...) {
+      cv_error = "unknown exception";
     }
+  };
+  if (out->planar) {
+    run(cv::SOLVEPNP_IPPE);
+    if (cands.empty()) run(cv::SOLVEPNP_SQPNP);
+  } else {
+    run(cv::SOLVEPNP_SQPNP);
+    run(cv::SOLVEPNP_EPNP);
   }
-  const Eigen::Vector3d r(rvec[0], rvec[1], rvec[2]), tt(tvec[0], tvec[1], tvec[2]);
-  if (!solved || !r.allFinite() || !tt.allFinite()) {
+  if (cands.empty()) {
     Fail(out, EstimateStatus::kRankDeficient,
          "OpenCV solvePnP found no pose" + (cv_error.empty() ? std::string() : ": " + cv_error));
     return false;
   }
-  out->cTo = Pose{ThetaUToRotation(r), tt};
-  out->rms_px_linear = ReprojectionRmsPx(cam, X_o, s_px, out->cTo);
-  out->rms_px_refined = out->rms_px_linear;
+  const int best = BestCandidate(cands);
+  out->cTo = cands[best].cTo;
+  out->rms_px_linear = out->rms_px_refined = cands[best].rms;
   out->status = EstimateStatus::kOk;
+  if (!opt.refine) return CheckInFront(cam, X_o, out);
 
-  const bool refined = !opt.refine || Refine(cam, X_o, s_px, opt, out);
+  // Refinement of the linear estimate and of the other candidates in front of the camera (the second IPPE
+  // solution: the planar pose ambiguity); the smallest refined error wins, so it is <= the linear one.
+  PoseEstimate best_ref;
+  bool have = false, refined = false;
+  int iterations = 0;
+  for (int i = 0; i < static_cast<int>(cands.size()); ++i) {
+    if (i != best && !cands[i].front) continue;
+    PoseEstimate trial = *out;
+    trial.cTo = cands[i].cTo;
+    const bool ok = Refine(cam, X_o, s_px, opt, &trial);
+    iterations += trial.iterations;
+    if (!have || trial.rms_px_refined < best_ref.rms_px_refined) {
+      best_ref = trial;
+      refined = ok;
+      have = true;
+    }
+  }
+  *out = best_ref;
+  out->iterations = iterations;
   if (!CheckInFront(cam, X_o, out)) return false;
   return refined;
 }

@@ -1,2 +1,890 @@
+// Estimators of issue 3: pose (known target), homography (planar and via the fundamental matrix), the
+// decomposition of the Euclidean homography and the scaled reconstruction of eq. (19)-(25).
+// Ground truth is synthetic and seeded (std::mt19937_64 with fixed seeds); the camera has skew.
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
-TEST(Estimators, Stub) {}
+
+#include "core/camera.h"
+#include "core/geometry.h"
+#include "core/scenario.h"
+#include "estimators/estimate_status.h"
+#include "estimators/homography.h"
+#include "estimators/pose.h"
+#include "estimators/reconstruction.h"
+
+namespace {
+std::atomic<long> g_mallocs{0};
+bool g_counting = false;
+}  // namespace
+
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* malloc(size_t n) {
+  if (g_counting) g_mallocs.fetch_add(1);
+  return __libc_malloc(n);
+}
+
+namespace vsplan {
+namespace {
+
+using Mat3 = Eigen::Matrix3d;
+using Vec3 = Eigen::Vector3d;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+Camera SkewedCamera() {
+  Camera c;
+  c.au = 820.0;
+  c.av = 790.0;
+  c.auv = 4.5;
+  c.u0 = 330.0;
+  c.v0 = 235.0;
+  return c;
+}
+
+double U(std::mt19937_64& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+
+Vec3 RandomUnit(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Vec3 v(g(rng), g(rng), g(rng));
+  return v.normalized();
+}
+
+double RotationErrorRad(const Mat3& A, const Mat3& B) { return RotationToThetaU(A.transpose() * B).norm(); }
+
+// A synthetic two-view scene: target points X_o, the desired camera F* (identity) seeing the target at
+// *T_o, the current camera F_k at (R_k, t_k) in F*. The plane Pi is z_o = 0 of the target frame.
+struct Scene {
+  Camera cam = SkewedCamera();
+  Pose dTo;  // X* = dTo X_o
+  Pose kInD; // X* = R_k X_k + t_k
+  Points3 X_o;
+  Vec3 n;    // Pi in F*: n^T X* = d
+  double d = 0.0;
+  ImageVec s_des, s_cur;
+  PointVec Z_des, Z_cur;
+  Pose cTo() const { return kInD.Inverse() * dTo; }
+  Vec3 t_d() const { return kInD.t / d; }
+};
+
+// Camera centre C in F*, looking at c with a random roll and a small random perturbation.
+Pose LookAt(std::mt19937_64& rng, const Vec3& C, const Vec3& c) {
+  const Vec3 z = (c - C).normalized();
+  Vec3 x = z.cross(RandomUnit(rng)).normalized();
+  const Vec3 y = z.cross(x);
+  Mat3 R;
+  R.col(0) = x;
+  R.col(1) = y;
+  R.col(2) = z;
+  R = R * ThetaUToRotation(RandomUnit(rng) * U(rng, 0.0, 5.0 * kDeg));
+  return Pose{R, C};
+}
+
+bool InsideBroadImage(const Camera& cam, const ImageVec& s) { return cam.MinMarginPx(s) > -150.0; }
+
+// Fills the poses and images of sc for the model sc.X_o (centred near the origin). Retries until every point
+// is in front of both cameras (Z > 0.1 m), projects near the image and F_k is on the front side of Pi.
+void MakeScene(std::mt19937_64& rng, Scene* sc) {
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const Vec3 axis_h = Vec3(U(rng, -1, 1), U(rng, -1, 1), 0.0).normalized();
+    const Mat3 Rd = ThetaUToRotation(axis_h * U(rng, 0.0, 25.0 * kDeg)) *
+                    ThetaUToRotation(Vec3(0, 0, U(rng, -kPi, kPi)));
+    sc->dTo = Pose{Rd, Vec3(U(rng, -0.05, 0.05), U(rng, -0.05, 0.05), U(rng, 0.5, 0.9))};
+    sc->n = Rd.col(2);
+    sc->d = sc->n.dot(sc->dTo.t);
+    if (sc->d < 0.0) {
+      sc->n = -sc->n;
+      sc->d = -sc->d;
+    }
+    const Vec3 c = sc->dTo.t;
+    const Vec3 u = Vec3(U(rng, -1.2, 1.2), U(rng, -1.2, 1.2), -1.0).normalized();
+    sc->kInD = LookAt(rng, c + U(rng, 0.4, 1.0) * u, c);
+    const bool ok_d = ProjectPoints(sc->cam, sc->dTo, sc->X_o, &sc->s_des, &sc->Z_des, 0.1);
+    const bool ok_k = ProjectPoints(sc->cam, sc->cTo(), sc->X_o, &sc->s_cur, &sc->Z_cur, 0.1);
+    if (ok_d && ok_k && InsideBroadImage(sc->cam, sc->s_des) && InsideBroadImage(sc->cam, sc->s_cur) &&
+        1.0 - sc->n.dot(sc->t_d()) > 0.05) {
+      return;
+    }
+  }
+  ADD_FAILURE() << "MakeScene: no valid configuration";
+}
+
+Points3 RandomPlanarPoints(std::mt19937_64& rng, int n) {
+  Points3 X(3, n);
+  for (int j = 0; j < n; ++j) X.col(j) = Vec3(U(rng, -0.15, 0.15), U(rng, -0.15, 0.15), 0.0);
+  return X;
+}
+
+Points3 RandomBoxPoints(std::mt19937_64& rng, int n) {
+  Points3 X(3, n);
+  for (int j = 0; j < n; ++j) X.col(j) = Vec3(U(rng, -0.15, 0.15), U(rng, -0.15, 0.15), U(rng, -0.1, 0.1));
+  return X;
+}
+
+// n_plane points on Pi (z_o = 0) followed by n_off points off it.
+Points3 MixedPoints(std::mt19937_64& rng, int n_plane, int n_off) {
+  Points3 X(3, n_plane + n_off);
+  X.leftCols(n_plane) = RandomPlanarPoints(rng, n_plane);
+  for (int j = 0; j < n_off; ++j) {
+    const double z = U(rng, 0.03, 0.12) * (U(rng, 0, 1) < 0.5 ? -1.0 : 1.0);
+    X.col(n_plane + j) = Vec3(U(rng, -0.15, 0.15), U(rng, -0.15, 0.15), z);
+  }
+  return X;
+}
+
+ImageVec AddNoise(std::mt19937_64& rng, const ImageVec& s, double sigma) {
+  std::normal_distribution<double> g(0.0, sigma);
+  ImageVec out = s;
+  for (int i = 0; i < out.size(); ++i) out(i) += g(rng);
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// True pixel homography G (p_k ~ G p*) of Pi, eq. (22).
+Mat3 TrueG(const Scene& sc) { return HomographyFromScaledPose(sc.cam, sc.kInD.R, sc.t_d(), sc.n); }
+
+Mat3 UnitScale(const Mat3& G, const Mat3& ref) {
+  const Mat3 U = G / G.norm();
+  return U.cwiseProduct(ref).sum() < 0.0 ? Mat3(-U) : U;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Eq. (17)-(18) checked before use: p_k ~ A (R_k^T - R_k^T t_dk n*^T) A^{-1} p* for the points of Pi, and the
+// variants with R_k instead of R_k^T or a + sign are wrong.
+
+TEST(EuclideanHomography, MatchesProjectionOfPlanePointsInBothCameras) {
+  std::mt19937_64 rng(17);
+  double worst = 0.0, best_wrong_transpose = 1e300, best_wrong_sign = 1e300;
+  for (int c = 0; c < 100; ++c) {
+    Scene sc;
+    sc.X_o = RandomPlanarPoints(rng, 6);
+    MakeScene(rng, &sc);
+    const Mat3 A = sc.cam.K(), R = sc.kInD.R;
+    const Vec3 td = sc.t_d();
+    const Mat3 G = A * (R.transpose() - R.transpose() * td * sc.n.transpose()) * A.inverse();
+    const Mat3 G_transpose = A * (R - R * td * sc.n.transpose()) * A.inverse();
+    const Mat3 G_sign = A * (R.transpose() + R.transpose() * td * sc.n.transpose()) * A.inverse();
+    auto err = [&](const Mat3& M) {
+      double e = 0.0;
+      for (int j = 0; j < 6; ++j) {
+        const Vec3 q = M * Vec3(sc.s_des(2 * j), sc.s_des(2 * j + 1), 1.0);
+        e = std::max(e, (q.head<2>() / q.z() - sc.s_cur.segment<2>(2 * j)).norm());
+      }
+      return e;
+    };
+    worst = std::max(worst, err(G));
+    best_wrong_transpose = std::min(best_wrong_transpose, err(G_transpose));
+    best_wrong_sign = std::min(best_wrong_sign, err(G_sign));
+    // Z_k m_k = Z* H m*: the third component gives the depth ratio, positive.
+    for (int j = 0; j < 6; ++j) {
+      const Vec3 ms = A.inverse() * Vec3(sc.s_des(2 * j), sc.s_des(2 * j + 1), 1.0);
+      const Vec3 q = (R.transpose() - R.transpose() * td * sc.n.transpose()) * ms;
+      EXPECT_NEAR(q.z(), sc.Z_cur(j) / sc.Z_des(j), 1e-12);
+    }
+  }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_GT(best_wrong_transpose, 1e-3);
+  EXPECT_GT(best_wrong_sign, 1e-3);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Pose
+
+void CheckPoseNoiseless(const Points3& X, std::mt19937_64& rng, int cases, bool expect_planar) {
+  double worst_r = 0.0, worst_t = 0.0;
+  for (int c = 0; c < cases; ++c) {
+    Scene sc;
+    sc.X_o = X;
+    MakeScene(rng, &sc);
+    PoseEstimate est;
+    ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, sc.s_cur, PoseOptions{}, &est)) << est.message;
+    EXPECT_EQ(est.planar, expect_planar);
+    const Pose truth = sc.cTo();
+    if (RotationErrorRad(est.cTo.R, truth.R) > 1e-6) std::printf("DEBUG n=%d rms lin %g ref %g it %d\n", (int)X.cols(), est.rms_px_linear, est.rms_px_refined, est.iterations);
+    worst_r = std::max(worst_r, RotationErrorRad(est.cTo.R, truth.R));
+    worst_t = std::max(worst_t, (est.cTo.t - truth.t).norm());
+    EXPECT_LE(est.rms_px_refined, est.rms_px_linear * (1.0 + 1e-9) + 1e-12);
+  }
+  EXPECT_LT(worst_r, 1e-8);
+  EXPECT_LT(worst_t, 1e-8);
+  std::printf("  noiseless pose: worst rotation error %.2e rad, translation %.2e m\n", worst_r, worst_t);
+}
+
+TEST(Pose, NoiselessPlanarFourPoints) {
+  std::mt19937_64 rng(101);
+  for (int k = 0; k < 20; ++k) CheckPoseNoiseless(RandomPlanarPoints(rng, 4), rng, 10, true);
+  CheckPoseNoiseless(PlanarFourPoints(0.2), rng, 100, true);
+}
+
+TEST(Pose, NoiselessNonPlanar) {
+  std::mt19937_64 rng(102);
+  for (int k = 0; k < 20; ++k) CheckPoseNoiseless(RandomBoxPoints(rng, 4 + k % 9), rng, 10, false);
+  CheckPoseNoiseless(ThreePlanesNinePoints(0.25), rng, 100, false);
+}
+
+void PoseNoise(const char* name, std::mt19937_64& rng, bool planar, int n) {
+  std::vector<double> lin, ref;
+  int cases = 0;
+  for (int c = 0; c < 150; ++c) {
+    Scene sc;
+    sc.X_o = planar ? RandomPlanarPoints(rng, n) : (n == 9 ? ThreePlanesNinePoints(0.25) : RandomBoxPoints(rng, n));
+    MakeScene(rng, &sc);
+    const ImageVec s = AddNoise(rng, sc.s_cur, 0.5);
+    PoseOptions lin_opt;
+    lin_opt.refine = false;
+    PoseEstimate a, b;
+    ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, s, lin_opt, &a)) << a.message;
+    ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, s, PoseOptions{}, &b)) << b.message << ToString(b.status) << " lin " << b.rms_px_linear << " ref " << b.rms_px_refined;
+    // The refinement starts from the linear estimate and never leaves the reprojection error above it.
+    ASSERT_LE(b.rms_px_refined, b.rms_px_linear * (1.0 + 1e-9)) << "case " << c;
+    ASSERT_NEAR(a.rms_px_linear, b.rms_px_linear, 1e-12);
+    lin.push_back(RotationErrorRad(a.cTo.R, sc.cTo().R) / kDeg);
+    ref.push_back(RotationErrorRad(b.cTo.R, sc.cTo().R) / kDeg);
+    ++cases;
+  }
+  EXPECT_GE(cases, 100);
+  std::printf("  %s, 0.5 px noise, %d cases: median rotation error linear %.4f deg, refined %.4f deg\n", name, cases,
+              Median(lin), Median(ref));
+}
+
+TEST(Pose, NoisyRefinementNeverWorseThanLinear) {
+  std::mt19937_64 rng(103);
+  PoseNoise("pose planar 4 points (IPPE)", rng, true, 4);
+  PoseNoise("pose 9 points three planes (SQPnP)", rng, false, 9);
+}
+
+TEST(Pose, HuberLossRuns) {
+  std::mt19937_64 rng(104);
+  Scene sc;
+  sc.X_o = RandomBoxPoints(rng, 10);
+  MakeScene(rng, &sc);
+  ImageVec s = AddNoise(rng, sc.s_cur, 0.5);
+  s(0) += 40.0;  // one outlier
+  PoseOptions opt;
+  opt.huber_px = 1.0;
+  PoseEstimate robust, plain;
+  ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, s, opt, &robust)) << robust.message;
+  ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, s, PoseOptions{}, &plain)) << plain.message;
+  EXPECT_LT(RotationErrorRad(robust.cTo.R, sc.cTo().R), RotationErrorRad(plain.cTo.R, sc.cTo().R));
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Degenerate input: named status, never NaN.
+
+void ExpectFinite(const PoseEstimate& e) {
+  EXPECT_TRUE(e.cTo.R.allFinite() && e.cTo.t.allFinite());
+  EXPECT_TRUE(std::isfinite(e.rms_px_linear) && std::isfinite(e.rms_px_refined));
+  EXPECT_FALSE(e.message.empty());
+}
+
+TEST(PoseDegenerate, NamedStatuses) {
+  std::mt19937_64 rng(105);
+  Scene sc;
+  sc.X_o = RandomBoxPoints(rng, 6);
+  MakeScene(rng, &sc);
+  PoseEstimate e;
+  // 3 points
+  EXPECT_FALSE(EstimatePose(sc.cam, sc.X_o.leftCols(3), sc.s_cur.head(6), PoseOptions{}, &e));
+  EXPECT_EQ(e.status, EstimateStatus::kTooFewPoints);
+  ExpectFinite(e);
+  // collinear model points
+  {
+    Points3 L(3, 5);
+    for (int j = 0; j < 5; ++j) L.col(j) = Vec3(0.05 * j - 0.1, 0.02 * j, 0.01 * j);
+    ImageVec s;
+    ProjectPoints(sc.cam, sc.cTo(), L, &s, nullptr);
+    EXPECT_FALSE(EstimatePose(sc.cam, L, s, PoseOptions{}, &e));
+    EXPECT_EQ(e.status, EstimateStatus::kCollinear);
+    ExpectFinite(e);
+  }
+  // duplicated points: 4 points, 2 identical (3 distinct)
+  {
+    Points3 D = sc.X_o.leftCols(4);
+    D.col(3) = D.col(1);
+    ImageVec s;
+    ProjectPoints(sc.cam, sc.cTo(), D, &s, nullptr);
+    EXPECT_FALSE(EstimatePose(sc.cam, D, s, PoseOptions{}, &e));
+    EXPECT_EQ(e.status, EstimateStatus::kRankDeficient);
+    ExpectFinite(e);
+  }
+  // NaN in the image, NaN in the model
+  {
+    ImageVec s = sc.s_cur;
+    s(3) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(EstimatePose(sc.cam, sc.X_o, s, PoseOptions{}, &e));
+    EXPECT_EQ(e.status, EstimateStatus::kInvalidInput);
+    ExpectFinite(e);
+    Points3 X = sc.X_o;
+    X(2, 1) = std::numeric_limits<double>::infinity();
+    EXPECT_FALSE(EstimatePose(sc.cam, X, sc.s_cur, PoseOptions{}, &e));
+    EXPECT_EQ(e.status, EstimateStatus::kInvalidInput);
+    ExpectFinite(e);
+  }
+  // a point behind the camera: its pinhole image (X/Z, Y/Z with Z < 0) is consistent only with a pose that
+  // leaves it behind.
+  {
+    Points3 X(3, 7);
+    X << -0.1, 0.1, 0.1, -0.1, 0.0, 0.05, 0.3,  //
+        -0.1, -0.1, 0.1, 0.1, 0.0, -0.05, 0.2,  //
+        1.0, 1.1, 0.9, 1.05, 1.2, 0.95, -0.5;
+    ImageVec s(14);
+    for (int j = 0; j < 7; ++j) s.segment<2>(2 * j) = sc.cam.Project(X.col(j));
+    EXPECT_FALSE(EstimatePose(sc.cam, X, s, PoseOptions{}, &e));
+    EXPECT_EQ(e.status, EstimateStatus::kBehindCamera) << ToString(e.status) << ": " << e.message;
+    ExpectFinite(e);
+  }
+  // invalid camera, mismatched sizes
+  {
+    Camera bad = sc.cam;
+    bad.au = 0.0;
+    EXPECT_FALSE(EstimatePose(bad, sc.X_o, sc.s_cur, PoseOptions{}, &e));
+    EXPECT_EQ(e.status, EstimateStatus::kInvalidInput);
+    EXPECT_FALSE(EstimatePose(sc.cam, sc.X_o, sc.s_cur.head(10), PoseOptions{}, &e));
+    EXPECT_EQ(e.status, EstimateStatus::kInvalidInput);
+  }
+}
+
+TEST(EstimateStatus, Names) {
+  EXPECT_STREQ(ToString(EstimateStatus::kOk), "ok");
+  EXPECT_STREQ(ToString(EstimateStatus::kTooFewPoints), "too_few_points");
+  EXPECT_STREQ(ToString(EstimateStatus::kCollinear), "collinear");
+  EXPECT_STREQ(ToString(EstimateStatus::kBehindCamera), "behind_camera");
+  EXPECT_STREQ(ToString(EstimateStatus::kRankDeficient), "rank_deficient");
+  EXPECT_STREQ(ToString(EstimateStatus::kNotConverged), "not_converged");
+  EXPECT_STREQ(ToString(EstimateStatus::kInvalidInput), "invalid_input");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Homography and its decomposition
+
+TEST(Homography, NoiselessRecoversGAndTheDecompositionPicksTheTruth) {
+  std::mt19937_64 rng(201);
+  double worst_G = 0.0, worst_R = 0.0, worst_t = 0.0, worst_n = 0.0, worst_H_sv = 0.0;
+  int ambiguous = 0;
+  const int kCases = 300;
+  for (int c = 0; c < kCases; ++c) {
+    Scene sc;
+    sc.X_o = RandomPlanarPoints(rng, 4 + c % 5);
+    MakeScene(rng, &sc);
+    HomographyEstimate h;
+    ASSERT_TRUE(EstimateHomography(sc.cam, sc.s_cur, sc.s_des, HomographyOptions{}, &h)) << h.message;
+    // G at the Euclidean scale equals (22) exactly, sign included.
+    const Mat3 Gt = TrueG(sc);
+    worst_G = std::max(worst_G, (h.G - Gt).norm() / Gt.norm());
+    worst_H_sv = std::max(worst_H_sv, std::abs(Eigen::JacobiSVD<Mat3>(h.H).singularValues()(1) - 1.0));
+    EXPECT_LE(h.transfer_rms_px_refined, h.transfer_rms_px_linear * (1.0 + 1e-9) + 1e-12);
+
+    HomographyDecomposition dec;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, h.G, sc.s_cur, sc.s_des, &dec)) << dec.message;
+    // The true candidate is among OpenCV's.
+    int true_c = -1;
+    for (int k = 0; k < dec.num_candidates; ++k) {
+      const HomographyCandidate& cd = dec.candidates[k];
+      if (RotationErrorRad(cd.R, sc.kInD.R) < 1e-6 && (cd.t_d - sc.t_d()).norm() < 1e-6 && (cd.n - sc.n).norm() < 1e-6)
+        true_c = k;
+    }
+    ASSERT_GE(true_c, 0) << "case " << c;
+    EXPECT_TRUE(dec.candidates[true_c].in_front);
+    EXPECT_EQ(dec.selected, true_c) << "case " << c;
+    if (dec.selected != true_c) {
+      std::printf("DEBUG n %g %g %g td %g %g %g\n", sc.n.x(), sc.n.y(), sc.n.z(), sc.t_d().x(), sc.t_d().y(), sc.t_d().z());
+      for (int k = 0; k < dec.num_candidates; ++k) std::printf("  cand %d front %d n %g %g %g  td %g %g %g\n", k, dec.candidates[k].in_front, dec.candidates[k].n.x(), dec.candidates[k].n.y(), dec.candidates[k].n.z(), dec.candidates[k].t_d.x(), dec.candidates[k].t_d.y(), dec.candidates[k].t_d.z());
+    }
+    worst_R = std::max(worst_R, RotationErrorRad(dec.R, sc.kInD.R));
+    worst_t = std::max(worst_t, (dec.t_d - sc.t_d()).norm());
+    worst_n = std::max(worst_n, (dec.n - sc.n).norm());
+    if (dec.ambiguous) {
+      ++ambiguous;
+      // Every valid candidate reproduces G: the transfer error cannot separate them.
+      for (int k = 0; k < dec.num_candidates; ++k) {
+        if (dec.candidates[k].in_front) {
+          EXPECT_NEAR(dec.candidates[k].transfer_rms_px, dec.candidates[true_c].transfer_rms_px, 1e-7);
+        }
+      }
+    }
+  }
+  EXPECT_LT(worst_G, 1e-8);
+  EXPECT_LT(worst_H_sv, 1e-12);
+  EXPECT_LT(worst_R, 1e-8);
+  EXPECT_LT(worst_t, 1e-8);
+  EXPECT_LT(worst_n, 1e-8);
+  std::printf("  noiseless decomposition, %d cases: worst R %.2e rad, t/d %.2e, n %.2e; %d ambiguous "
+              "(tie-broken by n*_z)\n",
+              kCases, worst_R, worst_t, worst_n, ambiguous);
+}
+
+TEST(Homography, OpenCvDecompositionConventionIsConverted) {
+  // One explicit case: the conversion R_k = R_cv^T, t_dk = -R_cv^T t_cv, n* = n_cv gives back the truth.
+  std::mt19937_64 rng(202);
+  Scene sc;
+  sc.X_o = RandomPlanarPoints(rng, 5);
+  MakeScene(rng, &sc);
+  HomographyDecomposition dec;
+  ASSERT_TRUE(DecomposeHomography(sc.cam, 3.7 * TrueG(sc), sc.s_cur, sc.s_des, &dec)) << dec.message;
+  EXPECT_LT(RotationErrorRad(dec.R, sc.kInD.R), 1e-9);
+  EXPECT_LT((dec.t_d - sc.t_d()).norm(), 1e-9);
+  EXPECT_LT((dec.n - sc.n).norm(), 1e-9);
+  // -G is the same homography: the sign is fixed by the depths.
+  ASSERT_TRUE(DecomposeHomography(sc.cam, -TrueG(sc), sc.s_cur, sc.s_des, &dec)) << dec.message;
+  EXPECT_LT(RotationErrorRad(dec.R, sc.kInD.R), 1e-9);
+}
+
+TEST(Homography, NormalPriorSelectsTheTwin) {
+  // The twofold ambiguity is real: when both candidates are physically valid, the prior decides.
+  std::mt19937_64 rng(203);
+  int seen = 0;
+  for (int c = 0; c < 50 && seen < 5; ++c) {
+    Scene sc;
+    sc.X_o = RandomPlanarPoints(rng, 4);
+    MakeScene(rng, &sc);
+    HomographyDecomposition dec;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, TrueG(sc), sc.s_cur, sc.s_des, &dec));
+    if (!dec.ambiguous) continue;
+    int twin = -1;
+    for (int k = 0; k < dec.num_candidates; ++k)
+      if (k != dec.selected && dec.candidates[k].in_front && dec.candidates[k].n.z() > 0.0) twin = k;
+    ASSERT_GE(twin, 0);
+    DecompositionOptions opt;
+    opt.normal_prior = dec.candidates[twin].n;
+    HomographyDecomposition dec2;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, TrueG(sc), sc.s_cur, sc.s_des, opt, &dec2));
+    EXPECT_EQ(dec2.selected, twin);
+    EXPECT_TRUE(dec2.ambiguous);
+    ++seen;
+  }
+  EXPECT_GT(seen, 0);
+}
+
+TEST(Homography, NoisyRefinementNeverWorseThanLinear) {
+  std::mt19937_64 rng(204);
+  std::vector<double> lin, ref;
+  int improved = 0;
+  const int kCases = 150;
+  for (int c = 0; c < kCases; ++c) {
+    Scene sc;
+    sc.X_o = RandomPlanarPoints(rng, 8);
+    MakeScene(rng, &sc);
+    const ImageVec sk = AddNoise(rng, sc.s_cur, 0.5), sd = AddNoise(rng, sc.s_des, 0.5);
+    HomographyEstimate h;
+    ASSERT_TRUE(EstimateHomography(sc.cam, sk, sd, HomographyOptions{}, &h)) << h.message;
+    ASSERT_LE(h.transfer_rms_px_refined, h.transfer_rms_px_linear * (1.0 + 1e-9)) << "case " << c;
+    improved += h.transfer_rms_px_refined < h.transfer_rms_px_linear * (1.0 - 1e-6) ? 1 : 0;
+    HomographyOptions lo;
+    lo.refine = false;
+    HomographyEstimate hl;
+    ASSERT_TRUE(EstimateHomography(sc.cam, sk, sd, lo, &hl));
+    HomographyDecomposition dl, dr;
+    if (DecomposeHomography(sc.cam, hl.G, sk, sd, &dl) && DecomposeHomography(sc.cam, h.G, sk, sd, &dr)) {
+      lin.push_back(RotationErrorRad(dl.R, sc.kInD.R) / kDeg);
+      ref.push_back(RotationErrorRad(dr.R, sc.kInD.R) / kDeg);
+    }
+  }
+  EXPECT_GT(improved, kCases / 2);
+  EXPECT_GE(lin.size(), 100u);
+  std::printf("  homography 8 points, 0.5 px noise on both images, %d cases (%d improved): median R_k error from "
+              "the decomposition: linear %.4f deg, refined %.4f deg (%zu decomposed)\n",
+              kCases, improved, Median(lin), Median(ref), lin.size());
+}
+
+TEST(Homography, FourPointsInterpolateExactly) {
+  // With 4 matches G has as many constraints as DOF: the transfer error is 0 even with noise.
+  std::mt19937_64 rng(205);
+  Scene sc;
+  sc.X_o = RandomPlanarPoints(rng, 4);
+  MakeScene(rng, &sc);
+  HomographyEstimate h;
+  ASSERT_TRUE(EstimateHomography(sc.cam, AddNoise(rng, sc.s_cur, 0.5), sc.s_des, HomographyOptions{}, &h));
+  EXPECT_LT(h.transfer_rms_px_linear, 1e-8);
+  EXPECT_LT(h.transfer_rms_px_refined, 1e-8);
+}
+
+void ExpectFinite(const HomographyEstimate& h) {
+  EXPECT_TRUE(h.G.allFinite() && h.H.allFinite());
+  EXPECT_TRUE(std::isfinite(h.transfer_rms_px_linear) && std::isfinite(h.transfer_rms_px_refined));
+  EXPECT_FALSE(h.message.empty());
+}
+
+TEST(HomographyDegenerate, NamedStatuses) {
+  std::mt19937_64 rng(206);
+  Scene sc;
+  sc.X_o = RandomPlanarPoints(rng, 5);
+  MakeScene(rng, &sc);
+  HomographyEstimate h;
+  const HomographyOptions o;
+  EXPECT_FALSE(EstimateHomography(sc.cam, sc.s_cur.head(6), sc.s_des.head(6), o, &h));
+  EXPECT_EQ(h.status, EstimateStatus::kTooFewPoints);
+  ExpectFinite(h);
+  {  // collinear
+    Points3 L(3, 5);
+    for (int j = 0; j < 5; ++j) L.col(j) = Vec3(0.06 * j - 0.12, 0.03 * j - 0.06, 0.0);
+    ImageVec sk, sd;
+    ProjectPoints(sc.cam, sc.cTo(), L, &sk, nullptr);
+    ProjectPoints(sc.cam, sc.dTo, L, &sd, nullptr);
+    EXPECT_FALSE(EstimateHomography(sc.cam, sk, sd, o, &h));
+    EXPECT_EQ(h.status, EstimateStatus::kCollinear);
+    ExpectFinite(h);
+  }
+  {  // duplicated: 4 matches, 2 identical
+    ImageVec sk = sc.s_cur.head(8), sd = sc.s_des.head(8);
+    sk.segment<2>(6) = sk.segment<2>(2);
+    sd.segment<2>(6) = sd.segment<2>(2);
+    EXPECT_FALSE(EstimateHomography(sc.cam, sk, sd, o, &h));
+    EXPECT_EQ(h.status, EstimateStatus::kRankDeficient);
+    ExpectFinite(h);
+  }
+  {  // 3 collinear points out of 4
+    Points3 P(3, 4);
+    P << -0.1, 0.0, 0.1, 0.05, -0.1, 0.0, 0.1, 0.12, 0, 0, 0, 0;
+    ImageVec sk, sd;
+    ProjectPoints(sc.cam, sc.cTo(), P, &sk, nullptr);
+    ProjectPoints(sc.cam, sc.dTo, P, &sd, nullptr);
+    EXPECT_FALSE(EstimateHomography(sc.cam, sk, sd, o, &h));
+    EXPECT_EQ(h.status, EstimateStatus::kRankDeficient);
+    ExpectFinite(h);
+  }
+  {  // NaN
+    ImageVec sk = sc.s_cur;
+    sk(0) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(EstimateHomography(sc.cam, sk, sc.s_des, o, &h));
+    EXPECT_EQ(h.status, EstimateStatus::kInvalidInput);
+    ExpectFinite(h);
+  }
+  {  // a point of the plane behind the current camera (pinhole image through Z < 0)
+    const Pose kInD{Mat3::Identity(), Vec3(0.0, 0.0, 0.0)};
+    // Plane Z* = 1 in F*; current camera translated to Z = 1.05 and looking along +Z: the points with Z* < 1.05
+    // are behind it. A tilted plane through both sides.
+    Points3 X(3, 5);
+    X << -0.2, 0.2, 0.2, -0.2, 0.05,  //
+        -0.2, -0.2, 0.2, 0.2, 0.1,    //
+        0.9, 0.9, 1.3, 1.3, 1.1;
+    const Pose cInD{Mat3::Identity(), Vec3(0.0, 0.0, 1.0)};
+    ImageVec sk(10), sd(10);
+    for (int j = 0; j < 5; ++j) {
+      sd.segment<2>(2 * j) = sc.cam.Project(X.col(j));
+      sk.segment<2>(2 * j) = sc.cam.Project(cInD.Inverse().Apply(X.col(j)));
+    }
+    EXPECT_FALSE(EstimateHomography(sc.cam, sk, sd, o, &h));
+    EXPECT_EQ(h.status, EstimateStatus::kBehindCamera) << ToString(h.status) << ": " << h.message;
+    ExpectFinite(h);
+    (void)kInD;
+  }
+  {  // decomposition of a singular / non-finite G
+    HomographyDecomposition dec;
+    Mat3 S = TrueG(sc);
+    S.col(2) = S.col(0);
+    EXPECT_FALSE(DecomposeHomography(sc.cam, S, sc.s_cur, sc.s_des, &dec));
+    EXPECT_EQ(dec.status, EstimateStatus::kRankDeficient);
+    S(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(DecomposeHomography(sc.cam, S, sc.s_cur, sc.s_des, &dec));
+    EXPECT_EQ(dec.status, EstimateStatus::kInvalidInput);
+    EXPECT_TRUE(dec.R.allFinite() && dec.t_d.allFinite() && dec.n.allFinite());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Fundamental-matrix route (non-planar target)
+
+TEST(FundamentalRoute, NoiselessRecoversThePlaneHomography) {
+  std::mt19937_64 rng(301);
+  const std::array<int, 3> plane = {0, 1, 2};  // plane A (z_o = 0) of ThreePlanesNinePoints
+  double worst = 0.0, worst_R = 0.0;
+  for (int c = 0; c < 100; ++c) {
+    Scene sc;
+    sc.X_o = ThreePlanesNinePoints(0.25);
+    MakeScene(rng, &sc);
+    FundamentalHomographyEstimate f;
+    ASSERT_TRUE(EstimatePlaneHomographyFromFundamental(sc.cam, sc.s_cur, sc.s_des, plane, HomographyOptions{}, &f))
+        << f.message;
+    const Mat3 Gt = TrueG(sc);
+    worst = std::max(worst, (UnitScale(f.G, Gt) - Gt / Gt.norm()).norm());
+    EXPECT_LE(f.cost_refined, f.cost_linear * (1.0 + 1e-9) + 1e-18);
+    // F = [e']x G is the true fundamental matrix: epipolar residuals of all points vanish.
+    EXPECT_LT(f.epipolar_rms_px_refined, 1e-6);
+    // And the decomposition of G with the 3 plane points gives the pose back.
+    ImageVec pk(6), pd(6);
+    for (int i = 0; i < 3; ++i) {
+      pk.segment<2>(2 * i) = sc.s_cur.segment<2>(2 * plane[i]);
+      pd.segment<2>(2 * i) = sc.s_des.segment<2>(2 * plane[i]);
+    }
+    HomographyDecomposition dec;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, f.G, pk, pd, &dec)) << dec.message;
+    worst_R = std::max(worst_R, RotationErrorRad(dec.R, sc.kInD.R));
+  }
+  EXPECT_LT(worst, 1e-8);
+  std::printf("  fundamental route, 100 noiseless cases: worst |G - G_true| (unit scale) %.2e, R from the "
+              "decomposition %.2e rad\n",
+              worst, worst_R);
+}
+
+TEST(FundamentalRoute, NoisyRefinementNeverWorseThanLinear) {
+  std::mt19937_64 rng(302);
+  const std::array<int, 3> plane = {0, 1, 2};
+  std::vector<double> lin, ref;
+  for (int c = 0; c < 120; ++c) {
+    Scene sc;
+    sc.X_o = ThreePlanesNinePoints(0.25);
+    MakeScene(rng, &sc);
+    const ImageVec sk = AddNoise(rng, sc.s_cur, 0.5), sd = AddNoise(rng, sc.s_des, 0.5);
+    FundamentalHomographyEstimate f;
+    ASSERT_TRUE(EstimatePlaneHomographyFromFundamental(sc.cam, sk, sd, plane, HomographyOptions{}, &f)) << f.message;
+    ASSERT_LE(f.cost_refined, f.cost_linear * (1.0 + 1e-9)) << "case " << c;
+    ImageVec pk(6), pd(6);
+    for (int i = 0; i < 3; ++i) {
+      pk.segment<2>(2 * i) = sk.segment<2>(2 * plane[i]);
+      pd.segment<2>(2 * i) = sd.segment<2>(2 * plane[i]);
+    }
+    HomographyOptions lo;
+    lo.refine = false;
+    FundamentalHomographyEstimate fl;
+    ASSERT_TRUE(EstimatePlaneHomographyFromFundamental(sc.cam, sk, sd, plane, lo, &fl));
+    HomographyDecomposition dl, dr;
+    if (DecomposeHomography(sc.cam, fl.G, pk, pd, &dl) && DecomposeHomography(sc.cam, f.G, pk, pd, &dr)) {
+      lin.push_back(RotationErrorRad(dl.R, sc.kInD.R) / kDeg);
+      ref.push_back(RotationErrorRad(dr.R, sc.kInD.R) / kDeg);
+    }
+  }
+  std::printf("  fundamental route 9 points, 0.5 px noise, 120 cases: median R_k error from the decomposition: "
+              "linear %.4f deg, refined %.4f deg (%zu decomposed)\n",
+              Median(lin), Median(ref), lin.size());
+}
+
+TEST(FundamentalRoute, NamedStatuses) {
+  std::mt19937_64 rng(303);
+  Scene sc;
+  sc.X_o = ThreePlanesNinePoints(0.25);
+  MakeScene(rng, &sc);
+  const HomographyOptions o;
+  FundamentalHomographyEstimate f;
+  EXPECT_FALSE(EstimatePlaneHomographyFromFundamental(sc.cam, sc.s_cur.head(14), sc.s_des.head(14), {0, 1, 2}, o, &f));
+  EXPECT_EQ(f.status, EstimateStatus::kTooFewPoints);
+  EXPECT_FALSE(EstimatePlaneHomographyFromFundamental(sc.cam, sc.s_cur, sc.s_des, {0, 1, 1}, o, &f));
+  EXPECT_EQ(f.status, EstimateStatus::kInvalidInput);
+  EXPECT_FALSE(EstimatePlaneHomographyFromFundamental(sc.cam, sc.s_cur, sc.s_des, {0, 1, 9}, o, &f));
+  EXPECT_EQ(f.status, EstimateStatus::kInvalidInput);
+  ImageVec bad = sc.s_cur;
+  bad(5) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(EstimatePlaneHomographyFromFundamental(sc.cam, bad, sc.s_des, {0, 1, 2}, o, &f));
+  EXPECT_EQ(f.status, EstimateStatus::kInvalidInput);
+  {  // plane points collinear: a target whose points 0, 1, 2 are on a line
+    Points3 X = sc.X_o;
+    X.col(2) = 0.5 * (X.col(0) + X.col(1));
+    Scene s2 = sc;
+    s2.X_o = X;
+    ProjectPoints(s2.cam, s2.dTo, X, &s2.s_des, nullptr);
+    ProjectPoints(s2.cam, s2.cTo(), X, &s2.s_cur, nullptr);
+    EXPECT_FALSE(EstimatePlaneHomographyFromFundamental(s2.cam, s2.s_cur, s2.s_des, {0, 1, 2}, o, &f));
+    EXPECT_EQ(f.status, EstimateStatus::kCollinear);
+  }
+  {  // all points coplanar: F is not defined
+    Scene s2 = sc;
+    s2.X_o = RandomPlanarPoints(rng, 9);
+    ProjectPoints(s2.cam, s2.dTo, s2.X_o, &s2.s_des, nullptr);
+    ProjectPoints(s2.cam, s2.cTo(), s2.X_o, &s2.s_cur, nullptr);
+    EXPECT_FALSE(EstimatePlaneHomographyFromFundamental(s2.cam, s2.s_cur, s2.s_des, {0, 1, 2}, o, &f));
+    EXPECT_EQ(f.status, EstimateStatus::kRankDeficient);
+  }
+  EXPECT_TRUE(f.G.allFinite() && f.H.allFinite() && f.F.allFinite() && f.epipole_current.allFinite());
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Scaled reconstruction: ratios (25), depth ratios (19), prediction (22)-(24).
+
+TEST(Reconstruction, RatiosDepthRatiosAndPredictionMatchGroundTruth) {
+  std::mt19937_64 rng(401);
+  double worst_ratio = 0.0, worst_ratio_est = 0.0, worst_rho_on = 0.0, worst_rho_off = 0.0, worst_eq24 = 0.0,
+         worst_pred = 0.0, worst_pred_rho = 0.0;
+  for (int c = 0; c < 200; ++c) {
+    Scene sc;
+    sc.X_o = MixedPoints(rng, 4, 5);
+    MakeScene(rng, &sc);
+    const int n = 9;
+    const Mat3 R = sc.kInD.R;
+    const Vec3 td = sc.t_d();
+    // Truth: d(M_j, Pi) = n*^T X*_j - d*, ratio_j = d / Z*_j.
+    PointVec truth(n);
+    for (int j = 0; j < n; ++j) truth(j) = (sc.n.dot(sc.dTo.Apply(sc.X_o.col(j))) - sc.d) / sc.Z_des(j);
+    PointVec ratios;
+    ASSERT_EQ(PlaneDistanceRatios(sc.cam, R, td, sc.n, sc.s_cur, sc.s_des, &ratios), EstimateStatus::kOk);
+    worst_ratio = std::max(worst_ratio, (ratios - truth).cwiseAbs().maxCoeff());
+
+    // The same with (R_i, t_di, n*) estimated from the 4 plane points.
+    HomographyEstimate h;
+    ASSERT_TRUE(EstimateHomography(sc.cam, sc.s_cur.head(8), sc.s_des.head(8), HomographyOptions{}, &h));
+    HomographyDecomposition dec;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, h.G, sc.s_cur.head(8), sc.s_des.head(8), &dec));
+    PointVec ratios_est;
+    ASSERT_EQ(PlaneDistanceRatios(sc.cam, dec.R, dec.t_d, dec.n, sc.s_cur, sc.s_des, &ratios_est),
+              EstimateStatus::kOk);
+    worst_ratio_est = std::max(worst_ratio_est, (ratios_est - truth).cwiseAbs().maxCoeff());
+
+    // (24) literally: mu p_k = G_k p* + ratio A R_k^T t_dk.
+    const Mat3 G = HomographyFromScaledPose(sc.cam, R, td, sc.n);
+    for (int j = 0; j < n; ++j) {
+      const Vec3 q = G * Vec3(sc.s_des(2 * j), sc.s_des(2 * j + 1), 1.0) + truth(j) * sc.cam.K() * R.transpose() * td;
+      worst_eq24 = std::max(worst_eq24, (q.head<2>() / q.z() - sc.s_cur.segment<2>(2 * j)).norm());
+    }
+
+    // (19): rho = Z_k / d*, on Pi (first 4) by the first form, every point by the second.
+    PointVec rho_on, rho_off;
+    ASSERT_EQ(DepthRatiosOnPlane(sc.cam, R, td, sc.n, sc.s_cur.head(8), &rho_on), EstimateStatus::kOk);
+    ASSERT_EQ(DepthRatiosOffPlane(sc.cam, R, td, sc.s_cur, sc.s_des, &rho_off), EstimateStatus::kOk);
+    for (int j = 0; j < n; ++j) {
+      if (j < 4) worst_rho_on = std::max(worst_rho_on, std::abs(rho_on(j) - sc.Z_cur(j) / sc.d));
+      worst_rho_off = std::max(worst_rho_off, std::abs(rho_off(j) - sc.Z_cur(j) / sc.d));
+    }
+
+    // Prediction at other poses along a path: (22)-(24) equal the true projection.
+    ScaledScene scene;
+    ASSERT_EQ(MakeScaledScene(sc.cam, sc.n, sc.s_des, ratios, &scene), EstimateStatus::kOk);
+    for (int k = 0; k < 5; ++k) {
+      const double a = k / 4.0;
+      const Pose P = YToPose(a * PoseToY(sc.kInD));  // straight line in Y from F* to F_k
+      ImageVec s_pred, s_true;
+      PointVec rho, Z;
+      const EstimateStatus st = PredictImage(scene, P.R, P.t / sc.d, &s_pred, &rho);
+      const bool front = ProjectPoints(sc.cam, P.Inverse() * sc.dTo, sc.X_o, &s_true, &Z);
+      if (!front) continue;
+      ASSERT_EQ(st, EstimateStatus::kOk);
+      worst_pred = std::max(worst_pred, (s_pred - s_true).cwiseAbs().maxCoeff());
+      worst_pred_rho = std::max(worst_pred_rho, (rho - Z / sc.d).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst_ratio, 1e-8);
+  EXPECT_LT(worst_ratio_est, 1e-8);
+  EXPECT_LT(worst_eq24, 1e-8);
+  EXPECT_LT(worst_rho_on, 1e-8);
+  EXPECT_LT(worst_rho_off, 1e-8);
+  EXPECT_LT(worst_pred, 1e-8);
+  EXPECT_LT(worst_pred_rho, 1e-8);
+  std::printf("  reconstruction, 200 cases: ratio %.1e (estimated pose %.1e), eq.24 %.1e px, rho on %.1e, off %.1e, "
+              "prediction %.1e px, rho %.1e\n",
+              worst_ratio, worst_ratio_est, worst_eq24, worst_rho_on, worst_rho_off, worst_pred, worst_pred_rho);
+}
+
+TEST(Reconstruction, MethodSheetVariantsAreWrong) {
+  // method.md's rho on Pi, (1 - n*^T R_k^T t_dk) / (n*^T R_k m_k), and (25) without the transpose, A R_i t_di,
+  // disagree with the ground truth in our convention (t_dk in F*).
+  std::mt19937_64 rng(402);
+  double best_rho = 1e300, best_ratio = 1e300;
+  for (int c = 0; c < 50; ++c) {
+    Scene sc;
+    sc.X_o = MixedPoints(rng, 4, 3);
+    MakeScene(rng, &sc);
+    const Mat3 R = sc.kInD.R, A = sc.cam.K();
+    const Vec3 td = sc.t_d();
+    double e_rho = 0.0, e_ratio = 0.0;
+    for (int j = 0; j < 4; ++j) {
+      const Vec3 m = A.inverse() * Vec3(sc.s_cur(2 * j), sc.s_cur(2 * j + 1), 1.0);
+      e_rho = std::max(e_rho, std::abs((1.0 - sc.n.dot(R.transpose() * td)) / sc.n.dot(R * m) - sc.Z_cur(j) / sc.d));
+    }
+    const Mat3 G = HomographyFromScaledPose(sc.cam, R, td, sc.n);
+    for (int j = 4; j < 7; ++j) {
+      const Vec3 p = Vec3(sc.s_cur(2 * j), sc.s_cur(2 * j + 1), 1.0);
+      const Vec3 cc = (G * Vec3(sc.s_des(2 * j), sc.s_des(2 * j + 1), 1.0)).cross(p);
+      const Vec3 d = (A * R * td).cross(p);
+      const double truth = (sc.n.dot(sc.dTo.Apply(sc.X_o.col(j))) - sc.d) / sc.Z_des(j);
+      e_ratio = std::max(e_ratio, std::abs(cc.norm() / d.norm() - std::abs(truth)));
+    }
+    best_rho = std::min(best_rho, e_rho);
+    best_ratio = std::min(best_ratio, e_ratio);
+  }
+  EXPECT_GT(best_rho, 1e-4);
+  EXPECT_GT(best_ratio, 1e-4);
+}
+
+TEST(Reconstruction, DegenerateStatusesNeverNaN) {
+  std::mt19937_64 rng(403);
+  Scene sc;
+  sc.X_o = MixedPoints(rng, 4, 3);
+  MakeScene(rng, &sc);
+  PointVec r;
+  EXPECT_EQ(PlaneDistanceRatios(sc.cam, sc.kInD.R, Vec3::Zero(), sc.n, sc.s_cur, sc.s_des, &r),
+            EstimateStatus::kRankDeficient);
+  EXPECT_TRUE(r.allFinite());
+  EXPECT_EQ(DepthRatiosOffPlane(sc.cam, sc.kInD.R, Vec3::Zero(), sc.s_cur, sc.s_des, &r),
+            EstimateStatus::kRankDeficient);
+  EXPECT_TRUE(r.allFinite());
+  ImageVec bad = sc.s_cur;
+  bad(1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(PlaneDistanceRatios(sc.cam, sc.kInD.R, sc.t_d(), sc.n, bad, sc.s_des, &r), EstimateStatus::kInvalidInput);
+  EXPECT_EQ(DepthRatiosOnPlane(sc.cam, sc.kInD.R, sc.t_d(), sc.n, bad, &r), EstimateStatus::kInvalidInput);
+
+  // Prediction with the camera moved past the target: points behind, status says so, output finite.
+  PointVec ratios;
+  ASSERT_EQ(PlaneDistanceRatios(sc.cam, sc.kInD.R, sc.t_d(), sc.n, sc.s_cur, sc.s_des, &ratios), EstimateStatus::kOk);
+  ScaledScene scene;
+  ASSERT_EQ(MakeScaledScene(sc.cam, sc.n, sc.s_des, ratios, &scene), EstimateStatus::kOk);
+  ImageVec s;
+  PointVec rho;
+  EXPECT_EQ(PredictImage(scene, Mat3::Identity(), Vec3(0, 0, 2.0), &s, &rho), EstimateStatus::kBehindCamera);
+  EXPECT_TRUE(s.allFinite() && rho.allFinite());
+  EXPECT_EQ(PredictImage(scene, Mat3::Identity(), Vec3(0, 0, std::numeric_limits<double>::quiet_NaN()), &s, &rho),
+            EstimateStatus::kBehindCamera);
+  EXPECT_TRUE(s.allFinite() && rho.allFinite());
+}
+
+TEST(Reconstruction, PredictImageDoesNotAllocate) {
+  std::mt19937_64 rng(404);
+  Scene sc;
+  sc.X_o = MixedPoints(rng, 4, 5);
+  MakeScene(rng, &sc);
+  PointVec ratios;
+  ASSERT_EQ(PlaneDistanceRatios(sc.cam, sc.kInD.R, sc.t_d(), sc.n, sc.s_cur, sc.s_des, &ratios), EstimateStatus::kOk);
+  ScaledScene scene;
+  ASSERT_EQ(MakeScaledScene(sc.cam, sc.n, sc.s_des, ratios, &scene), EstimateStatus::kOk);
+  ImageVec s;
+  PointVec rho;
+  const Vector6d Y = PoseToY(sc.kInD);
+  g_mallocs = 0;
+  g_counting = true;
+  double sum = 0.0;
+  for (int k = 0; k <= 100; ++k) {
+    const Pose P = YToPose((k / 100.0) * Y);
+    PredictImage(scene, P.R, P.t / sc.d, &s, &rho);
+    sum += s(0) + rho(0);
+  }
+  g_counting = false;
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(g_mallocs.load(), 0);
+}
+
+}  // namespace
+}  // namespace vsplan
+namespace vsplan { namespace {
+TEST(DebugExp, Twin) {
+  std::mt19937_64 rng(999);
+  int fails = 0, total = 0;
+  std::vector<int> fail_by_bin(10, 0), tot_by_bin(10, 0);
+  for (int c = 0; c < 5000; ++c) {
+    Scene sc;
+    sc.X_o = RandomPlanarPoints(rng, 4);
+    MakeScene(rng, &sc);
+    HomographyDecomposition dec;
+    if (!DecomposeHomography(sc.cam, TrueG(sc), sc.s_cur, sc.s_des, &dec)) continue;
+    const Vec3 td = sc.t_d();
+    // angle between t_d and n
+    const double ang = std::acos(std::abs(td.normalized().dot(sc.n))) / kDeg;
+    const int bin = std::min(9, int(ang / 10));
+    ++total; ++tot_by_bin[bin];
+    const bool ok = RotationErrorRad(dec.R, sc.kInD.R) < 1e-6;
+    if (!ok) { ++fails; ++fail_by_bin[bin]; }
+  }
+  std::printf("fails %d / %d\n", fails, total);
+  for (int b = 0; b < 10; ++b) std::printf(" angle(t_d, n) %d-%d deg: %d / %d\n", b*10, b*10+10, fail_by_bin[b], tot_by_bin[b]);
+}
+}}

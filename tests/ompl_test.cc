@@ -63,6 +63,24 @@ void ExpectValidPlan(const PlanningProblem& p, const PlanResult& r, int n_poses,
   EXPECT_LT((r.poses_Y.front() - PoseToY(p.initial_in_desired)).norm(), 1e-6);
   for (const auto& s : r.image_px) EXPECT_GE(p.camera.MinMarginPx(s), alpha_px);
   for (const auto& z : r.depths) EXPECT_GT(z.minCoeff(), 1e-3);
+  // Between consecutive planned poses (a linear step in Y, or in the joints with an arm), finely subdivided,
+  // every point stays inside the image: the motion check cannot step over an exit.
+  for (size_t k = 1; k < r.poses_Y.size(); ++k) {
+    for (int i = 1; i < 20; ++i) {
+      const double a = i / 20.0;
+      Pose cam;
+      if (p.robot != nullptr) {
+        const Joints q = r.joints[k - 1] + a * (r.joints[k] - r.joints[k - 1]);
+        cam = p.base_T_desired.Inverse() * p.robot->CameraPose(q);
+      } else {
+        cam = YToPose(r.poses_Y[k - 1] + a * (r.poses_Y[k] - r.poses_Y[k - 1]));
+      }
+      ImageVec s;
+      PointVec Z;
+      ASSERT_TRUE(ProjectPoints(p.camera, cam.Inverse() * p.desired_T_target, p.points_target, &s, &Z, 1e-3)) << k;
+      ASSERT_GT(p.camera.MinMarginPx(s), 0.0) << k << " " << a;
+    }
+  }
   if (p.robot != nullptr) {
     ASSERT_EQ(r.joints.size(), r.poses_Y.size());
     EXPECT_EQ(r.joints.front(), p.q_initial);
@@ -184,6 +202,17 @@ TEST(OmplRRTConnect, InfeasibleGoalIsAnHonestFailure) {
   }
 }
 
+TEST(OmplRRTConnect, StartAtTheGoalIsATrivialSuccess) {
+  Scenario sc = LoadPaperScenario("known_planar");
+  sc.initial_in_desired = Pose();
+  const PlanningProblem p = MakeProblem(sc);
+  const PlanResult r = Make("ompl_rrtconnect", OptionsFor(sc, "ompl_rrtconnect"))->Solve(p, Termination());
+  ASSERT_EQ(r.status, Status::kSuccess) << r.BriefReport();
+  ASSERT_EQ(r.poses_Y.size(), 501u);
+  for (const auto& y : r.poses_Y) EXPECT_LT(y.norm(), 1e-12);
+  EXPECT_EQ(r.poses_Y.back().norm(), 0.0);
+}
+
 TEST(OmplRRTConnect, SameSeedSamePath) {
   const Scenario sc = LoadPaperScenario("known_planar");
   const PlanningProblem p = MakeProblem(sc);
@@ -225,7 +254,20 @@ TEST(OmplTimeLimit, ShortTimeIsHonoured) {
     EXPECT_LE(r.plan_time_ms, wall_ms);
     EXPECT_GE(r.plan_time_ms, 45.0) << r.BriefReport();
     EXPECT_TRUE(AllFinite(r));
+    if (r.status != Status::kSuccess && !r.poses_Y.empty()) {
+      EXPECT_GT(r.poses_Y.back().norm(), 0.0);  // an approximate path does not end at the goal
+    }
     std::cout << "rrtstar time_s = 0.05: " << r.BriefReport() << ", wall " << wall_ms << " ms\n";
+  }
+  // A Termination that has already fired: OMPL's TIMEOUT, an honest timeout with no path.
+  {
+    auto planner = Make("ompl_rrtconnect", OptionsFor(sc, "ompl_rrtconnect"));
+    Termination term;
+    term.cancel = [] { return true; };
+    const PlanResult r = planner->Solve(p, term);
+    EXPECT_EQ(r.status, Status::kTimeout) << r.BriefReport();
+    EXPECT_TRUE(r.poses_Y.empty());
+    EXPECT_GT(r.final_distance, 0.0);
   }
   // The Termination's max_time_s cuts a longer time_s.
   {

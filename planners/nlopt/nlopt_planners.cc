@@ -69,7 +69,6 @@ const char* AlgorithmName(NloptAlgorithm a) {
   switch (a) {
     case NloptAlgorithm::kSlsqp: return "nlopt_slsqp";
     case NloptAlgorithm::kCobyla: return "nlopt_cobyla";
-    case NloptAlgorithm::kAuglag: return "nlopt_auglag";
   }
   return "nlopt";
 }
@@ -80,12 +79,16 @@ std::string Num(double v) {
   return buf;
 }
 
+// The sampled constraints are tightened by this much (px, mm, percent of range) from the first round, so that
+// the dense re-check between fine poses usually passes without a repair round.
+constexpr double kInitialPad = 0.1;
+
 // Callback state shared by the objective and the constraints: NLopt asks for both at the same x, so the model
 // is evaluated once per x (and its finite-difference Jacobian once per x when a gradient is wanted).
 struct Search {
   const TrajectoryModel* model = nullptr;
   const Termination* termination = nullptr;
-  double pad = 0.0;
+  double pad = kInitialPad;
   double feasible_tol = 1e-6;  // constraint units
   int n = 0, mc = 0;
 
@@ -259,6 +262,7 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
   ms.alpha_px = opt.alpha_px;
   ms.joint_margin = opt.joint_margin;
   ms.min_jacobian_ratio = opt.min_jacobian_ratio;
+  ms.aggregate_per_sample = algorithm_ == NloptAlgorithm::kCobyla;
   const bool desired_outside = !(m_d > 0.0);
   if (!desired_outside && std::min(m_i, m_d) < opt.alpha_px) {
     ms.alpha_px = 0.5 * std::min(m_i, m_d);
@@ -287,6 +291,9 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
     r.poses_Y.resize(1);
     r.image_px.resize(1);
     r.depths.resize(1);
+    r.force_attractive.resize(1);
+    r.force_visibility.resize(1);
+    r.force_joints.resize(1);
     if (!r.joints.empty()) r.joints.resize(1);
     return finish(Status::kSuccess, "initial pose is the desired pose");
   }
@@ -316,6 +323,10 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
     const double time_left = std::min(opt.time_s, term.max_time_s) - term.ElapsedS();
     if (evals_left <= 0 || time_left <= 0.0) {
       --rounds;
+      if (rounds == 0) {
+        last = evals_left <= 0 ? nlopt::MAXEVAL_REACHED : nlopt::MAXTIME_REACHED;
+        result_text = evals_left <= 0 ? "MAXEVAL_REACHED" : "MAXTIME_REACHED";
+      }
       break;
     }
     // Restart the bookkeeping of the best point for this pad (the constraints changed).
@@ -329,7 +340,6 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
     try {
       nlopt::algorithm a = nlopt::LD_SLSQP;
       if (algorithm_ == NloptAlgorithm::kCobyla) a = nlopt::LN_COBYLA;
-      if (algorithm_ == NloptAlgorithm::kAuglag) a = nlopt::AUGLAG;
       nlopt::opt o(a, n);
       o.set_lower_bounds(lb);
       o.set_upper_bounds(ub);
@@ -340,12 +350,6 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
       o.set_maxtime(time_left);
       if (algorithm_ == NloptAlgorithm::kCobyla) {
         o.set_initial_step(std::vector<double>(n, 0.1 * std::max(0.1, Yi.norm())));
-      }
-      if (algorithm_ == NloptAlgorithm::kAuglag) {
-        nlopt::opt local(nlopt::LD_LBFGS, n);
-        local.set_xtol_rel(opt.xtol_rel);
-        local.set_ftol_rel(1e-10);
-        o.set_local_optimizer(local);
       }
       double f = 0.0;
       last = o.optimize(xr, f);
@@ -378,22 +382,25 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
       chosen = x;
     }
     v = model.Output(chosen.data(), opt.n_poses, &r);
-    if (v.Ok() || !sample_feasible || S.stopped_by_termination) break;
+    if (v.Ok() || !sample_feasible || S.stopped_by_termination || rounds == kMaxRounds) break;
+    if (S.n_evals >= std::min<long>(opt.max_eval, term.max_iterations) ||
+        term.ElapsedS() >= std::min(opt.time_s, term.max_time_s)) {
+      break;
+    }
     // Feasible at the samples, not between them: tighten the samples and restart from this point.
     S.pad += 1.5 * v.MaxScaled() + 0.05;
     x = chosen;
   }
 
+  if (rounds == 0) v = model.Output(chosen.data(), opt.n_poses, &r);  // no budget left for a single round
   r.iterations = S.n_evals;
-  double straight_cost = 0.0;
-  const std::vector<double> zero(n, 0.0);
-  model.Evaluate(zero.data(), 0.0, &straight_cost, nullptr);
-  double final_cost = 0.0;
-  model.Evaluate(chosen.data(), 0.0, &final_cost, nullptr);
+  double length = 0.0, energy = 0.0;
+  const double final_cost = model.Cost(chosen.data(), &length, &energy);
   std::ostringstream msg;
   msg << result_text << " after " << S.n_evals << " evaluations (" << S.n_model << " with finite differences), "
-      << rounds << (rounds == 1 ? " round" : " rounds") << ", pad " << Num(S.pad) << "; " << opt.cost << " "
-      << Num(final_cost) << " (straight " << Num(straight_cost) << "); " << v.ToString() << notes;
+      << rounds << (rounds == 1 ? " round" : " rounds") << ", pad " << Num(S.pad) << "; cost (" << opt.cost << ") "
+      << Num(final_cost) << ", length " << Num(length) << " (straight " << Num(Yi.norm()) << "), energy "
+      << Num(energy) << "; " << v.ToString() << notes;
   if (v.Ok()) return finish(Status::kSuccess, msg.str());
   const bool out_of_budget = last == nlopt::MAXEVAL_REACHED || last == nlopt::MAXTIME_REACHED;
   if (S.stopped_by_termination || term.ElapsedS() > term.max_time_s) {
@@ -416,8 +423,6 @@ void RegisterNlopt(Registry* registry) {
        "constraints, finite-difference gradients"},
       {NloptAlgorithm::kCobyla,
        "NLopt COBYLA trajectory optimisation (derivative-free), same path model and constraints as nlopt_slsqp"},
-      {NloptAlgorithm::kAuglag,
-       "NLopt augmented Lagrangian (AUGLAG + LBFGS) trajectory optimisation, same model as nlopt_slsqp"},
   };
   for (const Entry& e : entries) {
     const NloptAlgorithm a = e.a;

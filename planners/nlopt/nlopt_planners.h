@@ -1,4 +1,7 @@
-// NLopt trajectory optimisation behind the common interface (issue 4): nlopt_slsqp, nlopt_cobyla, nlopt_auglag.
+// NLopt trajectory optimisation behind the common interface (issue 4): nlopt_slsqp (LD_SLSQP) and nlopt_cobyla
+// (LN_COBYLA). AUGLAG + LD_LBFGS was tried and is not registered: on known_planar and joint_limits it found the
+// same paths as SLSQP 5-10 times slower, and on joint_limits it ran into time_s (or ended in an LBFGS failure
+// after ~3.5 s), so its result would depend on the machine's speed.
 // NLopt headers stay inside planners/nlopt/*.cc.
 //
 // Decision variables. The camera path in Y = [t ; theta-u] (camera in F*, docs/conventions.md) is the straight
@@ -22,9 +25,12 @@
 // end's margin and the message says so; a point outside the initial image (or q_initial beyond a limit) is
 // invalid_input, a point outside the desired image is planning_failed without optimisation.
 //
-// Gradients (nlopt_slsqp, nlopt_auglag): central finite differences of cost and constraints together, step
+// Gradients (nlopt_slsqp): central finite differences of cost and constraints together, step
 // h_i = cbrt(DBL_EPSILON) max(1, |x_i|) ~ 6.1e-6 (x in m / rad), divided by the representable (x+h) - (x-h).
-// nlopt_cobyla uses no gradient.
+// nlopt_cobyla uses no gradient, and gets each sample's constraints reduced to 4 (2 without an arm): the maxima
+// over the image coordinates, the depths, the joints, and the singularity test (its cost per iteration grows
+// with the number of constraints: 4 times faster on known_planar than
+// with its 720 separate ones).
 //
 // Output. The best sample-feasible point found (lowest cost; else the least violating one) is sampled at
 // n_poses + 1 poses equally spaced in s, the joints integrated by (10) on those poses, and every constraint is
@@ -43,7 +49,7 @@
 
 namespace vsplan {
 
-enum class NloptAlgorithm { kSlsqp, kCobyla, kAuglag };
+enum class NloptAlgorithm { kSlsqp, kCobyla };
 
 struct NloptPlannerOptions {
   int max_eval = 3000;          // NLopt objective evaluations, over all rounds (also bounded by the Termination)

@@ -114,8 +114,23 @@ TrajectoryModel::TrajectoryModel(const PlanningProblem& problem, const ModelSett
   if ((r_ * m_) % 2 != 0) ++r_;  // Simpson needs an even number of steps
   N_ = r_ * m_;
   n_ = problem.n_points();
-  per_sample_ = 3 * n_ + (problem.robot != nullptr ? 7 : 0);
+  const bool robot = problem.robot != nullptr;
+  if (st_.aggregate_per_sample) {
+    per_sample_ = 2 + (robot ? 2 : 0);
+    for (int j = 0; j < 2 * n_; ++j) img_index_.push_back(0);
+    for (int j = 0; j < n_; ++j) depth_index_.push_back(1);
+    for (int i = 0; i < 6; ++i) joint_index_.push_back(2);
+    ratio_index_ = 3;
+  } else {
+    per_sample_ = 3 * n_ + (robot ? 7 : 0);
+    for (int j = 0; j < 2 * n_; ++j) img_index_.push_back(j);
+    for (int j = 0; j < n_; ++j) depth_index_.push_back(2 * n_ + j);
+    for (int i = 0; i < 6; ++i) joint_index_.push_back(3 * n_ + i);
+    ratio_index_ = 3 * n_ + 6;
+  }
   Yi_ = PoseToY(problem.initial_in_desired);
+  points_desired_.resize(3, n_);
+  for (int j = 0; j < n_; ++j) points_desired_.col(j) = problem.desired_T_target.Apply(problem.points_target.col(j));
   B_.resize(K_, N_ + 1);
   dB_.resize(K_, N_ + 1);
   std::vector<double> b(K_ + 2), db(K_ + 2);
@@ -135,6 +150,27 @@ TrajectoryModel::TrajectoryModel(const PlanningProblem& problem, const ModelSett
 
 using CoeffMap = Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>;
 
+double TrajectoryModel::Cost(const double* x, double* length, double* energy) const {
+  const CoeffMap C(x, 6, K_);
+  double L = 0.0, E = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    const Vector6d dY = -Yi_ + C * dB_.col(k);
+    L += simpson_w_[k] * dY.norm();
+    E += simpson_w_[k] * dY.squaredNorm();
+  }
+  if (length != nullptr) *length = L;
+  if (energy != nullptr) *energy = E;
+  if (st_.cost == PathCost::kEnergy) return E;
+  // Length is flat along reparametrisations of one curve; the speed variance (0 at constant speed) picks the
+  // uniform one, weighted by 1 / (2 ||Y_i||).
+  double var = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    const double sp = (-Yi_ + C * dB_.col(k)).norm();
+    var += simpson_w_[k] * (sp - L) * (sp - L);
+  }
+  return L + var / (2.0 * std::max(Yi_.norm(), 1e-9));
+}
+
 Vector6d TrajectoryModel::PathAt(const double* x, double s) const {
   const CoeffMap C(x, 6, K_);
   std::vector<double> b(K_ + 2);
@@ -146,12 +182,7 @@ Vector6d TrajectoryModel::PathAt(const double* x, double s) const {
 
 void TrajectoryModel::Evaluate(const double* x, double pad, double* cost, double* g) const {
   const CoeffMap C(x, 6, K_);
-  double acc = 0.0;
-  for (int k = 0; k <= N_; ++k) {
-    const Vector6d dY = -Yi_ + C * dB_.col(k);
-    acc += simpson_w_[k] * (st_.cost == PathCost::kEnergy ? dY.squaredNorm() : dY.norm());
-  }
-  *cost = acc;
+  *cost = Cost(x);
   if (g == nullptr) return;
 
   const int nc = n_constraints();
@@ -172,16 +203,19 @@ void TrajectoryModel::Evaluate(const double* x, double pad, double* cost, double
       const Pose P = YToPose(Y);
       for (int j = 0; j < n_; ++j) {
         // X_k = R^T (X* - t), X* = *T_o X_o.
-        const Eigen::Vector3d Xc = P.R.transpose() * (p_.desired_T_target.Apply(p_.points_target.col(j)) - P.t);
+        const Eigen::Vector3d Xc = P.R.transpose() * (points_desired_.col(j) - P.t);
         const double Zc = std::max(Xc.z(), st_.min_depth_m);  // keeps the image finite; depth is its own constraint
         const double xn = Xc.x() / Zc, yn = Xc.y() / Zc;
         const double u = cam.au * xn + cam.auv * yn + cam.u0, v = cam.av * yn + cam.v0;
         const double gu = ((u - cu) * (u - cu) - hu * hu) / (2.0 * hu) + pad;
         const double gv = ((v - cv) * (v - cv) - hv * hv) / (2.0 * hv) + pad;
         const double gz = 1e3 * (st_.min_depth_m - Xc.z()) + pad;
-        g[base + 2 * j] = std::max(g[base + 2 * j], gu);
-        g[base + 2 * j + 1] = std::max(g[base + 2 * j + 1], gv);
-        g[base + 2 * n_ + j] = std::max(g[base + 2 * n_ + j], gz);
+        double& a = g[base + img_index_[2 * j]];
+        a = std::max(a, gu);
+        double& b = g[base + img_index_[2 * j + 1]];
+        b = std::max(b, gv);
+        double& z = g[base + depth_index_[j]];
+        z = std::max(z, gz);
       }
     }
     if (robot) {
@@ -198,10 +232,11 @@ void TrajectoryModel::Evaluate(const double* x, double pad, double* cost, double
       const Joints qn = p_.robot->Normalise(q);
       for (int i = 0; i < 6; ++i) {
         const double gq = 100.0 * (qn(i) * qn(i) - bq * bq) / (4.0 * bq) + pad;
-        g[base + 3 * n_ + i] = std::max(g[base + 3 * n_ + i], gq);
+        double& a = g[base + joint_index_[i]];
+        a = std::max(a, gq);
       }
       const double gr = 100.0 * (st_.min_jacobian_ratio - ratio) + pad;
-      g[base + 3 * n_ + 6] = std::max(g[base + 3 * n_ + 6], gr);
+      g[base + ratio_index_] = std::max(g[base + ratio_index_], gr);
     }
     Yprev = Y;
   }
@@ -219,6 +254,10 @@ Violation TrajectoryModel::Output(const double* x, int n_poses, PlanResult* r) c
   r->image_px.clear();
   r->depths.clear();
   r->joints.clear();
+  // No forces here; bench/writers.cc (plan.csv) expects one entry per pose, so they are written as zeros.
+  r->force_attractive.assign(n_poses + 1, Vector6d::Zero());
+  r->force_visibility.assign(n_poses + 1, Vector6d::Zero());
+  r->force_joints.assign(n_poses + 1, Vector6d::Zero());
   r->poses_Y.reserve(n_poses + 1);
   r->image_px.reserve(n_poses + 1);
   r->depths.reserve(n_poses + 1);

@@ -28,12 +28,16 @@ bool FromString(const std::string& name, PathCost* c);
 struct ModelSettings {
   int n_ctrl = 4;                 // free control points per dimension of Y (K): 6 K variables
   int n_samples = 60;             // m: constraint samples s_j = j / m, j = 1..m
-  int min_fine_steps = 240;       // the fine sampling has r m steps, r = ceil(min_fine_steps / m) made even
+  int min_fine_steps = 240;       // the fine sampling has r m steps, r = ceil(min_fine_steps / m) (+1 if r m is odd)
   PathCost cost = PathCost::kLength;
   double alpha_px = 20.0;         // every point at least alpha_px inside the image
   double joint_margin = 0.02;     // every joint at least this fraction of its range inside its limits
   double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i|| below this: near-singular arm (as the potential field)
   double min_depth_m = 1e-3;      // every point at Z > min_depth_m
+  // false: one constraint per image coordinate, per point depth and per joint (smooth, for the gradient-based
+  // algorithms); true: per sample, the maximum over the image coordinates, over the depths and over the joints
+  // (4 constraints a sample with an arm, 2 without: COBYLA's cost per iteration grows with their number).
+  bool aggregate_per_sample = false;
 };
 
 // Dense re-check of a path (every pose of the output), in natural units. Each is the largest amount by which
@@ -57,7 +61,8 @@ struct Violation {
 // CubicBSplineBasis(K + 2, .) and P_0 = P_{K+1} = 0, so c(0) = c(1) = 0. Variables x[d K + (j - 1)] = P_j(d),
 // d = 0..5 the component of Y (m for d < 3, rad for d >= 3).
 //
-// Constraints g(x) <= 0, per sample j = 1..m, each the maximum over the fine poses k in (r (j-1), r j]
+// Constraints g(x) <= 0 (the layout below; with aggregate_per_sample each group is reduced to its maximum),
+// per sample j = 1..m, each the maximum over the fine poses k in (r (j-1), r j]
 // (the fine poses between samples are covered, the fixed start k = 0 is not):
 //   image, per point and coordinate (2n):  ((u - W/2)^2 - (W/2 - alpha)^2) / (2 (W/2 - alpha))  [~ px near the
 //     border: alpha - (distance to the nearer border)], the same for v with H; the fixed goal image at
@@ -77,9 +82,14 @@ class TrajectoryModel {
   int per_sample() const { return per_sample_; }
   const Vector6d& Y_initial() const { return Yi_; }
 
-  // Cost (length: integral of ||dY/ds||; energy: integral of ||dY/ds||^2, Simpson on the fine sampling) and,
-  // if g is not null, the n_constraints() values tightened by pad.
+  // Cost() and, if g is not null, the n_constraints() values tightened by pad.
   void Evaluate(const double* x, double pad, double* cost, double* g) const;
+
+  // The cost, Simpson on the fine sampling: energy E = integral of ||dY/ds||^2 ds; length
+  // L + Var / (2 ||Y_i||), L = integral of ||dY/ds|| ds and Var = integral of (||dY/ds|| - L)^2 ds = E - L^2, the
+  // speed variance, which is 0 at constant speed: L alone is flat along reparametrisations of a curve, Var picks
+  // the uniform one (the poses are equally spaced in s). Also writes L and E when asked.
+  double Cost(const double* x, double* length = nullptr, double* energy = nullptr) const;
 
   // Y(s) for coefficients x.
   Vector6d PathAt(const double* x, double s) const;
@@ -93,8 +103,11 @@ class TrajectoryModel {
   ModelSettings st_;
   int K_, m_, r_, N_, n_, per_sample_;
   Vector6d Yi_;
+  Points3 points_desired_;  // the model points in F*
   Eigen::MatrixXd B_, dB_;  // K x (N + 1): free basis functions and their derivatives on the fine sampling
   std::vector<double> simpson_w_;
+  std::vector<int> img_index_, depth_index_, joint_index_;  // offset in a sample's block of constraints
+  int ratio_index_ = 0;
 };
 
 // Hadamard's ratio |det J| / prod_i ||J_i|| (1 for orthogonal columns, 0 at a singularity) and the joint step of

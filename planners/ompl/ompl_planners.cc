@@ -408,6 +408,7 @@ PlanResult OmplPlanner::Solve(const PlanningProblem& problem, const Termination&
     r.message = "unknown exception";
   }
   r.control = ControlLaw::kTracking;
+  if (r.poses_Y.empty()) r.final_distance = PoseToY(problem.initial_in_desired).norm();
   r.plan_time_ms = 1e3 * term.ElapsedS();
   return r;
 }
@@ -592,7 +593,14 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   std::vector<Vector6d> xs;
   for (std::size_t k = 0; k < path.getStateCount(); ++k) xs.push_back(ToVec(path.getState(k)));
   if (xs.empty()) return finish(Status::kPlanningFailed, "OMPL returned an empty path");
-  const bool reached = exact && (xs.back() - x_goal).norm() == 0.0;
+  if (xs.size() == 1) xs.push_back(xs.front());
+  // With a GoalState an exact path ends on a copy of the goal; a residual within 1e-9 (state units) is
+  // snapped onto it. Anything farther is not the goal.
+  bool reached = false;
+  if (exact && (xs.back() - x_goal).norm() <= 1e-9) {
+    xs.back() = x_goal;
+    reached = true;
+  }
 
   // Resample to n_poses + 1 states equally spaced along the path (state-space arc length).
   std::vector<double> cum(xs.size(), 0.0);
@@ -616,7 +624,6 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     const double a = len > 0.0 ? std::clamp((sk - cum[seg]) / len, 0.0, 1.0) : 0.0;
     dense[k] = xs[seg] + a * (xs[seg + 1] - xs[seg]);
   }
-  if (xs.size() == 1) std::fill(dense.begin(), dense.end(), xs.front());
 
   // Fill the plan.
   std::vector<Vector6d> ys = model.PathY(dense);
@@ -660,10 +667,11 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
                                                std::to_string(k) + " is invalid");
     }
   }
-  if (!exact) {
+  if (!reached) {
     std::ostringstream os;
-    os << "OMPL found an approximate solution only: it ends at ||Y|| = " << r.final_distance
-       << " from the goal";
+    os << (exact ? "OMPL reported an exact solution that does not end on the goal"
+                 : "OMPL found an approximate solution only")
+       << ": it ends at ||Y|| = " << r.final_distance << " from the goal";
     if (arm) os << " (joint-space distance " << (xs.back() - x_goal).norm() << ")";
     return finish(Status::kNotConverged, os.str());
   }

@@ -31,6 +31,9 @@
 // planning_failed. The last pose is Y* = 0 exactly only for an exact solution (joint space: the IK residual,
 // <= 1e-10, is snapped to 0). Forces are not computed: the force vectors hold zeros (docs/cli.md).
 //
+// A start closer than joint_margin to a joint limit, or a start / desired image with a point less than alpha_px
+// inside, is invalid_input (checked before OMPL runs, with a message naming the cause).
+//
 // Statuses: EXACT_SOLUTION -> success; APPROXIMATE_SOLUTION -> not_converged (path kept, not simplified);
 // TIMEOUT -> timeout; INVALID_START / INVALID_GOAL (or our own checks of the start, the goal and the options
 // against the problem) -> invalid_input; IK failure, CRASH / ABORT / an exception, an invalid resampled path
@@ -45,7 +48,7 @@
 //                     these planners are serialised by a process-wide mutex (the clock starts once it is held);
 //                     different seeds in parallel threads are not supported by OMPL itself.
 //   range 0           RRT step in state units (0: OMPL's default, 0.2 * maximum extent)
-//   objective length  `length` (path length) or `length_clearance` (path length + clearance_weight * the
+//   objective length  `length` (path length in the state space: the mixed m/rad norm of Y, or rad in joint space) or `length_clearance` (path length + clearance_weight * the
 //                     integral of 1 / (c + 0.05), c = (margin - alpha_px) / (min(W, H) / 2), a
 //                     MultiOptimizationObjective)
 //   clearance_weight 0.1   >= 0, weight of the clearance term (length_clearance only)
