@@ -32,7 +32,7 @@ planner:
   name: potential_field
   options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 500}
 control:
-  gain: 1.0
+  gain: 5.0   # lambda, 1/s: with lambda T = 0.2 the loop is well inside its discrete-time stability range
   period_s: 0.04
   feed_forward: true
 noise:
