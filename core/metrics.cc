@@ -1,5 +1,6 @@
 #include "core/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -62,7 +63,7 @@ void ComputeMetrics(const PlanResult& plan, const RunRecord* rec, const Camera& 
                     RunSummary* out) {
   out->plan_status = plan.status;
   out->plan_time_ms = plan.plan_time_ms;
-  out->n_poses = static_cast<long>(plan.poses_Y.size());
+  out->n_poses = static_cast<long>(std::max(plan.poses_Y.size(), plan.image_px.size()));
   out->iterations = plan.iterations;
   if (!plan.image_px.empty()) {
     double m = std::numeric_limits<double>::infinity();

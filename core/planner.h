@@ -98,17 +98,33 @@ class Planner {
 
 using PlannerFactory = std::function<std::unique_ptr<Planner>(const Options&, std::string* error)>;
 
+// What a planner promises, as data (the conformance suite checks each promise on every planner).
+struct PlannerCapabilities {
+  bool plans_path = true;          // returns a discrete path (false: an unplanned controller)
+  bool keeps_visibility = true;    // a success keeps every planned point inside the image
+  bool keeps_joint_limits = true;  // with an arm, a success keeps the planned joints within their limits
+  bool deterministic = true;       // same input and options, same path (false for anytime planners that use
+                                   // their whole time budget)
+};
+
 struct PlannerSpec {
+  PlannerSpec(std::string name_in, std::string description_in, std::vector<std::string> option_keys_in,
+              PlannerFactory factory_in, PlannerCapabilities capabilities_in = {})
+      : name(std::move(name_in)), description(std::move(description_in)), option_keys(std::move(option_keys_in)),
+        factory(std::move(factory_in)), capabilities(capabilities_in) {}
   std::string name;
   std::string description;               // one line, shown by `vsplan list planners --verbose`
   std::vector<std::string> option_keys;  // the options it accepts; others are rejected by name
   PlannerFactory factory;
+  PlannerCapabilities capabilities;
 };
 
 class Registry {
  public:
   // False if the name is taken or empty.
   bool Add(PlannerSpec spec);
+  // Declares what planner `name` promises; false for an unknown name.
+  bool SetCapabilities(const std::string& name, const PlannerCapabilities& caps);
   const PlannerSpec* Find(const std::string& name) const;
   // nullptr with *error set for an unknown name, an unknown option or an invalid value.
   std::unique_ptr<Planner> Create(const std::string& name, const Options& options, std::string* error) const;

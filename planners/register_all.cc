@@ -14,6 +14,19 @@ Registry* MutableBuiltinRegistry() {
     RegisterClassic(r);
     RegisterOmpl(r);
     RegisterNlopt(r);
+    // What each built-in planner promises (checked by tests/conformance_test.cc).
+    PlannerCapabilities unconstrained;
+    unconstrained.keeps_visibility = false;
+    unconstrained.keeps_joint_limits = false;
+    r->SetCapabilities("straight_line", unconstrained);
+    r->SetCapabilities("image_line", unconstrained);
+    PlannerCapabilities unplanned = unconstrained;
+    unplanned.plans_path = false;
+    r->SetCapabilities("ibvs_classic", unplanned);
+    r->SetCapabilities("pbvs", unplanned);
+    PlannerCapabilities anytime;
+    anytime.deterministic = false;
+    for (const char* n : {"ompl_rrtstar", "ompl_prmstar", "ompl_bitstar"}) r->SetCapabilities(n, anytime);
     return r;
   }();
   return registry;

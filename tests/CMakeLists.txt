@@ -19,6 +19,7 @@ vsplan_test(potential_field_test)
 vsplan_test(spline_test)
 vsplan_test(sim_test)
 vsplan_test(fidelity_test)
+vsplan_test(conformance_test)
 vsplan_test(alloc_test)
 vsplan_test(cli_test)
 add_dependencies(cli_test vsplan)
@@ -26,6 +27,8 @@ vsplan_test(estimators_test)
 target_link_libraries(estimators_test PRIVATE vsplan_estimators)
 vsplan_test(nlopt_test)
 vsplan_test(ompl_test)
+vsplan_test(bench_test)
+add_dependencies(bench_test vsplan)
 
 # ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----
 # One object library per dependency, so each library's (SYSTEM) include dirs reach only its own file.
