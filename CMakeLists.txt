@@ -98,11 +98,14 @@ add_library(vsplan_core
   core/metrics.cc
   core/scenario.cc
   core/run.cc
+  core/plugin.cc
 )
 target_include_directories(vsplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/vsplan>)
-target_link_libraries(vsplan_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(vsplan_core PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE yaml-cpp)
+# Plugins (shared libraries) link the installed core: it must be position independent.
+set_target_properties(vsplan_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(vsplan_core PRIVATE ${VSPLAN_WARNINGS})
 
 # planners/: one folder per family, each with an explicit Register...(Registry*) call.
@@ -132,8 +135,9 @@ target_compile_options(vsplan_estimators PRIVATE ${VSPLAN_WARNINGS})
 target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
 
 # bench/: the command line and the writers.
-add_library(vsplan_bench bench/cli.cc bench/writers.cc)
-target_link_libraries(vsplan_bench PUBLIC vsplan_planners PRIVATE CLI11::CLI11)
+find_package(Threads REQUIRED)
+add_library(vsplan_bench bench/cli.cc bench/writers.cc bench/suite.cc bench/generate.cc bench/runner.cc bench/tables.cc)
+target_link_libraries(vsplan_bench PUBLIC vsplan_planners PRIVATE CLI11::CLI11 Threads::Threads)
 target_compile_options(vsplan_bench PRIVATE ${VSPLAN_WARNINGS})
 add_executable(vsplan bench/main.cc)
 target_link_libraries(vsplan PRIVATE vsplan_bench)
@@ -158,3 +162,19 @@ if(VSPLAN_BUILD_BENCHMARKS)
   target_link_libraries(vsplan_estimators_bench PRIVATE vsplan_estimators benchmark::benchmark)
   target_compile_options(vsplan_estimators_bench PRIVATE ${VSPLAN_WARNINGS})
 endif()
+
+# ---- Install: the core library and headers, the command line, and a CMake package for plugins ----
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS vsplan_core EXPORT vsplanTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vsplan)
+install(DIRECTORY core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vsplan/core FILES_MATCHING PATTERN "*.h")
+install(TARGETS vsplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT vsplanTargets NAMESPACE vsplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsplan)
+configure_package_config_file(cmake/vsplanConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/vsplanConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsplan)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vsplanConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vsplanConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/vsplanConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsplan)

@@ -1,12 +1,17 @@
 #include "bench/cli.h"
 
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "bench/generate.h"
+#include "bench/runner.h"
+#include "bench/tables.h"
 #include "bench/writers.h"
+#include "core/plugin.h"
 #include "core/run.h"
 #include "core/scenario.h"
 
@@ -15,6 +20,9 @@ namespace vsplan {
 int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"vsplan: path planning for robust image-based visual servoing"};
   app.require_subcommand(1);
+  app.fallthrough();  // --plugin is accepted before or after the subcommand
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins, "Load planners from a plugin library (repeatable; docs/writing_a_planner.md)");
 
   auto* list = app.add_subcommand("list", "List registered components");
   std::string what;
@@ -30,6 +38,36 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   run->add_option("--set", sets, "Override a scenario key: key.path=value (repeatable)");
   run->add_option("--out", out_dir, "Output folder (trajectory.csv, plan.csv, summary.json)")->required();
 
+  // vsplan bench SUITE --out DIR [--jobs N] [--shard I/N] [--resume]; vsplan bench merge OUT_DIR SHARD_DIR...
+  // (docs/bench.md)
+  auto* bench = app.add_subcommand("bench", "Run a benchmark suite (docs/bench.md)");
+  BenchOptions bench_opts;
+  std::string shard_text;
+  bench->add_option("suite", bench_opts.suite_path, "Suite file (YAML)");
+  bench->add_option("--out", bench_opts.out_dir, "Output folder (runs.csv, summary.csv, table.md, ...)");
+  bench->add_option("--jobs", bench_opts.jobs, "Worker threads (default: the number of hardware threads)")
+      ->check(CLI::Range(1, 4096));
+  bench->add_option("--shard", shard_text, "Run only shard I of N: the cases with index % N == I - 1");
+  bench->add_flag("--resume", bench_opts.resume, "Complete an interrupted run in --out");
+  bench->require_subcommand(0, 1);
+  auto* merge = bench->add_subcommand("merge", "Join the outputs of shards into one folder");
+  std::string merge_out;
+  std::vector<std::string> merge_dirs;
+  merge->add_option("out_dir", merge_out, "Output folder")->required();
+  merge->add_option("shard_dirs", merge_dirs, "Shard folders")->required();
+
+  // vsplan generate FAMILY --seed S --index I [--param k=v ...] --out case.yaml (docs/bench.md)
+  auto* generate = app.add_subcommand("generate", "Write one case of a generated scenario family as a scenario file");
+  std::string family, generate_out;
+  std::uint64_t generate_seed = 1;
+  long generate_index = 0;
+  std::vector<std::string> params;
+  generate->add_option("family", family, "Family: random_displacement or optical_axis_rotation")->required();
+  generate->add_option("--seed", generate_seed, "Family seed (default 1)");
+  generate->add_option("--index", generate_index, "Case index, from 0")->required();
+  generate->add_option("--param", params, "Family parameter key=value (repeatable)");
+  generate->add_option("--out", generate_out, "Scenario file to write")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -41,6 +79,13 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
 
+  for (const auto& path : plugins) {
+    std::string why;
+    if (!LoadPlugin(path, MutableBuiltinRegistry(), &why)) {
+      err << "vsplan: " << why << '\n';
+      return kExitBadInput;
+    }
+  }
   const Registry& registry = BuiltinRegistry();
   if (list->parsed()) {
     for (const auto& name : registry.Names()) {
@@ -52,6 +97,65 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
       }
       out << '\n';
     }
+    return kExitOk;
+  }
+
+  if (bench->parsed()) {
+    if (merge->parsed()) return MergeBench(merge_out, merge_dirs, out, err);
+    if (bench_opts.suite_path.empty() || bench_opts.out_dir.empty()) {
+      err << "vsplan: bench: a SUITE file and --out DIR are required (or: vsplan bench merge OUT_DIR SHARD_DIR...)\n";
+      return kExitBadInput;
+    }
+    std::string why;
+    if (!shard_text.empty() && !ParseShard(shard_text, &bench_opts.shard_index, &bench_opts.shard_count, &why)) {
+      err << "vsplan: bench: " << why << '\n';
+      return kExitBadInput;
+    }
+    return RunBench(bench_opts, out, err);
+  }
+
+  if (generate->parsed()) {
+    std::vector<std::pair<std::string, std::string>> kv;
+    long count = generate_index + 1;  // random_displacement: the count does not change a case
+    bool has_count = false;
+    for (const auto& p : params) {
+      const auto eq = p.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        err << "vsplan: generate: --param '" << p << "': expected key=value\n";
+        return kExitBadInput;
+      }
+      const std::string k = p.substr(0, eq), v = p.substr(eq + 1);
+      if (k == "count") {
+        char* e = nullptr;
+        count = std::strtol(v.c_str(), &e, 10);
+        if (v.empty() || *e != '\0' || count < 1) {
+          err << "vsplan: generate: count: expected an integer >= 1, got '" << v << "'\n";
+          return kExitBadInput;
+        }
+        has_count = true;
+      } else {
+        kv.emplace_back(k, v);
+      }
+    }
+    if (family == "optical_axis_rotation" && !has_count) {
+      err << "vsplan: generate: count: required for optical_axis_rotation (--param count=N, the number of angles)\n";
+      return kExitBadInput;
+    }
+    FamilyConfig config;
+    std::string yaml, why;
+    if (!MakeFamilyConfig(family, generate_seed, count, kv, &config, &why) ||
+        !GenerateCaseYaml(config, generate_index, &yaml, &why)) {
+      err << "vsplan: generate: " << why << '\n';
+      return kExitBadInput;
+    }
+    std::error_code ec;
+    const std::filesystem::path parent = std::filesystem::absolute(generate_out, ec).parent_path();
+    if (!ec) std::filesystem::create_directories(parent, ec);
+    if (ec || !WriteFileAtomically(generate_out, yaml, &why)) {
+      err << "vsplan: " << (ec ? generate_out + ": " + ec.message() : why) << '\n';
+      return kExitIoError;
+    }
+    out << "generate " << GeneratedCaseName(config, generate_index) << ": " << generate_out << '\n';
     return kExitOk;
   }
 

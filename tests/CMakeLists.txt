@@ -45,3 +45,8 @@ target_link_libraries(deps_test PRIVATE GTest::gtest GTest::gtest_main)
 target_compile_options(deps_test PRIVATE ${VSPLAN_WARNINGS})
 gtest_discover_tests(deps_test DISCOVERY_TIMEOUT 60)
 # ---- END deps_test ----
+
+# The out-of-tree plugin, built against an install of this build and loaded by the command line.
+add_test(NAME plugin.BuildInstallAndLoad
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(plugin.BuildInstallAndLoad PROPERTIES TIMEOUT 300)

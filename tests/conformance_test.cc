@@ -2,9 +2,12 @@
 // holds on the paper's scenarios; every planner honours a short time limit and never returns NaN.
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
+#include "core/plugin.h"
 #include "core/run.h"
 #include "test_util.h"
 
@@ -117,6 +120,18 @@ TEST_P(Conformance, SameInputSamePath) {
   ASSERT_EQ(ra.image_px.size(), rb.image_px.size());
   for (size_t k = 0; k < ra.image_px.size(); ++k) ASSERT_EQ(ra.image_px[k], rb.image_px[k]) << k;
 }
+
+// VSPLAN_PLUGIN=path/to/lib.so adds a plugin's planners to the suite (tests/plugin_test.sh does).
+const bool kPluginLoaded = [] {
+  const char* path = std::getenv("VSPLAN_PLUGIN");
+  if (path == nullptr) return false;
+  std::string e;
+  if (!LoadPlugin(path, MutableBuiltinRegistry(), &e)) {
+    std::fprintf(stderr, "%s\n", e.c_str());
+    std::abort();
+  }
+  return true;
+}();
 
 INSTANTIATE_TEST_SUITE_P(EveryPlanner, Conformance, ::testing::ValuesIn(BuiltinRegistry().Names()),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs vsplan into a scratch prefix, builds examples/planner_plugin against the install, and checks that
+# `vsplan --plugin` lists and runs its planner, and that the conformance suite passes on it.
+# usage: plugin_test.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+src=$1
+build=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
+cmake -S "$src/examples/planner_plugin" -B "$work/plugin" -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
+cmake --build "$work/plugin" -j1 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
+lib="$work/plugin/libvsplan_example_planner.so"
+vs="$work/prefix/bin/vsplan"
+"$vs" --plugin "$lib" list planners | grep -qx example_slerp || { echo "example_slerp not listed"; exit 1; }
+"$vs" list planners | grep -qx example_slerp && { echo "listed without the plugin"; exit 1; }
+"$vs" --plugin "$lib" run "$src/bench/scenarios/paper/fig10.yaml" --planner example_slerp --out "$work/run" > /dev/null
+grep -q '"status": ' "$work/run/summary.json"
+grep -q '"planner": "example_slerp"' "$work/run/summary.json"
+# A library that is not a plugin is refused with exit status 2.
+set +e
+"$vs" --plugin /lib/x86_64-linux-gnu/libc.so.6 list planners 2> "$work/err"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "non-plugin accepted (rc=$rc)"; exit 1; }
+grep -q "not a vsplan plugin" "$work/err"
+VSPLAN_PLUGIN="$lib" "$build/tests/conformance_test" --gtest_filter='*example_slerp*' > "$work/conf.log" || { cat "$work/conf.log"; exit 1; }
+grep -q "example_slerp" "$work/conf.log" || { echo "conformance did not see the plugin"; exit 1; }
+echo "plugin_test: 1 passed, 0 failed"
