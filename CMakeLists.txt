@@ -97,7 +97,6 @@ add_library(vsplan_core
   core/sim.cc
   core/metrics.cc
   core/scenario.cc
-  core/run.cc
   core/plugin.cc
 )
 target_include_directories(vsplan_core PUBLIC
@@ -114,7 +113,7 @@ add_library(vsplan_planners
   planners/classic/classic.cc
   planners/register_all.cc
 )
-target_link_libraries(vsplan_planners PUBLIC vsplan_core PRIVATE vsplan_ompl_planners vsplan_nlopt_planners)
+target_link_libraries(vsplan_planners PUBLIC vsplan_core vsplan_estimators PRIVATE vsplan_ompl_planners vsplan_nlopt_planners)
 
 # OMPL and NLopt are linked only by their planner folders.
 add_library(vsplan_ompl_planners STATIC planners/ompl/ompl_planners.cc)
@@ -134,10 +133,16 @@ target_link_libraries(vsplan_estimators PUBLIC vsplan_core PRIVATE Ceres::ceres 
 target_compile_options(vsplan_estimators PRIVATE ${VSPLAN_WARNINGS})
 target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
 
+# The run pipeline (scenario -> problem -> plan -> closed loop -> metrics): above core, planners and
+# estimators, since an unknown target's problem comes from the estimators.
+add_library(vsplan_pipeline STATIC core/run.cc)
+target_link_libraries(vsplan_pipeline PUBLIC vsplan_planners vsplan_estimators)
+target_compile_options(vsplan_pipeline PRIVATE ${VSPLAN_WARNINGS})
+
 # bench/: the command line and the writers.
 find_package(Threads REQUIRED)
 add_library(vsplan_bench bench/cli.cc bench/writers.cc bench/suite.cc bench/generate.cc bench/runner.cc bench/tables.cc)
-target_link_libraries(vsplan_bench PUBLIC vsplan_planners PRIVATE CLI11::CLI11 Threads::Threads)
+target_link_libraries(vsplan_bench PUBLIC vsplan_pipeline PRIVATE CLI11::CLI11 Threads::Threads)
 target_compile_options(vsplan_bench PRIVATE ${VSPLAN_WARNINGS})
 add_executable(vsplan bench/main.cc)
 target_link_libraries(vsplan PRIVATE vsplan_bench)
@@ -151,7 +156,7 @@ endif()
 if(VSPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(vsplan_microbench bench/microbench.cc)
-  target_link_libraries(vsplan_microbench PRIVATE vsplan_planners benchmark::benchmark)
+  target_link_libraries(vsplan_microbench PRIVATE vsplan_pipeline benchmark::benchmark)
   target_compile_definitions(vsplan_microbench PRIVATE VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(vsplan_microbench PRIVATE ${VSPLAN_WARNINGS})
 endif()

@@ -31,7 +31,18 @@ struct PlanningProblem {
   const RobotModel* robot = nullptr;  // optional arm (not owned); joint limits and the joint path need it
   Joints q_initial = Joints::Zero();  // joints at the initial pose
   Pose base_T_desired;                // F* in the robot base frame (with a robot): bTc(q) = base_T_desired * pose(Y)
-  int n_points() const { return static_cast<int>(points_target.cols()); }
+
+  // Unknown target (section IV), from the two images only (target_known = false): the scaled initial pose
+  // (R_i, t_di = t_i / d*), the plane normal n* in F*, the per-point ratios d(M_j, Pi) / Z*_j (eq. 25) and the
+  // planner's estimate dhat* of d*, metres. points_target is then empty: the planner never sees the model.
+  Pose initial_scaled;
+  Eigen::Vector3d n_star = Eigen::Vector3d::UnitZ();
+  PointVec plane_ratios;
+  double d_hat_m = 0.0;
+
+  int n_points() const {
+    return target_known ? static_cast<int>(points_target.cols()) : static_cast<int>(desired_image_px.size() / 2);
+  }
 };
 
 // Composable termination: wall time, iteration count, and an optional callback; whichever fires first.

@@ -2,11 +2,86 @@
 
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "core/control.h"
+#include "estimators/homography.h"
+#include "estimators/reconstruction.h"
 
 namespace vsplan {
 
-PlanningProblem MakeProblem(const Scenario& sc) {
+bool TruePlane(const Scenario& sc, Eigen::Vector3d* n_star, double* d_star_m) {
+  Eigen::Vector3d X[3];
+  for (int i = 0; i < 3; ++i) X[i] = sc.desired_T_target.Apply(sc.points_target.col(sc.plane_points[i]));
+  Eigen::Vector3d n = (X[1] - X[0]).cross(X[2] - X[0]);
+  if (!(n.norm() > 1e-12)) return false;
+  n.normalize();
+  double d = n.dot(X[0]);  // plane n^T X = d
+  if (d < 0.0) {
+    n = -n;
+    d = -d;
+  }
+  *n_star = n;
+  *d_star_m = d;
+  return d > 0.0;
+}
+
+namespace {
+
+// Section IV: the scaled Euclidean reconstruction from the initial and desired images.
+bool ReconstructUnknownTarget(const Scenario& sc, PlanningProblem* p, std::string* why) {
+  const int n = static_cast<int>(sc.points_target.cols());
+  bool planar = true;
+  {
+    Eigen::Vector3d nn;
+    double d;
+    if (!TruePlane(sc, &nn, &d)) {
+      *why = "the plane points are collinear";
+      return false;
+    }
+    for (int j = 0; j < n; ++j) planar = planar && std::abs(nn.dot(sc.desired_T_target.Apply(sc.points_target.col(j))) - d) < 1e-9;
+  }
+  HomographyOptions hopt;
+  Eigen::Matrix3d G;
+  if (planar) {
+    HomographyEstimate h;
+    if (!EstimateHomography(p->camera, p->initial_image_px, p->desired_image_px, hopt, &h)) {
+      *why = std::string("homography: ") + ToString(h.status) + ": " + h.message;
+      return false;
+    }
+    G = h.G;
+  } else {
+    FundamentalHomographyEstimate f;
+    if (!EstimatePlaneHomographyFromFundamental(p->camera, p->initial_image_px, p->desired_image_px, sc.plane_points,
+                                                hopt, &f)) {
+      *why = std::string("plane homography from the fundamental matrix: ") + ToString(f.status) + ": " + f.message;
+      return false;
+    }
+    G = f.G;
+  }
+  HomographyDecomposition dec;
+  if (!DecomposeHomography(p->camera, G, p->initial_image_px, p->desired_image_px, DecompositionOptions{}, &dec)) {
+    *why = std::string("homography decomposition: ") + ToString(dec.status) + ": " + dec.message;
+    return false;
+  }
+  PointVec ratios;
+  std::string msg;
+  const EstimateStatus st =
+      PlaneDistanceRatios(p->camera, dec.R, dec.t_d, dec.n, p->initial_image_px, p->desired_image_px, &ratios, &msg);
+  if (st != EstimateStatus::kOk) {
+    *why = std::string("ratios (25): ") + ToString(st) + ": " + msg;
+    return false;
+  }
+  if (planar) ratios.setZero();  // every point is on Pi
+  p->initial_scaled = Pose{dec.R, dec.t_d};
+  p->n_star = dec.n;
+  p->plane_ratios = ratios;
+  return true;
+}
+
+}  // namespace
+
+PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
   PlanningProblem p;
   p.camera = sc.camera_estimated;
   p.target_known = true;
@@ -34,6 +109,16 @@ PlanningProblem MakeProblem(const Scenario& sc) {
       p.initial_in_desired = dTo_est * iTo_est.Inverse();
     }
   }
+  if (!sc.target_known) {
+    Eigen::Vector3d n_true;
+    double d_true = 0.0;
+    TruePlane(sc, &n_true, &d_true);
+    p.d_hat_m = sc.d_hat_m > 0.0 ? sc.d_hat_m : d_true;
+    std::string why;
+    if (!ReconstructUnknownTarget(sc, &p, &why) && setup_error) *setup_error = why;
+    p.target_known = false;
+    p.points_target.resize(3, 0);  // the planner never sees the model
+  }
   if (sc.has_robot) {
     p.robot = &sc.robot;
     p.q_initial = sc.q_initial;
@@ -49,11 +134,18 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   const Options options = name == sc.planner ? sc.planner_options : registry.AcceptedOptions(name, sc.planner_options);
   auto planner = registry.Create(name, options, error);
   if (!planner) return false;
-  out->problem = MakeProblem(sc);
+  std::string setup_error;
+  out->problem = MakeProblem(sc, &setup_error);
   Termination term;
   term.max_time_s = sc.plan_max_time_s;
   term.max_iterations = sc.plan_max_iterations;
-  out->plan = planner->Solve(out->problem, term);
+  if (setup_error.empty()) {
+    out->plan = planner->Solve(out->problem, term);
+  } else {
+    out->plan = PlanResult{};
+    out->plan.status = Status::kPlanningFailed;
+    out->plan.message = "unknown target: " + setup_error;
+  }
   ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &out->desired_image_true_px, nullptr);
 
   RunSummary& sum = out->summary;

@@ -21,8 +21,15 @@ struct RunOutput {
 };
 
 // The planner's view of a scenario: estimated camera, model, poses, and the images measured through the true
-// camera (with the scenario's noise, drawn from a generator seeded by noise.seed).
-PlanningProblem MakeProblem(const Scenario& sc);
+// camera (with the scenario's noise, drawn from a generator seeded by noise.seed). For an unknown target
+// (target.known: false) the model and the poses are replaced by the scaled reconstruction estimated from the
+// two images (homography or fundamental matrix, decomposition, ratios (25)); when that estimation fails the
+// problem is returned with `*setup_error` set (if given) and must not be planned.
+PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error = nullptr);
+
+// The true plane of an unknown target in F*: normal n* (towards the desired camera: n*_z > 0 convention of
+// the estimators) and distance d* > 0, from the plane points. False if they are collinear.
+bool TruePlane(const Scenario& sc, Eigen::Vector3d* n_star, double* d_star_m);
 
 // Runs `planner_name` (empty: the scenario's) from `registry`. Returns false with *error only for input
 // errors (unknown planner, bad option); a failed plan or run is a normal result with its status.

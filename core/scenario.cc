@@ -461,7 +461,19 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   // target (required)
   const YAML::Node tg = root["target"];
   if (!tg.IsDefined()) return rd->Fail("target", "missing required key");
-  if (!rd->CheckKeys(tg, "target", {"kind", "size_m", "points_m"})) return false;
+  if (!rd->CheckKeys(tg, "target", {"kind", "size_m", "points_m", "known", "plane_points", "d_hat_m"})) return false;
+  if (tg["known"].IsDefined() && !rd->Bool(tg["known"], "target.known", &sc->target_known)) return false;
+  if (tg["plane_points"].IsDefined()) {
+    double idx[3];
+    if (!rd->Numbers(tg["plane_points"], "target.plane_points", 3, idx)) return false;
+    for (int i = 0; i < 3; ++i) {
+      if (idx[i] != std::floor(idx[i]) || idx[i] < 1) {
+        return rd->Fail("target.plane_points", "expected three point numbers (1-based), got " + Num(idx[i]));
+      }
+      sc->plane_points[i] = static_cast<int>(idx[i]) - 1;
+    }
+  }
+  if (tg["d_hat_m"].IsDefined() && !rd->Number(tg["d_hat_m"], "target.d_hat_m", &sc->d_hat_m)) return false;
   if (!tg["kind"].IsDefined()) return rd->Fail("target.kind", "missing required key");
   if (!rd->String(tg["kind"], "target.kind", &sc->target_kind)) return false;
   if (sc->target_kind == "planar4" || sc->target_kind == "three_planes9") {
@@ -759,6 +771,15 @@ bool Scenario::IsValid(std::string* error) const {
   }
 
   if (!std::isfinite(disturbances.depth_bias_m)) return fail("disturbances.depth_bias_m", "must be finite");
+  for (int i = 0; i < 3; ++i) {
+    if (plane_points[i] < 0 || plane_points[i] >= n) {
+      return fail("target.plane_points", "point " + std::to_string(plane_points[i] + 1) + " does not exist");
+    }
+  }
+  if (plane_points[0] == plane_points[1] || plane_points[1] == plane_points[2] || plane_points[0] == plane_points[2]) {
+    return fail("target.plane_points", "the three points must be distinct");
+  }
+  if (!(d_hat_m >= 0.0) || !std::isfinite(d_hat_m)) return fail("target.d_hat_m", "must be a finite number > 0");
   if (!PoseIsRigid(disturbances.hand_eye_error)) return fail("disturbances.hand_eye_error", "not a rigid transform");
   if (planner.empty()) return fail("planner.name", "must not be empty");
   if (!(plan_max_time_s > 0.0) || !std::isfinite(plan_max_time_s)) {

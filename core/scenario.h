@@ -1,6 +1,7 @@
 // Scenario files (YAML): everything one run needs. Every key, its unit and its default: docs/scenario.md.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -40,6 +41,12 @@ struct Scenario {
 
   std::string target_kind;  // `target.kind`: planar4 | three_planes9 | points
   Points3 points_target;    // model points in F_o, metres
+  // `target.known` (default true). false: the planner sees only the two images (section IV); the plane Pi is
+  // the plane of all the points (planar target) or of `target.plane_points` (three 1-based point numbers,
+  // default 1 2 3), and `target.d_hat_m` is the planner's estimate of d* (default 0: the true d*).
+  bool target_known = true;
+  std::array<int, 3> plane_points{{0, 1, 2}};  // 0-based here
+  double d_hat_m = 0.0;
 
   Pose desired_T_target;    // `desired`: the target in the desired camera frame, *T_o
   Pose initial_in_desired;  // `initial`: the initial camera in the desired camera frame (R_i, t_i)

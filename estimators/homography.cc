@@ -1,15 +1,15 @@
 #include "estimators/homography.h"
 
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <sstream>
-#include <vector>
-
-#include <Eigen/Dense>
-#include <ceres/ceres.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <sstream>
+#include <vector>
 
 #include "core/geometry.h"
 
@@ -131,7 +131,7 @@ ceres::Solver::Options SolverOptions(int max_iterations) {
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.max_num_iterations = max_iterations;
-  so.function_tolerance = 1e-12;
+  so.function_tolerance = 1e-10;
   so.gradient_tolerance = 1e-12;
   so.parameter_tolerance = 1e-12;
   so.num_threads = 1;
@@ -187,8 +187,7 @@ bool CheckBasics(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des
   }
   if (s_cur.size() != s_des.size() || s_cur.size() % 2 != 0) {
     std::ostringstream os;
-    os << "current and desired images must have the same even size, got " << s_cur.size() << " and "
-       << s_des.size();
+    os << "current and desired images must have the same even size, got " << s_cur.size() << " and " << s_des.size();
     Fail(out, EstimateStatus::kInvalidInput, os.str());
     return false;
   }
@@ -205,8 +204,8 @@ bool CheckBasics(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des
   return true;
 }
 
-bool CheckHomographyInput(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
-                          const HomographyOptions& opt, HomographyEstimate* out) {
+bool CheckHomographyInput(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des, const HomographyOptions& opt,
+                          HomographyEstimate* out) {
   if (!CheckBasics(cam, s_cur, s_des, 4, "homography", out)) return false;
   const int n = static_cast<int>(s_cur.size() / 2);
   for (const ImageVec* s : {&s_des, &s_cur}) {
@@ -310,8 +309,7 @@ bool CheckFundamentalInput(const Camera& cam, const ImageVec& s_cur, const Image
     const Eigen::Vector2d sv = ImageSpread(Subset(*s, idx));
     if (!(sv(0) > 0.0) || sv(1) <= opt.collinear_tol * sv(0)) {
       Fail(out, EstimateStatus::kCollinear,
-           std::string("the 3 plane points are collinear in the ") + (s == &s_des ? "desired" : "current") +
-               " image");
+           std::string("the 3 plane points are collinear in the ") + (s == &s_des ? "desired" : "current") + " image");
       return false;
     }
   }
@@ -356,9 +354,8 @@ RouteStats ComputeRouteStats(const Mat3& G, const Vec3& e, const ImageVec& s_cur
 }
 
 // Sets out->G, H, F, epipole and the given stats fields from a pixel (G, e).
-bool StoreRoute(const Camera& cam, const Mat3& G_any, const Vec3& e_any, const ImageVec& s_cur,
-                const ImageVec& s_des, const std::array<int, 3>& idx, bool refined,
-                FundamentalHomographyEstimate* out) {
+bool StoreRoute(const Camera& cam, const Mat3& G_any, const Vec3& e_any, const ImageVec& s_cur, const ImageVec& s_des,
+                const std::array<int, 3>& idx, bool refined, FundamentalHomographyEstimate* out) {
   Mat3 G, H;
   std::string msg;
   const EstimateStatus st = NormaliseHomography(cam, G_any, Subset(s_des, idx), &G, &H, &msg);
@@ -390,9 +387,8 @@ bool StoreRoute(const Camera& cam, const Mat3& G_any, const Vec3& e_any, const I
   return true;
 }
 
-bool RefineRouteInPlace(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
-                        const std::array<int, 3>& idx, const HomographyOptions& opt,
-                        FundamentalHomographyEstimate* out) {
+bool RefineRouteInPlace(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des, const std::array<int, 3>& idx,
+                        const HomographyOptions& opt, FundamentalHomographyEstimate* out) {
   const int n = static_cast<int>(s_cur.size() / 2);
   double kd, kc;
   const Mat3 Td = Normaliser(s_des, &kd), Tc = Normaliser(s_cur, &kc);
@@ -504,8 +500,10 @@ EstimateStatus NormaliseHomography(const Camera& cam, const Mat3& G_any, const I
   return EstimateStatus::kOk;
 }
 
-bool EstimateHomography(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
-                        const HomographyOptions& opt, HomographyEstimate* out) {
+namespace {
+
+bool EstimateHomographyImpl(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
+                            const HomographyOptions& opt, HomographyEstimate* out) {
   *out = HomographyEstimate{};
   if (!CheckHomographyInput(cam, s_cur, s_des, opt, out)) return false;
   const int n = static_cast<int>(s_cur.size() / 2);
@@ -539,8 +537,8 @@ bool EstimateHomography(const Camera& cam, const ImageVec& s_cur, const ImageVec
   return true;
 }
 
-bool RefineHomography(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
-                      const HomographyOptions& opt, const Mat3& G_init, HomographyEstimate* out) {
+bool RefineHomographyImpl(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des, const HomographyOptions& opt,
+                          const Mat3& G_init, HomographyEstimate* out) {
   *out = HomographyEstimate{};
   if (!CheckHomographyInput(cam, s_cur, s_des, opt, out)) return false;
   std::string msg;
@@ -554,9 +552,9 @@ bool RefineHomography(const Camera& cam, const ImageVec& s_cur, const ImageVec& 
   return RefineInPlace(cam, s_cur, s_des, opt, out);
 }
 
-bool EstimatePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
-                                            const std::array<int, 3>& idx, const HomographyOptions& opt,
-                                            FundamentalHomographyEstimate* out) {
+bool EstimatePlaneHomographyFromFundamentalImpl(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
+                                                const std::array<int, 3>& idx, const HomographyOptions& opt,
+                                                FundamentalHomographyEstimate* out) {
   *out = FundamentalHomographyEstimate{};
   if (!CheckFundamentalInput(cam, s_cur, s_des, idx, opt, out)) return false;
   const int n = static_cast<int>(s_cur.size() / 2);
@@ -617,10 +615,10 @@ bool EstimatePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s
   return true;
 }
 
-bool RefinePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
-                                          const std::array<int, 3>& idx, const HomographyOptions& opt,
-                                          const Mat3& G_init, const Vec3& e_init,
-                                          FundamentalHomographyEstimate* out) {
+bool RefinePlaneHomographyFromFundamentalImpl(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
+                                              const std::array<int, 3>& idx, const HomographyOptions& opt,
+                                              const Mat3& G_init, const Vec3& e_init,
+                                              FundamentalHomographyEstimate* out) {
   *out = FundamentalHomographyEstimate{};
   if (!CheckFundamentalInput(cam, s_cur, s_des, idx, opt, out)) return false;
   if (!G_init.allFinite() || !e_init.allFinite() || !(e_init.norm() > 0.0)) {
@@ -630,6 +628,59 @@ bool RefinePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_c
   if (!StoreRoute(cam, G_init, e_init, s_cur, s_des, idx, false, out)) return false;
   out->status = EstimateStatus::kOk;
   return RefineRouteInPlace(cam, s_cur, s_des, idx, opt, out);
+}
+
+}  // namespace
+
+// Public entry points: no exception escapes (OpenCV and Ceres errors are also caught where they occur).
+bool EstimateHomography(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des, const HomographyOptions& opt,
+                        HomographyEstimate* out) {
+  try {
+    return EstimateHomographyImpl(cam, s_cur, s_des, opt, out);
+  } catch (const std::exception& e) {
+    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
+  } catch (...) {
+    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
+  }
+  return false;
+}
+
+bool RefineHomography(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des, const HomographyOptions& opt,
+                      const Mat3& G_init, HomographyEstimate* out) {
+  try {
+    return RefineHomographyImpl(cam, s_cur, s_des, opt, G_init, out);
+  } catch (const std::exception& e) {
+    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
+  } catch (...) {
+    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
+  }
+  return false;
+}
+
+bool EstimatePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
+                                            const std::array<int, 3>& idx, const HomographyOptions& opt,
+                                            FundamentalHomographyEstimate* out) {
+  try {
+    return EstimatePlaneHomographyFromFundamentalImpl(cam, s_cur, s_des, idx, opt, out);
+  } catch (const std::exception& e) {
+    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
+  } catch (...) {
+    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
+  }
+  return false;
+}
+
+bool RefinePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
+                                          const std::array<int, 3>& idx, const HomographyOptions& opt,
+                                          const Mat3& G_init, const Vec3& e_init, FundamentalHomographyEstimate* out) {
+  try {
+    return RefinePlaneHomographyFromFundamentalImpl(cam, s_cur, s_des, idx, opt, G_init, e_init, out);
+  } catch (const std::exception& e) {
+    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
+  } catch (...) {
+    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
+  }
+  return false;
 }
 
 }  // namespace vsplan

@@ -9,10 +9,9 @@
 // non-planar target, from the fundamental matrix and 3 points defining Pi (>= 8 points in all).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "core/camera.h"
 #include "core/types.h"
@@ -66,15 +65,15 @@ EstimateStatus NormaliseHomography(const Camera& cam, const Eigen::Matrix3d& G_a
 struct FundamentalHomographyEstimate {
   EstimateStatus status = EstimateStatus::kInvalidInput;
   std::string message;
-  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();  // as HomographyEstimate::G, for the plane of the 3 points
-  Eigen::Matrix3d H = Eigen::Matrix3d::Identity();  // as HomographyEstimate::H
-  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();      // p_k^T F p* = 0, ||F||_F = 1; F = [e']x G
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();            // as HomographyEstimate::G, for the plane of the 3 points
+  Eigen::Matrix3d H = Eigen::Matrix3d::Identity();            // as HomographyEstimate::H
+  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();                // p_k^T F p* = 0, ||F||_F = 1; F = [e']x G
   Eigen::Vector3d epipole_current = Eigen::Vector3d::Zero();  // e' (F^T e' = 0), unit norm, pixel homogeneous
-  double transfer_rms_px_linear = 0.0;   // symmetric transfer RMS of G over the 3 plane points
+  double transfer_rms_px_linear = 0.0;                        // symmetric transfer RMS of G over the 3 plane points
   double transfer_rms_px_refined = 0.0;
-  double epipolar_rms_px_linear = 0.0;   // RMS Sampson distance of F = [e']x G over all points, px
+  double epipolar_rms_px_linear = 0.0;  // RMS Sampson distance of F = [e']x G over all points, px
   double epipolar_rms_px_refined = 0.0;
-  double cost_linear = 0.0;   // sum of the squared residuals the refinement minimises (px^2), both terms
+  double cost_linear = 0.0;  // sum of the squared residuals the refinement minimises (px^2), both terms
   double cost_refined = 0.0;
   int iterations = 0;
 };
@@ -91,9 +90,9 @@ bool EstimatePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s
                                             const HomographyOptions& opt, FundamentalHomographyEstimate* out);
 
 // The refinement alone, from a plane homography G_init and the current-image epipole e_init (any scales).
-bool RefinePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_current_px,
-                                          const ImageVec& s_desired_px, const std::array<int, 3>& plane_points,
-                                          const HomographyOptions& opt, const Eigen::Matrix3d& G_init,
-                                          const Eigen::Vector3d& e_init, FundamentalHomographyEstimate* out);
+bool RefinePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_current_px, const ImageVec& s_desired_px,
+                                          const std::array<int, 3>& plane_points, const HomographyOptions& opt,
+                                          const Eigen::Matrix3d& G_init, const Eigen::Vector3d& e_init,
+                                          FundamentalHomographyEstimate* out);
 
 }  // namespace vsplan

@@ -1,15 +1,16 @@
 #include "estimators/pose.h"
 
-#include <cmath>
-#include <exception>
-#include <sstream>
-#include <vector>
-
-#include <Eigen/SVD>
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <exception>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <sstream>
+#include <vector>
 
 namespace vsplan {
 namespace {
@@ -123,8 +124,7 @@ bool CheckInFront(const Camera& cam, const Points3& X_o, PoseEstimate* out) {
 }
 
 // Ceres refinement of out->cTo in place; fills rms_px_refined, iterations, status (kOk or kNotConverged).
-bool Refine(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
-            PoseEstimate* out) {
+bool Refine(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt, PoseEstimate* out) {
   const Eigen::Vector3d aa0 = RotationToThetaU(out->cTo.R);
   double aa[3] = {aa0.x(), aa0.y(), aa0.z()};
   double t[3] = {out->cTo.t.x(), out->cTo.t.y(), out->cTo.t.z()};
@@ -143,7 +143,7 @@ bool Refine(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const P
     so.max_num_iterations = opt.max_iterations;
     so.function_tolerance = 1e-10;
     so.gradient_tolerance = 1e-12;
-    so.parameter_tolerance = 1e-10;
+    so.parameter_tolerance = 1e-12;
     so.num_threads = 1;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
@@ -186,6 +186,10 @@ bool InFront(const Points3& X_o, const Pose& cTo) {
   return true;
 }
 
+bool SamePose(const Pose& a, const Pose& b) {
+  return (a.R - b.R).norm() <= 1e-9 && (a.t - b.t).norm() <= 1e-9 * std::max(1.0, a.t.norm());
+}
+
 // Smallest reprojection error among the candidates in front of the camera (among all when none is).
 int BestCandidate(const std::vector<Candidate>& c) {
   int best = -1;
@@ -208,15 +212,17 @@ double ReprojectionRmsPx(const Camera& cam, const Points3& X_o, const ImageVec& 
   return std::sqrt(sum / n);
 }
 
-bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
-                  PoseEstimate* out) {
+namespace {
+
+bool EstimatePoseImpl(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                      PoseEstimate* out) {
   *out = PoseEstimate{};
   if (!CheckInput(cam, X_o, s_px, opt, out)) return false;
   const int n = static_cast<int>(X_o.cols());
 
-  // Linear / closed-form step (OpenCV): IPPE (both of its solutions) for a coplanar target, SQPnP and EPnP
-  // otherwise (SQPnP also when IPPE fails). The linear estimate is the candidate of smallest reprojection
-  // error among those with every point in front of the camera.
+  // Linear / closed-form step (OpenCV): both IPPE solutions for a coplanar target (SQPnP when neither has every
+  // point in front), SQPnP otherwise (and EPnP for n < 6 or when SQPnP's pose has a point behind). The linear
+  // estimate is the candidate of smallest reprojection error among those with every point in front.
   std::vector<cv::Point3d> object(n);
   std::vector<cv::Point2d> image(n);
   for (int j = 0; j < n; ++j) {
@@ -231,8 +237,8 @@ bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, c
   auto run = [&](int method) {
     try {
       std::vector<cv::Mat> rvecs, tvecs;
-      const int k = cv::solvePnPGeneric(object, image, K, dist, rvecs, tvecs, false,
-                                        static_cast<cv::SolvePnPMethod>(method));
+      const int k =
+          cv::solvePnPGeneric(object, image, K, dist, rvecs, tvecs, false, static_cast<cv::SolvePnPMethod>(method));
       for (int i = 0; i < k && i < static_cast<int>(rvecs.size()) && i < static_cast<int>(tvecs.size()); ++i) {
         const Eigen::Vector3d r(rvecs[i].at<double>(0), rvecs[i].at<double>(1), rvecs[i].at<double>(2));
         const Eigen::Vector3d t(tvecs[i].at<double>(0), tvecs[i].at<double>(1), tvecs[i].at<double>(2));
@@ -249,12 +255,19 @@ bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, c
       cv_error = "unknown exception";
     }
   };
+  auto any_front = [&cands] {
+    for (const Candidate& c : cands)
+      if (c.front) return true;
+    return false;
+  };
   if (out->planar) {
     run(cv::SOLVEPNP_IPPE);
-    if (cands.empty()) run(cv::SOLVEPNP_SQPNP);
+    if (!any_front()) run(cv::SOLVEPNP_SQPNP);
   } else {
     run(cv::SOLVEPNP_SQPNP);
-    run(cv::SOLVEPNP_EPNP);
+    // SQPnP alone was seen to miss the pose of 4 non-coplanar points (3 of ~220 noiseless cases in
+    // tests/estimators_test.cc); EPnP is cheap and covers the small-n cases.
+    if (n < 6 || !any_front()) run(cv::SOLVEPNP_EPNP);
   }
   if (cands.empty()) {
     Fail(out, EstimateStatus::kRankDeficient,
@@ -270,17 +283,24 @@ bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, c
   // Refinement of the linear estimate and of the other candidates in front of the camera (the second IPPE
   // solution: the planar pose ambiguity); the smallest refined error wins, so it is <= the linear one.
   PoseEstimate best_ref;
-  bool have = false, refined = false;
+  bool have = false, refined = false, best_front = false;
   int iterations = 0;
   for (int i = 0; i < static_cast<int>(cands.size()); ++i) {
     if (i != best && !cands[i].front) continue;
+    bool duplicate = false;  // the same pose from two solvers: refine it once
+    for (int k = 0; k < i && !duplicate; ++k) {
+      duplicate = (k == best || cands[k].front) && SamePose(cands[k].cTo, cands[i].cTo);
+    }
+    if (duplicate) continue;
     PoseEstimate trial = *out;
     trial.cTo = cands[i].cTo;
     const bool ok = Refine(cam, X_o, s_px, opt, &trial);
     iterations += trial.iterations;
-    if (!have || trial.rms_px_refined < best_ref.rms_px_refined) {
+    const bool front = InFront(X_o, trial.cTo);  // in front first, then the smallest error
+    if (!have || (front && !best_front) || (front == best_front && trial.rms_px_refined < best_ref.rms_px_refined)) {
       best_ref = trial;
       refined = ok;
+      best_front = front;
       have = true;
     }
   }
@@ -290,8 +310,8 @@ bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, c
   return refined;
 }
 
-bool RefinePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
-                const Pose& cTo_init, PoseEstimate* out) {
+bool RefinePoseImpl(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                    const Pose& cTo_init, PoseEstimate* out) {
   *out = PoseEstimate{};
   if (!CheckInput(cam, X_o, s_px, opt, out)) return false;
   if (!cTo_init.R.allFinite() || !cTo_init.t.allFinite()) {
@@ -305,6 +325,33 @@ bool RefinePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, con
   const bool refined = Refine(cam, X_o, s_px, opt, out);
   if (!CheckInFront(cam, X_o, out)) return false;
   return refined;
+}
+
+}  // namespace
+
+// Public entry points: no exception escapes (OpenCV and Ceres errors are also caught where they occur).
+bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                  PoseEstimate* out) {
+  try {
+    return EstimatePoseImpl(cam, X_o, s_px, opt, out);
+  } catch (const std::exception& e) {
+    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
+  } catch (...) {
+    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
+  }
+  return false;
+}
+
+bool RefinePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
+                const Pose& cTo_init, PoseEstimate* out) {
+  try {
+    return RefinePoseImpl(cam, X_o, s_px, opt, cTo_init, out);
+  } catch (const std::exception& e) {
+    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
+  } catch (...) {
+    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
+  }
+  return false;
 }
 
 }  // namespace vsplan

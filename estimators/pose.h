@@ -1,8 +1,9 @@
 // Pose of a known target from >= 4 model points and their image (section III of the paper).
 //
 // Linear/closed-form start by OpenCV (full intrinsic matrix with the skew a_uv, no distortion): both solutions
-// of SOLVEPNP_IPPE for a coplanar target, SOLVEPNP_SQPNP and SOLVEPNP_EPNP otherwise; the start is the
-// candidate of smallest reprojection error with every point in front. Then Ceres (Levenberg-Marquardt,
+// of SOLVEPNP_IPPE for a coplanar target, SOLVEPNP_SQPNP otherwise (plus SOLVEPNP_EPNP for n < 6; SQPnP or EPnP
+// as fallbacks when no candidate has every point in front); the start is the candidate of smallest reprojection
+// error with every point in front. Then Ceres (Levenberg-Marquardt,
 // AutoDiff, angle-axis + translation) on the reprojection error of the pinhole model (9), from that start and
 // from the other candidates in front (the twofold planar ambiguity); the smallest refined error is kept.
 // Convention (docs/conventions.md): cTo maps X_c = R X_o + t.
@@ -18,9 +19,9 @@
 namespace vsplan {
 
 struct PoseOptions {
-  bool refine = true;         // run the Ceres refinement after the linear step
-  double huber_px = 0.0;      // > 0: Huber loss of that scale (px) on each point's reprojection error
-  int max_iterations = 200;   // Ceres (Levenberg-Marquardt) iterations
+  bool refine = true;        // run the Ceres refinement after the linear step
+  double huber_px = 0.0;     // > 0: Huber loss of that scale (px) on each point's reprojection error
+  int max_iterations = 200;  // Ceres (Levenberg-Marquardt) iterations
   // Degeneracy thresholds (relative to the point spread): singular-value ratios of the centred points.
   double collinear_tol = 1e-8;  // second / first below this: collinear
   double coplanar_tol = 1e-8;   // third / first below this: coplanar target, IPPE
@@ -28,12 +29,12 @@ struct PoseOptions {
 
 struct PoseEstimate {
   EstimateStatus status = EstimateStatus::kInvalidInput;
-  std::string message;        // empty on kOk
-  Pose cTo;                   // X_c = R X_o + t (identity on failure)
-  bool planar = false;        // the target was found coplanar (IPPE used)
+  std::string message;          // empty on kOk
+  Pose cTo;                     // X_c = R X_o + t (identity on failure; the best pose on kNotConverged)
+  bool planar = false;          // the target was found coplanar (IPPE tried)
   double rms_px_linear = 0.0;   // sqrt(mean_j ||p_j - proj_j||^2), px, after the OpenCV step
   double rms_px_refined = 0.0;  // the same after the refinement (= linear when refine is false)
-  int iterations = 0;         // Ceres iterations (summed over the refined candidates)
+  int iterations = 0;           // Ceres iterations (summed over the refined candidates)
 };
 
 // Linear (OpenCV) estimate then, when opt.refine, Ceres refinement. X_o: 3 x n model points (F_o, m);

@@ -1,13 +1,12 @@
 #include "estimators/reconstruction.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <exception>
-#include <sstream>
-#include <vector>
-
-#include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <sstream>
+#include <vector>
 
 #include "estimators/homography.h"
 
@@ -133,8 +132,8 @@ bool DecomposeHomography(const Camera& cam, const Mat3& G_any, const ImageVec& s
       front = cand.n.dot(m_des[j]) > 0.0 && dk * cand.n.dot(cand.R * m_cur[j]) > 0.0;
     }
     cand.in_front = front;
-    cand.transfer_rms_px = SymmetricTransferRmsPx(HomographyFromScaledPose(cam, cand.R, cand.t_d, cand.n), s_cur,
-                                                  s_des);
+    cand.transfer_rms_px =
+        SymmetricTransferRmsPx(HomographyFromScaledPose(cam, cand.R, cand.t_d, cand.n), s_cur, s_des);
     // Rule 2: the normal faces the desired camera (Pi seen from the front by F*).
     if (!front || !(cand.n.z() > 0.0)) continue;
     ++valid;
@@ -244,8 +243,8 @@ EstimateStatus DepthRatiosOffPlane(const Camera& cam, const Mat3& R_k, const Vec
   return EstimateStatus::kOk;
 }
 
-EstimateStatus MakeScaledScene(const Camera& cam, const Vec3& n_star, const ImageVec& s_des,
-                               const PointVec& ratios, ScaledScene* scene, std::string* message) {
+EstimateStatus MakeScaledScene(const Camera& cam, const Vec3& n_star, const ImageVec& s_des, const PointVec& ratios,
+                               ScaledScene* scene, std::string* message) {
   std::string err;
   if (!cam.IsValid(&err)) {
     SetMessage(message, "camera: " + err);
@@ -292,7 +291,7 @@ EstimateStatus PredictImage(const ScaledScene& scene, const Mat3& R_k, const Vec
     if (q.z() != 0.0 && q.allFinite()) {
       s_k->segment<2>(2 * j) = scene.cam.NormalisedToPixel(Eigen::Vector2d(q.x() / q.z(), q.y() / q.z()));
       if (rho_k) (*rho_k)(j) = q.z() / w;  // Z_k / d* = (Z_k / Z*) (Z* / d*)
-    } else {  // on the focal plane, or non-finite pose: no image (never NaN)
+    } else {                               // on the focal plane, or non-finite pose: no image (never NaN)
       s_k->segment<2>(2 * j).setZero();
       if (rho_k) (*rho_k)(j) = 0.0;
       st = EstimateStatus::kBehindCamera;

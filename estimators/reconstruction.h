@@ -7,10 +7,9 @@
 // from F*), the sign that makes (24) read mu p_k = G_k p* + (d(M_j, Pi) / Z*_j) A R_k^T t_dk.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "core/camera.h"
 #include "core/types.h"
@@ -24,8 +23,8 @@ struct HomographyCandidate {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // R_k, pose rotation of F_k in F*
   Eigen::Vector3d t_d = Eigen::Vector3d::Zero();    // t_dk = t_k / d*, in F*
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();     // n*, unit, in F*
-  bool in_front = false;            // every point in front of F* and of F_k
-  double transfer_rms_px = 0.0;     // symmetric transfer RMS of A (R^T - R^T t_d n^T) A^{-1}
+  bool in_front = false;                            // every point in front of F* and of F_k
+  double transfer_rms_px = 0.0;                     // symmetric transfer RMS of A (R^T - R^T t_d n^T) A^{-1}
 };
 
 struct DecompositionOptions {
@@ -40,24 +39,27 @@ struct HomographyDecomposition {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // selected R_k
   Eigen::Vector3d t_d = Eigen::Vector3d::Zero();    // selected t_dk
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();     // selected n*
-  bool ambiguous = false;   // more than one candidate passed the physical tests (the tie-break decided)
-  int selected = -1;        // index in candidates
-  int num_candidates = 0;   // as returned by OpenCV (1, 2 or 4)
+  bool ambiguous = false;  // two candidates passed rules 1-2: the normal prior decided (see below)
+  int selected = -1;       // index in candidates
+  int num_candidates = 0;  // as returned by OpenCV (1, 2 or 4)
   std::array<HomographyCandidate, 4> candidates;
 };
 
-// Selection rule among the (up to 4) candidates of cv::decomposeHomographyMat:
+// Selection rule among the (up to 4) candidates of cv::decomposeHomographyMat (G: p_k ~ G p*, any scale or
+// sign, normalised by NormaliseHomography; s_*: images of >= 3 points of Pi only, they give m* and m_k):
 //  1. keep the candidates for which every point j is in front of both cameras:
 //     F*: Z*_j = d* / (n*^T m*_j) > 0, i.e. n*^T m*_j > 0;
 //     F_k: Z_k^j = d* (1 - n*^T t_dk) / (n*^T R_k m_k^j) > 0 (eq. 19 on Pi), i.e. (1 - n*^T t_dk) n*^T R_k m_k^j > 0;
 //  2. of those, keep the ones whose normal faces the desired camera, n*_z > 0 (Pi seen from the front by F*);
-//  3. one left: it. Several left (the well-known twofold ambiguity of a planar scene; both reproduce G
-//     exactly, so their transfer errors agree to round-off and cannot separate them): the largest
-//     n* . opt.normal_prior, and ambiguous = true. None left: kBehindCamera.
-// G: p_k ~ G p* (any scale/sign, normalised by NormaliseHomography); the images give m* and m_k for the tests.
+//  3. one left: it. None left: kBehindCamera. Two left (the twofold ambiguity of a planar scene): both
+//     reproduce G exactly, so their transfer errors agree to round-off and cannot separate them; take the
+//     largest n* . opt.normal_prior and set ambiguous = true. The twin of (R, t_d, n*) has the normal
+//     +-(t_d - |t_d|^2 n* / 2) normalised (H^T H = I - n* a^T - a n*^T, a = t_d - |t_d|^2 n* / 2, has exactly
+//     two factorisations), so the default prior (optical axis of F*) is right iff
+//     n*_z > |z-component of that unit vector|: it fails only for displacements close to the normal of Pi.
+//     Tested in tests/estimators_test.cc (Homography.TwinNormalAndWhenTheDefaultPriorPicksTheTruth).
 bool DecomposeHomography(const Camera& cam, const Eigen::Matrix3d& G, const ImageVec& s_current_px,
-                         const ImageVec& s_desired_px, const DecompositionOptions& opt,
-                         HomographyDecomposition* out);
+                         const ImageVec& s_desired_px, const DecompositionOptions& opt, HomographyDecomposition* out);
 bool DecomposeHomography(const Camera& cam, const Eigen::Matrix3d& G, const ImageVec& s_current_px,
                          const ImageVec& s_desired_px, HomographyDecomposition* out);
 
@@ -94,11 +96,11 @@ EstimateStatus DepthRatiosOffPlane(const Camera& cam, const Eigen::Matrix3d& R_k
 
 // What (22)-(24) need, computed once: the desired image in normalised coordinates and the per-point ratios.
 struct ScaledScene {
-  Camera cam;                  // A (the estimated intrinsics)
+  Camera cam;  // A (the estimated intrinsics)
   Eigen::Vector3d n_star = Eigen::Vector3d::UnitZ();
-  Points3 m_desired;           // m*_j = A^{-1} p*_j, 3 x n
-  PointVec ratios;             // d(M_j, Pi) / Z*_j (0 on Pi)
-  PointVec inv_rho_desired;    // d* / Z*_j = n*^T m*_j - ratio_j (> 0)
+  Points3 m_desired;         // m*_j = A^{-1} p*_j, 3 x n
+  PointVec ratios;           // d(M_j, Pi) / Z*_j (0 on Pi)
+  PointVec inv_rho_desired;  // d* / Z*_j = n*^T m*_j - ratio_j (> 0)
 };
 
 // Checks sizes, finiteness and Z*_j > 0 (d* / Z*_j > 0). Allocation-free (bounded Eigen types).

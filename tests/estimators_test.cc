@@ -2,7 +2,9 @@
 // decomposition of the Euclidean homography and the scaled reconstruction of eq. (19)-(25).
 // Ground truth is synthetic and seeded (std::mt19937_64 with fixed seeds); the camera has skew.
 #include <dlfcn.h>
+#include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -12,9 +14,6 @@
 #include <limits>
 #include <random>
 #include <vector>
-
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
 
 #include "core/camera.h"
 #include "core/geometry.h"
@@ -42,6 +41,8 @@ using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+// Scenes whose decomposition is checked against the truth: Pi more frontal to F* than the twin (MakeScene).
+constexpr double kFrontal = 0.02;
 
 Camera SkewedCamera() {
   Camera c;
@@ -67,10 +68,10 @@ double RotationErrorRad(const Mat3& A, const Mat3& B) { return RotationToThetaU(
 // *T_o, the current camera F_k at (R_k, t_k) in F*. The plane Pi is z_o = 0 of the target frame.
 struct Scene {
   Camera cam = SkewedCamera();
-  Pose dTo;  // X* = dTo X_o
-  Pose kInD; // X* = R_k X_k + t_k
+  Pose dTo;   // X* = dTo X_o
+  Pose kInD;  // X* = R_k X_k + t_k
   Points3 X_o;
-  Vec3 n;    // Pi in F*: n^T X* = d
+  Vec3 n;  // Pi in F*: n^T X* = d
   double d = 0.0;
   ImageVec s_des, s_cur;
   PointVec Z_des, Z_cur;
@@ -93,13 +94,20 @@ Pose LookAt(std::mt19937_64& rng, const Vec3& C, const Vec3& c) {
 
 bool InsideBroadImage(const Camera& cam, const ImageVec& s) { return cam.MinMarginPx(s) > -150.0; }
 
+// The twin of the planar decomposition: H^T H = I - (n a^T + a n^T) with a = t_d - |t_d|^2 n / 2 (eq. 18), and
+// the only other factorisation swaps the directions of n and a, so the twin normal is +-a/|a|.
+Vec3 TwinNormal(const Vec3& td, const Vec3& n) { return (td - 0.5 * td.squaredNorm() * n).normalized(); }
+// The default tie-break (largest n*_z) picks the truth iff this is > 0.
+double FrontalMargin(const Vec3& td, const Vec3& n) { return n.z() - std::abs(TwinNormal(td, n).z()); }
+
 // Fills the poses and images of sc for the model sc.X_o (centred near the origin). Retries until every point
-// is in front of both cameras (Z > 0.1 m), projects near the image and F_k is on the front side of Pi.
-void MakeScene(std::mt19937_64& rng, Scene* sc) {
+// is in front of both cameras (Z > 0.1 m), projects near the image, F_k is on the front side of Pi and
+// FrontalMargin >= min_frontal_margin (use it when the decomposition is checked against the truth).
+void MakeScene(std::mt19937_64& rng, Scene* sc, double min_frontal_margin = -2.0) {
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const Vec3 axis_h = Vec3(U(rng, -1, 1), U(rng, -1, 1), 0.0).normalized();
-    const Mat3 Rd = ThetaUToRotation(axis_h * U(rng, 0.0, 25.0 * kDeg)) *
-                    ThetaUToRotation(Vec3(0, 0, U(rng, -kPi, kPi)));
+    const Mat3 Rd =
+        ThetaUToRotation(axis_h * U(rng, 0.0, 25.0 * kDeg)) * ThetaUToRotation(Vec3(0, 0, U(rng, -kPi, kPi)));
     sc->dTo = Pose{Rd, Vec3(U(rng, -0.05, 0.05), U(rng, -0.05, 0.05), U(rng, 0.5, 0.9))};
     sc->n = Rd.col(2);
     sc->d = sc->n.dot(sc->dTo.t);
@@ -113,7 +121,7 @@ void MakeScene(std::mt19937_64& rng, Scene* sc) {
     const bool ok_d = ProjectPoints(sc->cam, sc->dTo, sc->X_o, &sc->s_des, &sc->Z_des, 0.1);
     const bool ok_k = ProjectPoints(sc->cam, sc->cTo(), sc->X_o, &sc->s_cur, &sc->Z_cur, 0.1);
     if (ok_d && ok_k && InsideBroadImage(sc->cam, sc->s_des) && InsideBroadImage(sc->cam, sc->s_cur) &&
-        1.0 - sc->n.dot(sc->t_d()) > 0.05) {
+        1.0 - sc->n.dot(sc->t_d()) > 0.05 && FrontalMargin(sc->t_d(), sc->n) >= min_frontal_margin) {
       return;
     }
   }
@@ -205,6 +213,8 @@ TEST(EuclideanHomography, MatchesProjectionOfPlanePointsInBothCameras) {
 // ---------------------------------------------------------------------------------------------------------------
 // Pose
 
+double g_worst_pose_r = 0.0, g_worst_pose_t = 0.0;
+
 void CheckPoseNoiseless(const Points3& X, std::mt19937_64& rng, int cases, bool expect_planar) {
   double worst_r = 0.0, worst_t = 0.0;
   for (int c = 0; c < cases; ++c) {
@@ -215,26 +225,34 @@ void CheckPoseNoiseless(const Points3& X, std::mt19937_64& rng, int cases, bool 
     ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, sc.s_cur, PoseOptions{}, &est)) << est.message;
     EXPECT_EQ(est.planar, expect_planar);
     const Pose truth = sc.cTo();
-    if (RotationErrorRad(est.cTo.R, truth.R) > 1e-6) std::printf("DEBUG n=%d rms lin %g ref %g it %d\n", (int)X.cols(), est.rms_px_linear, est.rms_px_refined, est.iterations);
     worst_r = std::max(worst_r, RotationErrorRad(est.cTo.R, truth.R));
     worst_t = std::max(worst_t, (est.cTo.t - truth.t).norm());
     EXPECT_LE(est.rms_px_refined, est.rms_px_linear * (1.0 + 1e-9) + 1e-12);
   }
   EXPECT_LT(worst_r, 1e-8);
   EXPECT_LT(worst_t, 1e-8);
-  std::printf("  noiseless pose: worst rotation error %.2e rad, translation %.2e m\n", worst_r, worst_t);
+  g_worst_pose_r = std::max(g_worst_pose_r, worst_r);
+  g_worst_pose_t = std::max(g_worst_pose_t, worst_t);
 }
 
 TEST(Pose, NoiselessPlanarFourPoints) {
   std::mt19937_64 rng(101);
+  g_worst_pose_r = g_worst_pose_t = 0.0;
   for (int k = 0; k < 20; ++k) CheckPoseNoiseless(RandomPlanarPoints(rng, 4), rng, 10, true);
   CheckPoseNoiseless(PlanarFourPoints(0.2), rng, 100, true);
+  std::printf("  noiseless planar pose, 300 cases: worst rotation error %.2e rad, translation %.2e m\n", g_worst_pose_r,
+              g_worst_pose_t);
 }
 
 TEST(Pose, NoiselessNonPlanar) {
   std::mt19937_64 rng(102);
-  for (int k = 0; k < 20; ++k) CheckPoseNoiseless(RandomBoxPoints(rng, 4 + k % 9), rng, 10, false);
+  g_worst_pose_r = g_worst_pose_t = 0.0;
+  for (int k = 0; k < 90; ++k) CheckPoseNoiseless(RandomBoxPoints(rng, 4 + k % 9), rng, 10, false);
   CheckPoseNoiseless(ThreePlanesNinePoints(0.25), rng, 100, false);
+  std::printf(
+      "  noiseless non-planar pose (4 to 12 points, and the 9-point target), 1000 cases: worst rotation "
+      "error %.2e rad, translation %.2e m\n",
+      g_worst_pose_r, g_worst_pose_t);
 }
 
 void PoseNoise(const char* name, std::mt19937_64& rng, bool planar, int n) {
@@ -249,7 +267,7 @@ void PoseNoise(const char* name, std::mt19937_64& rng, bool planar, int n) {
     lin_opt.refine = false;
     PoseEstimate a, b;
     ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, s, lin_opt, &a)) << a.message;
-    ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, s, PoseOptions{}, &b)) << b.message << ToString(b.status) << " lin " << b.rms_px_linear << " ref " << b.rms_px_refined;
+    ASSERT_TRUE(EstimatePose(sc.cam, sc.X_o, s, PoseOptions{}, &b)) << b.message;
     // The refinement starts from the linear estimate and never leaves the reprojection error above it.
     ASSERT_LE(b.rms_px_refined, b.rms_px_linear * (1.0 + 1e-9)) << "case " << c;
     ASSERT_NEAR(a.rms_px_linear, b.rms_px_linear, 1e-12);
@@ -264,8 +282,8 @@ void PoseNoise(const char* name, std::mt19937_64& rng, bool planar, int n) {
 
 TEST(Pose, NoisyRefinementNeverWorseThanLinear) {
   std::mt19937_64 rng(103);
-  PoseNoise("pose planar 4 points (IPPE)", rng, true, 4);
-  PoseNoise("pose 9 points three planes (SQPnP)", rng, false, 9);
+  PoseNoise("pose planar 4 points (IPPE start)", rng, true, 4);
+  PoseNoise("pose 9 points three planes (SQPnP start)", rng, false, 9);
 }
 
 TEST(Pose, HuberLossRuns) {
@@ -380,7 +398,7 @@ TEST(Homography, NoiselessRecoversGAndTheDecompositionPicksTheTruth) {
   for (int c = 0; c < kCases; ++c) {
     Scene sc;
     sc.X_o = RandomPlanarPoints(rng, 4 + c % 5);
-    MakeScene(rng, &sc);
+    MakeScene(rng, &sc, kFrontal);
     HomographyEstimate h;
     ASSERT_TRUE(EstimateHomography(sc.cam, sc.s_cur, sc.s_des, HomographyOptions{}, &h)) << h.message;
     // G at the Euclidean scale equals (22) exactly, sign included.
@@ -401,10 +419,6 @@ TEST(Homography, NoiselessRecoversGAndTheDecompositionPicksTheTruth) {
     ASSERT_GE(true_c, 0) << "case " << c;
     EXPECT_TRUE(dec.candidates[true_c].in_front);
     EXPECT_EQ(dec.selected, true_c) << "case " << c;
-    if (dec.selected != true_c) {
-      std::printf("DEBUG n %g %g %g td %g %g %g\n", sc.n.x(), sc.n.y(), sc.n.z(), sc.t_d().x(), sc.t_d().y(), sc.t_d().z());
-      for (int k = 0; k < dec.num_candidates; ++k) std::printf("  cand %d front %d n %g %g %g  td %g %g %g\n", k, dec.candidates[k].in_front, dec.candidates[k].n.x(), dec.candidates[k].n.y(), dec.candidates[k].n.z(), dec.candidates[k].t_d.x(), dec.candidates[k].t_d.y(), dec.candidates[k].t_d.z());
-    }
     worst_R = std::max(worst_R, RotationErrorRad(dec.R, sc.kInD.R));
     worst_t = std::max(worst_t, (dec.t_d - sc.t_d()).norm());
     worst_n = std::max(worst_n, (dec.n - sc.n).norm());
@@ -423,9 +437,53 @@ TEST(Homography, NoiselessRecoversGAndTheDecompositionPicksTheTruth) {
   EXPECT_LT(worst_R, 1e-8);
   EXPECT_LT(worst_t, 1e-8);
   EXPECT_LT(worst_n, 1e-8);
-  std::printf("  noiseless decomposition, %d cases: worst R %.2e rad, t/d %.2e, n %.2e; %d ambiguous "
-              "(tie-broken by n*_z)\n",
-              kCases, worst_R, worst_t, worst_n, ambiguous);
+  std::printf(
+      "  noiseless decomposition, %d cases: worst R %.2e rad, t/d %.2e, n %.2e; %d ambiguous "
+      "(tie-broken by n*_z)\n",
+      kCases, worst_R, worst_t, worst_n, ambiguous);
+}
+
+TEST(Homography, TwinNormalAndWhenTheDefaultPriorPicksTheTruth) {
+  // Over generic scenes: every ambiguous case has exactly one other valid candidate, with normal
+  // +-(t_d - |t_d|^2 n* / 2) normalised, and the default tie-break (largest n*_z) is right iff FrontalMargin > 0.
+  std::mt19937_64 rng(207);
+  int ambiguous = 0, twin_picked = 0, predicted = 0;
+  double worst_twin = 0.0;
+  for (int c = 0; c < 2000; ++c) {
+    Scene sc;
+    sc.X_o = RandomPlanarPoints(rng, 4);
+    MakeScene(rng, &sc);
+    HomographyDecomposition dec;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, TrueG(sc), sc.s_cur, sc.s_des, &dec)) << dec.message;
+    const bool right = RotationErrorRad(dec.R, sc.kInD.R) < 1e-6;
+    if (!dec.ambiguous) {
+      EXPECT_TRUE(right);
+      continue;
+    }
+    ++ambiguous;
+    const Vec3 twin = TwinNormal(sc.t_d(), sc.n);
+    int valid = 0;
+    for (int k = 0; k < dec.num_candidates; ++k) {
+      const HomographyCandidate& cd = dec.candidates[k];
+      if (!cd.in_front || !(cd.n.z() > 0.0)) continue;
+      ++valid;
+      if ((cd.n - sc.n).norm() > 1e-6) {
+        worst_twin = std::max(worst_twin, std::min((cd.n - twin).norm(), (cd.n + twin).norm()));
+      }
+    }
+    EXPECT_EQ(valid, 2);
+    const double margin = FrontalMargin(sc.t_d(), sc.n);
+    if (std::abs(margin) > 1e-9) {
+      EXPECT_EQ(right, margin > 0.0) << "case " << c << " margin " << margin;
+    }
+    twin_picked += right ? 0 : 1;
+    predicted += margin > 0.0 ? 0 : 1;
+  }
+  EXPECT_LT(worst_twin, 1e-8);
+  std::printf(
+      "  2000 generic scenes: %d ambiguous, twin picked by the default prior in %d (predicted %d), twin "
+      "normal formula error %.1e\n",
+      ambiguous, twin_picked, predicted, worst_twin);
 }
 
 TEST(Homography, OpenCvDecompositionConventionIsConverted) {
@@ -478,7 +536,7 @@ TEST(Homography, NoisyRefinementNeverWorseThanLinear) {
   for (int c = 0; c < kCases; ++c) {
     Scene sc;
     sc.X_o = RandomPlanarPoints(rng, 8);
-    MakeScene(rng, &sc);
+    MakeScene(rng, &sc, kFrontal);
     const ImageVec sk = AddNoise(rng, sc.s_cur, 0.5), sd = AddNoise(rng, sc.s_des, 0.5);
     HomographyEstimate h;
     ASSERT_TRUE(EstimateHomography(sc.cam, sk, sd, HomographyOptions{}, &h)) << h.message;
@@ -496,20 +554,22 @@ TEST(Homography, NoisyRefinementNeverWorseThanLinear) {
   }
   EXPECT_GT(improved, kCases / 2);
   EXPECT_GE(lin.size(), 100u);
-  std::printf("  homography 8 points, 0.5 px noise on both images, %d cases (%d improved): median R_k error from "
-              "the decomposition: linear %.4f deg, refined %.4f deg (%zu decomposed)\n",
-              kCases, improved, Median(lin), Median(ref), lin.size());
+  std::printf(
+      "  homography 8 points, 0.5 px noise on both images, %d cases (%d improved): median R_k error from "
+      "the decomposition: linear %.4f deg, refined %.4f deg (%zu decomposed)\n",
+      kCases, improved, Median(lin), Median(ref), lin.size());
 }
 
 TEST(Homography, FourPointsInterpolateExactly) {
-  // With 4 matches G has as many constraints as DOF: the transfer error is 0 even with noise.
+  // With 4 matches G has as many constraints as DOF: the transfer error is 0 even with noise. OpenCV's linear
+  // step (eigenvectors of the normal equations, no polishing for n = 4) leaves ~1e-5 px; Ceres removes it.
   std::mt19937_64 rng(205);
   Scene sc;
   sc.X_o = RandomPlanarPoints(rng, 4);
   MakeScene(rng, &sc);
   HomographyEstimate h;
   ASSERT_TRUE(EstimateHomography(sc.cam, AddNoise(rng, sc.s_cur, 0.5), sc.s_des, HomographyOptions{}, &h));
-  EXPECT_LT(h.transfer_rms_px_linear, 1e-8);
+  EXPECT_LT(h.transfer_rms_px_linear, 1e-3);
   EXPECT_LT(h.transfer_rms_px_refined, 1e-8);
 }
 
@@ -606,7 +666,7 @@ TEST(FundamentalRoute, NoiselessRecoversThePlaneHomography) {
   for (int c = 0; c < 100; ++c) {
     Scene sc;
     sc.X_o = ThreePlanesNinePoints(0.25);
-    MakeScene(rng, &sc);
+    MakeScene(rng, &sc, kFrontal);
     FundamentalHomographyEstimate f;
     ASSERT_TRUE(EstimatePlaneHomographyFromFundamental(sc.cam, sc.s_cur, sc.s_des, plane, HomographyOptions{}, &f))
         << f.message;
@@ -626,9 +686,11 @@ TEST(FundamentalRoute, NoiselessRecoversThePlaneHomography) {
     worst_R = std::max(worst_R, RotationErrorRad(dec.R, sc.kInD.R));
   }
   EXPECT_LT(worst, 1e-8);
-  std::printf("  fundamental route, 100 noiseless cases: worst |G - G_true| (unit scale) %.2e, R from the "
-              "decomposition %.2e rad\n",
-              worst, worst_R);
+  EXPECT_LT(worst_R, 1e-8);
+  std::printf(
+      "  fundamental route, 100 noiseless cases: worst |G - G_true| (unit scale) %.2e, R from the "
+      "decomposition %.2e rad\n",
+      worst, worst_R);
 }
 
 TEST(FundamentalRoute, NoisyRefinementNeverWorseThanLinear) {
@@ -638,7 +700,7 @@ TEST(FundamentalRoute, NoisyRefinementNeverWorseThanLinear) {
   for (int c = 0; c < 120; ++c) {
     Scene sc;
     sc.X_o = ThreePlanesNinePoints(0.25);
-    MakeScene(rng, &sc);
+    MakeScene(rng, &sc, kFrontal);
     const ImageVec sk = AddNoise(rng, sc.s_cur, 0.5), sd = AddNoise(rng, sc.s_des, 0.5);
     FundamentalHomographyEstimate f;
     ASSERT_TRUE(EstimatePlaneHomographyFromFundamental(sc.cam, sk, sd, plane, HomographyOptions{}, &f)) << f.message;
@@ -658,9 +720,10 @@ TEST(FundamentalRoute, NoisyRefinementNeverWorseThanLinear) {
       ref.push_back(RotationErrorRad(dr.R, sc.kInD.R) / kDeg);
     }
   }
-  std::printf("  fundamental route 9 points, 0.5 px noise, 120 cases: median R_k error from the decomposition: "
-              "linear %.4f deg, refined %.4f deg (%zu decomposed)\n",
-              Median(lin), Median(ref), lin.size());
+  std::printf(
+      "  fundamental route 9 points, 0.5 px noise, 120 cases: median R_k error from the decomposition: "
+      "linear %.4f deg, refined %.4f deg (%zu decomposed)\n",
+      Median(lin), Median(ref), lin.size());
 }
 
 TEST(FundamentalRoute, NamedStatuses) {
@@ -711,7 +774,7 @@ TEST(Reconstruction, RatiosDepthRatiosAndPredictionMatchGroundTruth) {
   for (int c = 0; c < 200; ++c) {
     Scene sc;
     sc.X_o = MixedPoints(rng, 4, 5);
-    MakeScene(rng, &sc);
+    MakeScene(rng, &sc, kFrontal);
     const int n = 9;
     const Mat3 R = sc.kInD.R;
     const Vec3 td = sc.t_d();
@@ -728,8 +791,7 @@ TEST(Reconstruction, RatiosDepthRatiosAndPredictionMatchGroundTruth) {
     HomographyDecomposition dec;
     ASSERT_TRUE(DecomposeHomography(sc.cam, h.G, sc.s_cur.head(8), sc.s_des.head(8), &dec));
     PointVec ratios_est;
-    ASSERT_EQ(PlaneDistanceRatios(sc.cam, dec.R, dec.t_d, dec.n, sc.s_cur, sc.s_des, &ratios_est),
-              EstimateStatus::kOk);
+    ASSERT_EQ(PlaneDistanceRatios(sc.cam, dec.R, dec.t_d, dec.n, sc.s_cur, sc.s_des, &ratios_est), EstimateStatus::kOk);
     worst_ratio_est = std::max(worst_ratio_est, (ratios_est - truth).cwiseAbs().maxCoeff());
 
     // (24) literally: mu p_k = G_k p* + ratio A R_k^T t_dk.
@@ -771,9 +833,10 @@ TEST(Reconstruction, RatiosDepthRatiosAndPredictionMatchGroundTruth) {
   EXPECT_LT(worst_rho_off, 1e-8);
   EXPECT_LT(worst_pred, 1e-8);
   EXPECT_LT(worst_pred_rho, 1e-8);
-  std::printf("  reconstruction, 200 cases: ratio %.1e (estimated pose %.1e), eq.24 %.1e px, rho on %.1e, off %.1e, "
-              "prediction %.1e px, rho %.1e\n",
-              worst_ratio, worst_ratio_est, worst_eq24, worst_rho_on, worst_rho_off, worst_pred, worst_pred_rho);
+  std::printf(
+      "  reconstruction, 200 cases: ratio %.1e (estimated pose %.1e), eq.24 %.1e px, rho on %.1e, off %.1e, "
+      "prediction %.1e px, rho %.1e\n",
+      worst_ratio, worst_ratio_est, worst_eq24, worst_rho_on, worst_rho_off, worst_pred, worst_pred_rho);
 }
 
 TEST(Reconstruction, MethodSheetVariantsAreWrong) {
@@ -865,26 +928,3 @@ TEST(Reconstruction, PredictImageDoesNotAllocate) {
 
 }  // namespace
 }  // namespace vsplan
-namespace vsplan { namespace {
-TEST(DebugExp, Twin) {
-  std::mt19937_64 rng(999);
-  int fails = 0, total = 0;
-  std::vector<int> fail_by_bin(10, 0), tot_by_bin(10, 0);
-  for (int c = 0; c < 5000; ++c) {
-    Scene sc;
-    sc.X_o = RandomPlanarPoints(rng, 4);
-    MakeScene(rng, &sc);
-    HomographyDecomposition dec;
-    if (!DecomposeHomography(sc.cam, TrueG(sc), sc.s_cur, sc.s_des, &dec)) continue;
-    const Vec3 td = sc.t_d();
-    // angle between t_d and n
-    const double ang = std::acos(std::abs(td.normalized().dot(sc.n))) / kDeg;
-    const int bin = std::min(9, int(ang / 10));
-    ++total; ++tot_by_bin[bin];
-    const bool ok = RotationErrorRad(dec.R, sc.kInD.R) < 1e-6;
-    if (!ok) { ++fails; ++fail_by_bin[bin]; }
-  }
-  std::printf("fails %d / %d\n", fails, total);
-  for (int b = 0; b < 10; ++b) std::printf(" angle(t_d, n) %d-%d deg: %d / %d\n", b*10, b*10+10, fail_by_bin[b], tot_by_bin[b]);
-}
-}}

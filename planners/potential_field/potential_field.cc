@@ -124,12 +124,23 @@ template double BarrierPotential<Vector6d>(Barrier, const Vector6d&, const Vecto
 
 // ---------------------------------------------------------------------------------------------------------
 void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Vector6d& Y,
-                   const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out) {
+                   const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out,
+                   const ScaledScene* scene) {
   const Camera& cam = problem.camera;
   const int n = problem.n_points();
-  const Pose cam_in_desired = YToPose(Y);
-  const Pose kTo = cam_in_desired.Inverse() * problem.desired_T_target;
-  out->in_front = ProjectPoints(cam, kTo, problem.points_target, &out->s_px, &out->Z_m);
+  double scale = 1.0;  // translation scale of M: 1 (known target) or dhat* (eq. 20)
+  if (scene == nullptr) {
+    const Pose cam_in_desired = YToPose(Y);
+    const Pose kTo = cam_in_desired.Inverse() * problem.desired_T_target;
+    out->in_front = ProjectPoints(cam, kTo, problem.points_target, &out->s_px, &out->Z_m);
+  } else {
+    // Unknown target: image by (22)-(24) at the scaled pose, depths Z = rho dhat* for L (eq. 21).
+    scale = problem.d_hat_m;
+    PointVec rho;
+    out->in_front =
+        PredictImage(*scene, ThetaUToRotation(Y.tail<3>()), Y.head<3>(), &out->s_px, &rho) == EstimateStatus::kOk;
+    out->Z_m = rho * scale;
+  }
   out->attractive = -Y;  // eq. (11): V_Y = 1/2 ||Y||^2
   out->visibility.setZero();
   out->joints.setZero();
@@ -147,7 +158,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 
   const bool need_M = (want_visibility || want_joints);
   if (!need_M) return;
-  const Matrix6d Minv = MMatrixInverse(Y);
+  const Matrix6d Minv = MMatrixInverse(Y, scale);
 
   if (want_visibility && out->in_front && out->inside) {
     ImageVec f(2 * n), b(2 * n), grad(2 * n);
@@ -202,12 +213,23 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 // Joint step of eq. (10), q_{k+1} - q_k = J^{-1}(q_k) M(Y_k) (Y_{k+1} - Y_k), by LU (J is square). Returns
 // false when J is near-singular: |det J| / prod_i ||J_i|| (Hadamard's ratio, 1 for orthogonal columns, 0 at
 // a singularity) below min_ratio. A path through a singularity is not one an arm can follow.
-bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq) {
+bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq,
+               double translation_scale) {
   const Eigen::PartialPivLU<Matrix6d> lu(J);
   double norms = 1.0;
   for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
   if (!(std::abs(lu.determinant()) >= min_ratio * norms)) return false;
-  *dq = lu.solve(MMatrix(Y) * dY);
+  *dq = lu.solve(MMatrix(Y, translation_scale) * dY);
+  return true;
+}
+
+bool MakeProblemScene(const PlanningProblem& p, ScaledScene* scene, std::string* error) {
+  std::string why;
+  const EstimateStatus st = MakeScaledScene(p.camera, p.n_star, p.desired_image_px, p.plane_ratios, scene, &why);
+  if (st != EstimateStatus::kOk) {
+    if (error) *error = "unknown target: " + std::string(ToString(st)) + (why.empty() ? "" : ": " + why);
+    return false;
+  }
   return true;
 }
 
@@ -219,15 +241,15 @@ bool ValidateProblem(const PlanningProblem& p, std::string* why) {
     *why = "camera: " + e;
     return false;
   }
-  if (!p.target_known) {
-    *why = "this planner build handles a known target only";
+  if (!p.target_known && !(p.d_hat_m > 0.0 && std::isfinite(p.d_hat_m))) {
+    *why = "unknown target: the estimate of d* must be > 0";
     return false;
   }
   if (p.n_points() < 4 || p.n_points() > kMaxPoints) {
     *why = "needs 4 to " + std::to_string(kMaxPoints) + " target points, got " + std::to_string(p.n_points());
     return false;
   }
-  if (!p.points_target.allFinite() || !p.desired_T_target.Matrix().allFinite() ||
+  if (!p.points_target.allFinite() || !p.desired_image_px.allFinite() || !p.desired_T_target.Matrix().allFinite() ||
       !p.initial_in_desired.Matrix().allFinite() || !p.q_initial.allFinite()) {
     *why = "non-finite input";
     return false;
@@ -253,7 +275,20 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
   const bool use_joints = opt.chi > 0.0 && problem.robot != nullptr;
   const bool has_robot = problem.robot != nullptr;
 
-  Vector6d Y = PoseToY(problem.initial_in_desired);
+  // Known target: Y = [t ; theta-u]; unknown target: the scaled state [t / d* ; theta-u] of (20).
+  ScaledScene scene_storage;
+  const ScaledScene* scene = nullptr;
+  double scale = 1.0;
+  if (!problem.target_known) {
+    if (!MakeProblemScene(problem, &scene_storage, &why)) {
+      r.status = Status::kInvalidInput;
+      r.message = why;
+      return r;
+    }
+    scene = &scene_storage;
+    scale = problem.d_hat_m;
+  }
+  Vector6d Y = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
   const double eps = Y.norm() / opt.n_poses;
   const long max_steps = std::min<long>(termination.max_iterations, long(opt.max_steps_factor) * opt.n_poses);
   const size_t cap = static_cast<size_t>(std::min<long>(max_steps, 200000)) + 2;
@@ -286,12 +321,12 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
   };
 
   if (eps == 0.0) {  // already at the goal
-    ComputeForces(problem, opt, Y, q, false, false, &ft);
+    ComputeForces(problem, opt, Y, q, false, false, &ft, scene);
     record(Y, q, ft);
     return finish(Status::kSuccess, "initial pose is the desired pose");
   }
 
-  ComputeForces(problem, opt, Y, q, use_vis, use_joints, &ft);
+  ComputeForces(problem, opt, Y, q, use_vis, use_joints, &ft, scene);
   if (use_vis && !(ft.in_front && ft.inside)) {
     record(Y, q, ft);
     return finish(Status::kInvalidInput, "a target point is outside the initial image or behind the camera");
@@ -308,12 +343,12 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
       const Vector6d dY = -Y;
       Joints dq = Joints::Zero();
       if (has_robot && !JointStep(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q), Y, dY,
-                                  opt.min_jacobian_ratio, &dq)) {
+                                  opt.min_jacobian_ratio, &dq, scale)) {
         return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm");
       }
       q += dq;
       Y.setZero();
-      ComputeForces(problem, opt, Y, q, false, false, &ft);
+      ComputeForces(problem, opt, Y, q, false, false, &ft, scene);
       record(Y, q, ft);
       r.iterations = k + 1;
       return finish(Status::kSuccess, "");
@@ -342,13 +377,13 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
       if (has_robot) {
         // Joint path (10): q_{k+1} = q_k + J^+(q_k) M (Y_{k+1} - Y_k).
         Joints dq;
-        if (!JointStep(J, Y, Ynext - Y, opt.min_jacobian_ratio, &dq)) {
+        if (!JointStep(J, Y, Ynext - Y, opt.min_jacobian_ratio, &dq, scale)) {
           return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm at ||Y|| = " +
                                                      std::to_string(Y.norm()));
         }
         qnext = q + dq;
       }
-      ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext);
+      ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext, scene);
       const bool image_ok = !use_vis || (fnext.in_front && fnext.inside);
       const bool joints_ok = !use_joints || fnext.ok;  // ok is false once a joint is at or beyond its limit
       if (image_ok && joints_ok) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/planner.h"
+#include "estimators/reconstruction.h"
 
 namespace vsplan {
 
@@ -72,12 +73,18 @@ struct ForceTerms {
   bool inside = true;     // every point strictly inside the image
   bool ok = true;         // the pseudo-inverses were well defined
 };
+// For an unknown target, `scene` (MakeScaledScene of the problem) predicts the image by (22)-(24) and Y is the
+// scaled state [t / d* ; theta-u]; the depths reported are rho * dhat*. For a known target scene is null.
 void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Vector6d& Y,
-                   const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out);
+                   const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out,
+                   const ScaledScene* scene = nullptr);
+// The scaled scene of an unknown-target problem; false with *error when the problem does not define one.
+bool MakeProblemScene(const PlanningProblem& problem, ScaledScene* scene, std::string* error);
 
 // Joint step of eq. (10): dq = J^{-1}(q) M(Y) dY by LU; false when J is near-singular (Hadamard ratio
 // |det J| / prod ||J_i|| below min_ratio).
-bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq);
+bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq,
+               double translation_scale = 1.0);
 
 void RegisterPotentialField(Registry* registry);
 

@@ -1,0 +1,614 @@
+#include "bench/runner.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "bench/cli.h"
+#include "bench/suite.h"
+#include "bench/tables.h"
+#include "bench/writers.h"
+#include "core/run.h"
+
+namespace vsplan {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string HeaderLine() {
+  std::string s;
+  for (const auto& h : RunsHeader()) s += (s.empty() ? "" : ",") + CsvCell(h);
+  return s + "\n";
+}
+
+std::string OneLine(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return s;
+}
+
+std::string FormatRow(const std::string& id, const Suite& suite, const Scenario& sc, const SuitePlanner& p,
+                      const SuiteVariant& v, const RunSummary& sum) {
+  std::string line = CsvCell(id) + "," + CsvCell(suite.name) + "," + CsvCell(sc.name) + "," + CsvCell(p.name) + "," +
+                     CsvCell(p.options.ToString()) + "," + CsvCell(v.name) + "," + std::to_string(sc.noise_seed);
+  for (const auto& kv : sum.Columns()) line += "," + CsvCell(kv.second);
+  line += "," + CsvCell(OneLine(sum.message));
+  return line + "\n";
+}
+
+// One write(2) of the whole line on the O_APPEND descriptor: a process killed at any moment leaves whole rows
+// and at most one partial last line. The fsync that makes the row durable follows (SyncFile).
+bool WriteLine(int fd, const std::string& line, std::string* error) {
+  ssize_t n;
+  do {
+    n = ::write(fd, line.data(), line.size());
+  } while (n < 0 && errno == EINTR);
+  if (n != static_cast<ssize_t>(line.size())) {
+    *error = std::string("write failed: ") + (n < 0 ? std::strerror(errno) : "short write");
+    return false;
+  }
+  return true;
+}
+
+bool SyncFile(int fd, std::string* error) {
+  if (::fsync(fd) != 0) {
+    *error = std::string("fsync failed: ") + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+// Cuts a partial last line (a run killed in the middle of a write) off the file. Returns false on an I/O error.
+bool TruncatePartialLine(const std::string& path, bool* truncated, std::string* error) {
+  *truncated = false;
+  const int fd = ::open(path.c_str(), O_RDWR);
+  if (fd < 0) {
+    *error = path + ": cannot open: " + std::strerror(errno);
+    return false;
+  }
+  struct stat st;
+  if (::fstat(fd, &st) != 0) {
+    *error = path + ": cannot stat: " + std::strerror(errno);
+    ::close(fd);
+    return false;
+  }
+  off_t end = st.st_size, keep = 0;
+  char buf[4096];
+  while (end > 0) {
+    const off_t from = std::max<off_t>(0, end - static_cast<off_t>(sizeof buf));
+    const ssize_t n = ::pread(fd, buf, static_cast<size_t>(end - from), from);
+    if (n <= 0) break;
+    bool found = false;
+    for (ssize_t i = n; i-- > 0;) {
+      if (buf[i] == '\n') {
+        keep = from + i + 1;
+        found = true;
+        break;
+      }
+    }
+    if (found) break;
+    end = from;
+  }
+  bool ok = true;
+  if (keep < st.st_size) {
+    ok = ::ftruncate(fd, keep) == 0 && ::fsync(fd) == 0;
+    *truncated = true;
+    if (!ok) *error = path + ": cannot truncate the partial last line: " + std::strerror(errno);
+  }
+  ::close(fd);
+  return ok;
+}
+
+// A row of a runs.csv: where it is, for the sorted rewrite.
+struct RowRef {
+  long index;
+  int source;
+  std::streamoff offset;
+  size_t length;  // with the newline
+};
+
+// Scans the rows of a runs.csv (complete lines only; a partial last line is skipped). Checks the header.
+bool ScanRows(const std::string& path, int source, std::vector<RowRef>* rows, std::vector<std::string>* ids,
+              std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = path + ": cannot read";
+    return false;
+  }
+  std::string line;
+  if (!std::getline(in, line) || line + "\n" != HeaderLine()) {
+    if (in.eof() && line.empty()) return true;  // empty file
+    *error = path + ": the header is not this version's runs.csv header";
+    return false;
+  }
+  std::vector<std::string> cells;
+  const size_t width = RunsHeader().size();
+  long row = 0;
+  for (;;) {
+    const std::streamoff at = in.tellg();
+    if (!std::getline(in, line)) break;
+    if (in.eof()) break;  // no newline: a partial last line
+    ++row;
+    if (!CsvSplit(line, &cells) || cells.size() != width) {
+      *error = path + ": row " + std::to_string(row) + ": expected " + std::to_string(width) + " cells";
+      return false;
+    }
+    const long index = CaseIndexFromId(cells[0]);
+    if (index < 0) {
+      *error = path + ": row " + std::to_string(row) + ": case_id '" + cells[0] + "' does not start with its index";
+      return false;
+    }
+    rows->push_back({index, source, at, line.size() + 1});
+    ids->push_back(cells[0]);
+  }
+  return true;
+}
+
+std::string ReadRow(std::ifstream& in, const RowRef& r) {
+  std::string s(r.length, '\0');
+  in.clear();
+  in.seekg(r.offset);
+  in.read(&s[0], static_cast<std::streamsize>(r.length));
+  return s;
+}
+
+// Writes the header and the rows sorted by case index to `out_path` (atomically).
+bool WriteSorted(const std::vector<std::string>& sources, std::vector<RowRef> rows, const std::string& out_path,
+                 std::string* error) {
+  std::sort(rows.begin(), rows.end(), [](const RowRef& a, const RowRef& b) { return a.index < b.index; });
+  std::vector<std::ifstream> in;
+  for (const auto& s : sources) in.emplace_back(s, std::ios::binary);
+  AtomicFile f(out_path);
+  f.Write(HeaderLine());
+  for (const RowRef& r : rows) f.Write(ReadRow(in[static_cast<size_t>(r.source)], r));
+  return f.Commit(error);
+}
+
+std::string SeedsJson(const Suite& s) {
+  std::ostringstream os;
+  os << "{\"noise_seed_base\": " << (s.has_seed ? std::to_string(s.seed) : std::string("\"the scenario's noise.seed\""))
+     << ", \"repetitions\": " << s.repetitions << ", \"families\": [";
+  bool first = true;
+  for (size_t i = 0; i < s.scenarios.size(); ++i) {
+    if (!s.scenarios[i].is_family) continue;
+    const FamilyConfig& f = s.scenarios[i].family;
+    os << (first ? "" : ", ") << "{\"item\": " << i + 1 << ", \"family\": \"" << f.family << "\", \"seed\": " << f.seed
+       << ", \"count\": " << f.count << "}";
+    first = false;
+  }
+  os << "]}";
+  return os.str();
+}
+
+std::uint64_t OmplSeed(const Suite& s) {
+  if (s.has_seed) return s.seed;
+  for (const auto& sc : s.scenarios) {
+    if (sc.is_family) return sc.family.seed;
+  }
+  return 0;
+}
+
+std::string AbsolutePath(const std::string& p) {
+  std::error_code ec;
+  const fs::path a = fs::absolute(p, ec);
+  return ec ? p : a.lexically_normal().string();
+}
+
+class Progress {
+ public:
+  Progress(std::ostream& err, long already, long total)
+      : err_(err), tty_(::isatty(2) != 0), already_(already), total_(total), start_(Clock::now()),
+        last_(start_) {}
+
+  void Update(long finished, bool final) {
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!final && since < (tty_ ? 0.2 : 2.0)) return;
+    if (!final && !tty_ && finished == 0) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0 ? finished / elapsed : 0.0;
+    const long done = already_ + finished, left = total_ - done;
+    char eta[32];
+    if (left <= 0) {
+      std::snprintf(eta, sizeof eta, "0 s");
+    } else if (rate > 0) {
+      std::snprintf(eta, sizeof eta, "%.0f s", left / rate);
+    } else {
+      std::snprintf(eta, sizeof eta, "?");
+    }
+    char line[200];
+    if (tty_) {
+      const int width = 30;
+      const int filled = total_ > 0 ? static_cast<int>(width * done / total_) : width;
+      std::string bar(static_cast<size_t>(filled), '#');
+      bar += std::string(static_cast<size_t>(width - filled), '-');
+      std::snprintf(line, sizeof line, "\rbench [%s] %ld/%ld, %.1f cases/s, ETA %s   ", bar.c_str(), done, total_,
+                    rate, eta);
+      err_ << line << (final ? "\n" : "") << std::flush;
+    } else {
+      std::snprintf(line, sizeof line, "bench: %ld/%ld done, %.1f cases/s, ETA %s", done, total_, rate, eta);
+      err_ << line << '\n' << std::flush;
+    }
+  }
+
+ private:
+  std::ostream& err_;
+  bool tty_;
+  long already_, total_;
+  Clock::time_point start_, last_;
+};
+
+}  // namespace
+
+bool ParseShard(const std::string& text, int* index, int* count, std::string* error) {
+  int i = 0, n = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
+    *error = "--shard '" + text + "': expected I/N with 1 <= I <= N";
+    return false;
+  }
+  *index = i;
+  *count = n;
+  return true;
+}
+
+int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
+  const auto t0 = Clock::now();
+  const std::time_t started = std::time(nullptr);
+  const Registry& registry = BuiltinRegistry();
+  Suite suite;
+  std::string error;
+  if (!LoadSuite(o.suite_path, registry, &suite, &error) || !ValidateSuiteCases(&suite, registry, &error)) {
+    err << "vsplan: " << error << '\n';
+    return kExitBadInput;
+  }
+  const long total = CaseCount(suite);
+  std::vector<long> shard;
+  for (long i = 0; i < total; ++i) {
+    if (i % o.shard_count == o.shard_index - 1) shard.push_back(i);
+  }
+
+  const std::string dir = AbsolutePath(o.out_dir);
+  const std::string runs = dir + "/runs.csv";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    err << "vsplan: " << dir << ": cannot create: " << ec.message() << '\n';
+    return kExitIoError;
+  }
+  std::set<long> done;
+  const bool exists = fs::exists(runs, ec);
+  if (exists && !o.resume) {
+    err << "vsplan: " << runs << ": exists (use --resume to complete it, or choose another folder)\n";
+    return kExitBadInput;
+  }
+  if (exists) {
+    bool truncated = false;
+    if (!TruncatePartialLine(runs, &truncated, &error)) {
+      err << "vsplan: " << error << '\n';
+      return kExitIoError;
+    }
+    std::vector<RowRef> rows;
+    std::vector<std::string> ids;
+    if (!ScanRows(runs, 0, &rows, &ids, &error)) {
+      err << "vsplan: " << error << '\n';
+      return kExitBadInput;
+    }
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const long idx = rows[k].index;
+      const bool in_shard = idx < total && idx % o.shard_count == o.shard_index - 1;
+      if (!in_shard || CaseId(suite, CaseAt(suite, idx)) != ids[k]) {
+        err << "vsplan: " << runs << ": row " << k + 1 << ": case id '" << ids[k] << "' is not a case of "
+            << o.suite_path << (o.shard_count > 1 ? " (shard " + std::to_string(o.shard_index) + "/" +
+                                                        std::to_string(o.shard_count) + ")"
+                                                  : std::string())
+            << '\n';
+        return kExitBadInput;
+      }
+      if (!done.insert(idx).second) {
+        err << "vsplan: " << runs << ": case id '" << ids[k] << "' appears twice\n";
+        return kExitBadInput;
+      }
+    }
+  }
+  const int fd = ::open(runs.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    err << "vsplan: " << runs << ": cannot open: " << std::strerror(errno) << '\n';
+    return kExitIoError;
+  }
+  struct stat st;
+  if (::fstat(fd, &st) == 0 && st.st_size == 0) {
+    if (!WriteLine(fd, HeaderLine(), &error) || !SyncFile(fd, &error)) {
+      err << "vsplan: " << runs << ": " << error << '\n';
+      ::close(fd);
+      return kExitIoError;
+    }
+    SyncFolder(dir);
+  }
+  if (!WriteFileAtomically(dir + "/suite.yaml", suite.text, &error)) {
+    err << "vsplan: " << error << '\n';
+    ::close(fd);
+    return kExitIoError;
+  }
+
+  std::vector<long> todo;
+  for (long i : shard) {
+    if (done.count(i) == 0) todo.push_back(i);
+  }
+  int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(1, todo.size()))));
+
+  // The workers: each takes the next case, runs it and appends its row with one write(2). Only RunSummary
+  // rows are kept (one RunOutput per worker at a time). This thread fsyncs: every fsync covers all the rows
+  // written before it (a group commit, so that the workers never wait for the disk), and a row counts as
+  // done once an fsync has covered it.
+  std::atomic<size_t> next{0};
+  std::atomic<long> written{0};
+  long synced = 0;
+  std::atomic<bool> stop{false};
+  std::mutex mu;
+  std::condition_variable cv;
+  std::string first_error;
+  int error_code = kExitOk;
+  auto fail = [&](int code, const std::string& e) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (first_error.empty()) {
+      first_error = e;
+      error_code = code;
+    }
+    stop = true;
+    cv.notify_all();
+  };
+  auto worker = [&]() {
+    while (!stop) {
+      const size_t k = next.fetch_add(1);
+      if (k >= todo.size()) break;
+      const BenchCase c = CaseAt(suite, todo[k]);
+      const std::string id = CaseId(suite, c);
+      std::string e;
+      Scenario sc;
+      if (!BuildCaseScenario(suite, c, registry, &sc, &e)) {
+        fail(kExitBadInput, e);
+        break;
+      }
+      RunSummary summary;
+      {
+        RunOutput result;
+        bool ok = false;
+        try {
+          ok = RunScenario(sc, registry, "", &result, &e);
+        } catch (const std::exception& ex) {
+          e = std::string("exception: ") + ex.what();
+        }
+        if (!ok) {
+          fail(kExitBadInput, o.suite_path + ": case " + id + ": planner: " + e);
+          break;
+        }
+        summary = result.summary;
+      }
+      const std::string line = FormatRow(id, suite, sc, suite.planners[static_cast<size_t>(c.planner)],
+                                         suite.variants[static_cast<size_t>(c.variant)], summary);
+      if (!WriteLine(fd, line, &e)) {
+        fail(kExitIoError, runs + ": " + e);
+        break;
+      }
+      written.fetch_add(1);
+      cv.notify_all();
+    }
+  };
+  Progress progress(err, static_cast<long>(shard.size() - todo.size()), static_cast<long>(shard.size()));
+  std::vector<std::thread> threads;
+  auto sync = [&]() {
+    const long target = written.load();
+    if (target == synced) return;
+    std::string e;
+    if (!SyncFile(fd, &e)) {
+      fail(kExitIoError, runs + ": " + e);
+      return;
+    }
+    synced = target;
+  };
+  if (!todo.empty()) {
+    for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+    while (!stop && synced < static_cast<long>(todo.size())) {
+      {
+        std::unique_lock<std::mutex> lock(mu);
+        cv.wait_for(lock, std::chrono::milliseconds(200),
+                    [&] { return stop.load() || written.load() > synced; });
+      }
+      sync();
+      progress.Update(synced, false);
+    }
+  }
+  for (auto& t : threads) t.join();
+  if (error_code == kExitOk) sync();
+  ::close(fd);
+  if (error_code != kExitOk) {
+    err << "vsplan: " << first_error << '\n';
+    return error_code;
+  }
+  progress.Update(synced, true);
+  const long finished = synced;
+
+  // The derived files, from runs.csv: first runs.csv itself, sorted by case id.
+  std::vector<RowRef> rows;
+  std::vector<std::string> ids;
+  if (!ScanRows(runs, 0, &rows, &ids, &error) || !WriteSorted({runs}, rows, runs, &error)) {
+    err << "vsplan: " << error << '\n';
+    return kExitIoError;
+  }
+  ManifestInfo info;
+  info.suite_name = suite.name;
+  info.suite_file = AbsolutePath(suite.path);
+  info.suite_text = suite.text;
+  info.seeds_json = SeedsJson(suite);
+  info.cases_total = total;
+  info.plan_time_limit_s = suite.plan_time_limit_s;
+  info.ompl_seed = OmplSeed(suite);
+  info.shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+  info.jobs = jobs;
+  info.started = started;
+  info.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (!WriteDerivedFiles(dir, info, &error)) {
+    err << "vsplan: " << error << '\n';
+    return kExitIoError;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.1f", wall > 0 ? finished / wall : 0.0);
+  out << "bench " << suite.name << ": " << rows.size() << "/" << shard.size() << " cases in runs.csv ("
+      << finished << " run now on " << jobs << " jobs in " << std::lround(wall * 10) / 10.0 << " s, " << rate
+      << " cases/s" << (o.shard_count > 1 ? ", shard " + info.shard : std::string()) << "): " << dir << '\n';
+  return kExitOk;
+}
+
+int MergeBench(const std::string& out_dir, const std::vector<std::string>& shard_dirs, std::ostream& out,
+               std::ostream& err) {
+  const auto t0 = Clock::now();
+  if (shard_dirs.empty()) {
+    err << "vsplan: bench merge: no shard folders given\n";
+    return kExitBadInput;
+  }
+  auto slurp = [](const std::string& path, std::string* text) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    *text = ss.str();
+    return true;
+  };
+  // The suite and the manifest facts must agree between the shards.
+  const char* const kSame[] = {"suite", "suite_file", "cases_total", "plan_time_limit_s", "seeds"};
+  std::string suite_text, first_manifest, ompl_seed = "0";
+  std::vector<std::string> sources;
+  std::vector<RowRef> rows;
+  std::vector<std::string> ids;
+  for (size_t s = 0; s < shard_dirs.size(); ++s) {
+    const std::string dir = AbsolutePath(shard_dirs[s]);
+    std::string text, manifest;
+    if (!slurp(dir + "/suite.yaml", &text) || !slurp(dir + "/manifest.json", &manifest)) {
+      err << "vsplan: " << dir << ": not a bench folder (suite.yaml and manifest.json are needed)\n";
+      return kExitBadInput;
+    }
+    if (s == 0) {
+      suite_text = text;
+      first_manifest = manifest;
+      std::ifstream ompl(dir + "/ompl.log");
+      std::string line;
+      while (std::getline(ompl, line)) {
+        const auto at = line.find(" is the random seed");
+        if (at != std::string::npos) {
+          ompl_seed = line.substr(0, at);
+          break;
+        }
+      }
+    } else {
+      if (text != suite_text) {
+        err << "vsplan: " << dir << "/suite.yaml: differs from " << AbsolutePath(shard_dirs[0])
+            << "/suite.yaml (shards of different suites)\n";
+        return kExitBadInput;
+      }
+      for (const char* key : kSame) {
+        std::string a, b;
+        ManifestValue(first_manifest, key, &a);
+        ManifestValue(manifest, key, &b);
+        if (a != b) {
+          err << "vsplan: " << dir << "/manifest.json: " << key << ": " << b << " differs from " << a << " in "
+              << AbsolutePath(shard_dirs[0]) << "\n";
+          return kExitBadInput;
+        }
+      }
+    }
+    std::string error;
+    sources.push_back(dir + "/runs.csv");
+    if (!ScanRows(sources.back(), static_cast<int>(s), &rows, &ids, &error)) {
+      err << "vsplan: " << error << '\n';
+      return kExitBadInput;
+    }
+  }
+  // A case id twice is an error (whether or not the rows agree).
+  {
+    std::vector<size_t> order(rows.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rows[a].index < rows[b].index; });
+    std::vector<std::ifstream> in;
+    for (const auto& s : sources) in.emplace_back(s, std::ios::binary);
+    for (size_t k = 1; k < order.size(); ++k) {
+      const RowRef &a = rows[order[k - 1]], &b = rows[order[k]];
+      if (a.index != b.index) continue;
+      std::vector<std::string> ca, cb;
+      CsvSplit(OneLine(ReadRow(in[static_cast<size_t>(a.source)], a)).substr(0, a.length - 1), &ca);
+      CsvSplit(OneLine(ReadRow(in[static_cast<size_t>(b.source)], b)).substr(0, b.length - 1), &cb);
+      const std::vector<std::string> header = RunsHeader();
+      std::string differs;
+      for (size_t c = 0; c < header.size() && c < ca.size() && c < cb.size(); ++c) {
+        if (ca[c] != cb[c] && !IsTimingColumn(header[c])) {
+          differs = header[c];
+          break;
+        }
+      }
+      err << "vsplan: bench merge: case id '" << ids[order[k]] << "' is in both " << sources[static_cast<size_t>(a.source)]
+          << " and " << sources[static_cast<size_t>(b.source)]
+          << (differs.empty() ? " (same content apart from timing)" : " (different content: column " + differs + ")")
+          << '\n';
+      return kExitBadInput;
+    }
+  }
+  ManifestInfo info;
+  std::string v;
+  if (ManifestValue(first_manifest, "suite", &v)) info.suite_name = JsonUnquote(v);
+  if (ManifestValue(first_manifest, "suite_file", &v)) info.suite_file = JsonUnquote(v);
+  if (ManifestValue(first_manifest, "cases_total", &v)) info.cases_total = std::atol(v.c_str());
+  if (ManifestValue(first_manifest, "plan_time_limit_s", &v)) info.plan_time_limit_s = std::atof(v.c_str());
+  if (ManifestValue(first_manifest, "seeds", &v)) info.seeds_json = v;
+  info.suite_text = suite_text;
+  info.ompl_seed = std::strtoull(ompl_seed.c_str(), nullptr, 10);
+  info.shard = "merged";
+  for (const auto& d : shard_dirs) info.merged_from.push_back(AbsolutePath(d));
+  info.jobs = 0;
+  info.started = std::time(nullptr);
+  std::string error;
+  const bool ok = WriteFolderAtomically(
+      out_dir,
+      [&](const std::string& dir, std::string* why) {
+        info.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+        return WriteSorted(sources, rows, dir + "/runs.csv", why) &&
+               WriteFileAtomically(dir + "/suite.yaml", suite_text, why) && WriteDerivedFiles(dir, info, why);
+      },
+      &error);
+  if (!ok) {
+    err << "vsplan: " << error << '\n';
+    return kExitIoError;
+  }
+  if (info.cases_total > 0 && static_cast<long>(rows.size()) != info.cases_total) {
+    err << "vsplan: bench merge: warning: " << rows.size() << " of " << info.cases_total
+        << " cases merged (a shard is missing or incomplete)\n";
+  }
+  out << "bench merge: " << rows.size() << " cases from " << shard_dirs.size() << " shards: " << AbsolutePath(out_dir)
+      << '\n';
+  return kExitOk;
+}
+
+}  // namespace vsplan

@@ -1,0 +1,31 @@
+// `vsplan bench`: runs a suite's cases on worker threads with durable rows (docs/bench.md), resumes an
+// interrupted run, runs one shard of a suite, and merges shards.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace vsplan {
+
+struct BenchOptions {
+  std::string suite_path;
+  std::string out_dir;
+  int jobs = 0;                 // worker threads; 0: std::thread::hardware_concurrency()
+  int shard_index = 1;          // run the cases with index % shard_count == shard_index - 1
+  int shard_count = 1;
+  bool resume = false;          // complete DIR/runs.csv instead of refusing to touch it
+};
+
+// "I/N" with 1 <= I <= N. False with *error otherwise.
+bool ParseShard(const std::string& text, int* index, int* count, std::string* error);
+
+// Returns the exit status (bench/cli.h): 0 done, 2 bad input (one line on `err`), 3 an output failed.
+int RunBench(const BenchOptions& options, std::ostream& out, std::ostream& err);
+
+// Joins the runs.csv of shard folders written by `vsplan bench --shard` into OUT_DIR, with the files an
+// unsharded run writes. A case id found twice is an error.
+int MergeBench(const std::string& out_dir, const std::vector<std::string>& shard_dirs, std::ostream& out,
+               std::ostream& err);
+
+}  // namespace vsplan

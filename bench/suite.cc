@@ -1,0 +1,485 @@
+#include "bench/suite.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace vsplan {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Describe(const YAML::Node& n) {
+  if (!n.IsDefined()) return "nothing";
+  switch (n.Type()) {
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(n.size());
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "an undefined value";
+  }
+}
+
+std::string Item(const std::string& list, size_t i) { return list + "[" + std::to_string(i + 1) + "]"; }
+std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+
+bool ReadText(const std::string& path, std::string* text) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *text = ss.str();
+  return !in.bad();
+}
+
+// Labels go into case ids: keep [A-Za-z0-9_.+] and replace anything else by '_'.
+std::string Sanitise(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '+';
+    o += ok ? c : '_';
+  }
+  return o.empty() ? "_" : o;
+}
+
+// The checks of core/scenario.cc, for suite files: the first problem is kept as "KEY: problem".
+class Reader {
+ public:
+  const std::string& error() const { return error_; }
+  bool Fail(const std::string& key, const std::string& problem) {
+    if (error_.empty()) error_ = (key.empty() ? "(top level)" : key) + ": " + problem;
+    return false;
+  }
+  bool FailKeyed(const std::string& key_and_problem) {
+    if (error_.empty()) error_ = key_and_problem;
+    return false;
+  }
+  bool CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed,
+                 bool allow_others = false) {
+    if (!map.IsDefined() || !map.IsMap()) return Fail(path, "expected a map, got " + Describe(map));
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) return Fail(path, "keys must be plain names");
+      const std::string key = kv.first.Scalar();
+      if (!allow_others && std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string known;
+        for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+        return Fail(Join(path, key), "unknown key (expected one of: " + known + ")");
+      }
+      if (!seen.insert(key).second) return Fail(Join(path, key), "duplicate key");
+    }
+    return true;
+  }
+  bool String(const YAML::Node& n, const std::string& key, std::string* out) {
+    if (n.IsDefined() && n.IsScalar()) {
+      *out = n.Scalar();
+      return true;
+    }
+    return Fail(key, "expected a string, got " + Describe(n));
+  }
+  bool Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi, long long* out) {
+    if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an integer, got " + Describe(n));
+    const std::string& s = n.Scalar();
+    char* e = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(s.c_str(), &e, 10);
+    if (s.empty() || e == s.c_str() || *e != '\0' || errno == ERANGE || std::isspace(static_cast<unsigned char>(s[0]))) {
+      return Fail(key, "expected an integer, got '" + s + "'");
+    }
+    if (v < lo || v > hi) {
+      return Fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
+    }
+    *out = v;
+    return true;
+  }
+  bool Unsigned64(const YAML::Node& n, const std::string& key, std::uint64_t* out) {
+    if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an unsigned integer, got " + Describe(n));
+    const std::string& s = n.Scalar();
+    char* e = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(s.c_str(), &e, 10);
+    if (s.empty() || !std::isdigit(static_cast<unsigned char>(s[0])) || *e != '\0' || errno == ERANGE) {
+      return Fail(key, "expected an unsigned integer, got '" + s + "'");
+    }
+    *out = static_cast<std::uint64_t>(v);
+    return true;
+  }
+  // A non-empty list.
+  bool List(const YAML::Node& n, const std::string& key) {
+    if (!n.IsDefined() || !n.IsSequence()) return Fail(key, "expected a list, got " + Describe(n));
+    if (n.size() == 0) return Fail(key, "must not be empty");
+    return true;
+  }
+
+ private:
+  std::string error_;
+};
+
+// An override value as YAML flow text: 0.5, [0, 0, 0.6], {au: 700}.
+std::string FlowText(const YAML::Node& n) {
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+bool ReadScenarios(const YAML::Node& list, const fs::path& base, Reader* rd, Suite* s) {
+  if (!rd->List(list, "scenarios")) return false;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node it = list[i];
+    const std::string key = Item("scenarios", i);
+    SuiteScenario sc;
+    if (!it.IsMap()) return rd->Fail(key, "expected a map {file: ...} or {family: ...}, got " + Describe(it));
+    const bool has_file = it["file"].IsDefined(), has_family = it["family"].IsDefined();
+    if (has_file == has_family) return rd->Fail(key, "give exactly one of file or family");
+    if (has_file) {
+      if (!rd->CheckKeys(it, key, {"file"})) return false;
+      std::string file;
+      if (!rd->String(it["file"], Join(key, "file"), &file)) return false;
+      if (file.empty()) return rd->Fail(Join(key, "file"), "must not be empty");
+      const fs::path p = fs::path(file).is_absolute() ? fs::path(file) : base / file;
+      sc.path = p.lexically_normal().string();
+      if (!ReadText(sc.path, &sc.text)) return rd->Fail(Join(key, "file"), "cannot read '" + sc.path + "'");
+      sc.label = Sanitise(fs::path(sc.path).stem().string());
+    } else {
+      if (!rd->CheckKeys(it, key, {}, /*allow_others=*/true)) return false;
+      std::string family;
+      if (!rd->String(it["family"], Join(key, "family"), &family)) return false;
+      long long count = 0;
+      if (!it["count"].IsDefined()) return rd->Fail(Join(key, "count"), "missing required key");
+      if (!rd->Integer(it["count"], Join(key, "count"), 1, 100000000, &count)) return false;
+      std::uint64_t seed = 1;
+      if (it["seed"].IsDefined() && !rd->Unsigned64(it["seed"], Join(key, "seed"), &seed)) return false;
+      std::vector<std::pair<std::string, std::string>> params;
+      for (const auto& kv : it) {
+        const std::string k = kv.first.Scalar();
+        if (k == "family" || k == "count" || k == "seed") continue;
+        if (!kv.second.IsScalar()) return rd->Fail(Join(key, k), "expected a number, got " + Describe(kv.second));
+        params.emplace_back(k, kv.second.Scalar());
+      }
+      std::string problem;
+      if (!MakeFamilyConfig(family, seed, static_cast<long>(count), params, &sc.family, &problem)) {
+        return rd->FailKeyed(key + "." + problem);  // problem is "PARAMETER: ..."
+      }
+      sc.is_family = true;
+      sc.label = family;
+    }
+    s->scenarios.push_back(sc);
+  }
+  return true;
+}
+
+bool ReadPlanners(const YAML::Node& list, const Registry& registry, Reader* rd, Suite* s) {
+  if (!rd->List(list, "planners")) return false;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node it = list[i];
+    const std::string key = Item("planners", i);
+    if (!rd->CheckKeys(it, key, {"name", "options", "grid"})) return false;
+    std::string name;
+    if (!it["name"].IsDefined()) return rd->Fail(Join(key, "name"), "missing required key");
+    if (!rd->String(it["name"], Join(key, "name"), &name)) return false;
+    const PlannerSpec* spec = registry.Find(name);
+    if (spec == nullptr) {
+      std::string known;
+      for (const auto& n : registry.Names()) known += (known.empty() ? "" : ", ") + n;
+      return rd->Fail(Join(key, "name"), "unknown planner '" + name + "' (registered: " + known + ")");
+    }
+    auto accepted = [&](const std::string& path, const std::string& k) {
+      if (std::find(spec->option_keys.begin(), spec->option_keys.end(), k) != spec->option_keys.end()) return true;
+      std::string known;
+      for (const auto& o : spec->option_keys) known += (known.empty() ? "" : " ") + o;
+      return rd->Fail(Join(path, k), "planner '" + name + "' has no option '" + k + "' (accepted: " + known + ")");
+    };
+    Options base;
+    const YAML::Node opts = it["options"];
+    if (opts.IsDefined()) {
+      const std::string path = Join(key, "options");
+      if (!rd->CheckKeys(opts, path, {}, true)) return false;
+      for (const auto& kv : opts) {
+        const std::string k = kv.first.Scalar();
+        if (!accepted(path, k)) return false;
+        if (!kv.second.IsScalar()) return rd->Fail(Join(path, k), "expected a scalar value, got " + Describe(kv.second));
+        base.Set(k, kv.second.Scalar());
+      }
+    }
+    // The grid: the cartesian product in file order, the last key varying fastest.
+    std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+    const YAML::Node gr = it["grid"];
+    if (gr.IsDefined()) {
+      const std::string path = Join(key, "grid");
+      if (!rd->CheckKeys(gr, path, {}, true)) return false;
+      for (const auto& kv : gr) {
+        const std::string k = kv.first.Scalar();
+        if (!accepted(path, k)) return false;
+        if (base.Has(k)) return rd->Fail(Join(path, k), "also given in options");
+        if (!rd->List(kv.second, Join(path, k))) return false;
+        std::vector<std::string> values;
+        for (size_t j = 0; j < kv.second.size(); ++j) {
+          if (!kv.second[j].IsScalar()) {
+            return rd->Fail(Join(path, k), "element " + std::to_string(j + 1) + ": expected a scalar value, got " +
+                                               Describe(kv.second[j]));
+          }
+          values.push_back(kv.second[j].Scalar());
+        }
+        grid.emplace_back(k, values);
+      }
+    }
+    size_t combos = 1;
+    for (const auto& g : grid) combos *= g.second.size();
+    if (combos > 100000) return rd->Fail(Join(key, "grid"), "more than 100000 combinations");
+    for (size_t c = 0; c < combos; ++c) {
+      SuitePlanner p;
+      p.name = name;
+      p.options = base;
+      size_t rest = c;
+      for (size_t g = grid.size(); g-- > 0;) {
+        const auto& values = grid[g].second;
+        p.options.Set(grid[g].first, values[rest % values.size()]);
+        rest /= values.size();
+      }
+      p.label = combos > 1 ? name + ".g" + std::to_string(c + 1) : name;
+      p.item = static_cast<int>(i);
+      std::string problem;
+      if (!registry.Create(name, p.options, &problem)) {
+        return rd->Fail(key, problem + (combos > 1 ? " (grid combination " + p.options.ToString() + ")" : ""));
+      }
+      s->planners.push_back(p);
+    }
+  }
+  return true;
+}
+
+bool ReadVariants(const YAML::Node& list, Reader* rd, Suite* s) {
+  if (!list.IsDefined()) {
+    s->variants.push_back({"nominal", {}});
+    return true;
+  }
+  if (!rd->List(list, "variants")) return false;
+  std::set<std::string> names;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node it = list[i];
+    const std::string key = Item("variants", i);
+    if (!rd->CheckKeys(it, key, {"name", "set"})) return false;
+    SuiteVariant v;
+    if (!it["name"].IsDefined()) return rd->Fail(Join(key, "name"), "missing required key");
+    if (!rd->String(it["name"], Join(key, "name"), &v.name)) return false;
+    if (v.name.empty() || Sanitise(v.name) != v.name) {
+      return rd->Fail(Join(key, "name"), "expected a name of letters, digits, '_', '.' or '+', got '" + v.name + "'");
+    }
+    if (!names.insert(v.name).second) return rd->Fail(Join(key, "name"), "duplicate variant '" + v.name + "'");
+    const YAML::Node set = it["set"];
+    if (set.IsDefined()) {
+      const std::string path = Join(key, "set");
+      if (!rd->CheckKeys(set, path, {}, true)) return false;
+      for (const auto& kv : set) {
+        const std::string k = kv.first.Scalar();
+        if (k.empty()) return rd->Fail(path, "empty key");
+        v.overrides.push_back(k + "=" + FlowText(kv.second));
+      }
+    }
+    s->variants.push_back(v);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool LoadSuiteFromString(const std::string& text, const std::string& path, const Registry& registry, Suite* suite,
+                         std::string* error) {
+  Suite s;
+  s.path = path;
+  s.text = text;
+  s.name = fs::path(path).stem().string();
+  Reader rd;
+  bool ok = false;
+  try {
+    const YAML::Node root = YAML::Load(text);
+    const fs::path base = fs::path(path).parent_path();
+    ok = rd.CheckKeys(root, "", {"name", "description", "seed", "repetitions", "scenarios", "planners", "variants"});
+    if (ok && root["name"].IsDefined()) {
+      ok = rd.String(root["name"], "name", &s.name) && (!s.name.empty() || rd.Fail("name", "must not be empty"));
+    }
+    if (ok && root["description"].IsDefined()) ok = rd.String(root["description"], "description", &s.description);
+    if (ok && root["seed"].IsDefined()) {
+      ok = rd.Unsigned64(root["seed"], "seed", &s.seed);
+      s.has_seed = true;
+    }
+    if (ok && root["repetitions"].IsDefined()) {
+      long long r = 1;
+      ok = rd.Integer(root["repetitions"], "repetitions", 1, 1000000, &r);
+      s.repetitions = static_cast<int>(r);
+    }
+    if (ok && !root["scenarios"].IsDefined()) ok = rd.Fail("scenarios", "missing required key");
+    if (ok) ok = ReadScenarios(root["scenarios"], base, &rd, &s);
+    if (ok && !root["planners"].IsDefined()) ok = rd.Fail("planners", "missing required key");
+    if (ok) ok = ReadPlanners(root["planners"], registry, &rd, &s);
+    if (ok) ok = ReadVariants(root["variants"], &rd, &s);
+  } catch (const YAML::Exception& e) {
+    ok = false;
+    const std::string where = e.mark.is_null() ? "" : "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                                          std::to_string(e.mark.column + 1) + ": ";
+    if (error) *error = path + ": " + where + "invalid YAML: " + e.msg;
+    return false;
+  } catch (const std::exception& e) {
+    ok = false;
+    rd.Fail("(top level)", std::string("internal error while reading the suite: ") + e.what());
+  }
+  if (!ok) {
+    if (error) *error = path + ": " + (rd.error().empty() ? "invalid suite" : rd.error());
+    return false;
+  }
+  *suite = s;
+  return true;
+}
+
+bool LoadSuite(const std::string& path, const Registry& registry, Suite* suite, std::string* error) {
+  std::string text;
+  if (!ReadText(path, &text)) {
+    *error = path + ": cannot read the file";
+    return false;
+  }
+  return LoadSuiteFromString(text, path, registry, suite, error);
+}
+
+namespace {
+long PerInstance(const Suite& s) {
+  return static_cast<long>(s.planners.size()) * static_cast<long>(s.variants.size()) * s.repetitions;
+}
+}  // namespace
+
+long CaseCount(const Suite& suite) {
+  long n = 0;
+  for (const auto& sc : suite.scenarios) n += sc.instances();
+  return n * PerInstance(suite);
+}
+
+BenchCase CaseAt(const Suite& suite, long index) {
+  BenchCase c;
+  c.index = index;
+  const long per = PerInstance(suite);
+  long instance_global = index / per, rest = index % per;
+  for (size_t i = 0; i < suite.scenarios.size(); ++i) {
+    const long n = suite.scenarios[i].instances();
+    if (instance_global < n) {
+      c.item = static_cast<int>(i);
+      c.instance = instance_global;
+      break;
+    }
+    instance_global -= n;
+  }
+  c.repetition = static_cast<int>(rest % suite.repetitions);
+  rest /= suite.repetitions;
+  c.variant = static_cast<int>(rest % static_cast<long>(suite.variants.size()));
+  c.planner = static_cast<int>(rest / static_cast<long>(suite.variants.size()));
+  return c;
+}
+
+std::string CaseId(const Suite& suite, const BenchCase& c) {
+  const long total = CaseCount(suite);
+  int width = 6;
+  for (long t = 1000000; t <= total - 1 && width < 18; t *= 10) ++width;
+  std::string idx = std::to_string(c.index);
+  if (static_cast<int>(idx.size()) < width) idx.insert(0, static_cast<size_t>(width) - idx.size(), '0');
+  const SuiteScenario& sc = suite.scenarios[static_cast<size_t>(c.item)];
+  const std::string scen = sc.is_family ? sc.label + "_s" + std::to_string(sc.family.seed) + "_i" +
+                                              std::to_string(c.instance)
+                                        : sc.label;
+  return idx + "-" + scen + "-" + suite.planners[static_cast<size_t>(c.planner)].label + "-" +
+         suite.variants[static_cast<size_t>(c.variant)].name + "-r" + std::to_string(c.repetition);
+}
+
+long CaseIndexFromId(const std::string& id) {
+  size_t i = 0;
+  long v = 0;
+  while (i < id.size() && std::isdigit(static_cast<unsigned char>(id[i])) && i < 18) v = v * 10 + (id[i++] - '0');
+  if (i == 0 || i >= id.size() || id[i] != '-') return -1;
+  return v;
+}
+
+namespace {
+
+bool LoadInstance(const Suite& suite, int item, long instance, int variant, Scenario* sc, std::string* error) {
+  const SuiteScenario& s = suite.scenarios[static_cast<size_t>(item)];
+  const SuiteVariant& v = suite.variants[static_cast<size_t>(variant)];
+  std::string text = s.text, source = s.path, problem;
+  if (s.is_family) {
+    if (!GenerateCaseYaml(s.family, instance, &text, &problem)) {
+      *error = suite.path + ": " + Item("scenarios", static_cast<size_t>(item)) + ": " + problem;
+      return false;
+    }
+    source = GeneratedCaseName(s.family, instance) + ".yaml";
+  }
+  if (!LoadScenarioFromString(text, source, v.overrides, sc, &problem)) {
+    *error = suite.path + ": " + Item("scenarios", static_cast<size_t>(item)) + " with variant '" + v.name +
+             "': " + problem;
+    return false;
+  }
+  return true;
+}
+
+void ApplyPlanner(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc) {
+  const std::uint64_t base = suite.has_seed ? suite.seed : sc->noise_seed;
+  sc->noise_seed = base + static_cast<std::uint64_t>(c.repetition);
+  const SuitePlanner& p = suite.planners[static_cast<size_t>(c.planner)];
+  if (sc->planner != p.name) {
+    sc->planner_options = registry.AcceptedOptions(p.name, sc->planner_options);
+    sc->planner = p.name;
+  }
+  for (const auto& kv : p.options.values()) sc->planner_options.Set(kv.first, kv.second);
+}
+
+}  // namespace
+
+bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc,
+                       std::string* error) {
+  if (!LoadInstance(suite, c.item, c.instance, c.variant, sc, error)) return false;
+  ApplyPlanner(suite, c, registry, sc);
+  return true;
+}
+
+bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* error) {
+  double limit = 0.0;
+  for (size_t item = 0; item < suite->scenarios.size(); ++item) {
+    for (long inst = 0; inst < suite->scenarios[item].instances(); ++inst) {
+      for (size_t v = 0; v < suite->variants.size(); ++v) {
+        Scenario loaded;
+        if (!LoadInstance(*suite, static_cast<int>(item), inst, static_cast<int>(v), &loaded, error)) return false;
+        limit = std::max(limit, loaded.plan_max_time_s);
+        for (size_t p = 0; p < suite->planners.size(); ++p) {
+          BenchCase c;
+          c.item = static_cast<int>(item);
+          c.instance = inst;
+          c.variant = static_cast<int>(v);
+          c.planner = static_cast<int>(p);
+          Scenario sc = loaded;
+          ApplyPlanner(*suite, c, registry, &sc);
+          std::string problem;
+          if (!registry.Create(sc.planner, sc.planner_options, &problem)) {
+            *error = suite->path + ": " + Item("planners", static_cast<size_t>(suite->planners[p].item)) + " on " + Item("scenarios", item) + " (" + sc.name +
+                     ") with variant '" + suite->variants[v].name + "': " + problem;
+            return false;
+          }
+        }
+      }
+    }
+  }
+  suite->plan_time_limit_s = limit;
+  return true;
+}
+
+}  // namespace vsplan

@@ -1,0 +1,93 @@
+// Benchmark suites (docs/bench.md): a YAML file naming scenarios (files or generated families), planner
+// configurations (options and option grids), variants (sets of scenario overrides) and repetitions, expanded
+// into a deterministic list of cases with stable ids.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bench/generate.h"
+#include "core/options.h"
+#include "core/planner.h"
+#include "core/scenario.h"
+
+namespace vsplan {
+
+struct SuiteScenario {
+  // Either a file (path resolved against the suite's folder; its text is read once, when the suite is
+  // loaded) or a generated family.
+  bool is_family = false;
+  std::string path, text;  // file
+  FamilyConfig family;     // family (count, seed, parameters)
+  std::string label;       // the file's stem or the family name, as used in case ids
+  long instances() const { return is_family ? family.count : 1; }
+};
+
+struct SuitePlanner {
+  std::string name;
+  Options options;   // `options` plus one combination of `grid` (the suite's part of the planner options)
+  std::string label; // name, or name.gK (K from 1) when the item's grid has several combinations
+  int item = 0;      // its item in the file's `planners` list (from 0)
+};
+
+struct SuiteVariant {
+  std::string name;
+  std::vector<std::string> overrides;  // "key.path=value", applied like `vsplan run --set`, in file order
+};
+
+struct Suite {
+  std::string path;  // the suite file as given
+  std::string text;  // its contents (kept for manifest.json)
+  std::string name;
+  std::string description;
+  bool has_seed = false;     // `seed` given: noise.seed = seed + repetition (else the scenario's + repetition)
+  std::uint64_t seed = 0;
+  int repetitions = 1;
+  std::vector<SuiteScenario> scenarios;
+  std::vector<SuitePlanner> planners;  // the grids expanded, in file order
+  std::vector<SuiteVariant> variants;  // default: one variant `nominal` without overrides
+  double plan_time_limit_s = 0.0;      // max planner.max_time_s over the cases (set by ValidateSuiteCases)
+};
+
+// One case: (scenario instance, planner configuration, variant, repetition). Cases are numbered in the
+// order: scenario item, instance (family index), planner configuration, variant, repetition (the last
+// varies fastest).
+struct BenchCase {
+  long index = 0;
+  int item = 0;        // Suite::scenarios
+  long instance = 0;   // the family's case index (0 for a file)
+  int planner = 0;     // Suite::planners
+  int variant = 0;     // Suite::variants
+  int repetition = 0;
+};
+
+// Reads and checks the suite file. Checks every key (unknown keys, types, bounds), the planner names and
+// options against `registry`, and reads the scenario files. Does not load the scenarios (ValidateSuiteCases
+// does). On failure returns false with one line "FILE: KEY: problem".
+bool LoadSuite(const std::string& path, const Registry& registry, Suite* suite, std::string* error);
+// The same from text; `path` names the source in messages and relative `file:` entries are resolved against
+// its folder.
+bool LoadSuiteFromString(const std::string& text, const std::string& path, const Registry& registry, Suite* suite,
+                         std::string* error);
+
+long CaseCount(const Suite& suite);
+BenchCase CaseAt(const Suite& suite, long index);
+// "000012-known_planar-potential_field-err20-r0": the zero-padded index (6 digits, more for a suite of a
+// million cases or more) then the labels; sorting ids as strings sorts the cases in suite order.
+std::string CaseId(const Suite& suite, const BenchCase& c);
+// The index at the front of a case id; -1 if the id does not start with digits and '-'.
+long CaseIndexFromId(const std::string& id);
+
+// The scenario of a case as it runs: the file (or generated text) loaded with the variant's overrides, then
+// noise.seed = base + repetition, then the planner swapped (keeping the scenario's options that the planner
+// accepts) and the suite's options set on top. Same result as
+//   vsplan run FILE --planner NAME --set <variant overrides> --set noise.seed=SEED --set planner.options.K=V
+bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc,
+                       std::string* error);
+
+// Loads every (scenario instance, variant) and builds every planner on it, so that a bad override, a bad
+// generated family or a bad option stops the suite before anything runs. Sets plan_time_limit_s.
+bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* error);
+
+}  // namespace vsplan

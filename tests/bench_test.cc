@@ -1,0 +1,584 @@
+// `vsplan bench`, `vsplan bench merge` and `vsplan generate` as a user meets them (docs/bench.md): shards merge
+// into the unsharded run, a run killed with SIGKILL resumes to the uninterrupted result, --jobs does not change
+// the rows, a generated case reruns alone, ompl.log loads, bad suites fail with one line.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "bench/tables.h"
+#include "test_util.h"
+
+namespace vsplan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::SourcePath;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) v.push_back(line);
+  return v;
+}
+
+using Table = std::vector<std::vector<std::string>>;
+
+Table ReadCsv(const fs::path& p) {
+  Table t;
+  for (const auto& line : Lines(Slurp(p))) {
+    std::vector<std::string> cells;
+    EXPECT_TRUE(CsvSplit(line, &cells)) << p << ": " << line;
+    t.push_back(cells);
+  }
+  return t;
+}
+
+// The CSV without its timing columns (runs.csv: plan_time_ms, sim_time_ms; summary.csv: their statistics).
+Table WithoutTiming(Table t) {
+  if (t.empty()) return t;
+  std::vector<bool> drop(t[0].size(), false);
+  for (size_t c = 0; c < t[0].size(); ++c) {
+    const std::string& h = t[0][c];
+    drop[c] = IsTimingColumn(h) || h.rfind("plan_time_ms_", 0) == 0 || h.rfind("sim_time_ms_", 0) == 0;
+  }
+  for (auto& row : t) {
+    std::vector<std::string> kept;
+    for (size_t c = 0; c < row.size(); ++c) {
+      if (c >= drop.size() || !drop[c]) kept.push_back(row[c]);
+    }
+    row = kept;
+  }
+  return t;
+}
+
+// manifest.json without what describes the invocation rather than the results.
+std::string NormaliseManifest(const std::string& text) {
+  std::string o;
+  for (const auto& line : Lines(text)) {
+    bool skip = false;
+    // git_revision: another engineer may commit between two runs of one test.
+    for (const char* k : {"shard", "merged_from", "jobs", "started_utc", "wall_time_s", "git_revision"}) {
+      if (line.rfind(std::string("  \"") + k + "\": ", 0) == 0) skip = true;
+    }
+    if (!skip) o += line + "\n";
+  }
+  return o;
+}
+
+// The last column of table.md / table.tex is the median plan time.
+std::string WithoutLastColumn(const std::string& text, bool tex) {
+  std::string o;
+  const std::regex md(R"(\| [^|]* \|$)"), latex(R"( & [^&]* \\\\$)");
+  for (const auto& line : Lines(text)) {
+    if (!tex && line.rfind("| ", 0) == 0) {
+      o += std::regex_replace(line, md, "|") + "\n";
+    } else if (tex && line.find(" & ") != std::string::npos) {
+      o += std::regex_replace(line, latex, " \\\\") + "\n";
+    } else {
+      o += line + "\n";
+    }
+  }
+  return o;
+}
+
+// A parser of OMPL's benchmark log (the format ompl_benchmark_statistics.py reads), strict about every line.
+struct OmplLog {
+  std::string experiment;
+  std::vector<std::string> planners;
+  std::vector<std::vector<std::string>> properties;    // per planner: "name TYPE"
+  std::vector<std::vector<std::vector<std::string>>> runs;  // per planner, per run: values
+  std::string normalised;  // the text with the timing values, the date and the total time blanked
+};
+
+::testing::AssertionResult ParseOmplLog(const std::string& text, OmplLog* log) {
+  const std::vector<std::string> L = Lines(text);
+  size_t i = 0;
+  auto next = [&](std::string* line) {
+    if (i >= L.size()) return false;
+    *line = L[i++];
+    return true;
+  };
+  auto fail = [&](const std::string& what) {
+    return ::testing::AssertionFailure() << "ompl.log line " << i << ": " << what << " ('" << (i ? L[i - 1] : "")
+                                         << "')";
+  };
+  auto ends = [](const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  std::string line;
+  std::ostringstream norm;
+  if (!next(&line) || line.find(" version ") == std::string::npos) return fail("expected 'LIB version X'");
+  norm << line << "\n";
+  if (!next(&line) || line.rfind("Experiment ", 0) != 0) return fail("expected 'Experiment NAME'");
+  log->experiment = line.substr(11);
+  norm << line << "\n";
+  if (!next(&line) || !ends(line, " experiment properties")) return fail("expected 'N experiment properties'");
+  norm << line << "\n";
+  for (int k = std::atoi(line.c_str()); k > 0; --k) {
+    if (!next(&line) || line.find(" = ") == std::string::npos) return fail("expected 'name TYPE = value'");
+    norm << line << "\n";
+  }
+  if (!next(&line) || line.rfind("Running on ", 0) != 0) return fail("expected 'Running on HOST'");
+  norm << line << "\n";
+  if (!next(&line) || line.rfind("Starting at ", 0) != 0) return fail("expected 'Starting at DATE'");
+  norm << "Starting at (date)\n";
+  for (int block = 0; block < 2; ++block) {  // setup, then cpu info
+    if (!next(&line) || line != "<<<|") return fail("expected '<<<|'");
+    norm << line << "\n";
+    while (next(&line) && line != "|>>>") norm << line << "\n";
+    if (line != "|>>>") return fail("expected '|>>>'");
+    norm << line << "\n";
+  }
+  for (const char* suffix : {" is the random seed", " seconds per run", " MB per run", " runs per planner"}) {
+    if (!next(&line) || !ends(line, suffix)) return fail(std::string("expected 'X") + suffix + "'");
+    norm << line << "\n";
+  }
+  if (!next(&line) || !ends(line, " seconds spent to collect the data")) return fail("expected the total time");
+  norm << "(total time)\n";
+  if (!next(&line) || line.find(" enum type") == std::string::npos) return fail("expected 'N enum types'");
+  norm << line << "\n";
+  for (int k = std::atoi(line.c_str()); k > 0; --k) {
+    if (!next(&line) || line.find('|') == std::string::npos) return fail("expected 'name|value|...'");
+    norm << line << "\n";
+  }
+  if (!next(&line) || !ends(line, " planners")) return fail("expected 'N planners'");
+  norm << line << "\n";
+  const int n_planners = std::atoi(line.c_str());
+  for (int p = 0; p < n_planners; ++p) {
+    if (!next(&line) || line.empty()) return fail("expected a planner name");
+    log->planners.push_back(line);
+    norm << line << "\n";
+    if (!next(&line) || !ends(line, " common properties")) return fail("expected 'N common properties'");
+    norm << line << "\n";
+    for (int k = std::atoi(line.c_str()); k > 0; --k) {
+      if (!next(&line)) return fail("expected a common property");
+      norm << line << "\n";
+    }
+    if (!next(&line) || !ends(line, " properties for each run")) return fail("expected 'N properties for each run'");
+    norm << line << "\n";
+    std::vector<std::string> props;
+    std::set<size_t> timing;
+    for (int k = std::atoi(line.c_str()); k > 0; --k) {
+      if (!next(&line)) return fail("expected 'name TYPE'");
+      const auto sp = line.rfind(' ');
+      const std::string type = sp == std::string::npos ? "" : line.substr(sp + 1);
+      if (type != "REAL" && type != "INTEGER" && type != "BOOLEAN" && type != "ENUM") return fail("bad type");
+      const std::string name = line.substr(0, sp);
+      if (name == "time" || IsTimingColumn(name)) timing.insert(props.size());
+      props.push_back(line);
+      norm << line << "\n";
+    }
+    log->properties.push_back(props);
+    if (!next(&line) || !ends(line, " runs")) return fail("expected 'N runs'");
+    norm << line << "\n";
+    std::vector<std::vector<std::string>> runs;
+    for (int r = std::atoi(line.c_str()); r > 0; --r) {
+      if (!next(&line) || !ends(line, "; ")) return fail("expected a run line ending with '; '");
+      std::vector<std::string> values;
+      size_t at = 0;
+      while (at < line.size()) {
+        const size_t semi = line.find("; ", at);
+        values.push_back(line.substr(at, semi - at));
+        at = semi + 2;
+      }
+      if (values.size() != props.size()) return fail("expected " + std::to_string(props.size()) + " values");
+      for (size_t k = 0; k < values.size(); ++k) {
+        const std::string& v = values[k];
+        const std::string type = props[k].substr(props[k].rfind(' ') + 1);
+        char* e = nullptr;
+        if (!v.empty()) std::strtod(v.c_str(), &e);
+        if (!v.empty() && *e != '\0') return fail("value '" + v + "' of " + props[k] + " is not a number");
+        if (type == "BOOLEAN" && v != "0" && v != "1") return fail("BOOLEAN value '" + v + "'");
+        norm << (timing.count(k) ? std::string("(time)") : v) << "; ";
+      }
+      norm << "\n";
+      runs.push_back(values);
+    }
+    log->runs.push_back(runs);
+    if (!next(&line) || line != ".") return fail("expected '.' after the runs");
+    norm << line << "\n";
+  }
+  if (i != L.size()) return fail("unexpected text after the last planner");
+  log->normalised = norm.str();
+  return ::testing::AssertionSuccess();
+}
+
+std::string FindOnPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream ss(path ? path : "/usr/bin:/bin");
+  std::string d;
+  while (std::getline(ss, d, ':')) {
+    const fs::path p = fs::path(d) / name;
+    if (::access(p.c_str(), X_OK) == 0) return p.string();
+  }
+  return "";
+}
+
+class Bench : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vsplan_bench_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  Result Vsplan(const std::string& args) {
+    const std::string cmd = std::string(VSPLAN_BINARY) + " " + args + " > " + (dir_ / "stdout").string() + " 2> " +
+                            (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(dir_ / "stdout"), Slurp(dir_ / "stderr")};
+  }
+
+  fs::path Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  // The smoke suite's two paper scenarios plus a small generated family, two planners, two variants, two
+  // repetitions: 64 cases.
+  fs::path MixedSuite(int family_count = 6, int repetitions = 2) {
+    return Write("mixed.yaml", "name: mixed\nseed: 5\nrepetitions: " + std::to_string(repetitions) +
+                                   "\nscenarios:\n"
+                                   "  - file: " + SourcePath("bench/scenarios/paper/known_planar.yaml") + "\n"
+                                   "  - file: " + SourcePath("bench/scenarios/paper/joint_limits.yaml") + "\n"
+                                   "  - family: random_displacement\n    count: " + std::to_string(family_count) +
+                                   "\n    seed: 7\n    translation_m: 0.25\n"
+                                   "planners:\n  - name: potential_field\n  - name: ibvs_classic\n"
+                                   "variants:\n  - name: nominal\n  - name: err10\n"
+                                   "    set: {estimated_camera.error_percent: 10, noise.sigma_px: 0.3}\n");
+  }
+
+  fs::path RunSuite(const fs::path& suite, const std::string& out, const std::string& extra) {
+    const fs::path o = dir_ / out;
+    const Result r = Vsplan("bench " + suite.string() + " --out " + o.string() + " " + extra);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return o;
+  }
+
+  void ExpectSameResults(const fs::path& a, const fs::path& b) {
+    for (const char* f : {"runs.csv", "summary.csv"}) {
+      const Table ta = WithoutTiming(ReadCsv(a / f)), tb = WithoutTiming(ReadCsv(b / f));
+      EXPECT_GT(ta.size(), 1u) << a / f;
+      EXPECT_EQ(ta, tb) << f;
+    }
+    EXPECT_EQ(WithoutLastColumn(Slurp(a / "table.md"), false), WithoutLastColumn(Slurp(b / "table.md"), false));
+    EXPECT_EQ(WithoutLastColumn(Slurp(a / "table.tex"), true), WithoutLastColumn(Slurp(b / "table.tex"), true));
+    EXPECT_EQ(NormaliseManifest(Slurp(a / "manifest.json")), NormaliseManifest(Slurp(b / "manifest.json")));
+    OmplLog la, lb;
+    ASSERT_TRUE(ParseOmplLog(Slurp(a / "ompl.log"), &la));
+    ASSERT_TRUE(ParseOmplLog(Slurp(b / "ompl.log"), &lb));
+    EXPECT_EQ(la.normalised, lb.normalised);
+    EXPECT_EQ(Slurp(a / "suite.yaml"), Slurp(b / "suite.yaml"));
+  }
+
+  fs::path dir_;
+};
+
+std::vector<std::string> CaseIds(const fs::path& runs) {
+  std::vector<std::string> ids;
+  const Table t = ReadCsv(runs);
+  for (size_t r = 1; r < t.size(); ++r) ids.push_back(t[r][0]);
+  return ids;
+}
+
+TEST_F(Bench, RunsCsvColumnsAndOrder) {
+  const fs::path out = RunSuite(SourcePath("bench/suites/smoke.yaml"), "smoke", "--jobs 2");
+  const Table t = ReadCsv(out / "runs.csv");
+  ASSERT_EQ(t.size(), 5u);  // 2 scenarios x 2 planners
+  EXPECT_EQ(t[0], RunsHeader());
+  const std::vector<std::string> fixed = {"case_id", "suite", "scenario", "planner", "options", "variant", "seed"};
+  EXPECT_TRUE(std::equal(fixed.begin(), fixed.end(), t[0].begin()));
+  EXPECT_EQ(t[1][0], "000000-known_planar-potential_field-nominal-r0");
+  EXPECT_EQ(t[4][0], "000003-joint_limits-ibvs_classic-nominal-r0");
+  const std::vector<std::string> ids = CaseIds(out / "runs.csv");
+  EXPECT_TRUE(std::is_sorted(ids.begin(), ids.end()));
+  for (const char* f : {"summary.csv", "table.md", "table.tex", "manifest.json", "ompl.log", "suite.yaml"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const std::string tex = Slurp(out / "table.tex");
+  for (const char* s : {"\\toprule", "\\midrule", "\\bottomrule", "potential\\_field", "Success (\\%)"}) {
+    EXPECT_NE(tex.find(s), std::string::npos) << s;
+  }
+  const std::string manifest = Slurp(out / "manifest.json");
+  for (const char* k : {"\"git_revision\": ", "\"build_type\": ", "\"compiler\": ", "\"libraries\": {\"eigen\": ",
+                        "\"cpu_model\": ", "\"hardware_concurrency\": ", "\"seeds\": ", "\"suite_text\": \"# A few"}) {
+    EXPECT_NE(manifest.find(k), std::string::npos) << k;
+  }
+  // An existing runs.csv is never overwritten without --resume.
+  const Result again = Vsplan("bench " + SourcePath("bench/suites/smoke.yaml") + " --out " + out.string());
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
+}
+
+TEST_F(Bench, ShardsMergeIntoTheUnshardedRun) {
+  const fs::path suite = MixedSuite();
+  const fs::path whole = RunSuite(suite, "whole", "--jobs 2");
+  std::vector<std::string> shard_dirs;
+  std::set<std::string> seen;
+  for (int i = 1; i <= 3; ++i) {
+    const fs::path d = RunSuite(suite, "shard" + std::to_string(i), "--jobs 1 --shard " + std::to_string(i) + "/3");
+    for (const auto& id : CaseIds(d / "runs.csv")) {
+      EXPECT_EQ(std::atol(id.c_str()) % 3, i - 1) << id;
+      EXPECT_TRUE(seen.insert(id).second) << id;
+    }
+    shard_dirs.push_back(d.string());
+  }
+  EXPECT_EQ(seen.size(), 64u);
+  const fs::path merged = dir_ / "merged";
+  const Result r = Vsplan("bench merge " + merged.string() + " " + shard_dirs[0] + " " + shard_dirs[1] + " " +
+                          shard_dirs[2]);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(CaseIds(merged / "runs.csv"), CaseIds(whole / "runs.csv"));
+  ExpectSameResults(whole, merged);
+
+  // A case id in two shards is an error, and nothing is written.
+  const fs::path twice = dir_ / "twice";
+  const Result dup = Vsplan("bench merge " + twice.string() + " " + shard_dirs[0] + " " + shard_dirs[0]);
+  EXPECT_EQ(dup.code, 2);
+  EXPECT_NE(dup.err.find("is in both"), std::string::npos) << dup.err;
+  EXPECT_EQ(std::count(dup.err.begin(), dup.err.end(), '\n'), 1) << dup.err;
+  EXPECT_FALSE(fs::exists(twice));
+}
+
+TEST_F(Bench, JobsDoNotChangeTheRows) {
+  for (const fs::path& suite : {fs::path(SourcePath("bench/suites/smoke.yaml")), MixedSuite()}) {
+    const std::string stem = suite.stem().string();
+    const fs::path one = RunSuite(suite, stem + "_j1", "--jobs 1");
+    const fs::path two = RunSuite(suite, stem + "_j2", "--jobs 2");
+    ExpectSameResults(one, two);
+  }
+}
+
+// fork + exec of `vsplan bench`, killed with SIGKILL once `rows` rows are in runs.csv.
+bool RunAndKill(const std::vector<std::string>& args, const fs::path& runs, int rows, const fs::path& log,
+                std::string* why) {
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(VSPLAN_BINARY));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::execv(VSPLAN_BINARY, argv.data());
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (;;) {
+    const std::string text = Slurp(runs);
+    if (std::count(text.begin(), text.end(), '\n') >= rows + 1) break;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      *why = "vsplan bench ended before it could be killed";
+      return false;
+    }
+    if (std::chrono::steady_clock::now() > deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)) {
+    *why = "vsplan bench was not killed (it had finished)";
+    return false;
+  }
+  return true;
+}
+
+TEST_F(Bench, KilledRunResumesToTheUninterruptedResult) {
+  // 2 paper scenarios + 40 generated ones, x 2 planners x 2 variants x 3 repetitions = 504 cases.
+  const fs::path suite = MixedSuite(40, 3);
+  const fs::path killed = dir_ / "killed";
+  std::string why;
+  ASSERT_TRUE(RunAndKill({"bench", suite.string(), "--out", killed.string(), "--jobs", "1"}, killed / "runs.csv", 20,
+                         dir_ / "killed.log", &why))
+      << why;
+  const std::vector<std::string> before = CaseIds(killed / "runs.csv");
+  EXPECT_GE(before.size(), 20u);
+  EXPECT_LT(before.size(), 504u);
+  EXPECT_FALSE(fs::exists(killed / "summary.csv"));  // the derived files are written at the end only
+  // A write cut in the middle leaves a partial last line: --resume drops it.
+  { std::ofstream(killed / "runs.csv", std::ios::app) << "000503-partial-row,mixed,known_pl"; }
+
+  const Result r = Vsplan("bench " + suite.string() + " --out " + killed.string() + " --jobs 2 --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> after = CaseIds(killed / "runs.csv");
+  EXPECT_EQ(after.size(), 504u);
+  EXPECT_EQ(std::set<std::string>(after.begin(), after.end()).size(), after.size()) << "a duplicated case id";
+  EXPECT_EQ(Slurp(killed / "runs.csv").find("partial-row"), std::string::npos);
+  for (const auto& id : before) EXPECT_TRUE(std::binary_search(after.begin(), after.end(), id)) << id;
+
+  const fs::path whole = RunSuite(suite, "whole", "--jobs 2");
+  ExpectSameResults(whole, killed);
+
+  // --resume of a complete run runs nothing and rewrites the same files.
+  const Result again = Vsplan("bench " + suite.string() + " --out " + killed.string() + " --resume");
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("(0 run now"), std::string::npos) << again.out;
+  ExpectSameResults(whole, killed);
+}
+
+TEST_F(Bench, GeneratedCaseRerunsAlone) {
+  const fs::path suite = MixedSuite();
+  const fs::path out = RunSuite(suite, "mixed", "--jobs 2");
+  const Table t = ReadCsv(out / "runs.csv");
+  const std::vector<std::string>& h = t[0];
+  const auto col = [&](const std::string& n) { return std::find(h.begin(), h.end(), n) - h.begin(); };
+  int checked = 0;
+  for (size_t r = 1; r < t.size(); ++r) {
+    const auto& row = t[r];
+    // Instance 2 of the family, potential_field, both variants, repetition 1.
+    if (row[0].find("-random_displacement_s7_i2-potential_field-") == std::string::npos ||
+        row[0].find("-r1") == std::string::npos) {
+      continue;
+    }
+    const fs::path yaml = dir_ / ("case" + std::to_string(r) + ".yaml");
+    Result g = Vsplan("generate random_displacement --seed 7 --index 2 --param translation_m=0.25 --out " +
+                      yaml.string());
+    ASSERT_EQ(g.code, 0) << g.err;
+    const std::string text = Slurp(yaml);
+    g = Vsplan("generate random_displacement --seed 7 --index 2 --param translation_m=0.25 --out " + yaml.string());
+    EXPECT_EQ(Slurp(yaml), text) << "generate is not deterministic";
+    std::string sets = " --set noise.seed=" + row[col("seed")];
+    if (row[col("variant")] == "err10") sets += " --set estimated_camera.error_percent=10 --set noise.sigma_px=0.3";
+    const fs::path run = dir_ / ("run" + std::to_string(r));
+    const Result rr = Vsplan("run " + yaml.string() + " --planner potential_field" + sets + " --out " + run.string());
+    ASSERT_EQ(rr.code, 0) << rr.err;
+    const std::string summary = Slurp(run / "summary.json");
+    EXPECT_NE(summary.find("\"scenario\": \"" + row[col("scenario")] + "\""), std::string::npos) << summary;
+    for (size_t c = kRunsFixedColumns; c + 1 < h.size(); ++c) {
+      if (IsTimingColumn(h[c])) continue;
+      const bool text_value = h[c] == "status" || h[c] == "plan_status";
+      const std::string want = row[c].empty() ? "null" : text_value ? "\"" + row[c] + "\"" : row[c];
+      EXPECT_NE(summary.find("\"" + h[c] + "\": " + want + (text_value ? "" : "")), std::string::npos)
+          << row[0] << ": " << h[c] << " = " << want << " in\n" << summary;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+}
+
+TEST_F(Bench, OpticalAxisRotationSweep) {
+  const fs::path suite = Write("sweep.yaml",
+                               "name: sweep\nscenarios:\n  - {family: optical_axis_rotation, count: 5, to_deg: 180}\n"
+                               "planners:\n  - name: ibvs_classic\n");
+  const fs::path out = RunSuite(suite, "sweep", "--jobs 2");
+  EXPECT_EQ(CaseIds(out / "runs.csv").size(), 5u);
+  const fs::path yaml = dir_ / "i4.yaml";
+  ASSERT_EQ(Vsplan("generate optical_axis_rotation --index 4 --param count=5 --out " + yaml.string()).code, 0);
+  EXPECT_NE(Slurp(yaml).find("theta_u_deg: [0, 0, 180]"), std::string::npos) << Slurp(yaml);
+  EXPECT_EQ(Vsplan("generate optical_axis_rotation --index 5 --param count=5 --out " + yaml.string()).code, 2);
+}
+
+TEST_F(Bench, OmplLogLoads) {
+  const fs::path out = RunSuite(MixedSuite(), "mixed", "--jobs 2");
+  OmplLog log;
+  ASSERT_TRUE(ParseOmplLog(Slurp(out / "ompl.log"), &log));
+  EXPECT_EQ(log.experiment, "mixed");
+  ASSERT_EQ(log.planners.size(), 4u);  // 2 planners x 2 variants
+  size_t runs = 0;
+  for (const auto& r : log.runs) runs += r.size();
+  EXPECT_EQ(runs, 64u);
+
+  std::string script = FindOnPath("ompl_benchmark_statistics");
+  if (script.empty()) script = FindOnPath("ompl_benchmark_statistics.py");
+  if (script.empty()) {
+    GTEST_SKIP() << "ompl_benchmark_statistics(.py) is not installed (Debian package ompl-demos): the log was "
+                    "checked by the parser in this test only";
+  }
+  const fs::path db = dir_ / "ompl.db";
+  const Result r = [&] {
+    const std::string cmd = script + " " + (out / "ompl.log").string() + " -d " + db.string() + " > " +
+                            (dir_ / "stdout").string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(dir_ / "stdout"), ""};
+  }();
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string count = (dir_ / "count.txt").string();
+  const std::string py = "python3 -c \"import sqlite3; c = sqlite3.connect('" + db.string() +
+                         "'); print(c.execute('select count(*) from runs').fetchone()[0], c.execute('select count(*) "
+                         "from plannerConfigs').fetchone()[0], c.execute('select count(*) from runs where success = "
+                         "1').fetchone()[0])\" > " + count;
+  ASSERT_EQ(std::system(py.c_str()), 0);
+  long successes = 0;
+  for (const auto& r2 : log.runs) {
+    for (const auto& v : r2) successes += v[3] == "1";  // property 4: success BOOLEAN
+  }
+  EXPECT_EQ(Slurp(count), "64 4 " + std::to_string(successes) + "\n");
+}
+
+TEST_F(Bench, BadSuiteInput) {
+  const std::string kp = SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const std::string head = "name: bad\nscenarios:\n  - file: " + kp + "\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"name: bad\nscenarioz: []\n", "scenarioz"},
+      {"name: bad\nplanners: [{name: pbvs}]\n", "scenarios"},
+      {head + "planners: [{name: potential_feld}]\n", "planners[1].name"},
+      {head + "planners: [{name: potential_field, options: {gama: 1}}]\n", "planners[1].options.gama"},
+      {head + "planners: [{name: potential_field, grid: {gamma: 1}}]\n", "planners[1].grid.gamma"},
+      {head + "planners: [{name: pbvs}]\nrepetitions: -1\n", "repetitions"},
+      {head + "planners: [{name: pbvs}]\nvariants: [{name: v, set: {control.gain: -1}}]\n", "control.gain"},
+      {head + "planners: [{name: pbvs}]\nvariants: [{nam: v}]\n", "variants[1].nam"},
+      {"name: bad\nscenarios:\n  - file: missing.yaml\nplanners: [{name: pbvs}]\n", "scenarios[1].file"},
+      {"name: bad\nscenarios:\n  - {family: random_displacement, count: 2, tilt: 3}\nplanners: [{name: pbvs}]\n",
+       "scenarios[1].tilt"},
+      {"name: bad\nscenarios:\n  - {family: random_walk, count: 2}\nplanners: [{name: pbvs}]\n",
+       "scenarios[1].family"},
+      {"name: bad\nscenarios:\n  - {family: random_displacement}\nplanners: [{name: pbvs}]\n", "scenarios[1].count"},
+      {"name: bad\nscenarios: [\n", "invalid YAML"},
+  };
+  int k = 0;
+  for (const auto& c : cases) {
+    const fs::path suite = Write("bad" + std::to_string(++k) + ".yaml", c.first);
+    const fs::path out = dir_ / ("out" + std::to_string(k));
+    const Result r = Vsplan("bench " + suite.string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << c.first << r.err;
+    EXPECT_EQ(r.err.rfind("vsplan: " + suite.string() + ": ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.second), std::string::npos) << c.second << " not in: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << out;
+  }
+  const Result shard = Vsplan("bench " + SourcePath("bench/suites/smoke.yaml") + " --out " + (dir_ / "o").string() +
+                              " --shard 0/2");
+  EXPECT_EQ(shard.code, 2);
+  EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
+}
+
+}  // namespace
+}  // namespace vsplan
