@@ -1,22 +1,34 @@
 #!/usr/bin/env bash
-# The main job of the README: every shipped paper scenario end to end with the planners it compares;
-# outputs under results/paper/<scenario>/<planner>[-<variant>]/ and a summary table results/paper/summary.md.
+# The main job of the README: installs what is missing, builds, then runs
+#   - every shipped paper scenario with the planners it compares, one folder per run (trajectory.csv,
+#     plan.csv, summary.json) under results/paper_runs/, and their table results/paper_runs/summary.md;
+#   - the benchmark suites bench/suites/{paper,rotation,random}.yaml under results/bench/<suite>/
+#     (runs.csv, summary.csv, table.md, table.tex, manifest.json, ompl.log);
+#   - the robustness sweep of issue 6 under results/robustness/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 VS=build/vsplan
-OUT=results/paper
+OUT=results/paper_runs
+rm -rf "$OUT"
 mkdir -p "$OUT"
 run() {  # run SCENARIO PLANNER LABEL [--set k=v ...]
   local sc=$1 planner=$2 label=$3
   shift 3
   "$VS" run "bench/scenarios/paper/$sc.yaml" --planner "$planner" "$@" --out "$OUT/$sc/$label"
 }
-for p in potential_field straight_line ibvs_classic pbvs; do run known_planar "$p" "$p"; done
-for p in potential_field straight_line; do run joint_limits "$p" "$p"; done
+for p in potential_field straight_line ibvs_classic pbvs ompl_rrtconnect nlopt_slsqp; do run known_planar "$p" "$p"; done
+for p in potential_field straight_line ompl_rrtconnect nlopt_slsqp; do run joint_limits "$p" "$p"; done
 run joint_limits potential_field visibility_only --set planner.options.chi=0
 run fig10 ibvs_classic ibvs_classic-error0 --set estimated_camera.error_percent=0
 run fig10 ibvs_classic ibvs_classic-error40
 run fig10 image_line image_line-error40
+for v in correct coarse bad; do run "unknown_planar_$v" potential_field potential_field; done
 python3 scripts/summarise.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"
+for suite in paper rotation random; do
+  rm -rf "results/bench/$suite"
+  "$VS" bench "bench/suites/$suite.yaml" --out "results/bench/$suite"
+done
+python3 scripts/robustness_sweep.py "$VS" results/robustness bench/scenarios/paper/known_planar.yaml \
+  bench/scenarios/random/random_case.yaml

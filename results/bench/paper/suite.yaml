@@ -1,0 +1,28 @@
+# Every shipped paper scenario (bench/scenarios/paper/*.yaml) x every registered planner that makes sense on
+# them, nominal and with a 20% intrinsic error plus 0.5 px of pixel noise (the known-target poses then estimated
+# from the images, as in the paper; convergence at 1.5 px). The anytime OMPL planners
+# (ompl_rrtstar, ompl_prmstar, ompl_bitstar) are left out: they use all of their time budget on every case.
+# docs/bench.md describes the format.  Run: vsplan bench bench/suites/paper.yaml --out results/bench/paper
+name: paper
+description: "Paper scenarios x planners, nominal and err20 (20% intrinsic error, 0.5 px noise)"
+seed: 1
+scenarios:
+  - file: ../scenarios/paper/fig10.yaml
+  - file: ../scenarios/paper/joint_limits.yaml
+  - file: ../scenarios/paper/known_planar.yaml
+  - file: ../scenarios/paper/unknown_planar_correct.yaml
+  - file: ../scenarios/paper/unknown_planar_coarse.yaml
+  - file: ../scenarios/paper/unknown_planar_bad.yaml
+planners:
+  - name: potential_field
+  - name: straight_line
+  - name: ibvs_classic
+  - name: pbvs
+  - name: image_line
+  - name: ompl_rrtconnect
+  - name: nlopt_slsqp
+  - name: nlopt_cobyla
+variants:
+  - name: nominal
+  - name: err20
+    set: {estimated_camera.error_percent: 20, noise.sigma_px: 0.5, stop.convergence_px: 1.5, planner.poses: from_images}
