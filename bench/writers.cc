@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -106,17 +107,23 @@ bool WritePlanCsv(const RunOutput& run, const RobotModel* robot, const std::stri
     for (int i = 1; i <= 6; ++i) f << ',' << name << i;
   }
   f << '\n';
-  for (size_t k = 0; k < p.poses_Y.size(); ++k) {
+  // One row per planned sample; a planner that plans images only (image_line) leaves the pose columns empty.
+  const size_t rows = std::max(p.poses_Y.size(), p.image_px.size());
+  for (size_t k = 0; k < rows; ++k) {
     f << k;
-    for (int i = 0; i < 6; ++i) f << ',' << Num(p.poses_Y[k](i));
-    for (int i = 0; i < 2 * n; ++i) f << ',' << Num(p.image_px[k](i));
-    for (int i = 0; i < n; ++i) f << ',' << Num(p.depths[k](i));
-    if (joints) {
+    for (int i = 0; i < 6; ++i) f << ',' << (k < p.poses_Y.size() ? Num(p.poses_Y[k](i)) : std::string());
+    for (int i = 0; i < 2 * n; ++i) f << ',' << (k < p.image_px.size() ? Num(p.image_px[k](i)) : std::string());
+    for (int i = 0; i < n; ++i) f << ',' << (k < p.depths.size() ? Num(p.depths[k](i)) : std::string());
+    if (joints && k < p.joints.size()) {
       const Joints qn = robot->Normalise(p.joints[k]);
       for (int i = 0; i < 6; ++i) f << ',' << Num(qn(i));
+    } else if (joints) {
+      f << ",,,,,,";
     }
     for (const auto* F : {&p.force_attractive, &p.force_visibility, &p.force_joints}) {
-      for (int i = 0; i < 6; ++i) f << ',' << Num((*F)[k](i));
+      // A planner that computes no forces may leave them empty: 0 then (docs/cli.md).
+      const Vector6d v = k < F->size() ? (*F)[k] : Vector6d::Zero();
+      for (int i = 0; i < 6; ++i) f << ',' << Num(v(i));
     }
     f << '\n';
   }

@@ -23,6 +23,35 @@ const char* ToString(InteractionAt c) {
   return "current";
 }
 
+bool PlanningProblem::IsValid(bool known_target_only, const std::string& planner, std::string* error) const {
+  std::string e;
+  if (!camera.IsValid(&e)) {
+    *error = "camera: " + e;
+    return false;
+  }
+  if (!target_known && known_target_only) {
+    *error = planner + " handles a known target only";
+    return false;
+  }
+  if (!target_known && !(d_hat_m > 0.0 && std::isfinite(d_hat_m))) {
+    *error = "unknown target: the estimate of d* must be > 0";
+    return false;
+  }
+  if (n_points() < 4 || n_points() > kMaxPoints) {
+    *error = "needs 4 to " + std::to_string(kMaxPoints) + " target points, got " + std::to_string(n_points());
+    return false;
+  }
+  const bool finite = points_target.allFinite() && desired_image_px.allFinite() && initial_image_px.allFinite() &&
+                      desired_T_target.Matrix().allFinite() && initial_in_desired.Matrix().allFinite() &&
+                      initial_scaled.Matrix().allFinite() && q_initial.allFinite() &&
+                      (robot == nullptr || base_T_desired.Matrix().allFinite());
+  if (!finite) {
+    *error = "non-finite input";
+    return false;
+  }
+  return true;
+}
+
 std::string PlanResult::BriefReport() const {
   std::ostringstream os;
   os << ToString(status) << ": " << poses_Y.size() << " poses, " << iterations << " iterations, " << escapes

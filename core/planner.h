@@ -40,6 +40,10 @@ struct PlanningProblem {
   PointVec plane_ratios;
   double d_hat_m = 0.0;
 
+  // What every planner needs: a valid camera, 4 to kMaxPoints points, finite input; for an unknown target
+  // dhat* > 0, or a known target when `known_target_only` (the message then names `planner`).
+  bool IsValid(bool known_target_only, const std::string& planner, std::string* error) const;
+
   int n_points() const {
     return target_known ? static_cast<int>(points_target.cols()) : static_cast<int>(desired_image_px.size() / 2);
   }

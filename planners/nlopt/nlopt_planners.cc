@@ -186,25 +186,7 @@ void Constraints(unsigned m, double* result, unsigned n, const double* x, double
 }
 
 bool ValidateProblem(const PlanningProblem& p, std::string* why) {
-  std::string e;
-  if (!p.camera.IsValid(&e)) {
-    *why = "camera: " + e;
-    return false;
-  }
-  if (!p.target_known) {
-    *why = "this planner build handles a known target only";
-    return false;
-  }
-  if (p.n_points() < 4 || p.n_points() > kMaxPoints) {
-    *why = "needs 4 to " + std::to_string(kMaxPoints) + " target points, got " + std::to_string(p.n_points());
-    return false;
-  }
-  if (!p.points_target.allFinite() || !p.desired_T_target.Matrix().allFinite() ||
-      !p.initial_in_desired.Matrix().allFinite() || !p.q_initial.allFinite()) {
-    *why = "non-finite input";
-    return false;
-  }
-  return true;
+  return p.IsValid(true, "the NLopt planners", why);
 }
 
 // Image margin (px) of the target seen from the camera at Y; -inf when a point is at Z <= 1e-3 m.

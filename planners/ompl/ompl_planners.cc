@@ -338,26 +338,7 @@ class ClearanceObjective : public ob::StateCostIntegralObjective {
 };
 
 bool ValidateProblem(const PlanningProblem& p, std::string* why) {
-  std::string e;
-  if (!p.camera.IsValid(&e)) {
-    *why = "camera: " + e;
-    return false;
-  }
-  if (!p.target_known) {
-    *why = "the OMPL planners handle a known target only";
-    return false;
-  }
-  if (p.n_points() < 4 || p.n_points() > kMaxPoints) {
-    *why = "needs 4 to " + std::to_string(kMaxPoints) + " target points, got " + std::to_string(p.n_points());
-    return false;
-  }
-  if (!p.points_target.allFinite() || !p.desired_T_target.Matrix().allFinite() ||
-      !p.initial_in_desired.Matrix().allFinite() || !p.q_initial.allFinite() ||
-      (p.robot != nullptr && !p.base_T_desired.Matrix().allFinite())) {
-    *why = "non-finite input";
-    return false;
-  }
-  return true;
+  return p.IsValid(true, "the OMPL planners", why);
 }
 
 // OMPL's seed is process-global (ompl::RNG::setSeed): one OMPL plan at a time.

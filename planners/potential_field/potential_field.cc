@@ -236,25 +236,7 @@ bool MakeProblemScene(const PlanningProblem& p, ScaledScene* scene, std::string*
 namespace {
 
 bool ValidateProblem(const PlanningProblem& p, std::string* why) {
-  std::string e;
-  if (!p.camera.IsValid(&e)) {
-    *why = "camera: " + e;
-    return false;
-  }
-  if (!p.target_known && !(p.d_hat_m > 0.0 && std::isfinite(p.d_hat_m))) {
-    *why = "unknown target: the estimate of d* must be > 0";
-    return false;
-  }
-  if (p.n_points() < 4 || p.n_points() > kMaxPoints) {
-    *why = "needs 4 to " + std::to_string(kMaxPoints) + " target points, got " + std::to_string(p.n_points());
-    return false;
-  }
-  if (!p.points_target.allFinite() || !p.desired_image_px.allFinite() || !p.desired_T_target.Matrix().allFinite() ||
-      !p.initial_in_desired.Matrix().allFinite() || !p.q_initial.allFinite()) {
-    *why = "non-finite input";
-    return false;
-  }
-  return true;
+  return p.IsValid(false, "potential_field", why);
 }
 
 }  // namespace
