@@ -117,7 +117,7 @@ TEST_F(Cli, TargetBehindTheCamera) {
   ExpectBadInput(Variant("behind", "[0.08, 0.03, 0.47]", "[0.08, 0.03, -0.47]"), "behind");
 }
 
-TEST_F(Cli, MalformedYaml) { ExpectBadInput(Variant("yaml", "", "camera: [unclosed"), "yaml"); }
+TEST_F(Cli, MalformedYaml) { ExpectBadInput(Variant("malformed", "", "camera: [unclosed"), "invalid YAML"); }
 
 TEST_F(Cli, BadOverride) {
   ExpectBadInput(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"), "control.gain",
