@@ -57,6 +57,30 @@ TEST(NoHeap, PotentialFieldStepWithBothPotentials) {
   EXPECT_EQ(g_mallocs.load(), 0);
 }
 
+TEST(NoHeap, UnknownTargetStep) {
+  const Scenario sc = testing_util::LoadPaperScenario("unknown_planar_correct");
+  std::string e;
+  const PlanningProblem p = MakeProblem(sc, &e);
+  ASSERT_TRUE(e.empty()) << e;
+  ScaledScene scene;
+  ASSERT_TRUE(MakeProblemScene(p, &scene, &e)) << e;
+  PotentialFieldOptions opt;
+  opt.alpha_px = 200.0;  // the visibility force active on every feature
+  Vector6d Y = PoseToY(p.initial_scaled);
+  ForceTerms ft;
+  ComputeForces(p, opt, Y, p.q_initial, true, false, &ft, &scene);
+  g_mallocs = 0;
+  g_counting = true;
+  for (int k = 0; k < 100; ++k) {
+    ComputeForces(p, opt, Y, p.q_initial, true, false, &ft, &scene);
+    const Vector6d F = ft.attractive + ft.visibility;
+    Y += 1e-4 * F / F.norm();
+  }
+  g_counting = false;
+  EXPECT_GT(ft.V_s, 0.0);
+  EXPECT_EQ(g_mallocs.load(), 0);
+}
+
 TEST(NoHeap, TrackingControlStep) {
   const Scenario sc = testing_util::LoadPaperScenario("known_planar");
   const PlanningProblem p = MakeProblem(sc);
