@@ -24,6 +24,7 @@ run fig10 ibvs_classic ibvs_classic-error0 --set estimated_camera.error_percent=
 run fig10 ibvs_classic ibvs_classic-error40
 run fig10 image_line image_line-error40
 for v in correct coarse bad; do run "unknown_planar_$v" potential_field potential_field; done
+for v in correct coarse bad; do run "unknown_nonplanar_$v" potential_field potential_field; done
 python3 scripts/summarise.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"
 for suite in paper rotation random; do
@@ -32,3 +33,4 @@ for suite in paper rotation random; do
 done
 python3 scripts/robustness_sweep.py "$VS" results/robustness bench/scenarios/paper/known_planar.yaml \
   bench/scenarios/random/random_case.yaml
+bash scripts/figures.sh

@@ -1,0 +1,38 @@
+# The paper's unknown non-planar target (section VII-D, Figs. 16-19): 9 points on three planes, displacement
+# t = (-672, -1062, 468) mm, theta-u = (30.6, 56, 137) deg. Here the plain reading keeps the target in view:
+# (R_i, t_i) = (R(theta-u), t) is the initial camera in F* (X* = R_i X_i + t_i). (known_planar needs the
+# opposite sign of t; the paper states neither.) The target
+# (three_planes9, size 0.295 m, docs/scenario.md) sits 1.27 m in front of the desired camera, nearly frontal
+# (theta-u = (-10.49, -2.46, 4.78) deg), chosen by a seeded search with every point >= 40 px inside both
+# images; Pi is the plane of points 1-3 (true d* = 1.21 m). The planner gets the two images only.
+#   correct intrinsics, dhat* = 0.70 m (the paper's figure; our true d* is 1.21 m)
+name: unknown_nonplanar_correct
+description: "Unknown non-planar target, correct intrinsics, dhat* = 0.70 m (VII-D)"
+camera:
+  width_px: 640
+  height_px: 480
+  intrinsics: {au: 800, av: 800, auv: 0, u0: 320, v0: 240}
+estimated_camera:
+  error_percent: 0
+target:
+  kind: three_planes9
+  size_m: 0.295
+  known: false
+  plane_points: [1, 2, 3]
+  d_hat_m: 0.7
+desired:
+  translation_m: [0.2388, -0.1386, 1.2731]
+  theta_u_deg: [-10.49, -2.46, 4.78]
+initial:
+  frame: camera_in_desired
+  translation_mm: [-672, -1062, 468]
+  theta_u_deg: [30.6, 56, 137]
+planner:
+  name: potential_field
+  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 800}
+control:
+  gain: 5.0
+  period_s: 0.04
+stop:
+  convergence_px: 0.5
+  extra_time_s: 20
