@@ -1,5 +1,7 @@
 #include "core/control.h"
 
+#include <algorithm>
+
 #include "core/interaction.h"
 
 namespace vsplan {
@@ -15,16 +17,18 @@ void ReferenceTrajectory::Evaluate(double t_s, ImageVec* s, ImageVec* ds, PointV
 }
 
 bool BuildReference(const PlanResult& plan, double period_s, ReferenceTrajectory* ref, std::string* error) {
-  const int N = static_cast<int>(plan.image_px.size());
-  if (N < 2 || static_cast<int>(plan.depths.size()) != N) {
-    if (error) *error = "reference: the plan has fewer than 2 poses";
+  const int M = static_cast<int>(plan.image_px.size());
+  if (M < 1 || static_cast<int>(plan.depths.size()) != M) {
+    if (error) *error = "reference: the plan has no pose";
     return false;
   }
+  // A plan of one pose (the start is the goal) is a constant reference: the sample twice.
+  const int N = std::max(M, 2);
   const int d = static_cast<int>(plan.image_px[0].size());
   Eigen::MatrixXd S(N, d), Z(N, d / 2);
   for (int k = 0; k < N; ++k) {
-    S.row(k) = plan.image_px[k].transpose();
-    Z.row(k) = plan.depths[k].transpose();
+    S.row(k) = plan.image_px[std::min(k, M - 1)].transpose();
+    Z.row(k) = plan.depths[std::min(k, M - 1)].transpose();
   }
   return ref->image.Fit(period_s, S, error) && ref->depth.Fit(period_s, Z, error);
 }

@@ -186,14 +186,14 @@ void Constraints(unsigned m, double* result, unsigned n, const double* x, double
 }
 
 bool ValidateProblem(const PlanningProblem& p, std::string* why) {
-  return p.IsValid(true, "the NLopt planners", why);
+  return p.IsValid(false, "the NLopt planners", why);
 }
 
 // Image margin (px) of the target seen from the camera at Y; -inf when a point is at Z <= 1e-3 m.
-double EndMargin(const PlanningProblem& p, const Vector6d& Y) {
+double EndMargin(const PlanningProblem& p, const ImageModel& model, const Vector6d& Y) {
   ImageVec s;
   PointVec Z;
-  if (!ProjectPoints(p.camera, YToPose(Y).Inverse() * p.desired_T_target, p.points_target, &s, &Z, 1e-3)) {
+  if (!model.Image(Y, &s, &Z, 1e-3)) {
     return -std::numeric_limits<double>::infinity();
   }
   return p.camera.MinMarginPx(s);
@@ -229,11 +229,13 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
   if (!(opt.alpha_px < 0.5 * std::min(cam.width_px, cam.height_px))) {
     return finish(Status::kInvalidInput, "alpha_px = " + Num(opt.alpha_px) + " leaves no admissible image region");
   }
-  const Vector6d Yi = PoseToY(problem.initial_in_desired);
+  ImageModel image;
+  if (!image.Init(problem, &why)) return finish(Status::kInvalidInput, why);
+  const Vector6d Yi = image.StartY();
 
   // Ends of the path: fixed images, the fixed initial joints.
   std::string notes;
-  const double m_i = EndMargin(problem, Yi), m_d = EndMargin(problem, Vector6d::Zero());
+  const double m_i = EndMargin(problem, image, Yi), m_d = EndMargin(problem, image, Vector6d::Zero());
   if (!(m_i > 0.0)) return finish(Status::kInvalidInput, "a target point is outside the initial image or behind the camera");
   ModelSettings ms;
   ms.n_ctrl = opt.n_ctrl;
@@ -261,7 +263,7 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
     }
     double ratio = 0.0;
     Joints dq;
-    nlopt_traj::JointStep(*problem.robot, problem.q_initial, Yi, Vector6d::Zero(), &ratio, &dq);
+    nlopt_traj::JointStep(*problem.robot, problem.q_initial, Yi, Vector6d::Zero(), &ratio, &dq, image.TranslationScale());
     start_singular = ratio < opt.min_jacobian_ratio;
   }
   const TrajectoryModel model(problem, ms);

@@ -12,6 +12,10 @@
 // points per component of Y: 6 K variables, in m (translation) and rad (theta-u), all 0 at the start (the
 // straight path), each bounded by |P| <= ||Y_i|| + 1.
 //
+// Unknown target (section IV): the same model in the scaled Y = [t / d* ; theta-u] (eq. 20), Y_i =
+// PoseToY(initial_scaled), images and depths (Z = rho dhat*) predicted by (22)-(24), and M(Y, dhat*) in the joint
+// step (10) (planners/common/image_model.h, shared with the OMPL planners).
+//
 // Cost (`cost`): `length` = integral of ||dY/ds|| ds (mixed m/rad norm), `energy` = integral of ||dY/ds||^2 ds,
 // Simpson on the fine sampling (r m steps, r = ceil(240 / m) made even). Length is flat along reparametrisations
 // of the same curve; energy is a strictly convex quadratic (||Y_i||^2 + integral ||c'||^2).

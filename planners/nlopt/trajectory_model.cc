@@ -93,7 +93,7 @@ std::string Violation::ToString() const {
 }
 
 bool JointStep(const RobotModel& robot, const Joints& q, const Vector6d& Y, const Vector6d& dY, double* ratio,
-               Joints* dq) {
+               Joints* dq, double translation_scale) {
   const Matrix6d J = robot.CameraJacobian(q);
   const Eigen::PartialPivLU<Matrix6d> lu(J);
   double norms = 1.0;
@@ -101,13 +101,14 @@ bool JointStep(const RobotModel& robot, const Joints& q, const Vector6d& Y, cons
   *ratio = norms > 0.0 ? std::abs(lu.determinant()) / norms : 0.0;
   if (!std::isfinite(*ratio)) *ratio = 0.0;
   if (!(*ratio > 1e-12)) return false;
-  *dq = lu.solve(MMatrix(Y) * dY);
+  *dq = lu.solve(MMatrix(Y, translation_scale) * dY);
   return dq->allFinite();
 }
 
 // ---------------------------------------------------------------------------------------------------------
 TrajectoryModel::TrajectoryModel(const PlanningProblem& problem, const ModelSettings& settings)
     : p_(problem), st_(settings) {
+  image_ok_ = img_.Init(problem, &image_error_);
   K_ = std::max(2, st_.n_ctrl);
   m_ = std::max(1, st_.n_samples);
   r_ = std::max(1, (std::max(1, st_.min_fine_steps) + m_ - 1) / m_);
@@ -128,9 +129,7 @@ TrajectoryModel::TrajectoryModel(const PlanningProblem& problem, const ModelSett
     for (int i = 0; i < 6; ++i) joint_index_.push_back(3 * n_ + i);
     ratio_index_ = 3 * n_ + 6;
   }
-  Yi_ = PoseToY(problem.initial_in_desired);
-  points_desired_.resize(3, n_);
-  for (int j = 0; j < n_; ++j) points_desired_.col(j) = problem.desired_T_target.Apply(problem.points_target.col(j));
+  Yi_ = img_.StartY();
   B_.resize(K_, N_ + 1);
   dB_.resize(K_, N_ + 1);
   std::vector<double> b(K_ + 2), db(K_ + 2);
@@ -195,21 +194,21 @@ void TrajectoryModel::Evaluate(const double* x, double pad, double* cost, double
   Joints q = p_.q_initial;
   bool broken = false;
   Vector6d Yprev = Yi_;
+  ImageVec sk;
+  PointVec Zk;
   for (int k = 1; k <= N_; ++k) {
     const int base = ((k - 1) / r_) * per_sample_;
     const double s = static_cast<double>(k) / N_;
     const Vector6d Y = (1.0 - s) * Yi_ + C * B_.col(k);
     if (k < N_) {
-      const Pose P = YToPose(Y);
+      // Depths below min_depth are projected at min_depth (known target): keeps the image finite; depth is its
+      // own constraint.
+      img_.Image(Y, &sk, &Zk, st_.min_depth_m, st_.min_depth_m);
       for (int j = 0; j < n_; ++j) {
-        // X_k = R^T (X* - t), X* = *T_o X_o.
-        const Eigen::Vector3d Xc = P.R.transpose() * (points_desired_.col(j) - P.t);
-        const double Zc = std::max(Xc.z(), st_.min_depth_m);  // keeps the image finite; depth is its own constraint
-        const double xn = Xc.x() / Zc, yn = Xc.y() / Zc;
-        const double u = cam.au * xn + cam.auv * yn + cam.u0, v = cam.av * yn + cam.v0;
+        const double u = sk(2 * j), v = sk(2 * j + 1);
         const double gu = ((u - cu) * (u - cu) - hu * hu) / (2.0 * hu) + pad;
         const double gv = ((v - cv) * (v - cv) - hv * hv) / (2.0 * hv) + pad;
-        const double gz = 1e3 * (st_.min_depth_m - Xc.z()) + pad;
+        const double gz = 1e3 * (st_.min_depth_m - Zk(j)) + pad;
         double& a = g[base + img_index_[2 * j]];
         a = std::max(a, gu);
         double& b = g[base + img_index_[2 * j + 1]];
@@ -222,7 +221,7 @@ void TrajectoryModel::Evaluate(const double* x, double pad, double* cost, double
       double ratio = 0.0;
       if (!broken) {
         Joints dq;
-        if (JointStep(*p_.robot, q, Yprev, Y - Yprev, &ratio, &dq)) {
+        if (JointStep(*p_.robot, q, Yprev, Y - Yprev, &ratio, &dq, img_.TranslationScale())) {
           q += dq;
         } else {
           broken = true;  // q held from here on; the ratio constraint stays violated
@@ -268,16 +267,10 @@ Violation TrajectoryModel::Output(const double* x, int n_poses, PlanResult* r) c
     const double s = static_cast<double>(k) / n_poses;
     Vector6d Y = PathAt(x, s);
     if (k == n_poses) Y.setZero();  // already exactly 0 (c(1) = 0, (1 - 1) Y_i = 0); stated for the reader
-    const Pose kTo = YToPose(Y).Inverse() * p_.desired_T_target;
     ImageVec img(2 * n_);
     PointVec Z(n_);
-    for (int j = 0; j < n_; ++j) {
-      const Eigen::Vector3d Xc = kTo.Apply(p_.points_target.col(j));
-      const double Zc = std::abs(Xc.z()) > 1e-12 ? Xc.z() : 1e-12;
-      img.segment<2>(2 * j) = cam.Project(Eigen::Vector3d(Xc.x(), Xc.y(), Zc));
-      Z(j) = Xc.z();
-      v.depth_m = std::max(v.depth_m, st_.min_depth_m - Xc.z());
-    }
+    img_.Image(Y, &img, &Z);
+    for (int j = 0; j < n_; ++j) v.depth_m = std::max(v.depth_m, st_.min_depth_m - Z(j));
     v.image_px = std::max(v.image_px, st_.alpha_px - cam.MinMarginPx(img));
     r->poses_Y.push_back(Y);
     r->image_px.push_back(img);
@@ -290,7 +283,7 @@ Violation TrajectoryModel::Output(const double* x, int n_poses, PlanResult* r) c
         const Vector6d dY = (k + 1 == n_poses ? Vector6d::Zero().eval() : Ynext) - Y;
         double ratio = 0.0;
         Joints dq;
-        if (JointStep(*p_.robot, q, Y, dY, &ratio, &dq)) {
+        if (JointStep(*p_.robot, q, Y, dY, &ratio, &dq, img_.TranslationScale())) {
           q += dq;
         } else {
           broken = true;

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "core/planner.h"
+#include "planners/common/image_model.h"
 
 namespace vsplan {
 namespace nlopt_traj {
@@ -74,7 +75,13 @@ struct Violation {
 // Every constraint is tightened by `pad` (same units) in Evaluate.
 class TrajectoryModel {
  public:
+  // The model's ImageModel gives the start Y_i, the images and depths, and the translation scale of M in (10):
+  // Y is [t ; theta-u] (known target) or [t / d* ; theta-u] (unknown target, images by (22)-(24)). The problem
+  // must outlive the model; image_ok() is false (with image_error()) when the unknown-target scene is undefined.
   TrajectoryModel(const PlanningProblem& problem, const ModelSettings& settings);
+  bool image_ok() const { return image_ok_; }
+  const std::string& image_error() const { return image_error_; }
+  const ImageModel& image() const { return img_; }
 
   int n_vars() const { return 6 * K_; }
   int n_constraints() const { return m_ * per_sample_; }
@@ -100,10 +107,12 @@ class TrajectoryModel {
 
  private:
   const PlanningProblem& p_;
+  ImageModel img_;
+  bool image_ok_ = false;
+  std::string image_error_;
   ModelSettings st_;
   int K_, m_, r_, N_, n_, per_sample_;
   Vector6d Yi_;
-  Points3 points_desired_;  // the model points in F*
   Eigen::MatrixXd B_, dB_;  // K x (N + 1): free basis functions and their derivatives on the fine sampling
   std::vector<double> simpson_w_;
   std::vector<int> img_index_, depth_index_, joint_index_;  // offset in a sample's block of constraints
@@ -111,9 +120,10 @@ class TrajectoryModel {
 };
 
 // Hadamard's ratio |det J| / prod_i ||J_i|| (1 for orthogonal columns, 0 at a singularity) and the joint step of
-// eq. (10), dq = J^{-1}(q) M(Y) dY by LU. Returns false when dq is not finite.
+// eq. (10), dq = J^{-1}(q) M(Y, translation_scale) dY by LU (translation_scale: 1 for a known target, dhat* for
+// the scaled Y of an unknown one). Returns false when dq is not finite.
 bool JointStep(const RobotModel& robot, const Joints& q, const Vector6d& Y, const Vector6d& dY, double* ratio,
-               Joints* dq);
+               Joints* dq, double translation_scale = 1.0);
 
 }  // namespace nlopt_traj
 }  // namespace vsplan

@@ -1,6 +1,7 @@
 // OMPL sampling planners (issue 4). See ompl_planners.h for the spaces, the validity rules, the options and
 // the statuses.
 #include "planners/ompl/ompl_planners.h"
+#include "planners/common/image_model.h"
 
 #include <algorithm>
 #include <chrono>
@@ -115,15 +116,20 @@ struct OmplOptions {
 };
 
 // ---------------------------------------------------------------------------------------------------------
-// The geometry of one problem, independent of OMPL: a state x is Y (free flyer) or q (arm).
+// The geometry of one problem, independent of OMPL: a state x is Y (free flyer, or any unknown target: the
+// scaled Y of eq. 20) or q (arm, known target).
 class Model {
  public:
-  Model(const PlanningProblem& p, const OmplOptions& o) : p_(p), o_(o), arm_(p.robot != nullptr) {
+  Model(const PlanningProblem& p, const OmplOptions& o)
+      : p_(p), o_(o), arm_(p.robot != nullptr && p.target_known) {
     if (arm_) desired_T_base_ = p.base_T_desired.Inverse();
     max_step_px_ = 0.5 * o.alpha_px;
     half_min_px_ = 0.5 * std::min(p.camera.width_px, p.camera.height_px);
   }
 
+  // False with *error when the image model is undefined (unknown target without a scaled scene).
+  bool Init(std::string* error) { return img_.Init(p_, error); }
+  const ImageModel& image() const { return img_; }
   bool arm() const { return arm_; }
   void SetBounds(const Vector6d& lo, const Vector6d& hi) {
     lo_ = lo;
@@ -138,6 +144,7 @@ class Model {
   }
   // Image and depths at x; false when a point is at Z <= 1e-3 m.
   bool Image(const Vector6d& x, ImageVec* s, PointVec* Z) const {
+    if (!arm_) return img_.Image(x, s, Z, kMinDepthM);  // Y space: known target, or (22)-(24) for an unknown one
     const Pose kTo = CameraInDesired(x).Inverse() * p_.desired_T_target;
     return ProjectPoints(p_.camera, kTo, p_.points_target, s, Z, kMinDepthM);
   }
@@ -274,6 +281,7 @@ class Model {
   const PlanningProblem& p_;
   OmplOptions o_;
   bool arm_;
+  ImageModel img_;
   Pose desired_T_base_;
   Vector6d lo_ = Vector6d::Zero(), hi_ = Vector6d::Zero();
   double base_step_ = 1e-3;
@@ -338,7 +346,7 @@ class ClearanceObjective : public ob::StateCostIntegralObjective {
 };
 
 bool ValidateProblem(const PlanningProblem& p, std::string* why) {
-  return p.IsValid(true, "the OMPL planners", why);
+  return p.IsValid(false, "the OMPL planners", why);
 }
 
 // OMPL's seed is process-global (ompl::RNG::setSeed): one OMPL plan at a time.
@@ -389,7 +397,9 @@ PlanResult OmplPlanner::Solve(const PlanningProblem& problem, const Termination&
     r.message = "unknown exception";
   }
   r.control = ControlLaw::kTracking;
-  if (r.poses_Y.empty()) r.final_distance = PoseToY(problem.initial_in_desired).norm();
+  if (r.poses_Y.empty()) {
+    r.final_distance = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled).norm();
+  }
   r.plan_time_ms = 1e3 * term.ElapsedS();
   return r;
 }
@@ -397,7 +407,7 @@ PlanResult OmplPlanner::Solve(const PlanningProblem& problem, const Termination&
 PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination* term) {
   PlanResult r;
   r.control = ControlLaw::kTracking;
-  r.final_distance = PoseToY(problem.initial_in_desired).norm();
+  r.final_distance = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled).norm();
   auto finish = [&r](Status s, std::string msg) {
     r.status = s;
     r.message = std::move(msg);
@@ -410,7 +420,10 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   ompl::msg::noOutputHandler();
 
   Model model(problem, o_);
+  if (!model.Init(&why)) return finish(Status::kInvalidInput, why);
   const bool arm = model.arm();
+  // Unknown target with an arm: the search is in Y, the joints follow by eq. (10) afterwards.
+  const bool joints_by_10 = !arm && problem.robot != nullptr;
   Vector6d x_start, x_goal, lo, hi;
   if (arm) {
     const RobotModel& robot = *problem.robot;
@@ -420,7 +433,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     model.SetBounds(lo, hi);
     x_start = problem.q_initial;
   } else {
-    x_start = PoseToY(problem.initial_in_desired);
+    x_start = model.image().StartY();
     x_goal.setZero();
     lo = x_start.cwiseMin(x_goal) - Vector6d::Constant(o_.box_margin);
     hi = x_start.cwiseMax(x_goal) + Vector6d::Constant(o_.box_margin);
@@ -430,7 +443,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   {  // The goal image does not depend on the arm: check it before the inverse kinematics.
     ImageVec s;
     PointVec Z;
-    const bool front = ProjectPoints(problem.camera, problem.desired_T_target, problem.points_target, &s, &Z, kMinDepthM);
+    const bool front = model.image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
     if (!front) return finish(Status::kInvalidInput, "invalid goal: a point is behind the desired camera");
     if (problem.camera.MinMarginPx(s) < o_.alpha_px) {
       std::ostringstream os;
@@ -623,7 +636,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     ImageVec s;
     PointVec Z;
     if (k == N && reached) {
-      ProjectPoints(problem.camera, problem.desired_T_target, problem.points_target, &s, &Z, kMinDepthM);
+      model.image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
     } else {
       model.Image(dense[k], &s, &Z);
     }
@@ -646,6 +659,42 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     if (k > 0 && !model.CheckSegment(dense[k - 1], dense[k], &tv)) {
       return finish(Status::kPlanningFailed, "the motion between resampled poses " + std::to_string(k - 1) + " and " +
                                                std::to_string(k) + " is invalid");
+    }
+  }
+  if (joints_by_10) {
+    // Unknown target with an arm: q_k by eq. (10), dq = J^{-1}(q) M(Y, dhat*) dY from q_initial, along the
+    // resampled path; every q_k must stay inside the joint limits shrunk by joint_margin and J regular.
+    const RobotModel& robot = *problem.robot;
+    const Joints qmin = robot.q_min(), qmax = robot.q_max();
+    const Joints qlo = qmin + o_.joint_margin * (qmax - qmin), qhi = qmax - o_.joint_margin * (qmax - qmin);
+    const double scale = model.image().TranslationScale();
+    Joints q = problem.q_initial;
+    r.joints.clear();
+    r.joints.reserve(N + 1);
+    for (int k = 0; k <= N; ++k) {
+      for (int i = 0; i < 6; ++i) {
+        if (!(q(i) >= qlo(i) && q(i) <= qhi(i))) {
+          std::ostringstream os;
+          os << "joint path by eq. (10): at pose " << k << " joint " << i + 1 << " = " << q(i) << " is outside ["
+             << qlo(i) << ", " << qhi(i) << "] (the limits shrunk by joint_margin = " << o_.joint_margin << ")";
+          return finish(Status::kPlanningFailed, os.str());
+        }
+      }
+      r.joints.push_back(q);
+      if (k == N) break;
+      const Matrix6d J = robot.CameraJacobian(q);
+      double norms = 1.0;
+      for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
+      const Eigen::PartialPivLU<Matrix6d> lu(J);
+      if (!(std::abs(lu.determinant()) >= o_.min_jacobian_ratio * norms)) {
+        std::ostringstream os;
+        os << "joint path by eq. (10): the arm is near-singular at pose " << k << " (|det J| / prod ||J_i|| < "
+           << o_.min_jacobian_ratio << ")";
+        return finish(Status::kPlanningFailed, os.str());
+      }
+      const Joints dq = lu.solve(MMatrix(ys[k], scale) * (ys[k + 1] - ys[k]));
+      if (!dq.allFinite()) return finish(Status::kPlanningFailed, "joint path by eq. (10): non-finite joint step");
+      q += dq;
     }
   }
   if (!reached) {

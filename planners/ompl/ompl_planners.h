@@ -2,8 +2,8 @@
 // ompl_bitstar (ompl::geometric::RRTConnect, RRTstar, PRMstar, BITstar, OMPL 1.5). OMPL headers stay inside
 // planners/ompl/*.cc; this header only registers the planners.
 //
-// Known target only (like potential_field). Two configuration spaces:
-//   - with an arm (problem.robot != nullptr): joint space, a 6-D box = the joint limits shrunk by
+// Known or unknown target (like potential_field). Two configuration spaces:
+//   - with an arm (problem.robot != nullptr) and a known target: joint space, a 6-D box = the joint limits shrunk by
 //     joint_margin * (q_max - q_min) on each side. Start q_initial; goal = an inverse-kinematics solution of
 //     base_T_desired (seeds: q_initial, the mid-range, then 48 fixed pseudo-random seeds in the box; the first
 //     solution inside the box and valid is used, else planning_failed). Camera in F*:
@@ -11,6 +11,11 @@
 //   - without an arm (free-flying camera): Y = [t ; theta-u] (6-D RealVectorStateSpace), box = the bounding box
 //     of the segment [Y_i, 0] enlarged by box_margin on every axis (m for t, rad for theta-u, the mixed norm
 //     of docs/conventions.md). Start Y_i = PoseToY(initial_in_desired), goal Y* = 0.
+//   - unknown target (section IV), with or without an arm: the scaled Y = [t / d* ; theta-u] (eq. 20), the same
+//     box around [Y_i, 0] with Y_i = PoseToY(initial_scaled), the image and depths (Z = rho dhat*) predicted by
+//     (22)-(24) (planners/common/image_model.h). With an arm the joints follow the final resampled path by
+//     eq. (10), dq = J^{-1}(q) M(Y, dhat*) dY from q_initial; a joint outside its limits shrunk by joint_margin,
+//     or a near-singular J (min_jacobian_ratio), makes the result planning_failed.
 //
 // State validity: every point strictly in front (Z > 1e-3 m) and at least alpha_px inside the estimated
 // camera's image (Camera::MinMarginPx >= alpha_px); with an arm also inside the shrunk joint box and away from
