@@ -13,6 +13,9 @@ scenarios:
   - file: ../scenarios/paper/unknown_planar_correct.yaml
   - file: ../scenarios/paper/unknown_planar_coarse.yaml
   - file: ../scenarios/paper/unknown_planar_bad.yaml
+  - file: ../scenarios/paper/unknown_nonplanar_correct.yaml
+  - file: ../scenarios/paper/unknown_nonplanar_coarse.yaml
+  - file: ../scenarios/paper/unknown_nonplanar_bad.yaml
 planners:
   - name: potential_field
   - name: straight_line
