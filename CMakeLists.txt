@@ -98,6 +98,7 @@ add_library(vsplan_core
   core/metrics.cc
   core/scenario.cc
   core/plugin.cc
+  core/yaml_util.cc
 )
 target_include_directories(vsplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -1,4 +1,5 @@
 #include "bench/suite.h"
+#include "core/yaml_util.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -18,24 +19,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string Describe(const YAML::Node& n) {
-  if (!n.IsDefined()) return "nothing";
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a list of " + std::to_string(n.size());
-    case YAML::NodeType::Map:
-      return "a map";
-    default:
-      return "an undefined value";
-  }
-}
+std::string Describe(const YAML::Node& n) { return DescribeYaml(n); }
 
 std::string Item(const std::string& list, size_t i) { return list + "[" + std::to_string(i + 1) + "]"; }
-std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+std::string Join(const std::string& a, const std::string& b) { return JoinKey(a, b); }
 
 bool ReadText(const std::string& path, std::string* text) {
   std::error_code ec;

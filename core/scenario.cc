@@ -1,4 +1,5 @@
 #include "core/scenario.h"
+#include "core/yaml_util.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -31,23 +32,9 @@ std::string Num(double v) {
   return os.str();
 }
 
-std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string Join(const std::string& a, const std::string& b) { return JoinKey(a, b); }
 
-std::string Describe(const YAML::Node& n) {
-  if (!n.IsDefined()) return "nothing";
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a list of " + std::to_string(n.size());
-    case YAML::NodeType::Map:
-      return "a map";
-    default:
-      return "an undefined value";
-  }
-}
+std::string Describe(const YAML::Node& n) { return DescribeYaml(n); }
 
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
