@@ -177,7 +177,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   double settle = 0.0, max_time = sc.max_time_s > 0.0 ? sc.max_time_s : 60.0;
   if (cs.law == ControlLaw::kTracking) {
     std::string why;
-    if (!BuildReference(out->plan, sc.period_s, &ref, &why)) {
+    if (!BuildReference(out->plan, sc.ReferencePeriod(), &ref, &why)) {
       sum.status = Status::kPlanningFailed;
       sum.message = why;
       ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);

@@ -607,9 +607,13 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   // control, noise, stop: flat maps of numbers (and one flag)
   const YAML::Node ct = root["control"];
   if (ct.IsDefined()) {
-    if (!rd->CheckKeys(ct, "control", {"gain", "period_s", "feed_forward"})) return false;
+    if (!rd->CheckKeys(ct, "control", {"gain", "period_s", "reference_period_s", "feed_forward"})) return false;
     if (ct["gain"].IsDefined() && !rd->Number(ct["gain"], "control.gain", &sc->gain)) return false;
     if (ct["period_s"].IsDefined() && !rd->Number(ct["period_s"], "control.period_s", &sc->period_s)) return false;
+    if (ct["reference_period_s"].IsDefined() &&
+        !rd->Number(ct["reference_period_s"], "control.reference_period_s", &sc->reference_period_s)) {
+      return false;
+    }
     if (ct["feed_forward"].IsDefined() && !rd->Bool(ct["feed_forward"], "control.feed_forward", &sc->feed_forward)) {
       return false;
     }
@@ -782,6 +786,7 @@ bool Scenario::IsValid(std::string* error) const {
   };
   const Bound bounds[] = {{"control.gain", gain, true},
                           {"control.period_s", period_s, true},
+                          {"control.reference_period_s", reference_period_s, false},
                           {"noise.sigma_px", noise_sigma_px, false},
                           {"stop.convergence_px", convergence_px, true},
                           {"stop.extra_time_s", extra_time_s, false},

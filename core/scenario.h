@@ -65,7 +65,11 @@ struct Scenario {
   bool poses_from_images = false;
 
   double gain = 1.0;            // `control.gain`, lambda, 1/s
-  double period_s = 0.04;       // `control.period_s`, sampling period T, also the spline knot spacing
+  double period_s = 0.04;       // `control.period_s`, sampling period of the control loop
+  // `control.reference_period_s`: time between two planned poses on the reference s*(t), the spline knot
+  // spacing (the paper's T); 0 (default) means period_s. Larger values play the same path more slowly.
+  double reference_period_s = 0.0;
+  double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }
   bool feed_forward = true;     // `control.feed_forward`: the Lhat^+ ds*/dt term of the tracking law
 
   double noise_sigma_px = 0.0;  // `noise.sigma_px`: Gaussian pixel noise on every measurement

@@ -125,6 +125,97 @@ TEST(VisibilityForce, MatchesPseudoInverseOfFiniteDifferenceJacobian) {
   EXPECT_GT(checked, 3);
 }
 
+// repulsion: gradient makes F_s minus the gradient of V_s in Y: checked against central differences of the
+// scalar V_s itself, for the known target (Y = [t ; theta-u]) and for the unknown one (Y = [t / d* ; theta-u],
+// the image by (22)-(24)), at poses along the straight path where points are in the band.
+TEST(VisibilityForce, GradientModeIsMinusTheGradientOfVs) {
+  for (const char* name : {"known_planar", "unknown_planar_coarse"}) {
+    const Scenario sc = LoadPaperScenario(name);
+    std::string e;
+    const PlanningProblem p = MakeProblem(sc, &e);
+    ASSERT_TRUE(e.empty()) << e;
+    PotentialFieldOptions opt = Opts(sc);
+    opt.repulsion = Repulsion::kGradient;
+    opt.alpha_px = 120.0;  // a wide band, so that many poses have V_s > 0
+    ScaledScene scene;
+    const ScaledScene* sp = nullptr;
+    if (!p.target_known) {
+      ASSERT_TRUE(MakeProblemScene(p, &scene, &e)) << e;
+      sp = &scene;
+    }
+    const Vector6d Yi = PoseToY(p.target_known ? p.initial_in_desired : p.initial_scaled);
+    int checked = 0;
+    for (double a = 0.02; a < 1.0; a += 0.02) {
+      const Vector6d Y = (1.0 - a) * Yi;
+      ForceTerms ft;
+      ComputeForces(p, opt, Y, Joints::Zero(), true, false, &ft, sp);
+      if (!(ft.V_s > 1e-8) || !ft.inside || !ft.in_front) continue;
+      Vector6d fd;
+      for (int i = 0; i < 6; ++i) {
+        const double h = 1e-6;
+        Vector6d d = Vector6d::Zero();
+        d(i) = h;
+        ForceTerms tp, tm;
+        ComputeForces(p, opt, Y + d, Joints::Zero(), true, false, &tp, sp);
+        ComputeForces(p, opt, Y - d, Joints::Zero(), true, false, &tm, sp);
+        fd(i) = -(tp.V_s - tm.V_s) / (2 * h);
+      }
+      ASSERT_LT((fd - ft.visibility).norm(), 1e-5 * std::max(1.0, fd.norm()))
+          << name << " a = " << a << "\n fd  " << fd.transpose() << "\n got " << ft.visibility.transpose();
+      ++checked;
+    }
+    EXPECT_GT(checked, 5) << name;
+  }
+}
+
+// The paper's pseudo-inverse force stalls on unknown_planar_coarse (the camera drifts away along the border
+// band); the gradient force reaches the goal with every point inside the image.
+TEST(PotentialField, GradientRepulsionSucceedsWhereThePseudoInverseStalls) {
+  const Scenario sc = LoadPaperScenario("unknown_planar_coarse");
+  std::string e;
+  const PlanningProblem p = MakeProblem(sc, &e);
+  ASSERT_TRUE(e.empty()) << e;
+  for (const char* mode : {"pseudo_inverse", "gradient"}) {
+    Options o = sc.planner_options;
+    o.Set("repulsion", mode);
+    auto planner = BuiltinRegistry().Create("potential_field", o, &e);
+    ASSERT_NE(planner, nullptr) << e;
+    const PlanResult r = planner->Solve(p, Termination{});
+    if (std::string(mode) == "pseudo_inverse") {
+      EXPECT_EQ(r.status, Status::kLocalMinimum) << r.message;
+      EXPECT_GT(r.final_distance, 1.0);
+      continue;
+    }
+    ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+    EXPECT_EQ(r.poses_Y.back().norm(), 0.0);
+    for (const auto& s : r.image_px) {
+      for (int j = 0; j < s.size(); ++j) {
+        const double lim = (j % 2 ? p.camera.height_px : p.camera.width_px);
+        ASSERT_GT(s(j), 0.0);
+        ASSERT_LT(s(j), lim);
+      }
+    }
+    // Honest steps: none longer than eps = ||Y_i|| / n_poses.
+    const double eps = PoseToY(p.initial_scaled).norm() / 500.0;
+    for (size_t k = 1; k < r.poses_Y.size(); ++k) ASSERT_LE((r.poses_Y[k] - r.poses_Y[k - 1]).norm(), eps * (1 + 1e-9));
+  }
+}
+
+TEST(PotentialFieldOptions, RepulsionIsParsedAndABadValueIsNamed) {
+  PotentialFieldOptions o;
+  std::string e;
+  Options g;
+  g.Set("repulsion", "gradient");
+  ASSERT_TRUE(PotentialFieldOptions::FromOptions(g, &o, &e)) << e;
+  EXPECT_EQ(o.repulsion, Repulsion::kGradient);
+  EXPECT_EQ(PotentialFieldOptions{}.repulsion, Repulsion::kPseudoInverse);  // the paper's, by default
+  Options bad;
+  bad.Set("repulsion", "transpose");
+  EXPECT_FALSE(PotentialFieldOptions::FromOptions(bad, &o, &e));
+  EXPECT_NE(e.find("repulsion"), std::string::npos) << e;
+  EXPECT_NE(e.find("transpose"), std::string::npos) << e;
+}
+
 TEST(StraightLine, CameraCentreStaysOnTheSegmentAndPointsLeaveTheImage) {
   const Scenario sc = LoadPaperScenario("known_planar");
   const PlanningProblem p = MakeProblem(sc);
@@ -266,6 +357,14 @@ TEST(JointForce, MatchesPseudoInverseOfFiniteDifferenceJacobian) {
       ASSERT_LT((expected - ft.joints).norm(), 1e-3 * std::max(1.0, expected.norm()))
           << model << " case " << c << "\n expected " << expected.transpose() << "\n got      " << ft.joints.transpose()
           << "\n q0 " << q0.transpose();
+      // repulsion: gradient: F_q = -(dq'/dY)^T grad V_q, minus the gradient of V_q(q'(Y)).
+      PotentialFieldOptions gopt = opt;
+      gopt.repulsion = Repulsion::kGradient;
+      ForceTerms gt;
+      ComputeForces(p, gopt, Y0, q0, false, true, &gt);
+      const Vector6d expected_g = -Jq.transpose() * grad;
+      ASSERT_LT((expected_g - gt.joints).norm(), 1e-3 * std::max(1.0, expected_g.norm()))
+          << model << " case " << c << "\n expected " << expected_g.transpose() << "\n got      " << gt.joints.transpose();
       ++checked;
     }
     EXPECT_GE(checked, 5) << model;

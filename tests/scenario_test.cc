@@ -283,6 +283,8 @@ TEST(ScenarioTest, TooShortList) {
 TEST(ScenarioTest, OtherBounds) {
   ExpectError(Replace(kFull, "gain: 0.7", "gain: 0"), {"control.gain", "> 0"});
   ExpectError(Replace(kFull, "period_s: 0.02", "period_s: -1"), {"control.period_s", "> 0"});
+  ExpectError(Replace(kFull, "period_s: 0.02", "period_s: 0.02\n  reference_period_s: -0.1"),
+              {"control.reference_period_s", ">= 0"});
   ExpectError(Replace(kFull, "sigma_px: 0.25", "sigma_px: -0.1"), {"noise.sigma_px", ">= 0"});
   ExpectError(Replace(kFull, "seed: 42", "seed: -3"), {"noise.seed", "unsigned integer"});
   ExpectError(Replace(kFull, "convergence_px: 0.3", "convergence_px: 0"), {"stop.convergence_px"});

@@ -65,6 +65,28 @@ TEST(Tracking, FeedForwardReducesTheTrackingError) {
   EXPECT_LT(with.max_tracking_error_px, without.max_tracking_error_px);
 }
 
+// control.reference_period_s plays the same planned path more slowly: the run lasts that much longer, the
+// planned path is the same, and the tracking error (a lag under calibration errors) shrinks.
+TEST(Tracking, SlowerReferenceSamePathSmallerLag) {
+  const std::vector<std::string> base = {"control.reference_period_s=0.04"};
+  RunOutput fast, slow;
+  std::string e;
+  ASSERT_TRUE(RunScenario(LoadPaperScenario("unknown_planar_coarse", base), BuiltinRegistry(), "", &fast, &e)) << e;
+  ASSERT_TRUE(RunScenario(LoadPaperScenario("unknown_planar_coarse", {"control.reference_period_s=0.16"}),
+                          BuiltinRegistry(), "", &slow, &e)) << e;
+  ASSERT_EQ(fast.plan.image_px.size(), slow.plan.image_px.size());
+  const size_t n = fast.plan.image_px.size();
+  ASSERT_GT(fast.record.t_s.size(), 2u);
+  // The reference ends at (n - 1) T: the slow run is about 4 times as long.
+  EXPECT_GT(slow.record.t_s.back(), 3.5 * (n - 1) * 0.04);
+  EXPECT_LT(fast.record.t_s.back(), (n - 1) * 0.04 + 20.0 + 1e-9);
+  EXPECT_LT(slow.summary.max_tracking_error_px, 0.5 * fast.summary.max_tracking_error_px);
+  // 0 (the default) is the control period.
+  const Scenario d = LoadPaperScenario("known_planar");
+  EXPECT_EQ(d.reference_period_s, 0.0);
+  EXPECT_EQ(d.ReferencePeriod(), d.period_s);
+}
+
 TEST(Noise, SameSeedSameNumbersOtherSeedOtherNumbers) {
   const std::vector<std::string> base = {"noise.sigma_px=0.5", "noise.seed=7"};
   const RunSummary a = RunIt(LoadPaperScenario("known_planar", base));

@@ -71,5 +71,40 @@ TEST(UnknownTarget, CorrectCalibrationSucceedsAndIsCloseToTheKnownModelPath) {
   EXPECT_LT(worst, 15.0);
 }
 
+// The paper's figures of VII-C and VII-D, end to end (reconstruction from the images, plan, tracking with the
+// true camera): every run succeeds with every point kept inside the image; on the planar target the tracking
+// error stays below 5 px (correct, coarse) and 10 px (bad).
+struct PaperCase {
+  const char* scenario;
+  double max_tracking_px;  // 0: only success is required
+};
+
+class UnknownTargetPaper : public testing::TestWithParam<PaperCase> {};
+
+TEST_P(UnknownTargetPaper, SucceedsInsideTheImage) {
+  const PaperCase c = GetParam();
+  RunOutput out;
+  std::string e;
+  ASSERT_TRUE(RunScenario(LoadPaperScenario(c.scenario), BuiltinRegistry(), "", &out, &e)) << e;
+  const RunSummary& s = out.summary;
+  std::cout << c.scenario << ": " << ToString(s.status) << ", planned margin " << s.planned_min_margin_px
+            << " px, tracked margin " << s.tracked_min_margin_px << " px, max tracking error "
+            << s.max_tracking_error_px << " px, final error " << s.final_error_px << " px\n";
+  ASSERT_EQ(s.status, Status::kSuccess) << s.message;
+  EXPECT_GT(s.planned_min_margin_px, 0.0);
+  EXPECT_GT(s.tracked_min_margin_px, 0.0);
+  EXPECT_LT(s.final_error_px, 0.5 + 1e-9);
+  if (c.max_tracking_px > 0.0) {
+    EXPECT_LT(s.max_tracking_error_px, c.max_tracking_px);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, UnknownTargetPaper,
+                         testing::Values(PaperCase{"unknown_planar_correct", 5.0}, PaperCase{"unknown_planar_coarse", 5.0},
+                                         PaperCase{"unknown_planar_bad", 10.0}, PaperCase{"unknown_nonplanar_correct", 0.0},
+                                         PaperCase{"unknown_nonplanar_coarse", 0.0},
+                                         PaperCase{"unknown_nonplanar_bad", 0.0}),
+                         [](const testing::TestParamInfo<PaperCase>& i) { return std::string(i.param.scenario); });
+
 }  // namespace
 }  // namespace vsplan

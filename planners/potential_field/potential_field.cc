@@ -10,6 +10,19 @@
 
 namespace vsplan {
 
+const char* ToString(Repulsion r) { return r == Repulsion::kGradient ? "gradient" : "pseudo_inverse"; }
+
+bool FromString(const std::string& name, Repulsion* r) {
+  if (name == "pseudo_inverse") {
+    *r = Repulsion::kPseudoInverse;
+  } else if (name == "gradient") {
+    *r = Repulsion::kGradient;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 const char* ToString(Barrier b) { return b == Barrier::kProduct ? "product" : "per_feature"; }
 
 bool FromString(const std::string& name, Barrier* b) {
@@ -45,7 +58,7 @@ bool PotentialFieldOptions::IsValid(std::string* error) const {
 std::vector<std::string> PotentialFieldOptions::Keys() {
   return {"gamma",       "chi",          "alpha_px",      "joint_influence", "n_poses",          "barrier",
           "stall_window", "stall_progress", "escape_factor", "max_escapes",   "max_steps_factor", "max_step_halvings",
-          "min_jacobian_ratio"};
+          "min_jacobian_ratio", "repulsion"};
 }
 
 bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error) {
@@ -54,6 +67,12 @@ bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions*
   o.GetString("barrier", ToString(p.barrier), &barrier);
   if (!FromString(barrier, &p.barrier)) {
     if (error) *error = "option 'barrier': expected product or per_feature, got '" + barrier + "'";
+    return false;
+  }
+  std::string repulsion;
+  o.GetString("repulsion", ToString(p.repulsion), &repulsion);
+  if (!FromString(repulsion, &p.repulsion)) {
+    if (error) *error = "option 'repulsion': expected pseudo_inverse or gradient, got '" + repulsion + "'";
     return false;
   }
   const bool ok = o.GetDouble("gamma", p.gamma, &p.gamma, error) && o.GetDouble("chi", p.chi, &p.chi, error) &&
@@ -158,7 +177,9 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 
   const bool need_M = (want_visibility || want_joints);
   if (!need_M) return;
-  const Matrix6d Minv = MMatrixInverse(Y, scale);
+  // M^{-1} for the pseudo-inverse forces, M for the gradient ones (one of them per call).
+  const bool gradient = opt.repulsion == Repulsion::kGradient;
+  const Matrix6d Mk = gradient ? MMatrix(Y, scale) : MMatrixInverse(Y, scale);
 
   if (want_visibility && out->in_front && out->inside) {
     ImageVec f(2 * n), b(2 * n), grad(2 * n);
@@ -177,11 +198,16 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         L.row(2 * j) /= hu;
         L.row(2 * j + 1) /= hv;
       }
-      Vector6d x;
-      if (PseudoInverseSolve(L, grad, &x)) {
-        out->visibility = -Minv * x;
+      if (gradient) {
+        // F_s = -(L' M)^T grad V_s = -grad_Y V_s.
+        out->visibility = -Mk.transpose() * (L.transpose() * grad);
       } else {
-        out->ok = false;
+        Vector6d x;
+        if (PseudoInverseSolve(L, grad, &x)) {
+          out->visibility = -Mk * x;
+        } else {
+          out->ok = false;
+        }
       }
     }
   }
@@ -201,7 +227,18 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         out->J_q = robot.CameraJacobian(q);
         out->has_J = true;
         const Vector6d D = robot.NormaliseScale();
-        out->joints = -Minv * (out->J_q * grad.cwiseQuotient(D));
+        if (gradient) {
+          // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q.
+          const Eigen::PartialPivLU<Matrix6d> luT(out->J_q.transpose());
+          const Vector6d x = luT.solve(grad.cwiseProduct(D));
+          if (x.allFinite()) {
+            out->joints = -Mk.transpose() * x;
+          } else {
+            out->ok = false;
+          }
+        } else {
+          out->joints = -Mk * (out->J_q * grad.cwiseQuotient(D));
+        }
       }
     } else {
       out->ok = false;

@@ -19,6 +19,16 @@ enum class Barrier {
 const char* ToString(Barrier b);
 bool FromString(const std::string& name, Barrier* b);
 
+// How a repulsive potential becomes a force in Y (docs/potential_field.md).
+enum class Repulsion {
+  kPseudoInverse,  // the paper's (12)/(14): F = -(dfeatures/dY)^+ grad V (a Gauss-Newton direction; F is then
+                   // not the gradient of any potential, and can drift along a constraint)
+  kGradient        // F = -(dfeatures/dY)^T grad V = -grad_Y V: the total force is minus the gradient of the
+                   // single scalar V_Y + gamma V_s + chi V_q
+};
+const char* ToString(Repulsion r);
+bool FromString(const std::string& name, Repulsion* r);
+
 struct PotentialFieldOptions {
   double gamma = 1.0;              // weight of the visibility force F_s in (7)
   double chi = 1.0;                // weight of the joint-limit force F_q in (7)
@@ -26,6 +36,7 @@ struct PotentialFieldOptions {
   double joint_influence = 0.1;    // l_j as a fraction of each joint's range
   int n_poses = 500;               // step length eps = ||Y_i|| / n_poses (the straight path has n_poses + 1 poses)
   Barrier barrier = Barrier::kPerFeature;  // see Barrier
+  Repulsion repulsion = Repulsion::kPseudoInverse;  // see Repulsion
   int stall_window = 100;          // steps over which progress towards Y* = 0 is measured
   double stall_progress = 0.02;    // a window gaining less than this fraction of (window * eps) is a stall
   double escape_factor = 2.0;      // gamma and chi are multiplied by this at each escape attempt
@@ -35,7 +46,8 @@ struct PotentialFieldOptions {
   int max_step_halvings = 12;      // a step that takes a point out of the image is halved up to this often
 
   bool IsValid(std::string* error) const;
-  // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature").
+  // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
+  // as "pseudo_inverse" / "gradient").
   static bool FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error);
   static std::vector<std::string> Keys();
 };
@@ -59,7 +71,8 @@ template <typename Vec>
 double BarrierPotential(Barrier kind, const Vec& f, const Vec& b, Vec* grad);
 
 // The three forces at one pose (exposed for tests and the microbenchmark). The visibility force is
-// -(L' M)^+ grad V_s, the joint force -(dq'/dY)^+ grad V_q, both in Y units; q is used only with a robot.
+// -(L' M)^+ grad V_s, the joint force -(dq'/dY)^+ grad V_q, both in Y units (with Repulsion::kGradient the
+// transposes instead of the pseudo-inverses); q is used only with a robot.
 struct ForceTerms {
   Vector6d attractive = Vector6d::Zero();
   Vector6d visibility = Vector6d::Zero();

@@ -6,6 +6,10 @@
 # (theta-u = (-10.49, -2.46, 4.78) deg), chosen by a seeded search with every point >= 40 px inside both
 # images; Pi is the plane of points 1-3 (true d* = 1.21 m). The planner gets the two images only.
 #   correct intrinsics, dhat* = 0.70 m (the paper's figure; our true d* is 1.21 m)
+# Planner and speed (the same in the six unknown-target files): repulsion: gradient, because the paper's
+# pseudo-inverse force ends in local_minimum on the coarse and bad calibrations (docs/potential_field.md);
+# one planned pose every 0.16 s on the reference (25 Hz control): the tracking error is a lag that grows with
+# the reference speed over the gain, and the paper states neither (docs/scenario.md, control.reference_period_s).
 name: unknown_nonplanar_correct
 description: "Unknown non-planar target, correct intrinsics, dhat* = 0.70 m (VII-D)"
 camera:
@@ -29,10 +33,11 @@ initial:
   theta_u_deg: [30.6, 56, 137]
 planner:
   name: potential_field
-  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 800}
+  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 800, repulsion: gradient}
 control:
   gain: 5.0
   period_s: 0.04
+  reference_period_s: 0.16
 stop:
   convergence_px: 0.5
   extra_time_s: 20

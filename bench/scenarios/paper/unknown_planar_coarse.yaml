@@ -5,6 +5,10 @@
 # (0.0872, 0.0557, 0.4799) m in F*, its plane turned by theta-u = (1.30, 53.04, -17.08) deg, chosen by a seeded
 # search with every point at least 40 px inside both images.
 #   coarse calibration: 20% error on every intrinsic parameter, dhat* = 0.20 m
+# Planner and speed (the same in the six unknown-target files): repulsion: gradient, because the paper's
+# pseudo-inverse force ends in local_minimum on the coarse and bad calibrations (docs/potential_field.md);
+# one planned pose every 0.16 s on the reference (25 Hz control): the tracking error is a lag that grows with
+# the reference speed over the gain, and the paper states neither (docs/scenario.md, control.reference_period_s).
 name: unknown_planar_coarse
 description: "Unknown planar target, coarse calibration: 20% intrinsic error, dhat* = 0.20 m (VII-C)"
 camera:
@@ -27,10 +31,11 @@ initial:
   theta_u_deg: [28, 78, 147]
 planner:
   name: potential_field
-  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 500}
+  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 500, repulsion: gradient}
 control:
   gain: 5.0
   period_s: 0.04
+  reference_period_s: 0.16
 stop:
   convergence_px: 0.5
   extra_time_s: 20
