@@ -30,10 +30,12 @@ Scenario Load(const char* name) {
 // the planner does them (the planner evaluates the robot Jacobian once per step: in the joint force at the
 // new pose and in the joint step).
 // The influence distances are widened so that both repulsions are non-zero at every pose.
+// Argument: 0 the paper's pseudo-inverse forces, 1 `repulsion: gradient` (transposes).
 void BM_PotentialFieldStep(benchmark::State& state) {
   const Scenario sc = Load("joint_limits");
   const PlanningProblem p = MakeProblem(sc);
   PotentialFieldOptions opt;
+  opt.repulsion = state.range(0) == 1 ? Repulsion::kGradient : Repulsion::kPseudoInverse;
   opt.alpha_px = 200.0;
   opt.joint_influence = 0.45;
   const Vector6d Y0 = PoseToY(p.initial_in_desired);
@@ -56,13 +58,14 @@ void BM_PotentialFieldStep(benchmark::State& state) {
   }
   state.counters["both_active_fraction"] = double(active) / state.iterations();
 }
-BENCHMARK(BM_PotentialFieldStep);
+BENCHMARK(BM_PotentialFieldStep)->ArgName("gradient")->Arg(0)->Arg(1);
 
-// A whole plan of the paper's known planar case (500-pose step length; about 610 poses with repulsion).
-void BM_PotentialFieldPlan500(benchmark::State& state) {
-  const Scenario sc = Load("known_planar");
-  const PlanningProblem p = MakeProblem(sc);
+// A whole potential-field plan of a shipped scenario with its own planner options (for an unknown target the
+// reconstruction from the two images is done once, outside the loop).
+void PlanScenario(benchmark::State& state, const char* scenario) {
+  const Scenario sc = Load(scenario);
   std::string e;
+  const PlanningProblem p = MakeProblem(sc, &e);
   auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
   long poses = 0;
   for (auto _ : state) {
@@ -72,7 +75,12 @@ void BM_PotentialFieldPlan500(benchmark::State& state) {
   }
   state.counters["poses"] = poses;
 }
+// The paper's known planar case (500-pose step length; about 610 poses with repulsion).
+void BM_PotentialFieldPlan500(benchmark::State& state) { PlanScenario(state, "known_planar"); }
 BENCHMARK(BM_PotentialFieldPlan500)->Unit(benchmark::kMillisecond);
+// unknown_planar_coarse as shipped (repulsion: gradient, the image by (22)-(24)).
+void BM_PotentialFieldPlanUnknownCoarse(benchmark::State& state) { PlanScenario(state, "unknown_planar_coarse"); }
+BENCHMARK(BM_PotentialFieldPlanUnknownCoarse)->Unit(benchmark::kMillisecond);
 
 // One step of the tracking law: spline evaluation of s*(t), ds*/dt and Z*(t), Lhat, and the pseudo-inverse.
 void BM_TrackingControlStep(benchmark::State& state) {

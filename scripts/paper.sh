@@ -23,8 +23,12 @@ run joint_limits potential_field visibility_only --set planner.options.chi=0
 run fig10 ibvs_classic ibvs_classic-error0 --set estimated_camera.error_percent=0
 run fig10 ibvs_classic ibvs_classic-error40
 run fig10 image_line image_line-error40
-for v in correct coarse bad; do run "unknown_planar_$v" potential_field potential_field; done
-for v in correct coarse bad; do run "unknown_nonplanar_$v" potential_field potential_field; done
+for v in correct coarse bad; do
+  for t in planar nonplanar; do
+    run "unknown_${t}_$v" potential_field potential_field
+    run "unknown_${t}_$v" potential_field pseudo_inverse --set planner.options.repulsion=pseudo_inverse
+  done
+done
 python3 scripts/summarise.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"
 for suite in paper rotation random; do

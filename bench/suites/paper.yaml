@@ -17,7 +17,8 @@ scenarios:
   - file: ../scenarios/paper/unknown_nonplanar_coarse.yaml
   - file: ../scenarios/paper/unknown_nonplanar_bad.yaml
 planners:
-  - name: potential_field
+  - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 repulsion: gradient
+    grid: {repulsion: [pseudo_inverse, gradient]}
   - name: straight_line
   - name: ibvs_classic
   - name: pbvs
