@@ -59,7 +59,7 @@ bool Controller::Compute(double t_s, const ImageVec& s_measured, const PointVec&
   auto disturb = [&](const PointVec& Z) -> PointVec {
     return depth_error ? PointVec((c.depth_scale * Z.array() + c.depth_bias_m).matrix()) : Z;
   };
-  const PointVec Z_current = disturb(Z_current_in);
+  const PointVec Z_current = disturb(c.depth_from_desired ? c.desired_depth_m : Z_current_in);
   switch (c.law) {
     case ControlLaw::kTracking: {
       // e = Lhat^+ (s - s*(t)), Tc = -lambda e + Lhat^+ ds*/dt, Lhat = L(s*(t), Z*(t)) (section VI).

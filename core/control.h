@@ -40,6 +40,9 @@ struct ControllerSetup {
   Pose desired_T_target;       // *T_o (PBVS)
   double depth_scale = 1.0;    // depth error: every depth in Lhat is depth_scale * Z + depth_bias_m
   double depth_bias_m = 0.0;
+  // Unknown target: no depth is measured along the way; classical IBVS at the current features uses the
+  // reconstructed desired depths rho*_j dhat* (desired_depth_m) instead of Z_current.
+  bool depth_from_desired = false;
 };
 
 class Controller {

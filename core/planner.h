@@ -120,6 +120,8 @@ struct PlannerCapabilities {
   bool keeps_joint_limits = true;  // with an arm, a success keeps the planned joints within their limits
   bool deterministic = true;       // same input and options, same path (false for anytime planners that use
                                    // their whole time budget)
+  bool unknown_target = true;      // accepts target_known = false (plans from the two images); false: such a
+                                   // problem is refused with invalid_input
 };
 
 struct PlannerSpec {

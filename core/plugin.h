@@ -13,7 +13,8 @@
 
 namespace vsplan {
 
-constexpr int kPluginAbiVersion = 1;
+// 2: PlannerCapabilities gained unknown_target.
+constexpr int kPluginAbiVersion = 2;
 constexpr const char* kPluginEntryPoint = "vsplan_register_planners";
 
 using PluginEntry = int (*)(Registry*, int);

@@ -169,7 +169,25 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   cs.interaction = out->plan.interaction;
   cs.feed_forward = sc.feed_forward && out->plan.feed_forward;
   cs.desired_image_px = out->problem.desired_image_px;
-  ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, nullptr, &cs.desired_depth_m);
+  if (sc.target_known) {
+    ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, nullptr, &cs.desired_depth_m);
+  } else {
+    // The controller knows no more than the planner: the desired depths of the reconstruction, rho*_j dhat*
+    // (rho* by (19) at the desired pose), and no measured depth along the way.
+    ScaledScene scene;
+    PointVec rho;
+    ImageVec s_star;
+    const PlanningProblem& p = out->problem;
+    if (MakeScaledScene(p.camera, p.n_star, p.desired_image_px, p.plane_ratios, &scene) != EstimateStatus::kOk ||
+        PredictImage(scene, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), &s_star, &rho) != EstimateStatus::kOk) {
+      sum.status = Status::kPlanningFailed;
+      sum.message = "unknown target: the desired depths of the reconstruction are undefined";
+      ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
+      return true;
+    }
+    cs.desired_depth_m = rho * p.d_hat_m;
+    cs.depth_from_desired = true;
+  }
   cs.points_target = sc.points_target;
   cs.desired_T_target = sc.desired_T_target;
   cs.depth_scale = sc.disturbances.depth_scale;

@@ -23,7 +23,9 @@ Registry* MutableBuiltinRegistry() {
     PlannerCapabilities unplanned = unconstrained;
     unplanned.plans_path = false;
     r->SetCapabilities("ibvs_classic", unplanned);
-    r->SetCapabilities("pbvs", unplanned);
+    PlannerCapabilities needs_model = unplanned;
+    needs_model.unknown_target = false;
+    r->SetCapabilities("pbvs", needs_model);
     PlannerCapabilities anytime;
     anytime.deterministic = false;
     for (const char* n : {"ompl_rrtstar", "ompl_prmstar", "ompl_bitstar"}) r->SetCapabilities(n, anytime);

@@ -31,6 +31,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     EXPECT_NE(p, nullptr) << e;
     return p;
   }
+  void SolvePaper(const char* name, PlanningProblem* p, PlanResult* r);
 };
 
 void ExpectFinite(const PlanResult& r) {
@@ -44,17 +45,26 @@ void ExpectFinite(const PlanResult& r) {
   }
 }
 
+// The planner of this test on a shipped paper scenario, 10 s at most; its output must be finite.
+void Conformance::SolvePaper(const char* name, PlanningProblem* p, PlanResult* r) {
+  const Scenario sc = LoadPaperScenario(name);
+  std::string e;
+  *p = MakeProblem(sc, &e);
+  ASSERT_TRUE(e.empty()) << e;
+  auto planner = Make(sc);
+  ASSERT_NE(planner, nullptr);
+  Termination term;
+  term.max_time_s = 10.0;
+  *r = planner->Solve(*p, term);
+  ExpectFinite(*r);
+}
+
 TEST_P(Conformance, SolvesThePaperScenariosItPromisesToAndNeverReturnsNaN) {
   for (const char* name : {"known_planar", "joint_limits"}) {
     SCOPED_TRACE(name);
-    const Scenario sc = LoadPaperScenario(name);
-    const PlanningProblem p = MakeProblem(sc);
-    auto planner = Make(sc);
-    ASSERT_NE(planner, nullptr);
-    Termination term;
-    term.max_time_s = 10.0;
-    const PlanResult r = planner->Solve(p, term);
-    ExpectFinite(r);
+    PlanningProblem p;
+    PlanResult r;
+    ASSERT_NO_FATAL_FAILURE(SolvePaper(name, &p, &r));
     const PlannerCapabilities& c = Spec().capabilities;
     if (!c.plans_path) {
       EXPECT_TRUE(r.poses_Y.empty());
@@ -71,6 +81,26 @@ TEST_P(Conformance, SolvesThePaperScenariosItPromisesToAndNeverReturnsNaN) {
     if (p.robot != nullptr) {
       for (const auto& q : r.joints) ASSERT_GE(p.robot->MinJointMargin(q), 0.0);
     }
+  }
+}
+
+// An unknown target (the planner sees the two images, the estimated intrinsics and dhat*, no model): a planner
+// that promises it returns finite output and a named status (success on unknown_planar_correct when it also
+// promises visibility); one that does not refuses with invalid_input.
+TEST_P(Conformance, UnknownTargetIsPlannedOrRefused) {
+  PlanningProblem p;
+  PlanResult r;
+  ASSERT_NO_FATAL_FAILURE(SolvePaper("unknown_planar_correct", &p, &r));
+  const PlannerCapabilities& c = Spec().capabilities;
+  if (!c.unknown_target) {
+    EXPECT_EQ(r.status, Status::kInvalidInput) << r.BriefReport();
+    return;
+  }
+  if (c.plans_path && c.keeps_visibility) {
+    ASSERT_EQ(r.status, Status::kSuccess) << r.BriefReport();
+    for (const auto& s : r.image_px) ASSERT_GE(p.camera.MinMarginPx(s), 0.0);
+  } else {
+    EXPECT_NE(r.status, Status::kInvalidInput) << r.BriefReport();
   }
 }
 

@@ -71,6 +71,43 @@ TEST(UnknownTarget, CorrectCalibrationSucceedsAndIsCloseToTheKnownModelPath) {
   EXPECT_LT(worst, 15.0);
 }
 
+// The baselines get no more than the planner for an unknown target: PBVS (which needs the model) refuses,
+// image_line takes its depths from the reconstruction, classical IBVS uses the reconstructed desired depths.
+TEST(UnknownTarget, BaselinesSeeOnlyTheReconstruction) {
+  const Scenario sc = LoadPaperScenario("unknown_planar_correct");
+  std::string e;
+  const PlanningProblem p = MakeProblem(sc, &e);
+  ASSERT_TRUE(e.empty()) << e;
+  auto pbvs = BuiltinRegistry().Create("pbvs", Options{}, &e);
+  const PlanResult rp = pbvs->Solve(p, Termination{});
+  EXPECT_EQ(rp.status, Status::kInvalidInput);
+  EXPECT_NE(rp.message.find("target.known"), std::string::npos) << rp.message;
+
+  // image_line: with correct intrinsics the reconstructed depths are the true ones times dhat* / d*.
+  auto line = BuiltinRegistry().Create("image_line", Options{}, &e);
+  const PlanResult rl = line->Solve(p, Termination{});
+  ASSERT_EQ(rl.status, Status::kSuccess) << rl.message;
+  PointVec Zi, Zd;
+  ASSERT_TRUE(ProjectPoints(sc.camera_true, sc.initial_in_desired.Inverse() * sc.desired_T_target, sc.points_target,
+                            nullptr, &Zi));
+  ASSERT_TRUE(ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, nullptr, &Zd));
+  Eigen::Vector3d n;
+  double d = 0.0;
+  ASSERT_TRUE(TruePlane(sc, &n, &d));
+  EXPECT_LT((rl.depths.front() - Zi * (p.d_hat_m / d)).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((rl.depths.back() - Zd * (p.d_hat_m / d)).cwiseAbs().maxCoeff(), 1e-6);
+
+  // ibvs_classic: the run depends on dhat* (the depths it uses), which it would not with measured depths.
+  RunOutput a, b;
+  ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "ibvs_classic", &a, &e)) << e;
+  ASSERT_TRUE(RunScenario(LoadPaperScenario("unknown_planar_correct", {"target.d_hat_m=0.2"}), BuiltinRegistry(),
+                          "ibvs_classic", &b, &e))
+      << e;
+  ASSERT_GT(a.record.s_px.size(), 2u);
+  ASSERT_GT(b.record.s_px.size(), 2u);
+  EXPECT_GT((a.record.s_px[2] - b.record.s_px[2]).norm(), 1e-6);
+}
+
 // The paper's figures of VII-C and VII-D, end to end (reconstruction from the images, plan, tracking with the
 // true camera): every run succeeds with every point kept inside the image; on the planar target the tracking
 // error stays below 5 px (correct, coarse) and 10 px (bad).

@@ -2,6 +2,8 @@
 
 #include <memory>
 
+#include "estimators/reconstruction.h"
+
 namespace vsplan {
 
 namespace {
@@ -22,6 +24,11 @@ class UnplannedController final : public Planner {
       r.message = "initial and desired images must be given and of equal size";
       return r;
     }
+    if (law_ == ControlLaw::kPbvs && !problem.target_known) {
+      r.status = Status::kInvalidInput;
+      r.message = "pbvs needs the target model (target.known: true)";
+      return r;
+    }
     r.status = Status::kSuccess;
     return r;
   }
@@ -33,7 +40,8 @@ class UnplannedController final : public Planner {
 };
 
 // The paper's Fig. 10(c) reference: every point on the straight image segment from its measured initial to
-// its measured desired position, depths interpolated linearly between the known initial and desired depths.
+// its measured desired position, depths interpolated linearly between the initial and desired depths (of the
+// model for a known target, of the scaled reconstruction, rho dhat*, for an unknown one).
 // Not always physically valid (the paper says so); it serves the robustness comparison.
 class ImageLinePlanner final : public Planner {
  public:
@@ -47,13 +55,27 @@ class ImageLinePlanner final : public Planner {
     const int n = p.n_points();
     if (n < 4 || p.initial_image_px.size() != 2 * n || p.desired_image_px.size() != 2 * n) {
       r.status = Status::kInvalidInput;
-      r.message = "needs the model and both images of at least 4 points";
+      r.message = "needs both images of at least 4 points";
       return r;
     }
     PointVec Zi, Zd;
-    const Pose iTo = p.initial_in_desired.Inverse() * p.desired_T_target;
-    const bool front = ProjectPoints(p.camera, iTo, p.points_target, nullptr, &Zi) &&
-                       ProjectPoints(p.camera, p.desired_T_target, p.points_target, nullptr, &Zd);
+    bool front = false;
+    if (p.target_known) {
+      const Pose iTo = p.initial_in_desired.Inverse() * p.desired_T_target;
+      front = ProjectPoints(p.camera, iTo, p.points_target, nullptr, &Zi) &&
+              ProjectPoints(p.camera, p.desired_T_target, p.points_target, nullptr, &Zd);
+    } else {
+      // Unknown target: the depths of the scaled reconstruction, rho_j dhat* by (19), at both ends.
+      ScaledScene scene;
+      ImageVec s;
+      PointVec rho_i, rho_d;
+      front = MakeScaledScene(p.camera, p.n_star, p.desired_image_px, p.plane_ratios, &scene) == EstimateStatus::kOk &&
+              PredictImage(scene, p.initial_scaled.R, p.initial_scaled.t, &s, &rho_i) == EstimateStatus::kOk &&
+              PredictImage(scene, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), &s, &rho_d) ==
+                  EstimateStatus::kOk;
+      Zi = rho_i * p.d_hat_m;
+      Zd = rho_d * p.d_hat_m;
+    }
     if (!front) {
       r.status = Status::kInvalidInput;
       r.message = "a target point is behind the initial or the desired camera";

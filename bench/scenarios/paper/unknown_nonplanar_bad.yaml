@@ -3,8 +3,10 @@
 # (R_i, t_i) = (R(theta-u), t) is the initial camera in F* (X* = R_i X_i + t_i). (known_planar needs the
 # opposite sign of t; the paper states neither.) The target
 # (three_planes9, size 0.295 m, docs/scenario.md) sits 1.27 m in front of the desired camera, nearly frontal
-# (theta-u = (-10.49, -2.46, 4.78) deg), chosen by a seeded search with every point >= 40 px inside both
-# images; Pi is the plane of points 1-3 (true d* = 1.21 m). The planner gets the two images only.
+# (theta-u = (-10.49, -2.46, 4.78) deg), chosen by a seeded search with every point about 40 px inside both
+# images (measured: 39.3 px in the initial image, 57.2 px in the desired one, so alpha_px = 35 here: a start
+# inside the band is an invalid start for the OMPL planners); Pi is the plane of points 1-3 (true d* = 1.21 m).
+# The planner gets the two images only.
 #   bad: 50% error on every intrinsic parameter, dhat* = 1.00 m
 # Planner and speed (the same in the six unknown-target files): repulsion: gradient, because the paper's
 # pseudo-inverse force ends in local_minimum on the coarse and bad calibrations (docs/potential_field.md);
@@ -33,7 +35,7 @@ initial:
   theta_u_deg: [30.6, 56, 137]
 planner:
   name: potential_field
-  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 800, repulsion: gradient}
+  options: {gamma: 1, chi: 1, alpha_px: 35, n_poses: 800, repulsion: gradient}
 control:
   gain: 5.0
   period_s: 0.04
