@@ -6,6 +6,7 @@
 
 #include "core/control.h"
 #include "estimators/homography.h"
+#include "estimators/pose.h"
 #include "estimators/reconstruction.h"
 
 namespace vsplan {
@@ -100,13 +101,17 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
   }
   if (sc.poses_from_images) {
     // The paper's known-target case: the poses the planner uses are estimated from the measured images with
-    // the estimated camera (Gauss-Newton on the reprojection error from the given poses). With a wrong
-    // camera they differ from the truth, but their images match the measurements.
-    Pose iTo_est = iTo, dTo_est = sc.desired_T_target;
-    if (RefinePoseGaussNewton(p.camera, sc.points_target, p.initial_image_px, &iTo_est, 50) &&
-        RefinePoseGaussNewton(p.camera, sc.points_target, p.desired_image_px, &dTo_est, 50)) {
-      p.desired_T_target = dTo_est;
-      p.initial_in_desired = dTo_est * iTo_est.Inverse();
+    // the estimated camera (estimators/pose.h: IPPE / SQPnP / EPnP, then Ceres on the reprojection error).
+    // With a wrong camera they differ from the truth, but their images match the measurements.
+    PoseEstimate ei, ed;
+    const PoseOptions popt;
+    if (!EstimatePose(p.camera, sc.points_target, p.initial_image_px, popt, &ei)) {
+      if (setup_error) *setup_error = "planner.poses: from_images: the initial pose: " + std::string(ToString(ei.status)) + ": " + ei.message;
+    } else if (!EstimatePose(p.camera, sc.points_target, p.desired_image_px, popt, &ed)) {
+      if (setup_error) *setup_error = "planner.poses: from_images: the desired pose: " + std::string(ToString(ed.status)) + ": " + ed.message;
+    } else {
+      p.desired_T_target = ed.cTo;
+      p.initial_in_desired = ed.cTo * ei.cTo.Inverse();
     }
   }
   if (!sc.target_known) {
@@ -115,7 +120,9 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
     TruePlane(sc, &n_true, &d_true);
     p.d_hat_m = sc.d_hat_m > 0.0 ? sc.d_hat_m : d_true;
     std::string why;
-    if (!ReconstructUnknownTarget(sc, &p, &why) && setup_error) *setup_error = why;
+    if (!ReconstructUnknownTarget(sc, &p, &why) && setup_error && setup_error->empty()) {
+      *setup_error = "unknown target: " + why;
+    }
     p.target_known = false;
     p.points_target.resize(3, 0);  // the planner never sees the model
   }
@@ -144,7 +151,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   } else {
     out->plan = PlanResult{};
     out->plan.status = Status::kPlanningFailed;
-    out->plan.message = "unknown target: " + setup_error;
+    out->plan.message = setup_error;
   }
   ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &out->desired_image_true_px, nullptr);
 

@@ -1,7 +1,9 @@
 // The closed loop end to end on the shipped paper scenarios: the figures issue 2 is held to.
 #include <gtest/gtest.h>
 
+#include "core/control.h"
 #include "core/run.h"
+#include "estimators/pose.h"
 #include "test_util.h"
 
 namespace vsplan {
@@ -85,6 +87,42 @@ TEST(Tracking, SlowerReferenceSamePathSmallerLag) {
   const Scenario d = LoadPaperScenario("known_planar");
   EXPECT_EQ(d.reference_period_s, 0.0);
   EXPECT_EQ(d.ReferencePeriod(), d.period_s);
+}
+
+// planner.poses: from_images estimates both poses from the measured images with the estimated camera
+// (estimators/pose.h). Exact camera and images: the given poses to 1e-8. 20% intrinsic error: other poses, but
+// they reproject onto the measured images.
+TEST(PosesFromImages, RecoverTheGivenPosesAndMatchTheMeasuredImages) {
+  const Scenario exact = LoadPaperScenario("known_planar", {"planner.poses=from_images"});
+  std::string e;
+  const PlanningProblem p = MakeProblem(exact, &e);
+  ASSERT_TRUE(e.empty()) << e;
+  EXPECT_LT((p.initial_in_desired.t - exact.initial_in_desired.t).norm(), 1e-8);
+  EXPECT_LT((p.initial_in_desired.R - exact.initial_in_desired.R).norm(), 1e-8);
+  EXPECT_LT((p.desired_T_target.t - exact.desired_T_target.t).norm(), 1e-8);
+
+  const Scenario wrong =
+      LoadPaperScenario("known_planar", {"planner.poses=from_images", "estimated_camera.error_percent=20"});
+  const PlanningProblem q = MakeProblem(wrong, &e);
+  ASSERT_TRUE(e.empty()) << e;
+  EXPECT_GT((q.initial_in_desired.t - wrong.initial_in_desired.t).norm(), 1e-3);
+  // Four points, six pose parameters and a wrong camera: the fit is not exact. It is at least as good as the
+  // true poses seen through the wrong camera, and as good as Gauss-Newton started from the truth.
+  const Pose iTo_true = wrong.initial_in_desired.Inverse() * wrong.desired_T_target;
+  const Pose iTo_est = q.initial_in_desired.Inverse() * q.desired_T_target;
+  const Points3& X = q.points_target;
+  for (int which = 0; which < 2; ++which) {
+    const ImageVec& s = which == 0 ? q.initial_image_px : q.desired_image_px;
+    const Pose& truth = which == 0 ? iTo_true : wrong.desired_T_target;
+    const Pose& est = which == 0 ? iTo_est : q.desired_T_target;
+    Pose gn = truth;
+    ASSERT_TRUE(RefinePoseGaussNewton(q.camera, X, s, &gn, 50));
+    const double rms = ReprojectionRmsPx(q.camera, X, s, est);
+    EXPECT_LT(rms, ReprojectionRmsPx(q.camera, X, s, truth)) << which;
+    EXPECT_LE(rms, ReprojectionRmsPx(q.camera, X, s, gn) + 1e-6) << which;
+  }
+  const RunSummary r = RunIt(wrong);
+  EXPECT_EQ(r.status, Status::kSuccess) << r.message;
 }
 
 TEST(Noise, SameSeedSameNumbersOtherSeedOtherNumbers) {
