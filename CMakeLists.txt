@@ -139,7 +139,7 @@ target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
 
 # The run pipeline (scenario -> problem -> plan -> closed loop -> metrics): above core, planners and
 # estimators, since an unknown target's problem comes from the estimators.
-add_library(vsplan_pipeline STATIC core/run.cc)
+add_library(vsplan_pipeline STATIC pipeline/run.cc)
 target_link_libraries(vsplan_pipeline PUBLIC vsplan_planners vsplan_estimators)
 target_compile_options(vsplan_pipeline PRIVATE ${VSPLAN_WARNINGS})
 

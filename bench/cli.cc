@@ -12,7 +12,7 @@
 #include "bench/tables.h"
 #include "bench/writers.h"
 #include "core/plugin.h"
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "core/scenario.h"
 
 namespace vsplan {

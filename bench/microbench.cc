@@ -7,7 +7,7 @@
 
 #include "core/control.h"
 #include "core/interaction.h"
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "core/scenario.h"
 #include "planners/potential_field/potential_field.h"
 

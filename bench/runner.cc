@@ -25,7 +25,7 @@
 #include "bench/suite.h"
 #include "bench/tables.h"
 #include "bench/writers.h"
-#include "core/run.h"
+#include "pipeline/run.h"
 
 namespace vsplan {
 

@@ -4,7 +4,7 @@
 #include <functional>
 #include <string>
 
-#include "core/run.h"
+#include "pipeline/run.h"
 
 namespace vsplan {
 

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/control.h"
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "planners/potential_field/potential_field.h"
 #include "test_util.h"
 

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/plugin.h"
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "test_util.h"
 
 namespace vsplan {

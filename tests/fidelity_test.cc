@@ -9,7 +9,7 @@
 #include <Eigen/QR>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "test_util.h"
 
 namespace vsplan {

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "planners/nlopt/trajectory_model.h"
 #include "test_util.h"
 

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "test_util.h"
 
 namespace vsplan {

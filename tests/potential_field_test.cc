@@ -8,7 +8,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "test_util.h"
 
 namespace vsplan {

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "core/control.h"
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "estimators/pose.h"
 #include "test_util.h"
 

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/run.h"
+#include "pipeline/run.h"
 #include "core/scenario.h"
 
 namespace vsplan {

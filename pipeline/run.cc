@@ -1,4 +1,4 @@
-#include "core/run.h"
+#include "pipeline/run.h"
 
 #include <random>
 
