@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -45,78 +44,8 @@ std::string Sanitise(const std::string& s) {
   return o.empty() ? "_" : o;
 }
 
-// The checks of core/scenario.cc, for suite files: the first problem is kept as "KEY: problem".
-class Reader {
- public:
-  const std::string& error() const { return error_; }
-  bool Fail(const std::string& key, const std::string& problem) {
-    if (error_.empty()) error_ = (key.empty() ? "(top level)" : key) + ": " + problem;
-    return false;
-  }
-  bool FailKeyed(const std::string& key_and_problem) {
-    if (error_.empty()) error_ = key_and_problem;
-    return false;
-  }
-  bool CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed,
-                 bool allow_others = false) {
-    if (!map.IsDefined() || !map.IsMap()) return Fail(path, "expected a map, got " + Describe(map));
-    std::set<std::string> seen;
-    for (const auto& kv : map) {
-      if (!kv.first.IsScalar()) return Fail(path, "keys must be plain names");
-      const std::string key = kv.first.Scalar();
-      if (!allow_others && std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string known;
-        for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
-        return Fail(Join(path, key), "unknown key (expected one of: " + known + ")");
-      }
-      if (!seen.insert(key).second) return Fail(Join(path, key), "duplicate key");
-    }
-    return true;
-  }
-  bool String(const YAML::Node& n, const std::string& key, std::string* out) {
-    if (n.IsDefined() && n.IsScalar()) {
-      *out = n.Scalar();
-      return true;
-    }
-    return Fail(key, "expected a string, got " + Describe(n));
-  }
-  bool Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi, long long* out) {
-    if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an integer, got " + Describe(n));
-    const std::string& s = n.Scalar();
-    char* e = nullptr;
-    errno = 0;
-    const long long v = std::strtoll(s.c_str(), &e, 10);
-    if (s.empty() || e == s.c_str() || *e != '\0' || errno == ERANGE || std::isspace(static_cast<unsigned char>(s[0]))) {
-      return Fail(key, "expected an integer, got '" + s + "'");
-    }
-    if (v < lo || v > hi) {
-      return Fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
-    }
-    *out = v;
-    return true;
-  }
-  bool Unsigned64(const YAML::Node& n, const std::string& key, std::uint64_t* out) {
-    if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an unsigned integer, got " + Describe(n));
-    const std::string& s = n.Scalar();
-    char* e = nullptr;
-    errno = 0;
-    const unsigned long long v = std::strtoull(s.c_str(), &e, 10);
-    if (s.empty() || !std::isdigit(static_cast<unsigned char>(s[0])) || *e != '\0' || errno == ERANGE) {
-      return Fail(key, "expected an unsigned integer, got '" + s + "'");
-    }
-    *out = static_cast<std::uint64_t>(v);
-    return true;
-  }
-  // A non-empty list.
-  bool List(const YAML::Node& n, const std::string& key) {
-    if (!n.IsDefined() || !n.IsSequence()) return Fail(key, "expected a list, got " + Describe(n));
-    if (n.size() == 0) return Fail(key, "must not be empty");
-    return true;
-  }
-
- private:
-  std::string error_;
-};
+// The checks of the scenario files, for suite files: the first problem is kept as "KEY: problem".
+using Reader = YamlReader;
 
 // An override value as YAML flow text: 0.5, [0, 0, 0.6], {au: 700}.
 std::string FlowText(const YAML::Node& n) {
@@ -161,7 +90,7 @@ bool ReadScenarios(const YAML::Node& list, const fs::path& base, Reader* rd, Sui
       }
       std::string problem;
       if (!MakeFamilyConfig(family, seed, static_cast<long>(count), params, &sc.family, &problem)) {
-        return rd->FailKeyed(key + "." + problem);  // problem is "PARAMETER: ..."
+        return rd->FailWith(key + "." + problem);  // problem is "PARAMETER: ..."
       }
       sc.is_family = true;
       sc.label = family;

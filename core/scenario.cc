@@ -36,143 +36,9 @@ std::string Join(const std::string& a, const std::string& b) { return JoinKey(a,
 
 std::string Describe(const YAML::Node& n) { return DescribeYaml(n); }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// The YAML / C spellings of NaN and infinity (".nan", ".inf", "-.Inf", "nan", "infinity", ...).
-bool IsNonFiniteSpelling(const std::string& text) {
-  std::string s = Lower(text);
-  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
-  if (!s.empty() && s[0] == '.') s.erase(0, 1);
-  return s == "nan" || s == "inf" || s == "infinity";
-}
-
-// Strict parse of a whole string as a finite double. Sets *problem on failure.
-bool ParseDouble(const YAML::Node& n, double* out, std::string* problem) {
-  if (!n.IsDefined() || !n.IsScalar()) {
-    *problem = "expected a number, got " + Describe(n);
-    return false;
-  }
-  const std::string& s = n.Scalar();
-  if (IsNonFiniteSpelling(s)) {
-    *problem = "expected a finite number, got '" + s + "'";
-    return false;
-  }
-  const char* b = s.c_str();
-  char* e = nullptr;
-  errno = 0;
-  const double v = std::strtod(b, &e);
-  if (s.empty() || e == b || *e != '\0' || std::isspace(static_cast<unsigned char>(s[0]))) {
-    *problem = "expected a number, got '" + s + "'";
-    return false;
-  }
-  if (errno == ERANGE || !std::isfinite(v)) {
-    *problem = "expected a finite number, got '" + s + "'";
-    return false;
-  }
-  *out = v;
-  return true;
-}
-
-// Reads the YAML tree with key paths for the messages. The first failure is kept in error().
-class Reader {
+// The scenario reader: the shared checks of YamlReader, plus lists, matrices, poses and intrinsics.
+class Reader : public YamlReader {
  public:
-  const std::string& error() const { return error_; }
-
-  bool Fail(const std::string& key, const std::string& problem) {
-    if (error_.empty()) error_ = key + ": " + problem;
-    return false;
-  }
-
-  bool FailWith(const std::string& key_and_problem) {
-    if (error_.empty()) error_ = key_and_problem;
-    return false;
-  }
-
-  bool RequireMap(const YAML::Node& n, const std::string& key) {
-    if (n.IsDefined() && n.IsMap()) return true;
-    return Fail(key, "expected a map, got " + Describe(n));
-  }
-
-  // `map` must be a map whose keys are all in `allowed`, each once.
-  bool CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) {
-    if (!RequireMap(map, path.empty() ? "(top level)" : path)) return false;
-    std::set<std::string> seen;
-    for (const auto& kv : map) {
-      if (!kv.first.IsScalar()) return Fail(path.empty() ? "(top level)" : path, "keys must be plain names");
-      const std::string key = kv.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string known;
-        for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
-        return Fail(Join(path, key), "unknown key (expected one of: " + known + ")");
-      }
-      if (!seen.insert(key).second) return Fail(Join(path, key), "duplicate key");
-    }
-    return true;
-  }
-
-  bool Number(const YAML::Node& n, const std::string& key, double* out, const std::string& where = "") {
-    std::string problem;
-    if (ParseDouble(n, out, &problem)) return true;
-    return Fail(key, where + problem);
-  }
-
-  // An integer in [lo, hi]; an integral value written as a float ("1e6") is accepted.
-  bool Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi, long long* out) {
-    if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an integer, got " + Describe(n));
-    const std::string& s = n.Scalar();
-    const char* b = s.c_str();
-    char* e = nullptr;
-    errno = 0;
-    long long v = std::strtoll(b, &e, 10);
-    if (s.empty() || e == b || *e != '\0' || errno == ERANGE) {
-      std::string problem;
-      double d = 0.0;
-      if (!ParseDouble(n, &d, &problem) || d != std::floor(d) || std::fabs(d) > 9007199254740992.0) {
-        return Fail(key, "expected an integer, got '" + s + "'");
-      }
-      v = static_cast<long long>(d);
-    }
-    if (v < lo || v > hi) {
-      return Fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
-    }
-    *out = v;
-    return true;
-  }
-
-  bool Unsigned64(const YAML::Node& n, const std::string& key, std::uint64_t* out) {
-    if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an unsigned integer, got " + Describe(n));
-    const std::string& s = n.Scalar();
-    const char* b = s.c_str();
-    char* e = nullptr;
-    errno = 0;
-    const unsigned long long v = std::strtoull(b, &e, 10);
-    if (s.empty() || !std::isdigit(static_cast<unsigned char>(s[0])) || *e != '\0' || errno == ERANGE) {
-      return Fail(key, "expected an unsigned integer, got '" + s + "'");
-    }
-    *out = static_cast<std::uint64_t>(v);
-    return true;
-  }
-
-  bool Bool(const YAML::Node& n, const std::string& key, bool* out) {
-    bool b = false;
-    if (n.IsDefined() && n.IsScalar() && YAML::convert<bool>::decode(n, b)) {
-      *out = b;
-      return true;
-    }
-    return Fail(key, "expected true or false, got " + Describe(n));
-  }
-
-  bool String(const YAML::Node& n, const std::string& key, std::string* out) {
-    if (n.IsDefined() && n.IsScalar()) {
-      *out = n.Scalar();
-      return true;
-    }
-    return Fail(key, "expected a string, got " + Describe(n));
-  }
-
   // A list of exactly `count` finite numbers. `where` prefixes the problem ("point 3: ").
   bool Numbers(const YAML::Node& n, const std::string& key, int count, double* out, const std::string& where = "") {
     if (!n.IsDefined() || !n.IsSequence() || static_cast<int>(n.size()) != count) {
@@ -282,8 +148,6 @@ class Reader {
     return true;
   }
 
- private:
-  std::string error_;
 };
 
 const std::vector<std::string> kPoseKeys = {"translation_m", "translation_mm", "theta_u_deg", "matrix"};

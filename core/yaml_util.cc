@@ -1,5 +1,12 @@
 #include "core/yaml_util.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+
 namespace vsplan {
 
 std::string DescribeYaml(const YAML::Node& n) {
@@ -19,5 +26,144 @@ std::string DescribeYaml(const YAML::Node& n) {
 }
 
 std::string JoinKey(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+namespace {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The YAML / C spellings of NaN and infinity (".nan", ".inf", "-.Inf", "nan", "infinity", ...).
+bool IsNonFiniteSpelling(const std::string& text) {
+  std::string s = Lower(text);
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
+  if (!s.empty() && s[0] == '.') s.erase(0, 1);
+  return s == "nan" || s == "inf" || s == "infinity";
+}
+
+}  // namespace
+
+bool ParseFiniteDouble(const YAML::Node& n, double* out, std::string* problem) {
+  if (!n.IsDefined() || !n.IsScalar()) {
+    *problem = "expected a number, got " + DescribeYaml(n);
+    return false;
+  }
+  const std::string& s = n.Scalar();
+  if (IsNonFiniteSpelling(s)) {
+    *problem = "expected a finite number, got '" + s + "'";
+    return false;
+  }
+  const char* b = s.c_str();
+  char* e = nullptr;
+  errno = 0;
+  const double v = std::strtod(b, &e);
+  if (s.empty() || e == b || *e != '\0' || std::isspace(static_cast<unsigned char>(s[0]))) {
+    *problem = "expected a number, got '" + s + "'";
+    return false;
+  }
+  if (errno == ERANGE || !std::isfinite(v)) {
+    *problem = "expected a finite number, got '" + s + "'";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+bool YamlReader::Fail(const std::string& key, const std::string& problem) {
+  if (error_.empty()) error_ = (key.empty() ? "(top level)" : key) + ": " + problem;
+  return false;
+}
+
+bool YamlReader::FailWith(const std::string& key_and_problem) {
+  if (error_.empty()) error_ = key_and_problem;
+  return false;
+}
+
+bool YamlReader::RequireMap(const YAML::Node& n, const std::string& key) {
+  if (n.IsDefined() && n.IsMap()) return true;
+  return Fail(key, "expected a map, got " + DescribeYaml(n));
+}
+
+bool YamlReader::CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed,
+                           bool allow_others) {
+  if (!RequireMap(map, path)) return false;
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar()) return Fail(path, "keys must be plain names");
+    const std::string key = kv.first.Scalar();
+    if (!allow_others && std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string known;
+      for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+      return Fail(JoinKey(path, key), "unknown key (expected one of: " + known + ")");
+    }
+    if (!seen.insert(key).second) return Fail(JoinKey(path, key), "duplicate key");
+  }
+  return true;
+}
+
+bool YamlReader::Number(const YAML::Node& n, const std::string& key, double* out, const std::string& where) {
+  std::string problem;
+  if (ParseFiniteDouble(n, out, &problem)) return true;
+  return Fail(key, where + problem);
+}
+
+bool YamlReader::Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi, long long* out) {
+  if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an integer, got " + DescribeYaml(n));
+  const std::string& s = n.Scalar();
+  const char* b = s.c_str();
+  char* e = nullptr;
+  errno = 0;
+  long long v = std::strtoll(b, &e, 10);
+  if (s.empty() || e == b || *e != '\0' || errno == ERANGE || std::isspace(static_cast<unsigned char>(s[0]))) {
+    std::string problem;
+    double d = 0.0;
+    if (!ParseFiniteDouble(n, &d, &problem) || d != std::floor(d) || std::fabs(d) > 9007199254740992.0) {
+      return Fail(key, "expected an integer, got '" + s + "'");
+    }
+    v = static_cast<long long>(d);
+  }
+  if (v < lo || v > hi) {
+    return Fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
+  }
+  *out = v;
+  return true;
+}
+
+bool YamlReader::Unsigned64(const YAML::Node& n, const std::string& key, std::uint64_t* out) {
+  if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an unsigned integer, got " + DescribeYaml(n));
+  const std::string& s = n.Scalar();
+  char* e = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(s.c_str(), &e, 10);
+  if (s.empty() || !std::isdigit(static_cast<unsigned char>(s[0])) || *e != '\0' || errno == ERANGE) {
+    return Fail(key, "expected an unsigned integer, got '" + s + "'");
+  }
+  *out = static_cast<std::uint64_t>(v);
+  return true;
+}
+
+bool YamlReader::Bool(const YAML::Node& n, const std::string& key, bool* out) {
+  bool b = false;
+  if (n.IsDefined() && n.IsScalar() && YAML::convert<bool>::decode(n, b)) {
+    *out = b;
+    return true;
+  }
+  return Fail(key, "expected true or false, got " + DescribeYaml(n));
+}
+
+bool YamlReader::String(const YAML::Node& n, const std::string& key, std::string* out) {
+  if (n.IsDefined() && n.IsScalar()) {
+    *out = n.Scalar();
+    return true;
+  }
+  return Fail(key, "expected a string, got " + DescribeYaml(n));
+}
+
+bool YamlReader::List(const YAML::Node& n, const std::string& key) {
+  if (!n.IsDefined() || !n.IsSequence()) return Fail(key, "expected a list, got " + DescribeYaml(n));
+  if (n.size() == 0) return Fail(key, "must not be empty");
+  return true;
+}
 
 }  // namespace vsplan

@@ -1,7 +1,9 @@
 // Small helpers shared by the YAML readers (scenario files, suite files): how a node is named in a message.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,5 +13,32 @@ namespace vsplan {
 std::string DescribeYaml(const YAML::Node& n);
 // "a.b" from "a" and "b" ("b" when the path is empty): key paths in messages.
 std::string JoinKey(const std::string& path, const std::string& key);
+
+// Strict parse of a whole scalar as a finite double (no NaN / inf spelling, no trailing text). Sets *problem.
+bool ParseFiniteDouble(const YAML::Node& n, double* out, std::string* problem);
+
+// Reads a YAML tree with key paths for the messages; the first failure is kept in error() as "KEY: problem"
+// ("(top level)" for the empty key). Shared by the scenario and the suite readers.
+class YamlReader {
+ public:
+  const std::string& error() const { return error_; }
+  bool Fail(const std::string& key, const std::string& problem);
+  bool FailWith(const std::string& key_and_problem);  // a message that already names its key
+  bool RequireMap(const YAML::Node& n, const std::string& key);
+  // `map` must be a map whose keys are all in `allowed` (any key with allow_others), each once.
+  bool CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed,
+                 bool allow_others = false);
+  // `where` prefixes the problem ("point 3: ").
+  bool Number(const YAML::Node& n, const std::string& key, double* out, const std::string& where = "");
+  // An integer in [lo, hi]; an integral value written as a float ("1e6") is accepted.
+  bool Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi, long long* out);
+  bool Unsigned64(const YAML::Node& n, const std::string& key, std::uint64_t* out);
+  bool Bool(const YAML::Node& n, const std::string& key, bool* out);
+  bool String(const YAML::Node& n, const std::string& key, std::string* out);
+  bool List(const YAML::Node& n, const std::string& key);  // a non-empty list
+
+ private:
+  std::string error_;
+};
 
 }  // namespace vsplan

@@ -1,6 +1,9 @@
 // Outcome of an estimator (pose, homography, fundamental matrix, scaled reconstruction).
 #pragma once
 
+#include <exception>
+#include <string>
+
 namespace vsplan {
 
 enum class EstimateStatus {
@@ -24,6 +27,20 @@ inline const char* ToString(EstimateStatus s) {
     case EstimateStatus::kInvalidInput: return "invalid_input";
   }
   return "invalid_input";
+}
+
+// Runs body() and turns any exception (OpenCV's cv::Exception, Ceres, the standard library) into
+// fail(out, kInvalidInput, what) and false: the public estimators let no exception escape.
+template <typename Out, typename Body>
+bool CatchAll(Out* out, void (*fail)(Out*, EstimateStatus, const std::string&), Body&& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
+  } catch (...) {
+    fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
+  }
+  return false;
 }
 
 }  // namespace vsplan

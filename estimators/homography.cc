@@ -635,52 +635,27 @@ bool RefinePlaneHomographyFromFundamentalImpl(const Camera& cam, const ImageVec&
 // Public entry points: no exception escapes (OpenCV and Ceres errors are also caught where they occur).
 bool EstimateHomography(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des, const HomographyOptions& opt,
                         HomographyEstimate* out) {
-  try {
-    return EstimateHomographyImpl(cam, s_cur, s_des, opt, out);
-  } catch (const std::exception& e) {
-    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
-  } catch (...) {
-    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
-  }
-  return false;
+  return CatchAll(out, Fail<HomographyEstimate>, [&] { return EstimateHomographyImpl(cam, s_cur, s_des, opt, out); });
 }
 
 bool RefineHomography(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des, const HomographyOptions& opt,
                       const Mat3& G_init, HomographyEstimate* out) {
-  try {
-    return RefineHomographyImpl(cam, s_cur, s_des, opt, G_init, out);
-  } catch (const std::exception& e) {
-    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
-  } catch (...) {
-    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
-  }
-  return false;
+  return CatchAll(out, Fail<HomographyEstimate>,
+                  [&] { return RefineHomographyImpl(cam, s_cur, s_des, opt, G_init, out); });
 }
 
 bool EstimatePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
                                             const std::array<int, 3>& idx, const HomographyOptions& opt,
                                             FundamentalHomographyEstimate* out) {
-  try {
-    return EstimatePlaneHomographyFromFundamentalImpl(cam, s_cur, s_des, idx, opt, out);
-  } catch (const std::exception& e) {
-    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
-  } catch (...) {
-    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
-  }
-  return false;
+  return CatchAll(out, Fail<FundamentalHomographyEstimate>,
+                  [&] { return EstimatePlaneHomographyFromFundamentalImpl(cam, s_cur, s_des, idx, opt, out); });
 }
 
 bool RefinePlaneHomographyFromFundamental(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
                                           const std::array<int, 3>& idx, const HomographyOptions& opt,
                                           const Mat3& G_init, const Vec3& e_init, FundamentalHomographyEstimate* out) {
-  try {
-    return RefinePlaneHomographyFromFundamentalImpl(cam, s_cur, s_des, idx, opt, G_init, e_init, out);
-  } catch (const std::exception& e) {
-    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
-  } catch (...) {
-    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
-  }
-  return false;
+  return CatchAll(out, Fail<FundamentalHomographyEstimate>,
+                  [&] { return RefinePlaneHomographyFromFundamentalImpl(cam, s_cur, s_des, idx, opt, G_init, e_init, out); });
 }
 
 }  // namespace vsplan

@@ -332,26 +332,12 @@ bool RefinePoseImpl(const Camera& cam, const Points3& X_o, const ImageVec& s_px,
 // Public entry points: no exception escapes (OpenCV and Ceres errors are also caught where they occur).
 bool EstimatePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
                   PoseEstimate* out) {
-  try {
-    return EstimatePoseImpl(cam, X_o, s_px, opt, out);
-  } catch (const std::exception& e) {
-    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
-  } catch (...) {
-    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
-  }
-  return false;
+  return CatchAll(out, Fail, [&] { return EstimatePoseImpl(cam, X_o, s_px, opt, out); });
 }
 
 bool RefinePose(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const PoseOptions& opt,
                 const Pose& cTo_init, PoseEstimate* out) {
-  try {
-    return RefinePoseImpl(cam, X_o, s_px, opt, cTo_init, out);
-  } catch (const std::exception& e) {
-    Fail(out, EstimateStatus::kInvalidInput, std::string("unexpected exception: ") + e.what());
-  } catch (...) {
-    Fail(out, EstimateStatus::kInvalidInput, "unexpected exception");
-  }
-  return false;
+  return CatchAll(out, Fail, [&] { return RefinePoseImpl(cam, X_o, s_px, opt, cTo_init, out); });
 }
 
 }  // namespace vsplan

@@ -315,33 +315,5 @@ TEST(OmplPlanners, EachRunsOnKnownPlanarAndReportsAStatus) {
   }
 }
 
-// Unknown target (section IV): the plan is in the scaled Y = [t / d* ; theta-u], its validity from the image
-// predicted by (22)-(24); the tracked run must follow it.
-TEST(OmplUnknownTarget, PlansTheScaledPathAndTracks) {
-  const Scenario sc = LoadPaperScenario("unknown_planar_correct");
-  RunOutput out;
-  std::string e;
-  ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "ompl_rrtconnect", &out, &e)) << e;
-  ASSERT_FALSE(out.problem.target_known);
-  EXPECT_EQ(out.problem.points_target.cols(), 0);
-  const PlanResult& r = out.plan;
-  const RunSummary& m = out.summary;
-  std::printf("unknown_planar_correct ompl_rrtconnect: %s\n  plan_time_ms %.1f length_m %.4f straightness %.4f "
-              "margin %.3f px tracking %.3f px status %s\n",
-              r.message.c_str(), m.plan_time_ms, m.camera_path_length_m, m.straightness, m.planned_min_margin_px,
-              m.max_tracking_error_px, ToString(m.status));
-  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
-  ASSERT_FALSE(r.poses_Y.empty());
-  EXPECT_LT((r.poses_Y.front() - PoseToY(out.problem.initial_scaled)).norm(), 1e-12);
-  EXPECT_EQ(r.poses_Y.back(), Vector6d::Zero());
-  ASSERT_EQ(r.image_px.size(), r.poses_Y.size());
-  ASSERT_EQ(r.depths.size(), r.poses_Y.size());
-  for (const auto& Z : r.depths) EXPECT_GT(Z.minCoeff(), 0.0);
-  EXPECT_GE(m.planned_min_margin_px, 0.0);
-  ASSERT_TRUE(out.simulated);
-  EXPECT_EQ(m.status, Status::kSuccess) << m.message;
-  EXPECT_LT(m.max_tracking_error_px, 5.0);
-}
-
 }  // namespace
 }  // namespace vsplan

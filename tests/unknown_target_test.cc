@@ -1,5 +1,6 @@
 // The unknown-target mode (issue 3, planner side): planning from the two images only.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -107,6 +108,41 @@ TEST(UnknownTarget, BaselinesSeeOnlyTheReconstruction) {
   ASSERT_GT(b.record.s_px.size(), 2u);
   EXPECT_GT((a.record.s_px[2] - b.record.s_px[2]).norm(), 1e-6);
 }
+
+// Every planner that plans a path for an unknown target: the plan is in the scaled Y = [t / d* ; theta-u], starts
+// at the reconstructed initial pose, ends at Y* = 0, its image predicted by (22)-(24) stays inside, and the
+// tracked run follows it.
+class UnknownTargetPlanner : public testing::TestWithParam<const char*> {};
+
+TEST_P(UnknownTargetPlanner, PlansTheScaledPathAndTracks) {
+  const Scenario sc = LoadPaperScenario("unknown_planar_correct");
+  RunOutput out;
+  std::string e;
+  ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), GetParam(), &out, &e)) << e;
+  ASSERT_FALSE(out.problem.target_known);
+  EXPECT_EQ(out.problem.points_target.cols(), 0);
+  const PlanResult& r = out.plan;
+  const RunSummary& m = out.summary;
+  std::printf("unknown_planar_correct %s: %s\n  plan_time_ms %.1f length_m %.4f straightness %.4f "
+              "margin %.3f px tracking %.3f px status %s\n",
+              GetParam(), r.message.c_str(), m.plan_time_ms, m.camera_path_length_m, m.straightness,
+              m.planned_min_margin_px, m.max_tracking_error_px, ToString(m.status));
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  ASSERT_FALSE(r.poses_Y.empty());
+  EXPECT_LT((r.poses_Y.front() - PoseToY(out.problem.initial_scaled)).norm(), 1e-12);
+  EXPECT_EQ(r.poses_Y.back(), Vector6d::Zero());
+  ASSERT_EQ(r.image_px.size(), r.poses_Y.size());
+  ASSERT_EQ(r.depths.size(), r.poses_Y.size());
+  for (const auto& Z : r.depths) EXPECT_GT(Z.minCoeff(), 0.0);
+  EXPECT_GE(m.planned_min_margin_px, 0.0);
+  ASSERT_TRUE(out.simulated);
+  EXPECT_EQ(m.status, Status::kSuccess) << m.message;
+  EXPECT_LT(m.max_tracking_error_px, 5.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planners, UnknownTargetPlanner,
+                         testing::Values("potential_field", "ompl_rrtconnect", "nlopt_slsqp", "nlopt_cobyla"),
+                         [](const testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
 // The paper's figures of VII-C and VII-D, end to end (reconstruction from the images, plan, tracking with the
 // true camera): every run succeeds with every point kept inside the image; on the planar target the tracking
