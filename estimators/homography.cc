@@ -12,9 +12,12 @@
 #include <vector>
 
 #include "core/geometry.h"
+#include "estimators/ceres_util.h"
 
 namespace vsplan {
 namespace {
+
+using estimators_internal::SolveRefinement;
 
 using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
@@ -125,18 +128,6 @@ struct SampsonResidual {
   double kd_, kc_;
 };
 
-ceres::Solver::Options SolverOptions(int max_iterations) {
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.max_num_iterations = max_iterations;
-  so.function_tolerance = 1e-10;
-  so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-12;
-  so.num_threads = 1;
-  return so;
-}
 
 // Singular values (decreasing) of the centred image points.
 Eigen::Vector2d ImageSpread(const ImageVec& s) {
@@ -248,23 +239,16 @@ bool RefineInPlace(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_d
   Gn /= Gn.norm();
   double g[9];
   ToParams(Gn, g);
-  try {
-    ceres::Problem problem;
+  auto build = [&](ceres::Problem* problem) {
     for (int j = 0; j < n; ++j) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SymmetricTransferResidual, 4, 9>(
-                                   new SymmetricTransferResidual(Td * Hom(s_des, j), Tc * Hom(s_cur, j), kd, kc)),
-                               nullptr, g);
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<SymmetricTransferResidual, 4, 9>(
+                                    new SymmetricTransferResidual(Td * Hom(s_des, j), Tc * Hom(s_cur, j), kd, kc)),
+                                nullptr, g);
     }
-    problem.SetManifold(g, new ceres::SphereManifold<9>());  // ||G_n||_F = 1 fixes the scale: 8 DOF
-    ceres::Solver::Summary summary;
-    ceres::Solve(SolverOptions(opt.max_iterations), &problem, &summary);
-    out->iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-    if (!summary.IsSolutionUsable()) {
-      out->status = EstimateStatus::kNotConverged;
-      out->message = "Ceres: " + summary.BriefReport();
-      return false;
-    }
-    if (summary.final_cost <= summary.initial_cost) {  // LM never increases the cost; guard round-off
+    problem->SetManifold(g, new ceres::SphereManifold<9>());  // ||G_n||_F = 1 fixes the scale: 8 DOF
+  };
+  auto accept = [&](bool improved) {
+    if (improved) {
       Mat3 G, H;
       std::string msg;
       const Mat3 Gp = InverseSimilarity(Tc) * FromParams(g) * Td;
@@ -274,20 +258,8 @@ bool RefineInPlace(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_d
       }
     }
     out->transfer_rms_px_refined = SymmetricTransferRmsPx(out->G, s_cur, s_des);
-    if (summary.termination_type == ceres::NO_CONVERGENCE) {
-      out->status = EstimateStatus::kNotConverged;
-      out->message = "Ceres: iteration limit reached (" + std::to_string(out->iterations) + ")";
-      return false;
-    }
-    return true;
-  } catch (const std::exception& e) {
-    out->status = EstimateStatus::kNotConverged;
-    out->message = std::string("Ceres threw: ") + e.what();
-  } catch (...) {
-    out->status = EstimateStatus::kNotConverged;
-    out->message = "Ceres threw an unknown exception";
-  }
-  return false;
+  };
+  return SolveRefinement(opt.max_iterations, out, build, accept);
 }
 
 // ---- fundamental-matrix route ----
@@ -398,49 +370,29 @@ bool RefineRouteInPlace(const Camera& cam, const ImageVec& s_cur, const ImageVec
   en.normalize();
   double g[9], e[3] = {en.x(), en.y(), en.z()};
   ToParams(Gn, g);
-  try {
-    ceres::Problem problem;
+  auto build = [&](ceres::Problem* problem) {
     for (int i = 0; i < 3; ++i) {
       const int j = idx[i];
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SymmetricTransferResidual, 4, 9>(
-                                   new SymmetricTransferResidual(Td * Hom(s_des, j), Tc * Hom(s_cur, j), kd, kc)),
-                               nullptr, g);
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<SymmetricTransferResidual, 4, 9>(
+                                    new SymmetricTransferResidual(Td * Hom(s_des, j), Tc * Hom(s_cur, j), kd, kc)),
+                                nullptr, g);
     }
     for (int j = 0; j < n; ++j) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SampsonResidual, 1, 9, 3>(
-                                   new SampsonResidual(Td * Hom(s_des, j), Tc * Hom(s_cur, j), kd, kc)),
-                               nullptr, g, e);
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<SampsonResidual, 1, 9, 3>(
+                                    new SampsonResidual(Td * Hom(s_des, j), Tc * Hom(s_cur, j), kd, kc)),
+                                nullptr, g, e);
     }
-    problem.SetManifold(g, new ceres::SphereManifold<9>());
-    problem.SetManifold(e, new ceres::SphereManifold<3>());
-    ceres::Solver::Summary summary;
-    ceres::Solve(SolverOptions(opt.max_iterations), &problem, &summary);
-    out->iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-    if (!summary.IsSolutionUsable()) {
-      out->status = EstimateStatus::kNotConverged;
-      out->message = "Ceres: " + summary.BriefReport();
-      return false;
-    }
-    if (summary.final_cost <= summary.initial_cost) {
-      const Mat3 G = InverseSimilarity(Tc) * FromParams(g) * Td;
-      const Vec3 ep = InverseSimilarity(Tc) * Vec3(e[0], e[1], e[2]);
-      FundamentalHomographyEstimate trial = *out;
-      if (StoreRoute(cam, G, ep, s_cur, s_des, idx, true, &trial)) *out = trial;
-    }
-    if (summary.termination_type == ceres::NO_CONVERGENCE) {
-      out->status = EstimateStatus::kNotConverged;
-      out->message = "Ceres: iteration limit reached (" + std::to_string(out->iterations) + ")";
-      return false;
-    }
-    return true;
-  } catch (const std::exception& e) {
-    out->status = EstimateStatus::kNotConverged;
-    out->message = std::string("Ceres threw: ") + e.what();
-  } catch (...) {
-    out->status = EstimateStatus::kNotConverged;
-    out->message = "Ceres threw an unknown exception";
-  }
-  return false;
+    problem->SetManifold(g, new ceres::SphereManifold<9>());
+    problem->SetManifold(e, new ceres::SphereManifold<3>());
+  };
+  auto accept = [&](bool improved) {
+    if (!improved) return;
+    const Mat3 G = InverseSimilarity(Tc) * FromParams(g) * Td;
+    const Vec3 ep = InverseSimilarity(Tc) * Vec3(e[0], e[1], e[2]);
+    FundamentalHomographyEstimate trial = *out;
+    if (StoreRoute(cam, G, ep, s_cur, s_des, idx, true, &trial)) *out = trial;
+  };
+  return SolveRefinement(opt.max_iterations, out, build, accept);
 }
 
 }  // namespace

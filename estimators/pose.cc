@@ -12,6 +12,8 @@
 #include <sstream>
 #include <vector>
 
+#include "estimators/ceres_util.h"
+
 namespace vsplan {
 namespace {
 
@@ -128,50 +130,21 @@ bool Refine(const Camera& cam, const Points3& X_o, const ImageVec& s_px, const P
   const Eigen::Vector3d aa0 = RotationToThetaU(out->cTo.R);
   double aa[3] = {aa0.x(), aa0.y(), aa0.z()};
   double t[3] = {out->cTo.t.x(), out->cTo.t.y(), out->cTo.t.z()};
-  try {
-    ceres::Problem problem;
+  auto build = [&](ceres::Problem* problem) {
     for (int j = 0; j < X_o.cols(); ++j) {
       auto* cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 3, 3>(
           new ReprojectionResidual(cam, X_o.col(j), s_px.segment<2>(2 * j)));
       ceres::LossFunction* loss = opt.huber_px > 0.0 ? new ceres::HuberLoss(opt.huber_px) : nullptr;
-      problem.AddResidualBlock(cost, loss, aa, t);
+      problem->AddResidualBlock(cost, loss, aa, t);
     }
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    so.max_num_iterations = opt.max_iterations;
-    so.function_tolerance = 1e-10;
-    so.gradient_tolerance = 1e-12;
-    so.parameter_tolerance = 1e-12;
-    so.num_threads = 1;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    out->iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-    if (!summary.IsSolutionUsable()) {
-      out->status = EstimateStatus::kNotConverged;
-      out->message = "Ceres: " + summary.BriefReport();
-      return false;
-    }
-    // Levenberg-Marquardt only accepts cost decreases; keep the start if round-off ever says otherwise.
-    if (summary.final_cost <= summary.initial_cost) {
+  };
+  auto accept = [&](bool improved) {
+    if (improved) {
       out->cTo = Pose{ThetaUToRotation(Eigen::Vector3d(aa[0], aa[1], aa[2])), Eigen::Vector3d(t[0], t[1], t[2])};
     }
     out->rms_px_refined = ReprojectionRmsPx(cam, X_o, s_px, out->cTo);
-    if (summary.termination_type == ceres::NO_CONVERGENCE) {
-      out->status = EstimateStatus::kNotConverged;
-      out->message = "Ceres: iteration limit reached (" + std::to_string(out->iterations) + ")";
-      return false;
-    }
-    return true;
-  } catch (const std::exception& e) {
-    out->status = EstimateStatus::kNotConverged;
-    out->message = std::string("Ceres threw: ") + e.what();
-  } catch (...) {
-    out->status = EstimateStatus::kNotConverged;
-    out->message = "Ceres threw an unknown exception";
-  }
-  return false;
+  };
+  return estimators_internal::SolveRefinement(opt.max_iterations, out, build, accept);
 }
 
 struct Candidate {
