@@ -60,6 +60,60 @@ void BM_PotentialFieldStep(benchmark::State& state) {
 }
 BENCHMARK(BM_PotentialFieldStep)->ArgName("gradient")->Arg(0)->Arg(1);
 
+// The pieces of one step (same problem and pose as BM_PotentialFieldStep), to see where its time goes.
+struct StepPieces {
+  Scenario sc;  // owns the robot that p.robot points to
+  PlanningProblem p;
+  PotentialFieldOptions opt;
+  Vector6d Y;
+  ForceTerms ft;
+  StepPieces() : sc(Load("joint_limits")), p(MakeProblem(sc)) {
+    opt.alpha_px = 200.0;
+    opt.joint_influence = 0.45;
+    Y = PoseToY(p.initial_in_desired);
+    ComputeForces(p, opt, Y, p.q_initial, true, true, &ft);
+  }
+};
+// Argument: 0 pseudo-inverse forces, 1 gradient forces.
+void BM_PotentialFieldForces(benchmark::State& state) {
+  StepPieces sp;
+  sp.opt.repulsion = state.range(0) == 1 ? Repulsion::kGradient : Repulsion::kPseudoInverse;
+  for (auto _ : state) {
+    ComputeForces(sp.p, sp.opt, sp.Y, sp.p.q_initial, true, true, &sp.ft);
+    benchmark::DoNotOptimize(sp.ft.visibility);
+  }
+}
+BENCHMARK(BM_PotentialFieldForces)->ArgName("gradient")->Arg(0)->Arg(1);
+void BM_PotentialFieldJointStep(benchmark::State& state) {
+  StepPieces sp;
+  const Vector6d dY = 1e-3 * sp.Y;
+  Joints dq;
+  for (auto _ : state) {
+    JointStep(sp.ft.J_q, sp.Y, dY, sp.opt.min_jacobian_ratio, &dq);
+    benchmark::DoNotOptimize(dq);
+  }
+}
+BENCHMARK(BM_PotentialFieldJointStep);
+void BM_PotentialFieldRobotJacobian(benchmark::State& state) {
+  StepPieces sp;
+  for (auto _ : state) benchmark::DoNotOptimize(sp.p.robot->CameraJacobian(sp.p.q_initial));
+}
+BENCHMARK(BM_PotentialFieldRobotJacobian);
+// The 6 x 6 normal equations of the visibility force (4 points: 8 rows).
+void BM_PotentialFieldNormalEquations(benchmark::State& state) {
+  StepPieces sp;
+  InteractionMat L;
+  StackedInteraction(sp.p.camera, sp.ft.s_px, sp.ft.Z_m, &L);
+  Vector6d x;
+  for (auto _ : state) {
+    NormalEquations ne;
+    for (int r = 0; r < L.rows(); ++r) ne.Add(L.row(r), 0.1 * r);
+    benchmark::DoNotOptimize(ne.Solve(&x));
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_PotentialFieldNormalEquations);
+
 // A whole potential-field plan of a shipped scenario with its own planner options (for an unknown target the
 // reconstruction from the two images is done once, outside the loop).
 void PlanScenario(benchmark::State& state, const char* scenario) {

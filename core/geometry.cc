@@ -14,20 +14,67 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& w) {
   return S;
 }
 
-Eigen::Matrix3d ThetaUToRotation(const Eigen::Vector3d& theta_u) {
-  const double th2 = theta_u.squaredNorm();
-  const double th = std::sqrt(th2);
-  double a, b;  // R = I + a [w]x + b [w]x^2 with w = theta_u
-  if (th < 1e-4) {
-    a = 1.0 - th2 / 6.0 + th2 * th2 / 120.0;
-    b = 0.5 - th2 / 24.0 + th2 * th2 / 720.0;
-  } else {
-    a = std::sin(th) / th;
-    b = (1.0 - std::cos(th)) / th2;
-  }
-  const Eigen::Matrix3d W = Skew(theta_u);
-  return Eigen::Matrix3d::Identity() + a * W + b * W * W;
+namespace {
+
+// I + a [w]x + b [w]x^2 (or I - a [w]x + b [w]x^2 when minus_a), written out: the same values, bit for bit, as
+// the Eigen expression Identity() +- a * W + b * W * W with W = Skew(w) (in (b W) W each off-diagonal entry has
+// one non-zero term and each diagonal entry two, so the order of Eigen's sums does not matter), without the
+// 3 x 3 product.
+Eigen::Matrix3d IdentityPlusSkewTerms(const Eigen::Vector3d& w, double a, double b, bool minus_a) {
+  const double x = w.x(), y = w.y(), z = w.z();
+  const double bx = b * x, by = b * y, bz = b * z;
+  const double ax = minus_a ? -(a * x) : a * x, ay = minus_a ? -(a * y) : a * y, az = minus_a ? -(a * z) : a * z;
+  Eigen::Matrix3d M;
+  M(0, 0) = 1.0 + ((-bz) * z + by * (-y));
+  M(1, 1) = 1.0 + (bz * (-z) + (-bx) * x);
+  M(2, 2) = 1.0 + ((-by) * y + bx * (-x));
+  M(0, 1) = (0.0 - az) + by * x;
+  M(1, 0) = (0.0 + az) + (-bx) * (-y);
+  M(0, 2) = (0.0 + ay) + (-bz) * (-x);
+  M(2, 0) = (0.0 - ay) + bx * z;
+  M(1, 2) = (0.0 - ax) + bz * y;
+  M(2, 1) = (0.0 + ax) + (-by) * (-z);
+  return M;
 }
+
+}  // namespace
+
+ThetaUTrig::ThetaUTrig(const Eigen::Vector3d& theta_u)
+    : w_(theta_u), th2_(theta_u.squaredNorm()), th_(std::sqrt(th2_)), sin_(0.0), cos_(1.0), small_(th_ < 1e-4) {
+  if (!small_) {
+    sin_ = std::sin(th_);
+    cos_ = std::cos(th_);
+  }
+}
+
+Eigen::Matrix3d ThetaUTrig::Rotation() const {
+  double a, b;  // R = I + a [w]x + b [w]x^2 with w = theta_u
+  if (small_) {
+    a = 1.0 - th2_ / 6.0 + th2_ * th2_ / 120.0;
+    b = 0.5 - th2_ / 24.0 + th2_ * th2_ / 720.0;
+  } else {
+    a = sin_ / th_;
+    b = (1.0 - cos_) / th2_;
+  }
+  return IdentityPlusSkewTerms(w_, a, b, false);
+}
+
+Eigen::Matrix3d ThetaUTrig::RightJacobian() const {
+  double a, b;  // Jr = I - a [w]x + b [w]x^2 with w = theta_u
+  if (small_) {
+    a = 0.5 - th2_ / 24.0;
+    b = 1.0 / 6.0 - th2_ / 120.0;
+  } else {
+    a = (1.0 - cos_) / th2_;
+    b = (th_ - sin_) / (th2_ * th_);
+  }
+  return IdentityPlusSkewTerms(w_, a, b, true);
+}
+
+// Needs no sin/cos: tan(th/2) only.
+Eigen::Matrix3d ThetaUTrig::RightJacobianInverse() const { return RightJacobianSO3Inverse(w_); }
+
+Eigen::Matrix3d ThetaUToRotation(const Eigen::Vector3d& theta_u) { return ThetaUTrig(theta_u).Rotation(); }
 
 Eigen::Vector3d RotationToThetaU(const Eigen::Matrix3d& R) {
   const double c = std::max(-1.0, std::min(1.0, 0.5 * (R.trace() - 1.0)));
@@ -53,20 +100,7 @@ Eigen::Vector3d RotationToThetaU(const Eigen::Matrix3d& R) {
   return th * u;
 }
 
-Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& theta_u) {
-  const double th2 = theta_u.squaredNorm();
-  const double th = std::sqrt(th2);
-  double a, b;  // Jr = I - a [w]x + b [w]x^2 with w = theta_u
-  if (th < 1e-4) {
-    a = 0.5 - th2 / 24.0;
-    b = 1.0 / 6.0 - th2 / 120.0;
-  } else {
-    a = (1.0 - std::cos(th)) / th2;
-    b = (th - std::sin(th)) / (th2 * th);
-  }
-  const Eigen::Matrix3d W = Skew(theta_u);
-  return Eigen::Matrix3d::Identity() - a * W + b * W * W;
-}
+Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& theta_u) { return ThetaUTrig(theta_u).RightJacobian(); }
 
 Eigen::Matrix3d RightJacobianSO3Inverse(const Eigen::Vector3d& theta_u) {
   const double th2 = theta_u.squaredNorm();
@@ -77,8 +111,7 @@ Eigen::Matrix3d RightJacobianSO3Inverse(const Eigen::Vector3d& theta_u) {
   } else {
     b = (1.0 - 0.5 * th / std::tan(0.5 * th)) / th2;
   }
-  const Eigen::Matrix3d W = Skew(theta_u);
-  return Eigen::Matrix3d::Identity() + 0.5 * W + b * W * W;
+  return IdentityPlusSkewTerms(theta_u, 0.5, b, false);
 }
 
 Eigen::Matrix4d Pose::Matrix() const {
@@ -96,17 +129,20 @@ Vector6d PoseToY(const Pose& p) {
 
 Pose YToPose(const Vector6d& Y) { return Pose::FromThetaU(Y.head<3>(), Y.tail<3>()); }
 
+// One sin/cos evaluation for both blocks.
 Matrix6d MMatrix(const Vector6d& Y, double translation_scale) {
+  const ThetaUTrig trig(Y.tail<3>());
   Matrix6d M = Matrix6d::Zero();
-  M.topLeftCorner<3, 3>() = translation_scale * ThetaUToRotation(Y.tail<3>()).transpose();
-  M.bottomRightCorner<3, 3>() = RightJacobianSO3(Y.tail<3>());
+  M.topLeftCorner<3, 3>() = translation_scale * trig.Rotation().transpose();
+  M.bottomRightCorner<3, 3>() = trig.RightJacobian();
   return M;
 }
 
 Matrix6d MMatrixInverse(const Vector6d& Y, double translation_scale) {
+  const ThetaUTrig trig(Y.tail<3>());
   Matrix6d Mi = Matrix6d::Zero();
-  Mi.topLeftCorner<3, 3>() = ThetaUToRotation(Y.tail<3>()) / translation_scale;
-  Mi.bottomRightCorner<3, 3>() = RightJacobianSO3Inverse(Y.tail<3>());
+  Mi.topLeftCorner<3, 3>() = trig.Rotation() / translation_scale;
+  Mi.bottomRightCorner<3, 3>() = trig.RightJacobianInverse();
   return Mi;
 }
 

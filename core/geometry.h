@@ -25,6 +25,23 @@ Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& theta_u);
 // Closed-form inverse: Jr^{-1} = I + (th/2) [u]x + (1 - (th/2) cot(th/2)) [u]x^2.
 Eigen::Matrix3d RightJacobianSO3Inverse(const Eigen::Vector3d& theta_u);
 
+// The rotation, Jr and Jr^{-1} of one theta-u with a single sin/cos evaluation (ThetaUToRotation and
+// RightJacobianSO3 each evaluate their own). Bit-identical to ThetaUToRotation, RightJacobianSO3 and
+// RightJacobianSO3Inverse.
+class ThetaUTrig {
+ public:
+  explicit ThetaUTrig(const Eigen::Vector3d& theta_u);
+  Eigen::Matrix3d Rotation() const;
+  Eigen::Matrix3d RightJacobian() const;
+  Eigen::Matrix3d RightJacobianInverse() const;
+
+ private:
+  Eigen::Vector3d w_;
+  double th2_, th_;
+  double sin_, cos_;  // of th (unset when th < 1e-4: the series are used)
+  bool small_;        // th < 1e-4
+};
+
 struct Pose {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::Zero();

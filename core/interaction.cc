@@ -1,19 +1,13 @@
 #include "core/interaction.h"
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
 namespace vsplan {
-
-Eigen::Matrix<double, 2, 6> PointInteraction(const Camera& cam, double x, double y, double Z) {
-  Eigen::Matrix<double, 2, 6> Lm;  // interaction of the normalised point (x, y)
-  const double iz = 1.0 / Z;
-  Lm << -iz, 0.0, x * iz, x * y, -(1.0 + x * x), y,  //
-      0.0, -iz, y * iz, 1.0 + y * y, -x * y, -x;
-  Eigen::Matrix2d a;
-  a << cam.au, cam.auv, 0.0, cam.av;
-  return a * Lm;
-}
 
 void StackedInteraction(const Camera& cam, const ImageVec& s, const PointVec& Z, InteractionMat* L) {
   const int n = static_cast<int>(Z.size());
@@ -33,6 +27,67 @@ bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x)
   const auto d = ldlt.vectorD().cwiseAbs();
   if (!(d.minCoeff() > 1e-12 * d.maxCoeff())) return false;
   *x = ldlt.solve(Ltb);
+  return x->allFinite();
+}
+
+namespace {
+
+// Step K of a right-looking LDLT of the symmetric 6 x 6 A (lower triangle used): column K of L and the update
+// of the trailing block, unrolled at compile time. False at a zero pivot.
+template <int K>
+bool LdltStep(double (&A)[6][6], double (&inv_d)[6]) {
+  if (A[K][K] == 0.0) return false;
+  inv_d[K] = 1.0 / A[K][K];
+  for (int i = K + 1; i < 6; ++i) {
+    const double l = A[i][K] * inv_d[K];
+    for (int j = K + 1; j <= i; ++j) A[i][j] -= l * A[j][K];  // A[j][K] not yet scaled
+  }
+  for (int i = K + 1; i < 6; ++i) A[i][K] *= inv_d[K];
+  if constexpr (K < 5) {
+    return LdltStep<K + 1>(A, inv_d);
+  } else {
+    return true;
+  }
+}
+
+}  // namespace
+
+// LDLT of L^T L with the pivoting of Eigen::LDLT, which takes at step k the remaining *input* diagonal entry
+// of largest magnitude (its left-looking update leaves the diagonal below k untouched): the pivot order is a
+// selection sort of |diag|, fixed before the factorisation. Then an unpivoted LDLT of the permuted matrix,
+// with one division per pivot.
+bool NormalEquations::Solve(Vector6d* x) const {
+  int perm[6] = {0, 1, 2, 3, 4, 5};
+  for (int k = 0; k < 5; ++k) {
+    int p = k;
+    for (int i = k + 1; i < 6; ++i) {
+      if (std::abs(LtL_(perm[i], perm[i])) > std::abs(LtL_(perm[p], perm[p]))) p = i;
+    }
+    std::swap(perm[k], perm[p]);
+  }
+  double A[6][6];  // lower triangle of the permuted L^T L, overwritten by L (below the diagonal) and D
+  double y[6];
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j <= i; ++j) A[i][j] = LtL_(perm[i], perm[j]);
+    y[i] = Ltb_(perm[i]);
+  }
+  double inv_d[6];
+  if (!LdltStep<0>(A, inv_d)) return false;  // a zero pivot: rank-deficient
+  // Reject a (numerically) rank-deficient L: smallest pivot relative to the largest.
+  double dmin = std::abs(A[0][0]), dmax = dmin;
+  for (int k = 1; k < 6; ++k) {
+    dmin = std::min(dmin, std::abs(A[k][k]));
+    dmax = std::max(dmax, std::abs(A[k][k]));
+  }
+  if (!(dmin > 1e-12 * dmax)) return false;
+  for (int i = 1; i < 6; ++i) {  // L z = y
+    for (int j = 0; j < i; ++j) y[i] -= A[i][j] * y[j];
+  }
+  for (int i = 0; i < 6; ++i) y[i] *= inv_d[i];  // D^{-1}
+  for (int i = 4; i >= 0; --i) {  // L^T x = z
+    for (int j = i + 1; j < 6; ++j) y[i] -= A[j][i] * y[j];
+  }
+  for (int i = 0; i < 6; ++i) (*x)(perm[i]) = y[i];
   return x->allFinite();
 }
 

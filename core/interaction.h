@@ -10,7 +10,18 @@ namespace vsplan {
 
 // 2 x 6 interaction matrix of one point with normalised coordinates (x, y) and depth Z (metres):
 // L = a * [[-1/Z, 0, x/Z, x y, -(1 + x^2), y], [0, -1/Z, y/Z, 1 + y^2, -x y, -x]], a = [[a_u, a_uv], [0, a_v]].
-Eigen::Matrix<double, 2, 6> PointInteraction(const Camera& cam, double x, double y, double Z);
+// (Inline: it is evaluated per point in the planner's inner loop.)
+inline Eigen::Matrix<double, 2, 6> PointInteraction(const Camera& cam, double x, double y, double Z) {
+  const double iz = 1.0 / Z;
+  // Rows of the interaction of the normalised point (x, y); L = a * Lm with a upper triangular, written out.
+  Eigen::Matrix<double, 1, 6> l0, l1;
+  l0 << -iz, 0.0, x * iz, x * y, -(1.0 + x * x), y;
+  l1 << 0.0, -iz, y * iz, 1.0 + y * y, -x * y, -x;
+  Eigen::Matrix<double, 2, 6> L;
+  L.row(0) = cam.au * l0 + cam.auv * l1;
+  L.row(1) = cam.av * l1;
+  return L;
+}
 
 // Stacked 2n x 6 interaction matrix of the pixel points s = [u1 v1 ...] with depths Z, using cam to go from
 // pixels to normalised coordinates (so the estimated camera gives L-hat).
@@ -19,6 +30,25 @@ void StackedInteraction(const Camera& cam, const ImageVec& s, const PointVec& Z,
 // Least-squares solve L^+ b for a full-column-rank L (2n >= 6), through the 6 x 6 normal equations: no heap.
 // Returns false when L^T L is numerically singular.
 bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x);
+
+// The 6 x 6 normal equations L^T L x = L^T b of a least-squares problem, accumulated one row of L at a time
+// (so L need not be stored). Solve() is PseudoInverseSolve's LDLT and rank test on them, written out for 6 x 6
+// (faster; the same result up to rounding, as the sums are not formed in Eigen's order).
+class NormalEquations {
+ public:
+  using Row = Eigen::Matrix<double, 1, 6>;
+  void Add(const Row& l, double b) {
+    LtL_.noalias() += l.transpose() * l;
+    Ltb_ += b * l.transpose();
+  }
+  // LDLT with Eigen::LDLT's diagonal pivoting, written out for the fixed 6 x 6 size. False when the smallest
+  // pivot is not above 1e-12 times the largest (a numerically rank-deficient L) or the solution is not finite.
+  bool Solve(Vector6d* x) const;
+
+ private:
+  Matrix6d LtL_ = Matrix6d::Zero();
+  Vector6d Ltb_ = Vector6d::Zero();
+};
 
 // Moore-Penrose pseudo-inverse of a 6 x 6 matrix by SVD (singular values below tol * max are dropped).
 Matrix6d PseudoInverse6(const Matrix6d& A, double tol = 1e-10);

@@ -13,7 +13,7 @@
 
 namespace vsplan {
 
-// 2: PlannerCapabilities gained unknown_target.
+// 2: PlannerCapabilities gained unknown_target; RobotModel caches its DH trigonometry (another size).
 constexpr int kPluginAbiVersion = 2;
 constexpr const char* kPluginEntryPoint = "vsplan_register_planners";
 

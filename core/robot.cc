@@ -31,12 +31,12 @@ constexpr double kIkLambdaMax = 1e8;
 //         [ s_th   c_th c_al  -c_th s_al   a s_th ]
 //         [  0       s_al        c_al        d    ]
 // with theta = q + theta_offset (revolute) or d = q + d_offset (prismatic).
-Pose DhTransform(const DhJoint& j, double q) {
+// ca, sa: cos and sin of j.alpha_rad.
+Pose DhTransform(const DhJoint& j, double q, double ca, double sa) {
   const bool revolute = j.type == JointType::kRevolute;
   const double theta = revolute ? q + j.theta_rad : j.theta_rad;
   const double d = revolute ? j.d_m : q + j.d_m;
   const double ct = std::cos(theta), st = std::sin(theta);
-  const double ca = std::cos(j.alpha_rad), sa = std::sin(j.alpha_rad);
   Pose A;
   A.R << ct, -st * ca, st * sa,  //
       st, ct * ca, -ct * sa,     //
@@ -73,24 +73,24 @@ std::string Num(double x) {
 }  // namespace
 
 RobotModel::RobotModel(std::string name, std::array<DhJoint, 6> joints, Pose flange_T_camera)
-    : name_(std::move(name)), joints_(joints), eMc_(flange_T_camera) {}
-
-Joints RobotModel::q_min() const {
-  Joints q;
-  for (int i = 0; i < 6; ++i) q(i) = joints_[static_cast<size_t>(i)].q_min;
-  return q;
+    : name_(std::move(name)), joints_(joints), eMc_(flange_T_camera) {
+  for (size_t i = 0; i < 6; ++i) {
+    cos_alpha_[i] = std::cos(joints_[i].alpha_rad);
+    sin_alpha_[i] = std::sin(joints_[i].alpha_rad);
+    q_min_(int(i)) = joints_[i].q_min;
+    q_max_(int(i)) = joints_[i].q_max;
+  }
+  normalise_scale_ = (2.0 * Vector6d::Ones()).cwiseQuotient(q_max_ - q_min_);
 }
 
-Joints RobotModel::q_max() const {
-  Joints q;
-  for (int i = 0; i < 6; ++i) q(i) = joints_[static_cast<size_t>(i)].q_max;
-  return q;
-}
+Joints RobotModel::q_min() const { return q_min_; }
+
+Joints RobotModel::q_max() const { return q_max_; }
 
 // bTc(q) = A_1(q_1) ... A_6(q_6) eMc.
 Pose RobotModel::CameraPose(const Joints& q) const {
   Pose T;
-  for (int i = 0; i < 6; ++i) T = T * DhTransform(joints_[static_cast<size_t>(i)], q(i));
+  for (size_t i = 0; i < 6; ++i) T = T * DhTransform(joints_[i], q(int(i)), cos_alpha_[i], sin_alpha_[i]);
   return T * eMc_;
 }
 
@@ -106,7 +106,8 @@ Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
   for (int i = 0; i < 6; ++i) {
     axes.col(i) = T.R.col(2);
     origins.col(i) = T.t;
-    T = T * DhTransform(joints_[static_cast<size_t>(i)], q(i));
+    T = T * DhTransform(joints_[static_cast<size_t>(i)], q(i), cos_alpha_[static_cast<size_t>(i)],
+                        sin_alpha_[static_cast<size_t>(i)]);
   }
   const Pose bTc = T * eMc_;
   const Eigen::Matrix3d Rt = bTc.R.transpose();
@@ -125,11 +126,12 @@ Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
 }
 
 Joints RobotModel::Normalise(const Joints& q) const {
-  const Joints lo = q_min(), hi = q_max();
+  const Joints& lo = q_min_;
+  const Joints& hi = q_max_;
   return (2.0 * q - hi - lo).cwiseQuotient(hi - lo);
 }
 
-Vector6d RobotModel::NormaliseScale() const { return (2.0 * Vector6d::Ones()).cwiseQuotient(q_max() - q_min()); }
+Vector6d RobotModel::NormaliseScale() const { return normalise_scale_; }
 
 double RobotModel::MinJointMargin(const Joints& q) const {
   double m = std::numeric_limits<double>::infinity();

@@ -66,6 +66,12 @@ class RobotModel {
   std::string name_;
   std::array<DhJoint, 6> joints_{};
   Pose eMc_;
+  // Computed once from joints_ (the planner evaluates the DH transforms and the normalisation every step):
+  // cos and sin of each joint's constant alpha, the limits, NormaliseScale().
+  std::array<double, 6> cos_alpha_{{1.0, 1.0, 1.0, 1.0, 1.0, 1.0}};
+  std::array<double, 6> sin_alpha_{};
+  Joints q_min_ = Joints::Zero(), q_max_ = Joints::Zero();
+  Vector6d normalise_scale_ = (2.0 * Vector6d::Ones()).cwiseQuotient(Joints::Zero());
 };
 
 // Shipped models, documented in docs/robots.md: "viper850" (6R anthropomorphic) and "afma6" (gantry:

@@ -1,5 +1,6 @@
 #include "core/camera.h"
 
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -99,6 +100,42 @@ TEST(Interaction, PseudoInverseSolveAgreesWithSvdAndRejectsRankDeficiency) {
   ProjectPoints(c, Pose{}, Y, &s, &Z);
   StackedInteraction(c, s, Z, &L);
   EXPECT_FALSE(PseudoInverseSolve(L, b, &x));
+}
+
+// NormalEquations (the planner's row-by-row L^T L, fixed-size LDLT) against PseudoInverseSolve over seeded random
+// well-posed systems of 4 to 9 points, and the same rank test on a rank-deficient one.
+TEST(Interaction, NormalEquationsAgreeWithPseudoInverseSolve) {
+  const Camera c;
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> U(-0.3, 0.3), Zd(0.5, 2.0), B(-3.0, 3.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 4 + trial % 6;
+    Points3 X(3, n);
+    for (int j = 0; j < n; ++j) X.col(j) << U(rng), U(rng), Zd(rng);
+    ImageVec s, b(2 * n);
+    PointVec Z;
+    ASSERT_TRUE(ProjectPoints(c, Pose{}, X, &s, &Z));
+    for (int i = 0; i < 2 * n; ++i) b(i) = B(rng);
+    InteractionMat L;
+    StackedInteraction(c, s, Z, &L);
+    Vector6d ref, x;
+    ASSERT_TRUE(PseudoInverseSolve(L, b, &ref));
+    NormalEquations ne;
+    for (int r = 0; r < 2 * n; ++r) ne.Add(L.row(r), b(r));
+    ASSERT_TRUE(ne.Solve(&x));
+    ASSERT_LT((x - ref).norm(), 1e-9 * std::max(1.0, ref.norm())) << "trial " << trial;
+  }
+  Points3 Y(3, 4);
+  for (int j = 0; j < 4; ++j) Y.col(j) << 0.1, -0.1, 1.0;  // one point four times: rank 2
+  ImageVec s;
+  PointVec Z;
+  ASSERT_TRUE(ProjectPoints(c, Pose{}, Y, &s, &Z));
+  InteractionMat L;
+  StackedInteraction(c, s, Z, &L);
+  NormalEquations ne;
+  for (int r = 0; r < 8; ++r) ne.Add(L.row(r), 1.0);
+  Vector6d x;
+  EXPECT_FALSE(ne.Solve(&x));
 }
 
 }  // namespace

@@ -127,5 +127,21 @@ TEST(Pose, CompositionAndInverse) {
   EXPECT_LT((YToPose(PoseToY(a)).Matrix() - a.Matrix()).norm(), 1e-14);
 }
 
+// ThetaUTrig (one sin/cos for R, Jr and Jr^{-1}) against the separate functions, over random theta-u from
+// 1e-9 rad to just below pi, including the small-angle series.
+TEST(ThetaUTrig, AgreesWithTheSeparateFunctions) {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int c = 0; c < 2000; ++c) {
+    const double th = c % 4 == 0 ? std::pow(10.0, -9.0 + 5.0 * U(rng)) : (M_PI - 1e-6) * U(rng);
+    const Eigen::Vector3d w = th * RandomAxis(rng);
+    const ThetaUTrig t(w);
+    ASSERT_LT((t.Rotation() - ThetaUToRotation(w)).norm(), 1e-14) << th;
+    ASSERT_LT((t.RightJacobian() - RightJacobianSO3(w)).norm(), 1e-14) << th;
+    ASSERT_LT((t.RightJacobianInverse() - RightJacobianSO3Inverse(w)).norm(), 1e-12 * std::max(1.0, 1.0 / (M_PI - th)))
+        << th;
+  }
+}
+
 }  // namespace
 }  // namespace vsplan

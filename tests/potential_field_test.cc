@@ -300,6 +300,30 @@ TEST(PotentialField, HonoursATinyTimeLimit) {
   EXPECT_EQ(r.status, Status::kTimeout) << r.BriefReport();
 }
 
+// JointStep's fixed-size LU: the same joint step as Eigen's PartialPivLU over seeded random Jacobians, and the
+// singular-path refusal on a rank-deficient one.
+TEST(JointStep, AgreesWithEigenLuAndRefusesASingularJacobian) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int c = 0; c < 500; ++c) {
+    Matrix6d J;
+    Vector6d Y, dY;
+    for (int i = 0; i < 36; ++i) J(i) = U(rng);
+    for (int i = 0; i < 6; ++i) {
+      Y(i) = 0.5 * U(rng);
+      dY(i) = 1e-3 * U(rng);
+    }
+    Joints dq;
+    ASSERT_TRUE(JointStep(J, Y, dY, 1e-9, &dq)) << c;
+    const Vector6d ref = J.partialPivLu().solve(MMatrix(Y) * dY);
+    ASSERT_LT((dq - ref).norm(), 1e-10 * std::max(1.0, ref.norm())) << c;
+  }
+  Matrix6d S = Matrix6d::Identity();
+  S.col(5) = S.col(4);  // two equal columns
+  Joints dq;
+  EXPECT_FALSE(JointStep(S, Vector6d::Zero(), Vector6d::Ones(), 5e-3, &dq));
+}
+
 }  // namespace
 }  // namespace vsplan
 

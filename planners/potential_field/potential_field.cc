@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-
-#include <Eigen/LU>
+#include <utility>
 
 #include "core/interaction.h"
 
@@ -142,22 +141,108 @@ template double BarrierPotential<ImageVec>(Barrier, const ImageVec&, const Image
 template double BarrierPotential<Vector6d>(Barrier, const Vector6d&, const Vector6d&, Vector6d*);
 
 // ---------------------------------------------------------------------------------------------------------
+namespace {
+
+// sum_{j < N} a[j] x[j] with the products summed as Eigen's unrolled (non-vectorised) reductions do: split in
+// halves, recursively.
+template <int N>
+double TreeDot(const double* a, const double* x) {
+  if constexpr (N == 1) {
+    return a[0] * x[0];
+  } else {
+    return TreeDot<N / 2>(a, x) + TreeDot<N - N / 2>(a + N / 2, x + N / 2);
+  }
+}
+
+// Eigen::PartialPivLU<Matrix6d> written out, with the same operations in the same order (so the same
+// results, bit for bit), on a row-major copy and unrolled at compile time: Eigen's version goes through
+// dynamic-size blocks and costs about twice as much at this size.
+class Lu6 {
+ public:
+  explicit Lu6(const Matrix6d& A) {
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) lu_[i][j] = A(i, j);
+    }
+    Factor<0>();
+  }
+  double Determinant() const {  // Eigen's product order
+    return det_sign_ * ((lu_[0][0] * (lu_[1][1] * lu_[2][2])) * (lu_[3][3] * (lu_[4][4] * lu_[5][5])));
+  }
+  // A^{-1} b: the row swaps, then the unit-lower and the upper triangular solves (row by row, as Eigen's
+  // unrolled solver for a fixed-size vector).
+  Vector6d Solve(const Vector6d& b) const {
+    double x[6];
+    for (int k = 0; k < 6; ++k) x[k] = b(k);
+    for (int k = 0; k < 5; ++k) std::swap(x[k], x[perm_[k]]);
+    Forward<1>(x);
+    Backward<5>(x);
+    return Eigen::Map<const Vector6d>(x);
+  }
+
+ private:
+  // Step K of Eigen's unblocked LU: pivot on the first largest |entry| of column K at or below the diagonal,
+  // divide the column below it by the pivot, rank-1 update of the trailing block. (The last step, K = 5, has
+  // nothing to do.)
+  template <int K>
+  void Factor() {
+    int p = K;
+    double biggest = std::abs(lu_[K][K]);
+    for (int i = K + 1; i < 6; ++i) {
+      if (std::abs(lu_[i][K]) > biggest) {
+        biggest = std::abs(lu_[i][K]);
+        p = i;
+      }
+    }
+    perm_[K] = p;
+    if (biggest != 0.0) {
+      if (p != K) {
+        for (int j = 0; j < 6; ++j) std::swap(lu_[K][j], lu_[p][j]);
+        det_sign_ = -det_sign_;
+      }
+      for (int i = K + 1; i < 6; ++i) lu_[i][K] /= lu_[K][K];
+    }
+    for (int i = K + 1; i < 6; ++i) {
+      for (int j = K + 1; j < 6; ++j) lu_[i][j] -= lu_[i][K] * lu_[K][j];
+    }
+    if constexpr (K < 4) Factor<K + 1>();
+  }
+  template <int I>
+  void Forward(double* x) const {  // unit lower: x_I -= sum_{j < I} L_Ij x_j
+    x[I] -= TreeDot<I>(lu_[I], x);
+    if constexpr (I < 5) Forward<I + 1>(x);
+  }
+  template <int I>
+  void Backward(double* x) const {  // upper: x_I = (x_I - sum_{j > I} U_Ij x_j) / U_II
+    if constexpr (I < 5) x[I] -= TreeDot<5 - I>(lu_[I] + I + 1, x + I + 1);
+    x[I] /= lu_[I][I];
+    if constexpr (I > 0) Backward<I - 1>(x);
+  }
+
+  double lu_[6][6];
+  int perm_[5];  // step K swapped rows K and perm_[K]
+  double det_sign_ = 1.0;
+};
+
+}  // namespace
+
 void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Vector6d& Y,
                    const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out,
                    const ScaledScene* scene) {
   const Camera& cam = problem.camera;
   const int n = problem.n_points();
   double scale = 1.0;  // translation scale of M: 1 (known target) or dhat* (eq. 20)
+  // sin and cos of theta once, for the pose and for M (YToPose and MMatrix each would evaluate them).
+  const ThetaUTrig trig(Y.tail<3>());
+  const Eigen::Matrix3d R = trig.Rotation();
   if (scene == nullptr) {
-    const Pose cam_in_desired = YToPose(Y);
+    const Pose cam_in_desired{R, Y.head<3>()};  // YToPose(Y)
     const Pose kTo = cam_in_desired.Inverse() * problem.desired_T_target;
     out->in_front = ProjectPoints(cam, kTo, problem.points_target, &out->s_px, &out->Z_m);
   } else {
     // Unknown target: image by (22)-(24) at the scaled pose, depths Z = rho dhat* for L (eq. 21).
     scale = problem.d_hat_m;
     PointVec rho;
-    out->in_front =
-        PredictImage(*scene, ThetaUToRotation(Y.tail<3>()), Y.head<3>(), &out->s_px, &rho) == EstimateStatus::kOk;
+    out->in_front = PredictImage(*scene, R, Y.head<3>(), &out->s_px, &rho) == EstimateStatus::kOk;
     out->Z_m = rho * scale;
   }
   out->attractive = -Y;  // eq. (11): V_Y = 1/2 ||Y||^2
@@ -169,41 +254,65 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 
   // Normalised image coordinates f = (u - W/2) / (W/2), (v - H/2) / (H/2): the border is |f| = 1.
   const double hu = 0.5 * cam.width_px, hv = 0.5 * cam.height_px;
+  ImageVec f(2 * n);
   out->inside = true;
   for (int j = 0; j < n; ++j) {
-    const double fu = (out->s_px(2 * j) - hu) / hu, fv = (out->s_px(2 * j + 1) - hv) / hv;
-    out->inside = out->inside && std::abs(fu) < 1.0 && std::abs(fv) < 1.0;
+    f(2 * j) = (out->s_px(2 * j) - hu) / hu;
+    f(2 * j + 1) = (out->s_px(2 * j + 1) - hv) / hv;
+    out->inside = out->inside && std::abs(f(2 * j)) < 1.0 && std::abs(f(2 * j + 1)) < 1.0;
   }
 
   const bool need_M = (want_visibility || want_joints);
   if (!need_M) return;
-  // M^{-1} for the pseudo-inverse forces, M for the gradient ones (one of them per call).
+  // M^{-1} for the pseudo-inverse forces, M for the gradient ones (one of them per call): MMatrixInverse(Y,
+  // scale) or MMatrix(Y, scale), from the sin/cos above.
   const bool gradient = opt.repulsion == Repulsion::kGradient;
-  const Matrix6d Mk = gradient ? MMatrix(Y, scale) : MMatrixInverse(Y, scale);
+  Matrix6d Mk = Matrix6d::Zero();
+  if (gradient) {
+    Mk.topLeftCorner<3, 3>() = scale * R.transpose();
+    Mk.bottomRightCorner<3, 3>() = trig.RightJacobian();
+  } else {
+    Mk.topLeftCorner<3, 3>() = R / scale;
+    Mk.bottomRightCorner<3, 3>() = trig.RightJacobianInverse();
+  }
 
   if (want_visibility && out->in_front && out->inside) {
-    ImageVec f(2 * n), b(2 * n), grad(2 * n);
+    ImageVec b(2 * n), grad(2 * n);
+    const double bu = 1.0 - opt.alpha_px / hu, bv = 1.0 - opt.alpha_px / hv;  // band edges
     for (int j = 0; j < n; ++j) {
-      f(2 * j) = (out->s_px(2 * j) - hu) / hu;
-      f(2 * j + 1) = (out->s_px(2 * j + 1) - hv) / hv;
-      b(2 * j) = 1.0 - opt.alpha_px / hu;
-      b(2 * j + 1) = 1.0 - opt.alpha_px / hv;
+      b(2 * j) = bu;
+      b(2 * j + 1) = bv;
     }
     out->V_s = BarrierPotential(opt.barrier, f, b, &grad);
     if (out->V_s > 0.0) {
-      // F_s = -(L' M)^+ grad V_s = -M^{-1} L'^+ grad V_s (eq. 14), L' the interaction of f.
-      InteractionMat L;
-      StackedInteraction(cam, out->s_px, out->Z_m, &L);
+      // F_s = -(L' M)^+ grad V_s = -M^{-1} L'^+ grad V_s (eq. 14), L' the interaction of f: the rows of
+      // L (StackedInteraction) divided by W/2 and H/2. L' is never stored: the pseudo-inverse needs only
+      // L'^T L' and L'^T grad, the gradient force only L'^T grad, accumulated point by point.
+      NormalEquations ne;
+      // L'^T grad as the sum of the u rows plus the sum of the v rows: the order in which Eigen's
+      // matrix-vector product over the stacked L' added them (the same result). A point whose gradient
+      // entries are both zero adds nothing.
+      Vector6d Ltg_u = Vector6d::Zero(), Ltg_v = Vector6d::Zero();
       for (int j = 0; j < n; ++j) {
-        L.row(2 * j) /= hu;
-        L.row(2 * j + 1) /= hv;
+        const double gu = grad(2 * j), gv = grad(2 * j + 1);
+        if (gradient && gu == 0.0 && gv == 0.0) continue;
+        const Eigen::Vector2d m = cam.PixelToNormalised(out->s_px.segment<2>(2 * j));
+        const Eigen::Matrix<double, 2, 6> Lj = PointInteraction(cam, m.x(), m.y(), out->Z_m(j));
+        const NormalEquations::Row l_u = Lj.row(0) / hu, l_v = Lj.row(1) / hv;
+        if (gradient) {
+          Ltg_u += gu * l_u.transpose();
+          Ltg_v += gv * l_v.transpose();
+        } else {
+          ne.Add(l_u, gu);
+          ne.Add(l_v, gv);
+        }
       }
       if (gradient) {
         // F_s = -(L' M)^T grad V_s = -grad_Y V_s.
-        out->visibility = -Mk.transpose() * (L.transpose() * grad);
+        out->visibility = -Mk.transpose() * Vector6d(Ltg_u + Ltg_v);
       } else {
         Vector6d x;
-        if (PseudoInverseSolve(L, grad, &x)) {
+        if (ne.Solve(&x)) {
           out->visibility = -Mk * x;
         } else {
           out->ok = false;
@@ -229,8 +338,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         const Vector6d D = robot.NormaliseScale();
         if (gradient) {
           // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q.
-          const Eigen::PartialPivLU<Matrix6d> luT(out->J_q.transpose());
-          const Vector6d x = luT.solve(grad.cwiseProduct(D));
+          const Vector6d x = Lu6(out->J_q.transpose()).Solve(grad.cwiseProduct(D));
           if (x.allFinite()) {
             out->joints = -Mk.transpose() * x;
           } else {
@@ -252,11 +360,11 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 // a singularity) below min_ratio. A path through a singularity is not one an arm can follow.
 bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq,
                double translation_scale) {
-  const Eigen::PartialPivLU<Matrix6d> lu(J);
+  const Lu6 lu(J);
   double norms = 1.0;
   for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
-  if (!(std::abs(lu.determinant()) >= min_ratio * norms)) return false;
-  *dq = lu.solve(MMatrix(Y, translation_scale) * dY);
+  if (!(std::abs(lu.Determinant()) >= min_ratio * norms)) return false;
+  *dq = lu.Solve(MMatrix(Y, translation_scale) * dY);
   return true;
 }
 
