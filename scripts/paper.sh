@@ -20,6 +20,8 @@ run() {  # run SCENARIO PLANNER LABEL [--set k=v ...]
 for p in potential_field straight_line ibvs_classic pbvs ompl_rrtconnect nlopt_slsqp; do run known_planar "$p" "$p"; done
 for p in potential_field straight_line ompl_rrtconnect nlopt_slsqp; do run joint_limits "$p" "$p"; done
 run joint_limits potential_field visibility_only --set planner.options.chi=0
+run joint_limits potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility
+run known_planar potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility
 run fig10 ibvs_classic ibvs_classic-error0 --set estimated_camera.error_percent=0
 run fig10 ibvs_classic ibvs_classic-error40
 run fig10 image_line image_line-error40

@@ -201,6 +201,45 @@ TEST(PotentialField, GradientRepulsionSucceedsWhereThePseudoInverseStalls) {
   }
 }
 
+// repulsion: gradient_visibility is the gradient form for F_s and the paper's for F_q, term by term; on
+// joint_limits it succeeds inside the image and the joint limits, where the all-gradient form stalls.
+TEST(PotentialField, GradientVisibilityMixesTheTwoForms) {
+  Scenario sc = LoadPaperScenario("joint_limits");
+  const PlanningProblem p = MakeProblem(sc);
+  PotentialFieldOptions opt = Opts(sc);
+  opt.alpha_px = 200.0;  // both repulsions active at the start
+  opt.joint_influence = 0.45;
+  const Vector6d Y = PoseToY(p.initial_in_desired);
+  ForceTerms mixed, grad, pinv;
+  opt.repulsion = Repulsion::kGradientVisibility;
+  ComputeForces(p, opt, Y, p.q_initial, true, true, &mixed);
+  opt.repulsion = Repulsion::kGradient;
+  ComputeForces(p, opt, Y, p.q_initial, true, true, &grad);
+  opt.repulsion = Repulsion::kPseudoInverse;
+  ComputeForces(p, opt, Y, p.q_initial, true, true, &pinv);
+  ASSERT_GT(mixed.V_s, 0.0);
+  ASSERT_GT(mixed.V_q, 0.0);
+  EXPECT_LT((mixed.visibility - grad.visibility).norm(), 1e-12 * grad.visibility.norm());
+  EXPECT_LT((mixed.joints - pinv.joints).norm(), 1e-12 * pinv.joints.norm());
+  EXPECT_GT((grad.joints - pinv.joints).norm(), 1e-6);  // the two joint forms do differ here
+
+  std::string e;
+  for (const char* mode : {"gradient_visibility", "gradient"}) {
+    Options o = sc.planner_options;
+    o.Set("repulsion", mode);
+    auto planner = BuiltinRegistry().Create("potential_field", o, &e);
+    ASSERT_NE(planner, nullptr) << e;
+    const PlanResult r = planner->Solve(p, Termination{});
+    if (std::string(mode) == "gradient") {
+      EXPECT_EQ(r.status, Status::kLocalMinimum) << r.message;
+      continue;
+    }
+    ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+    for (const auto& s : r.image_px) ASSERT_GE(p.camera.MinMarginPx(s), 0.0);
+    for (const auto& q : r.joints) ASSERT_GE(sc.robot.MinJointMargin(q), 0.0);
+  }
+}
+
 TEST(PotentialFieldOptions, RepulsionIsParsedAndABadValueIsNamed) {
   PotentialFieldOptions o;
   std::string e;
@@ -208,6 +247,11 @@ TEST(PotentialFieldOptions, RepulsionIsParsedAndABadValueIsNamed) {
   g.Set("repulsion", "gradient");
   ASSERT_TRUE(PotentialFieldOptions::FromOptions(g, &o, &e)) << e;
   EXPECT_EQ(o.repulsion, Repulsion::kGradient);
+  Options gv;
+  gv.Set("repulsion", "gradient_visibility");
+  ASSERT_TRUE(PotentialFieldOptions::FromOptions(gv, &o, &e)) << e;
+  EXPECT_EQ(o.repulsion, Repulsion::kGradientVisibility);
+  EXPECT_STREQ(ToString(o.repulsion), "gradient_visibility");
   EXPECT_EQ(PotentialFieldOptions{}.repulsion, Repulsion::kPseudoInverse);  // the paper's, by default
   Options bad;
   bad.Set("repulsion", "transpose");

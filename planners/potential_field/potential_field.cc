@@ -9,13 +9,22 @@
 
 namespace vsplan {
 
-const char* ToString(Repulsion r) { return r == Repulsion::kGradient ? "gradient" : "pseudo_inverse"; }
+const char* ToString(Repulsion r) {
+  switch (r) {
+    case Repulsion::kGradient: return "gradient";
+    case Repulsion::kGradientVisibility: return "gradient_visibility";
+    case Repulsion::kPseudoInverse: break;
+  }
+  return "pseudo_inverse";
+}
 
 bool FromString(const std::string& name, Repulsion* r) {
   if (name == "pseudo_inverse") {
     *r = Repulsion::kPseudoInverse;
   } else if (name == "gradient") {
     *r = Repulsion::kGradient;
+  } else if (name == "gradient_visibility") {
+    *r = Repulsion::kGradientVisibility;
   } else {
     return false;
   }
@@ -71,7 +80,7 @@ bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions*
   std::string repulsion;
   o.GetString("repulsion", ToString(p.repulsion), &repulsion);
   if (!FromString(repulsion, &p.repulsion)) {
-    if (error) *error = "option 'repulsion': expected pseudo_inverse or gradient, got '" + repulsion + "'";
+    if (error) *error = "option 'repulsion': expected pseudo_inverse, gradient or gradient_visibility, got '" + repulsion + "'";
     return false;
   }
   const bool ok = o.GetDouble("gamma", p.gamma, &p.gamma, error) && o.GetDouble("chi", p.chi, &p.chi, error) &&
@@ -264,16 +273,19 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 
   const bool need_M = (want_visibility || want_joints);
   if (!need_M) return;
-  // M^{-1} for the pseudo-inverse forces, M for the gradient ones (one of them per call): MMatrixInverse(Y,
-  // scale) or MMatrix(Y, scale), from the sin/cos above.
-  const bool gradient = opt.repulsion == Repulsion::kGradient;
-  Matrix6d Mk = Matrix6d::Zero();
-  if (gradient) {
-    Mk.topLeftCorner<3, 3>() = scale * R.transpose();
-    Mk.bottomRightCorner<3, 3>() = trig.RightJacobian();
-  } else {
-    Mk.topLeftCorner<3, 3>() = R / scale;
-    Mk.bottomRightCorner<3, 3>() = trig.RightJacobianInverse();
+  // M for the gradient forces, M^{-1} for the pseudo-inverse ones (MMatrix(Y, scale), MMatrixInverse(Y, scale)
+  // from the sin/cos above), each only when a force of that kind is asked for.
+  const bool vis_gradient = opt.repulsion != Repulsion::kPseudoInverse;
+  const bool joint_gradient = opt.repulsion == Repulsion::kGradient;
+  const bool want_j = want_joints && problem.robot != nullptr;
+  Matrix6d M = Matrix6d::Zero(), Minv = Matrix6d::Zero();
+  if ((want_visibility && vis_gradient) || (want_j && joint_gradient)) {
+    M.topLeftCorner<3, 3>() = scale * R.transpose();
+    M.bottomRightCorner<3, 3>() = trig.RightJacobian();
+  }
+  if ((want_visibility && !vis_gradient) || (want_j && !joint_gradient)) {
+    Minv.topLeftCorner<3, 3>() = R / scale;
+    Minv.bottomRightCorner<3, 3>() = trig.RightJacobianInverse();
   }
 
   if (want_visibility && out->in_front && out->inside) {
@@ -295,11 +307,11 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
       Vector6d Ltg_u = Vector6d::Zero(), Ltg_v = Vector6d::Zero();
       for (int j = 0; j < n; ++j) {
         const double gu = grad(2 * j), gv = grad(2 * j + 1);
-        if (gradient && gu == 0.0 && gv == 0.0) continue;
+        if (vis_gradient && gu == 0.0 && gv == 0.0) continue;
         const Eigen::Vector2d m = cam.PixelToNormalised(out->s_px.segment<2>(2 * j));
         const Eigen::Matrix<double, 2, 6> Lj = PointInteraction(cam, m.x(), m.y(), out->Z_m(j));
         const NormalEquations::Row l_u = Lj.row(0) / hu, l_v = Lj.row(1) / hv;
-        if (gradient) {
+        if (vis_gradient) {
           Ltg_u += gu * l_u.transpose();
           Ltg_v += gv * l_v.transpose();
         } else {
@@ -307,13 +319,13 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
           ne.Add(l_v, gv);
         }
       }
-      if (gradient) {
+      if (vis_gradient) {
         // F_s = -(L' M)^T grad V_s = -grad_Y V_s.
-        out->visibility = -Mk.transpose() * Vector6d(Ltg_u + Ltg_v);
+        out->visibility = -M.transpose() * Vector6d(Ltg_u + Ltg_v);
       } else {
         Vector6d x;
         if (ne.Solve(&x)) {
-          out->visibility = -Mk * x;
+          out->visibility = -Minv * x;
         } else {
           out->ok = false;
         }
@@ -336,16 +348,16 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         out->J_q = robot.CameraJacobian(q);
         out->has_J = true;
         const Vector6d D = robot.NormaliseScale();
-        if (gradient) {
+        if (joint_gradient) {
           // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q.
           const Vector6d x = Lu6(out->J_q.transpose()).Solve(grad.cwiseProduct(D));
           if (x.allFinite()) {
-            out->joints = -Mk.transpose() * x;
+            out->joints = -M.transpose() * x;
           } else {
             out->ok = false;
           }
         } else {
-          out->joints = -Mk * (out->J_q * grad.cwiseQuotient(D));
+          out->joints = -Minv * (out->J_q * grad.cwiseQuotient(D));
         }
       }
     } else {

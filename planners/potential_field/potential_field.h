@@ -23,8 +23,9 @@ bool FromString(const std::string& name, Barrier* b);
 enum class Repulsion {
   kPseudoInverse,  // the paper's (12)/(14): F = -(dfeatures/dY)^+ grad V (a Gauss-Newton direction; F is then
                    // not the gradient of any potential, and can drift along a constraint)
-  kGradient        // F = -(dfeatures/dY)^T grad V = -grad_Y V: the total force is minus the gradient of the
+  kGradient,       // F = -(dfeatures/dY)^T grad V = -grad_Y V: the total force is minus the gradient of the
                    // single scalar V_Y + gamma V_s + chi V_q
+  kGradientVisibility  // the gradient form for the visibility force, the paper's for the joint-limit force
 };
 const char* ToString(Repulsion r);
 bool FromString(const std::string& name, Repulsion* r);
@@ -47,7 +48,7 @@ struct PotentialFieldOptions {
 
   bool IsValid(std::string* error) const;
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
-  // as "pseudo_inverse" / "gradient").
+  // as "pseudo_inverse" / "gradient" / "gradient_visibility").
   static bool FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error);
   static std::vector<std::string> Keys();
 };
