@@ -17,8 +17,8 @@ scenarios:
   - file: ../scenarios/paper/unknown_nonplanar_coarse.yaml
   - file: ../scenarios/paper/unknown_nonplanar_bad.yaml
 planners:
-  - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 repulsion: gradient
-    grid: {repulsion: [pseudo_inverse, gradient]}
+  - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 gradient, .g3 gradient_visibility
+    grid: {repulsion: [pseudo_inverse, gradient, gradient_visibility]}
   - name: straight_line
   - name: ibvs_classic
   - name: pbvs
