@@ -11,16 +11,7 @@
 #include "planners/potential_field/potential_field.h"
 #include "test_util.h"
 
-namespace {
-std::atomic<long> g_mallocs{0};
-bool g_counting = false;
-}  // namespace
-
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* malloc(size_t n) {
-  if (g_counting) g_mallocs.fetch_add(1);
-  return __libc_malloc(n);
-}
+#include "malloc_counter.h"
 
 namespace vsplan {
 namespace {

@@ -23,16 +23,7 @@
 #include "estimators/pose.h"
 #include "estimators/reconstruction.h"
 
-namespace {
-std::atomic<long> g_mallocs{0};
-bool g_counting = false;
-}  // namespace
-
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* malloc(size_t n) {
-  if (g_counting) g_mallocs.fetch_add(1);
-  return __libc_malloc(n);
-}
+#include "malloc_counter.h"
 
 namespace vsplan {
 namespace {
