@@ -14,6 +14,8 @@ option(VSPLAN_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+# JSON written and read with a library (summary.json, manifest.json, the output marker): nlohmann-json3-dev.
+find_package(nlohmann_json 3 REQUIRED)
 
 # ---- BEGIN third-party deps for planners/estimators (OMPL, NLopt, Ceres, OpenCV) ----
 # Debian 12 packages: libompl-dev 1.5.2, libnlopt(-cxx)-dev 2.7.1, libceres-dev 2.1, libopencv-dev 4.6.
@@ -145,8 +147,8 @@ target_compile_options(vsplan_pipeline PRIVATE ${VSPLAN_WARNINGS})
 
 # bench/: the command line and the writers.
 find_package(Threads REQUIRED)
-add_library(vsplan_bench bench/cli.cc bench/writers.cc bench/suite.cc bench/generate.cc bench/runner.cc bench/tables.cc)
-target_link_libraries(vsplan_bench PUBLIC vsplan_pipeline PRIVATE CLI11::CLI11 Threads::Threads)
+add_library(vsplan_bench bench/cli.cc bench/writers.cc bench/output_dir.cc bench/suite.cc bench/generate.cc bench/runner.cc bench/tables.cc)
+target_link_libraries(vsplan_bench PUBLIC vsplan_pipeline nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11 Threads::Threads)
 target_compile_options(vsplan_bench PRIVATE ${VSPLAN_WARNINGS})
 add_executable(vsplan bench/main.cc)
 target_link_libraries(vsplan PRIVATE vsplan_bench)

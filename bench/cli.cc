@@ -38,7 +38,7 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   run->add_option("--set", sets, "Override a scenario key: key.path=value (repeatable)");
   run->add_option("--out", out_dir, "Output folder (trajectory.csv, plan.csv, summary.json)")->required();
 
-  // vsplan bench SUITE --out DIR [--jobs N] [--shard I/N] [--resume]; vsplan bench merge OUT_DIR SHARD_DIR...
+  // vsplan bench SUITE --out DIR [--jobs N] [--shard I/N] [--resume]; vsplan bench merge --out DIR SHARD_DIR...
   // (docs/bench.md)
   auto* bench = app.add_subcommand("bench", "Run a benchmark suite (docs/bench.md)");
   BenchOptions bench_opts;
@@ -50,11 +50,12 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   bench->add_option("--shard", shard_text, "Run only shard I of N: the cases with index % N == I - 1");
   bench->add_flag("--resume", bench_opts.resume, "Complete an interrupted run in --out");
   bench->require_subcommand(0, 1);
-  auto* merge = bench->add_subcommand("merge", "Join the outputs of shards into one folder");
-  std::string merge_out;
-  std::vector<std::string> merge_dirs;
-  merge->add_option("out_dir", merge_out, "Output folder")->required();
-  merge->add_option("shard_dirs", merge_dirs, "Shard folders")->required();
+  auto* merge = bench->add_subcommand("merge", "Join the outputs of shards into one folder: merge --out DIR SHARD_DIR...");
+  MergeOptions merge_opts;
+  merge->add_option("--out", merge_opts.out_dir, "Output folder (a new folder, or a previous merge output)")->required();
+  merge->add_option("shard_dirs", merge_opts.shard_dirs, "Shard folders")->required();
+  merge->add_flag("--allow-partial", merge_opts.allow_partial, "Merge although cases are missing (the tables say so)");
+  merge->add_flag("--force", merge_opts.force, "Allow --out to replace an existing bench (shard or suite) folder");
 
   // vsplan generate FAMILY --seed S --index I [--param k=v ...] --out case.yaml (docs/bench.md)
   auto* generate = app.add_subcommand("generate", "Write one case of a generated scenario family as a scenario file");
@@ -101,9 +102,9 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
 
   if (bench->parsed()) {
-    if (merge->parsed()) return MergeBench(merge_out, merge_dirs, out, err);
+    if (merge->parsed()) return MergeBench(merge_opts, out, err);
     if (bench_opts.suite_path.empty() || bench_opts.out_dir.empty()) {
-      err << "vsplan: bench: a SUITE file and --out DIR are required (or: vsplan bench merge OUT_DIR SHARD_DIR...)\n";
+      err << "vsplan: bench: a SUITE file and --out DIR are required (or: vsplan bench merge --out DIR SHARD_DIR...)\n";
       return kExitBadInput;
     }
     std::string why;
@@ -161,6 +162,11 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
 
   Scenario sc;
   std::string error;
+  // The output folder first: a refused --out costs nothing and changes nothing.
+  if (!CheckOutputTarget(out_dir, OutputKind::kRun, &error)) {
+    err << "vsplan: " << error << '\n';
+    return kExitBadInput;
+  }
   if (!LoadScenario(scenario_path, sets, &sc, &error)) {
     err << "vsplan: " << error << '\n';
     return kExitBadInput;
@@ -171,17 +177,18 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
+  bool refused = false;
   const bool ok = WriteFolderAtomically(
-      out_dir,
+      out_dir, OutputKind::kRun,
       [&](const std::string& dir, std::string* why) {
         return WritePlanCsv(result, robot, dir + "/plan.csv", why) &&
                WriteTrajectoryCsv(result, robot, dir + "/trajectory.csv", why) &&
                WriteSummaryJson(result.summary, dir + "/summary.json", why);
       },
-      &error);
+      &error, &refused);
   if (!ok) {
     err << "vsplan: " << error << '\n';
-    return kExitIoError;
+    return refused ? kExitBadInput : kExitIoError;
   }
   const RunSummary& s = result.summary;
   out << sc.name << " " << s.planner << ": " << ToString(s.status) << " (plan " << ToString(s.plan_status)

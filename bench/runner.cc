@@ -25,7 +25,10 @@
 #include "bench/suite.h"
 #include "bench/tables.h"
 #include "bench/writers.h"
+#include "bench/output_dir.h"
 #include "pipeline/run.h"
+
+#include <nlohmann/json.hpp>
 
 namespace vsplan {
 
@@ -260,6 +263,68 @@ class Progress {
   Clock::time_point start_, last_;
 };
 
+// FNV-1a, 64 bits, as 16 hex digits: the fingerprints of the expanded cases (stable across builds and hosts).
+std::string Fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// What determines the expanded cases of a suite, component by component (docs/bench.md, "Resume"): every
+// scenario's text (files) or configuration (families), every planner configuration, every variant's overrides,
+// the repetitions and the seed (not the shard: the shards of one suite share it). `--resume` compares it with the one the folder was started with and
+// names what changed; manifest.json records its hash.
+nlohmann::ordered_json CasesFingerprint(const Suite& suite) {
+  using Json = nlohmann::ordered_json;
+  Json j = Json::object();
+  j["cases_total"] = CaseCount(suite);
+  j["repetitions"] = suite.repetitions;
+  j["seed"] = suite.has_seed ? Json(suite.seed) : Json("the scenario's noise.seed");
+  Json scenarios = Json::array();
+  for (const SuiteScenario& sc : suite.scenarios) {
+    if (sc.is_family) {
+      std::string config = sc.family.family + " seed=" + std::to_string(sc.family.seed) +
+                           " count=" + std::to_string(sc.family.count);
+      for (const auto& kv : sc.family.values) config += " " + kv.first + "=" + std::to_string(kv.second);
+      scenarios.push_back({{"family", sc.label}, {"config", config}});
+    } else {
+      scenarios.push_back({{"file", sc.label}, {"text_fnv1a", Fnv1a(sc.text)}});
+    }
+  }
+  j["scenarios"] = scenarios;
+  Json planners = Json::array();
+  for (const SuitePlanner& p : suite.planners) planners.push_back({{"label", p.label}, {"name", p.name}, {"options", p.options.ToString()}});
+  j["planners"] = planners;
+  Json variants = Json::array();
+  for (const SuiteVariant& v : suite.variants) variants.push_back({{"name", v.name}, {"overrides", v.overrides}});
+  j["variants"] = variants;
+  return j;
+}
+
+// The first difference between two fingerprints, in words ("variant err20: overrides [...] -> [...]").
+std::string FingerprintChange(const nlohmann::ordered_json& was, const nlohmann::ordered_json& now) {
+  auto text = [](const nlohmann::ordered_json& v) { return v.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace); };
+  for (const auto& item : now.items()) {
+    const std::string& key = item.key();
+    if (!was.contains(key)) return key + ": new";
+    const auto &a = was[key], &b = item.value();
+    if (a == b) continue;
+    if (a.is_array() && b.is_array()) {
+      if (a.size() != b.size()) return key + ": " + std::to_string(a.size()) + " -> " + std::to_string(b.size()) + " items";
+      for (size_t i = 0; i < a.size(); ++i) {
+        if (a[i] != b[i]) return key + " item " + std::to_string(i + 1) + ": " + text(a[i]) + " -> " + text(b[i]);
+      }
+    }
+    return key + ": " + text(a) + " -> " + text(b);
+  }
+  return "the fingerprint's format";
+}
+
 }  // namespace
 
 bool ParseShard(const std::string& text, int* index, int* count, std::string* error) {
@@ -292,12 +357,26 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
 
   const std::string dir = AbsolutePath(o.out_dir);
   const std::string runs = dir + "/runs.csv";
+  // The folder: absent, empty, or a `vsplan bench` folder (never a user's folder, never `.`; bench/output_dir.h).
+  if (!CheckOutputTarget(o.out_dir, OutputKind::kBench, &error)) {
+    err << "vsplan: " << error << '\n';
+    return kExitBadInput;
+  }
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) {
     err << "vsplan: " << dir << ": cannot create: " << ec.message() << '\n';
     return kExitIoError;
   }
+  // One process at a time in a bench folder, for the whole run (a second one is refused and changes nothing).
+  FolderLock lock;
+  if (!lock.Acquire(dir, /*exclusive=*/true, &error)) {
+    err << "vsplan: " << error << '\n';
+    return kExitBadInput;
+  }
+  const nlohmann::ordered_json fingerprint = CasesFingerprint(suite);
+  const std::string shard_text = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+  const std::string cases_hash = Fnv1a(fingerprint.dump());
   std::set<long> done;
   const bool exists = fs::exists(runs, ec);
   if (exists && !o.resume) {
@@ -305,6 +384,28 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   if (exists) {
+    // The rows there must come from the same expanded cases: same scenarios, planners, variants, seeds.
+    OutputKind kind;
+    std::string marker;
+    if (!ReadMarker(dir, &kind, &marker)) {
+      err << "vsplan: " << dir << ": --resume: no " << kOutputMarker << " (not started by this version of vsplan)\n";
+      return kExitBadInput;
+    }
+    const auto m = nlohmann::ordered_json::parse(marker, nullptr, false);
+    if (!m.is_object() || !m.contains("cases_hash") || !m.contains("cases")) {
+      err << "vsplan: " << dir << "/" << kOutputMarker << ": --resume: no record of the cases it was started with\n";
+      return kExitBadInput;
+    }
+    if (m["cases_hash"] != cases_hash) {
+      err << "vsplan: " << dir << ": --resume: the cases differ from those the folder was started with ("
+          << OneLine(FingerprintChange(m["cases"], fingerprint)) << "); refused, nothing changed\n";
+      return kExitBadInput;
+    }
+    if (m.value("shard", std::string("1/1")) != shard_text) {
+      err << "vsplan: " << dir << ": --resume: the folder holds shard " << m.value("shard", std::string("1/1"))
+          << ", not shard " << shard_text << "; refused, nothing changed\n";
+      return kExitBadInput;
+    }
     bool truncated = false;
     if (!TruncatePartialLine(runs, &truncated, &error)) {
       err << "vsplan: " << error << '\n';
@@ -337,6 +438,17 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   if (fd < 0) {
     err << "vsplan: " << runs << ": cannot open: " << std::strerror(errno) << '\n';
     return kExitIoError;
+  }
+  if (!exists) {
+    nlohmann::ordered_json marker = {
+        {"vsplan_output", "bench"}, {"shard", shard_text}, {"cases_hash", cases_hash}, {"cases", fingerprint}};
+    if (!WriteFileAtomically(dir + "/" + kOutputMarker,
+                             marker.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n",
+                             &error)) {
+      err << "vsplan: " << error << '\n';
+      ::close(fd);
+      return kExitIoError;
+    }
   }
   struct stat st;
   if (::fstat(fd, &st) == 0 && st.st_size == 0) {
@@ -465,6 +577,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   info.suite_text = suite.text;
   info.seeds_json = SeedsJson(suite);
   info.cases_total = total;
+  info.cases_hash = cases_hash;
   info.plan_time_limit_s = suite.plan_time_limit_s;
   info.ompl_seed = OmplSeed(suite);
   info.shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
@@ -484,12 +597,54 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   return kExitOk;
 }
 
-int MergeBench(const std::string& out_dir, const std::vector<std::string>& shard_dirs, std::ostream& out,
-               std::ostream& err) {
+int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
   const auto t0 = Clock::now();
+  const std::string& out_dir = mo.out_dir;
+  const std::vector<std::string>& shard_dirs = mo.shard_dirs;
   if (shard_dirs.empty()) {
     err << "vsplan: bench merge: no shard folders given\n";
     return kExitBadInput;
+  }
+  if (out_dir.empty()) {
+    err << "vsplan: bench merge: --out DIR is required (vsplan bench merge --out DIR SHARD_DIR...)\n";
+    return kExitBadInput;
+  }
+  // --out is never one of the shards, and replaces only a previous merge (or, with --force, a bench folder).
+  {
+    std::error_code ec;
+    const fs::path target = fs::weakly_canonical(fs::absolute(out_dir, ec), ec);
+    for (const auto& d : shard_dirs) {
+      std::error_code e2;
+      if (fs::weakly_canonical(fs::absolute(d, e2), e2) == target) {
+        err << "vsplan: bench merge: --out " << out_dir << " is also a shard folder (refused, nothing changed)\n";
+        return kExitBadInput;
+      }
+    }
+  }
+  OutputKind replace_kind = OutputKind::kMerge;
+  {
+    OutputKind found;
+    if (mo.force && ReadMarker(AbsolutePath(out_dir), &found, nullptr) && found == OutputKind::kBench) {
+      replace_kind = OutputKind::kBench;
+    }
+    std::string why;
+    if (!CheckOutputTarget(out_dir, replace_kind, &why)) {
+      err << "vsplan: bench merge: " << why
+          << (replace_kind == OutputKind::kMerge && why.find("`vsplan bench`") != std::string::npos
+                  ? " (--force replaces it)"
+                  : "")
+          << '\n';
+      return kExitBadInput;
+    }
+  }
+  // Every shard is read under a shared lock: a shard that a `vsplan bench` is still writing is refused.
+  std::vector<FolderLock> shard_locks(shard_dirs.size());
+  for (size_t s = 0; s < shard_dirs.size(); ++s) {
+    std::string why;
+    if (!shard_locks[s].Acquire(AbsolutePath(shard_dirs[s]), /*exclusive=*/false, &why)) {
+      err << "vsplan: bench merge: " << why << '\n';
+      return kExitBadInput;
+    }
   }
   auto slurp = [](const std::string& path, std::string* text) {
     std::ifstream in(path, std::ios::binary);
@@ -500,7 +655,7 @@ int MergeBench(const std::string& out_dir, const std::vector<std::string>& shard
     return true;
   };
   // The suite and the manifest facts must agree between the shards.
-  const char* const kSame[] = {"suite", "suite_file", "cases_total", "plan_time_limit_s", "seeds"};
+  const char* const kSame[] = {"suite", "suite_file", "cases_total", "cases_hash", "plan_time_limit_s", "seeds"};
   std::string suite_text, first_manifest, ompl_seed = "0";
   std::vector<std::string> sources;
   std::vector<RowRef> rows;
@@ -578,6 +733,7 @@ int MergeBench(const std::string& out_dir, const std::vector<std::string>& shard
   }
   ManifestInfo info;
   std::string v;
+  if (ManifestValue(first_manifest, "cases_hash", &v)) info.cases_hash = JsonUnquote(v);
   if (ManifestValue(first_manifest, "suite", &v)) info.suite_name = JsonUnquote(v);
   if (ManifestValue(first_manifest, "suite_file", &v)) info.suite_file = JsonUnquote(v);
   if (ManifestValue(first_manifest, "cases_total", &v)) info.cases_total = std::atol(v.c_str());
@@ -589,22 +745,32 @@ int MergeBench(const std::string& out_dir, const std::vector<std::string>& shard
   for (const auto& d : shard_dirs) info.merged_from.push_back(AbsolutePath(d));
   info.jobs = 0;
   info.started = std::time(nullptr);
+  // Every case of the suite must be there, unless --allow-partial (then the tables and the manifest say so).
+  const long missing = info.cases_total - static_cast<long>(rows.size());
+  if (missing > 0 && !mo.allow_partial) {
+    err << "vsplan: bench merge: " << rows.size() << " of " << info.cases_total << " cases in the shards given ("
+        << missing << " missing: a shard is missing or incomplete; complete it with --resume, or merge with "
+        << "--allow-partial); nothing written\n";
+    return kExitBadInput;
+  }
+  info.partial = missing > 0;
   std::string error;
+  bool refused = false;
   const bool ok = WriteFolderAtomically(
-      out_dir,
+      out_dir, OutputKind::kMerge,
       [&](const std::string& dir, std::string* why) {
         info.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
         return WriteSorted(sources, rows, dir + "/runs.csv", why) &&
                WriteFileAtomically(dir + "/suite.yaml", suite_text, why) && WriteDerivedFiles(dir, info, why);
       },
-      &error);
+      &error, &refused, replace_kind);
   if (!ok) {
     err << "vsplan: " << error << '\n';
-    return kExitIoError;
+    return refused ? kExitBadInput : kExitIoError;
   }
-  if (info.cases_total > 0 && static_cast<long>(rows.size()) != info.cases_total) {
+  if (info.partial) {
     err << "vsplan: bench merge: warning: " << rows.size() << " of " << info.cases_total
-        << " cases merged (a shard is missing or incomplete)\n";
+        << " cases merged (--allow-partial)\n";
   }
   out << "bench merge: " << rows.size() << " cases from " << shard_dirs.size() << " shards: " << AbsolutePath(out_dir)
       << '\n';

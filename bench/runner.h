@@ -23,9 +23,17 @@ bool ParseShard(const std::string& text, int* index, int* count, std::string* er
 // Returns the exit status (bench/cli.h): 0 done, 2 bad input (one line on `err`), 3 an output failed.
 int RunBench(const BenchOptions& options, std::ostream& out, std::ostream& err);
 
+struct MergeOptions {
+  std::string out_dir;                  // the merged folder (--out)
+  std::vector<std::string> shard_dirs;  // folders written by `vsplan bench --shard`
+  bool allow_partial = false;           // merge even when cases are missing (the tables then say so)
+  bool force = false;                   // allow --out to replace an existing bench (shard or suite) folder
+};
+
 // Joins the runs.csv of shard folders written by `vsplan bench --shard` into OUT_DIR, with the files an
-// unsharded run writes. A case id found twice is an error.
-int MergeBench(const std::string& out_dir, const std::vector<std::string>& shard_dirs, std::ostream& out,
-               std::ostream& err);
+// unsharded run writes. Refused (exit 2, nothing written): a case id found twice, shards of different suites,
+// a shard being written by a running process, a missing case (unless allow_partial), an --out that is one of
+// the shards or (unless force) any folder but a previous merge output.
+int MergeBench(const MergeOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace vsplan

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "bench/suite.h"
 #include "bench/writers.h"
 #include "core/metrics.h"
@@ -141,45 +143,17 @@ bool WriteFileAtomically(const std::string& path, const std::string& text, std::
 }
 
 bool ManifestValue(const std::string& manifest_text, const std::string& key, std::string* json) {
-  std::istringstream in(manifest_text);
-  std::string line;
-  const std::string prefix = "  \"" + key + "\": ";
-  while (std::getline(in, line)) {
-    if (line.rfind(prefix, 0) != 0) continue;
-    std::string v = line.substr(prefix.size());
-    if (!v.empty() && v.back() == ',') v.pop_back();
-    *json = v;
-    return true;
-  }
-  return false;
+  // ordered: a value read back and written again keeps its members' order.
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(manifest_text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains(key)) return false;
+  *json = j[key].dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+  return true;
 }
 
 std::string JsonUnquote(const std::string& json) {
-  std::string s = json;
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
-  std::string o;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] != '\\' || i + 1 >= s.size()) {
-      o += s[i];
-      continue;
-    }
-    const char c = s[++i];
-    switch (c) {
-      case 'n': o += '\n'; break;
-      case 't': o += '\t'; break;
-      case 'r': o += '\r'; break;
-      case 'b': o += '\b'; break;
-      case 'f': o += '\f'; break;
-      case 'u': {
-        const unsigned v = i + 4 < s.size() ? static_cast<unsigned>(std::strtoul(s.substr(i + 1, 4).c_str(), nullptr, 16)) : 0;
-        o += static_cast<char>(v < 0x80 ? v : '?');
-        i += 4;
-        break;
-      }
-      default: o += c;
-    }
-  }
-  return o;
+  const nlohmann::json j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+  if (j.is_string()) return j.get<std::string>();
+  return json;
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -586,6 +560,10 @@ bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::st
   {
     std::ostringstream md;
     md << "# " << MdEscape(info.suite_name) << "\n\n";
+    if (info.partial) {
+      md << "**Partial**: " << rows << " of " << info.cases_total
+         << " cases (merged with --allow-partial; a shard is missing or incomplete).\n\n";
+    }
     md << "| Planner | Options | Variant | Runs | Success | Max tracking error, median (px) | Max tracking error, "
           "p90 (px) | Planned margin, min (px) | Tracked margin, min (px) | Camera path, median (m) | Plan time, "
           "median (ms) |\n";
@@ -616,45 +594,45 @@ bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::st
     if (!WriteFileAtomically(dir + "/table.tex", tex.str(), error)) return false;
   }
 
-  // manifest.json: one key per line (ManifestValue reads it back for `bench merge`).
+  // manifest.json, written with a JSON library (any byte of a name or a path comes out as valid JSON).
   {
-    std::ostringstream js;
-    js << "{\n";
-    js << "  \"tool\": \"vsplan bench\",\n";
-    js << "  \"suite\": \"" << JsonEscape(info.suite_name) << "\",\n";
-    js << "  \"suite_file\": \"" << JsonEscape(info.suite_file) << "\",\n";
-    js << "  \"cases_total\": " << info.cases_total << ",\n";
-    js << "  \"cases_in_runs_csv\": " << rows << ",\n";
-    js << "  \"shard\": \"" << JsonEscape(info.shard) << "\",\n";
-    if (!info.merged_from.empty()) {
-      js << "  \"merged_from\": [";
-      for (size_t i = 0; i < info.merged_from.size(); ++i) {
-        js << (i ? ", " : "") << '"' << JsonEscape(info.merged_from[i]) << '"';
-      }
-      js << "],\n";
-    }
-    js << "  \"jobs\": " << info.jobs << ",\n";
-    js << "  \"started_utc\": \"" << Utc(info.started, "%Y-%m-%dT%H:%M:%SZ") << "\",\n";
-    js << "  \"wall_time_s\": " << Num(info.wall_time_s, "%.3f") << (std::isfinite(info.wall_time_s) ? "" : "null")
-       << ",\n";
-    js << "  \"git_revision\": \"" << JsonEscape(GitRevision()) << "\",\n";
-    js << "  \"build_type\": \"" << JsonEscape(BuildType()) << "\",\n";
-    js << "  \"build_flags\": \"" << BuildFlags() << "\",\n";
+    using Json = nlohmann::ordered_json;
+    auto parse_or_empty = [](const std::string& text) {
+      Json j = Json::parse(text.empty() ? std::string("{}") : text, nullptr, /*allow_exceptions=*/false);
+      return j.is_discarded() ? Json::object() : j;
+    };
+    auto finite_or_null = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+    const Json::error_handler_t replace = Json::error_handler_t::replace;
+    Json js = Json::object();
+    js["tool"] = "vsplan bench";
+    js["suite"] = info.suite_name;
+    js["suite_file"] = info.suite_file;
+    js["cases_total"] = info.cases_total;
+    js["cases_in_runs_csv"] = rows;
+    js["cases_hash"] = info.cases_hash;
+    js["partial"] = info.partial;
+    js["shard"] = info.shard;
+    if (!info.merged_from.empty()) js["merged_from"] = info.merged_from;
+    js["jobs"] = info.jobs;
+    js["started_utc"] = Utc(info.started, "%Y-%m-%dT%H:%M:%SZ");
+    js["wall_time_s"] = finite_or_null(std::round(info.wall_time_s * 1e3) / 1e3);
+    js["git_revision"] = GitRevision();
+    js["build_type"] = BuildType();
+    js["build_flags"] = BuildFlags();
 #ifdef __VERSION__
-    js << "  \"compiler\": \"" << JsonEscape(__VERSION__) << "\",\n";
+    js["compiler"] = __VERSION__;
 #else
-    js << "  \"compiler\": \"unknown\",\n";
+    js["compiler"] = "unknown";
 #endif
-    js << "  \"libraries\": " << Libraries() << ",\n";
-    js << "  \"hostname\": \"" << JsonEscape(Hostname()) << "\",\n";
-    js << "  \"cpu_model\": \"" << JsonEscape(CpuModel()) << "\",\n";
-    js << "  \"hardware_concurrency\": " << std::thread::hardware_concurrency() << ",\n";
-    js << "  \"plan_time_limit_s\": " << Num(info.plan_time_limit_s) << (std::isfinite(info.plan_time_limit_s) ? "" : "null")
-       << ",\n";
-    js << "  \"seeds\": " << (info.seeds_json.empty() ? "{}" : info.seeds_json) << ",\n";
-    js << "  \"suite_text\": \"" << JsonEscape(info.suite_text) << "\"\n";
-    js << "}\n";
-    if (!WriteFileAtomically(dir + "/manifest.json", js.str(), error)) return false;
+    js["libraries"] = parse_or_empty(Libraries());
+    js["hostname"] = Hostname();
+    js["cpu_model"] = CpuModel();
+    js["hardware_concurrency"] = std::thread::hardware_concurrency();
+    js["plan_time_limit_s"] = finite_or_null(info.plan_time_limit_s);
+    js["seeds"] = parse_or_empty(info.seeds_json);
+    js["suite_text"] = info.suite_text;
+    // Invalid UTF-8 (a name in some other encoding) becomes U+FFFD instead of an exception or invalid JSON.
+    if (!WriteFileAtomically(dir + "/manifest.json", js.dump(2, ' ', false, replace) + "\n", error)) return false;
   }
   return true;
 }

@@ -30,10 +30,12 @@ struct ManifestInfo {
   std::string suite_text;       // the suite file itself
   std::string seeds_json;       // one-line JSON object describing the seeds (built by the runner)
   long cases_total = 0;         // cases in the whole suite (every shard)
+  std::string cases_hash;       // fingerprint of the expanded cases (bench/runner.cc CasesFingerprint)
   double plan_time_limit_s = 0; // max planner.max_time_s over the cases (ompl.log "seconds per run")
   std::uint64_t ompl_seed = 0;  // ompl.log "random seed"
   std::string shard = "1/1";    // "I/N", or "merged"
   std::vector<std::string> merged_from;  // shard folders (merge only)
+  bool partial = false;         // merged with --allow-partial and fewer rows than cases_total
   int jobs = 0;                 // worker threads of this invocation (0: merge)
   std::time_t started = 0;      // this invocation
   double wall_time_s = 0.0;     // this invocation
@@ -70,10 +72,10 @@ void SyncFolder(const std::string& dir);
 // Writes `text` to `path` through `path.tmp-PID`, fsync and rename.
 bool WriteFileAtomically(const std::string& path, const std::string& text, std::string* error);
 
-// The value of a top-level key of a manifest.json written by WriteDerivedFiles (one key per line), as its
-// JSON text (strings keep their quotes); false if absent.
+// The value of a top-level key of a manifest.json, as its JSON text (strings keep their quotes); false if
+// absent or if the text is not a JSON object.
 bool ManifestValue(const std::string& manifest_text, const std::string& key, std::string* json);
-// Undoes the JSON string escaping of a quoted JSON string ("\"a\\\"b\"" -> a"b).
+// The string a JSON string literal stands for ("\"a\\\"b\"" -> a"b); anything else is returned as it is.
 std::string JsonUnquote(const std::string& json);
 
 }  // namespace vsplan

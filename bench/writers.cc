@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 namespace vsplan {
 
 namespace fs = std::filesystem;
@@ -31,28 +33,21 @@ bool Close(std::ofstream& f, const std::string& path, std::string* error) {
   return true;
 }
 
+bool WriteTextFile(const std::string& path, const std::string& text, std::string* error) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) {
+    *error = path + ": cannot open for writing";
+    return false;
+  }
+  f << text;
+  return Close(f, path, error);
+}
+
 void PointHeader(std::ostream& os, int n, const char* prefix) {
   for (int j = 1; j <= n; ++j) os << ',' << prefix << "u" << j << "_px," << prefix << "v" << j << "_px";
 }
 
 }  // namespace
-
-std::string JsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
 
 bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std::string& path, std::string* error) {
   std::ofstream f(path);
@@ -131,28 +126,73 @@ bool WritePlanCsv(const RunOutput& run, const RobotModel* robot, const std::stri
 }
 
 bool WriteSummaryJson(const RunSummary& s, const std::string& path, std::string* error) {
-  std::ofstream f(path);
+  using Json = nlohmann::ordered_json;
+  Json j = Json::object();
+  j["scenario"] = s.scenario;
+  j["planner"] = s.planner;
+  j["options"] = s.options;
+  j["message"] = s.message;
+  for (const auto& kv : s.Columns()) {
+    const std::string& v = kv.second;
+    if (kv.first == "status" || kv.first == "plan_status") {
+      j[kv.first] = v;
+    } else if (v.empty()) {
+      j[kv.first] = nullptr;  // not defined for this run (docs/metrics.md)
+    } else if (v.find_first_of(".eE") == std::string::npos) {
+      j[kv.first] = std::strtoll(v.c_str(), nullptr, 10);
+    } else {
+      j[kv.first] = std::strtod(v.c_str(), nullptr);
+    }
+  }
+  std::ofstream f(path, std::ios::binary);
   if (!f) {
     *error = path + ": cannot open for writing";
     return false;
   }
-  f << "{\n  \"scenario\": \"" << JsonEscape(s.scenario) << "\",\n  \"planner\": \"" << JsonEscape(s.planner)
-    << "\",\n  \"options\": \"" << JsonEscape(s.options) << "\",\n  \"message\": \"" << JsonEscape(s.message) << '"';
-  for (const auto& kv : s.Columns()) {
-    f << ",\n  \"" << kv.first << "\": ";
-    const bool is_text = kv.first == "status" || kv.first == "plan_status";
-    if (is_text) {
-      f << '"' << kv.second << '"';
-    } else {
-      f << (kv.second.empty() ? "null" : kv.second);
-    }
-  }
-  f << "\n}\n";
+  // Invalid UTF-8 in a name (a scenario in another encoding) is written as U+FFFD: the file stays valid JSON.
+  f << j.dump(2, ' ', false, Json::error_handler_t::replace) << '\n';
   return Close(f, path, error);
 }
 
-bool WriteFolderAtomically(const std::string& dir, const std::function<bool(const std::string&, std::string*)>& write,
-                           std::string* error) {
+namespace {
+
+// A fresh, unique sibling of `target` named NAME.TAG-PID-K (never an existing path: create_directory fails on
+// one, and then the next K is tried), so that nothing of the user's is ever removed as "our temporary".
+bool MakeUniqueSibling(const fs::path& target, const std::string& tag, fs::path* out, std::string* error) {
+  std::error_code ec;
+  for (int k = 0; k < 1000; ++k) {
+    const fs::path p = target.parent_path() /
+                       (target.filename().string() + "." + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(k));
+    if (fs::create_directory(p, ec)) {
+      *out = p;
+      return true;
+    }
+    if (ec) {
+      *error = p.string() + ": cannot create: " + ec.message();
+      return false;
+    }
+  }
+  *error = target.string() + ": cannot find a free temporary name beside it";
+  return false;
+}
+
+}  // namespace
+
+bool WriteFolderAtomically(const std::string& dir, OutputKind kind,
+                           const std::function<bool(const std::string&, std::string*)>& write, std::string* error,
+                           bool* refused) {
+  return WriteFolderAtomically(dir, kind, write, error, refused, kind);
+}
+
+bool WriteFolderAtomically(const std::string& dir, OutputKind kind,
+                           const std::function<bool(const std::string&, std::string*)>& write, std::string* error,
+                           bool* refused, OutputKind replace_kind) {
+  if (refused != nullptr) *refused = false;
+  // Nothing is moved unless `dir` may be replaced: absent, empty, or a previous vsplan output of this kind.
+  if (!CheckOutputTarget(dir, replace_kind, error)) {
+    if (refused != nullptr) *refused = true;
+    return false;
+  }
   std::error_code ec;
   fs::path target = fs::absolute(dir, ec);
   if (ec) {
@@ -167,24 +207,30 @@ bool WriteFolderAtomically(const std::string& dir, const std::function<bool(cons
     *error = parent.string() + ": cannot create: " + ec.message();
     return false;
   }
-  const std::string tag = ".tmp-" + std::to_string(::getpid());
-  const fs::path tmp = parent / (target.filename().string() + tag);
-  fs::remove_all(tmp, ec);
-  fs::create_directory(tmp, ec);
-  if (ec) {
-    *error = tmp.string() + ": cannot create: " + ec.message();
-    return false;
-  }
-  if (!write(tmp.string(), error)) {
+  fs::path tmp;
+  if (!MakeUniqueSibling(target, "tmp", &tmp, error)) return false;
+  if (!write(tmp.string(), error) ||
+      !WriteTextFile(tmp.string() + "/" + kOutputMarker, MarkerText(kind), error)) {
     fs::remove_all(tmp, ec);
     return false;
   }
-  const fs::path old = parent / (target.filename().string() + ".old-" + std::to_string(::getpid()));
   const bool existed = fs::exists(target, ec);
+  fs::path old;
   if (existed) {
-    fs::rename(target, old, ec);
+    // The check again, just before the move (the folder may have changed while we computed).
+    if (!CheckOutputTarget(dir, replace_kind, error)) {
+      if (refused != nullptr) *refused = true;
+      fs::remove_all(tmp, ec);
+      return false;
+    }
+    if (!MakeUniqueSibling(target, "old", &old, error)) {
+      fs::remove_all(tmp, ec);
+      return false;
+    }
+    fs::rename(target, old, ec);  // onto the empty folder just made
     if (ec) {
       *error = target.string() + ": cannot replace: " + ec.message();
+      fs::remove(old, ec);
       fs::remove_all(tmp, ec);
       return false;
     }

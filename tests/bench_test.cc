@@ -21,7 +21,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "bench/output_dir.h"
 #include "bench/tables.h"
 #include "test_util.h"
 
@@ -83,16 +85,12 @@ Table WithoutTiming(Table t) {
 
 // manifest.json without what describes the invocation rather than the results.
 std::string NormaliseManifest(const std::string& text) {
-  std::string o;
-  for (const auto& line : Lines(text)) {
-    bool skip = false;
-    // git_revision: another engineer may commit between two runs of one test.
-    for (const char* k : {"shard", "merged_from", "jobs", "started_utc", "wall_time_s", "git_revision"}) {
-      if (line.rfind(std::string("  \"") + k + "\": ", 0) == 0) skip = true;
-    }
-    if (!skip) o += line + "\n";
-  }
-  return o;
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(text, nullptr, false);
+  EXPECT_TRUE(j.is_object()) << text;
+  if (!j.is_object()) return text;
+  // git_revision: another engineer may commit between two runs of one test.
+  for (const char* k : {"shard", "merged_from", "jobs", "started_utc", "wall_time_s", "git_revision"}) j.erase(k);
+  return j.dump(2);
 }
 
 // The last column of table.md / table.tex is the median plan time.
@@ -334,11 +332,14 @@ TEST_F(Bench, RunsCsvColumnsAndOrder) {
   for (const char* s : {"\\toprule", "\\midrule", "\\bottomrule", "potential\\_field", "Success (\\%)"}) {
     EXPECT_NE(tex.find(s), std::string::npos) << s;
   }
-  const std::string manifest = Slurp(out / "manifest.json");
-  for (const char* k : {"\"git_revision\": ", "\"build_type\": ", "\"compiler\": ", "\"libraries\": {\"eigen\": ",
-                        "\"cpu_model\": ", "\"hardware_concurrency\": ", "\"seeds\": ", "\"suite_text\": \"# A few"}) {
-    EXPECT_NE(manifest.find(k), std::string::npos) << k;
+  const nlohmann::json manifest = nlohmann::json::parse(Slurp(out / "manifest.json"), nullptr, false);
+  ASSERT_TRUE(manifest.is_object());
+  for (const char* k : {"git_revision", "build_type", "compiler", "cpu_model", "hardware_concurrency", "seeds",
+                        "cases_hash"}) {
+    EXPECT_TRUE(manifest.contains(k)) << k;
   }
+  EXPECT_TRUE(manifest["libraries"].contains("eigen"));
+  EXPECT_EQ(manifest["suite_text"].get<std::string>().rfind("# A few", 0), 0u);
   // An existing runs.csv is never overwritten without --resume.
   const Result again = Vsplan("bench " + SourcePath("bench/suites/smoke.yaml") + " --out " + out.string());
   EXPECT_EQ(again.code, 2);
@@ -360,7 +361,7 @@ TEST_F(Bench, ShardsMergeIntoTheUnshardedRun) {
   }
   EXPECT_EQ(seen.size(), 64u);
   const fs::path merged = dir_ / "merged";
-  const Result r = Vsplan("bench merge " + merged.string() + " " + shard_dirs[0] + " " + shard_dirs[1] + " " +
+  const Result r = Vsplan("bench merge --out " + merged.string() + " " + shard_dirs[0] + " " + shard_dirs[1] + " " +
                           shard_dirs[2]);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(CaseIds(merged / "runs.csv"), CaseIds(whole / "runs.csv"));
@@ -368,7 +369,7 @@ TEST_F(Bench, ShardsMergeIntoTheUnshardedRun) {
 
   // A case id in two shards is an error, and nothing is written.
   const fs::path twice = dir_ / "twice";
-  const Result dup = Vsplan("bench merge " + twice.string() + " " + shard_dirs[0] + " " + shard_dirs[0]);
+  const Result dup = Vsplan("bench merge --out " + twice.string() + " " + shard_dirs[0] + " " + shard_dirs[0]);
   EXPECT_EQ(dup.code, 2);
   EXPECT_NE(dup.err.find("is in both"), std::string::npos) << dup.err;
   EXPECT_EQ(std::count(dup.err.begin(), dup.err.end(), '\n'), 1) << dup.err;
@@ -454,6 +455,146 @@ TEST_F(Bench, KilledRunResumesToTheUninterruptedResult) {
   ExpectSameResults(whole, killed);
 }
 
+// ---- Output folders: nothing of the user's is ever removed or mixed (docs/cli.md, "Output folders") ----
+
+// A folder with a file of the user's in it: refused, untouched, nothing written into it.
+TEST_F(Bench, RefusesAFolderItDidNotWrite) {
+  const fs::path mine = dir_ / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "keep") << "precious\n";
+  const Result r = Vsplan("bench " + SourcePath("bench/suites/smoke.yaml") + " --out " + mine.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("not written by vsplan"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(mine)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"keep"});
+  EXPECT_EQ(Slurp(mine / "keep"), "precious\n");
+}
+
+TEST_F(Bench, RefusesTheCurrentFolderAndAFile) {
+  std::ofstream(dir_ / "keep") << "x\n";
+  const std::string cmd = "cd " + dir_.string() + " && " + VSPLAN_BINARY + " bench " +
+                          SourcePath("bench/suites/smoke.yaml") + " --out . > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_TRUE(fs::exists(dir_ / "keep"));
+  EXPECT_FALSE(fs::exists(dir_ / "runs.csv"));
+  const Result f = Vsplan("bench " + SourcePath("bench/suites/smoke.yaml") + " --out " + (dir_ / "keep").string());
+  EXPECT_EQ(f.code, 2) << f.err;
+  EXPECT_EQ(Slurp(dir_ / "keep"), "x\n");
+}
+
+// A second process on a bench folder whose lock is held: one line naming the holder's pid, exit 2, no change.
+TEST_F(Bench, ASecondProcessIsRefusedWhileTheFolderIsLocked) {
+  const fs::path out = RunSuite(SourcePath("bench/suites/smoke.yaml"), "smoke", "--jobs 2");
+  const std::string runs_before = Slurp(out / "runs.csv"), manifest_before = Slurp(out / "manifest.json");
+  FolderLock holder;  // this test process plays the running `vsplan bench`
+  std::string why;
+  ASSERT_TRUE(holder.Acquire(out.string(), /*exclusive=*/true, &why)) << why;
+  const Result r = Vsplan("bench " + SourcePath("bench/suites/smoke.yaml") + " --out " + out.string() + " --resume");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("in use by vsplan process " + std::to_string(::getpid())), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // A merge reads its shards under a shared lock: a shard being written is refused too.
+  const Result m = Vsplan("bench merge --out " + (dir_ / "merged").string() + " " + out.string());
+  EXPECT_EQ(m.code, 2) << m.err;
+  EXPECT_NE(m.err.find("in use by vsplan process"), std::string::npos) << m.err;
+  EXPECT_FALSE(fs::exists(dir_ / "merged"));
+  EXPECT_EQ(Slurp(out / "runs.csv"), runs_before);
+  EXPECT_EQ(Slurp(out / "manifest.json"), manifest_before);
+}
+
+// Two real `vsplan bench --resume` processes on one folder at once: one of them is refused, and the folder holds
+// every case once.
+TEST_F(Bench, TwoConcurrentResumesDoNotDuplicateRows) {
+  const fs::path suite = MixedSuite(40, 3);  // 504 cases: the first is still running when the second starts
+  const fs::path out = dir_ / "shared";
+  const std::string common = std::string(VSPLAN_BINARY) + " bench " + suite.string() + " --out " + out.string() +
+                             " --jobs 1 --resume";
+  const std::string cmd = "(" + common + " > " + (dir_ / "a.log").string() + " 2>&1; echo $? > " +
+                          (dir_ / "a.rc").string() + ") & sleep 0.3; " + common + " > " + (dir_ / "b.log").string() +
+                          " 2>&1; echo $? > " + (dir_ / "b.rc").string() + "; wait";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const int a = std::atoi(Slurp(dir_ / "a.rc").c_str()), b = std::atoi(Slurp(dir_ / "b.rc").c_str());
+  EXPECT_EQ(a + b, 2) << "exactly one refused: " << a << " " << b << "\n" << Slurp(dir_ / "b.log");
+  EXPECT_NE((a == 2 ? Slurp(dir_ / "a.log") : Slurp(dir_ / "b.log")).find("in use by vsplan process"),
+            std::string::npos);
+  const std::vector<std::string> ids = CaseIds(out / "runs.csv");
+  EXPECT_EQ(ids.size(), 504u);
+  EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), ids.size()) << "a duplicated case id";
+}
+
+// --resume after the suite changed (a variant edited): refused with what changed; runs.csv and suite.yaml kept.
+TEST_F(Bench, ResumeOfChangedCasesIsRefused) {
+  const fs::path suite = MixedSuite(2, 1);
+  const fs::path out = RunSuite(suite, "mixed", "--jobs 2");
+  const std::string runs_before = Slurp(out / "runs.csv"), suite_before = Slurp(out / "suite.yaml");
+  std::string text = Slurp(suite);
+  text.replace(text.find("error_percent: 10"), 17, "error_percent: 20");
+  const fs::path edited = Write("mixed.yaml", text);
+  const Result r = Vsplan("bench " + edited.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("variants item 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error_percent=20"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(Slurp(out / "runs.csv"), runs_before);
+  EXPECT_EQ(Slurp(out / "suite.yaml"), suite_before);
+  // A scenario file's text is part of the cases too.
+  const fs::path sc = Write("sc.yaml", Slurp(SourcePath("bench/scenarios/paper/known_planar.yaml")));
+  const fs::path s2 = Write("s2.yaml", "name: s2\nscenarios:\n  - file: " + sc.string() +
+                                           "\nplanners:\n  - name: ibvs_classic\n");
+  const fs::path o2 = RunSuite(s2, "s2", "--jobs 1");
+  std::ofstream(sc, std::ios::app) << "# an edit\n";
+  const Result r2 = Vsplan("bench " + s2.string() + " --out " + o2.string() + " --resume");
+  EXPECT_EQ(r2.code, 2) << r2.err;
+  EXPECT_NE(r2.err.find("scenarios item 1"), std::string::npos) << r2.err;
+}
+
+TEST_F(Bench, MergeRefusesToReplaceAShardOrASuiteFolder) {
+  const fs::path suite = MixedSuite(2, 1);
+  const fs::path s1 = RunSuite(suite, "s1", "--jobs 1 --shard 1/2");
+  const fs::path s2 = RunSuite(suite, "s2", "--jobs 1 --shard 2/2");
+  const std::string s1_runs = Slurp(s1 / "runs.csv");
+  // The old form `bench merge OUT SHARD...` (OUT positional) is an error now, not a silent replacement of s1.
+  const Result old = Vsplan("bench merge " + s1.string() + " " + s2.string());
+  EXPECT_EQ(old.code, 2) << old.err;
+  EXPECT_EQ(Slurp(s1 / "runs.csv"), s1_runs);
+  // --out one of the shards.
+  const Result self = Vsplan("bench merge --out " + s1.string() + " " + s1.string() + " " + s2.string());
+  EXPECT_EQ(self.code, 2) << self.err;
+  EXPECT_NE(self.err.find("is also a shard folder"), std::string::npos) << self.err;
+  // --out a suite folder: refused unless --force.
+  const fs::path whole = RunSuite(suite, "whole", "--jobs 2");
+  const Result onto = Vsplan("bench merge --out " + whole.string() + " " + s1.string() + " " + s2.string());
+  EXPECT_EQ(onto.code, 2) << onto.err;
+  EXPECT_NE(onto.err.find("--force"), std::string::npos) << onto.err;
+  const Result forced =
+      Vsplan("bench merge --force --out " + whole.string() + " " + s1.string() + " " + s2.string());
+  EXPECT_EQ(forced.code, 0) << forced.err;
+  // A previous merge output is replaced.
+  const fs::path merged = dir_ / "merged";
+  ASSERT_EQ(Vsplan("bench merge --out " + merged.string() + " " + s1.string() + " " + s2.string()).code, 0);
+  const Result again = Vsplan("bench merge --out " + merged.string() + " " + s1.string() + " " + s2.string());
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(Slurp(s1 / "runs.csv"), s1_runs);
+}
+
+TEST_F(Bench, MergeWithAMissingShardFailsUnlessAllowedPartial) {
+  const fs::path suite = MixedSuite(2, 1);
+  const fs::path s1 = RunSuite(suite, "s1", "--jobs 1 --shard 1/2");
+  const fs::path merged = dir_ / "merged";
+  const Result r = Vsplan("bench merge --out " + merged.string() + " " + s1.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("missing"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(merged));
+  const Result p = Vsplan("bench merge --allow-partial --out " + merged.string() + " " + s1.string());
+  EXPECT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(Slurp(merged / "table.md").find("**Partial**"), std::string::npos);
+  const nlohmann::json m = nlohmann::json::parse(Slurp(merged / "manifest.json"));
+  EXPECT_EQ(m["partial"], true);
+}
+
 TEST_F(Bench, GeneratedCaseRerunsAlone) {
   const fs::path suite = MixedSuite();
   const fs::path out = RunSuite(suite, "mixed", "--jobs 2");
@@ -480,14 +621,21 @@ TEST_F(Bench, GeneratedCaseRerunsAlone) {
     const fs::path run = dir_ / ("run" + std::to_string(r));
     const Result rr = Vsplan("run " + yaml.string() + " --planner potential_field" + sets + " --out " + run.string());
     ASSERT_EQ(rr.code, 0) << rr.err;
-    const std::string summary = Slurp(run / "summary.json");
-    EXPECT_NE(summary.find("\"scenario\": \"" + row[col("scenario")] + "\""), std::string::npos) << summary;
+    const std::string json_text = Slurp(run / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(json_text, nullptr, false);
+    ASSERT_TRUE(summary.is_object()) << json_text;
+    EXPECT_EQ(summary["scenario"], row[col("scenario")]) << json_text;
     for (size_t c = kRunsFixedColumns; c + 1 < h.size(); ++c) {
       if (IsTimingColumn(h[c])) continue;
-      const bool text_value = h[c] == "status" || h[c] == "plan_status";
-      const std::string want = row[c].empty() ? "null" : text_value ? "\"" + row[c] + "\"" : row[c];
-      EXPECT_NE(summary.find("\"" + h[c] + "\": " + want + (text_value ? "" : "")), std::string::npos)
-          << row[0] << ": " << h[c] << " = " << want << " in\n" << summary;
+      const nlohmann::json& got = summary[h[c]];
+      if (row[c].empty()) {
+        EXPECT_TRUE(got.is_null()) << row[0] << ": " << h[c] << " in\n" << json_text;
+      } else if (h[c] == "status" || h[c] == "plan_status") {
+        EXPECT_EQ(got, row[c]) << row[0] << ": " << h[c];
+      } else {
+        ASSERT_TRUE(got.is_number()) << row[0] << ": " << h[c] << " in\n" << json_text;
+        EXPECT_EQ(got.get<double>(), std::stod(row[c])) << row[0] << ": " << h[c];
+      }
     }
     ++checked;
   }

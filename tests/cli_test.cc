@@ -9,6 +9,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "test_util.h"
 
@@ -76,6 +77,101 @@ class Cli : public ::testing::Test {
 
   fs::path dir_;
 };
+
+// ---- --out never deletes what vsplan did not write (docs/cli.md, "Output folders") ----
+
+// The issue's reproducer: a folder holding the scenario and a file of the user's, given as `--out .`.
+TEST_F(Cli, OutDotIsRefusedAndNothingIsDeleted) {
+  const fs::path x = dir_ / "x";
+  fs::create_directories(x);
+  fs::copy_file(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"), x / "s.yaml");
+  std::ofstream(x / "keep") << "";
+  for (const char* out : {".", "..", "./", "../x"}) {
+    const std::string cmd = "cd " + x.string() + " && " + VSPLAN_BINARY + " run s.yaml --out " + out + " > " +
+                            (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+    const std::string err = Slurp(dir_ / "stderr");
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_TRUE(fs::exists(x / "keep")) << out;
+    EXPECT_TRUE(fs::exists(x / "s.yaml")) << out;
+  }
+  EXPECT_FALSE(fs::exists(x / "summary.json"));
+}
+
+TEST_F(Cli, OutIsNeverAFileRootHomeOrASymlink) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const fs::path file = dir_ / "some_file";
+  std::ofstream(file) << "mine\n";
+  Result r = Vsplan("run " + sc + " --out " + file.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("not a folder"), std::string::npos) << r.err;
+  EXPECT_EQ(Slurp(file), "mine\n");
+  r = Vsplan("run " + sc + " --out /");
+  EXPECT_EQ(r.code, 2) << r.err;
+  // $HOME: a stand-in home folder with a file in it.
+  const fs::path home = dir_ / "home";
+  fs::create_directories(home);
+  std::ofstream(home / ".profile") << "x\n";
+  r = Vsplan("run " + sc + " --out " + home.string());  // refused: not vsplan's (and it is not HOME here)
+  EXPECT_EQ(r.code, 2);
+  const std::string cmd = "HOME=" + home.string() + " " + VSPLAN_BINARY + " run " + sc + " --out " + home.string() +
+                          " > /dev/null 2> " + (dir_ / "stderr").string();
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_NE(Slurp(dir_ / "stderr").find("home folder"), std::string::npos) << Slurp(dir_ / "stderr");
+  EXPECT_TRUE(fs::exists(home / ".profile"));
+  // A symbolic link to a folder of vsplan's own: refused (the link would be replaced, not the folder).
+  const fs::path real = dir_ / "real";
+  ASSERT_EQ(Vsplan("run " + sc + " --out " + real.string()).code, 0);
+  fs::create_directory_symlink(real, dir_ / "link");
+  r = Vsplan("run " + sc + " --out " + (dir_ / "link").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("symbolic link"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link"));
+}
+
+// Its own previous output is replaced; once a user adds a file to it, it is not.
+TEST_F(Cli, OutReplacesOnlyAPreviousRunOutput) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const fs::path out = dir_ / "o";
+  ASSERT_EQ(Vsplan("run " + sc + " --out " + out.string()).code, 0);
+  EXPECT_TRUE(fs::exists(out / ".vsplan-output"));
+  Result r = Vsplan("run " + sc + " --planner straight_line --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(Slurp(out / "summary.json").find("straight_line"), std::string::npos);
+  std::ofstream(out / "notes.txt") << "my notes\n";
+  r = Vsplan("run " + sc + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("notes.txt"), std::string::npos) << r.err;
+  EXPECT_EQ(Slurp(out / "notes.txt"), "my notes\n");
+  EXPECT_NE(Slurp(out / "summary.json").find("straight_line"), std::string::npos);
+  // An empty folder is fine; a bench folder is not a run folder.
+  fs::create_directories(dir_ / "empty");
+  EXPECT_EQ(Vsplan("run " + sc + " --out " + (dir_ / "empty").string()).code, 0);
+  fs::create_directories(dir_ / "b");
+  std::ofstream(dir_ / "b" / ".vsplan-output") << "{\"vsplan_output\": \"bench\"}\n";
+  r = Vsplan("run " + sc + " --out " + (dir_ / "b").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("vsplan bench"), std::string::npos) << r.err;
+}
+
+// summary.json is valid JSON whatever bytes the scenario's name holds (invalid UTF-8, quotes, control characters).
+TEST_F(Cli, SummaryJsonIsValidJsonForAnyName) {
+  std::string text = Slurp(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"));
+  const size_t at = text.find("\nname:");
+  ASSERT_NE(at, std::string::npos);
+  const size_t eol = text.find('\n', at + 1);
+  text.replace(at + 1, eol - at - 1, "name: \"bad \\xFF\\xFE utf8 \\\" and \\t tab\"");
+  const fs::path p = dir_ / "named.yaml";
+  std::ofstream(p, std::ios::binary) << text;
+  const fs::path out = dir_ / "o";
+  const Result r = Vsplan("run " + p.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out / "summary.json"), nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << Slurp(out / "summary.json");
+  EXPECT_NE(j["scenario"].get<std::string>().find("utf8 \" and \t tab"), std::string::npos);
+}
 
 TEST_F(Cli, ListPlanners) {
   const Result r = Vsplan("list planners");

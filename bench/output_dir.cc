@@ -1,0 +1,208 @@
+#include "bench/output_dir.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace vsplan {
+
+namespace fs = std::filesystem;
+
+const char* ToString(OutputKind kind) {
+  switch (kind) {
+    case OutputKind::kRun: return "run";
+    case OutputKind::kBench: return "bench";
+    case OutputKind::kMerge: return "merge";
+  }
+  return "?";
+}
+
+const std::vector<std::string>& OutputFileNames(OutputKind kind) {
+  static const std::vector<std::string> run = {"plan.csv", "trajectory.csv", "summary.json"};
+  static const std::vector<std::string> bench = {"runs.csv",  "summary.csv", "table.md", "table.tex",
+                                                 "manifest.json", "ompl.log", "suite.yaml"};
+  return kind == OutputKind::kRun ? run : bench;
+}
+
+std::string MarkerText(OutputKind kind, const std::string& extra_json) {
+  std::string s = std::string("{\"vsplan_output\": \"") + ToString(kind) + "\"";
+  if (!extra_json.empty()) s += ", " + extra_json;
+  return s + "}\n";
+}
+
+bool ReadMarker(const std::string& dir, OutputKind* kind, std::string* text) {
+  std::ifstream in(dir + "/" + kOutputMarker, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("vsplan_output") || !j["vsplan_output"].is_string()) return false;
+  const std::string k = j["vsplan_output"].get<std::string>();
+  for (OutputKind c : {OutputKind::kRun, OutputKind::kBench, OutputKind::kMerge}) {
+    if (k == ToString(c)) {
+      *kind = c;
+      if (text != nullptr) *text = ss.str();
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+// True when `name` is one of `kind`'s files, the marker, the lock, or a temporary file of one of them.
+bool IsOwnFile(const std::string& name, OutputKind kind) {
+  if (name == kOutputMarker || name == kLockFile) return true;
+  for (const auto& f : OutputFileNames(kind)) {
+    if (name == f || name.rfind(f + ".tmp-", 0) == 0) return true;
+  }
+  return false;
+}
+
+// `a` equals `b` or is one of its parents (both canonical).
+bool IsSelfOrParent(const fs::path& a, const fs::path& b) {
+  auto ai = a.begin(), bi = b.begin();
+  for (; ai != a.end(); ++ai, ++bi) {
+    if (bi == b.end() || *ai != *bi) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* error) {
+  const std::string kind_name = ToString(kind);
+  if (dir.empty()) {
+    *error = "--out: an empty folder name";
+    return false;
+  }
+  std::error_code ec;
+  const fs::path given(dir);
+  const fs::file_status ls = fs::symlink_status(given, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    *error = dir + ": cannot inspect: " + ec.message();
+    return false;
+  }
+  if (!fs::exists(ls)) {
+    // Absent: fine, unless a parent on the way is a file (create_directories reports that later).
+    return true;
+  }
+  if (fs::is_symlink(ls)) {
+    *error = dir + ": is a symbolic link; give the folder itself as --out (refused, nothing changed)";
+    return false;
+  }
+  if (!fs::is_directory(ls)) {
+    *error = dir + ": exists and is not a folder (refused, nothing changed)";
+    return false;
+  }
+  const fs::path target = fs::canonical(given, ec);
+  if (ec) {
+    *error = dir + ": cannot resolve: " + ec.message();
+    return false;
+  }
+  const fs::path cwd = fs::canonical(fs::current_path(ec), ec);
+  if (!ec && IsSelfOrParent(target, cwd)) {
+    *error = dir + ": is the current folder or one of its parents (refused, nothing changed)";
+    return false;
+  }
+  if (target == target.root_path()) {
+    *error = dir + ": is the root folder (refused, nothing changed)";
+    return false;
+  }
+  if (const char* home = std::getenv("HOME")) {
+    std::error_code hec;
+    const fs::path h = fs::canonical(home, hec);
+    if (!hec && target == h) {
+      *error = dir + ": is the home folder (refused, nothing changed)";
+      return false;
+    }
+  }
+  // An empty folder is fine; otherwise it must be vsplan's, of the same kind, with only vsplan's files.
+  std::vector<std::string> names;
+  for (fs::directory_iterator it(target, ec), end; !ec && it != end; it.increment(ec)) {
+    names.push_back(it->path().filename().string());
+  }
+  if (ec) {
+    *error = dir + ": cannot list: " + ec.message();
+    return false;
+  }
+  if (names.empty()) return true;
+  OutputKind found;
+  if (!ReadMarker(target.string(), &found, nullptr)) {
+    *error = dir + ": exists and was not written by vsplan (no " + kOutputMarker +
+             "); refused, nothing changed: choose a new folder or remove it yourself";
+    return false;
+  }
+  if (found != kind) {
+    *error = dir + ": is the output of `vsplan " + (found == OutputKind::kMerge ? "bench merge" : ToString(found)) +
+             "`, not of `vsplan " + (kind == OutputKind::kMerge ? "bench merge" : kind_name) +
+             "` (refused, nothing changed)";
+    return false;
+  }
+  std::sort(names.begin(), names.end());
+  std::string foreign;
+  int n_foreign = 0;
+  for (const auto& n : names) {
+    if (IsOwnFile(n, kind)) continue;
+    if (n_foreign++ < 3) foreign += (foreign.empty() ? "" : ", ") + n;
+  }
+  if (n_foreign > 0) {
+    *error = dir + ": holds " + foreign + (n_foreign > 3 ? " and " + std::to_string(n_foreign - 3) + " more" : "") +
+             ", which vsplan did not write (refused, nothing changed)";
+    return false;
+  }
+  return true;
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
+}
+
+bool FolderLock::Acquire(const std::string& dir, bool exclusive, std::string* error) {
+  const std::string path = dir + "/" + kLockFile;
+  // A reader opens an existing lock file only: it never creates files in a folder it reads.
+  const int fd = exclusive ? ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)
+                           : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    if (!exclusive && errno == ENOENT) return true;  // no writer ever locked it: nobody is writing
+    *error = path + ": cannot open: " + std::strerror(errno);
+    return false;
+  }
+  if (::flock(fd, (exclusive ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0) {
+    const int e = errno;
+    char buf[32] = {0};
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    ::close(fd);
+    if (e == EWOULDBLOCK) {
+      std::string pid = n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string("?");
+      while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+      *error = dir + ": in use by vsplan process " + (pid.empty() ? "?" : pid) + " (lock " + path +
+               "); nothing changed";
+    } else {
+      *error = path + ": cannot lock: " + std::strerror(e);
+    }
+    return false;
+  }
+  if (exclusive) {
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+      // The lock holds regardless; only the name in a second process's message would be missing.
+    }
+  }
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = fd;
+  return true;
+}
+
+}  // namespace vsplan

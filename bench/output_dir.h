@@ -1,0 +1,61 @@
+// Output folders that vsplan may write, replace and lock (docs/cli.md, "Output folders").
+//
+// Every folder vsplan writes holds a marker file, `.vsplan-output`, naming its kind. An existing folder is
+// replaced (`vsplan run`, `vsplan bench merge`) or written into (`vsplan bench`) only when it is absent, an
+// empty folder, or a folder of the same kind that vsplan wrote and that holds nothing vsplan did not write.
+// Everything else — a file, a symbolic link, `/`, $HOME, the current folder or one of its parents, a folder
+// of another kind or with other files in it — is refused before anything is moved, with one line naming it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace vsplan {
+
+constexpr const char* kOutputMarker = ".vsplan-output";
+constexpr const char* kLockFile = ".vsplan-lock";
+
+enum class OutputKind {
+  kRun,    // vsplan run: plan.csv, trajectory.csv, summary.json
+  kBench,  // vsplan bench (a suite or one shard of it): runs.csv and the derived files, written in place
+  kMerge,  // vsplan bench merge: the same files, the folder replaced as a whole
+};
+
+const char* ToString(OutputKind kind);
+
+// The names a folder of `kind` may hold besides the marker and the lock (temporary files `NAME.tmp-PID`
+// included by the check).
+const std::vector<std::string>& OutputFileNames(OutputKind kind);
+
+// The marker's text for `kind`: one line of JSON, {"vsplan_output": "run", ...}. `extra_json` (a JSON object's
+// members without braces, may be empty) is appended.
+std::string MarkerText(OutputKind kind, const std::string& extra_json = "");
+
+// Reads DIR/.vsplan-output; false when absent or not a marker. *kind is set on success.
+bool ReadMarker(const std::string& dir, OutputKind* kind, std::string* text);
+
+// May `dir` be used as an output of `kind`? True when it does not exist, is an empty folder, or is a folder of
+// that kind written by vsplan holding only its files. False with one line in *error otherwise (nothing
+// touched). The check resolves `dir` against the current folder.
+bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* error);
+
+// An advisory lock (flock) on DIR/.vsplan-lock, held until the object dies. The holder writes its pid into the
+// file so that a second process can name it.
+class FolderLock {
+ public:
+  FolderLock() = default;
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  FolderLock(FolderLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+
+  // exclusive: a writer (bench run); shared: a reader (a shard being merged). Fails at once, without waiting,
+  // with "DIR: in use by vsplan process PID (lock DIR/.vsplan-lock)" when another process holds it.
+  bool Acquire(const std::string& dir, bool exclusive, std::string* error);
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace vsplan
