@@ -147,7 +147,7 @@ target_compile_options(vsplan_pipeline PRIVATE ${VSPLAN_WARNINGS})
 
 # bench/: the command line and the writers.
 find_package(Threads REQUIRED)
-add_library(vsplan_bench bench/cli.cc bench/writers.cc bench/output_dir.cc bench/suite.cc bench/generate.cc bench/runner.cc bench/tables.cc)
+add_library(vsplan_bench bench/cli.cc bench/writers.cc bench/output_dir.cc bench/slurm.cc bench/suite.cc bench/generate.cc bench/runner.cc bench/tables.cc)
 target_link_libraries(vsplan_bench PUBLIC vsplan_pipeline nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11 Threads::Threads)
 target_compile_options(vsplan_bench PRIVATE ${VSPLAN_WARNINGS})
 add_executable(vsplan bench/main.cc)

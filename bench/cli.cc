@@ -9,6 +9,7 @@
 
 #include "bench/generate.h"
 #include "bench/runner.h"
+#include "bench/slurm.h"
 #include "bench/tables.h"
 #include "bench/writers.h"
 #include "core/plugin.h"
@@ -49,6 +50,15 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
       ->check(CLI::Range(1, 4096));
   bench->add_option("--shard", shard_text, "Run only shard I of N: the cases with index % N == I - 1");
   bench->add_flag("--resume", bench_opts.resume, "Complete an interrupted run in --out");
+  // vsplan bench SUITE --out DIR --slurm TASKS [...]: a Slurm job array plus a merge job (bench/slurm.h)
+  SlurmOptions slurm;
+  bench->add_option("--slurm", slurm.tasks, "Submit the suite to Slurm as a job array of TASKS shards and a merge job into --out");
+  bench->add_option("--slurm-cpus", slurm.cpus_per_task, "--slurm: cpus per array task, passed to --jobs (default 2)");
+  bench->add_option("--slurm-time", slurm.time, "--slurm: time limit of each job (default 01:00:00)");
+  bench->add_option("--slurm-mem", slurm.mem, "--slurm: memory of each job (default 2G)");
+  bench->add_option("--slurm-partition", slurm.partition, "--slurm: partition (default: the cluster's)");
+  bench->add_option("--slurm-option", slurm.extra, "--slurm: any other sbatch option KEY=VALUE (repeatable)");
+  bench->add_flag("--dry-run", slurm.dry_run, "--slurm: write the sbatch scripts and print the commands, submit nothing");
   bench->require_subcommand(0, 1);
   auto* merge = bench->add_subcommand("merge", "Join the outputs of shards into one folder: merge --out DIR SHARD_DIR...");
   MergeOptions merge_opts;
@@ -106,6 +116,23 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     if (bench_opts.suite_path.empty() || bench_opts.out_dir.empty()) {
       err << "vsplan: bench: a SUITE file and --out DIR are required (or: vsplan bench merge --out DIR SHARD_DIR...)\n";
       return kExitBadInput;
+    }
+    if (bench->count("--slurm") > 0) {
+      if (!shard_text.empty() || bench_opts.resume || bench->count("--jobs") > 0) {
+        err << "vsplan: bench: --slurm makes its own shards: --shard, --resume and --jobs do not apply "
+               "(--slurm-cpus sets the jobs of each task)\n";
+        return kExitBadInput;
+      }
+      slurm.suite_path = bench_opts.suite_path;
+      slurm.out_dir = bench_opts.out_dir;
+      return RunSlurm(slurm, out, err);
+    }
+    for (const char* flag : {"--slurm-cpus", "--slurm-time", "--slurm-mem", "--slurm-partition", "--slurm-option",
+                             "--dry-run"}) {
+      if (bench->count(flag) > 0) {
+        err << "vsplan: bench: " << flag << " applies only with --slurm TASKS\n";
+        return kExitBadInput;
+      }
     }
     std::string why;
     if (!shard_text.empty() && !ParseShard(shard_text, &bench_opts.shard_index, &bench_opts.shard_count, &why)) {

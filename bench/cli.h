@@ -9,6 +9,7 @@ namespace vsplan {
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitIoError = 3;
+constexpr int kExitSubmitFailed = 4;  // vsplan bench --slurm: sbatch failed
 
 int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err);
 

@@ -24,6 +24,7 @@ const char* ToString(OutputKind kind) {
     case OutputKind::kRun: return "run";
     case OutputKind::kBench: return "bench";
     case OutputKind::kMerge: return "merge";
+    case OutputKind::kSlurm: return "slurm";
   }
   return "?";
 }
@@ -32,7 +33,12 @@ const std::vector<std::string>& OutputFileNames(OutputKind kind) {
   static const std::vector<std::string> run = {"plan.csv", "trajectory.csv", "summary.json"};
   static const std::vector<std::string> bench = {"runs.csv",  "summary.csv", "table.md", "table.tex",
                                                  "manifest.json", "ompl.log", "suite.yaml"};
-  return kind == OutputKind::kRun ? run : bench;
+  static const std::vector<std::string> slurm = {"array.sbatch", "merge.sbatch", "logs", "shards"};
+  switch (kind) {
+    case OutputKind::kRun: return run;
+    case OutputKind::kSlurm: return slurm;
+    default: return bench;
+  }
 }
 
 std::string MarkerText(OutputKind kind, const std::string& extra_json) {
@@ -49,7 +55,7 @@ bool ReadMarker(const std::string& dir, OutputKind* kind, std::string* text) {
   const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || !j.contains("vsplan_output") || !j["vsplan_output"].is_string()) return false;
   const std::string k = j["vsplan_output"].get<std::string>();
-  for (OutputKind c : {OutputKind::kRun, OutputKind::kBench, OutputKind::kMerge}) {
+  for (OutputKind c : {OutputKind::kRun, OutputKind::kBench, OutputKind::kMerge, OutputKind::kSlurm}) {
     if (k == ToString(c)) {
       *kind = c;
       if (text != nullptr) *text = ss.str();
@@ -70,6 +76,16 @@ bool IsOwnFile(const std::string& name, OutputKind kind) {
   return false;
 }
 
+const char* CommandName(OutputKind kind) {
+  switch (kind) {
+    case OutputKind::kRun: return "vsplan run";
+    case OutputKind::kBench: return "vsplan bench";
+    case OutputKind::kMerge: return "vsplan bench merge";
+    case OutputKind::kSlurm: return "vsplan bench --slurm";
+  }
+  return "vsplan";
+}
+
 // `a` equals `b` or is one of its parents (both canonical).
 bool IsSelfOrParent(const fs::path& a, const fs::path& b) {
   auto ai = a.begin(), bi = b.begin();
@@ -82,7 +98,6 @@ bool IsSelfOrParent(const fs::path& a, const fs::path& b) {
 }  // namespace
 
 bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* error) {
-  const std::string kind_name = ToString(kind);
   if (dir.empty()) {
     *error = "--out: an empty folder name";
     return false;
@@ -145,8 +160,7 @@ bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* err
     return false;
   }
   if (found != kind) {
-    *error = dir + ": is the output of `vsplan " + (found == OutputKind::kMerge ? "bench merge" : ToString(found)) +
-             "`, not of `vsplan " + (kind == OutputKind::kMerge ? "bench merge" : kind_name) +
+    *error = dir + ": is the output of `" + CommandName(found) + "`, not of `" + CommandName(kind) +
              "` (refused, nothing changed)";
     return false;
   }

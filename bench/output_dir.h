@@ -19,6 +19,7 @@ enum class OutputKind {
   kRun,    // vsplan run: plan.csv, trajectory.csv, summary.json
   kBench,  // vsplan bench (a suite or one shard of it): runs.csv and the derived files, written in place
   kMerge,  // vsplan bench merge: the same files, the folder replaced as a whole
+  kSlurm,  // vsplan bench --slurm: DIR.slurm with the sbatch scripts, logs/ and shards/ (bench/slurm.h)
 };
 
 const char* ToString(OutputKind kind);

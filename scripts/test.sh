@@ -4,3 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 --timeout 600
+# Scale-out, for real: a private single-node Slurm cluster and the GNU parallel recipe (each skipped, with the
+# reason printed, where its packages cannot be installed).
+bash scripts/slurm_test.sh build/vsplan
+bash scripts/parallel_test.sh build/vsplan

@@ -595,6 +595,65 @@ TEST_F(Bench, MergeWithAMissingShardFailsUnlessAllowedPartial) {
   EXPECT_EQ(m["partial"], true);
 }
 
+// `vsplan bench --slurm`, against a stand-in sbatch that records its arguments (the live cluster is
+// scripts/slurm_test.sh): the scripts, the job ids, the dependency, and a resubmission of the incomplete shards.
+TEST_F(Bench, SlurmWritesTheArrayAndTheMergeAndResubmitsOnlyIncompleteShards) {
+  const fs::path calls = dir_ / "sbatch_calls";
+  const fs::path fake = Write("sbatch", "#!/bin/sh\necho \"$*\" >> " + calls.string() +
+                                            "\nn=$(wc -l < " + calls.string() + ")\necho $((100 + n))\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  const fs::path suite = MixedSuite(2, 1);  // 16 cases
+  const fs::path out = dir_ / "merged";
+  auto slurm = [&](const std::string& extra) {
+    return Vsplan("bench " + suite.string() + " --out " + out.string() + " --slurm 4 " + extra);
+  };
+  const std::string env = "VSPLAN_SBATCH=" + fake.string() + " ";
+  const Result dry = slurm("--dry-run --slurm-partition short --slurm-option account=proj");
+  ASSERT_EQ(dry.code, 0) << dry.err;
+  EXPECT_FALSE(fs::exists(calls)) << "--dry-run submitted something";
+  const std::string array = Slurp(dir_ / "merged.slurm" / "array.sbatch");
+  for (const char* line : {"#SBATCH --array=1-4", "#SBATCH --partition=short", "#SBATCH --account=proj",
+                           "#SBATCH --cpus-per-task=2", "--shard $i/4", "--resume"}) {
+    EXPECT_NE(array.find(line), std::string::npos) << line << " in\n" << array;
+  }
+  EXPECT_NE(Slurp(dir_ / "merged.slurm" / "merge.sbatch").find("bench merge --out '" + out.string() + "'"),
+            std::string::npos);
+
+  const std::string cmd = env + VSPLAN_BINARY + " bench " + suite.string() + " --out " + out.string() +
+                          " --slurm 4 > " + (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(dir_ / "stderr");
+  std::vector<std::string> sent = Lines(Slurp(calls));
+  ASSERT_EQ(sent.size(), 2u);
+  EXPECT_NE(sent[0].find("--array=1-4"), std::string::npos) << sent[0];
+  EXPECT_NE(sent[1].find("--dependency=afterok:101"), std::string::npos) << sent[1];
+  EXPECT_NE(Slurp(dir_ / "stdout").find("merge job 102 (afterok:101)"), std::string::npos) << Slurp(dir_ / "stdout");
+
+  // Shards 1 and 3 complete (run here as the array tasks would), 2 and 4 not: only 2 and 4 are resubmitted.
+  for (int i : {1, 3}) {
+    RunSuite(suite, "merged.slurm/shards/s" + std::to_string(i), "--jobs 1 --shard " + std::to_string(i) + "/4");
+  }
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(dir_ / "stderr");
+  sent = Lines(Slurp(calls));
+  ASSERT_EQ(sent.size(), 4u);
+  EXPECT_NE(sent[2].find("--array=2,4 "), std::string::npos) << sent[2];
+  // Another number of tasks on the same folder: refused (the shards would not match).
+  const Result other = Vsplan("bench " + suite.string() + " --out " + out.string() + " --slurm 3 --dry-run");
+  EXPECT_EQ(other.code, 2) << other.err;
+  EXPECT_NE(other.err.find("4 tasks"), std::string::npos) << other.err;
+  // --slurm with --shard, or a Slurm flag without --slurm: one line, exit 2.
+  EXPECT_EQ(slurm("--shard 1/2").code, 2);
+  EXPECT_EQ(Vsplan("bench " + suite.string() + " --out " + (dir_ / "x").string() + " --slurm-mem 1G").code, 2);
+  EXPECT_EQ(slurm("--slurm-option 'bad key=1' --dry-run").code, 2);
+  // sbatch failing: exit 4 with its message.
+  const fs::path failing = Write("sbatch_fails", "#!/bin/sh\necho 'sbatch: error: invalid partition' >&2\nexit 1\n");
+  fs::permissions(failing, fs::perms::owner_all);
+  const std::string fcmd = "VSPLAN_SBATCH=" + failing.string() + " " + VSPLAN_BINARY + " bench " + suite.string() +
+                           " --out " + (dir_ / "m2").string() + " --slurm 2 > /dev/null 2> " + (dir_ / "stderr").string();
+  const int status = std::system(fcmd.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 4);
+  EXPECT_NE(Slurp(dir_ / "stderr").find("invalid partition"), std::string::npos) << Slurp(dir_ / "stderr");
+}
+
 TEST_F(Bench, GeneratedCaseRerunsAlone) {
   const fs::path suite = MixedSuite();
   const fs::path out = RunSuite(suite, "mixed", "--jobs 2");
