@@ -145,9 +145,24 @@ add_library(vsplan_pipeline STATIC pipeline/run.cc)
 target_link_libraries(vsplan_pipeline PUBLIC vsplan_planners vsplan_estimators)
 target_compile_options(vsplan_pipeline PRIVATE ${VSPLAN_WARNINGS})
 
+# Provenance compiled into the binary (manifest.json, `vsplan --version`): the library versions and flags at
+# configure time (cmake/build_info.h.in), the source tree's `git describe --always --dirty` at every build.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _vsplan_bt)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_vsplan_bt}}" VSPLAN_ALL_CXX_FLAGS)
+configure_file(cmake/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/vsplan_build_info.h @ONLY)
+add_custom_target(vsplan_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/vsplan_git.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_describe.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/vsplan_git.h
+  COMMENT "git describe" VERBATIM)
+
 # bench/: the command line and the writers.
 find_package(Threads REQUIRED)
-add_library(vsplan_bench bench/cli.cc bench/writers.cc bench/output_dir.cc bench/slurm.cc bench/suite.cc bench/generate.cc bench/runner.cc bench/tables.cc)
+add_library(vsplan_bench bench/cli.cc bench/writers.cc bench/output_dir.cc bench/slurm.cc bench/suite.cc bench/generate.cc
+  bench/runner.cc bench/files.cc bench/csv.cc bench/stats.cc bench/provenance.cc bench/runs_table.cc bench/ompl_log.cc
+  bench/tables.cc)
+add_dependencies(vsplan_bench vsplan_git_describe)
+target_include_directories(vsplan_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(vsplan_bench PUBLIC vsplan_pipeline nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11 Threads::Threads)
 target_compile_options(vsplan_bench PRIVATE ${VSPLAN_WARNINGS})
 add_executable(vsplan bench/main.cc)

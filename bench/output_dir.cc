@@ -31,8 +31,9 @@ const char* ToString(OutputKind kind) {
 
 const std::vector<std::string>& OutputFileNames(OutputKind kind) {
   static const std::vector<std::string> run = {"plan.csv", "trajectory.csv", "summary.json"};
-  static const std::vector<std::string> bench = {"runs.csv",  "summary.csv", "table.md", "table.tex",
-                                                 "manifest.json", "ompl.log", "suite.yaml"};
+  static const std::vector<std::string> bench = {"runs.csv",     "summary.csv",  "table.md",    "table.tex",
+                                                 "paired.csv",   "profiles.csv", "anytime.csv", "manifest.json",
+                                                 "suite.yaml"};
   static const std::vector<std::string> slurm = {"array.sbatch", "merge.sbatch", "logs", "shards"};
   switch (kind) {
     case OutputKind::kRun: return run;
@@ -70,6 +71,11 @@ namespace {
 // True when `name` is one of `kind`'s files, the marker, the lock, or a temporary file of one of them.
 bool IsOwnFile(const std::string& name, OutputKind kind) {
   if (name == kOutputMarker || name == kLockFile) return true;
+  // The OMPL logs of a bench folder: ompl_GROUP.log (bench/ompl_log.h), and their temporary files.
+  if (kind != OutputKind::kRun && kind != OutputKind::kSlurm && name.rfind("ompl_", 0) == 0 &&
+      (name.size() > 9 && (name.compare(name.size() - 4, 4, ".log") == 0 || name.find(".log.tmp-") != std::string::npos))) {
+    return true;
+  }
   for (const auto& f : OutputFileNames(kind)) {
     if (name == f || name.rfind(f + ".tmp-", 0) == 0) return true;
   }

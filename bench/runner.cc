@@ -51,10 +51,14 @@ std::string OneLine(std::string s) {
   return s;
 }
 
-std::string FormatRow(const std::string& id, const Suite& suite, const Scenario& sc, const SuitePlanner& p,
-                      const SuiteVariant& v, const RunSummary& sum) {
-  std::string line = CsvCell(id) + "," + CsvCell(suite.name) + "," + CsvCell(sc.name) + "," + CsvCell(p.name) + "," +
-                     CsvCell(p.options.ToString()) + "," + CsvCell(v.name) + "," + std::to_string(sc.noise_seed);
+std::string FormatRow(const std::string& id, const Suite& suite, const BenchCase& c, const Scenario& sc,
+                      const RunSummary& sum) {
+  const SuitePlanner& p = suite.planners[static_cast<size_t>(c.planner)];
+  const SuiteVariant& v = suite.variants[static_cast<size_t>(c.variant)];
+  std::string line = CsvCell(id) + "," + CsvCell(suite.name) + "," +
+                     CsvCell(suite.scenarios[static_cast<size_t>(c.item)].label) + "," + CsvCell(sc.name) + "," +
+                     CsvCell(p.name) + "," + CsvCell(p.options.ToString()) + "," + CsvCell(v.name) + "," +
+                     std::to_string(c.repetition) + "," + std::to_string(sc.noise_seed);
   for (const auto& kv : sum.Columns()) line += "," + CsvCell(kv.second);
   line += "," + CsvCell(OneLine(sum.message));
   return line + "\n";
@@ -520,8 +524,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
         }
         summary = result.summary;
       }
-      const std::string line = FormatRow(id, suite, sc, suite.planners[static_cast<size_t>(c.planner)],
-                                         suite.variants[static_cast<size_t>(c.variant)], summary);
+      const std::string line = FormatRow(id, suite, c, sc, summary);
       if (!WriteLine(fd, line, &e)) {
         fail(kExitIoError, runs + ": " + e);
         break;
@@ -670,15 +673,8 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
     if (s == 0) {
       suite_text = text;
       first_manifest = manifest;
-      std::ifstream ompl(dir + "/ompl.log");
-      std::string line;
-      while (std::getline(ompl, line)) {
-        const auto at = line.find(" is the random seed");
-        if (at != std::string::npos) {
-          ompl_seed = line.substr(0, at);
-          break;
-        }
-      }
+      std::string v;
+      if (ManifestValue(manifest, "ompl_seed", &v)) ompl_seed = v;
     } else {
       if (text != suite_text) {
         err << "vsplan: " << dir << "/suite.yaml: differs from " << AbsolutePath(shard_dirs[0])

@@ -58,6 +58,38 @@ std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
           {"iterations", std::to_string(iterations)}};
 }
 
+const std::vector<MetricSpec>& MetricSpecs() {
+  using D = Direction;
+  static const std::vector<MetricSpec> specs = {
+      {"status", "-", D::kNeither, "status"},
+      {"plan_status", "-", D::kNeither, "status"},
+      {"planned_min_margin_px", "px", D::kHigherIsBetter, "quality"},
+      {"tracked_min_margin_px", "px", D::kHigherIsBetter, "quality"},
+      {"planned_min_joint_margin", "-", D::kHigherIsBetter, "quality"},
+      {"tracked_min_joint_margin", "-", D::kHigherIsBetter, "quality"},
+      {"max_tracking_error_px", "px", D::kLowerIsBetter, "quality"},
+      {"rms_tracking_error_px", "px", D::kLowerIsBetter, "quality"},
+      {"final_error_px", "px", D::kLowerIsBetter, "quality"},
+      {"max_line_deviation_px", "px", D::kLowerIsBetter, "quality"},
+      {"camera_path_length_m", "m", D::kLowerIsBetter, "quality"},
+      {"camera_rotation_deg", "deg", D::kLowerIsBetter, "quality"},
+      {"straightness", "-", D::kLowerIsBetter, "quality"},
+      {"max_twist_error", "m/s, rad/s", D::kLowerIsBetter, "quality"},
+      {"plan_time_ms", "ms", D::kLowerIsBetter, "cost"},
+      {"sim_time_ms", "ms", D::kLowerIsBetter, "cost"},
+      {"n_poses", "poses", D::kNeither, "cost"},
+      {"iterations", "-", D::kNeither, "cost"},
+  };
+  return specs;
+}
+
+const MetricSpec* FindMetricSpec(const std::string& name) {
+  for (const auto& m : MetricSpecs()) {
+    if (name == m.name) return &m;
+  }
+  return nullptr;
+}
+
 void ComputeMetrics(const PlanResult& plan, const RunRecord* rec, const Camera& planner_camera,
                     const Camera& true_camera, const RobotModel* robot, const ImageVec& desired_image_true_px,
                     RunSummary* out) {

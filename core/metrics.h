@@ -40,6 +40,19 @@ struct RunSummary {
   std::vector<std::pair<std::string, std::string>> Columns() const;
 };
 
+// What a metric column means to a table (docs/metrics.md): its unit, whether more is better, and its kind.
+enum class Direction { kLowerIsBetter, kHigherIsBetter, kNeither };
+struct MetricSpec {
+  const char* name;     // the column / summary.json key
+  const char* unit;     // "px", "m", "ms", "-" ...
+  Direction direction;  // how the tables read it ("higher is better" is said in their headers)
+  const char* kind;     // "status", "quality" (outcome of the run), "cost" (time, size of the work)
+};
+// Every column of RunSummary::Columns(), in that order.
+const std::vector<MetricSpec>& MetricSpecs();
+// The spec of `name`; nullptr for an unknown name.
+const MetricSpec* FindMetricSpec(const std::string& name);
+
 // Fills the metrics from the plan and (when simulated) the record. desired_image_true_px is the image of
 // the target through the true camera at the desired pose: final_error_px is measured against it.
 void ComputeMetrics(const PlanResult& plan, const RunRecord* record, const Camera& planner_camera,

@@ -1,5 +1,7 @@
 #include "core/status.h"
 
+#include <iterator>
+
 namespace vsplan {
 
 namespace {
@@ -20,6 +22,11 @@ const char* ToString(Status s) {
     case Status::kInvalidInput: return "invalid_input";
   }
   return "invalid_input";
+}
+
+const std::vector<Status>& AllStatuses() {
+  static const std::vector<Status> all(std::begin(kAll), std::end(kAll));
+  return all;
 }
 
 bool FromString(const std::string& name, Status* s) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace vsplan {
 
@@ -18,6 +19,8 @@ enum class Status {
 };
 
 const char* ToString(Status s);
+// Every status, in the order of the enum (the ENUM values of ompl_*.log, the status_* columns of summary.csv).
+const std::vector<Status>& AllStatuses();
 // Returns false (and leaves *s untouched) on an unknown name.
 bool FromString(const std::string& name, Status* s);
 

@@ -7,7 +7,7 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libnlopt-cxx-dev libceres-dev libopencv-dev
-  ompl-demos   # ompl_benchmark_statistics, used by tests/bench_test.cc to load ompl.log into SQLite
+  ompl-demos   # ompl_benchmark_statistics, used by tests/bench_test.cc to load the ompl_GROUP.log files into SQLite
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

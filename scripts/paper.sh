@@ -3,7 +3,8 @@
 #   - every shipped paper scenario with the planners it compares, one folder per run (trajectory.csv,
 #     plan.csv, summary.json) under results/paper_runs/, and their table results/paper_runs/summary.md;
 #   - the benchmark suites bench/suites/{paper,rotation,random}.yaml under results/bench/<suite>/
-#     (runs.csv, summary.csv, table.md, table.tex, manifest.json, ompl.log);
+#     (runs.csv, summary.csv, table.md, table.tex, paired.csv, profiles.csv, anytime.csv, manifest.json,
+#     ompl_GROUP.log);
 #   - the robustness sweep of issue 6 under results/robustness/.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/output_dir.h"
+#include "bench/stats.h"
 #include "bench/tables.h"
 #include "test_util.h"
 
@@ -242,6 +243,17 @@ std::string FindOnPath(const std::string& name) {
   return "";
 }
 
+// The ompl_GROUP.log files of a bench folder, sorted.
+std::vector<fs::path> OmplLogs(const fs::path& dir) {
+  std::vector<fs::path> v;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("ompl_", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, ".log") == 0) v.push_back(e.path());
+  }
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
 class Bench : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -289,7 +301,7 @@ class Bench : public ::testing::Test {
   }
 
   void ExpectSameResults(const fs::path& a, const fs::path& b) {
-    for (const char* f : {"runs.csv", "summary.csv"}) {
+    for (const char* f : {"runs.csv", "summary.csv", "paired.csv"}) {
       const Table ta = WithoutTiming(ReadCsv(a / f)), tb = WithoutTiming(ReadCsv(b / f));
       EXPECT_GT(ta.size(), 1u) << a / f;
       EXPECT_EQ(ta, tb) << f;
@@ -297,10 +309,16 @@ class Bench : public ::testing::Test {
     EXPECT_EQ(WithoutLastColumn(Slurp(a / "table.md"), false), WithoutLastColumn(Slurp(b / "table.md"), false));
     EXPECT_EQ(WithoutLastColumn(Slurp(a / "table.tex"), true), WithoutLastColumn(Slurp(b / "table.tex"), true));
     EXPECT_EQ(NormaliseManifest(Slurp(a / "manifest.json")), NormaliseManifest(Slurp(b / "manifest.json")));
-    OmplLog la, lb;
-    ASSERT_TRUE(ParseOmplLog(Slurp(a / "ompl.log"), &la));
-    ASSERT_TRUE(ParseOmplLog(Slurp(b / "ompl.log"), &lb));
-    EXPECT_EQ(la.normalised, lb.normalised);
+    const std::vector<fs::path> logs_a = OmplLogs(a), logs_b = OmplLogs(b);
+    ASSERT_EQ(logs_a.size(), logs_b.size());
+    EXPECT_FALSE(logs_a.empty());
+    for (size_t i = 0; i < logs_a.size(); ++i) {
+      EXPECT_EQ(logs_a[i].filename(), logs_b[i].filename());
+      OmplLog la, lb;
+      ASSERT_TRUE(ParseOmplLog(Slurp(logs_a[i]), &la));
+      ASSERT_TRUE(ParseOmplLog(Slurp(logs_b[i]), &lb));
+      EXPECT_EQ(la.normalised, lb.normalised);
+    }
     EXPECT_EQ(Slurp(a / "suite.yaml"), Slurp(b / "suite.yaml"));
   }
 
@@ -314,18 +332,65 @@ std::vector<std::string> CaseIds(const fs::path& runs) {
   return ids;
 }
 
+// ---- The statistics of the tables (bench/stats.h) against values computed by hand or published ----
+
+TEST(Stats, WilsonIntervalMatchesPublishedValues) {
+  // Newcombe, Statistics in Medicine 17 (1998), Table I, method 3 (Wilson score, no continuity correction).
+  const Interval a = WilsonInterval(81, 263), b = WilsonInterval(15, 148);
+  EXPECT_NEAR(a.lo, 0.2553, 5e-5);
+  EXPECT_NEAR(a.hi, 0.3662, 5e-5);
+  EXPECT_NEAR(b.lo, 0.0624, 5e-5);
+  EXPECT_NEAR(b.hi, 0.1605, 5e-5);
+  // The ends: 0 of n and n of n are exact at 0 and 1; 0 of 10 has the upper bound z^2 / (n + z^2).
+  const double z2 = 1.959963984540054 * 1.959963984540054;
+  EXPECT_EQ(WilsonInterval(0, 10).lo, 0.0);
+  EXPECT_NEAR(WilsonInterval(0, 10).hi, z2 / (10 + z2), 1e-12);
+  EXPECT_EQ(WilsonInterval(10, 10).hi, 1.0);
+  EXPECT_NEAR(WilsonInterval(10, 10).lo, 1.0 - z2 / (10 + z2), 1e-12);
+  EXPECT_NEAR(WilsonInterval(5, 10).lo, 0.2366, 5e-5);
+  // No runs: no information.
+  EXPECT_EQ(WilsonInterval(0, 0).lo, 0.0);
+  EXPECT_EQ(WilsonInterval(0, 0).hi, 1.0);
+}
+
+TEST(Stats, PerformanceProfileOfAHandMadeExample) {
+  // 4 problems x 3 planners (A, B, C); kFailed: the planner failed on the problem.
+  const std::vector<std::vector<double>> cost = {
+      {1, 2, 4}, {3, 1, kFailed}, {kFailed, kFailed, 5}, {2, 2, 1}};
+  // Ratios to the best per problem: A 1, 3, inf, 2; B 2, 1, inf, 2; C 4, inf, 1, 1.
+  const auto p = PerformanceProfiles(cost);
+  ASSERT_EQ(p.size(), 3u);
+  auto steps = [](const std::vector<ProfileStep>& v) {
+    std::vector<std::pair<double, double>> o;
+    for (const auto& s : v) o.emplace_back(s.tau, s.rho);
+    return o;
+  };
+  using V = std::vector<std::pair<double, double>>;
+  EXPECT_EQ(steps(p[0]), (V{{1, 0.25}, {2, 0.5}, {3, 0.75}}));
+  EXPECT_EQ(steps(p[1]), (V{{1, 0.25}, {2, 0.75}}));
+  EXPECT_EQ(steps(p[2]), (V{{1, 0.5}, {4, 0.75}}));
+  // A problem nobody solved counts against everybody; a planner that never succeeds stays at 0.
+  const auto q = PerformanceProfiles({{kFailed, kFailed}, {2, kFailed}});
+  EXPECT_EQ(steps(q[0]), (V{{1, 0.5}}));
+  EXPECT_EQ(steps(q[1]), (V{{1, 0.0}}));
+  EXPECT_TRUE(std::isnan(Quantile({}, 0.5)));
+  EXPECT_EQ(Quantile({1, 2, 3, 4}, 0.25), 1.75);  // R's type 7
+}
+
 TEST_F(Bench, RunsCsvColumnsAndOrder) {
   const fs::path out = RunSuite(SourcePath("bench/suites/smoke.yaml"), "smoke", "--jobs 2");
   const Table t = ReadCsv(out / "runs.csv");
   ASSERT_EQ(t.size(), 5u);  // 2 scenarios x 2 planners
   EXPECT_EQ(t[0], RunsHeader());
-  const std::vector<std::string> fixed = {"case_id", "suite", "scenario", "planner", "options", "variant", "seed"};
+  const std::vector<std::string> fixed = {"case_id", "suite",   "scenario_group", "scenario", "planner",
+                                          "options", "variant", "repetition",     "seed"};
   EXPECT_TRUE(std::equal(fixed.begin(), fixed.end(), t[0].begin()));
   EXPECT_EQ(t[1][0], "000000-known_planar-potential_field-nominal-r0");
   EXPECT_EQ(t[4][0], "000003-joint_limits-ibvs_classic-nominal-r0");
   const std::vector<std::string> ids = CaseIds(out / "runs.csv");
   EXPECT_TRUE(std::is_sorted(ids.begin(), ids.end()));
-  for (const char* f : {"summary.csv", "table.md", "table.tex", "manifest.json", "ompl.log", "suite.yaml"}) {
+  for (const char* f : {"summary.csv", "table.md", "table.tex", "paired.csv", "profiles.csv", "anytime.csv",
+                        "manifest.json", "ompl_known_planar.log", "ompl_joint_limits.log", "suite.yaml"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   const std::string tex = Slurp(out / "table.tex");
@@ -715,12 +780,24 @@ TEST_F(Bench, OpticalAxisRotationSweep) {
 
 TEST_F(Bench, OmplLogLoads) {
   const fs::path out = RunSuite(MixedSuite(), "mixed", "--jobs 2");
-  OmplLog log;
-  ASSERT_TRUE(ParseOmplLog(Slurp(out / "ompl.log"), &log));
-  EXPECT_EQ(log.experiment, "mixed");
-  ASSERT_EQ(log.planners.size(), 4u);  // 2 planners x 2 variants
+  // One experiment per scenario group; one planner per configuration (the variant is a run property).
+  const std::vector<fs::path> logs = OmplLogs(out);
+  ASSERT_EQ(logs.size(), 3u);
+  std::vector<OmplLog> parsed(logs.size());
   size_t runs = 0;
-  for (const auto& r : log.runs) runs += r.size();
+  long successes = 0;
+  std::string files;
+  for (size_t i = 0; i < logs.size(); ++i) {
+    ASSERT_TRUE(ParseOmplLog(Slurp(logs[i]), &parsed[i])) << logs[i];
+    ASSERT_EQ(parsed[i].planners.size(), 2u) << logs[i];
+    EXPECT_EQ(parsed[i].planners[0], "potential_field");
+    for (const auto& r : parsed[i].runs) {
+      runs += r.size();
+      for (const auto& v : r) successes += v[3] == "1";  // property 4: success BOOLEAN
+    }
+    files += " " + logs[i].string();
+  }
+  EXPECT_EQ(parsed[0].experiment, "mixed/joint_limits");
   EXPECT_EQ(runs, 64u);
 
   std::string script = FindOnPath("ompl_benchmark_statistics");
@@ -731,7 +808,7 @@ TEST_F(Bench, OmplLogLoads) {
   }
   const fs::path db = dir_ / "ompl.db";
   const Result r = [&] {
-    const std::string cmd = script + " " + (out / "ompl.log").string() + " -d " + db.string() + " > " +
+    const std::string cmd = script + files + " -d " + db.string() + " > " +
                             (dir_ / "stdout").string() + " 2>&1";
     const int status = std::system(cmd.c_str());
     return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(dir_ / "stdout"), ""};
@@ -741,13 +818,9 @@ TEST_F(Bench, OmplLogLoads) {
   const std::string py = "python3 -c \"import sqlite3; c = sqlite3.connect('" + db.string() +
                          "'); print(c.execute('select count(*) from runs').fetchone()[0], c.execute('select count(*) "
                          "from plannerConfigs').fetchone()[0], c.execute('select count(*) from runs where success = "
-                         "1').fetchone()[0])\" > " + count;
+                         "1').fetchone()[0], c.execute('select count(*) from experiments').fetchone()[0])\" > " + count;
   ASSERT_EQ(std::system(py.c_str()), 0);
-  long successes = 0;
-  for (const auto& r2 : log.runs) {
-    for (const auto& v : r2) successes += v[3] == "1";  // property 4: success BOOLEAN
-  }
-  EXPECT_EQ(Slurp(count), "64 4 " + std::to_string(successes) + "\n");
+  EXPECT_EQ(Slurp(count), "64 2 " + std::to_string(successes) + " 3\n");
 }
 
 TEST_F(Bench, BadSuiteInput) {
