@@ -1,8 +1,18 @@
 #include "bench/csv.h"
 
+#include <cmath>
+#include <cstdio>
+
 #include "core/metrics.h"
 
 namespace vsplan {
+
+std::string CsvNumber(double v, const char* fmt) {
+  if (!std::isfinite(v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
 
 std::string CsvCell(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;

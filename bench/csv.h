@@ -11,6 +11,9 @@ std::string CsvCell(const std::string& s);
 // Splits one CSV line (without its newline); false on an unterminated quote.
 bool CsvSplit(const std::string& line, std::vector<std::string>* cells);
 
+// A number as the CSV files write it (printf format, %.10g by default); "" for NaN and infinities.
+std::string CsvNumber(double v, const char* fmt = "%.10g");
+
 // runs.csv columns: case_id, suite, scenario_group (the suite item: a file's stem or a family), scenario (the
 // instance), planner, options, variant, repetition, seed, every RunSummary::Columns() name in order, message.
 std::vector<std::string> RunsHeader();

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "bench/csv.h"
 #include "bench/files.h"
 #include "core/status.h"
 
@@ -12,12 +13,7 @@ namespace vsplan {
 
 namespace {
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string Num(double v, const char* fmt = "%.10g") { return CsvNumber(v, fmt); }
 
 // One token (the script reads the last whitespace-separated word of some lines), no ';' (its separator).
 std::string Token(const std::string& s) {

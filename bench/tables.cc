@@ -20,12 +20,7 @@ namespace vsplan {
 
 namespace {
 
-std::string Num(double v, const char* fmt = "%.10g") {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
+std::string Num(double v, const char* fmt = "%.10g") { return CsvNumber(v, fmt); }
 
 std::string TexEscape(const std::string& s) {
   std::string o;

@@ -11,18 +11,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/csv.h"
+
 namespace vsplan {
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
+std::string Num(double v) { return CsvNumber(v, "%.12g"); }
 
 bool Close(std::ofstream& f, const std::string& path, std::string* error) {
   f.close();
