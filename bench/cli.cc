@@ -9,6 +9,7 @@
 
 #include "bench/generate.h"
 #include "bench/runner.h"
+#include "bench/provenance.h"
 #include "bench/slurm.h"
 #include "bench/tables.h"
 #include "bench/writers.h"
@@ -24,6 +25,8 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   app.fallthrough();  // --plugin is accepted before or after the subcommand
   std::vector<std::string> plugins;
   app.add_option("--plugin", plugins, "Load planners from a plugin library (repeatable; docs/writing_a_planner.md)");
+  bool version = false;
+  app.add_flag("--version", version, "Print the version, the source revision and the libraries, and exit");
 
   auto* list = app.add_subcommand("list", "List registered components");
   std::string what;
@@ -79,6 +82,12 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   generate->add_option("--param", params, "Family parameter key=value (repeatable)");
   generate->add_option("--out", generate_out, "Scenario file to write")->required();
 
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--version") {  // before the subcommand check: `vsplan --version` alone
+      out << VersionText();
+      return kExitOk;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -139,6 +148,7 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
       err << "vsplan: bench: " << why << '\n';
       return kExitBadInput;
     }
+    bench_opts.plugins = plugins;
     return RunBench(bench_opts, out, err);
   }
 

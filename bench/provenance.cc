@@ -164,6 +164,10 @@ js["compiler"] = VSPLAN_CXX_COMPILER;
   js["plan_time_limit_s"] = finite_or_null(info.plan_time_limit_s);
   js["ompl_seed"] = info.ompl_seed;
   js["seeds"] = parse_or_empty(info.seeds_json);
+  js["cases"] = parse_or_empty(info.cases_json);
+  Json plugins = Json::array();
+  for (const auto& p : info.plugins) plugins.push_back({{"path", p.first}, {"fnv1a", p.second}});
+  js["plugins"] = plugins;
   js["suite_text"] = info.suite_text;
   // Invalid UTF-8 (a name in some other encoding) becomes U+FFFD instead of an exception or invalid JSON.
   return WriteFileAtomically(dir + "/manifest.json", js.dump(2, ' ', false, replace) + "\n", error);

@@ -17,6 +17,8 @@ struct ManifestInfo {
   std::string seeds_json;       // one-line JSON object describing the seeds (built by the runner)
   long cases_total = 0;         // cases in the whole suite (every shard)
   std::string cases_hash;       // fingerprint of the expanded cases (bench/runner.cc CasesFingerprint)
+  std::string cases_json;       // the fingerprint itself: every scenario file's hash, planner, variant, seed
+  std::vector<std::pair<std::string, std::string>> plugins;  // (path, FNV-1a hash of the library file)
   double plan_time_limit_s = 0; // max planner.max_time_s over the cases (ompl.log "seconds per run")
   std::uint64_t ompl_seed = 0;  // ompl.log "random seed"
   std::string shard = "1/1";    // "I/N", or "merged"

@@ -581,6 +581,13 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   info.seeds_json = SeedsJson(suite);
   info.cases_total = total;
   info.cases_hash = cases_hash;
+  info.cases_json = fingerprint.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+  for (const auto& p : o.plugins) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    info.plugins.emplace_back(AbsolutePath(p), in ? Fnv1a(ss.str()) : std::string("unreadable"));
+  }
   info.plan_time_limit_s = suite.plan_time_limit_s;
   info.ompl_seed = OmplSeed(suite);
   info.shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
@@ -735,6 +742,7 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
   if (ManifestValue(first_manifest, "cases_total", &v)) info.cases_total = std::atol(v.c_str());
   if (ManifestValue(first_manifest, "plan_time_limit_s", &v)) info.plan_time_limit_s = std::atof(v.c_str());
   if (ManifestValue(first_manifest, "seeds", &v)) info.seeds_json = v;
+  if (ManifestValue(first_manifest, "cases", &v)) info.cases_json = v;
   info.suite_text = suite_text;
   info.ompl_seed = std::strtoull(ompl_seed.c_str(), nullptr, 10);
   info.shard = "merged";

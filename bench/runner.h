@@ -15,6 +15,7 @@ struct BenchOptions {
   int shard_index = 1;          // run the cases with index % shard_count == shard_index - 1
   int shard_count = 1;
   bool resume = false;          // complete DIR/runs.csv instead of refusing to touch it
+  std::vector<std::string> plugins;  // the --plugin libraries loaded (recorded in manifest.json with their hash)
 };
 
 // "I/N" with 1 <= I <= N. False with *error otherwise.

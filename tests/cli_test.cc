@@ -173,6 +173,15 @@ TEST_F(Cli, SummaryJsonIsValidJsonForAnyName) {
   EXPECT_NE(j["scenario"].get<std::string>().find("utf8 \" and \t tab"), std::string::npos);
 }
 
+TEST_F(Cli, VersionNamesTheRevisionAndTheLibraries) {
+  const Result r = Vsplan("--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("vsplan 0.1.0 (", 0), 0u) << r.out;
+  for (const char* lib : {"eigen 3.", "ompl 1.", "nlopt 2.", "ceres 2.", "opencv 4.", "yaml-cpp 0.", "compiler "}) {
+    EXPECT_NE(r.out.find(lib), std::string::npos) << lib << " in\n" << r.out;
+  }
+}
+
 TEST_F(Cli, ListPlanners) {
   const Result r = Vsplan("list planners");
   EXPECT_EQ(r.code, 0);
