@@ -229,6 +229,9 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
   const RunSummary& s = result.summary;
   out << sc.name << " " << s.planner << ": " << ToString(s.status) << " (plan " << ToString(s.plan_status)
+      << (s.plan_check == PlanCheck::kLeavesImage || s.plan_check == PlanCheck::kJointLimit
+              ? std::string(", plan check ") + ToString(s.plan_check)
+              : std::string())
       << ", " << s.n_poses << " poses, planned margin " << s.planned_min_margin_px << " px, tracked margin "
       << s.tracked_min_margin_px << " px, max tracking error " << s.max_tracking_error_px << " px, final error "
       << s.final_error_px << " px)";

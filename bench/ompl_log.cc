@@ -103,7 +103,7 @@ bool WriteOmplLogs(const std::string& dir, const ManifestInfo& info, const Runs&
         if (r->config != c) continue;
         const long status_index = std::find(statuses.begin(), statuses.end(), r->status) - statuses.begin();
         os << (plan_ms >= 0 ? Num(r->m[static_cast<size_t>(plan_ms)] / 1e3) : "") << "; "
-           << (r->plan_status == Status::kSuccess ? 1 : 0) << "; " << status_index << "; "
+           << (r->plan_status == Status::kSuccess && r->plan_ok ? 1 : 0) << "; " << status_index << "; "
            << (r->status == Status::kSuccess ? 1 : 0) << "; " << r->variant << "; " << r->repetition << "; "
            << r->index << "; " << r->seed << "; ";
         for (double v : r->m) os << Num(v) << "; ";

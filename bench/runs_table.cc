@@ -46,9 +46,9 @@ bool ReadRuns(const std::string& path, Runs* runs, std::string* error) {
   const int c_id = col("case_id"), c_group = col("scenario_group"), c_scenario = col("scenario"),
             c_planner = col("planner"), c_options = col("options"), c_variant = col("variant"),
             c_rep = col("repetition"), c_seed = col("seed"), c_status = col("status"),
-            c_plan_status = col("plan_status");
-  if (std::min({c_id, c_group, c_scenario, c_planner, c_options, c_variant, c_rep, c_seed, c_status, c_plan_status}) <
-      0) {
+            c_plan_status = col("plan_status"), c_plan_check = col("plan_check");
+  if (std::min({c_id, c_group, c_scenario, c_planner, c_options, c_variant, c_rep, c_seed, c_status, c_plan_status,
+                c_plan_check}) < 0) {
     *error = path + ": unexpected header";
     return false;
   }
@@ -91,6 +91,7 @@ bool ReadRuns(const std::string& path, Runs* runs, std::string* error) {
       *error = path + ": row " + std::to_string(k) + ": unknown status '" + cells[c_status] + "'";
       return false;
     }
+    r.plan_ok = cells[c_plan_check] == "ok" || cells[c_plan_check] == "none";
     for (int c : metric_cols) {
       double v = NAN;
       if (!ParseCell(cells[c], &v)) v = NAN;

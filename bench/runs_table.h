@@ -19,6 +19,7 @@ struct Runs {
     int group, variant, config, instance;
     long index, repetition, seed;
     Status status, plan_status;
+    bool plan_ok;  // plan_check is ok or none (nothing to check)
     std::string scenario;
     std::vector<double> m;
   };

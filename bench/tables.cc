@@ -127,7 +127,7 @@ bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::st
       ++c.refused;
       continue;
     }
-    c.plan_success += r.plan_status == Status::kSuccess;
+    c.plan_success += r.plan_status == Status::kSuccess && r.plan_ok;
     if (r.status != Status::kSuccess) continue;
     ++c.success;
     for (size_t k = 0; k < M; ++k) {

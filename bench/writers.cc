@@ -131,7 +131,8 @@ bool WriteSummaryJson(const RunSummary& s, const std::string& path, std::string*
   j["message"] = s.message;
   for (const auto& kv : s.Columns()) {
     const std::string& v = kv.second;
-    if (kv.first == "status" || kv.first == "plan_status") {
+    const MetricSpec* spec = FindMetricSpec(kv.first);
+    if (spec != nullptr && std::string(spec->kind) == "status") {
       j[kv.first] = v;
     } else if (v.empty()) {
       j[kv.first] = nullptr;  // not defined for this run (docs/metrics.md)

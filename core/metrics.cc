@@ -40,6 +40,7 @@ RunSummary::RunSummary()
 std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
   return {{"status", ToString(status)},
           {"plan_status", ToString(plan_status)},
+          {"plan_check", ToString(plan_check)},
           {"planned_min_margin_px", Num(planned_min_margin_px)},
           {"tracked_min_margin_px", Num(tracked_min_margin_px)},
           {"planned_min_joint_margin", Num(planned_min_joint_margin)},
@@ -58,11 +59,22 @@ std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
           {"iterations", std::to_string(iterations)}};
 }
 
+const char* ToString(PlanCheck c) {
+  switch (c) {
+    case PlanCheck::kOk: return "ok";
+    case PlanCheck::kLeavesImage: return "leaves_image";
+    case PlanCheck::kJointLimit: return "joint_limit";
+    case PlanCheck::kNone: return "none";
+  }
+  return "none";
+}
+
 const std::vector<MetricSpec>& MetricSpecs() {
   using D = Direction;
   static const std::vector<MetricSpec> specs = {
       {"status", "-", D::kNeither, "status"},
       {"plan_status", "-", D::kNeither, "status"},
+      {"plan_check", "-", D::kNeither, "status"},
       {"planned_min_margin_px", "px", D::kHigherIsBetter, "quality"},
       {"tracked_min_margin_px", "px", D::kHigherIsBetter, "quality"},
       {"planned_min_joint_margin", "-", D::kHigherIsBetter, "quality"},
@@ -106,6 +118,16 @@ void ComputeMetrics(const PlanResult& plan, const RunRecord* rec, const Camera& 
     double m = std::numeric_limits<double>::infinity();
     for (const auto& q : plan.joints) m = std::min(m, robot->MinJointMargin(q));
     out->planned_min_joint_margin = m;
+  }
+  // The same check of every plan (straight_line and the OMPL / NLopt paths included): plan_success in the
+  // tables is plan_status success with plan_check ok.
+  const bool has_images = !plan.image_px.empty(), has_joints = robot != nullptr && !plan.joints.empty();
+  if (has_images && !(out->planned_min_margin_px >= -kPlanMarginTolerancePx)) {
+    out->plan_check = PlanCheck::kLeavesImage;
+  } else if (has_joints && !(out->planned_min_joint_margin >= -kPlanJointMarginTolerance)) {
+    out->plan_check = PlanCheck::kJointLimit;
+  } else {
+    out->plan_check = has_images || has_joints ? PlanCheck::kOk : PlanCheck::kNone;
   }
   if (rec == nullptr || rec->t_s.empty()) return;
   out->sim_time_ms = rec->sim_time_ms;

@@ -10,12 +10,25 @@
 
 namespace vsplan {
 
+// One check of every planner's plan, whatever the planner (docs/metrics.md, `plan_check`): the planned images
+// inside the estimated camera's image and the planned joints inside their limits, within one tolerance.
+constexpr double kPlanMarginTolerancePx = 1e-2;   // a planned point may be this far outside and still count
+constexpr double kPlanJointMarginTolerance = 1e-6;  // the same, as a fraction of a joint's range
+enum class PlanCheck {
+  kOk,           // every planned image inside, every planned joint inside its range
+  kLeavesImage,  // a planned point is outside the image by more than kPlanMarginTolerancePx
+  kJointLimit,   // a planned joint is beyond a limit by more than kPlanJointMarginTolerance
+  kNone,         // nothing to check: the plan has neither images nor joints (ibvs_classic, pbvs, a refusal)
+};
+const char* ToString(PlanCheck c);
+
 struct RunSummary {
   std::string scenario;
   std::string planner;
   std::string options;
   Status status = Status::kInvalidInput;
   Status plan_status = Status::kInvalidInput;
+  PlanCheck plan_check = PlanCheck::kNone;
   std::string message;
   // NaN where a metric does not apply (no robot, no reference, no simulation); written as null / empty.
   double planned_min_margin_px;

@@ -377,6 +377,37 @@ TEST(Stats, PerformanceProfileOfAHandMadeExample) {
   EXPECT_EQ(Quantile({1, 2, 3, 4}, 0.25), 1.75);  // R's type 7
 }
 
+// One check of every plan: a plan that leaves the image is not a plan success, whichever planner made it.
+TEST_F(Bench, APlanLeavingTheImageIsNotAPlanSuccessForAnyPlanner) {
+  const fs::path suite = Write("check.yaml", "name: check\nscenarios:\n  - file: " +
+                                                 SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                                                 "\nplanners:\n  - name: straight_line\n  - name: potential_field\n"
+                                                 "  - name: image_line\n  - name: ibvs_classic\n");
+  const fs::path out = RunSuite(suite, "check", "--jobs 2");
+  const Table runs = ReadCsv(out / "runs.csv");
+  const auto& h = runs[0];
+  const auto col = [&](const std::string& n) { return std::find(h.begin(), h.end(), n) - h.begin(); };
+  std::map<std::string, std::string> check, margin;
+  for (size_t r = 1; r < runs.size(); ++r) {
+    check[runs[r][col("planner")]] = runs[r][col("plan_check")];
+    margin[runs[r][col("planner")]] = runs[r][col("planned_min_margin_px")];
+    EXPECT_EQ(runs[r][col("plan_status")], "success") << runs[r][0];
+  }
+  // straight_line's plan of known_planar leaves the image by more than 100 px (the paper's Fig. 3 point).
+  EXPECT_EQ(check["straight_line"], "leaves_image");
+  EXPECT_LT(std::stod(margin["straight_line"]), -100.0);
+  EXPECT_EQ(check["potential_field"], "ok");
+  EXPECT_EQ(check["ibvs_classic"], "none");  // no predicted path to check
+  const Table sum = ReadCsv(out / "summary.csv");
+  const auto& sh = sum[0];
+  const auto scol = [&](const std::string& n) { return std::find(sh.begin(), sh.end(), n) - sh.begin(); };
+  for (size_t r = 1; r < sum.size(); ++r) {
+    const std::string p = sum[r][scol("planner")];
+    const double rate = std::stod(sum[r][scol("plan_success_rate")]);
+    EXPECT_EQ(rate, check[p] == "leaves_image" ? 0.0 : 1.0) << p;
+  }
+}
+
 TEST_F(Bench, RunsCsvColumnsAndOrder) {
   const fs::path out = RunSuite(SourcePath("bench/suites/smoke.yaml"), "smoke", "--jobs 2");
   const Table t = ReadCsv(out / "runs.csv");
