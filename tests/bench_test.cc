@@ -26,6 +26,7 @@
 #include "bench/output_dir.h"
 #include "bench/stats.h"
 #include "bench/tables.h"
+#include "core/metrics.h"
 #include "test_util.h"
 
 namespace vsplan {
@@ -333,6 +334,20 @@ std::vector<std::string> CaseIds(const fs::path& runs) {
 }
 
 // ---- The statistics of the tables (bench/stats.h) against values computed by hand or published ----
+
+// The metric columns, their MetricSpec table and docs/metrics.md agree.
+TEST(MetricSpecs, CoverEveryColumnAndEveryColumnIsDocumented) {
+  std::vector<std::string> columns, specs;
+  for (const auto& kv : RunSummary().Columns()) columns.push_back(kv.first);
+  for (const auto& m : MetricSpecs()) specs.push_back(m.name);
+  EXPECT_EQ(columns, specs);
+  std::ifstream in(SourcePath("docs/metrics.md"));
+  std::stringstream doc;
+  doc << in.rdbuf();
+  for (const auto& c : columns) {
+    EXPECT_NE(doc.str().find("| `" + c + "` |"), std::string::npos) << c << " is not in docs/metrics.md's table";
+  }
+}
 
 TEST(Stats, WilsonIntervalMatchesPublishedValues) {
   // Newcombe, Statistics in Medicine 17 (1998), Table I, method 3 (Wilson score, no continuity correction).
