@@ -99,6 +99,7 @@ add_library(vsplan_core
   core/scenario.cc
   core/plugin.cc
   core/yaml_util.cc
+  core/text.cc
 )
 target_include_directories(vsplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

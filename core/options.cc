@@ -1,9 +1,8 @@
 #include "core/options.h"
 
+#include "core/text.h"
+
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 
 namespace vsplan {
 
@@ -13,12 +12,10 @@ bool Options::GetDouble(const std::string& key, double fallback, double* out, st
     *out = fallback;
     return true;
   }
-  const char* b = it->second.c_str();
-  char* e = nullptr;
-  errno = 0;
-  const double v = std::strtod(b, &e);
-  if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v)) {
-    if (error) *error = "option '" + key + "': expected a finite number, got '" + it->second + "'";
+  double v = 0.0;
+  std::string problem;
+  if (!ParseDecimal(it->second, &v, &problem)) {
+    if (error) *error = "option '" + key + "': " + problem;
     return false;
   }
   *out = v;
@@ -31,12 +28,10 @@ bool Options::GetInt(const std::string& key, int fallback, int* out, std::string
     *out = fallback;
     return true;
   }
-  const char* b = it->second.c_str();
-  char* e = nullptr;
-  errno = 0;
-  const long v = std::strtol(b, &e, 10);
-  if (e == b || *e != '\0' || errno == ERANGE || v < -2147483647L || v > 2147483647L) {
-    if (error) *error = "option '" + key + "': expected an integer, got '" + it->second + "'";
+  long long v = 0;
+  std::string problem;
+  if (!ParseDecimalInteger(it->second, -2147483647LL, 2147483647LL, &v, &problem)) {
+    if (error) *error = "option '" + key + "': " + problem;
     return false;
   }
   *out = static_cast<int>(v);

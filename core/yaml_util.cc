@@ -1,10 +1,8 @@
 #include "core/yaml_util.h"
 
+#include "core/text.h"
+
 #include <algorithm>
-#include <cctype>
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <set>
 
 namespace vsplan {
@@ -27,47 +25,12 @@ std::string DescribeYaml(const YAML::Node& n) {
 
 std::string JoinKey(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
-namespace {
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// The YAML / C spellings of NaN and infinity (".nan", ".inf", "-.Inf", "nan", "infinity", ...).
-bool IsNonFiniteSpelling(const std::string& text) {
-  std::string s = Lower(text);
-  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
-  if (!s.empty() && s[0] == '.') s.erase(0, 1);
-  return s == "nan" || s == "inf" || s == "infinity";
-}
-
-}  // namespace
-
 bool ParseFiniteDouble(const YAML::Node& n, double* out, std::string* problem) {
   if (!n.IsDefined() || !n.IsScalar()) {
     *problem = "expected a number, got " + DescribeYaml(n);
     return false;
   }
-  const std::string& s = n.Scalar();
-  if (IsNonFiniteSpelling(s)) {
-    *problem = "expected a finite number, got '" + s + "'";
-    return false;
-  }
-  const char* b = s.c_str();
-  char* e = nullptr;
-  errno = 0;
-  const double v = std::strtod(b, &e);
-  if (s.empty() || e == b || *e != '\0' || std::isspace(static_cast<unsigned char>(s[0]))) {
-    *problem = "expected a number, got '" + s + "'";
-    return false;
-  }
-  if (errno == ERANGE || !std::isfinite(v)) {
-    *problem = "expected a finite number, got '" + s + "'";
-    return false;
-  }
-  *out = v;
-  return true;
+  return ParseDecimal(n.Scalar(), out, problem);
 }
 
 bool YamlReader::Fail(const std::string& key, const std::string& problem) {
@@ -110,36 +73,15 @@ bool YamlReader::Number(const YAML::Node& n, const std::string& key, double* out
 
 bool YamlReader::Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi, long long* out) {
   if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an integer, got " + DescribeYaml(n));
-  const std::string& s = n.Scalar();
-  const char* b = s.c_str();
-  char* e = nullptr;
-  errno = 0;
-  long long v = std::strtoll(b, &e, 10);
-  if (s.empty() || e == b || *e != '\0' || errno == ERANGE || std::isspace(static_cast<unsigned char>(s[0]))) {
-    std::string problem;
-    double d = 0.0;
-    if (!ParseFiniteDouble(n, &d, &problem) || d != std::floor(d) || std::fabs(d) > 9007199254740992.0) {
-      return Fail(key, "expected an integer, got '" + s + "'");
-    }
-    v = static_cast<long long>(d);
-  }
-  if (v < lo || v > hi) {
-    return Fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
-  }
-  *out = v;
+  std::string problem;
+  if (!ParseDecimalInteger(n.Scalar(), lo, hi, out, &problem)) return Fail(key, problem);
   return true;
 }
 
 bool YamlReader::Unsigned64(const YAML::Node& n, const std::string& key, std::uint64_t* out) {
   if (!n.IsDefined() || !n.IsScalar()) return Fail(key, "expected an unsigned integer, got " + DescribeYaml(n));
-  const std::string& s = n.Scalar();
-  char* e = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(s.c_str(), &e, 10);
-  if (s.empty() || !std::isdigit(static_cast<unsigned char>(s[0])) || *e != '\0' || errno == ERANGE) {
-    return Fail(key, "expected an unsigned integer, got '" + s + "'");
-  }
-  *out = static_cast<std::uint64_t>(v);
+  std::string problem;
+  if (!ParseUnsigned64(n.Scalar(), out, &problem)) return Fail(key, problem);
   return true;
 }
 

@@ -14,7 +14,7 @@ std::string DescribeYaml(const YAML::Node& n);
 // "a.b" from "a" and "b" ("b" when the path is empty): key paths in messages.
 std::string JoinKey(const std::string& path, const std::string& key);
 
-// Strict parse of a whole scalar as a finite double (no NaN / inf spelling, no trailing text). Sets *problem.
+// Strict parse of a whole scalar as a finite decimal double (ParseDecimal, core/text.h). Sets *problem.
 bool ParseFiniteDouble(const YAML::Node& n, double* out, std::string* problem);
 
 // Reads a YAML tree with key paths for the messages; the first failure is kept in error() as "KEY: problem"
@@ -30,7 +30,7 @@ class YamlReader {
                  bool allow_others = false);
   // `where` prefixes the problem ("point 3: ").
   bool Number(const YAML::Node& n, const std::string& key, double* out, const std::string& where = "");
-  // An integer in [lo, hi]; an integral value written as a float ("1e6") is accepted.
+  // An integer in [lo, hi]; an integral value written as a float ("1e6") is accepted (ParseDecimalInteger).
   bool Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi, long long* out);
   bool Unsigned64(const YAML::Node& n, const std::string& key, std::uint64_t* out);
   bool Bool(const YAML::Node& n, const std::string& key, bool* out);
