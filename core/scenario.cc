@@ -1,5 +1,7 @@
 #include "core/scenario.h"
 #include "core/yaml_util.h"
+#include "core/limits.h"
+#include "core/text.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -164,8 +166,24 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-// "a.b.c=value": sets root.a.b.c to the YAML value, creating the intermediate maps.
-bool ApplyOverride(YAML::Node* root, const std::string& ov, std::string* err) {
+// The planner.options keys an override sets: planner.options.K=V, planner.options={K: V}, planner={options: {K: V}}.
+void PlannerOptionKeys(const std::vector<std::string>& parts, const YAML::Node& value, std::vector<std::string>* keys) {
+  if (parts.size() >= 3 && parts[0] == "planner" && parts[1] == "options") {
+    keys->push_back(parts[2]);
+    return;
+  }
+  YAML::Node opts;
+  if (parts.size() == 2 && parts[0] == "planner" && parts[1] == "options") opts.reset(value);
+  if (parts.size() == 1 && parts[0] == "planner" && value.IsMap()) opts.reset(value["options"]);
+  if (!opts.IsDefined() || !opts.IsMap()) return;
+  for (const auto& kv : opts) {
+    if (kv.first.IsScalar()) keys->push_back(kv.first.Scalar());
+  }
+}
+
+// "a.b.c=value": sets root.a.b.c to the YAML value, creating the intermediate maps. Adds the planner.options
+// keys it sets to *option_keys.
+bool ApplyOverride(YAML::Node* root, const std::string& ov, std::string* err, std::vector<std::string>* option_keys) {
   const std::string name = "--set '" + ov + "'";
   const auto eq = ov.find('=');
   std::vector<std::string> parts;
@@ -209,6 +227,7 @@ bool ApplyOverride(YAML::Node* root, const std::string& ov, std::string* err) {
     cur.reset(child);
   }
   cur[parts.back()] = value;
+  PlannerOptionKeys(parts, value, option_keys);
   return true;
 }
 
@@ -242,6 +261,63 @@ std::string DepthProblem(const Pose& cTo, const Points3& X, const std::string& c
     }
   }
   return "";
+}
+
+// "" when the target is not degenerate (core/limits.h: coincident or collinear points), else the problem.
+std::string TargetShapeProblem(const Points3& X) {
+  const int n = static_cast<int>(X.cols());
+  double extent = 0.0;
+  for (int j = 0; j < n; ++j) {
+    for (int k = j + 1; k < n; ++k) extent = std::max(extent, (X.col(j) - X.col(k)).norm());
+  }
+  if (!(extent > 0.0)) return "all the points coincide";
+  for (int j = 0; j < n; ++j) {
+    for (int k = j + 1; k < n; ++k) {
+      const double d = (X.col(j) - X.col(k)).norm();
+      if (d <= kDegenerateRelTol * extent) {
+        return "points " + std::to_string(j + 1) + " and " + std::to_string(k + 1) + " coincide (" + Num(d) +
+               " m apart, the target spans " + Num(extent) + " m; at least " + Num(kDegenerateRelTol) +
+               " of it is needed)";
+      }
+    }
+  }
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> centred = X.colwise() - X.rowwise().mean();
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::MatrixXd>(centred).singularValues();
+  if (sv(1) <= kDegenerateRelTol * sv(0)) {
+    return "the points are collinear (second singular value of the centred points " + Num(sv(1)) +
+           " m, at most " + Num(kDegenerateRelTol) + " of the first, " + Num(sv(0)) + " m)";
+  }
+  return "";
+}
+
+// The RMS spread (px) of an image's points about their centroid, along the image direction where it is
+// smallest: the square root of the smaller eigenvalue of their 2 x 2 covariance.
+double MinorImageSpreadPx(const ImageVec& s) {
+  const int n = static_cast<int>(s.size() / 2);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int j = 0; j < n; ++j) mean += s.segment<2>(2 * j);
+  mean /= n;
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Vector2d d = s.segment<2>(2 * j) - mean;
+    C += d * d.transpose() / n;
+  }
+  const double tr = C.trace(), det = C.determinant();
+  const double lmin = 0.5 * tr - std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+  return std::sqrt(std::max(0.0, lmin));
+}
+
+// "" when the image of the target through `cam` from cTo is spread enough for a control law
+// (kMinImageSpreadPx), else the problem.
+std::string ImageSpreadProblem(const Camera& cam, const Pose& cTo, const Points3& X, const std::string& which) {
+  ImageVec s;
+  ProjectPoints(cam, cTo, X, &s, nullptr);
+  const double spread = MinorImageSpreadPx(s);
+  if (spread >= kMinImageSpreadPx) return "";
+  return "the target is degenerate in the " + which + " image: its points spread " + Num(spread) +
+         " px (RMS about their centroid, across their narrowest image direction), at least " +
+         Num(kMinImageSpreadPx) + " px is needed for a control law (too small, too far, seen edge-on or "
+         "collinear)";
 }
 
 bool ReadScenario(const YAML::Node& document, const std::string& source, Scenario* sc, Reader* rd) {
@@ -318,8 +394,11 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
     double idx[3];
     if (!rd->Numbers(tg["plane_points"], "target.plane_points", 3, idx)) return false;
     for (int i = 0; i < 3; ++i) {
-      if (idx[i] != std::floor(idx[i]) || idx[i] < 1) {
-        return rd->Fail("target.plane_points", "expected three point numbers (1-based), got " + Num(idx[i]));
+      // Range-checked before the conversion: a point number is 1..kMaxPoints.
+      if (idx[i] != std::floor(idx[i]) || idx[i] < 1 || idx[i] > kMaxPoints) {
+        return rd->Fail("target.plane_points", "element " + std::to_string(i + 1) +
+                                                   ": expected a point number (an integer from 1 to " +
+                                                   std::to_string(kMaxPoints) + "), got " + Num(idx[i]));
       }
       sc->plane_points[i] = static_cast<int>(idx[i]) - 1;
     }
@@ -495,10 +574,11 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   }
   const YAML::Node st = root["stop"];
   if (st.IsDefined()) {
-    if (!rd->CheckKeys(st, "stop", {"convergence_px", "extra_time_s", "max_time_s"})) return false;
+    if (!rd->CheckKeys(st, "stop", {"convergence_px", "extra_time_s", "max_time_s", "max_wall_s"})) return false;
     const std::pair<const char*, double*> fields[] = {{"convergence_px", &sc->convergence_px},
                                                       {"extra_time_s", &sc->extra_time_s},
-                                                      {"max_time_s", &sc->max_time_s}};
+                                                      {"max_time_s", &sc->max_time_s},
+                                                      {"max_wall_s", &sc->max_wall_s}};
     for (const auto& f : fields) {
       if (st[f.first].IsDefined() && !rd->Number(st[f.first], Join("stop", f.first), f.second)) return false;
     }
@@ -512,6 +592,18 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
                        {"depth_scale", "depth_bias_m", "hand_eye_error", "frame_period_s", "latency_periods",
                         "velocity_limits", "acceleration_limits", "limit_mode"})) {
       return false;
+    }
+    // What acts on the arm needs one: without it the key would be silently unused.
+    if (!sc->has_robot) {
+      if (ds["hand_eye_error"].IsDefined()) {
+        return rd->Fail("disturbances.hand_eye_error", "needs a robot (robot.model other than none)");
+      }
+      for (const char* l : {"velocity_limits", "acceleration_limits"}) {
+        const YAML::Node n = ds[l];
+        if (n.IsDefined() && n.IsMap() && n["joint"].IsDefined()) {
+          return rd->Fail(Join(Join("disturbances", l), "joint"), "needs a robot (robot.model other than none)");
+        }
+      }
     }
     const std::pair<const char*, double*> nums[] = {
         {"depth_scale", &d.depth_scale}, {"depth_bias_m", &d.depth_bias_m}, {"frame_period_s", &d.frame_period_s}};
@@ -604,6 +696,9 @@ bool Scenario::IsValid(std::string* error) const {
     return fail("target", "expected 4 to " + std::to_string(kMaxPoints) + " points, got " + std::to_string(n));
   }
   if (!points_target.allFinite()) return fail("target", "the points must be finite");
+  const std::string target_key = target_kind == "points" ? "target.points_m" : "target.size_m";
+  problem = TargetShapeProblem(points_target);
+  if (!problem.empty()) return fail(target_key, problem);
 
   if (!PoseIsRigid(desired_T_target)) return fail("desired", "not a finite rigid transform");
   if (!PoseIsRigid(initial_in_desired)) return fail("initial", "not a finite rigid transform");
@@ -611,6 +706,11 @@ bool Scenario::IsValid(std::string* error) const {
   if (!problem.empty()) return fail("desired", problem);
   problem = DepthProblem(initial_in_desired.Inverse() * desired_T_target, points_target, "initial");
   if (!problem.empty()) return fail("initial", problem);
+  problem = ImageSpreadProblem(camera_true, desired_T_target, points_target, "desired");
+  if (!problem.empty()) return fail(target_key, problem);
+  problem = ImageSpreadProblem(camera_true, initial_in_desired.Inverse() * desired_T_target, points_target,
+                               "initial");
+  if (!problem.empty()) return fail(target_key, problem);
 
   if (has_robot) {
     if (!robot.IsValid(&problem)) return fail("robot.model", problem);
@@ -634,11 +734,27 @@ bool Scenario::IsValid(std::string* error) const {
   if (plane_points[0] == plane_points[1] || plane_points[1] == plane_points[2] || plane_points[0] == plane_points[2]) {
     return fail("target.plane_points", "the three points must be distinct");
   }
+  if (!target_known) {
+    // The plane Pi of the reconstruction: its three points must span a plane (core/limits.h).
+    const Eigen::Vector3d a = points_target.col(plane_points[0]), b = points_target.col(plane_points[1]),
+                          c = points_target.col(plane_points[2]);
+    const double side = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const double area2 = (b - a).cross(c - a).norm();  // twice the area
+    if (!(area2 > kDegenerateRelTol * side * side)) {
+      return fail("target.plane_points", "points " + std::to_string(plane_points[0] + 1) + ", " +
+                                             std::to_string(plane_points[1] + 1) + " and " +
+                                             std::to_string(plane_points[2] + 1) +
+                                             " are collinear: they do not define the plane Pi");
+    }
+  }
   if (!(d_hat_m >= 0.0) || !std::isfinite(d_hat_m)) return fail("target.d_hat_m", "must be a finite number > 0");
   if (!PoseIsRigid(disturbances.hand_eye_error)) return fail("disturbances.hand_eye_error", "not a rigid transform");
   if (planner.empty()) return fail("planner.name", "must not be empty");
   if (!(plan_max_time_s > 0.0) || !std::isfinite(plan_max_time_s)) {
     return fail("planner.max_time_s", "must be a finite number > 0, got " + Num(plan_max_time_s));
+  }
+  if (!(max_wall_s >= 0.0) || !std::isfinite(max_wall_s)) {
+    return fail("stop.max_wall_s", "must be a finite number >= 0, got " + Num(max_wall_s));
   }
   if (plan_max_iterations <= 0) {
     return fail("planner.max_iterations", "must be > 0, got " + std::to_string(plan_max_iterations));
@@ -668,6 +784,30 @@ bool Scenario::IsValid(std::string* error) const {
     if (!ok) return fail(b.key, std::string("must be a finite number ") + (b.strict ? "> 0" : ">= 0") + ", got " +
                                     Num(b.value));
   }
+  // Durations (core/limits.h): at most kMaxTimeS each, and no duration of the loop longer than the control
+  // periods of one run (kMaxSimSteps). The quotients are doubles: nothing is converted before the check.
+  const std::pair<const char*, double> durations[] = {{"planner.max_time_s", plan_max_time_s},
+                                                      {"control.period_s", period_s},
+                                                      {"control.reference_period_s", reference_period_s},
+                                                      {"stop.extra_time_s", extra_time_s},
+                                                      {"stop.max_time_s", max_time_s},
+                                                      {"stop.max_wall_s", max_wall_s},
+                                                      {"disturbances.frame_period_s", disturbances.frame_period_s}};
+  for (const auto& d : durations) {
+    if (d.second > kMaxTimeS) return fail(d.first, "must be <= " + Num(kMaxTimeS) + " s, got " + Num(d.second));
+  }
+  const std::pair<const char*, double> in_periods[] = {{"stop.extra_time_s", extra_time_s},
+                                                       {"stop.max_time_s", max_time_s},
+                                                       {"control.reference_period_s", reference_period_s},
+                                                       {"disturbances.frame_period_s", disturbances.frame_period_s}};
+  for (const auto& d : in_periods) {
+    const double periods = std::ceil(d.second / period_s);
+    if (!(periods <= static_cast<double>(kMaxSimSteps))) {
+      return fail(d.first, Num(d.second) + " s at control.period_s = " + Num(period_s) + " s is " + Num(periods) +
+                               " control periods, more than the " + std::to_string(kMaxSimSteps) +
+                               " of one run (docs/scenario.md, Limits)");
+    }
+  }
   return true;
 }
 
@@ -678,8 +818,9 @@ bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
   try {
     YAML::Node root = YAML::Load(yaml);
     ok = true;
+    std::vector<std::string> option_keys;
     for (const std::string& ov : overrides) {
-      if (!ApplyOverride(&root, ov, &err)) {
+      if (!ApplyOverride(&root, ov, &err, &option_keys)) {
         ok = false;
         break;
       }
@@ -688,6 +829,12 @@ bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
       Scenario sc;
       Reader rd;
       ok = ReadScenario(root, source, &sc, &rd);
+      for (const std::string& k : option_keys) {
+        if (sc.planner_options.Has(k) && std::find(sc.planner_options_set.begin(), sc.planner_options_set.end(), k) ==
+                                             sc.planner_options_set.end()) {
+          sc.planner_options_set.push_back(k);
+        }
+      }
       if (ok && out) {
         *out = sc;
       } else if (!ok) {
@@ -710,7 +857,7 @@ bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
     ok = false;
     err = "no output scenario given";
   }
-  if (!ok && error) *error = source + ": " + (err.empty() ? "invalid scenario" : err);
+  if (!ok && error) *error = OneLineMessage(source + ": " + (err.empty() ? "invalid scenario" : err));
   return ok;
 }
 
@@ -733,7 +880,7 @@ bool LoadScenario(const std::string& path, const std::vector<std::string>& overr
     readable = false;
   }
   if (!readable) {
-    if (error) *error = path + ": cannot read the file";
+    if (error) *error = OneLineMessage(path + ": cannot read the file");
     return false;
   }
   return LoadScenarioFromString(text, path, overrides, out, error);

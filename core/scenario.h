@@ -58,6 +58,12 @@ struct Scenario {
 
   std::string planner = "potential_field";  // `planner.name`
   Options planner_options;                  // `planner.options` (a flat map, values as strings)
+  // The planner.options keys that came from an override (--set): a run that swaps the planner for one
+  // without such a key refuses it (RunScenario), where a key of the file is only reported in unused_keys.
+  std::vector<std::string> planner_options_set;
+  // Keys of the file that the run does not use (planner options dropped by a planner swap, e.g. by a suite),
+  // as "planner.options.KEY": copied into RunSummary::unused_keys.
+  std::vector<std::string> unused_keys;
   double plan_max_time_s = 30.0;            // `planner.max_time_s`
   long plan_max_iterations = 1000000;       // `planner.max_iterations`
   // `planner.poses`: given (default: the planner knows the initial and desired poses) or from_images (they
@@ -80,6 +86,7 @@ struct Scenario {
   double convergence_px = 0.5;  // `stop.convergence_px`: success when every point is this close to s*
   double extra_time_s = 20.0;   // `stop.extra_time_s`: time allowed after the reference ends
   double max_time_s = 0.0;      // `stop.max_time_s`: hard limit for unplanned controllers (0: 60 s)
+  double max_wall_s = 600.0;    // `stop.max_wall_s`: wall-clock limit of the simulation, s (0: none): timeout
 
   bool IsValid(std::string* error) const;
 };

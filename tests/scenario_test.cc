@@ -12,6 +12,8 @@
 
 #include <Eigen/Dense>
 
+#include "core/limits.h"
+
 namespace vsplan {
 namespace {
 
@@ -286,7 +288,7 @@ TEST(ScenarioTest, OtherBounds) {
   ExpectError(Replace(kFull, "period_s: 0.02", "period_s: 0.02\n  reference_period_s: -0.1"),
               {"control.reference_period_s", ">= 0"});
   ExpectError(Replace(kFull, "sigma_px: 0.25", "sigma_px: -0.1"), {"noise.sigma_px", ">= 0"});
-  ExpectError(Replace(kFull, "seed: 42", "seed: -3"), {"noise.seed", "unsigned integer"});
+  ExpectError(Replace(kFull, "seed: 42", "seed: -3"), {"noise.seed", "must be an integer in [0, 18446744073709551615]"});
   ExpectError(Replace(kFull, "convergence_px: 0.3", "convergence_px: 0"), {"stop.convergence_px"});
   ExpectError(Replace(kFull, "extra_time_s: 5", "extra_time_s: -5"), {"stop.extra_time_s"});
   ExpectError(Replace(kFull, "feed_forward: false", "feed_forward: maybe"), {"control.feed_forward", "true or false"});
@@ -464,6 +466,143 @@ TEST(ScenarioTest, IsValidChecksTheStruct) {
   bad.points_target = Points3(3, 2);
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_EQ(error.rfind("target: ", 0), 0u) << error;
+}
+
+// ---- Range errors, bounded work, no silent input (issue 10) ----
+
+// Only decimal numbers: yaml-cpp's own conversions (and strtod) would read 0x280 as 640.
+TEST(ScenarioTest, NonDecimalNumbersAreRejected) {
+  ExpectError(Replace(kFull, "width_px: 800", "width_px: 0x320"), {"camera.width_px", "'0x320'", "no hexadecimal"});
+  ExpectError(Replace(kFull, "au: 900", "au: 0x384"), {"camera.intrinsics.au", "'0x384'", "no hexadecimal"});
+  ExpectError(Replace(kFull, "au: 900", "au: 0x1p3"), {"camera.intrinsics.au", "'0x1p3'"});
+  ExpectError(Replace(kFull, "au: 900", "au: 0o1604"), {"camera.intrinsics.au", "'0o1604'"});
+  ExpectError(Replace(kFull, "au: 900", "au: 9_00"), {"camera.intrinsics.au", "'9_00'"});
+  ExpectError(Replace(kFull, "seed: 42", "seed: 0x2a"), {"noise.seed", "'0x2a'"});
+  ExpectError(Replace(kFull, "max_iterations: 5000", "max_iterations: 0x10"), {"planner.max_iterations", "'0x10'"});
+  ExpectError(Replace(kFull, "gain: 0.7", "gain: .inf"), {"control.gain", "finite"});
+  // The decimal forms of YAML 1.2 are all accepted.
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(Replace(kFull, "gain: 0.7", "gain: +.7e0"), &sc, &error)) << error;
+  EXPECT_DOUBLE_EQ(sc.gain, 0.7);
+  ASSERT_TRUE(Load(Replace(kFull, "width_px: 800", "width_px: 8e2"), &sc, &error)) << error;
+  EXPECT_EQ(sc.camera_true.width_px, 800);
+}
+
+// 1e-320 is a finite number that a double holds only as a subnormal: a range error, not "not finite".
+TEST(ScenarioTest, SubnormalNumberIsARangeErrorNamingTheValue) {
+  ExpectError(Replace(kFull, "au: 900", "au: 1e-320"), {"camera.intrinsics.au", "'1e-320'", "too small"});
+  ExpectError(Replace(kFull, "au: 900", "au: 1e999"), {"camera.intrinsics.au", "'1e999'", "out of the range"});
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(Replace(kFull, "auv: 1.5", "auv: 0e-400"), &sc, &error)) << error;  // an exact zero
+  EXPECT_EQ(sc.camera_true.auv, 0.0);
+}
+
+// shared/repro/plane_points_1e300.yaml: a float -> int conversion out of range was undefined behaviour.
+TEST(ScenarioTest, PlanePointsOutOfRangeNameTheValue) {
+  const std::string unknown9 = Replace(kMinimal, "target: {kind: planar4}", "target: {kind: three_planes9, known: false}");
+  ExpectError(unknown9, {"target.plane_points", "element 1", "1e+300"}, {"target.plane_points=[1e300, 2, 3]"});
+  ExpectError(unknown9, {"target.plane_points", "element 3", "-5"}, {"target.plane_points=[1, 2, -5]"});
+  ExpectError(unknown9, {"target.plane_points", "point 10 does not exist"}, {"target.plane_points=[1, 2, 10]"});
+}
+
+TEST(ScenarioTest, DurationsHaveADocumentedMaximum) {
+  ExpectError(kMinimal, {"stop.extra_time_s", "must be <= 1e+06 s", "1e+10"}, {"stop.extra_time_s=1e10"});
+  ExpectError(kMinimal, {"stop.max_time_s", "must be <= 1e+06 s", "1e+10"}, {"stop.max_time_s=1e10"});
+  ExpectError(kMinimal, {"control.period_s", "must be <= 1e+06 s", "1e+308"}, {"control.period_s=1e308"});
+  ExpectError(kMinimal, {"disturbances.frame_period_s", "1e+300"}, {"disturbances.frame_period_s=1e300"});
+  ExpectError(kMinimal, {"planner.max_time_s", "1e+300"}, {"planner.max_time_s=1e300"});
+  ExpectError(kMinimal, {"stop.max_wall_s", "1e+300"}, {"stop.max_wall_s=1e300"});
+  ExpectError(kMinimal, {"stop.max_wall_s", ">= 0"}, {"stop.max_wall_s=-1"});
+}
+
+// ceil(time / period) was converted to int: 1e10 s or a period of 1e-300 s overflowed into a run of 0 steps.
+TEST(ScenarioTest, ControlPeriodsPerRunHaveADocumentedMaximum) {
+  ExpectError(kMinimal, {"stop.extra_time_s", "at control.period_s = 1e-300 s", "more than the 200000"},
+              {"control.period_s=1e-300"});
+  ExpectError(kMinimal, {"stop.extra_time_s", "2e+08 control periods", "200000"}, {"control.period_s=1e-7"});
+  ExpectError(kMinimal, {"stop.max_time_s", "2.5e+06 control periods"}, {"stop.max_time_s=1e5"});
+  ExpectError(kMinimal, {"disturbances.frame_period_s", "control periods"}, {"disturbances.frame_period_s=1e5"});
+  ExpectError(kMinimal, {"control.reference_period_s", "control periods"}, {"control.reference_period_s=1e5"});
+  Scenario sc;
+  std::string error;
+  EXPECT_TRUE(Load(kMinimal, &sc, &error, {"stop.max_time_s=8000", "control.period_s=0.04"})) << error;
+  EXPECT_DOUBLE_EQ(sc.max_wall_s, kDefaultMaxWallS);
+}
+
+TEST(ScenarioTest, DegenerateTargetsAreRejectedWithTheReason) {
+  const std::string points = Replace(kMinimal, "target: {kind: planar4}", "target: {kind: points, points_m: POINTS}");
+  auto with = [&](const std::string& pts) { return Replace(points, "POINTS", pts); };
+  ExpectError(with("[[0.1, 0, 0], [0.1, 0, 0], [0.1, 0, 0], [0.1, 0, 0]]"), {"target.points_m", "all the points coincide"});
+  ExpectError(with("[[-0.1, 0, 0], [0, 0, 0], [0.1, 0, 0], [0.2, 0, 0]]"), {"target.points_m", "collinear"});
+  ExpectError(with("[[-0.1, 0, 0.01], [0, 0, 0.01], [0.1, 0, 0.01], [0.2, 0, 0.01]]"),
+              {"target.points_m", "collinear"});
+  ExpectError(with("[[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [0.1, 0.1, 0]]"),
+              {"target.points_m", "points 3 and 4 coincide"});
+  ExpectError(kMinimal, {"target.size_m", "degenerate in the desired image", "at least 1 px"}, {"target.size_m=1e-12"});
+  // The spread is measured in the image: a target 1 km away is as degenerate as a tiny one.
+  ExpectError(kMinimal, {"target.size_m", "degenerate in the desired image"},
+              {"desired.translation_m=[0, 0, 1e5]", "initial.translation_m=[0, 0, 0]"});
+  // A camera with a_u = 1e-300 px sees every point at the principal point.
+  ExpectError(kMinimal, {"target.size_m", "degenerate"}, {"camera.intrinsics.au=1e-300"});
+  // The initial image too.
+  ExpectError(kMinimal, {"target.size_m", "degenerate in the initial image"}, {"initial.translation_m=[0, 0, -1e4]"});
+  // The plane of an unknown non-planar target.
+  const std::string unknown = with("[[-0.1, -0.1, 0], [0, 0, 0], [0.1, 0.1, 0], [0.1, -0.1, 0.05], [-0.1, 0.1, 0.02]]");
+  ExpectError(unknown, {"target.plane_points", "points 1, 2 and 3 are collinear"}, {"target.known=false"});
+  Scenario sc;
+  std::string error;
+  EXPECT_TRUE(Load(unknown, &sc, &error, {"target.known=false", "target.plane_points=[1, 2, 4]"})) << error;
+  EXPECT_TRUE(Load(unknown, &sc, &error)) << error;  // a known target does not use plane_points
+}
+
+// Every documented threshold is relative: a small target seen from close by, and a wide one from afar, load.
+TEST(ScenarioTest, SmallButVisibleTargetsLoad) {
+  Scenario sc;
+  std::string error;
+  EXPECT_TRUE(Load(kMinimal, &sc, &error, {"target.size_m=1e-4", "desired.translation_m=[0, 0, 0.01]",
+                                           "initial.translation_m=[0, 0, 0]"}))
+      << error;
+  EXPECT_TRUE(Load(kMinimal, &sc, &error, {"target.size_m=100", "desired.translation_m=[0, 0, 500]",
+                                           "initial.translation_m=[0, 0, 0]"}))
+      << error;
+}
+
+// An arm's disturbance without an arm would be silently unused.
+TEST(ScenarioTest, ArmDisturbancesNeedARobot) {
+  ExpectError(kMinimal, {"disturbances.hand_eye_error", "needs a robot"},
+              {"disturbances.hand_eye_error={translation_m: [0.01, 0, 0]}"});
+  ExpectError(kMinimal, {"disturbances.velocity_limits.joint", "needs a robot"}, {"disturbances.velocity_limits.joint=1"});
+  ExpectError(kMinimal, {"disturbances.acceleration_limits.joint", "needs a robot"},
+              {"disturbances.acceleration_limits.joint=1"});
+  Scenario sc;
+  std::string error;
+  EXPECT_TRUE(Load(kMinimal, &sc, &error, {"disturbances.velocity_limits.linear_mps=1"})) << error;
+}
+
+// Keys and values with newlines or control characters, and yaml-cpp's own messages, stay on one line.
+TEST(ScenarioTest, ErrorMessagesAreOneLine) {
+  ExpectError(std::string(kMinimal) + "\"bad\\nkey\\x01\": 1\n", {"bad\\nkey\\x01: unknown key"});
+  ExpectError(kMinimal, {"camera.intrinsics.au", "'8\\n00'"}, {"camera.intrinsics.au=\"8\\n00\""});
+  ExpectError(kMinimal, {"control.gain\\n: unknown key"}, {"control.gain\n=1"});
+  ExpectError(kMinimal, {"not valid YAML"}, {"control.gain=[1,\n{"});
+  ExpectError("camera: {\n\x01\n", {"invalid YAML"});
+  ExpectError(kMinimal, {"target.kind", "'cu\\tbe'"}, {"target.kind=\"cu\\tbe\""});
+}
+
+// The planner.options keys that come from --set, so that a planner swap can refuse the ones it lacks.
+TEST(ScenarioTest, PlannerOptionKeysFromOverridesAreRecorded) {
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(kFull, &sc, &error,
+                   {"planner.options.beta=3", "planner.options={gamma: 1, delta: 2}", "planner={options: {eps: 1}}"}))
+      << error;
+  EXPECT_EQ(sc.planner_options_set, std::vector<std::string>({"eps"}));  // the last override replaced the map
+  ASSERT_TRUE(Load(kFull, &sc, &error, {"planner.options.beta=3", "planner.options.gamma=1"})) << error;
+  EXPECT_EQ(sc.planner_options_set, std::vector<std::string>({"beta", "gamma"}));
+  ASSERT_TRUE(Load(kFull, &sc, &error)) << error;
+  EXPECT_TRUE(sc.planner_options_set.empty());
 }
 
 TEST(ScenarioTargetsTest, PlanarFourPoints) {
