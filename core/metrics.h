@@ -34,6 +34,9 @@ struct RunSummary {
   double sim_time_ms;
   long n_poses = 0;
   long iterations = 0;
+  // Keys of the scenario that the run did not use: "planner.options.KEY" for a planner option the file gave
+  // for another planner than the one run (--planner, a suite's planner list). summary.json: `unused_keys`.
+  std::vector<std::string> unused_keys;
 
   RunSummary();
   // (name, value) in the documented order, numbers formatted with 10 significant digits, NaN as "".

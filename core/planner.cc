@@ -1,7 +1,11 @@
 #include "core/planner.h"
 
 #include <algorithm>
+#include <climits>
 #include <sstream>
+
+#include "core/limits.h"
+#include "core/text.h"
 
 namespace vsplan {
 
@@ -98,6 +102,19 @@ std::unique_ptr<Planner> Registry::Create(const std::string& name, const Options
     for (const auto& k : spec->option_keys) accepted += (accepted.empty() ? "" : ", ") + k;
     if (error) *error = "planner '" + name + "' has no option '" + unknown.front() + "' (accepted: " + accepted + ")";
     return nullptr;
+  }
+  // The documented maximum of the poses-per-plan option that the path planners share (core/limits.h).
+  const auto n_poses = options.values().find("n_poses");
+  if (n_poses != options.values().end()) {
+    long long n = 0;
+    std::string problem;  // a value that is not an integer is the planner's own message
+    if (ParseDecimalInteger(n_poses->second, LLONG_MIN, LLONG_MAX, &n, &problem) && n > kMaxPlanPoses) {
+      if (error) {
+        *error = "planner '" + name + "': option 'n_poses' must be <= " + std::to_string(kMaxPlanPoses) +
+                 " (poses per plan), got " + n_poses->second;
+      }
+      return nullptr;
+    }
   }
   std::string why;
   auto p = spec->factory(options, &why);

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "core/interaction.h"
+#include "core/limits.h"
 
 namespace vsplan {
 
@@ -38,7 +39,7 @@ Joints LimitJoints(const Joints& x, double a, bool clip) {
 }
 
 struct Capture {
-  int step = 0;
+  long long step = 0;
   ImageVec s;  // measured image
   PointVec Z;  // true depths at the capture
 };
@@ -53,12 +54,22 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   std::normal_distribution<double> noise(0.0, 1.0);
   const ImageVec goal = controller->GoalImage();
   const RobotModel* robot_true = sim.robot_true != nullptr ? sim.robot_true : sim.robot;
-  const int frame_every = d.frame_period_s > 0.0 ? std::max(1, int(std::lround(d.frame_period_s / sim.period_s))) : 1;
+  // Step counts are 64-bit and range-checked in doubles before any conversion (core/limits.h).
+  const double steps = std::ceil(sim.max_time_s / sim.period_s);
+  const double frames = d.frame_period_s > 0.0 ? std::round(d.frame_period_s / sim.period_s) : 1.0;
+  if (!(steps >= 0.0 && steps <= static_cast<double>(kMaxSimSteps)) || !(frames <= static_cast<double>(kMaxSimSteps))) {
+    rec.status = Status::kInvalidInput;
+    rec.message = "the time limit " + std::to_string(sim.max_time_s) + " s or the frame period " +
+                  std::to_string(d.frame_period_s) + " s is more than " + std::to_string(kMaxSimSteps) +
+                  " control periods of " + std::to_string(sim.period_s) + " s";
+    return rec;
+  }
+  const long long frame_every = std::max(1LL, static_cast<long long>(frames));
 
   Joints q = sim.q_initial;
   Joints qdot_prev = Joints::Zero();
   Pose cam_in_desired = sim.initial_in_desired;  // free-flying camera state
-  const int n_steps = static_cast<int>(std::ceil(sim.max_time_s / sim.period_s));
+  const long long n_steps = static_cast<long long>(steps);
   ImageVec s;
   PointVec Z;
   Vector6d Tc = Vector6d::Zero(), applied_prev = Vector6d::Zero();
@@ -74,8 +85,8 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
     rec.twist_realised.push_back(Vector6d::Zero());
   };
 
-  for (int k = 0;; ++k) {
-    const double t = k * sim.period_s;
+  for (long long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * sim.period_s;
     Pose cTo;
     if (sim.robot != nullptr) {
       const Pose bTc = robot_true->CameraPose(q);
@@ -117,6 +128,14 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
       stop_sample();
       return finish(Status::kNotConverged, "time limit " + std::to_string(sim.max_time_s) + " s reached, error " +
                                                std::to_string(err) + " px");
+    }
+    // The wall-clock limit, read every 64 steps.
+    if (sim.max_wall_s > 0.0 && k % 64 == 63 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > sim.max_wall_s) {
+      stop_sample();
+      return finish(Status::kTimeout, "wall-clock limit stop.max_wall_s = " + std::to_string(sim.max_wall_s) +
+                                          " s reached at t = " + std::to_string(t) + " s, error " +
+                                          std::to_string(err) + " px");
     }
     // The camera takes an image every frame_every periods; noise, then quantisation.
     if (k % frame_every == 0) {

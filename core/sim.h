@@ -30,6 +30,7 @@ struct SimSetup {
                                  // desired_image_px)...
   double settle_after_s = 0.0;   // ...at a time t >= settle_after_s (the end of the reference)
   double max_time_s = 60.0;      // not_converged after this
+  double max_wall_s = 0.0;       // wall-clock limit of the loop, s (0: none): timeout after this
   Disturbances disturbances;     // depth errors are applied by the controller, the rest here
 };
 
@@ -48,7 +49,8 @@ struct RunRecord {
 };
 
 // Runs the loop until convergence, a lost point (feature_lost), a joint at its limit (joint_limit), a failed
-// control law (planning_failed) or the time limit (not_converged).
+// control law (planning_failed), the time limit (not_converged) or the wall-clock limit (timeout). A setup
+// whose time limit is more than kMaxSimSteps control periods (core/limits.h) is invalid_input, not run.
 RunRecord Simulate(const SimSetup& setup, Controller* controller);
 
 }  // namespace vsplan

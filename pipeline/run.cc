@@ -1,10 +1,14 @@
 #include "pipeline/run.h"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <sstream>
 
 #include <Eigen/Geometry>
 
 #include "core/control.h"
+#include "core/limits.h"
 #include "estimators/homography.h"
 #include "estimators/pose.h"
 #include "estimators/reconstruction.h"
@@ -137,8 +141,30 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
 bool RunScenario(const Scenario& sc, const Registry& registry, const std::string& planner_name, RunOutput* out,
                  std::string* error) {
   const std::string name = planner_name.empty() ? sc.planner : planner_name;
-  // planner.options belong to planner.name; another planner keeps only the keys it accepts.
-  const Options options = name == sc.planner ? sc.planner_options : registry.AcceptedOptions(name, sc.planner_options);
+  // planner.options belong to planner.name; another planner keeps only the keys it accepts. A key the file
+  // gave is carried across the swap (and reported in unused_keys when dropped); a key given by --set is for
+  // the planner that runs, so one it does not have is an error.
+  std::vector<std::string> unused = sc.unused_keys;
+  Options options = sc.planner_options;
+  if (name != sc.planner) {
+    options = registry.AcceptedOptions(name, sc.planner_options);
+    const PlannerSpec* spec = registry.Find(name);
+    for (const auto& kv : sc.planner_options.values()) {
+      if (options.Has(kv.first) || spec == nullptr) continue;
+      const bool from_set = std::find(sc.planner_options_set.begin(), sc.planner_options_set.end(), kv.first) !=
+                            sc.planner_options_set.end();
+      if (from_set) {
+        std::string accepted;
+        for (const auto& k : spec->option_keys) accepted += (accepted.empty() ? "" : ", ") + k;
+        if (error) {
+          *error = "--set planner.options." + kv.first + ": planner '" + name + "' has no option '" + kv.first +
+                   "' (accepted: " + accepted + ")";
+        }
+        return false;
+      }
+      unused.push_back("planner.options." + kv.first);
+    }
+  }
   auto planner = registry.Create(name, options, error);
   if (!planner) return false;
   std::string setup_error;
@@ -159,6 +185,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sum.scenario = sc.name;
   sum.planner = name;
   sum.options = options.ToString();
+  sum.unused_keys = unused;
   const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
   out->simulated = false;
   if (!out->plan.IsSolutionUsable()) {
@@ -212,6 +239,22 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     settle = ref.duration_s();
     max_time = ref.duration_s() + sc.extra_time_s;
   }
+  // The samples of the run (core/limits.h), in doubles before any conversion: too many is invalid input.
+  const double periods = std::ceil(max_time / sc.period_s);
+  if (!(periods <= static_cast<double>(kMaxSimSteps))) {
+    std::ostringstream os;
+    os << "the run would take " << periods << " control periods of control.period_s = " << sc.period_s << " s (";
+    if (cs.law == ControlLaw::kTracking) {
+      os << "the reference of " << ref.duration_s() << " s + stop.extra_time_s = " << sc.extra_time_s << " s";
+    } else {
+      os << (sc.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
+    }
+    os << "), more than the " << kMaxSimSteps << " of one run (docs/scenario.md, Limits)";
+    sum.status = Status::kInvalidInput;
+    sum.message = os.str();
+    ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
+    return true;
+  }
   Controller controller(cs);
   controller.SetInitialPose(sc.initial_in_desired.Inverse() * sc.desired_T_target);
 
@@ -238,6 +281,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sim.desired_image_px = out->desired_image_true_px;
   sim.settle_after_s = settle;
   sim.max_time_s = max_time;
+  sim.max_wall_s = sc.max_wall_s;
   out->record = Simulate(sim, &controller);
   out->simulated = true;
   ComputeMetrics(out->plan, &out->record, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px,

@@ -171,5 +171,78 @@ TEST(JointLimits, PlannerRefusesASingularJointPath) {
   EXPECT_NE(s.message.find("singularity"), std::string::npos) << s.message;
 }
 
+// ---- Bounded work (issue 10) ----
+
+// The unplanned laws run for the default 60 s: at 2e-4 s a period that is 300000 samples, more than a run
+// may hold. Refused before the loop (it stored samples until bad_alloc), with the figures.
+TEST(BoundedWork, TooManyControlPeriodsIsInvalidInput) {
+  RunOutput out;
+  std::string e;
+  ASSERT_TRUE(RunScenario(LoadPaperScenario("fig10", {"control.period_s=2e-4", "stop.max_time_s=0"}), BuiltinRegistry(),
+                          "ibvs_classic", &out, &e))
+      << e;
+  EXPECT_EQ(out.summary.status, Status::kInvalidInput) << out.summary.message;
+  EXPECT_NE(out.summary.message.find("300000 control periods"), std::string::npos) << out.summary.message;
+  EXPECT_NE(out.summary.message.find("default stop.max_time_s of 60 s"), std::string::npos) << out.summary.message;
+  EXPECT_FALSE(out.simulated);
+  // A planned reference: its duration (500 poses of 1000 s) is known after planning only.
+  ASSERT_TRUE(RunScenario(LoadPaperScenario("fig10", {"control.reference_period_s=1000"}), BuiltinRegistry(),
+                          "image_line", &out, &e))
+      << e;
+  EXPECT_EQ(out.summary.status, Status::kInvalidInput) << out.summary.message;
+  EXPECT_NE(out.summary.message.find("the reference of"), std::string::npos) << out.summary.message;
+}
+
+// Simulate itself refuses a time limit beyond kMaxSimSteps periods (it converted it to int before).
+TEST(BoundedWork, SimulateRefusesTooLongARun) {
+  const Scenario sc = LoadPaperScenario("fig10");
+  RunOutput out;
+  std::string e;
+  ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "ibvs_classic", &out, &e)) << e;
+  ControllerSetup cs;
+  cs.camera = sc.camera_estimated;
+  cs.law = ControlLaw::kIbvsConstant;
+  cs.desired_image_px = out.problem.desired_image_px;
+  ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, nullptr, &cs.desired_depth_m);
+  cs.points_target = sc.points_target;
+  cs.desired_T_target = sc.desired_T_target;
+  Controller controller(cs);
+  SimSetup sim;
+  sim.camera_true = sc.camera_true;
+  sim.points_target = sc.points_target;
+  sim.desired_T_target = sc.desired_T_target;
+  sim.initial_in_desired = sc.initial_in_desired;
+  sim.period_s = 1e-300;
+  sim.max_time_s = 1e10;
+  const RunRecord rec = Simulate(sim, &controller);
+  EXPECT_EQ(rec.status, Status::kInvalidInput) << rec.message;
+  EXPECT_TRUE(rec.t_s.empty());
+}
+
+// stop.max_wall_s: the loop checks the wall clock (every 64 steps) and ends in timeout, with the time.
+TEST(BoundedWork, WallClockLimitEndsTheRunInTimeout) {
+  const RunSummary s = RunIt(LoadPaperScenario("fig10", {"stop.max_wall_s=1e-9", "control.gain=0.01"}), "ibvs_classic");
+  EXPECT_EQ(s.status, Status::kTimeout) << s.message;
+  EXPECT_NE(s.message.find("stop.max_wall_s"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("t = 2.52"), std::string::npos) << s.message;  // step 63 of 0.04 s
+  const RunSummary unlimited = RunIt(LoadPaperScenario("fig10", {"stop.max_wall_s=0"}), "ibvs_classic");
+  EXPECT_NE(unlimited.status, Status::kTimeout) << unlimited.message;
+}
+
+// A frame period that lround() overflowed (1e300 s meant "every period") is bounded at load; a long one
+// within the bounds means what it says: one image at t = 0, then the camera holds its last command.
+TEST(BoundedWork, LongFramePeriodIsOneFrame) {
+  RunOutput out;
+  std::string e;
+  ASSERT_TRUE(RunScenario(LoadPaperScenario("fig10", {"disturbances.frame_period_s=100", "stop.max_time_s=4"}),
+                          BuiltinRegistry(), "ibvs_classic", &out, &e))
+      << e;
+  ASSERT_TRUE(out.simulated);
+  ASSERT_GT(out.record.twist.size(), 3u);
+  for (size_t k = 0; k + 1 < out.record.twist.size(); ++k) {  // the last sample is the stop
+    EXPECT_EQ(out.record.twist[k], out.record.twist[0]) << "step " << k;
+  }
+}
+
 }  // namespace
 }  // namespace vsplan
