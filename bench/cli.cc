@@ -1,5 +1,6 @@
 #include "bench/cli.h"
 
+#include <climits>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -14,6 +15,7 @@
 #include "core/plugin.h"
 #include "pipeline/run.h"
 #include "core/scenario.h"
+#include "core/text.h"
 
 namespace vsplan {
 
@@ -59,12 +61,12 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   // vsplan generate FAMILY --seed S --index I [--param k=v ...] --out case.yaml (docs/bench.md)
   auto* generate = app.add_subcommand("generate", "Write one case of a generated scenario family as a scenario file");
   std::string family, generate_out;
-  std::uint64_t generate_seed = 1;
-  long generate_index = 0;
+  // --seed and --index are read as text and parsed strictly below (CLI11 would wrap -1 and overflow silently).
+  std::string generate_seed_text = "1", generate_index_text;
   std::vector<std::string> params;
   generate->add_option("family", family, "Family: random_displacement or optical_axis_rotation")->required();
-  generate->add_option("--seed", generate_seed, "Family seed (default 1)");
-  generate->add_option("--index", generate_index, "Case index, from 0")->required();
+  generate->add_option("--seed", generate_seed_text, "Family seed (default 1)");
+  generate->add_option("--index", generate_index_text, "Case index, from 0")->required();
   generate->add_option("--param", params, "Family parameter key=value (repeatable)");
   generate->add_option("--out", generate_out, "Scenario file to write")->required();
 
@@ -75,14 +77,14 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
       out << app.help();
       return kExitOk;
     }
-    err << "vsplan: " << e.what() << '\n';
+    err << "vsplan: " << OneLineMessage(e.what()) << '\n';
     return kExitBadInput;
   }
 
   for (const auto& path : plugins) {
     std::string why;
     if (!LoadPlugin(path, MutableBuiltinRegistry(), &why)) {
-      err << "vsplan: " << why << '\n';
+      err << "vsplan: " << OneLineMessage(why) << '\n';
       return kExitBadInput;
     }
   }
@@ -115,23 +117,34 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
 
   if (generate->parsed()) {
+    std::uint64_t generate_seed = 1;
+    long long generate_index = 0;
+    std::string problem;
+    if (!ParseUnsigned64(generate_seed_text, &generate_seed, &problem)) {
+      err << "vsplan: generate: --seed: " << OneLineMessage(problem) << '\n';
+      return kExitBadInput;
+    }
+    if (!ParseDecimalInteger(generate_index_text, 0, LONG_MAX - 1, &generate_index, &problem)) {
+      err << "vsplan: generate: --index: " << OneLineMessage(problem) << '\n';
+      return kExitBadInput;
+    }
     std::vector<std::pair<std::string, std::string>> kv;
-    long count = generate_index + 1;  // random_displacement: the count does not change a case
+    long count = static_cast<long>(generate_index) + 1;  // random_displacement: the count does not change a case
     bool has_count = false;
     for (const auto& p : params) {
       const auto eq = p.find('=');
       if (eq == std::string::npos || eq == 0) {
-        err << "vsplan: generate: --param '" << p << "': expected key=value\n";
+        err << "vsplan: generate: --param '" << OneLineMessage(p) << "': expected key=value\n";
         return kExitBadInput;
       }
       const std::string k = p.substr(0, eq), v = p.substr(eq + 1);
       if (k == "count") {
-        char* e = nullptr;
-        count = std::strtol(v.c_str(), &e, 10);
-        if (v.empty() || *e != '\0' || count < 1) {
-          err << "vsplan: generate: count: expected an integer >= 1, got '" << v << "'\n";
+        long long c = 0;
+        if (!ParseDecimalInteger(v, 1, 100000000, &c, &problem)) {
+          err << "vsplan: generate: count: " << OneLineMessage(problem) << '\n';
           return kExitBadInput;
         }
+        count = static_cast<long>(c);
         has_count = true;
       } else {
         kv.emplace_back(k, v);
@@ -145,14 +158,14 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     std::string yaml, why;
     if (!MakeFamilyConfig(family, generate_seed, count, kv, &config, &why) ||
         !GenerateCaseYaml(config, generate_index, &yaml, &why)) {
-      err << "vsplan: generate: " << why << '\n';
+      err << "vsplan: generate: " << OneLineMessage(why) << '\n';
       return kExitBadInput;
     }
     std::error_code ec;
     const std::filesystem::path parent = std::filesystem::absolute(generate_out, ec).parent_path();
     if (!ec) std::filesystem::create_directories(parent, ec);
     if (ec || !WriteFileAtomically(generate_out, yaml, &why)) {
-      err << "vsplan: " << (ec ? generate_out + ": " + ec.message() : why) << '\n';
+      err << "vsplan: " << OneLineMessage(ec ? generate_out + ": " + ec.message() : why) << '\n';
       return kExitIoError;
     }
     out << "generate " << GeneratedCaseName(config, generate_index) << ": " << generate_out << '\n';
@@ -162,12 +175,12 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   Scenario sc;
   std::string error;
   if (!LoadScenario(scenario_path, sets, &sc, &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   RunOutput result;
   if (!RunScenario(sc, registry, planner, &result, &error)) {
-    err << "vsplan: " << scenario_path << ": planner: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(scenario_path + ": planner: " + error) << '\n';
     return kExitBadInput;
   }
   const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
@@ -180,15 +193,20 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
       },
       &error);
   if (!ok) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitIoError;
   }
   const RunSummary& s = result.summary;
-  out << sc.name << " " << s.planner << ": " << ToString(s.status) << " (plan " << ToString(s.plan_status)
+  for (const std::string& k : s.unused_keys) {
+    err << "vsplan: warning: " << OneLineMessage(scenario_path + ": " + k + ": not used by planner '" + s.planner +
+                                                 "' (listed in summary.json unused_keys)")
+        << '\n';
+  }
+  out << OneLineMessage(sc.name) << " " << s.planner << ": " << ToString(s.status) << " (plan " << ToString(s.plan_status)
       << ", " << s.n_poses << " poses, planned margin " << s.planned_min_margin_px << " px, tracked margin "
       << s.tracked_min_margin_px << " px, max tracking error " << s.max_tracking_error_px << " px, final error "
       << s.final_error_px << " px)";
-  if (!s.message.empty()) out << " " << s.message;
+  if (!s.message.empty()) out << " " << OneLineMessage(s.message);
   out << '\n';
   return kExitOk;
 }

@@ -1,4 +1,5 @@
 #include "bench/suite.h"
+#include "core/text.h"
 #include "core/yaml_util.h"
 
 #include <yaml-cpp/yaml.h>
@@ -249,14 +250,14 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
     ok = false;
     const std::string where = e.mark.is_null() ? "" : "line " + std::to_string(e.mark.line + 1) + ", column " +
                                                           std::to_string(e.mark.column + 1) + ": ";
-    if (error) *error = path + ": " + where + "invalid YAML: " + e.msg;
+    if (error) *error = OneLineMessage(path + ": " + where + "invalid YAML: " + e.msg);
     return false;
   } catch (const std::exception& e) {
     ok = false;
     rd.Fail("(top level)", std::string("internal error while reading the suite: ") + e.what());
   }
   if (!ok) {
-    if (error) *error = path + ": " + (rd.error().empty() ? "invalid suite" : rd.error());
+    if (error) *error = OneLineMessage(path + ": " + (rd.error().empty() ? "invalid suite" : rd.error()));
     return false;
   }
   *suite = s;
@@ -266,7 +267,7 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
 bool LoadSuite(const std::string& path, const Registry& registry, Suite* suite, std::string* error) {
   std::string text;
   if (!ReadText(path, &text)) {
-    *error = path + ": cannot read the file";
+    *error = OneLineMessage(path + ": cannot read the file");
     return false;
   }
   return LoadSuiteFromString(text, path, registry, suite, error);
@@ -353,7 +354,13 @@ void ApplyPlanner(const Suite& suite, const BenchCase& c, const Registry& regist
   sc->noise_seed = base + static_cast<std::uint64_t>(c.repetition);
   const SuitePlanner& p = suite.planners[static_cast<size_t>(c.planner)];
   if (sc->planner != p.name) {
-    sc->planner_options = registry.AcceptedOptions(p.name, sc->planner_options);
+    // The scenario's options (its file's or a variant's) that the suite's planner does not have are dropped,
+    // and reported in the run's unused_keys.
+    const Options kept = registry.AcceptedOptions(p.name, sc->planner_options);
+    for (const auto& kv : sc->planner_options.values()) {
+      if (!kept.Has(kv.first)) sc->unused_keys.push_back("planner.options." + kv.first);
+    }
+    sc->planner_options = kept;
     sc->planner = p.name;
   }
   for (const auto& kv : p.options.values()) sc->planner_options.Set(kv.first, kv.second);
@@ -363,7 +370,10 @@ void ApplyPlanner(const Suite& suite, const BenchCase& c, const Registry& regist
 
 bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc,
                        std::string* error) {
-  if (!LoadInstance(suite, c.item, c.instance, c.variant, sc, error)) return false;
+  if (!LoadInstance(suite, c.item, c.instance, c.variant, sc, error)) {
+    *error = OneLineMessage(*error);
+    return false;
+  }
   ApplyPlanner(suite, c, registry, sc);
   return true;
 }
@@ -371,11 +381,33 @@ bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& r
 bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* error) {
   double limit = 0.0;
   for (size_t item = 0; item < suite->scenarios.size(); ++item) {
-    for (long inst = 0; inst < suite->scenarios[item].instances(); ++inst) {
+    // A generated family is checked here for its first kEagerFamilyInstances instances, the others as each
+    // case runs (BuildCaseScenario, then the planner built by RunScenario): a family of 1e8 cases does not
+    // wait hours before its first run. plan_time_limit_s is exact all the same: a generated text never sets
+    // planner.max_time_s, so it depends on the variant only.
+    const long checked = std::min<long>(suite->scenarios[item].instances(), kEagerFamilyInstances);
+    for (long inst = 0; inst < checked; ++inst) {
       for (size_t v = 0; v < suite->variants.size(); ++v) {
         Scenario loaded;
-        if (!LoadInstance(*suite, static_cast<int>(item), inst, static_cast<int>(v), &loaded, error)) return false;
+        if (!LoadInstance(*suite, static_cast<int>(item), inst, static_cast<int>(v), &loaded, error)) {
+          *error = OneLineMessage(*error);
+          return false;
+        }
         limit = std::max(limit, loaded.plan_max_time_s);
+        // A planner option that a variant sets and no planner of the suite has is a typo, not a carried key.
+        for (const std::string& k : loaded.planner_options_set) {
+          bool used = false;
+          for (const SuitePlanner& p : suite->planners) {
+            const PlannerSpec* spec = registry.Find(p.name);
+            used = used || (spec != nullptr && std::find(spec->option_keys.begin(), spec->option_keys.end(), k) !=
+                                                   spec->option_keys.end());
+          }
+          if (!used) {
+            *error = OneLineMessage(suite->path + ": " + Item("variants", v) + ".set: planner.options." + k +
+                                    ": no planner of the suite has this option");
+            return false;
+          }
+        }
         for (size_t p = 0; p < suite->planners.size(); ++p) {
           BenchCase c;
           c.item = static_cast<int>(item);
@@ -386,8 +418,9 @@ bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* err
           ApplyPlanner(*suite, c, registry, &sc);
           std::string problem;
           if (!registry.Create(sc.planner, sc.planner_options, &problem)) {
-            *error = suite->path + ": " + Item("planners", static_cast<size_t>(suite->planners[p].item)) + " on " + Item("scenarios", item) + " (" + sc.name +
-                     ") with variant '" + suite->variants[v].name + "': " + problem;
+            *error = OneLineMessage(suite->path + ": " + Item("planners", static_cast<size_t>(suite->planners[p].item)) +
+                                    " on " + Item("scenarios", item) + " (" + sc.name + ") with variant '" +
+                                    suite->variants[v].name + "': " + problem);
             return false;
           }
         }

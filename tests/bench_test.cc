@@ -22,6 +22,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/suite.h"
 #include "bench/tables.h"
 #include "test_util.h"
 
@@ -578,6 +579,95 @@ TEST_F(Bench, BadSuiteInput) {
                               " --shard 0/2");
   EXPECT_EQ(shard.code, 2);
   EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
+}
+
+// A suite of 1e8 generated cases (the documented maximum) is not loaded case by case before the first run:
+// its first kEagerFamilyInstances instances are, the others as each case runs.
+TEST(SuiteValidation, HugeFamilyIsValidatedLazily) {
+  const std::string text =
+      "name: huge\nscenarios:\n  - {family: random_displacement, count: 100000000}\nplanners:\n  - name: pbvs\n"
+      "variants:\n  - {name: a}\n  - {name: b, set: {planner.max_time_s: 7}}\n";
+  Suite suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuiteFromString(text, "huge.yaml", BuiltinRegistry(), &suite, &error)) << error;
+  EXPECT_EQ(CaseCount(suite), 200000000L);
+  ASSERT_TRUE(ValidateSuiteCases(&suite, BuiltinRegistry(), &error)) << error;
+  EXPECT_DOUBLE_EQ(suite.plan_time_limit_s, 30.0);  // exact: a generated text never sets planner.max_time_s
+  // A case far beyond the eager ones is built (and checked) when it runs.
+  Scenario sc;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 199999999L), BuiltinRegistry(), &sc, &error)) << error;
+  EXPECT_EQ(sc.name, "random_displacement_s1_i99999999");
+}
+
+// A planner option a variant sets that no planner of the suite has is a typo; one that some planner has is
+// carried across and, where dropped, reported in unused_keys.
+TEST(SuiteValidation, VariantPlannerOptionsAreUsedOrReported) {
+  const std::string kp = SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const std::string head = "name: v\nscenarios:\n  - file: " + kp + "\nplanners:\n  - name: potential_field\n"
+                           "  - name: pbvs\n";
+  Suite suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuiteFromString(head + "variants: [{name: t, set: {planner.options.gama: 2}}]\n", "v.yaml",
+                                  BuiltinRegistry(), &suite, &error))
+      << error;
+  EXPECT_FALSE(ValidateSuiteCases(&suite, BuiltinRegistry(), &error));
+  EXPECT_NE(error.find("variants[1].set: planner.options.gama: no planner of the suite has this option"),
+            std::string::npos)
+      << error;
+
+  ASSERT_TRUE(LoadSuiteFromString(head + "variants: [{name: t, set: {planner.options.gamma: 2}}]\n", "v.yaml",
+                                  BuiltinRegistry(), &suite, &error))
+      << error;
+  ASSERT_TRUE(ValidateSuiteCases(&suite, BuiltinRegistry(), &error)) << error;
+  Scenario pf, pbvs;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 0), BuiltinRegistry(), &pf, &error)) << error;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 1), BuiltinRegistry(), &pbvs, &error)) << error;
+  EXPECT_EQ(pf.planner, "potential_field");
+  EXPECT_TRUE(pf.unused_keys.empty());
+  EXPECT_EQ(pbvs.planner, "pbvs");
+  // known_planar's own options (gamma, chi, alpha_px, n_poses) are for potential_field, not pbvs.
+  EXPECT_EQ(pbvs.unused_keys, std::vector<std::string>({"planner.options.alpha_px", "planner.options.chi",
+                                                        "planner.options.gamma", "planner.options.n_poses"}));
+  RunOutput out;
+  ASSERT_TRUE(RunScenario(pbvs, BuiltinRegistry(), "", &out, &error)) << error;
+  EXPECT_EQ(out.summary.unused_keys, pbvs.unused_keys);
+}
+
+TEST(SuiteValidation, MessagesAreOneLine) {
+  Suite suite;
+  std::string error;
+  EXPECT_FALSE(LoadSuiteFromString("name: x\nscenarios: [{file: \"a\\nb.yaml\"}]\nplanners: [{name: pbvs}]\n",
+                                   "s.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  EXPECT_NE(error.find("a\\nb.yaml"), std::string::npos) << error;
+  EXPECT_FALSE(LoadSuiteFromString("name: x\n\"bad\\x01key\": 1\n", "s.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_NE(error.find("bad\\x01key: unknown key"), std::string::npos) << error;
+  EXPECT_FALSE(LoadSuiteFromString("name: x\nscenarios: [\n  {\n", "s.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+}
+
+// --index and --seed were read by CLI11 into integers: 99999999999999999999 wrapped, -1 became 2^64 - 1.
+TEST_F(Bench, GenerateIndexAndSeedAreRangeChecked) {
+  const std::string out = (dir_ / "c.yaml").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"--index 99999999999999999999", "--index: must be an integer in [0, 9223372036854775806], got '99999999999999999999'"},
+      {"--index=-1", "--index: must be an integer in [0, "},
+      {"--index 0x10", "--index: expected an integer, got '0x10'"},
+      {"--index 5 --seed=-1", "--seed: must be an integer in [0, 18446744073709551615], got '-1'"},
+      {"--index 5 --seed 18446744073709551616", "--seed: must be an integer in [0, 18446744073709551615]"},
+      {"--index 5 --seed 1e3", "--seed: expected an unsigned integer (digits only), got '1e3'"},
+      {"--index 5 --param count=1e300", "count: must be an integer in [1, 100000000], got '1e300'"},
+  };
+  for (const auto& c : cases) {
+    const Result r = Vsplan("generate random_displacement " + c.first + " --out " + out);
+    EXPECT_EQ(r.code, 2) << c.first << ": " << r.err;
+    EXPECT_NE(r.err.find(c.second), std::string::npos) << c.first << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const Result ok = Vsplan("generate random_displacement --index 3 --seed 18446744073709551615 --out " + out);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_NE(Slurp(out).find("name: random_displacement_s18446744073709551615_i3"), std::string::npos);
 }
 
 }  // namespace

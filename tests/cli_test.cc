@@ -124,5 +124,58 @@ TEST_F(Cli, BadOverride) {
                  "--set control.gain=-1");
 }
 
+// The reproducers of issue 10: each is one line naming the key and the value, exit 2, nothing written.
+TEST_F(Cli, StepCountsAndRangesAreCheckedAtLoad) {
+  const fs::path kp = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  ExpectBadInput(kp, "stop.extra_time_s: must be <= 1e+06 s, got 1e+10", "--set stop.extra_time_s=1e10");
+  ExpectBadInput(kp, "stop.max_time_s: must be <= 1e+06 s, got 1e+10", "--set stop.max_time_s=1e10");
+  ExpectBadInput(kp, "at control.period_s = 1e-300 s", "--set control.period_s=1e-300");
+  ExpectBadInput(kp, "more than the 200000 of one run", "--planner ibvs_classic --set control.period_s=1e-7");
+  ExpectBadInput(kp, "option 'n_poses' must be <= 100000 (poses per plan), got 1000000000",
+                 "--set planner.options.n_poses=1000000000");
+  ExpectBadInput(kp, "disturbances.frame_period_s: must be <= 1e+06 s, got 1e+300",
+                 "--set disturbances.frame_period_s=1e300");
+  ExpectBadInput(kp, "camera.intrinsics.au: '1e-320' is too small", "--set camera.intrinsics.au=1e-320");
+  ExpectBadInput(kp, "control.period_s: must be <= 1e+06 s, got 1e+308", "--set control.period_s=1e308");
+  ExpectBadInput(kp, "camera.width_px: expected an integer, got '0x280'", "--set camera.width_px=0x280");
+  ExpectBadInput(kp, "target.plane_points: element 1: expected a point number (an integer from 1 to 32), got 1e+300",
+                 "--set target.known=false --set target.plane_points=[1e300,2,3]");
+  ExpectBadInput(kp, "disturbances.velocity_limits.joint: needs a robot", "--set disturbances.velocity_limits.joint=1");
+  ExpectBadInput(kp, "target.size_m: the target is degenerate", "--set target.size_m=1e-12");
+}
+
+// --planner swaps the planner: a --set option it lacks is an error; the file's own options it lacks are
+// reported (a warning line, and summary.unused_keys).
+TEST_F(Cli, PlannerSwapRefusesSetOptionsAndReportsFileOptions) {
+  const fs::path kp = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  ExpectBadInput(kp, "--set planner.options.gama: planner 'straight_line' has no option 'gama'",
+                 "--planner straight_line --set planner.options.gama=2");
+  ExpectBadInput(kp, "planner 'potential_field' has no option 'gama'", "--set planner.options.gama=2");
+  const fs::path out = dir_ / "pbvs";
+  const Result r = Vsplan("run " + kp.string() + " --planner pbvs --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* k : {"alpha_px", "chi", "gamma", "n_poses"}) {
+    EXPECT_NE(r.err.find("vsplan: warning: " + kp.string() + ": planner.options." + k + ": not used by planner 'pbvs'"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 4) << r.err;
+  // The shared keys carry over without a word.
+  const Result same = Vsplan("run " + kp.string() + " --planner image_line --set planner.options.n_poses=300 --out " +
+                             (dir_ / "line").string());
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(same.err.find("planner.options.n_poses"), std::string::npos) << same.err;
+}
+
+// A name with a newline or a control character still prints one line.
+TEST_F(Cli, RunLineIsOneLine) {
+  const fs::path out = dir_ / "named";
+  const Result r = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                          " --set 'name=\"a\\nb\\x01c\"' --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_EQ(r.out.rfind("a\\nb\\x01c potential_field: ", 0), 0u) << r.out;
+}
+
 }  // namespace
 }  // namespace vsplan
