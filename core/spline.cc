@@ -44,8 +44,8 @@ bool NaturalCubicSpline::Fit(double dt_s, const Eigen::MatrixXd& samples, std::s
 void NaturalCubicSpline::Evaluate(double t_s, double* value, double* derivative) const {
   const int D = dim();
   const int N = n_samples();
-  if (t_s <= 0.0 || t_s >= duration()) {
-    const int k = t_s <= 0.0 ? 0 : N - 1;
+  if (!(t_s > 0.0) || t_s >= duration()) {  // NaN: the first sample, never an int conversion of NaN
+    const int k = !(t_s > 0.0) ? 0 : N - 1;
     for (int j = 0; j < D; ++j) {
       value[j] = y_(k, j);
       if (derivative) derivative[j] = 0.0;

@@ -227,6 +227,32 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   cs.depth_scale = sc.disturbances.depth_scale;
   cs.depth_bias_m = sc.disturbances.depth_bias_m;
   double settle = 0.0, max_time = sc.max_time_s > 0.0 ? sc.max_time_s : 60.0;
+  // The work of the run (core/limits.h), in doubles before any conversion and before the reference is
+  // built: a reference of at most kMaxSimSteps knots, a run of at most kMaxSimSteps control periods. More is
+  // invalid input, with the figures.
+  std::ostringstream too_much;
+  const double knots = std::max<double>(2.0, static_cast<double>(out->plan.image_px.size()));
+  const double ref_duration_s = (knots - 1.0) * sc.ReferencePeriod();  // BuildReference's spline
+  if (cs.law == ControlLaw::kTracking) max_time = ref_duration_s + sc.extra_time_s;
+  const double periods = std::ceil(max_time / sc.period_s);
+  if (cs.law == ControlLaw::kTracking && knots > static_cast<double>(kMaxSimSteps)) {
+    too_much << "the plan has " << out->plan.image_px.size() << " poses, more than the " << kMaxSimSteps
+             << " a reference may have (docs/scenario.md, Limits)";
+  } else if (!(periods <= static_cast<double>(kMaxSimSteps))) {
+    too_much << "the run would take " << periods << " control periods of control.period_s = " << sc.period_s << " s (";
+    if (cs.law == ControlLaw::kTracking) {
+      too_much << "the reference of " << ref_duration_s << " s + stop.extra_time_s = " << sc.extra_time_s << " s";
+    } else {
+      too_much << (sc.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
+    }
+    too_much << "), more than the " << kMaxSimSteps << " of one run (docs/scenario.md, Limits)";
+  }
+  if (!too_much.str().empty()) {
+    sum.status = Status::kInvalidInput;
+    sum.message = too_much.str();
+    ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
+    return true;
+  }
   if (cs.law == ControlLaw::kTracking) {
     std::string why;
     if (!BuildReference(out->plan, sc.ReferencePeriod(), &ref, &why)) {
@@ -238,22 +264,6 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     cs.reference = &ref;
     settle = ref.duration_s();
     max_time = ref.duration_s() + sc.extra_time_s;
-  }
-  // The samples of the run (core/limits.h), in doubles before any conversion: too many is invalid input.
-  const double periods = std::ceil(max_time / sc.period_s);
-  if (!(periods <= static_cast<double>(kMaxSimSteps))) {
-    std::ostringstream os;
-    os << "the run would take " << periods << " control periods of control.period_s = " << sc.period_s << " s (";
-    if (cs.law == ControlLaw::kTracking) {
-      os << "the reference of " << ref.duration_s() << " s + stop.extra_time_s = " << sc.extra_time_s << " s";
-    } else {
-      os << (sc.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
-    }
-    os << "), more than the " << kMaxSimSteps << " of one run (docs/scenario.md, Limits)";
-    sum.status = Status::kInvalidInput;
-    sum.message = os.str();
-    ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
-    return true;
   }
   Controller controller(cs);
   controller.SetInitialPose(sc.initial_in_desired.Inverse() * sc.desired_T_target);

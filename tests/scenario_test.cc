@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include "core/limits.h"
+#include "core/text.h"
 
 namespace vsplan {
 namespace {
@@ -603,6 +604,50 @@ TEST(ScenarioTest, PlannerOptionKeysFromOverridesAreRecorded) {
   EXPECT_EQ(sc.planner_options_set, std::vector<std::string>({"beta", "gamma"}));
   ASSERT_TRUE(Load(kFull, &sc, &error)) << error;
   EXPECT_TRUE(sc.planner_options_set.empty());
+}
+
+TEST(TextTest, DecimalNumbersOnly) {
+  double v = 0.0;
+  std::string problem;
+  for (const char* ok : {"1", "-2.5", ".5", "+1e-3", "8e2", "5.", "0e-400", "1.7976931348623157e308"}) {
+    EXPECT_TRUE(ParseDecimal(ok, &v, &problem)) << ok << ": " << problem;
+  }
+  for (const char* bad : {"0x280", "0X1p3", "-0x10", "0o17", "0b101", "1_000", " 1", "1 ", "", ".", "e5", "1e",
+                          "inf", "-.Inf", "nan", "1e999", "1e-320", "4.9e-324", "1,5"}) {
+    EXPECT_FALSE(ParseDecimal(bad, &v, &problem)) << bad;
+    EXPECT_NE(problem.find(std::string("'") + bad + "'"), std::string::npos) << problem;
+  }
+  long long i = 0;
+  EXPECT_TRUE(ParseDecimalInteger("1e6", 0, 2000000, &i, &problem) && i == 1000000) << problem;
+  EXPECT_FALSE(ParseDecimalInteger("99999999999999999999", 0, 10, &i, &problem));
+  EXPECT_NE(problem.find("must be an integer in [0, 10], got '99999999999999999999'"), std::string::npos) << problem;
+  EXPECT_FALSE(ParseDecimalInteger("1e300", 0, 10, &i, &problem));
+  EXPECT_NE(problem.find("[0, 10]"), std::string::npos) << problem;
+  EXPECT_FALSE(ParseDecimalInteger("0x10", 0, 100, &i, &problem));
+  EXPECT_NE(problem.find("expected an integer, got '0x10'"), std::string::npos) << problem;
+  std::uint64_t u = 0;
+  EXPECT_TRUE(ParseUnsigned64("18446744073709551615", &u, &problem) && u == 18446744073709551615ull);
+  EXPECT_FALSE(ParseUnsigned64("18446744073709551616", &u, &problem));
+  EXPECT_FALSE(ParseUnsigned64("-1", &u, &problem));
+  EXPECT_NE(problem.find("[0, 18446744073709551615], got '-1'"), std::string::npos) << problem;
+}
+
+TEST(TextTest, OneLineMessageEscapesControlCharacters) {
+  EXPECT_EQ(OneLineMessage("a\nb\rc\td\x01\x7f" "e\\n"), "a\\nb\\rc\\td\\x01\\x7fe\\n");
+  EXPECT_EQ(OneLineMessage(OneLineMessage("x\ny")), "x\\ny");  // idempotent
+  EXPECT_EQ(OneLineMessage("caf\xc3\xa9"), "caf\xc3\xa9");     // other bytes kept
+}
+
+// Planner options are read with the same grammar: hex was accepted by strtod.
+TEST(TextTest, PlannerOptionsAreDecimalOnly) {
+  Options o({{"gamma", "0x10"}, {"n", "1e3"}, {"m", "0x10"}});
+  double d = 0.0;
+  int n = 0;
+  std::string error;
+  EXPECT_FALSE(o.GetDouble("gamma", 1.0, &d, &error));
+  EXPECT_NE(error.find("option 'gamma': expected a number, got '0x10'"), std::string::npos) << error;
+  EXPECT_TRUE(o.GetInt("n", 0, &n, &error) && n == 1000) << error;
+  EXPECT_FALSE(o.GetInt("m", 0, &n, &error));
 }
 
 TEST(ScenarioTargetsTest, PlanarFourPoints) {

@@ -193,6 +193,19 @@ TEST(BoundedWork, TooManyControlPeriodsIsInvalidInput) {
   EXPECT_NE(out.summary.message.find("the reference of"), std::string::npos) << out.summary.message;
 }
 
+// planner.options.n_poses: 1000000000 planned for 76 s and wrote 400 MB; the maximum is checked before.
+TEST(BoundedWork, PosesPerPlanHaveADocumentedMaximum) {
+  std::string e;
+  Options huge, max;
+  huge.Set("n_poses", "1000000000");
+  max.Set("n_poses", "100000");
+  for (const char* name : {"potential_field", "straight_line", "image_line"}) {
+    EXPECT_FALSE(BuiltinRegistry().Create(name, huge, &e)) << name;
+    EXPECT_NE(e.find("option 'n_poses' must be <= 100000 (poses per plan), got 1000000000"), std::string::npos) << e;
+    EXPECT_TRUE(BuiltinRegistry().Create(name, max, &e)) << name << ": " << e;
+  }
+}
+
 // Simulate itself refuses a time limit beyond kMaxSimSteps periods (it converted it to int before).
 TEST(BoundedWork, SimulateRefusesTooLongARun) {
   const Scenario sc = LoadPaperScenario("fig10");
