@@ -581,6 +581,30 @@ TEST_F(Bench, BadSuiteInput) {
   EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
 }
 
+// The limits and the degenerate-target thresholds refuse no shipped input: every scenario file loads, every
+// suite loads and validates (a family for its first kEagerFamilyInstances instances, all of random.yaml's).
+TEST(SuiteValidation, EveryShippedScenarioAndSuiteLoads) {
+  int scenarios = 0, suites = 0;
+  for (const auto& e : fs::recursive_directory_iterator(SourcePath("bench/scenarios"))) {
+    if (e.path().extension() != ".yaml") continue;
+    Scenario sc;
+    std::string error;
+    EXPECT_TRUE(LoadScenario(e.path().string(), {}, &sc, &error)) << error;
+    ++scenarios;
+  }
+  for (const auto& e : fs::directory_iterator(SourcePath("bench/suites"))) {
+    if (e.path().extension() != ".yaml") continue;
+    Suite suite;
+    std::string error;
+    EXPECT_TRUE(LoadSuite(e.path().string(), BuiltinRegistry(), &suite, &error) &&
+                ValidateSuiteCases(&suite, BuiltinRegistry(), &error))
+        << error;
+    ++suites;
+  }
+  EXPECT_GT(scenarios, 5);
+  EXPECT_GE(suites, 4);
+}
+
 // A suite of 1e8 generated cases (the documented maximum) is not loaded case by case before the first run:
 // its first kEagerFamilyInstances instances are, the others as each case runs.
 TEST(SuiteValidation, HugeFamilyIsValidatedLazily) {
