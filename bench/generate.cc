@@ -1,6 +1,5 @@
 #include "bench/generate.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +9,7 @@
 #include "core/camera.h"
 #include "core/geometry.h"
 #include "core/scenario.h"
+#include "core/text.h"
 
 namespace vsplan {
 
@@ -67,15 +67,6 @@ std::string G(double v) {
 
 std::string Vec(const Eigen::Vector3d& v) { return "[" + G(v.x()) + ", " + G(v.y()) + ", " + G(v.z()) + "]"; }
 
-bool ParseNumber(const std::string& s, double* out) {
-  const char* b = s.c_str();
-  char* e = nullptr;
-  errno = 0;
-  const double v = std::strtod(b, &e);
-  if (s.empty() || e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v)) return false;
-  *out = v;
-  return true;
-}
 
 Camera MakeCamera(const FamilyConfig& c) {
   Camera cam;
@@ -247,8 +238,9 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
       }
     }
     double v = 0.0;
-    if (!ParseNumber(kv.second, &v)) {
-      *error = kv.first + ": expected a finite number, got '" + kv.second + "'";
+    std::string problem;
+    if (!ParseDecimal(kv.second, &v, &problem)) {  // the grammar of every reader (core/text.h): no 0x10
+      *error = kv.first + ": " + problem;
       return false;
     }
     c.values[kv.first] = v;

@@ -25,6 +25,7 @@
 #include "bench/suite.h"
 #include "bench/tables.h"
 #include "bench/writers.h"
+#include "core/text.h"
 #include "pipeline/run.h"
 
 namespace vsplan {
@@ -446,7 +447,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   if (error_code == kExitOk) sync();
   ::close(fd);
   if (error_code != kExitOk) {
-    err << "vsplan: " << first_error << '\n';
+    err << "vsplan: " << OneLineMessage(first_error) << '\n';
     return error_code;
   }
   progress.Update(synced, true);

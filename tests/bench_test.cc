@@ -681,6 +681,7 @@ TEST_F(Bench, GenerateIndexAndSeedAreRangeChecked) {
       {"--index 5 --seed 18446744073709551616", "--seed: must be an integer in [0, 18446744073709551615]"},
       {"--index 5 --seed 1e3", "--seed: expected an unsigned integer (digits only), got '1e3'"},
       {"--index 5 --param count=1e300", "count: must be an integer in [1, 100000000], got '1e300'"},
+      {"--index 5 --param translation_m=0x1", "translation_m: expected a number, got '0x1' (only decimal"},
   };
   for (const auto& c : cases) {
     const Result r = Vsplan("generate random_displacement " + c.first + " --out " + out);

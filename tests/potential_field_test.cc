@@ -335,7 +335,7 @@ TEST(PotentialField, HonoursATinyTimeLimit) {
   const PlanningProblem p = MakeProblem(sc);
   std::string e;
   Options o = sc.planner_options;
-  o.Set("n_poses", "200000");
+  o.Set("n_poses", "100000");  // the maximum (core/limits.h, kMaxPlanPoses)
   auto planner = BuiltinRegistry().Create("potential_field", o, &e);
   ASSERT_NE(planner, nullptr) << e;
   Termination term;
