@@ -22,6 +22,8 @@ constexpr double kDefaultMaxWallS = 600.0;
 // the second singular value of the centred point matrix is below kDegenerateRelTol times the first; three
 // plane points are collinear when their triangle's area is below kDegenerateRelTol * (longest side)^2 / 2.
 constexpr double kDegenerateRelTol = 1e-6;
+// The largest distance between two target points (the squared extents above stay far from overflow).
+constexpr double kMaxTargetExtentM = 1e6;
 // In the desired and the initial image (true camera), the RMS spread of the points about their centroid
 // along the image direction where it is smallest must be at least this: below it the interaction matrix
 // is numerically rank-deficient and no control law is defined.

@@ -271,6 +271,9 @@ std::string TargetShapeProblem(const Points3& X) {
     for (int k = j + 1; k < n; ++k) extent = std::max(extent, (X.col(j) - X.col(k)).norm());
   }
   if (!(extent > 0.0)) return "all the points coincide";
+  if (!(extent <= kMaxTargetExtentM)) {
+    return "the target spans " + Num(extent) + " m, more than the " + Num(kMaxTargetExtentM) + " m allowed";
+  }
   for (int j = 0; j < n; ++j) {
     for (int k = j + 1; k < n; ++k) {
       const double d = (X.col(j) - X.col(k)).norm();

@@ -542,6 +542,8 @@ TEST(ScenarioTest, DegenerateTargetsAreRejectedWithTheReason) {
   ExpectError(with("[[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [0.1, 0.1, 0]]"),
               {"target.points_m", "points 3 and 4 coincide"});
   ExpectError(kMinimal, {"target.size_m", "degenerate in the desired image", "at least 1 px"}, {"target.size_m=1e-12"});
+  ExpectError(kMinimal, {"target.size_m", "the target spans inf m, more than the 1e+06 m allowed"},
+              {"target.size_m=1e300"});
   // The spread is measured in the image: a target 1 km away is as degenerate as a tiny one.
   ExpectError(kMinimal, {"target.size_m", "degenerate in the desired image"},
               {"desired.translation_m=[0, 0, 1e5]", "initial.translation_m=[0, 0, 0]"});
