@@ -101,6 +101,12 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
     rec.s_ref_px.push_back(controller->ReferenceAt(t));
     rec.camera_in_desired.push_back(cam_in_desired);
     if (sim.robot != nullptr) rec.q.push_back(q);
+    // A pose that overflowed (an absurd gain) must end the run: a NaN error would pass every comparison below.
+    if (!cTo.R.allFinite() || !cTo.t.allFinite() || !s.allFinite()) {
+      stop_sample();
+      return finish(Status::kPlanningFailed, "the camera pose is not finite at t = " + std::to_string(t) +
+                                                 " s (the applied twist overflowed)");
+    }
     if (!in_front) {
       stop_sample();
       return finish(Status::kFeatureLost, "a point went behind the camera at t = " + std::to_string(t) + " s");

@@ -206,6 +206,14 @@ TEST(BoundedWork, PosesPerPlanHaveADocumentedMaximum) {
   }
 }
 
+// control.gain: 1e300 made the camera pose NaN after one step, and the NaN error passed the convergence test:
+// status success, final error 0.
+TEST(BoundedWork, NonFinitePoseIsNeverASuccess) {
+  const RunSummary s = RunIt(LoadPaperScenario("fig10", {"control.gain=1e300"}), "ibvs_classic");
+  EXPECT_EQ(s.status, Status::kPlanningFailed) << s.message;
+  EXPECT_NE(s.message.find("not finite"), std::string::npos) << s.message;
+}
+
 // Simulate itself refuses a time limit beyond kMaxSimSteps periods (it converted it to int before).
 TEST(BoundedWork, SimulateRefusesTooLongARun) {
   const Scenario sc = LoadPaperScenario("fig10");
