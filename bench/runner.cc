@@ -264,14 +264,17 @@ class Progress {
 }  // namespace
 
 bool ParseShard(const std::string& text, int* index, int* count, std::string* error) {
-  int i = 0, n = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
-    *error = "--shard '" + text + "': expected I/N with 1 <= I <= N";
+  // Decimal integers read by core/text.h (sscanf's %d overflow is undefined behaviour).
+  const size_t slash = text.find('/');
+  long long i = 0, n = 0;
+  std::string problem;
+  if (slash == std::string::npos || !ParseDecimalInteger(text.substr(0, slash), 1, 1000000, &i, &problem) ||
+      !ParseDecimalInteger(text.substr(slash + 1), 1, 1000000, &n, &problem) || i > n) {
+    *error = "--shard '" + OneLineMessage(text) + "': expected I/N with 1 <= I <= N <= 1000000";
     return false;
   }
-  *index = i;
-  *count = n;
+  *index = static_cast<int>(i);
+  *count = static_cast<int>(n);
   return true;
 }
 

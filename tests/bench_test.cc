@@ -670,6 +670,17 @@ TEST(SuiteValidation, MessagesAreOneLine) {
   EXPECT_EQ(error.find('\n'), std::string::npos) << error;
 }
 
+// --shard was read with sscanf("%d/%d"): an overflowing number was undefined behaviour.
+TEST_F(Bench, ShardIsRangeChecked) {
+  for (const char* shard : {"1/99999999999999999999", "1/0x2", "-1/2", "1/2x", "2/1", "1/ 2"}) {
+    const Result r = Vsplan("bench " + SourcePath("bench/suites/smoke.yaml") + " --out " + (dir_ / "o").string() +
+                            " --shard '" + shard + "'");
+    EXPECT_EQ(r.code, 2) << shard;
+    EXPECT_NE(r.err.find(std::string("--shard '") + shard + "': expected I/N"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "o"));
+  }
+}
+
 // --index and --seed were read by CLI11 into integers: 99999999999999999999 wrapped, -1 became 2^64 - 1.
 TEST_F(Bench, GenerateIndexAndSeedAreRangeChecked) {
   const std::string out = (dir_ / "c.yaml").string();
