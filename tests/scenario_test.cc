@@ -488,6 +488,8 @@ TEST(ScenarioTest, NonDecimalNumbersAreRejected) {
   EXPECT_DOUBLE_EQ(sc.gain, 0.7);
   ASSERT_TRUE(Load(Replace(kFull, "width_px: 800", "width_px: 8e2"), &sc, &error)) << error;
   EXPECT_EQ(sc.camera_true.width_px, 800);
+  ASSERT_TRUE(Load(Replace(kFull, "width_px: 800", "width_px: 0800"), &sc, &error)) << error;
+  EXPECT_EQ(sc.camera_true.width_px, 800);  // decimal, not yaml-cpp's C octal
 }
 
 // 1e-320 is a finite number that a double holds only as a subnormal: a range error, not "not finite".
