@@ -246,6 +246,20 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
     if (ok && !root["planners"].IsDefined()) ok = rd.Fail("planners", "missing required key");
     if (ok) ok = ReadPlanners(root["planners"], registry, &rd, &s);
     if (ok) ok = ReadVariants(root["variants"], &rd, &s);
+    if (ok) {
+      // The number of cases, in doubles (CaseCount's long product could overflow): at most kMaxSuiteCases.
+      double instances = 0.0;
+      for (const auto& sc : s.scenarios) instances += static_cast<double>(sc.instances());
+      const double cases = instances * static_cast<double>(s.planners.size()) *
+                           static_cast<double>(s.variants.size()) * static_cast<double>(s.repetitions);
+      if (cases > static_cast<double>(kMaxSuiteCases)) {
+        std::ostringstream os;
+        os << "the suite expands to " << cases << " cases (" << instances << " scenario instances x "
+           << s.planners.size() << " planner configurations x " << s.variants.size() << " variants x "
+           << s.repetitions << " repetitions), more than the " << kMaxSuiteCases << " allowed";
+        ok = rd.Fail("(top level)", os.str());
+      }
+    }
   } catch (const YAML::Exception& e) {
     ok = false;
     const std::string where = e.mark.is_null() ? "" : "line " + std::to_string(e.mark.line + 1) + ", column " +

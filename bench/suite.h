@@ -71,6 +71,9 @@ bool LoadSuite(const std::string& path, const Registry& registry, Suite* suite, 
 bool LoadSuiteFromString(const std::string& text, const std::string& path, const Registry& registry, Suite* suite,
                          std::string* error);
 
+// The documented maximum of CaseCount (scenario instances x planner configurations x variants x repetitions),
+// checked by LoadSuite.
+constexpr long kMaxSuiteCases = 1000000000L;
 long CaseCount(const Suite& suite);
 BenchCase CaseAt(const Suite& suite, long index);
 // "000012-known_planar-potential_field-err20-r0": the zero-padded index (6 digits, more for a suite of a

@@ -623,6 +623,17 @@ TEST(SuiteValidation, HugeFamilyIsValidatedLazily) {
   EXPECT_EQ(sc.name, "random_displacement_s1_i99999999");
 }
 
+// count x planners x variants x repetitions overflowed CaseCount's long product; the total has a maximum.
+TEST(SuiteValidation, CaseCountHasADocumentedMaximum) {
+  Suite suite;
+  std::string error;
+  const std::string text = "name: big\nscenarios:\n  - {family: random_displacement, count: 100000000}\n"
+                           "planners:\n  - name: pbvs\n  - name: ibvs_classic\nrepetitions: 1000000\n";
+  EXPECT_FALSE(LoadSuiteFromString(text, "big.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_NE(error.find("big.yaml: (top level): the suite expands to 2e+14 cases"), std::string::npos) << error;
+  EXPECT_NE(error.find("more than the 1000000000 allowed"), std::string::npos) << error;
+}
+
 // A planner option a variant sets that no planner of the suite has is a typo; one that some planner has is
 // carried across and, where dropped, reported in unused_keys.
 TEST(SuiteValidation, VariantPlannerOptionsAreUsedOrReported) {
