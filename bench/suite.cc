@@ -156,9 +156,11 @@ bool ReadPlanners(const YAML::Node& list, const Registry& registry, Reader* rd, 
         grid.emplace_back(k, values);
       }
     }
-    size_t combos = 1;
-    for (const auto& g : grid) combos *= g.second.size();
-    if (combos > 100000) return rd->Fail(Join(key, "grid"), "more than 100000 combinations");
+    size_t combos = 1;  // checked as it grows: the product of many lists could wrap around
+    for (const auto& g : grid) {
+      combos *= g.second.size();
+      if (combos > 100000) return rd->Fail(Join(key, "grid"), "more than 100000 combinations");
+    }
     for (size_t c = 0; c < combos; ++c) {
       SuitePlanner p;
       p.name = name;

@@ -634,6 +634,21 @@ TEST(SuiteValidation, CaseCountHasADocumentedMaximum) {
   EXPECT_NE(error.find("more than the 1000000000 allowed"), std::string::npos) << error;
 }
 
+// The grid's product of list sizes was checked once at the end, after it could have wrapped around.
+TEST(SuiteValidation, GridCombinationsAreBoundedAsTheyGrow) {
+  std::string list = "[";
+  for (int i = 0; i < 65536; ++i) list += (i ? "," : "") + std::to_string(i + 2);
+  list += "]";
+  // 65536^4 = 2^64 wraps a 64-bit size_t to 0: the item silently expanded into no planner configuration.
+  const std::string text = "name: g\nscenarios: [{family: random_displacement, count: 1}]\nplanners:\n"
+                           "  - name: potential_field\n    grid: {n_poses: " + list + ", stall_window: " + list +
+                           ", max_escapes: " + list + ", max_steps_factor: " + list + "}\n";
+  Suite suite;
+  std::string error;
+  EXPECT_FALSE(LoadSuiteFromString(text, "g.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_NE(error.find("planners[1].grid: more than 100000 combinations"), std::string::npos) << error;
+}
+
 // A planner option a variant sets that no planner of the suite has is a typo; one that some planner has is
 // carried across and, where dropped, reported in unused_keys.
 TEST(SuiteValidation, VariantPlannerOptionsAreUsedOrReported) {
