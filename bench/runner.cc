@@ -26,6 +26,7 @@
 #include "bench/tables.h"
 #include "bench/writers.h"
 #include "bench/output_dir.h"
+#include "core/text.h"
 #include "pipeline/run.h"
 
 #include <nlohmann/json.hpp>
@@ -332,14 +333,17 @@ std::string FingerprintChange(const nlohmann::ordered_json& was, const nlohmann:
 }  // namespace
 
 bool ParseShard(const std::string& text, int* index, int* count, std::string* error) {
-  int i = 0, n = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
-    *error = "--shard '" + text + "': expected I/N with 1 <= I <= N";
+  // Decimal integers read by core/text.h (sscanf's %d overflow is undefined behaviour).
+  const size_t slash = text.find('/');
+  long long i = 0, n = 0;
+  std::string problem;
+  if (slash == std::string::npos || !ParseDecimalInteger(text.substr(0, slash), 1, 1000000, &i, &problem) ||
+      !ParseDecimalInteger(text.substr(slash + 1), 1, 1000000, &n, &problem) || i > n) {
+    *error = "--shard '" + OneLineMessage(text) + "': expected I/N with 1 <= I <= N <= 1000000";
     return false;
   }
-  *index = i;
-  *count = n;
+  *index = static_cast<int>(i);
+  *count = static_cast<int>(n);
   return true;
 }
 
@@ -350,7 +354,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   Suite suite;
   std::string error;
   if (!LoadSuite(o.suite_path, registry, &suite, &error) || !ValidateSuiteCases(&suite, registry, &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   const long total = CaseCount(suite);
@@ -363,7 +367,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   const std::string runs = dir + "/runs.csv";
   // The folder: absent, empty, or a `vsplan bench` folder (never a user's folder, never `.`; bench/output_dir.h).
   if (!CheckOutputTarget(o.out_dir, OutputKind::kBench, &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   std::error_code ec;
@@ -375,7 +379,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   // One process at a time in a bench folder, for the whole run (a second one is refused and changes nothing).
   FolderLock lock;
   if (!lock.Acquire(dir, /*exclusive=*/true, &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   const nlohmann::ordered_json fingerprint = CasesFingerprint(suite);
@@ -412,13 +416,13 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     }
     bool truncated = false;
     if (!TruncatePartialLine(runs, &truncated, &error)) {
-      err << "vsplan: " << error << '\n';
+      err << "vsplan: " << OneLineMessage(error) << '\n';
       return kExitIoError;
     }
     std::vector<RowRef> rows;
     std::vector<std::string> ids;
     if (!ScanRows(runs, 0, &rows, &ids, &error)) {
-      err << "vsplan: " << error << '\n';
+      err << "vsplan: " << OneLineMessage(error) << '\n';
       return kExitBadInput;
     }
     for (size_t k = 0; k < rows.size(); ++k) {
@@ -449,7 +453,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     if (!WriteFileAtomically(dir + "/" + kOutputMarker,
                              marker.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n",
                              &error)) {
-      err << "vsplan: " << error << '\n';
+      err << "vsplan: " << OneLineMessage(error) << '\n';
       ::close(fd);
       return kExitIoError;
     }
@@ -464,7 +468,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     SyncFolder(dir);
   }
   if (!WriteFileAtomically(dir + "/suite.yaml", suite.text, &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     ::close(fd);
     return kExitIoError;
   }
@@ -561,7 +565,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   if (error_code == kExitOk) sync();
   ::close(fd);
   if (error_code != kExitOk) {
-    err << "vsplan: " << first_error << '\n';
+    err << "vsplan: " << OneLineMessage(first_error) << '\n';
     return error_code;
   }
   progress.Update(synced, true);
@@ -571,7 +575,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<RowRef> rows;
   std::vector<std::string> ids;
   if (!ScanRows(runs, 0, &rows, &ids, &error) || !WriteSorted({runs}, rows, runs, &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitIoError;
   }
   ManifestInfo info;
@@ -595,7 +599,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   info.started = started;
   info.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!WriteDerivedFiles(dir, info, &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitIoError;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -626,7 +630,7 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
     for (const auto& d : shard_dirs) {
       std::error_code e2;
       if (fs::weakly_canonical(fs::absolute(d, e2), e2) == target) {
-        err << "vsplan: bench merge: --out " << out_dir << " is also a shard folder (refused, nothing changed)\n";
+        err << "vsplan: bench merge: --out " << OneLineMessage(out_dir) << " is also a shard folder (refused, nothing changed)\n";
         return kExitBadInput;
       }
     }
@@ -639,7 +643,7 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
     }
     std::string why;
     if (!CheckOutputTarget(out_dir, replace_kind, &why)) {
-      err << "vsplan: bench merge: " << why
+      err << "vsplan: bench merge: " << OneLineMessage(why)
           << (replace_kind == OutputKind::kMerge && why.find("`vsplan bench`") != std::string::npos
                   ? " (--force replaces it)"
                   : "")
@@ -652,7 +656,7 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
   for (size_t s = 0; s < shard_dirs.size(); ++s) {
     std::string why;
     if (!shard_locks[s].Acquire(AbsolutePath(shard_dirs[s]), /*exclusive=*/false, &why)) {
-      err << "vsplan: bench merge: " << why << '\n';
+      err << "vsplan: bench merge: " << OneLineMessage(why) << '\n';
       return kExitBadInput;
     }
   }
@@ -702,7 +706,7 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
     std::string error;
     sources.push_back(dir + "/runs.csv");
     if (!ScanRows(sources.back(), static_cast<int>(s), &rows, &ids, &error)) {
-      err << "vsplan: " << error << '\n';
+      err << "vsplan: " << OneLineMessage(error) << '\n';
       return kExitBadInput;
     }
   }
@@ -769,7 +773,7 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
       },
       &error, &refused, replace_kind);
   if (!ok) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return refused ? kExitBadInput : kExitIoError;
   }
   if (info.partial) {

@@ -18,6 +18,7 @@
 #include "bench/output_dir.h"
 #include "bench/suite.h"
 #include "bench/tables.h"
+#include "core/text.h"
 #include "core/planner.h"
 
 namespace vsplan {
@@ -174,11 +175,11 @@ int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
   Suite suite;
   std::string error;
   if (!LoadSuite(o.suite_path, registry, &suite, &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   if (!CheckOutputTarget(o.out_dir, OutputKind::kMerge, &error)) {
-    err << "vsplan: bench --slurm: " << error << '\n';
+    err << "vsplan: bench --slurm: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   std::error_code ec;
@@ -189,7 +190,7 @@ int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
   const fs::path logs = work / "logs", shards = work / "shards";
   // DIR.slurm: new, or one written for the same number of tasks (then only incomplete shards are resubmitted).
   if (!CheckOutputTarget(work.string(), OutputKind::kSlurm, &error)) {
-    err << "vsplan: bench --slurm: " << error << '\n';
+    err << "vsplan: bench --slurm: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   OutputKind kind;
@@ -211,7 +212,7 @@ int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
   const nlohmann::json m = {{"vsplan_output", "slurm"}, {"tasks", o.tasks}, {"suite", fs::absolute(o.suite_path).string()},
                             {"out", out_path.string()}};
   if (!WriteFileAtomically((work / kOutputMarker).string(), m.dump() + "\n", &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitIoError;
   }
 
@@ -249,7 +250,7 @@ int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
   merge << "\n";
   const std::string array_path = (work / "array.sbatch").string(), merge_path = (work / "merge.sbatch").string();
   if (!WriteFileAtomically(array_path, array.str(), &error) || !WriteFileAtomically(merge_path, merge.str(), &error)) {
-    err << "vsplan: " << error << '\n';
+    err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitIoError;
   }
 
@@ -276,7 +277,7 @@ int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
     so = OneLineOf(so);
     const std::string id = so.substr(0, so.find(';'));  // --parsable: "JOBID" or "JOBID;CLUSTER"
     if (rc != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
-      err << "vsplan: bench --slurm: `" << show(cmd) << "` failed (exit " << rc << "): " << OneLineOf(se + " " + so)
+      err << "vsplan: bench --slurm: `" << show(cmd) << "` failed (exit " << rc << "): " << OneLineMessage(OneLineOf(se + " " + so))
           << '\n';
       return false;
     }

@@ -71,6 +71,9 @@ bool LoadSuite(const std::string& path, const Registry& registry, Suite* suite, 
 bool LoadSuiteFromString(const std::string& text, const std::string& path, const Registry& registry, Suite* suite,
                          std::string* error);
 
+// The documented maximum of CaseCount (scenario instances x planner configurations x variants x repetitions),
+// checked by LoadSuite.
+constexpr long kMaxSuiteCases = 1000000000L;
 long CaseCount(const Suite& suite);
 BenchCase CaseAt(const Suite& suite, long index);
 // "000012-known_planar-potential_field-err20-r0": the zero-padded index (6 digits, more for a suite of a
@@ -87,7 +90,10 @@ bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& r
                        std::string* error);
 
 // Loads every (scenario instance, variant) and builds every planner on it, so that a bad override, a bad
-// generated family or a bad option stops the suite before anything runs. Sets plan_time_limit_s.
+// generated family or a bad option stops the suite before anything runs; a family only for its first
+// kEagerFamilyInstances instances (the others are checked as each case runs, BuildCaseScenario). Also
+// refuses a variant's planner option that no planner of the suite has. Sets plan_time_limit_s.
+constexpr long kEagerFamilyInstances = 1000;
 bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* error);
 
 }  // namespace vsplan

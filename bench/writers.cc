@@ -142,6 +142,8 @@ bool WriteSummaryJson(const RunSummary& s, const std::string& path, std::string*
       j[kv.first] = std::strtod(v.c_str(), nullptr);
     }
   }
+  // Options of the scenario that the planner run did not take (a planner swap): listed, never silent.
+  j["unused_keys"] = s.unused_keys;
   std::ofstream f(path, std::ios::binary);
   if (!f) {
     *error = path + ": cannot open for writing";

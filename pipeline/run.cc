@@ -1,10 +1,14 @@
 #include "pipeline/run.h"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <sstream>
 
 #include <Eigen/Geometry>
 
 #include "core/control.h"
+#include "core/limits.h"
 #include "estimators/homography.h"
 #include "estimators/pose.h"
 #include "estimators/reconstruction.h"
@@ -137,8 +141,30 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
 bool RunScenario(const Scenario& sc, const Registry& registry, const std::string& planner_name, RunOutput* out,
                  std::string* error) {
   const std::string name = planner_name.empty() ? sc.planner : planner_name;
-  // planner.options belong to planner.name; another planner keeps only the keys it accepts.
-  const Options options = name == sc.planner ? sc.planner_options : registry.AcceptedOptions(name, sc.planner_options);
+  // planner.options belong to planner.name; another planner keeps only the keys it accepts. A key the file
+  // gave is carried across the swap (and reported in unused_keys when dropped); a key given by --set is for
+  // the planner that runs, so one it does not have is an error.
+  std::vector<std::string> unused = sc.unused_keys;
+  Options options = sc.planner_options;
+  if (name != sc.planner) {
+    options = registry.AcceptedOptions(name, sc.planner_options);
+    const PlannerSpec* spec = registry.Find(name);
+    for (const auto& kv : sc.planner_options.values()) {
+      if (options.Has(kv.first) || spec == nullptr) continue;
+      const bool from_set = std::find(sc.planner_options_set.begin(), sc.planner_options_set.end(), kv.first) !=
+                            sc.planner_options_set.end();
+      if (from_set) {
+        std::string accepted;
+        for (const auto& k : spec->option_keys) accepted += (accepted.empty() ? "" : ", ") + k;
+        if (error) {
+          *error = "--set planner.options." + kv.first + ": planner '" + name + "' has no option '" + kv.first +
+                   "' (accepted: " + accepted + ")";
+        }
+        return false;
+      }
+      unused.push_back("planner.options." + kv.first);
+    }
+  }
   auto planner = registry.Create(name, options, error);
   if (!planner) return false;
   std::string setup_error;
@@ -159,6 +185,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sum.scenario = sc.name;
   sum.planner = name;
   sum.options = options.ToString();
+  sum.unused_keys = unused;
   const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
   out->simulated = false;
   if (!out->plan.IsSolutionUsable()) {
@@ -200,6 +227,32 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   cs.depth_scale = sc.disturbances.depth_scale;
   cs.depth_bias_m = sc.disturbances.depth_bias_m;
   double settle = 0.0, max_time = sc.max_time_s > 0.0 ? sc.max_time_s : 60.0;
+  // The work of the run (core/limits.h), in doubles before any conversion and before the reference is
+  // built: a reference of at most kMaxSimSteps knots, a run of at most kMaxSimSteps control periods. More is
+  // invalid input, with the figures.
+  std::ostringstream too_much;
+  const double knots = std::max<double>(2.0, static_cast<double>(out->plan.image_px.size()));
+  const double ref_duration_s = (knots - 1.0) * sc.ReferencePeriod();  // BuildReference's spline
+  if (cs.law == ControlLaw::kTracking) max_time = ref_duration_s + sc.extra_time_s;
+  const double periods = std::ceil(max_time / sc.period_s);
+  if (cs.law == ControlLaw::kTracking && knots > static_cast<double>(kMaxSimSteps)) {
+    too_much << "the plan has " << out->plan.image_px.size() << " poses, more than the " << kMaxSimSteps
+             << " a reference may have (docs/scenario.md, Limits)";
+  } else if (!(periods <= static_cast<double>(kMaxSimSteps))) {
+    too_much << "the run would take " << periods << " control periods of control.period_s = " << sc.period_s << " s (";
+    if (cs.law == ControlLaw::kTracking) {
+      too_much << "the reference of " << ref_duration_s << " s + stop.extra_time_s = " << sc.extra_time_s << " s";
+    } else {
+      too_much << (sc.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
+    }
+    too_much << "), more than the " << kMaxSimSteps << " of one run (docs/scenario.md, Limits)";
+  }
+  if (!too_much.str().empty()) {
+    sum.status = Status::kInvalidInput;
+    sum.message = too_much.str();
+    ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
+    return true;
+  }
   if (cs.law == ControlLaw::kTracking) {
     std::string why;
     if (!BuildReference(out->plan, sc.ReferencePeriod(), &ref, &why)) {
@@ -238,6 +291,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sim.desired_image_px = out->desired_image_true_px;
   sim.settle_after_s = settle;
   sim.max_time_s = max_time;
+  sim.max_wall_s = sc.max_wall_s;
   out->record = Simulate(sim, &controller);
   out->simulated = true;
   ComputeMetrics(out->plan, &out->record, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px,

@@ -25,6 +25,7 @@
 
 #include "bench/output_dir.h"
 #include "bench/stats.h"
+#include "bench/suite.h"
 #include "bench/tables.h"
 #include "core/metrics.h"
 #include "test_util.h"
@@ -800,7 +801,7 @@ TEST_F(Bench, GeneratedCaseRerunsAlone) {
       const nlohmann::json& got = summary[h[c]];
       if (row[c].empty()) {
         EXPECT_TRUE(got.is_null()) << row[0] << ": " << h[c] << " in\n" << json_text;
-      } else if (h[c] == "status" || h[c] == "plan_status") {
+      } else if (std::string(FindMetricSpec(h[c])->kind) == "status") {
         EXPECT_EQ(got, row[c]) << row[0] << ": " << h[c];
       } else {
         ASSERT_TRUE(got.is_number()) << row[0] << ": " << h[c] << " in\n" << json_text;
@@ -904,6 +905,157 @@ TEST_F(Bench, BadSuiteInput) {
                               " --shard 0/2");
   EXPECT_EQ(shard.code, 2);
   EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
+}
+
+// The limits and the degenerate-target thresholds refuse no shipped input: every scenario file loads, every
+// suite loads and validates (a family for its first kEagerFamilyInstances instances, all of random.yaml's).
+TEST(SuiteValidation, EveryShippedScenarioAndSuiteLoads) {
+  int scenarios = 0, suites = 0;
+  for (const auto& e : fs::recursive_directory_iterator(SourcePath("bench/scenarios"))) {
+    if (e.path().extension() != ".yaml") continue;
+    Scenario sc;
+    std::string error;
+    EXPECT_TRUE(LoadScenario(e.path().string(), {}, &sc, &error)) << error;
+    ++scenarios;
+  }
+  for (const auto& e : fs::directory_iterator(SourcePath("bench/suites"))) {
+    if (e.path().extension() != ".yaml") continue;
+    Suite suite;
+    std::string error;
+    EXPECT_TRUE(LoadSuite(e.path().string(), BuiltinRegistry(), &suite, &error) &&
+                ValidateSuiteCases(&suite, BuiltinRegistry(), &error))
+        << error;
+    ++suites;
+  }
+  EXPECT_GT(scenarios, 5);
+  EXPECT_GE(suites, 4);
+}
+
+// A suite of 1e8 generated cases (the documented maximum) is not loaded case by case before the first run:
+// its first kEagerFamilyInstances instances are, the others as each case runs.
+TEST(SuiteValidation, HugeFamilyIsValidatedLazily) {
+  const std::string text =
+      "name: huge\nscenarios:\n  - {family: random_displacement, count: 100000000}\nplanners:\n  - name: pbvs\n"
+      "variants:\n  - {name: a}\n  - {name: b, set: {planner.max_time_s: 7}}\n";
+  Suite suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuiteFromString(text, "huge.yaml", BuiltinRegistry(), &suite, &error)) << error;
+  EXPECT_EQ(CaseCount(suite), 200000000L);
+  ASSERT_TRUE(ValidateSuiteCases(&suite, BuiltinRegistry(), &error)) << error;
+  EXPECT_DOUBLE_EQ(suite.plan_time_limit_s, 30.0);  // exact: a generated text never sets planner.max_time_s
+  // A case far beyond the eager ones is built (and checked) when it runs.
+  Scenario sc;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 199999999L), BuiltinRegistry(), &sc, &error)) << error;
+  EXPECT_EQ(sc.name, "random_displacement_s1_i99999999");
+}
+
+// count x planners x variants x repetitions overflowed CaseCount's long product; the total has a maximum.
+TEST(SuiteValidation, CaseCountHasADocumentedMaximum) {
+  Suite suite;
+  std::string error;
+  const std::string text = "name: big\nscenarios:\n  - {family: random_displacement, count: 100000000}\n"
+                           "planners:\n  - name: pbvs\n  - name: ibvs_classic\nrepetitions: 1000000\n";
+  EXPECT_FALSE(LoadSuiteFromString(text, "big.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_NE(error.find("big.yaml: (top level): the suite expands to 2e+14 cases"), std::string::npos) << error;
+  EXPECT_NE(error.find("more than the 1000000000 allowed"), std::string::npos) << error;
+}
+
+// The grid's product of list sizes was checked once at the end, after it could have wrapped around.
+TEST(SuiteValidation, GridCombinationsAreBoundedAsTheyGrow) {
+  std::string list = "[";
+  for (int i = 0; i < 65536; ++i) list += (i ? "," : "") + std::to_string(i + 2);
+  list += "]";
+  // 65536^4 = 2^64 wraps a 64-bit size_t to 0: the item silently expanded into no planner configuration.
+  const std::string text = "name: g\nscenarios: [{family: random_displacement, count: 1}]\nplanners:\n"
+                           "  - name: potential_field\n    grid: {n_poses: " + list + ", stall_window: " + list +
+                           ", max_escapes: " + list + ", max_steps_factor: " + list + "}\n";
+  Suite suite;
+  std::string error;
+  EXPECT_FALSE(LoadSuiteFromString(text, "g.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_NE(error.find("planners[1].grid: more than 100000 combinations"), std::string::npos) << error;
+}
+
+// A planner option a variant sets that no planner of the suite has is a typo; one that some planner has is
+// carried across and, where dropped, reported in unused_keys.
+TEST(SuiteValidation, VariantPlannerOptionsAreUsedOrReported) {
+  const std::string kp = SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const std::string head = "name: v\nscenarios:\n  - file: " + kp + "\nplanners:\n  - name: potential_field\n"
+                           "  - name: pbvs\n";
+  Suite suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuiteFromString(head + "variants: [{name: t, set: {planner.options.gama: 2}}]\n", "v.yaml",
+                                  BuiltinRegistry(), &suite, &error))
+      << error;
+  EXPECT_FALSE(ValidateSuiteCases(&suite, BuiltinRegistry(), &error));
+  EXPECT_NE(error.find("variants[1].set: planner.options.gama: no planner of the suite has this option"),
+            std::string::npos)
+      << error;
+
+  ASSERT_TRUE(LoadSuiteFromString(head + "variants: [{name: t, set: {planner.options.gamma: 2}}]\n", "v.yaml",
+                                  BuiltinRegistry(), &suite, &error))
+      << error;
+  ASSERT_TRUE(ValidateSuiteCases(&suite, BuiltinRegistry(), &error)) << error;
+  Scenario pf, pbvs;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 0), BuiltinRegistry(), &pf, &error)) << error;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 1), BuiltinRegistry(), &pbvs, &error)) << error;
+  EXPECT_EQ(pf.planner, "potential_field");
+  EXPECT_TRUE(pf.unused_keys.empty());
+  EXPECT_EQ(pbvs.planner, "pbvs");
+  // known_planar's own options (gamma, chi, alpha_px, n_poses) are for potential_field, not pbvs.
+  EXPECT_EQ(pbvs.unused_keys, std::vector<std::string>({"planner.options.alpha_px", "planner.options.chi",
+                                                        "planner.options.gamma", "planner.options.n_poses"}));
+  RunOutput out;
+  ASSERT_TRUE(RunScenario(pbvs, BuiltinRegistry(), "", &out, &error)) << error;
+  EXPECT_EQ(out.summary.unused_keys, pbvs.unused_keys);
+}
+
+TEST(SuiteValidation, MessagesAreOneLine) {
+  Suite suite;
+  std::string error;
+  EXPECT_FALSE(LoadSuiteFromString("name: x\nscenarios: [{file: \"a\\nb.yaml\"}]\nplanners: [{name: pbvs}]\n",
+                                   "s.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  EXPECT_NE(error.find("a\\nb.yaml"), std::string::npos) << error;
+  EXPECT_FALSE(LoadSuiteFromString("name: x\n\"bad\\x01key\": 1\n", "s.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_NE(error.find("bad\\x01key: unknown key"), std::string::npos) << error;
+  EXPECT_FALSE(LoadSuiteFromString("name: x\nscenarios: [\n  {\n", "s.yaml", BuiltinRegistry(), &suite, &error));
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+}
+
+// --shard was read with sscanf("%d/%d"): an overflowing number was undefined behaviour.
+TEST_F(Bench, ShardIsRangeChecked) {
+  for (const char* shard : {"1/99999999999999999999", "1/0x2", "-1/2", "1/2x", "2/1", "1/ 2"}) {
+    const Result r = Vsplan("bench " + SourcePath("bench/suites/smoke.yaml") + " --out " + (dir_ / "o").string() +
+                            " --shard '" + shard + "'");
+    EXPECT_EQ(r.code, 2) << shard;
+    EXPECT_NE(r.err.find(std::string("--shard '") + shard + "': expected I/N"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "o"));
+  }
+}
+
+// --index and --seed were read by CLI11 into integers: 99999999999999999999 wrapped, -1 became 2^64 - 1.
+TEST_F(Bench, GenerateIndexAndSeedAreRangeChecked) {
+  const std::string out = (dir_ / "c.yaml").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"--index 99999999999999999999", "--index: must be an integer in [0, 9223372036854775806], got '99999999999999999999'"},
+      {"--index=-1", "--index: must be an integer in [0, "},
+      {"--index 0x10", "--index: expected an integer, got '0x10'"},
+      {"--index 5 --seed=-1", "--seed: must be an integer in [0, 18446744073709551615], got '-1'"},
+      {"--index 5 --seed 18446744073709551616", "--seed: must be an integer in [0, 18446744073709551615]"},
+      {"--index 5 --seed 1e3", "--seed: expected an unsigned integer (digits only), got '1e3'"},
+      {"--index 5 --param count=1e300", "count: must be an integer in [1, 100000000], got '1e300'"},
+      {"--index 5 --param translation_m=0x1", "translation_m: expected a number, got '0x1' (only decimal"},
+  };
+  for (const auto& c : cases) {
+    const Result r = Vsplan("generate random_displacement " + c.first + " --out " + out);
+    EXPECT_EQ(r.code, 2) << c.first << ": " << r.err;
+    EXPECT_NE(r.err.find(c.second), std::string::npos) << c.first << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const Result ok = Vsplan("generate random_displacement --index 3 --seed 18446744073709551615 --out " + out);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_NE(Slurp(out).find("name: random_displacement_s18446744073709551615_i3"), std::string::npos);
 }
 
 }  // namespace
