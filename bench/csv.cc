@@ -58,7 +58,7 @@ bool CsvSplit(const std::string& line, std::vector<std::string>* cells) {
 
 std::vector<std::string> RunsHeader() {
   std::vector<std::string> h = {"case_id", "suite",   "scenario_group", "scenario", "planner",
-                                "options", "variant", "repetition",     "seed"};
+                                "options", "variant", "repetition",     "seed",     "noise_seed"};
   for (const auto& kv : RunSummary().Columns()) h.push_back(kv.first);
   h.push_back("message");
   return h;

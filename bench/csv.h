@@ -15,9 +15,10 @@ bool CsvSplit(const std::string& line, std::vector<std::string>* cells);
 std::string CsvNumber(double v, const char* fmt = "%.10g");
 
 // runs.csv columns: case_id, suite, scenario_group (the suite item: a file's stem or a family), scenario (the
-// instance), planner, options, variant, repetition, seed, every RunSummary::Columns() name in order, message.
+// instance), planner, options, variant, repetition, seed (the case's seed), noise_seed, every
+// RunSummary::Columns() name in order, message.
 std::vector<std::string> RunsHeader();
-constexpr int kRunsFixedColumns = 9;  // case_id .. seed
+constexpr int kRunsFixedColumns = 10;  // case_id .. noise_seed
 // The columns whose values depend on the machine and its load (plan_time_ms, sim_time_ms, anything *wall*):
 // the only ones allowed to differ between two runs of the same cases.
 bool IsTimingColumn(const std::string& name);

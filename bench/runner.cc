@@ -52,14 +52,15 @@ std::string OneLine(std::string s) {
   return s;
 }
 
-std::string FormatRow(const std::string& id, const Suite& suite, const BenchCase& c, const Scenario& sc,
-                      const RunSummary& sum) {
+std::string FormatRow(const std::string& id, const Suite& suite, const BenchCase& c, const CaseSeeds& seeds,
+                      const Scenario& sc, const RunSummary& sum) {
   const SuitePlanner& p = suite.planners[static_cast<size_t>(c.planner)];
   const SuiteVariant& v = suite.variants[static_cast<size_t>(c.variant)];
   std::string line = CsvCell(id) + "," + CsvCell(suite.name) + "," +
                      CsvCell(suite.scenarios[static_cast<size_t>(c.item)].label) + "," + CsvCell(sc.name) + "," +
                      CsvCell(p.name) + "," + CsvCell(p.options.ToString()) + "," + CsvCell(v.name) + "," +
-                     std::to_string(c.repetition) + "," + std::to_string(sc.noise_seed);
+                     std::to_string(c.repetition) + "," + std::to_string(seeds.case_seed) + "," +
+                     std::to_string(sc.noise_seed);
   for (const auto& kv : sum.Columns()) line += "," + CsvCell(kv.second);
   line += "," + CsvCell(OneLine(sum.message));
   return line + "\n";
@@ -293,10 +294,10 @@ nlohmann::ordered_json CasesFingerprint(const Suite& suite) {
   Json scenarios = Json::array();
   for (const SuiteScenario& sc : suite.scenarios) {
     if (sc.is_family) {
-      std::string config = sc.family.family + " seed=" + std::to_string(sc.family.seed) +
-                           " count=" + std::to_string(sc.family.count);
-      for (const auto& kv : sc.family.values) config += " " + kv.first + "=" + std::to_string(kv.second);
-      scenarios.push_back({{"family", sc.label}, {"config", config}});
+      // Parameters as JSON numbers (shortest round-trip form): any change of a value changes the fingerprint.
+      Json params = Json::object();
+      for (const auto& kv : sc.family.values) params[kv.first] = kv.second;
+      scenarios.push_back({{"family", sc.label}, {"seed", sc.family.seed}, {"count", sc.family.count}, {"params", params}});
     } else {
       scenarios.push_back({{"file", sc.label}, {"text_fnv1a", Fnv1a(sc.text)}});
     }
@@ -358,10 +359,10 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   const long total = CaseCount(suite);
-  std::vector<long> shard;
-  for (long i = 0; i < total; ++i) {
-    if (i % o.shard_count == o.shard_index - 1) shard.push_back(i);
-  }
+  // The shard's cases, computed, never stored (a suite may have up to 1e9 cases): the k-th is
+  // first + k * shard_count.
+  const long first = o.shard_index - 1;
+  const long shard_size = first < total ? (total - first + o.shard_count - 1) / o.shard_count : 0;
 
   const std::string dir = AbsolutePath(o.out_dir);
   const std::string runs = dir + "/runs.csv";
@@ -473,12 +474,9 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     return kExitIoError;
   }
 
-  std::vector<long> todo;
-  for (long i : shard) {
-    if (done.count(i) == 0) todo.push_back(i);
-  }
+  const long todo_count = shard_size - static_cast<long>(done.size());
   int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(1, todo.size()))));
+  jobs = static_cast<int>(std::max<long>(1, std::min<long>(jobs, std::max<long>(1, todo_count))));
 
   // The workers: each takes the next case, runs it and appends its row with one write(2). Only RunSummary
   // rows are kept (one RunOutput per worker at a time). This thread fsyncs: every fsync covers all the rows
@@ -503,13 +501,16 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   };
   auto worker = [&]() {
     while (!stop) {
-      const size_t k = next.fetch_add(1);
-      if (k >= todo.size()) break;
-      const BenchCase c = CaseAt(suite, todo[k]);
+      const long k = static_cast<long>(next.fetch_add(1));
+      if (k >= shard_size) break;
+      const long index = first + k * o.shard_count;
+      if (done.count(index) != 0) continue;  // in runs.csv already (--resume)
+      const BenchCase c = CaseAt(suite, index);
       const std::string id = CaseId(suite, c);
       std::string e;
       Scenario sc;
-      if (!BuildCaseScenario(suite, c, registry, &sc, &e)) {
+      CaseSeeds seeds;
+      if (!BuildCaseScenario(suite, c, registry, &sc, &e, &seeds)) {
         fail(kExitBadInput, e);
         break;
       }
@@ -528,7 +529,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
         }
         summary = result.summary;
       }
-      const std::string line = FormatRow(id, suite, c, sc, summary);
+      const std::string line = FormatRow(id, suite, c, seeds, sc, summary);
       if (!WriteLine(fd, line, &e)) {
         fail(kExitIoError, runs + ": " + e);
         break;
@@ -537,7 +538,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
       cv.notify_all();
     }
   };
-  Progress progress(err, static_cast<long>(shard.size() - todo.size()), static_cast<long>(shard.size()));
+  Progress progress(err, shard_size - todo_count, shard_size);
   std::vector<std::thread> threads;
   auto sync = [&]() {
     const long target = written.load();
@@ -549,9 +550,9 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     }
     synced = target;
   };
-  if (!todo.empty()) {
+  if (todo_count > 0) {
     for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-    while (!stop && synced < static_cast<long>(todo.size())) {
+    while (!stop && synced < todo_count) {
       {
         std::unique_lock<std::mutex> lock(mu);
         cv.wait_for(lock, std::chrono::milliseconds(200),
@@ -605,7 +606,7 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.1f", wall > 0 ? finished / wall : 0.0);
-  out << "bench " << suite.name << ": " << rows.size() << "/" << shard.size() << " cases in runs.csv ("
+  out << "bench " << suite.name << ": " << rows.size() << "/" << shard_size << " cases in runs.csv ("
       << finished << " run now on " << jobs << " jobs in " << std::lround(wall * 10) / 10.0 << " s, " << rate
       << " cases/s" << (o.shard_count > 1 ? ", shard " + info.shard : std::string()) << "): " << dir << '\n';
   return kExitOk;

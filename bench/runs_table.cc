@@ -86,7 +86,7 @@ bool ReadRuns(const std::string& path, Runs* runs, std::string* error) {
     r.instance = Intern(&runs->instances, &i_at, cells[c_scenario] + '\n' + cells[c_variant] + '\n' + cells[c_rep]);
     r.index = CaseIndexFromId(cells[c_id]);
     r.repetition = std::atol(cells[c_rep].c_str());
-    r.seed = std::atol(cells[c_seed].c_str());
+    r.seed = std::strtoull(cells[c_seed].c_str(), nullptr, 10);
     if (!FromString(cells[c_status], &r.status) || !FromString(cells[c_plan_status], &r.plan_status)) {
       *error = path + ": row " + std::to_string(k) + ": unknown status '" + cells[c_status] + "'";
       return false;

@@ -17,7 +17,8 @@ struct Runs {
   std::vector<std::string> config_planner, config_options;
   struct Row {
     int group, variant, config, instance;
-    long index, repetition, seed;
+    long index, repetition;
+    unsigned long long seed;  // the case seed
     Status status, plan_status;
     bool plan_ok;  // plan_check is ok or none (nothing to check)
     std::string scenario;

@@ -366,8 +366,8 @@ bool LoadInstance(const Suite& suite, int item, long instance, int variant, Scen
 }
 
 void ApplyPlanner(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc) {
-  const std::uint64_t base = suite.has_seed ? suite.seed : sc->noise_seed;
-  sc->noise_seed = base + static_cast<std::uint64_t>(c.repetition);
+  const CaseSeeds seeds = CaseSeedsOf(suite, c, sc->noise_seed);
+  sc->noise_seed = seeds.noise;
   const SuitePlanner& p = suite.planners[static_cast<size_t>(c.planner)];
   if (sc->planner != p.name) {
     // The scenario's options (its file's or a variant's) that the suite's planner does not have are dropped,
@@ -379,17 +379,56 @@ void ApplyPlanner(const Suite& suite, const BenchCase& c, const Registry& regist
     sc->planner_options = kept;
     sc->planner = p.name;
   }
+  // A randomised planner (one with a `seed` option: the OMPL family) draws from the case's own stream, so that
+  // repetitions are independent runs; a seed the suite's planner item sets itself is kept.
+  const PlannerSpec* spec = registry.Find(p.name);
+  if (spec != nullptr && !p.options.Has("seed") &&
+      std::find(spec->option_keys.begin(), spec->option_keys.end(), "seed") != spec->option_keys.end()) {
+    sc->planner_options.Set("seed", std::to_string(seeds.planner));
+  }
   for (const auto& kv : p.options.values()) sc->planner_options.Set(kv.first, kv.second);
 }
 
 }  // namespace
 
+std::uint64_t SeedMix(std::uint64_t h, std::uint64_t x) {
+  // SplitMix64's finaliser of (h combined with x): every bit of both inputs moves every bit of the result.
+  std::uint64_t z = h ^ (x + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t SeedOfText(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bits
+  for (unsigned char ch : s) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+CaseSeeds CaseSeedsOf(const Suite& suite, const BenchCase& c, std::uint64_t scenario_noise_seed) {
+  const std::uint64_t base = suite.has_seed ? suite.seed : scenario_noise_seed;
+  const SuiteScenario& item = suite.scenarios[static_cast<size_t>(c.item)];
+  std::uint64_t h = SeedMix(base, SeedOfText(item.label));
+  h = SeedMix(h, static_cast<std::uint64_t>(c.instance));
+  h = SeedMix(h, SeedOfText(suite.variants[static_cast<size_t>(c.variant)].name));
+  h = SeedMix(h, static_cast<std::uint64_t>(c.repetition));
+  CaseSeeds s;
+  s.noise = h;
+  s.case_seed = SeedMix(h, SeedOfText(suite.planners[static_cast<size_t>(c.planner)].label));
+  s.planner = 1 + static_cast<int>(s.case_seed % 2147483646ull);  // OMPL's seeds are 32-bit and >= 1
+  return s;
+}
+
 bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc,
-                       std::string* error) {
+                       std::string* error, CaseSeeds* seeds) {
   if (!LoadInstance(suite, c.item, c.instance, c.variant, sc, error)) {
     *error = OneLineMessage(*error);
     return false;
   }
+  if (seeds != nullptr) *seeds = CaseSeedsOf(suite, c, sc->noise_seed);
   ApplyPlanner(suite, c, registry, sc);
   return true;
 }

@@ -82,12 +82,31 @@ std::string CaseId(const Suite& suite, const BenchCase& c);
 // The index at the front of a case id; -1 if the id does not start with digits and '-'.
 long CaseIndexFromId(const std::string& id);
 
+// The seeds of a case (docs/bench.md, "Seeds"), all from one documented mix (SeedMix: SplitMix64's finaliser;
+// SeedOfText: FNV-1a 64 of a label):
+//   noise     = mix(mix(mix(mix(base, text(scenario item)), instance), text(variant)), repetition)
+//   case_seed = mix(noise, text(planner configuration label))
+//   planner   = 1 + case_seed mod (2^31 - 2)   (the `seed` option of a randomised planner)
+// base: the suite's `seed`, else the scenario's own noise.seed. The noise seed leaves the planner out on purpose
+// (common random numbers): every planner configuration meets the same noise on the same problem instance,
+// so their paired comparison is not blurred by the noise; different repetitions get different streams.
+struct CaseSeeds {
+  std::uint64_t noise = 0;
+  std::uint64_t case_seed = 0;
+  int planner = 1;
+};
+std::uint64_t SeedMix(std::uint64_t h, std::uint64_t x);
+std::uint64_t SeedOfText(const std::string& s);
+CaseSeeds CaseSeedsOf(const Suite& suite, const BenchCase& c, std::uint64_t scenario_noise_seed);
+
 // The scenario of a case as it runs: the file (or generated text) loaded with the variant's overrides, then
-// noise.seed = base + repetition, then the planner swapped (keeping the scenario's options that the planner
-// accepts) and the suite's options set on top. Same result as
-//   vsplan run FILE --planner NAME --set <variant overrides> --set noise.seed=SEED --set planner.options.K=V
+// noise.seed = the case's noise seed (CaseSeeds), then the planner swapped (keeping the scenario's options that
+// the planner accepts), a randomised planner's `seed` set to the case's, and the suite's options set on top.
+// Same result as
+//   vsplan run FILE --planner NAME --set <variant overrides> --set noise.seed=NOISE --set planner.options.K=V
+// *seeds (when given) receives the case's seeds.
 bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc,
-                       std::string* error);
+                       std::string* error, CaseSeeds* seeds = nullptr);
 
 // Loads every (scenario instance, variant) and builds every planner on it, so that a bad override, a bad
 // generated family or a bad option stops the suite before anything runs; a family only for its first

@@ -424,13 +424,41 @@ TEST_F(Bench, APlanLeavingTheImageIsNotAPlanSuccessForAnyPlanner) {
   }
 }
 
+// Repetitions are independent runs of a randomised planner (a new stream per case), and the same runs whatever
+// --jobs; a deterministic planner repeats itself exactly.
+TEST_F(Bench, RepetitionsReseedRandomisedPlannersOnly) {
+  const fs::path suite = Write("reps.yaml", "name: reps\nseed: 3\nrepetitions: 3\nscenarios:\n  - file: " +
+                                                SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                                                "\nplanners:\n  - name: ompl_rrtconnect\n  - name: potential_field\n");
+  const fs::path one = RunSuite(suite, "j1", "--jobs 1"), two = RunSuite(suite, "j2", "--jobs 2");
+  EXPECT_EQ(WithoutTiming(ReadCsv(one / "runs.csv")), WithoutTiming(ReadCsv(two / "runs.csv")));
+  const Table t = ReadCsv(two / "runs.csv");
+  const auto& h = t[0];
+  const auto col = [&](const std::string& n) { return std::find(h.begin(), h.end(), n) - h.begin(); };
+  std::map<std::string, std::set<std::string>> lengths, seeds, noise;
+  for (size_t r = 1; r < t.size(); ++r) {
+    const std::string p = t[r][col("planner")];
+    EXPECT_EQ(t[r][col("status")], "success") << t[r][0] << ": " << t[r].back();
+    lengths[p].insert(t[r][col("camera_path_length_m")]);
+    seeds[p].insert(t[r][col("seed")]);
+    noise[p].insert(t[r][col("noise_seed")]);
+  }
+  EXPECT_EQ(lengths["ompl_rrtconnect"].size(), 3u) << "three repetitions, three different paths";
+  EXPECT_EQ(lengths["potential_field"].size(), 1u) << "a deterministic planner repeats itself";
+  EXPECT_EQ(seeds["ompl_rrtconnect"].size(), 3u);
+  // The noise seed of a repetition is shared by the planners (common random numbers), the case seed is not.
+  EXPECT_EQ(noise["ompl_rrtconnect"], noise["potential_field"]);
+  EXPECT_EQ(noise["potential_field"].size(), 3u);
+  for (const auto& s : seeds["ompl_rrtconnect"]) EXPECT_EQ(seeds["potential_field"].count(s), 0u) << s;
+}
+
 TEST_F(Bench, RunsCsvColumnsAndOrder) {
   const fs::path out = RunSuite(SourcePath("bench/suites/smoke.yaml"), "smoke", "--jobs 2");
   const Table t = ReadCsv(out / "runs.csv");
   ASSERT_EQ(t.size(), 5u);  // 2 scenarios x 2 planners
   EXPECT_EQ(t[0], RunsHeader());
   const std::vector<std::string> fixed = {"case_id", "suite",   "scenario_group", "scenario", "planner",
-                                          "options", "variant", "repetition",     "seed"};
+                                          "options", "variant", "repetition",     "seed",     "noise_seed"};
   EXPECT_TRUE(std::equal(fixed.begin(), fixed.end(), t[0].begin()));
   EXPECT_EQ(t[1][0], "000000-known_planar-potential_field-nominal-r0");
   EXPECT_EQ(t[4][0], "000003-joint_limits-ibvs_classic-nominal-r0");
@@ -787,7 +815,7 @@ TEST_F(Bench, GeneratedCaseRerunsAlone) {
     const std::string text = Slurp(yaml);
     g = Vsplan("generate random_displacement --seed 7 --index 2 --param translation_m=0.25 --out " + yaml.string());
     EXPECT_EQ(Slurp(yaml), text) << "generate is not deterministic";
-    std::string sets = " --set noise.seed=" + row[col("seed")];
+    std::string sets = " --set noise.seed=" + row[col("noise_seed")];
     if (row[col("variant")] == "err10") sets += " --set estimated_camera.error_percent=10 --set noise.sigma_px=0.3";
     const fs::path run = dir_ / ("run" + std::to_string(r));
     const Result rr = Vsplan("run " + yaml.string() + " --planner potential_field" + sets + " --out " + run.string());
