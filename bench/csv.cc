@@ -65,7 +65,8 @@ std::vector<std::string> RunsHeader() {
 }
 
 bool IsTimingColumn(const std::string& name) {
-  return name == "plan_time_ms" || name == "sim_time_ms" || name.find("wall") != std::string::npos;
+  return name == "plan_time_ms" || name == "sim_time_ms" || name == "plan_cpu_ms" || name == "sim_cpu_ms" ||
+         name == "over_budget" || name.find("wall") != std::string::npos;
 }
 
 }  // namespace vsplan

@@ -19,7 +19,8 @@ std::string CsvNumber(double v, const char* fmt = "%.10g");
 // RunSummary::Columns() name in order, message.
 std::vector<std::string> RunsHeader();
 constexpr int kRunsFixedColumns = 10;  // case_id .. noise_seed
-// The columns whose values depend on the machine and its load (plan_time_ms, sim_time_ms, anything *wall*):
+// The columns whose values depend on the machine and its load (plan_time_ms, plan_cpu_ms, sim_time_ms,
+// sim_cpu_ms, over_budget, anything *wall*):
 // the only ones allowed to differ between two runs of the same cases.
 bool IsTimingColumn(const std::string& name);
 

@@ -162,6 +162,8 @@ js["compiler"] = VSPLAN_CXX_COMPILER;
   js["cpu_model"] = CpuModel();
   js["hardware_concurrency"] = std::thread::hardware_concurrency();
   js["plan_time_limit_s"] = finite_or_null(info.plan_time_limit_s);
+  js["budget"] = {{"time_s", info.budget_time_s > 0.0 ? Json(info.budget_time_s) : Json(nullptr)},
+                  {"max_iterations", info.budget_iterations > 0 ? Json(info.budget_iterations) : Json(nullptr)}};
   js["ompl_seed"] = info.ompl_seed;
   js["seeds"] = parse_or_empty(info.seeds_json);
   js["cases"] = parse_or_empty(info.cases_json);

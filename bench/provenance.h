@@ -24,6 +24,8 @@ struct ManifestInfo {
   std::string shard = "1/1";    // "I/N", or "merged"
   std::vector<std::string> merged_from;  // shard folders (merge only)
   bool partial = false;         // merged with --allow-partial and fewer rows than cases_total
+  double budget_time_s = 0.0;   // the suite's `time_s` (0: none, each scenario's planner.max_time_s)
+  long budget_iterations = 0;   // the suite's `max_iterations` (0: none)
   int jobs = 0;                 // worker threads of this invocation (0: merge)
   std::time_t started = 0;      // this invocation
   double wall_time_s = 0.0;     // this invocation

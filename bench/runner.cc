@@ -594,6 +594,8 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     info.plugins.emplace_back(AbsolutePath(p), in ? Fnv1a(ss.str()) : std::string("unreadable"));
   }
   info.plan_time_limit_s = suite.plan_time_limit_s;
+  info.budget_time_s = suite.time_s;
+  info.budget_iterations = suite.max_iterations;
   info.ompl_seed = OmplSeed(suite);
   info.shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
   info.jobs = jobs;
@@ -748,6 +750,11 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
   if (ManifestValue(first_manifest, "plan_time_limit_s", &v)) info.plan_time_limit_s = std::atof(v.c_str());
   if (ManifestValue(first_manifest, "seeds", &v)) info.seeds_json = v;
   if (ManifestValue(first_manifest, "cases", &v)) info.cases_json = v;
+  if (ManifestValue(first_manifest, "budget", &v)) {
+    const auto b = nlohmann::json::parse(v, nullptr, false);
+    if (b.is_object() && b["time_s"].is_number()) info.budget_time_s = b["time_s"].get<double>();
+    if (b.is_object() && b["max_iterations"].is_number()) info.budget_iterations = b["max_iterations"].get<long>();
+  }
   info.suite_text = suite_text;
   info.ompl_seed = std::strtoull(ompl_seed.c_str(), nullptr, 10);
   info.shard = "merged";

@@ -229,7 +229,8 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
   try {
     const YAML::Node root = YAML::Load(text);
     const fs::path base = fs::path(path).parent_path();
-    ok = rd.CheckKeys(root, "", {"name", "description", "seed", "repetitions", "scenarios", "planners", "variants"});
+    ok = rd.CheckKeys(root, "", {"name", "description", "seed", "repetitions", "time_s", "max_iterations", "scenarios",
+                                 "planners", "variants"});
     if (ok && root["name"].IsDefined()) {
       ok = rd.String(root["name"], "name", &s.name) && (!s.name.empty() || rd.Fail("name", "must not be empty"));
     }
@@ -242,6 +243,17 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
       long long r = 1;
       ok = rd.Integer(root["repetitions"], "repetitions", 1, 1000000, &r);
       s.repetitions = static_cast<int>(r);
+    }
+    // One budget for every planner of the suite: planner.max_time_s (time_s) and / or planner.max_iterations.
+    if (ok && root["time_s"].IsDefined()) {
+      ok = rd.Number(root["time_s"], "time_s", &s.time_s) &&
+           ((s.time_s > 0.0 && s.time_s <= 1e6) ||
+            rd.Fail("time_s", "must be in (0, 1e6] s, got " + std::to_string(s.time_s)));
+    }
+    if (ok && root["max_iterations"].IsDefined()) {
+      long long it = 0;
+      ok = rd.Integer(root["max_iterations"], "max_iterations", 1, 1000000000000LL, &it);
+      s.max_iterations = static_cast<long>(it);
     }
     if (ok && !root["scenarios"].IsDefined()) ok = rd.Fail("scenarios", "missing required key");
     if (ok) ok = ReadScenarios(root["scenarios"], base, &rd, &s);
@@ -368,6 +380,8 @@ bool LoadInstance(const Suite& suite, int item, long instance, int variant, Scen
 void ApplyPlanner(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc) {
   const CaseSeeds seeds = CaseSeedsOf(suite, c, sc->noise_seed);
   sc->noise_seed = seeds.noise;
+  if (suite.time_s > 0.0) sc->plan_max_time_s = suite.time_s;
+  if (suite.max_iterations > 0) sc->plan_max_iterations = suite.max_iterations;
   const SuitePlanner& p = suite.planners[static_cast<size_t>(c.planner)];
   if (sc->planner != p.name) {
     // The scenario's options (its file's or a variant's) that the suite's planner does not have are dropped,
@@ -482,7 +496,7 @@ bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* err
       }
     }
   }
-  suite->plan_time_limit_s = limit;
+  suite->plan_time_limit_s = suite->time_s > 0.0 ? suite->time_s : limit;
   return true;
 }
 

@@ -48,6 +48,8 @@ struct Suite {
   std::vector<SuitePlanner> planners;  // the grids expanded, in file order
   std::vector<SuiteVariant> variants;  // default: one variant `nominal` without overrides
   double plan_time_limit_s = 0.0;      // max planner.max_time_s over the cases (set by ValidateSuiteCases)
+  double time_s = 0.0;                 // `time_s`: planner.max_time_s of every case (0: each scenario's own)
+  long max_iterations = 0;             // `max_iterations`: planner.max_iterations of every case (0: the scenario's)
 };
 
 // One case: (scenario instance, planner configuration, variant, repetition). Cases are numbered in the

@@ -35,7 +35,7 @@ RunSummary::RunSummary()
     : planned_min_margin_px(kNaN), tracked_min_margin_px(kNaN), planned_min_joint_margin(kNaN),
       tracked_min_joint_margin(kNaN), max_tracking_error_px(kNaN), rms_tracking_error_px(kNaN),
       final_error_px(kNaN), max_line_deviation_px(kNaN), camera_path_length_m(kNaN), camera_rotation_deg(kNaN), straightness(kNaN),
-      max_twist_error(kNaN), plan_time_ms(kNaN), sim_time_ms(kNaN) {}
+      max_twist_error(kNaN), plan_time_ms(kNaN), plan_cpu_ms(kNaN), sim_time_ms(kNaN), sim_cpu_ms(kNaN) {}
 
 std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
   return {{"status", ToString(status)},
@@ -54,7 +54,10 @@ std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
           {"straightness", Num(straightness)},
           {"max_twist_error", Num(max_twist_error)},
           {"plan_time_ms", Num(plan_time_ms)},
+          {"plan_cpu_ms", Num(plan_cpu_ms)},
+          {"over_budget", std::to_string(over_budget)},
           {"sim_time_ms", Num(sim_time_ms)},
+          {"sim_cpu_ms", Num(sim_cpu_ms)},
           {"n_poses", std::to_string(n_poses)},
           {"iterations", std::to_string(iterations)}};
 }
@@ -88,7 +91,10 @@ const std::vector<MetricSpec>& MetricSpecs() {
       {"straightness", "-", D::kLowerIsBetter, "quality"},
       {"max_twist_error", "m/s, rad/s", D::kLowerIsBetter, "quality"},
       {"plan_time_ms", "ms", D::kLowerIsBetter, "cost"},
+      {"plan_cpu_ms", "ms", D::kLowerIsBetter, "cost"},
+      {"over_budget", "-", D::kNeither, "cost"},
       {"sim_time_ms", "ms", D::kLowerIsBetter, "cost"},
+      {"sim_cpu_ms", "ms", D::kLowerIsBetter, "cost"},
       {"n_poses", "poses", D::kNeither, "cost"},
       {"iterations", "-", D::kNeither, "cost"},
   };

@@ -43,8 +43,11 @@ struct RunSummary {
   double camera_rotation_deg;
   double straightness;
   double max_twist_error;  // max ||commanded - realised camera twist|| (limits, saturation, hand-eye error)
-  double plan_time_ms;
-  double sim_time_ms;
+  double plan_time_ms;  // wall time around Solve, measured by the harness (pipeline/run.cc)
+  double plan_cpu_ms;   // CPU time of the planning thread around Solve
+  double sim_time_ms;   // wall time around Simulate
+  double sim_cpu_ms;    // CPU time around Simulate
+  int over_budget = 0;  // 1: plan_cpu_ms > 1000 planner.max_time_s + max(10 ms, 5 %)
   long n_poses = 0;
   long iterations = 0;
   // Keys of the scenario that the run did not use: "planner.options.KEY" for a planner option the file gave

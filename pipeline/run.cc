@@ -1,5 +1,9 @@
 #include "pipeline/run.h"
 
+#include <time.h>
+
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -14,6 +18,29 @@
 #include "estimators/reconstruction.h"
 
 namespace vsplan {
+
+namespace {
+
+// Wall time and CPU time of the calling thread since construction, in ms.
+class CostClock {
+ public:
+  CostClock() : wall_(std::chrono::steady_clock::now()), cpu_(ThreadCpuNs()) {}
+  double WallMs() const {
+    return 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_).count();
+  }
+  double CpuMs() const { return 1e-6 * static_cast<double>(ThreadCpuNs() - cpu_); }
+
+ private:
+  static long long ThreadCpuNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+  }
+  std::chrono::steady_clock::time_point wall_;
+  long long cpu_;
+};
+
+}  // namespace
 
 bool TruePlane(const Scenario& sc, Eigen::Vector3d* n_star, double* d_star_m) {
   Eigen::Vector3d X[3];
@@ -172,6 +199,9 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   Termination term;
   term.max_time_s = sc.plan_max_time_s;
   term.max_iterations = sc.plan_max_iterations;
+  // The harness times Solve itself, wall and CPU time of this thread, the same way for every planner
+  // (docs/metrics.md): the planner's own figure is not what the tables compare.
+  const CostClock plan_clock;
   if (setup_error.empty()) {
     out->plan = planner->Solve(out->problem, term);
   } else {
@@ -179,9 +209,17 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     out->plan.status = Status::kPlanningFailed;
     out->plan.message = setup_error;
   }
+  const double plan_wall_ms = plan_clock.WallMs(), plan_cpu_ms = plan_clock.CpuMs();
   ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &out->desired_image_true_px, nullptr);
 
   RunSummary& sum = out->summary;
+  // Over budget: more CPU time than planner.max_time_s plus max(10 ms, 5 %) (the tolerance of issue 10).
+  auto set_costs = [&]() {
+    sum.plan_time_ms = plan_wall_ms;
+    sum.plan_cpu_ms = plan_cpu_ms;
+    const double budget_ms = 1e3 * sc.plan_max_time_s;
+    sum.over_budget = std::isfinite(budget_ms) && plan_cpu_ms > budget_ms + std::max(10.0, 0.05 * budget_ms) ? 1 : 0;
+  };
   sum.scenario = sc.name;
   sum.planner = name;
   sum.options = options.ToString();
@@ -190,6 +228,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   out->simulated = false;
   if (!out->plan.IsSolutionUsable()) {
     ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
+    set_costs();
     sum.status = out->plan.status;
     sum.message = "plan: " + out->plan.message;
     return true;
@@ -292,10 +331,15 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sim.settle_after_s = settle;
   sim.max_time_s = max_time;
   sim.max_wall_s = sc.max_wall_s;
+  const CostClock sim_clock;
   out->record = Simulate(sim, &controller);
+  const double sim_wall_ms = sim_clock.WallMs(), sim_cpu_ms = sim_clock.CpuMs();
   out->simulated = true;
   ComputeMetrics(out->plan, &out->record, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px,
                  &sum);
+  set_costs();
+  sum.sim_time_ms = sim_wall_ms;
+  sum.sim_cpu_ms = sim_cpu_ms;
   sum.status = out->record.status;
   sum.message = out->record.message;
   return true;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Compares two runs.csv files cell by cell, timing columns aside (plan_time_ms, sim_time_ms, *_cpu_ms, *wall*).
+"""Compares two runs.csv files cell by cell, timing columns aside (plan_time_ms, sim_time_ms, *_cpu_ms, over_budget, *wall*).
 
 Usage: compare_runs.py A/runs.csv B/runs.csv. Exit 0 and one line when they are equal, 1 with the first
 difference otherwise. Used by scripts/slurm_test.sh and scripts/parallel_test.sh.
@@ -9,7 +9,7 @@ import sys
 
 
 def timing(name):
-    return name in ("plan_time_ms", "sim_time_ms") or name.endswith("_cpu_ms") or "wall" in name
+    return name in ("plan_time_ms", "sim_time_ms", "over_budget") or name.endswith("_cpu_ms") or "wall" in name
 
 
 def load(path):

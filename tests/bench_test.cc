@@ -74,7 +74,12 @@ Table WithoutTiming(Table t) {
   std::vector<bool> drop(t[0].size(), false);
   for (size_t c = 0; c < t[0].size(); ++c) {
     const std::string& h = t[0][c];
-    drop[c] = IsTimingColumn(h) || h.rfind("plan_time_ms_", 0) == 0 || h.rfind("sim_time_ms_", 0) == 0;
+    // A statistic of a timing column (summary.csv's M_median, paired.csv's M_median_a, ...) is timing too.
+    bool timing = IsTimingColumn(h);
+    for (const auto& kv : RunSummary().Columns()) {
+      if (IsTimingColumn(kv.first) && h.rfind(kv.first + "_", 0) == 0) timing = true;
+    }
+    drop[c] = timing;
   }
   for (auto& row : t) {
     std::vector<std::string> kept;
