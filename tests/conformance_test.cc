@@ -1,6 +1,8 @@
 // One conformance suite run on every registered planner (issue 4): what each promises in its capabilities
 // holds on the paper's scenarios; every planner honours a short time limit and never returns NaN.
-#include <chrono>
+#include <time.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -104,18 +106,31 @@ TEST_P(Conformance, UnknownTargetIsPlannedOrRefused) {
   }
 }
 
+// CPU time of the calling thread (s): what a planner spends, whatever else the machine runs meanwhile.
+double ThreadCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Every planner returns within the limit plus max(10 ms, 5 %) of CPU time, its post-processing (densifying,
+// re-checking, simplifying) included. Thread CPU time, not wall time: on a loaded machine the wall clock runs
+// ahead of the CPU time and the planner (which stops on the wall clock) only stops earlier.
 TEST_P(Conformance, HonoursAShortTimeLimit) {
   const Scenario sc = LoadPaperScenario("joint_limits");
   const PlanningProblem p = MakeProblem(sc);
   // Ask for far more work than the time allows, where the planner has a knob for it.
   auto planner = Make(sc, {{"n_poses", "20000"}, {"time_s", "30"}, {"max_eval", "1000000"}});
   ASSERT_NE(planner, nullptr);
+  constexpr double kLimitS = 0.05;
   Termination term;
-  term.max_time_s = 0.05;
-  const auto t0 = std::chrono::steady_clock::now();
+  term.max_time_s = kLimitS;
+  const double cpu0 = ThreadCpuS();
   const PlanResult r = planner->Solve(p, term);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(elapsed, 0.05 + 1.0) << r.BriefReport();  // slack for the last step and for a loaded machine
+  const double cpu_s = ThreadCpuS() - cpu0;
+  std::printf("%s: %.4f s of thread CPU time on a %.3f s limit: %s\n", GetParam().c_str(), cpu_s, kLimitS,
+              r.BriefReport().c_str());
+  EXPECT_LE(cpu_s, kLimitS + std::max(0.010, 0.05 * kLimitS)) << r.BriefReport();
   ExpectFinite(r);
 }
 

@@ -88,6 +88,7 @@ constexpr double kInitialPad = 0.1;
 struct Search {
   const TrajectoryModel* model = nullptr;
   const Termination* termination = nullptr;
+  double search_end_s = std::numeric_limits<double>::infinity();  // elapsed time (s) at which the search stops
   double pad = kInitialPad;
   double feasible_tol = 1e-6;  // constraint units
   int n = 0, mc = 0;
@@ -106,15 +107,23 @@ struct Search {
   double least_violation = std::numeric_limits<double>::infinity();
   std::vector<double> least_x;
 
-  void Init(const TrajectoryModel* m, const Termination* t) {
+  void Init(const TrajectoryModel* m, const Termination* t, double search_end) {
     model = m;
     termination = t;
+    search_end_s = search_end;
     n = m->n_vars();
     mc = m->n_constraints();
     x.assign(n, 0.0);
     g.assign(mc, 0.0);
     grad_cost.assign(n, 0.0);
     jac.assign(static_cast<size_t>(mc) * n, 0.0);
+  }
+
+  // The search's share of the Termination is used up (the rest is kept for the dense output).
+  bool Over() const { return termination->ElapsedS() > search_end_s || termination->TimeUp(); }
+  [[noreturn]] void Stop() {
+    stopped_by_termination = true;
+    throw nlopt::forced_stop();
   }
 
   void Ensure(const double* xin, bool need_grad) {
@@ -146,6 +155,7 @@ struct Search {
       const double h0 = std::cbrt(DBL_EPSILON);
       std::vector<double> xp = x, gp(mc), gm(mc);
       for (int i = 0; i < n; ++i) {
+        if (Over()) Stop();  // a gradient costs 2 n model evaluations: poll between them
         const double h = h0 * std::max(1.0, std::abs(x[i]));
         const double a = x[i] + h, b = x[i] - h, d = a - b;
         double cp = 0.0, cm = 0.0;
@@ -166,10 +176,7 @@ struct Search {
 double Objective(unsigned n, const double* x, double* grad, void* data) {
   auto* S = static_cast<Search*>(data);
   ++S->n_evals;
-  if (S->termination->TimeUp()) {
-    S->stopped_by_termination = true;
-    throw nlopt::forced_stop();
-  }
+  if (S->Over()) S->Stop();
   S->Ensure(x, grad != nullptr);
   if (grad != nullptr) std::copy(S->grad_cost.begin(), S->grad_cost.end(), grad);
   (void)n;
@@ -221,7 +228,7 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
     r.message = name() + ": " + msg;
     r.final_distance = r.poses_Y.empty() ? 0.0 : r.poses_Y.back().norm();
     r.plan_time_ms = 1e3 * term.ElapsedS();
-    return r;
+    return std::move(r);  // r is not used after finish: no copy of a large plan
   };
   std::string why;
   if (!ValidateProblem(problem, &why)) return finish(Status::kInvalidInput, why);
@@ -289,8 +296,22 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
                       ": no admissible path exists; the straight path is returned unoptimised; " + v.ToString());
   }
 
+  // The Termination bounds all the work: the search stops post_reserve_s before its limit, kept for the dense
+  // output of n_poses + 1 poses (Output, polled, so the limit holds even when the estimate is short). Estimate:
+  // twice the time of a 64-pose output per 64 poses, plus 1 ms, at most half of what is left.
+  double post_reserve_s = 0.0;
+  if (std::isfinite(term.max_time_s)) {
+    constexpr int kProbePoses = 64;
+    PlanResult probe;
+    const double probe_start_s = term.ElapsedS();
+    model.Output(x.data(), kProbePoses, &probe);
+    const double per_pose_s = (term.ElapsedS() - probe_start_s) / (kProbePoses + 1);
+    const double left_s = std::max(0.0, term.max_time_s - term.ElapsedS());
+    post_reserve_s = std::min(0.5 * left_s, 2.0 * (opt.n_poses + 1) * per_pose_s + 1e-3);
+  }
+  const double search_end_s = std::min(opt.time_s, term.max_time_s - post_reserve_s);
   Search S;
-  S.Init(&model, &term);
+  S.Init(&model, &term, search_end_s);
   const double bound = Yi.norm() + 1.0;
   const std::vector<double> lb(n, -bound), ub(n, bound);
   const std::vector<double> tol(model.n_constraints(), S.feasible_tol);
@@ -304,7 +325,7 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
   for (; rounds < kMaxRounds;) {
     ++rounds;
     const long evals_left = std::min<long>(opt.max_eval, term.max_iterations) - S.n_evals;
-    const double time_left = std::min(opt.time_s, term.max_time_s) - term.ElapsedS();
+    const double time_left = search_end_s - term.ElapsedS();
     if (evals_left <= 0 || time_left <= 0.0) {
       --rounds;
       if (rounds == 0) {
@@ -365,10 +386,9 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
     } else {
       chosen = x;
     }
-    v = model.Output(chosen.data(), opt.n_poses, &r);
-    if (v.Ok() || !sample_feasible || S.stopped_by_termination || rounds == kMaxRounds) break;
-    if (S.n_evals >= std::min<long>(opt.max_eval, term.max_iterations) ||
-        term.ElapsedS() >= std::min(opt.time_s, term.max_time_s)) {
+    v = model.Output(chosen.data(), opt.n_poses, &r, &term);
+    if (v.Ok() || v.truncated || !sample_feasible || S.stopped_by_termination || rounds == kMaxRounds) break;
+    if (S.n_evals >= std::min<long>(opt.max_eval, term.max_iterations) || term.ElapsedS() >= search_end_s) {
       break;
     }
     // Feasible at the samples, not between them: tighten the samples and restart from this point.
@@ -376,7 +396,7 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
     x = chosen;
   }
 
-  if (rounds == 0) v = model.Output(chosen.data(), opt.n_poses, &r);  // no budget left for a single round
+  if (rounds == 0) v = model.Output(chosen.data(), opt.n_poses, &r, &term);  // no budget left for a single round
   r.iterations = S.n_evals;
   double length = 0.0, energy = 0.0;
   const double final_cost = model.Cost(chosen.data(), &length, &energy);
@@ -387,6 +407,11 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
       << Num(energy) << "; " << v.ToString() << notes;
   if (v.Ok()) return finish(Status::kSuccess, msg.str());
   const bool out_of_budget = last == nlopt::MAXEVAL_REACHED || last == nlopt::MAXTIME_REACHED;
+  if (v.truncated) {
+    return finish(Status::kTimeout, msg.str() + "; time limit reached while writing the " +
+                                        std::to_string(opt.n_poses + 1) + " poses: " + std::to_string(r.poses_Y.size()) +
+                                        " kept, the rest not computed or checked");
+  }
   if (S.stopped_by_termination || term.ElapsedS() > term.max_time_s) {
     return finish(Status::kTimeout, msg.str() + "; the path breaks a constraint");
   }

@@ -42,6 +42,10 @@
 // tightened by a pad (1.5 x the violation + 0.05, in constraint units) and the search restarts from that point
 // (at most 3 rounds in all, within max_eval and time_s). A path that breaks a constraint is never a success:
 // planning_failed, not_converged (NLopt stopped on max_eval / time_s) or timeout (the Termination fired).
+// The Termination bounds all the work: with a finite limit the search (finite-difference gradients polled
+// between evaluations) stops early enough to leave time for the dense output (twice a timed 64-pose output
+// per 64 poses, plus 1 ms, at most half the time left); the output itself polls the Termination and, once it
+// fires, stops (timeout, the poses computed so far kept).
 // `iterations` = objective evaluations requested by NLopt (finite-difference evaluations not counted; the
 // message gives both). Deterministic: no randomness; only a binding time limit can change the result.
 #pragma once

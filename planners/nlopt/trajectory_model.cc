@@ -89,6 +89,7 @@ std::string Violation::ToString() const {
                   joint_path_broken ? ", joint path broken at a singular J" : "");
     s += buf;
   }
+  if (truncated) s += "; the dense re-check stopped at the time limit";
   return s;
 }
 
@@ -245,7 +246,7 @@ void TrajectoryModel::Evaluate(const double* x, double pad, double* cost, double
   }
 }
 
-Violation TrajectoryModel::Output(const double* x, int n_poses, PlanResult* r) const {
+Violation TrajectoryModel::Output(const double* x, int n_poses, PlanResult* r, const Termination* termination) const {
   Violation v;
   v.has_robot = p_.robot != nullptr;
   v.image_px = v.depth_m = v.joint_fraction = v.jacobian_ratio = -std::numeric_limits<double>::infinity();
@@ -264,6 +265,11 @@ Violation TrajectoryModel::Output(const double* x, int n_poses, PlanResult* r) c
   Joints q = p_.q_initial;
   bool broken = false;
   for (int k = 0; k <= n_poses; ++k) {
+    if (termination != nullptr && k % 64 == 0 && termination->TimeUp()) {
+      v.truncated = true;
+      for (auto* f : {&r->force_attractive, &r->force_visibility, &r->force_joints}) f->resize(k);
+      break;
+    }
     const double s = static_cast<double>(k) / n_poses;
     Vector6d Y = PathAt(x, s);
     if (k == n_poses) Y.setZero();  // already exactly 0 (c(1) = 0, (1 - 1) Y_i = 0); stated for the reader

@@ -50,8 +50,10 @@ struct Violation {
   double jacobian_ratio = 0.0; // min_jacobian_ratio - |det J| / prod ||J_i||
   bool joint_path_broken = false;  // the joint step (10) was not finite (singular J): q held from there on
   bool has_robot = false;          // ToString mentions the joint terms only with an arm
+  bool truncated = false;          // Output stopped at the Termination: only the poses before it were checked
   bool Ok() const {
-    return image_px <= 0.0 && depth_m <= 0.0 && joint_fraction <= 0.0 && jacobian_ratio <= 0.0 && !joint_path_broken;
+    return image_px <= 0.0 && depth_m <= 0.0 && joint_fraction <= 0.0 && jacobian_ratio <= 0.0 && !joint_path_broken &&
+           !truncated;
   }
   // The same in the units of the optimisation's constraints (px, mm, percent of range, percent).
   double MaxScaled() const;
@@ -102,8 +104,9 @@ class TrajectoryModel {
   Vector6d PathAt(const double* x, double s) const;
 
   // The output: the path at n_poses + 1 poses equally spaced in s (the last exactly Y = 0), with images,
-  // depths and joints by (10), and the dense re-check of every constraint at every pose.
-  Violation Output(const double* x, int n_poses, PlanResult* result) const;
+  // depths and joints by (10), and the dense re-check of every constraint at every pose. With a termination,
+  // it is polled every 64 poses; once it fires the output stops there (truncated, the poses so far kept).
+  Violation Output(const double* x, int n_poses, PlanResult* result, const Termination* termination = nullptr) const;
 
  private:
   const PlanningProblem& p_;

@@ -161,11 +161,14 @@ class Model {
     for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
     return std::abs(Eigen::PartialPivLU<Matrix6d>(J).determinant()) >= o_.min_jacobian_ratio * norms;
   }
-  // Full validity check; *s receives the image when every point is in front.
+  // Full validity check; *s (and *Z) receive the image (and the depths) when every point is in front.
+  bool Valid(const Vector6d& x, ImageVec* s, PointVec* Z) const {
+    if (!InBounds(x) || !Image(x, s, Z)) return false;
+    return p_.camera.MinMarginPx(*s) >= o_.alpha_px && JacobianOk(x);
+  }
   bool Valid(const Vector6d& x, ImageVec* s) const {
     PointVec Z;
-    if (!InBounds(x) || !Image(x, s, &Z)) return false;
-    return p_.camera.MinMarginPx(*s) >= o_.alpha_px && JacobianOk(x);
+    return Valid(x, s, &Z);
   }
   bool Valid(const Vector6d& x) const {
     ImageVec s;
@@ -213,16 +216,27 @@ class Model {
 
   // The segment a -> b (linear interpolation in state coordinates), a assumed valid. Walks from a with the
   // base step, halving a step while some image point moves by more than alpha_px / 2 between two checked
-  // states. *last_valid_t receives the fraction of the segment known valid.
-  bool CheckSegment(const Vector6d& a, const Vector6d& b, double* last_valid_t) const {
+  // states. *last_valid_t receives the fraction of the segment known valid. s_a: the image at a when the
+  // caller has it (else it is computed); s_b, Z_b (optional) receive the image and depths at b when the
+  // segment is valid (b is the last state checked).
+  bool CheckSegment(const Vector6d& a, const Vector6d& b, double* last_valid_t, const ImageVec* s_a = nullptr,
+                    ImageVec* s_b = nullptr, PointVec* Z_b = nullptr) const {
     *last_valid_t = 0.0;
     ImageVec s_prev, s;
     PointVec Z;
-    if (!Image(a, &s_prev, &Z)) return false;
+    if (s_a != nullptr) {
+      s_prev = *s_a;
+    } else if (!Image(a, &s_prev, &Z)) {
+      return false;
+    }
     const double len = (b - a).norm();
     if (!(len > 0.0)) {
-      const bool v = Valid(b);
-      if (v) *last_valid_t = 1.0;
+      const bool v = Valid(b, &s, &Z);
+      if (v) {
+        *last_valid_t = 1.0;
+        if (s_b != nullptr) *s_b = s;
+        if (Z_b != nullptr) *Z_b = Z;
+      }
       return v;
     }
     const double dt0 = std::min(1.0, base_step_ / len);
@@ -232,7 +246,7 @@ class Model {
     while (t < 1.0) {
       const double tn = std::min(1.0, t + dt);
       const Vector6d x = tn >= 1.0 ? b : Vector6d(a + tn * (b - a));
-      if (!Valid(x, &s)) {
+      if (!Valid(x, &s, &Z)) {
         *last_valid_t = t;
         return false;
       }
@@ -251,6 +265,8 @@ class Model {
       dt = std::min(dt0, 2.0 * dt);
     }
     *last_valid_t = 1.0;
+    if (s_b != nullptr) *s_b = s_prev;
+    if (Z_b != nullptr) *Z_b = Z;
     return true;
   }
 
@@ -411,7 +427,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   auto finish = [&r](Status s, std::string msg) {
     r.status = s;
     r.message = std::move(msg);
-    return r;
+    return std::move(r);  // r is not used after finish: no copy of a large plan
   };
   std::string why;
   if (!ValidateProblem(problem, &why)) return finish(Status::kInvalidInput, why);
@@ -543,9 +559,27 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   ss.setup();
 
   const Termination& t = *term;
-  const double budget = std::min(o_.time_s, std::max(0.0, t.max_time_s - t.ElapsedS()));
+  // The Termination bounds all the work, post-processing included: the search and the simplifier stop
+  // post_reserve_s before its limit, and the post-processing stops at the limit (timeout, the poses checked so
+  // far kept). The post-processing costs about one validity check per resampled pose: time a few checks now,
+  // keep twice that for the n_poses + 1 poses plus 1 ms, at least a tenth of what is left (OMPL overruns its
+  // termination condition by a few ms) and at most half.
+  double post_reserve_s = 0.0;
+  if (std::isfinite(t.max_time_s)) {
+    constexpr int kProbeChecks = 8;
+    const double probe_start_s = t.ElapsedS();
+    ImageVec s_probe;
+    PointVec Z_probe;
+    for (int i = 0; i < kProbeChecks; ++i) model.Valid(x_start, &s_probe, &Z_probe);
+    const double per_check_s = (t.ElapsedS() - probe_start_s) / kProbeChecks;
+    const double left_s = std::max(0.0, t.max_time_s - t.ElapsedS());
+    post_reserve_s = std::min(0.5 * left_s, std::max(0.1 * left_s, 2.0 * (o_.n_poses + 1) * per_check_s + 1e-3));
+  }
+  const double search_end_s = t.max_time_s - post_reserve_s;  // elapsed time at which the search stops
+  const auto search_over = [&t, search_end_s] { return t.ElapsedS() > search_end_s || t.TimeUp(); };
+  const double budget = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
   const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-      ob::timedPlannerTerminationCondition(budget), ob::PlannerTerminationCondition([&t] { return t.TimeUp(); }));
+      ob::timedPlannerTerminationCondition(budget), ob::PlannerTerminationCondition(search_over));
   const ob::PlannerStatus status = ss.solve(ptc);
 
   if (rrtstar) {
@@ -580,9 +614,11 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   if (!ss.haveSolutionPath()) return finish(Status::kPlanningFailed, "OMPL reported a solution but gave no path");
   og::PathGeometric path = ss.getSolutionPath();
   const bool exact = st == ob::PlannerStatus::EXACT_SOLUTION;
-  if (exact && o_.simplify && path.getStateCount() > 2) {
-    // Bounded by the simplifier's own loop caps (deterministic); only the Termination cuts it short.
-    ss.getPathSimplifier()->simplify(path, ob::PlannerTerminationCondition([&t] { return t.TimeUp(); }));
+  if (exact && o_.simplify && path.getStateCount() > 2 && !search_over()) {
+    // Bounded by the simplifier's own loop caps (deterministic); only the search's share of the Termination
+    // cuts it short (and when that is used up, the path is not simplified: OMPL's simplifier does a round of
+    // work even with a condition that has already fired).
+    ss.getPathSimplifier()->simplify(path, ob::PlannerTerminationCondition(search_over));
   }
   std::vector<Vector6d> xs;
   for (std::size_t k = 0; k < path.getStateCount(); ++k) xs.push_back(ToVec(path.getState(k)));
@@ -629,17 +665,36 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     }
     ys.back().setZero();
   }
+  // Images and depths of the resampled poses, each state and each segment between consecutive ones re-checked
+  // on the way (the segment check ends on the state, so a state costs one check when the segment is short).
   r.poses_Y.reserve(N + 1);
   r.image_px.reserve(N + 1);
   r.depths.reserve(N + 1);
+  if (arm) r.joints.reserve(N + 1);
+  auto out_of_time = [&](int k, const char* what) {
+    std::ostringstream os;
+    os << "time limit reached while " << what << ": " << k << " of the " << N + 1
+       << " poses kept, the rest not computed";
+    r.final_distance = r.poses_Y.empty() ? r.final_distance : r.poses_Y.back().norm();
+    return finish(Status::kTimeout, os.str());
+  };
+  constexpr int kPosesPerTimeCheck = 64;
+  ImageVec s_prev;
   for (int k = 0; k <= N; ++k) {
+    if (k % kPosesPerTimeCheck == 0 && t.TimeUp()) return out_of_time(k, "re-checking the resampled path");
     ImageVec s;
     PointVec Z;
-    if (k == N && reached) {
-      model.image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
-    } else {
-      model.Image(dense[k], &s, &Z);
+    double tv = 0.0;
+    const bool ok = k == 0 ? model.Valid(dense[k], &s, &Z) : model.CheckSegment(dense[k - 1], dense[k], &tv, &s_prev, &s, &Z);
+    if (!ok && !model.Valid(dense[k])) {
+      return finish(Status::kPlanningFailed, "resampled pose " + std::to_string(k) + " is invalid: " + model.WhyInvalid(dense[k]));
     }
+    if (!ok) {
+      return finish(Status::kPlanningFailed, "the motion between resampled poses " + std::to_string(k - 1) + " and " +
+                                               std::to_string(k) + " is invalid");
+    }
+    s_prev = s;
+    if (k == N && reached) model.image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
     r.poses_Y.push_back(ys[k]);
     r.image_px.push_back(s);
     r.depths.push_back(Z);
@@ -649,18 +704,6 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     r.force_joints.push_back(Vector6d::Zero());
   }
   r.final_distance = r.poses_Y.back().norm();
-
-  // Re-check every resampled state and every segment between consecutive ones.
-  for (int k = 0; k <= N; ++k) {
-    if (!model.Valid(dense[k])) {
-      return finish(Status::kPlanningFailed, "resampled pose " + std::to_string(k) + " is invalid: " + model.WhyInvalid(dense[k]));
-    }
-    double tv = 0.0;
-    if (k > 0 && !model.CheckSegment(dense[k - 1], dense[k], &tv)) {
-      return finish(Status::kPlanningFailed, "the motion between resampled poses " + std::to_string(k - 1) + " and " +
-                                               std::to_string(k) + " is invalid");
-    }
-  }
   if (joints_by_10) {
     // Unknown target with an arm: q_k by eq. (10), dq = J^{-1}(q) M(Y, dhat*) dY from q_initial, along the
     // resampled path; every q_k must stay inside the joint limits shrunk by joint_margin and J regular.
@@ -672,6 +715,12 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     r.joints.clear();
     r.joints.reserve(N + 1);
     for (int k = 0; k <= N; ++k) {
+      if (k % kPosesPerTimeCheck == 0 && t.TimeUp()) {
+        for (auto* v : {&r.poses_Y, &r.force_attractive, &r.force_visibility, &r.force_joints}) v->resize(k);
+        r.image_px.resize(k);
+        r.depths.resize(k);
+        return out_of_time(k, "following the path with the joints by eq. (10)");
+      }
       for (int i = 0; i < 6; ++i) {
         if (!(q(i) >= qlo(i) && q(i) <= qhi(i))) {
           std::ostringstream os;

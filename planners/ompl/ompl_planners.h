@@ -36,6 +36,12 @@
 // planning_failed. The last pose is Y* = 0 exactly only for an exact solution (joint space: the IK residual,
 // <= 1e-10, is snapped to 0). Forces are not computed: the force vectors hold zeros (docs/cli.md).
 //
+// The Termination bounds all the work, post-processing included. With a finite limit, the search and the
+// simplifier stop a reserve before it: twice the time of (n_poses + 1) validity checks (8 timed on the start
+// state) plus 1 ms, at least 10 % and at most 50 % of the time left (the simplifier is skipped when the search
+// used up its share). The resampling re-check polls the Termination every 64 poses and, once it fires, stops:
+// timeout, the poses checked so far kept.
+//
 // A start closer than joint_margin to a joint limit, or a start / desired image with a point less than alpha_px
 // inside, is invalid_input (checked before OMPL runs, with a message naming the cause).
 //

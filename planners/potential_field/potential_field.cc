@@ -456,7 +456,7 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     r.message = std::move(msg);
     r.final_distance = r.poses_Y.empty() ? Y.norm() : r.poses_Y.back().norm();
     r.plan_time_ms = 1e3 * termination.ElapsedS();
-    return r;
+    return std::move(r);  // r is not used after finish: no copy of a large plan
   };
 
   if (eps == 0.0) {  // already at the goal
