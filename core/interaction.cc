@@ -5,6 +5,7 @@
 #include <utility>
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 namespace vsplan {
@@ -22,11 +23,30 @@ bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x)
   const Matrix6d LtL = L.transpose() * L;
   const Vector6d Ltb = L.transpose() * b;
   Eigen::LDLT<Matrix6d> ldlt(LtL);
-  if (ldlt.info() != Eigen::Success) return false;
-  // Reject a (numerically) rank-deficient L: smallest pivot relative to the largest.
-  const auto d = ldlt.vectorD().cwiseAbs();
-  if (!(d.minCoeff() > 1e-12 * d.maxCoeff())) return false;
-  *x = ldlt.solve(Ltb);
+  if (ldlt.info() == Eigen::Success) {
+    // Fast path while the normal equations are well conditioned: smallest pivot relative to the largest.
+    const auto d = ldlt.vectorD().cwiseAbs();
+    if (d.minCoeff() > kNormalEquationsMinPivotRatio * d.maxCoeff()) {
+      *x = ldlt.solve(Ltb);
+      if (x->allFinite()) return true;
+    }
+  }
+  return RankRevealingSolve(L, b, x);
+}
+
+bool RankRevealingSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x) {
+  if (L.rows() < 6 || b.size() != L.rows() || !L.allFinite() || !b.allFinite()) return false;
+  // L = Q [R ; 0], so L^+ b = R^+ (Q^T b)_{0..5} and the singular values of L are those of R.
+  const Eigen::HouseholderQR<InteractionMat> qr(L);
+  ImageVec c = b;
+  c.applyOnTheLeft(qr.householderQ().adjoint());
+  const Matrix6d R = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
+  const Eigen::JacobiSVD<Matrix6d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vector6d sv = svd.singularValues();
+  if (!(sv(0) > 0.0)) return false;  // L = 0: no direction is observed
+  Vector6d y = svd.matrixU().transpose() * c.head<6>();
+  for (int i = 0; i < 6; ++i) y(i) = sv(i) > kPseudoInverseRelTol * sv(0) ? y(i) / sv(i) : 0.0;
+  *x = svd.matrixV() * y;
   return x->allFinite();
 }
 

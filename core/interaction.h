@@ -27,9 +27,19 @@ inline Eigen::Matrix<double, 2, 6> PointInteraction(const Camera& cam, double x,
 // pixels to normalised coordinates (so the estimated camera gives L-hat).
 void StackedInteraction(const Camera& cam, const ImageVec& s, const PointVec& Z, InteractionMat* L);
 
-// Least-squares solve L^+ b for a full-column-rank L (2n >= 6), through the 6 x 6 normal equations: no heap.
-// Returns false when L^T L is numerically singular.
+// x = L^+ b, the minimum-norm least-squares solution (the Moore-Penrose pseudo-inverse exists for every L), with
+// singular values of L at or below kPseudoInverseRelTol times the largest taken as zero (ViSP's threshold).
+// Fast path: the 6 x 6 normal equations L^T L x = L^T b by LDLT when they are well conditioned (smallest pivot
+// above kNormalEquationsMinPivotRatio times the largest, i.e. cond(L) below about 1e4, so that the cond(L)^2 eps
+// they lose stays below 1e-8). Otherwise (rank-deficient L, e.g. the mean interaction matrix at exactly 90 deg
+// about the optical axis, rank 4; or ill-conditioned): a Householder QR of L, then the SVD of its 6 x 6
+// triangle R (the singular values of L). No heap allocation on either path. Returns false only when L is zero
+// or not finite, or the solution is not finite.
+constexpr double kPseudoInverseRelTol = 1e-6;
+constexpr double kNormalEquationsMinPivotRatio = 1e-8;
 bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x);
+// The rank-revealing path of PseudoInverseSolve alone (QR, then the SVD of R; same threshold): for tests.
+bool RankRevealingSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x);
 
 // The 6 x 6 normal equations L^T L x = L^T b of a least-squares problem, accumulated one row of L at a time
 // (so L need not be stored). Solve() is PseudoInverseSolve's LDLT and rank test on them, written out for 6 x 6

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "core/control.h"
+#include "core/interaction.h"
 #include "pipeline/run.h"
 #include "planners/potential_field/potential_field.h"
 #include "test_util.h"
@@ -93,6 +96,35 @@ TEST(NoHeap, TrackingControlStep) {
   for (int k = 0; k < 100; ++k) ok = ok && c.Compute(0.4 + 0.01 * k, s, Z, &tw);
   g_counting = false;
   EXPECT_TRUE(ok);
+  EXPECT_EQ(g_mallocs.load(), 0);
+}
+
+// The classical law with the mean interaction matrix at exactly 90 deg about the optical axis (rank 4): the
+// rank-revealing fallback of PseudoInverseSolve (QR, SVD of R) allocates nothing either.
+TEST(NoHeap, IbvsMeanControlStepAtARankDeficientInteraction) {
+  const Camera cam;
+  Points3 X(3, 4);
+  X << -0.1, 0.1, 0.1, -0.1, -0.1, -0.1, 0.1, 0.1, 1.0, 1.0, 1.0, 1.0;
+  Pose rot;
+  rot.R = Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  ControllerSetup cs;
+  cs.camera = cam;
+  cs.law = ControlLaw::kIbvsConstant;
+  cs.interaction = InteractionAt::kMean;
+  ASSERT_TRUE(ProjectPoints(cam, Pose{}, X, &cs.desired_image_px, &cs.desired_depth_m));
+  ImageVec s;
+  PointVec Z;
+  ASSERT_TRUE(ProjectPoints(cam, rot, X, &s, &Z));
+  Controller c(cs);
+  Vector6d tw;
+  ASSERT_TRUE(c.Compute(0.0, s, Z, &tw));  // warm-up outside the counted region
+  g_mallocs = 0;
+  g_counting = true;
+  bool ok = true;
+  for (int k = 0; k < 100; ++k) ok = ok && c.Compute(0.04 * k, s, Z, &tw);
+  g_counting = false;
+  EXPECT_TRUE(ok);
+  EXPECT_GT(std::abs(tw(5)), 0.0);
   EXPECT_EQ(g_mallocs.load(), 0);
 }
 

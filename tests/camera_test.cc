@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 
 #include "core/interaction.h"
 
@@ -78,7 +80,15 @@ TEST(Interaction, MatchesFiniteDifferenceOfTheProjection) {
   }
 }
 
-TEST(Interaction, PseudoInverseSolveAgreesWithSvdAndRejectsRankDeficiency) {
+// L^+ b by SVD of L with ViSP's threshold (singular values <= 1e-6 of the largest dropped): the reference.
+Vector6d SvdPseudoInverseSolve(const InteractionMat& L, const ImageVec& b) {
+  const Eigen::MatrixXd Ld = L;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ld, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(kPseudoInverseRelTol);
+  return svd.solve(Eigen::VectorXd(b));
+}
+
+TEST(Interaction, PseudoInverseSolveAgreesWithSvdAndGivesTheMinimumNormSolutionWhenRankDeficient) {
   const Camera c;
   Points3 X(3, 4);
   X << -0.1, 0.1, 0.1, -0.1, -0.1, -0.1, 0.1, 0.1, 1.0, 1.1, 0.9, 1.0;
@@ -94,12 +104,68 @@ TEST(Interaction, PseudoInverseSolveAgreesWithSvdAndRejectsRankDeficiency) {
   const Eigen::MatrixXd Ld = L;
   const Eigen::VectorXd ref = Ld.completeOrthogonalDecomposition().solve(Eigen::VectorXd(b));
   EXPECT_LT((x - ref).norm(), 1e-9 * ref.norm());
-  // One point repeated four times: rank 2 < 6.
+  // One point repeated four times: rank 2 < 6. The minimum-norm least-squares twist, as the SVD gives it.
   Points3 Y(3, 4);
   for (int j = 0; j < 4; ++j) Y.col(j) = X.col(0);
   ProjectPoints(c, Pose{}, Y, &s, &Z);
   StackedInteraction(c, s, Z, &L);
+  ASSERT_TRUE(PseudoInverseSolve(L, b, &x));
+  const Vector6d svd = SvdPseudoInverseSolve(L, b);
+  EXPECT_LT((x - svd).norm(), 1e-9 * svd.norm());
+  // A zero L observes nothing: undefined.
+  L.setZero();
   EXPECT_FALSE(PseudoInverseSolve(L, b, &x));
+}
+
+// The mean interaction matrix 0.5 (L(s) + L(s*)) of a square target facing the camera, the current image
+// rotated by exactly 90 deg about the optical axis, has rank 4 (issue 10): its L^+ e is the minimum-norm twist
+// (ViSP's SVD pseudo-inverse), not a refusal.
+TEST(Interaction, MeanInteractionAtNinetyDegreesAboutTheOpticalAxisGivesTheMinimumNormTwist) {
+  const Camera c;
+  Points3 X(3, 4);
+  X << -0.1, 0.1, 0.1, -0.1, -0.1, -0.1, 0.1, 0.1, 1.0, 1.0, 1.0, 1.0;
+  Pose rot;
+  rot.R = Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  ImageVec s_star, s;
+  PointVec Z_star, Z;
+  ASSERT_TRUE(ProjectPoints(c, Pose{}, X, &s_star, &Z_star));
+  ASSERT_TRUE(ProjectPoints(c, rot, X, &s, &Z));
+  InteractionMat L, L_star;
+  StackedInteraction(c, s, Z, &L);
+  StackedInteraction(c, s_star, Z_star, &L_star);
+  const InteractionMat L_mean = 0.5 * (L + L_star);
+  const Eigen::MatrixXd Ld = L_mean;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ld);
+  svd.setThreshold(kPseudoInverseRelTol);
+  ASSERT_EQ(svd.rank(), 4);
+  const ImageVec e = -(s - s_star);
+  Vector6d x;
+  ASSERT_TRUE(PseudoInverseSolve(L_mean, e, &x));
+  const Vector6d ref = SvdPseudoInverseSolve(L_mean, e);
+  EXPECT_LT((x - ref).norm(), 1e-9 * ref.norm()) << x.transpose() << " vs " << ref.transpose();
+  EXPECT_GT(std::abs(x(5)), 0.1);  // it rotates about the optical axis
+}
+
+// The fast path (normal equations) and the rank-revealing path agree on well-conditioned systems.
+TEST(Interaction, PseudoInverseSolveFastPathAgreesWithTheRankRevealingPath) {
+  const Camera c = SkewedCamera();
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> U(-0.3, 0.3), Zd(0.5, 2.0), B(-3.0, 3.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 4 + trial % 8;
+    Points3 X(3, n);
+    for (int j = 0; j < n; ++j) X.col(j) << U(rng), U(rng), Zd(rng);
+    ImageVec s, b(2 * n);
+    PointVec Z;
+    ASSERT_TRUE(ProjectPoints(c, Pose{}, X, &s, &Z));
+    for (int i = 0; i < 2 * n; ++i) b(i) = B(rng);
+    InteractionMat L;
+    StackedInteraction(c, s, Z, &L);
+    Vector6d fast, slow;
+    ASSERT_TRUE(PseudoInverseSolve(L, b, &fast));
+    ASSERT_TRUE(RankRevealingSolve(L, b, &slow));
+    ASSERT_LT((fast - slow).norm(), 1e-8 * std::max(1.0, slow.norm())) << "trial " << trial;
+  }
 }
 
 // NormalEquations (the planner's row-by-row L^T L, fixed-size LDLT) against PseudoInverseSolve over seeded random

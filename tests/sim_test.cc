@@ -32,6 +32,17 @@ TEST(KnownPlanar, PotentialFieldTracksInsideTheImage) {
   EXPECT_LT(s.final_error_px, 1.0);
 }
 
+// Exactly 90 deg about the optical axis the mean interaction matrix has rank 4: the law uses its pseudo-inverse
+// (the minimum-norm twist, as ViSP) and converges instead of stopping at t = 0 ("control law undefined").
+TEST(ClassicalIbvs, MeanInteractionConvergesFromNinetyDegreesAboutTheOpticalAxis) {
+  const Scenario sc = LoadPaperScenario("fig10", {"planner.options.interaction=mean", "initial.translation_m=[0,0,0]",
+                                                  "initial.theta_u_deg=[0,0,90]", "estimated_camera.error_percent=0"});
+  const RunSummary s = RunIt(sc, "ibvs_classic");
+  EXPECT_EQ(s.status, Status::kSuccess) << s.message;
+  EXPECT_LT(s.final_error_px, sc.convergence_px);
+  EXPECT_NEAR(s.camera_rotation_deg, 90.0, 1.0);
+}
+
 TEST(KnownPlanar, StraightLineLosesPoints) {
   const RunSummary s = RunIt(LoadPaperScenario("known_planar"), "straight_line");
   EXPECT_LT(s.planned_min_margin_px, 0.0);
