@@ -46,6 +46,14 @@ struct Capture {
 
 }  // namespace
 
+double NoiseAllowancePx(double noise_sigma_px, bool quantise) {
+  return 5.0 * std::max(0.0, noise_sigma_px) + (quantise ? 0.5 * std::sqrt(2.0) : 0.0);
+}
+
+double SuccessTolerancePx(const SimSetup& setup) {
+  return setup.convergence_px + NoiseAllowancePx(setup.noise_sigma_px, setup.disturbances.quantise);
+}
+
 RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   const auto start = std::chrono::steady_clock::now();
   const Disturbances& d = sim.disturbances;
@@ -124,11 +132,17 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
     } else {
       err_desired = err;
     }
-    // With a wrong camera model the goal the law drives to (the end of the planned reference) and the desired
-    // image differ slightly; reaching either one ends the run.
+    // The loop has settled once it is on either image: the goal the law drives to (the end of the planned
+    // reference, or the measured s*) or the true desired image. Only the true one is a success; settled on a
+    // goal away from it (a reference planned with a wrong camera model, ...) is goal_missed.
     if (t >= sim.settle_after_s && std::min(err, err_desired) < sim.convergence_px) {
       stop_sample();
-      return finish(Status::kSuccess, "");
+      const double tol = SuccessTolerancePx(sim);
+      if (err_desired <= tol) return finish(Status::kSuccess, "");
+      return finish(Status::kGoalMissed, "settled on the controller's goal image at t = " + std::to_string(t) +
+                                             " s, " + std::to_string(err_desired) +
+                                             " px from the true desired image (success needs <= " +
+                                             std::to_string(tol) + " px: convergence_px + noise allowance)");
     }
     if (k >= n_steps) {
       stop_sample();

@@ -25,10 +25,12 @@ struct SimSetup {
   double period_s = 0.04;
   double noise_sigma_px = 0.0;
   std::uint64_t noise_seed = 1;
-  ImageVec desired_image_px;     // the true desired image (optional): reaching it also counts as convergence
-  double convergence_px = 0.5;   // success: every point within this of the controller's goal image (or of
-                                 // desired_image_px)...
-  double settle_after_s = 0.0;   // ...at a time t >= settle_after_s (the end of the reference)
+  ImageVec desired_image_px;     // the true desired image (optional; without it, the controller's goal is)
+  double convergence_px = 0.5;   // the loop stops once every point is within this of the controller's goal image
+                                 // or of desired_image_px, at a time t >= settle_after_s (the end of the
+                                 // reference); success if then every point is within SuccessTolerancePx of
+                                 // desired_image_px, else goal_missed
+  double settle_after_s = 0.0;
   double max_time_s = 60.0;      // not_converged after this
   double max_wall_s = 0.0;       // wall-clock limit of the loop, s (0: none): timeout after this
   Disturbances disturbances;     // depth errors are applied by the controller, the rest here
@@ -48,9 +50,17 @@ struct RunRecord {
   double sim_time_ms = 0.0;
 };
 
-// Runs the loop until convergence, a lost point (feature_lost), a joint at its limit (joint_limit), a failed
-// control law (planning_failed), the time limit (not_converged) or the wall-clock limit (timeout). A setup
-// whose time limit is more than kMaxSimSteps control periods (core/limits.h) is invalid_input, not run.
+// The allowance for pixel noise in the success test (px): 5 noise.sigma_px (a point's offset between the measured
+// and the true desired image, 2-D Gaussian, exceeds 5 sigma with probability exp(-12.5) = 4e-6), plus
+// sqrt(2)/2 px (the largest rounding error of a point) when the images are quantised.
+double NoiseAllowancePx(double noise_sigma_px, bool quantise);
+// Success: every point of the final image within convergence_px + NoiseAllowancePx of the TRUE desired image.
+double SuccessTolerancePx(const SimSetup& setup);
+
+// Runs the loop until it settles (success, or goal_missed when it settles on the controller's goal away from
+// the true desired image), a lost point (feature_lost), a joint at its limit (joint_limit), a failed control
+// law (planning_failed), the time limit (not_converged) or the wall-clock limit (timeout). A setup whose time
+// limit is more than kMaxSimSteps control periods (core/limits.h) is invalid_input, not run.
 RunRecord Simulate(const SimSetup& setup, Controller* controller);
 
 }  // namespace vsplan

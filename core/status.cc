@@ -7,7 +7,8 @@ namespace vsplan {
 namespace {
 constexpr Status kAll[] = {Status::kSuccess,       Status::kFeatureLost,    Status::kJointLimit,
                            Status::kLocalMinimum,  Status::kNotConverged,   Status::kPlanningFailed,
-                           Status::kTimeout,       Status::kInvalidInput};
+                           Status::kTimeout,       Status::kInvalidInput,   Status::kGoalMissed};
+static_assert(std::size(kAll) == static_cast<size_t>(Status::kGoalMissed) + 1, "every status is listed");
 }
 
 const char* ToString(Status s) {
@@ -20,6 +21,7 @@ const char* ToString(Status s) {
     case Status::kPlanningFailed: return "planning_failed";
     case Status::kTimeout: return "timeout";
     case Status::kInvalidInput: return "invalid_input";
+    case Status::kGoalMissed: return "goal_missed";
   }
   return "invalid_input";
 }

@@ -16,6 +16,8 @@ enum class Status {
   kPlanningFailed,  // the planner could not produce a usable path (e.g. a step left the image)
   kTimeout,         // the planner's termination condition (wall time) fired first
   kInvalidInput,    // the problem itself is malformed or impossible
+  kGoalMissed,      // the loop settled on the controller's goal image (e.g. the end of a wrongly planned
+                    // reference) away from the true desired image: a failure
 };
 
 const char* ToString(Status s);

@@ -1,4 +1,6 @@
 // The closed loop end to end on the shipped paper scenarios: the figures issue 2 is held to.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "core/control.h"
@@ -20,7 +22,92 @@ RunSummary RunIt(const Scenario& sc, const std::string& planner = "") {
 
 bool IsNamedFailure(Status s) {
   return s == Status::kFeatureLost || s == Status::kJointLimit || s == Status::kLocalMinimum ||
-         s == Status::kNotConverged || s == Status::kPlanningFailed;
+         s == Status::kNotConverged || s == Status::kPlanningFailed || s == Status::kGoalMissed;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Honest statuses (issue 10): success means the TRUE desired image was reached.
+
+TEST(Status, EveryStatusHasANameThatRoundTrips) {
+  ASSERT_EQ(AllStatuses().size(), static_cast<size_t>(Status::kGoalMissed) + 1);
+  for (const Status st : AllStatuses()) {
+    Status back = Status::kSuccess;
+    ASSERT_TRUE(FromString(ToString(st), &back)) << ToString(st);
+    EXPECT_EQ(back, st);
+  }
+  Status g;
+  ASSERT_TRUE(FromString("goal_missed", &g));
+  EXPECT_EQ(g, Status::kGoalMissed);
+}
+
+TEST(HonestSuccess, NoiseAllowanceIsFiveSigmaPlusHalfAPixelDiagonalWhenQuantised) {
+  EXPECT_EQ(NoiseAllowancePx(0.0, false), 0.0);
+  EXPECT_DOUBLE_EQ(NoiseAllowancePx(0.5, false), 2.5);
+  EXPECT_DOUBLE_EQ(NoiseAllowancePx(0.0, true), 0.5 * std::sqrt(2.0));
+  SimSetup sim;
+  sim.convergence_px = 1.5;
+  sim.noise_sigma_px = 0.5;
+  EXPECT_DOUBLE_EQ(SuccessTolerancePx(sim), 4.0);
+}
+
+// A random case (12.8 % intrinsic error, the poses given, not estimated from the images): the potential field
+// plans its reference with the wrong camera, the loop tracks it to its end, 257 px from the true desired image.
+// That was `success` (the stop rule took the error to either goal); it is goal_missed.
+constexpr const char* kWrongReferenceScenario = R"yaml(
+name: s13148
+camera:
+  width_px: 1920
+  height_px: 1920
+  intrinsics: {au: 1225.3683752198467, av: 1248.6918401775372, auv: 0, u0: 1017.6479450467697, v0: 1101.1455754553331}
+estimated_camera: {error_percent: 12.794279500018654}
+target:
+  kind: points
+  points_m: [[0.046968045537833514, 0.13497275310876206, 0], [0.12073081855783552, 0.092184106843720914, 0], [0.048613106434808429, -0.0014355863806398972, 0], [-0.07242446457617964, -0.017025583228554464, 0], [-0.042108948268436808, 0.10619038314997736, 0], [0.13862916229996591, -0.0077645638542816198, 0], [0.05028984456030916, -0.078130099177614112, 0], [0.095511847515985016, 0.025062067812256061, 0], [-0.14977747759935053, 0.11408800300866712, 0]]
+desired:
+  matrix: [[0.99998541467567092, 0.0014079997480681314, -0.0052142087257751289, -0.031398206047058508], [-0.001417309976112658, 0.99999740734274578, -0.0017822851113923192, 0.005978489930347229], [0.0052116857501312321, 0.0017896492662304738, 0.9999848176283207, 0.32249602241093217], [0, 0, 0, 1]]
+initial:
+  frame: camera_in_desired
+  translation_m: [0.046270199461468556, 0.14263380199182529, -0.026635859820232696]
+  theta_u_deg: [0, 0, 0]
+planner:
+  name: potential_field
+  options: {alpha_px: 56.161455403651857, n_poses: 200}
+control: {gain: 0.5, period_s: 0.04}
+)yaml";
+
+TEST(HonestSuccess, SettlingAtTheEndOfAWronglyPlannedReferenceIsGoalMissed) {
+  Scenario sc;
+  std::string e;
+  ASSERT_TRUE(LoadScenarioFromString(kWrongReferenceScenario, "err_success_257px.yaml", {}, &sc, &e)) << e;
+  const RunSummary s = RunIt(sc);
+  EXPECT_EQ(s.plan_status, Status::kSuccess);
+  EXPECT_EQ(s.status, Status::kGoalMissed) << s.message;
+  EXPECT_GT(s.final_error_px, 100.0);
+  EXPECT_NE(s.message.find("from the true desired image"), std::string::npos) << s.message;
+}
+
+// Genuine successes under calibration errors and noise keep their status: the paper's err20 variant (20 %
+// intrinsic error, 0.5 px noise, convergence 1.5 px, poses from the images) of unknown_planar_correct ends
+// 1.56 px from the true desired image: above convergence_px, within it plus the 5 sigma = 2.5 px allowance.
+TEST(HonestSuccess, CalibrationErrorAndNoiseWithinTheAllowanceIsASuccess) {
+  const Scenario sc = LoadPaperScenario("unknown_planar_correct",
+                                        {"estimated_camera.error_percent=20", "noise.sigma_px=0.5",
+                                         "stop.convergence_px=1.5", "planner.poses=from_images"});
+  const RunSummary s = RunIt(sc);
+  EXPECT_EQ(s.status, Status::kSuccess) << s.message;
+  EXPECT_GT(s.final_error_px, sc.convergence_px);
+  EXPECT_LE(s.final_error_px, sc.convergence_px + NoiseAllowancePx(sc.noise_sigma_px, sc.disturbances.quantise));
+}
+
+// Every success of the shipped paper scenarios is within the tolerance of the true desired image.
+TEST(HonestSuccess, EveryPaperSuccessEndsWithinTheToleranceOfTheTrueDesiredImage) {
+  for (const char* name : {"known_planar", "joint_limits", "fig10", "unknown_planar_bad", "unknown_nonplanar_bad"}) {
+    const Scenario sc = LoadPaperScenario(name);
+    const RunSummary s = RunIt(sc);
+    if (s.status != Status::kSuccess) continue;
+    EXPECT_LE(s.final_error_px, sc.convergence_px + NoiseAllowancePx(sc.noise_sigma_px, sc.disturbances.quantise))
+        << name;
+  }
 }
 
 TEST(KnownPlanar, PotentialFieldTracksInsideTheImage) {
