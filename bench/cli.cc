@@ -226,6 +226,14 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     err << "vsplan: " << OneLineMessage(scenario_path + ": planner: " + error) << '\n';
     return kExitBadInput;
   }
+  if (result.summary.status == Status::kInvalidInput) {  // refused (by the planner, or the run's limits): bad input
+    const std::string why = result.plan.status == Status::kInvalidInput
+                                ? "planner " + result.summary.planner + " refuses the problem (invalid_input): " +
+                                      result.plan.message
+                                : "the run is refused (invalid_input): " + result.summary.message;
+    err << "vsplan: " << OneLineMessage(scenario_path + ": " + why) << '\n';
+    return kExitBadInput;
+  }
   const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
   bool refused = false;
   const bool ok = WriteFolderAtomically(

@@ -841,6 +841,16 @@ TEST_F(Bench, GeneratedCaseRerunsAlone) {
   EXPECT_EQ(checked, 2);
 }
 
+// In a suite, a problem the planner refuses is a row with status invalid_input (vsplan run exits 2 on it).
+TEST_F(Bench, PlannerRefusalIsARowWithInvalidInput) {
+  const fs::path suite = Write("refused.yaml", "name: refused\nscenarios:\n  - file: " +
+                                                   SourcePath("bench/scenarios/paper/fig10.yaml") +
+                                                   "\nplanners:\n  - name: potential_field\n");
+  const fs::path out = RunSuite(suite, "refused", "--jobs 1");
+  const std::string runs = Slurp(out / "runs.csv");
+  EXPECT_NE(runs.find(",invalid_input,invalid_input,"), std::string::npos) << runs;
+}
+
 TEST_F(Bench, OpticalAxisRotationSweep) {
   const fs::path suite = Write("sweep.yaml",
                                "name: sweep\nscenarios:\n  - {family: optical_axis_rotation, count: 5, to_deg: 180}\n"

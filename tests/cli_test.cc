@@ -224,6 +224,16 @@ TEST_F(Cli, TargetBehindTheCamera) {
 
 TEST_F(Cli, MalformedYaml) { ExpectBadInput(Variant("malformed", "", "camera: [unclosed"), "invalid YAML"); }
 
+// The planner refuses the problem (invalid_input): exit 2, one line naming the scenario, nothing written (it
+// was exit 0 with a summary.json saying invalid_input). fig10's 40 % wrong estimated camera predicts a point of
+// the initial image outside it; u0 = -1e6 puts every point outside.
+TEST_F(Cli, PlannerRefusalIsBadInputAndWritesNothing) {
+  const std::string fig10 = testing_util::SourcePath("bench/scenarios/paper/fig10.yaml");
+  ExpectBadInput(fig10, "refuses the problem (invalid_input): a target point is outside the initial image",
+                 "--planner potential_field");
+  ExpectBadInput(fig10, "invalid_input", "--planner potential_field --set camera.intrinsics.u0=-1e6");
+}
+
 TEST_F(Cli, BadOverride) {
   ExpectBadInput(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"), "control.gain",
                  "--set control.gain=-1");
