@@ -61,6 +61,14 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   std::mt19937_64 rng(sim.noise_seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   const ImageVec goal = controller->GoalImage();
+  // How far the controller's goal is from the true desired image: beyond the success tolerance, the run cannot
+  // succeed by converging (a reference planned with a wrong camera model ends there).
+  double goal_offset_px = 0.0;
+  if (sim.desired_image_px.size() == goal.size()) {
+    for (int j = 0; j < goal.size() / 2; ++j) {
+      goal_offset_px = std::max(goal_offset_px, (goal.segment<2>(2 * j) - sim.desired_image_px.segment<2>(2 * j)).norm());
+    }
+  }
   const RobotModel* robot_true = sim.robot_true != nullptr ? sim.robot_true : sim.robot;
   // Step counts are 64-bit and range-checked in doubles before any conversion (core/limits.h).
   const double steps = std::ceil(sim.max_time_s / sim.period_s);
@@ -146,6 +154,11 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
     }
     if (k >= n_steps) {
       stop_sample();
+      if (goal_offset_px > SuccessTolerancePx(sim)) {
+        return finish(Status::kGoalMissed, "time limit " + std::to_string(sim.max_time_s) + " s reached; the controller's goal image is " +
+                                               std::to_string(goal_offset_px) + " px from the true desired image (success needs <= " +
+                                               std::to_string(SuccessTolerancePx(sim)) + " px)");
+      }
       return finish(Status::kNotConverged, "time limit " + std::to_string(sim.max_time_s) + " s reached, error " +
                                                std::to_string(err) + " px");
     }

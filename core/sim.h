@@ -59,8 +59,9 @@ double SuccessTolerancePx(const SimSetup& setup);
 
 // Runs the loop until it settles (success, or goal_missed when it settles on the controller's goal away from
 // the true desired image), a lost point (feature_lost), a joint at its limit (joint_limit), a failed control
-// law (planning_failed), the time limit (not_converged) or the wall-clock limit (timeout). A setup whose time
-// limit is more than kMaxSimSteps control periods (core/limits.h) is invalid_input, not run.
+// law (planning_failed), the time limit (not_converged; goal_missed when the controller's goal image is itself
+// beyond the success tolerance from the true desired image) or the wall-clock limit (timeout). A setup whose
+// time limit is more than kMaxSimSteps control periods (core/limits.h) is invalid_input, not run.
 RunRecord Simulate(const SimSetup& setup, Controller* controller);
 
 }  // namespace vsplan

@@ -86,6 +86,49 @@ TEST(HonestSuccess, SettlingAtTheEndOfAWronglyPlannedReferenceIsGoalMissed) {
   EXPECT_NE(s.message.find("from the true desired image"), std::string::npos) << s.message;
 }
 
+// Simulate directly: classical IBVS whose goal image (the measured s* it is given) is the true desired image
+// shifted by `shift_px`, from a small displacement, for `max_time_s`.
+RunRecord SimulateShiftedGoal(double shift_px, double max_time_s) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  ControllerSetup cs;
+  cs.camera = sc.camera_true;
+  cs.gain = 2.0;
+  cs.law = ControlLaw::kIbvsConstant;
+  cs.interaction = InteractionAt::kDesired;
+  ImageVec s_true;
+  EXPECT_TRUE(ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &s_true, &cs.desired_depth_m));
+  cs.desired_image_px = s_true;
+  for (int j = 0; j < s_true.size() / 2; ++j) cs.desired_image_px(2 * j) += shift_px;
+  Controller c(cs);
+  SimSetup sim;
+  sim.camera_true = sc.camera_true;
+  sim.points_target = sc.points_target;
+  sim.desired_T_target = sc.desired_T_target;
+  sim.initial_in_desired = Pose::FromThetaU({0.01, -0.01, 0.02}, {0.0, 0.0, 0.05});
+  sim.desired_image_px = s_true;
+  sim.convergence_px = 0.5;
+  sim.max_time_s = max_time_s;
+  return Simulate(sim, &c);
+}
+
+TEST(HonestSuccess, SettlingOnAGoalAwayFromTheTrueDesiredImageIsGoalMissed) {
+  const RunRecord near = SimulateShiftedGoal(0.0, 30.0);
+  EXPECT_EQ(near.status, Status::kSuccess) << near.message;
+  const RunRecord off = SimulateShiftedGoal(10.0, 30.0);
+  EXPECT_EQ(off.status, Status::kGoalMissed) << off.message;
+  EXPECT_NE(off.message.find("settled on the controller's goal image"), std::string::npos) << off.message;
+}
+
+// At the time limit: goal_missed when the controller's goal itself is beyond the tolerance from the true desired
+// image (the run could not succeed by converging), not_converged otherwise.
+TEST(HonestSuccess, TimeLimitWithAGoalAwayFromTheTrueDesiredImageIsGoalMissed) {
+  const RunRecord near = SimulateShiftedGoal(0.0, 0.2);
+  EXPECT_EQ(near.status, Status::kNotConverged) << near.message;
+  const RunRecord off = SimulateShiftedGoal(10.0, 0.2);
+  EXPECT_EQ(off.status, Status::kGoalMissed) << off.message;
+  EXPECT_NE(off.message.find("time limit"), std::string::npos) << off.message;
+}
+
 // Genuine successes under calibration errors and noise keep their status: the paper's err20 variant (20 %
 // intrinsic error, 0.5 px noise, convergence 1.5 px, poses from the images) of unknown_planar_correct ends
 // 1.56 px from the true desired image: above convergence_px, within it plus the 5 sigma = 2.5 px allowance.
