@@ -330,6 +330,51 @@ TEST(PotentialField, InfeasibleGoalIsAnHonestFailure) {
   EXPECT_GT(r.final_distance, 0.0);
 }
 
+// A start at the goal, or within kGoalToleranceY of it, is a solved problem: success with the one pose Y* = 0
+// (||Y|| = 1e-12 was local_minimum, "total force vanished at ||Y|| = 0", from an exact eps == 0 test).
+TEST(PotentialField, StartAtTheGoalIsASuccessWithOnePose) {
+  for (const double d : {0.0, 1e-12, 0.5 * kGoalToleranceY}) {
+    for (const char* name : {"potential_field", "straight_line"}) {
+      Scenario sc = LoadPaperScenario("known_planar");
+      sc.initial_in_desired = Pose::FromThetaU({d, 0.0, 0.0}, {0.0, 0.0, 0.0});
+      const PlanningProblem p = MakeProblem(sc);
+      std::string e;
+      auto planner = BuiltinRegistry().Create(name, name == std::string("straight_line") ? Options{} : sc.planner_options, &e);
+      ASSERT_NE(planner, nullptr) << e;
+      const PlanResult r = planner->Solve(p, Termination{});
+      EXPECT_EQ(r.status, Status::kSuccess) << name << " ||Y|| = " << d << ": " << r.BriefReport();
+      ASSERT_EQ(r.poses_Y.size(), 1u) << name;
+      EXPECT_EQ(r.poses_Y.back().norm(), 0.0);
+      EXPECT_EQ(r.image_px.size(), 1u);
+    }
+  }
+}
+
+// A point of the desired image inside the repulsion band (known_planar's desired margin is 51.7 px, alpha_px
+// 80): the band is narrowed to that margin, so the goal is where the force vanishes and the plan reaches it
+// with every repulsion form (the paper's pseudo-inverse one ended in local_minimum).
+TEST(PotentialField, DesiredImageInsideTheRepulsionBandNarrowsTheBandAndReachesTheGoal) {
+  for (const char* repulsion : {"pseudo_inverse", "gradient", "gradient_visibility"}) {
+    const Scenario sc = LoadPaperScenario("known_planar");
+    const PlanningProblem p = MakeProblem(sc);
+    ImageVec sd;
+    ProjectPoints(p.camera, p.desired_T_target, p.points_target, &sd, nullptr);
+    const double goal_margin = p.camera.MinMarginPx(sd);
+    ASSERT_LT(goal_margin, 80.0);
+    Options o = sc.planner_options;
+    o.Set("alpha_px", "80");
+    o.Set("repulsion", repulsion);
+    std::string e;
+    auto planner = BuiltinRegistry().Create("potential_field", o, &e);
+    ASSERT_NE(planner, nullptr) << e;
+    const PlanResult r = planner->Solve(p, Termination{});
+    ASSERT_EQ(r.status, Status::kSuccess) << repulsion << ": " << r.BriefReport();
+    EXPECT_EQ(r.poses_Y.back().norm(), 0.0);
+    EXPECT_NE(r.message.find("alpha_px lowered from 80 to"), std::string::npos) << r.message;
+    for (const auto& s : r.image_px) ASSERT_GE(p.camera.MinMarginPx(s), 0.0);
+  }
+}
+
 TEST(PotentialField, HonoursATinyTimeLimit) {
   const Scenario sc = LoadPaperScenario("known_planar");
   const PlanningProblem p = MakeProblem(sc);

@@ -409,7 +409,7 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     r.message = why;
     return r;
   }
-  const PotentialFieldOptions& opt = options_;
+  PotentialFieldOptions opt = options_;  // a copy: alpha_px is capped at the goal image's margin below
   const bool use_vis = opt.gamma > 0.0;
   const bool use_joints = opt.chi > 0.0 && problem.robot != nullptr;
   const bool has_robot = problem.robot != nullptr;
@@ -459,10 +459,28 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     return std::move(r);  // r is not used after finish: no copy of a large plan
   };
 
-  if (eps == 0.0) {  // already at the goal
-    ComputeForces(problem, opt, Y, q, false, false, &ft, scene);
-    record(Y, q, ft);
-    return finish(Status::kSuccess, "initial pose is the desired pose");
+  if (Y.norm() <= kGoalToleranceY) {  // already at the goal: the problem is solved, one pose (Y* = 0)
+    ComputeForces(problem, opt, Vector6d::Zero(), q, false, false, &ft, scene);
+    record(Vector6d::Zero(), q, ft);
+    std::ostringstream os;
+    os << "initial pose is the desired pose (||Y|| = " << Y.norm() << " <= " << kGoalToleranceY << ")";
+    return finish(Status::kSuccess, os.str());
+  }
+  // A point of the goal image inside the repulsion band would push the path away from the goal for ever (the
+  // attraction vanishes there, the repulsion does not): the band is narrowed to the goal image's margin, so the
+  // goal is outside it and the total force vanishes only there.
+  std::string note;
+  if (use_vis) {
+    ForceTerms goal;
+    ComputeForces(problem, opt, Vector6d::Zero(), q, false, false, &goal, scene);
+    const double goal_margin_px = problem.camera.MinMarginPx(goal.s_px);
+    if (goal.in_front && goal_margin_px > 0.0 && goal_margin_px < opt.alpha_px) {
+      std::ostringstream os;
+      os << "alpha_px lowered from " << opt.alpha_px << " to " << goal_margin_px
+         << " px, the margin of the desired image";
+      note = os.str();
+      opt.alpha_px = goal_margin_px;
+    }
   }
 
   ComputeForces(problem, opt, Y, q, use_vis, use_joints, &ft, scene);
@@ -490,7 +508,7 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
       ComputeForces(problem, opt, Y, q, false, false, &ft, scene);
       record(Y, q, ft);
       r.iterations = k + 1;
-      return finish(Status::kSuccess, "");
+      return finish(Status::kSuccess, note);
     }
     if (k >= max_steps) {
       return finish(Status::kNotConverged, "iteration limit " + std::to_string(max_steps) + " reached at ||Y|| = " +

@@ -53,6 +53,10 @@ struct PotentialFieldOptions {
   static std::vector<std::string> Keys();
 };
 
+// A start with ||Y|| <= kGoalToleranceY (m and rad, or the scaled units of an unknown target) is the goal: a
+// success with the single pose Y* = 0.
+constexpr double kGoalToleranceY = 1e-9;
+
 class PotentialFieldPlanner final : public Planner {
  public:
   PotentialFieldPlanner(std::string name, PotentialFieldOptions options)
