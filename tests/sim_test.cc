@@ -202,6 +202,23 @@ TEST(Fig10, PlannedReferenceIsRobustToIntrinsicErrors) {
             << " px; planned s*(t), 40% " << planned.max_line_deviation_px << " px\n";
 }
 
+// image_line polls the Termination while it fills its samples: far more samples than a zero time limit allows
+// is a timeout with the samples so far, not a full plan past the limit.
+TEST(Fig10, ImageLineHonoursTheTimeLimit) {
+  const Scenario sc = LoadPaperScenario("fig10");
+  const PlanningProblem p = MakeProblem(sc);
+  Options o;
+  o.Set("n_poses", "1000000");
+  std::string e;
+  auto planner = BuiltinRegistry().Create("image_line", o, &e);
+  ASSERT_NE(planner, nullptr) << e;
+  Termination term;
+  term.max_time_s = 0.0;
+  const PlanResult r = planner->Solve(p, term);
+  EXPECT_EQ(r.status, Status::kTimeout) << r.BriefReport();
+  EXPECT_LT(r.image_px.size(), 1000001u);
+}
+
 TEST(Tracking, FeedForwardReducesTheTrackingError) {
   const RunSummary with = RunIt(LoadPaperScenario("known_planar"));
   const RunSummary without = RunIt(LoadPaperScenario("known_planar", {"control.feed_forward=false"}));

@@ -82,6 +82,13 @@ class ImageLinePlanner final : public Planner {
       return r;
     }
     for (int k = 0; k <= n_poses_; ++k) {
+      if (k % 1024 == 0 && termination.TimeUp()) {
+        r.iterations = k;
+        r.status = Status::kTimeout;
+        r.message = "time limit reached after " + std::to_string(k) + " of the " + std::to_string(n_poses_ + 1) + " samples";
+        r.plan_time_ms = 1e3 * termination.ElapsedS();
+        return r;
+      }
       const double a = double(k) / n_poses_;
       r.image_px.push_back((1.0 - a) * p.initial_image_px + a * p.desired_image_px);
       r.depths.push_back((1.0 - a) * Zi + a * Zd);
