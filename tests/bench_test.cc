@@ -819,6 +819,13 @@ TEST_F(Bench, GeneratedCaseRerunsAlone) {
     if (row[col("variant")] == "err10") sets += " --set estimated_camera.error_percent=10 --set noise.sigma_px=0.3";
     const fs::path run = dir_ / ("run" + std::to_string(r));
     const Result rr = Vsplan("run " + yaml.string() + " --planner potential_field" + sets + " --out " + run.string());
+    if (row[col("status")] == "invalid_input") {  // refused by the planner: vsplan run says so, writes nothing
+      EXPECT_EQ(rr.code, 2) << rr.err;
+      EXPECT_NE(rr.err.find("(invalid_input)"), std::string::npos) << rr.err;
+      EXPECT_FALSE(fs::exists(run));
+      ++checked;
+      continue;
+    }
     ASSERT_EQ(rr.code, 0) << rr.err;
     const std::string json_text = Slurp(run / "summary.json");
     const nlohmann::json summary = nlohmann::json::parse(json_text, nullptr, false);
