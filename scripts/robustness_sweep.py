@@ -32,6 +32,8 @@ def run(vsplan, scenario, planner, err, sigma, lat):
         for s in sets:
             cmd += ["--set", s]
         p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode == 2 and "(invalid_input)" in p.stderr:
+            return {"status": "invalid_input"}  # the planner refuses the problem: vsplan run exits 2, writes nothing
         if p.returncode != 0:
             return {"status": "error: " + p.stderr.strip()}
         with open(os.path.join(out, "summary.json")) as f:
