@@ -117,21 +117,27 @@ double ThreadCpuS() {
 // re-checking, simplifying) included. Thread CPU time, not wall time: on a loaded machine the wall clock runs
 // ahead of the CPU time and the planner (which stops on the wall clock) only stops earlier.
 TEST_P(Conformance, HonoursAShortTimeLimit) {
-  const Scenario sc = LoadPaperScenario("joint_limits");
-  const PlanningProblem p = MakeProblem(sc);
-  // Ask for far more work than the time allows, where the planner has a knob for it.
-  auto planner = Make(sc, {{"n_poses", "20000"}, {"time_s", "30"}, {"max_eval", "1000000"}});
-  ASSERT_NE(planner, nullptr);
-  constexpr double kLimitS = 0.05;
-  Termination term;
-  term.max_time_s = kLimitS;
-  const double cpu0 = ThreadCpuS();
-  const PlanResult r = planner->Solve(p, term);
-  const double cpu_s = ThreadCpuS() - cpu0;
-  std::printf("%s: %.4f s of thread CPU time on a %.3f s limit: %s\n", GetParam().c_str(), cpu_s, kLimitS,
-              r.BriefReport().c_str());
-  EXPECT_LE(cpu_s, kLimitS + std::max(0.010, 0.05 * kLimitS)) << r.BriefReport();
-  ExpectFinite(r);
+  // An arm in joint space, and an unknown non-planar target (images by the reconstruction).
+  for (const char* name : {"joint_limits", "unknown_nonplanar_bad"}) {
+    SCOPED_TRACE(name);
+    const Scenario sc = LoadPaperScenario(name);
+    std::string e;
+    const PlanningProblem p = MakeProblem(sc, &e);
+    ASSERT_TRUE(e.empty()) << e;
+    // Ask for far more work than the time allows, where the planner has a knob for it.
+    auto planner = Make(sc, {{"n_poses", "20000"}, {"time_s", "30"}, {"max_eval", "1000000"}});
+    ASSERT_NE(planner, nullptr);
+    constexpr double kLimitS = 0.05;
+    Termination term;
+    term.max_time_s = kLimitS;
+    const double cpu0 = ThreadCpuS();
+    const PlanResult r = planner->Solve(p, term);
+    const double cpu_s = ThreadCpuS() - cpu0;
+    std::printf("%s on %s: %.4f s of thread CPU time on a %.3f s limit: %s\n", GetParam().c_str(), name, cpu_s,
+                kLimitS, r.BriefReport().c_str());
+    EXPECT_LE(cpu_s, kLimitS + std::max(0.010, 0.05 * kLimitS)) << r.BriefReport();
+    ExpectFinite(r);
+  }
 }
 
 // A desired image with a point outside the image cannot be reached by a planner that keeps visibility.
