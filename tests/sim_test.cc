@@ -208,7 +208,7 @@ TEST(Fig10, ImageLineHonoursTheTimeLimit) {
   const Scenario sc = LoadPaperScenario("fig10");
   const PlanningProblem p = MakeProblem(sc);
   Options o;
-  o.Set("n_poses", "1000000");
+  o.Set("n_poses", "100000");  // kMaxPlanPoses
   std::string e;
   auto planner = BuiltinRegistry().Create("image_line", o, &e);
   ASSERT_NE(planner, nullptr) << e;
@@ -216,7 +216,7 @@ TEST(Fig10, ImageLineHonoursTheTimeLimit) {
   term.max_time_s = 0.0;
   const PlanResult r = planner->Solve(p, term);
   EXPECT_EQ(r.status, Status::kTimeout) << r.BriefReport();
-  EXPECT_LT(r.image_px.size(), 1000001u);
+  EXPECT_LT(r.image_px.size(), 100001u);
 }
 
 TEST(Tracking, FeedForwardReducesTheTrackingError) {
