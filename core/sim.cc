@@ -46,6 +46,14 @@ struct Capture {
 
 }  // namespace
 
+double NoiseAllowancePx(double noise_sigma_px, bool quantise) {
+  return 5.0 * std::max(0.0, noise_sigma_px) + (quantise ? 0.5 * std::sqrt(2.0) : 0.0);
+}
+
+double SuccessTolerancePx(const SimSetup& setup) {
+  return setup.convergence_px + NoiseAllowancePx(setup.noise_sigma_px, setup.disturbances.quantise);
+}
+
 RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   const auto start = std::chrono::steady_clock::now();
   const Disturbances& d = sim.disturbances;
@@ -53,6 +61,14 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   std::mt19937_64 rng(sim.noise_seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   const ImageVec goal = controller->GoalImage();
+  // How far the controller's goal is from the true desired image: beyond the success tolerance, the run cannot
+  // succeed by converging (a reference planned with a wrong camera model ends there).
+  double goal_offset_px = 0.0;
+  if (sim.desired_image_px.size() == goal.size()) {
+    for (int j = 0; j < goal.size() / 2; ++j) {
+      goal_offset_px = std::max(goal_offset_px, (goal.segment<2>(2 * j) - sim.desired_image_px.segment<2>(2 * j)).norm());
+    }
+  }
   const RobotModel* robot_true = sim.robot_true != nullptr ? sim.robot_true : sim.robot;
   // Step counts are 64-bit and range-checked in doubles before any conversion (core/limits.h).
   const double steps = std::ceil(sim.max_time_s / sim.period_s);
@@ -124,14 +140,25 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
     } else {
       err_desired = err;
     }
-    // With a wrong camera model the goal the law drives to (the end of the planned reference) and the desired
-    // image differ slightly; reaching either one ends the run.
+    // The loop has settled once it is on either image: the goal the law drives to (the end of the planned
+    // reference, or the measured s*) or the true desired image. Only the true one is a success; settled on a
+    // goal away from it (a reference planned with a wrong camera model, ...) is goal_missed.
     if (t >= sim.settle_after_s && std::min(err, err_desired) < sim.convergence_px) {
       stop_sample();
-      return finish(Status::kSuccess, "");
+      const double tol = SuccessTolerancePx(sim);
+      if (err_desired <= tol) return finish(Status::kSuccess, "");
+      return finish(Status::kGoalMissed, "settled on the controller's goal image at t = " + std::to_string(t) +
+                                             " s, " + std::to_string(err_desired) +
+                                             " px from the true desired image (success needs <= " +
+                                             std::to_string(tol) + " px: convergence_px + noise allowance)");
     }
     if (k >= n_steps) {
       stop_sample();
+      if (goal_offset_px > SuccessTolerancePx(sim)) {
+        return finish(Status::kGoalMissed, "time limit " + std::to_string(sim.max_time_s) + " s reached; the controller's goal image is " +
+                                               std::to_string(goal_offset_px) + " px from the true desired image (success needs <= " +
+                                               std::to_string(SuccessTolerancePx(sim)) + " px)");
+      }
       return finish(Status::kNotConverged, "time limit " + std::to_string(sim.max_time_s) + " s reached, error " +
                                                std::to_string(err) + " px");
     }

@@ -824,6 +824,13 @@ TEST_F(Bench, GeneratedCaseRerunsAlone) {
     if (row[col("variant")] == "err10") sets += " --set estimated_camera.error_percent=10 --set noise.sigma_px=0.3";
     const fs::path run = dir_ / ("run" + std::to_string(r));
     const Result rr = Vsplan("run " + yaml.string() + " --planner potential_field" + sets + " --out " + run.string());
+    if (row[col("status")] == "invalid_input") {  // refused by the planner: vsplan run says so, writes nothing
+      EXPECT_EQ(rr.code, 2) << rr.err;
+      EXPECT_NE(rr.err.find("(invalid_input)"), std::string::npos) << rr.err;
+      EXPECT_FALSE(fs::exists(run));
+      ++checked;
+      continue;
+    }
     ASSERT_EQ(rr.code, 0) << rr.err;
     const std::string json_text = Slurp(run / "summary.json");
     const nlohmann::json summary = nlohmann::json::parse(json_text, nullptr, false);
@@ -844,6 +851,16 @@ TEST_F(Bench, GeneratedCaseRerunsAlone) {
     ++checked;
   }
   EXPECT_EQ(checked, 2);
+}
+
+// In a suite, a problem the planner refuses is a row with status invalid_input (vsplan run exits 2 on it).
+TEST_F(Bench, PlannerRefusalIsARowWithInvalidInput) {
+  const fs::path suite = Write("refused.yaml", "name: refused\nscenarios:\n  - file: " +
+                                                   SourcePath("bench/scenarios/paper/fig10.yaml") +
+                                                   "\nplanners:\n  - name: potential_field\n");
+  const fs::path out = RunSuite(suite, "refused", "--jobs 1");
+  const std::string runs = Slurp(out / "runs.csv");
+  EXPECT_NE(runs.find(",invalid_input,invalid_input,"), std::string::npos) << runs;
 }
 
 TEST_F(Bench, OpticalAxisRotationSweep) {
