@@ -193,7 +193,7 @@ bool ReadVariants(const YAML::Node& list, Reader* rd, Suite* s) {
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node it = list[i];
     const std::string key = Item("variants", i);
-    if (!rd->CheckKeys(it, key, {"name", "set"})) return false;
+    if (!rd->CheckKeys(it, key, {"name", "set", "grid"})) return false;
     SuiteVariant v;
     if (!it["name"].IsDefined()) return rd->Fail(Join(key, "name"), "missing required key");
     if (!rd->String(it["name"], Join(key, "name"), &v.name)) return false;
@@ -211,7 +211,53 @@ bool ReadVariants(const YAML::Node& list, Reader* rd, Suite* s) {
         v.overrides.push_back(k + "=" + FlowText(kv.second));
       }
     }
-    s->variants.push_back(v);
+    // A grid of scenario keys: one variant per combination (the cartesian product in file order, the last key
+    // varying fastest), named NAME.KEY1=V1.KEY2=V2 with each KEY's last segment (sanitised), after `set`.
+    std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+    const YAML::Node gr = it["grid"];
+    if (gr.IsDefined()) {
+      const std::string path = Join(key, "grid");
+      if (!rd->CheckKeys(gr, path, {}, true)) return false;
+      for (const auto& kv : gr) {
+        const std::string k = kv.first.Scalar();
+        if (k.empty()) return rd->Fail(path, "empty key");
+        if (!rd->List(kv.second, Join(path, k))) return false;
+        std::vector<std::string> values;
+        for (size_t j = 0; j < kv.second.size(); ++j) values.push_back(FlowText(kv.second[j]));
+        grid.emplace_back(k, values);
+      }
+    }
+    size_t combos = 1;
+    for (const auto& g : grid) {
+      combos *= g.second.size();
+      if (combos > 100000) return rd->Fail(Join(key, "grid"), "more than 100000 combinations");
+    }
+    for (size_t c = 0; c < combos; ++c) {
+      SuiteVariant g = v;
+      size_t rest = c;
+      std::vector<std::string> parts(grid.size());
+      for (size_t k = grid.size(); k-- > 0;) {
+        const auto& values = grid[k].second;
+        const std::string& value = values[rest % values.size()];
+        rest /= values.size();
+        g.overrides.push_back(grid[k].first + "=" + value);
+        const std::string& full = grid[k].first;
+        parts[k] = full.substr(full.rfind('.') == std::string::npos ? 0 : full.rfind('.') + 1) + "=" + value;
+      }
+      // Overrides in file order (set first, then the grid keys in order).
+      std::reverse(g.overrides.end() - static_cast<long>(grid.size()), g.overrides.end());
+      if (!grid.empty()) {
+        std::string label = v.name;
+        for (const auto& p : parts) label += "." + p;
+        std::string clean;
+        for (char ch : label) clean += (ch == '=') ? '+' : ch;  // '=' is not a label character
+        g.name = Sanitise(clean);
+      }
+      if (!names.insert(g.name).second && !grid.empty()) {
+        return rd->Fail(Join(key, "grid"), "two combinations make the same variant name '" + g.name + "'");
+      }
+      s->variants.push_back(g);
+    }
   }
   return true;
 }

@@ -5,7 +5,7 @@
 #   - the benchmark suites bench/suites/{paper,rotation,random}.yaml under results/bench/<suite>/
 #     (runs.csv, summary.csv, table.md, table.tex, paired.csv, profiles.csv, anytime.csv, manifest.json,
 #     ompl_GROUP.log);
-#   - the robustness sweep of issue 6 under results/robustness/.
+#   - the robustness sweep of issue 6 (bench/suites/robustness.yaml, a variant grid) under results/robustness/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -38,6 +38,7 @@ for suite in paper rotation random; do
   rm -rf "results/bench/$suite"
   "$VS" bench "bench/suites/$suite.yaml" --out "results/bench/$suite"
 done
-python3 scripts/robustness_sweep.py "$VS" results/robustness bench/scenarios/paper/known_planar.yaml \
-  bench/scenarios/random/random_case.yaml
+# The robustness sweep (intrinsic error x noise x latency) is a suite with a variant grid.
+rm -rf results/robustness
+"$VS" bench bench/suites/robustness.yaml --out results/robustness
 bash scripts/figures.sh

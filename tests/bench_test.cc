@@ -457,6 +457,36 @@ TEST_F(Bench, RepetitionsReseedRandomisedPlannersOnly) {
   for (const auto& s : seeds["ompl_rrtconnect"]) EXPECT_EQ(seeds["potential_field"].count(s), 0u) << s;
 }
 
+// A variant grid: one variant per combination, named after its values, with the overrides in file order.
+TEST_F(Bench, VariantGridsExpandToTheirCartesianProduct) {
+  const fs::path suite = Write("vg.yaml", "name: vg\nscenarios:\n  - file: " +
+                                              SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                                              "\nplanners:\n  - name: ibvs_classic\nvariants:\n  - name: nominal\n"
+                                              "  - name: s\n    set: {noise.sigma_px: 0.5}\n    grid:\n"
+                                              "      estimated_camera.error_percent: [0, 20, 40]\n"
+                                              "      disturbances.latency_periods: [0, 2]\n");
+  Suite s;
+  std::string error;
+  ASSERT_TRUE(LoadSuite(suite.string(), BuiltinRegistry(), &s, &error)) << error;
+  ASSERT_EQ(s.variants.size(), 7u);  // nominal + 3 x 2
+  EXPECT_EQ(s.variants[1].name, "s.error_percent+0.latency_periods+0");
+  EXPECT_EQ(s.variants[2].name, "s.error_percent+0.latency_periods+2");
+  EXPECT_EQ(s.variants[6].name, "s.error_percent+40.latency_periods+2");
+  EXPECT_EQ(s.variants[6].overrides, (std::vector<std::string>{"noise.sigma_px=0.5", "estimated_camera.error_percent=40",
+                                                                "disturbances.latency_periods=2"}));
+  EXPECT_EQ(CaseCount(s), 7);
+  const fs::path out = RunSuite(suite, "vg", "--jobs 2");
+  EXPECT_EQ(CaseIds(out / "runs.csv").size(), 7u);
+  // A grid key the scenario does not have is refused before anything runs, naming the variant.
+  const fs::path bad = Write("vgbad.yaml", "name: vgbad\nscenarios:\n  - file: " +
+                                               SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                                               "\nplanners:\n  - name: ibvs_classic\nvariants:\n  - name: s\n"
+                                               "    grid: {noise.sigma_pix: [0, 1]}\n");
+  const Result r = Vsplan("bench " + bad.string() + " --out " + (dir_ / "vgbad").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("sigma_pix"), std::string::npos) << r.err;
+}
+
 TEST_F(Bench, RunsCsvColumnsAndOrder) {
   const fs::path out = RunSuite(SourcePath("bench/suites/smoke.yaml"), "smoke", "--jobs 2");
   const Table t = ReadCsv(out / "runs.csv");
