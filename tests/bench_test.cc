@@ -487,6 +487,22 @@ TEST_F(Bench, VariantGridsExpandToTheirCartesianProduct) {
   EXPECT_NE(r.err.find("sigma_pix"), std::string::npos) << r.err;
 }
 
+// A deterministic budget reaches OMPL: planner.max_iterations bounds the planner's iterations, the same plan
+// for the same seed whatever the load (a suite's max_iterations sets it for every case).
+TEST_F(Bench, IterationBudgetBoundsOmplDeterministically) {
+  const fs::path suite = Write("it.yaml", "name: it\nseed: 2\nrepetitions: 2\nmax_iterations: 200\nscenarios:\n  - file: " +
+                                              SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                                              "\nplanners:\n  - name: ompl_rrtconnect\n");
+  const fs::path a = RunSuite(suite, "a", "--jobs 1"), b = RunSuite(suite, "b", "--jobs 2");
+  EXPECT_EQ(WithoutTiming(ReadCsv(a / "runs.csv")), WithoutTiming(ReadCsv(b / "runs.csv")));
+  EXPECT_NE(Slurp(a / "table.md").find("Budget: deterministic, every planner got planner.max_iterations = 200"),
+            std::string::npos);
+  const Result tiny = Vsplan("run " + SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                             " --planner ompl_rrtconnect --set planner.max_iterations=2 --out " + (dir_ / "t").string());
+  ASSERT_EQ(tiny.code, 0) << tiny.err;
+  EXPECT_NE(tiny.out.find("not_converged"), std::string::npos) << tiny.out;
+}
+
 TEST_F(Bench, RunsCsvColumnsAndOrder) {
   const fs::path out = RunSuite(SourcePath("bench/suites/smoke.yaml"), "smoke", "--jobs 2");
   const Table t = ReadCsv(out / "runs.csv");

@@ -20,6 +20,7 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -578,8 +579,17 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   const double search_end_s = t.max_time_s - post_reserve_s;  // elapsed time at which the search stops
   const auto search_over = [&t, search_end_s] { return t.ElapsedS() > search_end_s || t.TimeUp(); };
   const double budget = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
-  const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+  ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
       ob::timedPlannerTerminationCondition(budget), ob::PlannerTerminationCondition(search_over));
+  // A deterministic budget (planner.max_iterations, a suite's max_iterations): the planner's own iterations,
+  // counted by OMPL as evaluations of the termination condition, so that the same seed gives the same plan
+  // whatever the machine's load (as long as the time limit does not fire first).
+  std::unique_ptr<ob::IterationTerminationCondition> iterations;
+  if (t.max_iterations < std::numeric_limits<long>::max()) {
+    iterations = std::make_unique<ob::IterationTerminationCondition>(
+        static_cast<unsigned int>(std::min<long>(t.max_iterations, std::numeric_limits<unsigned int>::max())));
+    ptc = ob::plannerOrTerminationCondition(ptc, *iterations);
+  }
   const ob::PlannerStatus status = ss.solve(ptc);
 
   if (rrtstar) {
