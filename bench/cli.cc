@@ -41,7 +41,8 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   std::vector<std::string> sets;
   run->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   run->add_option("--planner", planner, "Planner name (overrides planner.name)");
-  run->add_option("--set", sets, "Override a scenario key: key.path=value (repeatable)");
+  // One value per --set (allow_extra_args(false)), so that --set may come before or after the scenario.
+  run->add_option("--set", sets, "Override a scenario key: key.path=value (repeatable)")->allow_extra_args(false);
   run->add_option("--out", out_dir, "Output folder (trajectory.csv, plan.csv, summary.json)")->required();
 
   // vsplan bench SUITE --out DIR [--jobs N] [--shard I/N] [--resume]; vsplan bench merge --out DIR SHARD_DIR...

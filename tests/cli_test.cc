@@ -182,12 +182,27 @@ TEST_F(Cli, VersionNamesTheRevisionAndTheLibraries) {
   }
 }
 
+TEST_F(Cli, SetBeforeOrAfterTheScenario) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const Result before = Vsplan("run --set planner.options.n_poses=300 " + sc + " --out " + (dir_ / "a").string());
+  ASSERT_EQ(before.code, 0) << before.err;
+  const Result after = Vsplan("run " + sc + " --set planner.options.n_poses=300 --out " + (dir_ / "b").string());
+  ASSERT_EQ(after.code, 0) << after.err;
+  EXPECT_NE(Slurp(dir_ / "a" / "summary.json").find("n_poses=300"), std::string::npos);
+  EXPECT_EQ(Slurp(dir_ / "a" / "plan.csv"), Slurp(dir_ / "b" / "plan.csv"));
+}
+
 TEST_F(Cli, ListPlanners) {
   const Result r = Vsplan("list planners");
   EXPECT_EQ(r.code, 0);
   for (const char* n : {"potential_field\n", "straight_line\n", "ibvs_classic\n", "pbvs\n", "image_line\n"}) {
     EXPECT_NE(r.out.find(n), std::string::npos) << n;
   }
+  // docs/cli.md names every registered planner.
+  const std::string doc = Slurp(testing_util::SourcePath("docs/cli.md"));
+  std::istringstream names(r.out);
+  std::string name;
+  while (std::getline(names, name)) EXPECT_NE(doc.find("`" + name + "`"), std::string::npos) << name << " in docs/cli.md";
 }
 
 TEST_F(Cli, RunWritesTheThreeFiles) {
