@@ -3,6 +3,8 @@
 // No NLopt header here: this is plain Eigen, shared by the planners and the tests.
 #pragma once
 
+#include "core/metrics.h"
+
 #include <string>
 #include <vector>
 
@@ -51,9 +53,11 @@ struct Violation {
   bool joint_path_broken = false;  // the joint step (10) was not finite (singular J): q held from there on
   bool has_robot = false;          // ToString mentions the joint terms only with an arm
   bool truncated = false;          // Output stopped at the Termination: only the poses before it were checked
+  // The dense check allows the one plan-check tolerance of core/metrics.h below alpha_px and the joint margin
+  // (kPlanMarginTolerancePx, kPlanJointMarginTolerance): rounding in the dense output never fails a plan.
   bool Ok() const {
-    return image_px <= 0.0 && depth_m <= 0.0 && joint_fraction <= 0.0 && jacobian_ratio <= 0.0 && !joint_path_broken &&
-           !truncated;
+    return image_px <= kPlanMarginTolerancePx && depth_m <= 0.0 && joint_fraction <= kPlanJointMarginTolerance &&
+           jacobian_ratio <= 0.0 && !joint_path_broken && !truncated;
   }
   // The same in the units of the optimisation's constraints (px, mm, percent of range, percent).
   double MaxScaled() const;

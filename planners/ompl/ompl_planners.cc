@@ -1,6 +1,8 @@
 // OMPL sampling planners (issue 4). See ompl_planners.h for the spaces, the validity rules, the options and
 // the statuses.
 #include "planners/ompl/ompl_planners.h"
+
+#include "core/metrics.h"
 #include "planners/common/image_model.h"
 
 #include <algorithm>
@@ -121,6 +123,10 @@ struct OmplOptions {
 // scaled Y of eq. 20) or q (arm, known target).
 class Model {
  public:
+  // The margin the re-check of the resampled path allows below alpha_px: the one plan-check tolerance of
+  // core/metrics.h (kPlanMarginTolerancePx), so that an interpolated pose 0.003 px inside the band does not
+  // turn a valid search result into planning_failed. The search itself uses 0.
+  void SetTolerancePx(double t) { tolerance_px_ = t; }
   Model(const PlanningProblem& p, const OmplOptions& o)
       : p_(p), o_(o), arm_(p.robot != nullptr && p.target_known) {
     if (arm_) desired_T_base_ = p.base_T_desired.Inverse();
@@ -165,7 +171,7 @@ class Model {
   // Full validity check; *s (and *Z) receive the image (and the depths) when every point is in front.
   bool Valid(const Vector6d& x, ImageVec* s, PointVec* Z) const {
     if (!InBounds(x) || !Image(x, s, Z)) return false;
-    return p_.camera.MinMarginPx(*s) >= o_.alpha_px && JacobianOk(x);
+    return p_.camera.MinMarginPx(*s) >= o_.alpha_px - tolerance_px_ && JacobianOk(x);
   }
   bool Valid(const Vector6d& x, ImageVec* s) const {
     PointVec Z;
@@ -205,7 +211,7 @@ class Model {
       }
     } else if (!Image(x, &s, &Z)) {
       os << "a point is behind the camera (Z <= " << kMinDepthM << " m)";
-    } else if (p_.camera.MinMarginPx(s) < o_.alpha_px) {
+    } else if (p_.camera.MinMarginPx(s) < o_.alpha_px - tolerance_px_) {
       os << "a point is " << p_.camera.MinMarginPx(s) << " px from the image border, alpha_px = " << o_.alpha_px;
     } else if (!JacobianOk(x)) {
       os << "the arm is at a singularity (|det J| / prod ||J_i|| < " << o_.min_jacobian_ratio << ")";
@@ -295,6 +301,7 @@ class Model {
   }
 
  private:
+  double tolerance_px_ = 0.0;
   const PlanningProblem& p_;
   OmplOptions o_;
   bool arm_;
@@ -689,6 +696,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     return finish(Status::kTimeout, os.str());
   };
   constexpr int kPosesPerTimeCheck = 64;
+  model.SetTolerancePx(kPlanMarginTolerancePx);
   ImageVec s_prev;
   for (int k = 0; k <= N; ++k) {
     if (k % kPosesPerTimeCheck == 0 && t.TimeUp()) return out_of_time(k, "re-checking the resampled path");
