@@ -4,10 +4,12 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -28,6 +30,8 @@
 #include "bench/suite.h"
 #include "bench/tables.h"
 #include "core/metrics.h"
+#include "core/scenario.h"
+#include "pipeline/run.h"
 #include "test_util.h"
 
 namespace vsplan {
@@ -353,6 +357,54 @@ TEST(MetricSpecs, CoverEveryColumnAndEveryColumnIsDocumented) {
   for (const auto& c : columns) {
     EXPECT_NE(doc.str().find("| `" + c + "` |"), std::string::npos) << c << " is not in docs/metrics.md's table";
   }
+}
+
+// The harness times Solve itself, in CPU time, and flags a planner that overruns planner.max_time_s by more
+// than max(10 ms, 5 %): a stand-in planner that burns 60 ms of CPU on a 1 ms budget, and one that returns at once.
+class CpuBurner final : public Planner {
+ public:
+  explicit CpuBurner(double burn_ms) : burn_ms_(burn_ms) {}
+  std::string name() const override { return "cpu_burner"; }
+  PlanResult Solve(const PlanningProblem&, const Termination&) override {
+    timespec t0{}, t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+    volatile double x = 0.0;
+    do {
+      for (int i = 0; i < 1000; ++i) x = x + std::sqrt(static_cast<double>(i));
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    } while (1e3 * (t.tv_sec - t0.tv_sec) + 1e-6 * (t.tv_nsec - t0.tv_nsec) < burn_ms_);
+    PlanResult r;
+    r.status = Status::kPlanningFailed;
+    r.message = "stand-in";
+    r.plan_time_ms = 0.0;  // what the planner says of itself is not what the harness reports
+    return r;
+  }
+
+ private:
+  double burn_ms_;
+};
+
+TEST(Budget, AnOverrunIsFlaggedInCpuTimeMeasuredByTheHarness) {
+  Registry registry;
+  for (const auto& [name, ms] : {std::pair<const char*, double>{"burn60", 60.0}, {"burn0", 0.0}}) {
+    const double burn = ms;
+    ASSERT_TRUE(registry.Add(PlannerSpec(name, "test", {}, [burn](const Options&, std::string*) {
+      return std::unique_ptr<Planner>(new CpuBurner(burn));
+    })));
+  }
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(LoadScenario(SourcePath("bench/scenarios/paper/known_planar.yaml"), {"planner.max_time_s=0.001"}, &sc,
+                           &error))
+      << error;
+  RunOutput slow, fast;
+  ASSERT_TRUE(RunScenario(sc, registry, "burn60", &slow, &error)) << error;
+  ASSERT_TRUE(RunScenario(sc, registry, "burn0", &fast, &error)) << error;
+  EXPECT_GE(slow.summary.plan_cpu_ms, 60.0);
+  EXPECT_GE(slow.summary.plan_time_ms, slow.summary.plan_cpu_ms * 0.99);  // wall >= CPU for one thread
+  EXPECT_EQ(slow.summary.over_budget, 1);
+  EXPECT_EQ(fast.summary.over_budget, 0);
+  EXPECT_LT(fast.summary.plan_cpu_ms, slow.summary.plan_cpu_ms);
 }
 
 TEST(Stats, WilsonIntervalMatchesPublishedValues) {
