@@ -3,11 +3,17 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <sstream>
 #include <vector>
 
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include "core/geometry.h"
+#include "estimators/ceres_util.h"
 #include "estimators/homography.h"
 
 namespace vsplan {
@@ -298,6 +304,253 @@ EstimateStatus PredictImage(const ScaledScene& scene, const Mat3& R_k, const Vec
     }
   }
   return st;
+}
+
+// ---- Non-planar target (issue 16) ----
+
+bool NonPlanarOptions::IsValid(std::string* error) const {
+  if (max_iterations < 1) {
+    if (error) *error = "max_iterations must be >= 1, got " + std::to_string(max_iterations);
+    return false;
+  }
+  if (route.max_iterations < 1) {
+    if (error) *error = "route.max_iterations must be >= 1, got " + std::to_string(route.max_iterations);
+    return false;
+  }
+  return true;
+}
+
+Vec3 EpipoleFromScaledPose(const Camera& cam, const Mat3& R_k, const Vec3& t_dk) {
+  return cam.K() * (R_k.transpose() * t_dk);  // the image of the centre of F* in F_k, up to scale (eq. 15)
+}
+
+EstimateStatus ScaledReprojectionErrorPx(const Camera& cam, const Vec3& n_star, const PointVec& ratios, const Mat3& R_k,
+                                         const Vec3& t_dk, const ImageVec& s_k, const ImageVec& s_des, double* rms_px,
+                                         double* max_px) {
+  *rms_px = *max_px = std::numeric_limits<double>::infinity();
+  if (s_k.size() != s_des.size()) return EstimateStatus::kInvalidInput;
+  ScaledScene scene;
+  EstimateStatus st = MakeScaledScene(cam, n_star, s_des, ratios, &scene);
+  if (st != EstimateStatus::kOk) return st;
+  ImageVec pred;
+  st = PredictImage(scene, R_k, t_dk, &pred);
+  if (st != EstimateStatus::kOk) return st;
+  const int n = static_cast<int>(s_k.size() / 2);
+  double sum = 0.0, worst = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double e = (pred.segment<2>(2 * j) - s_k.segment<2>(2 * j)).norm();
+    sum += e * e;
+    worst = std::max(worst, e);
+  }
+  *rms_px = n > 0 ? std::sqrt(sum / n) : 0.0;
+  *max_px = worst;
+  return std::isfinite(*rms_px) ? EstimateStatus::kOk : EstimateStatus::kInvalidInput;
+}
+
+namespace {
+
+// Pixel residual (2) of one point in the initial image: q = R^T (m* - t_d w), w = d*/Z* (eq. 22-24 divided by A),
+// with R^T = exp([delta]x) R0^T. Plane points: w = n^T m* (parameter n); others: w a parameter of its own.
+struct InitialImageResidual {
+  InitialImageResidual(const Camera& cam, const Mat3& R0t, const Vec3& m_des, const Eigen::Vector2d& p_ini)
+      : au_(cam.au), auv_(cam.auv), u0_(cam.u0), av_(cam.av), v0_(cam.v0), R0t_(R0t), m_(m_des), p_(p_ini) {}
+  template <typename T>
+  bool Project(const T* delta, const T* td, const T& w, T* r) const {
+    T x[3];
+    for (int i = 0; i < 3; ++i) x[i] = T(m_(i)) - td[i] * w;
+    T y[3];
+    for (int i = 0; i < 3; ++i) y[i] = T(R0t_(i, 0)) * x[0] + T(R0t_(i, 1)) * x[1] + T(R0t_(i, 2)) * x[2];
+    T q[3];
+    ceres::AngleAxisRotatePoint(delta, y, q);
+    if (!(q[2] > T(1e-12))) return false;  // behind the initial camera: reject the step
+    const T xn = q[0] / q[2], yn = q[1] / q[2];
+    r[0] = T(au_) * xn + T(auv_) * yn + T(u0_) - T(p_(0));
+    r[1] = T(av_) * yn + T(v0_) - T(p_(1));
+    return true;
+  }
+  double au_, auv_, u0_, av_, v0_;
+  Mat3 R0t_;
+  Vec3 m_;
+  Eigen::Vector2d p_;
+};
+
+struct PlanePointResidual : InitialImageResidual {
+  using InitialImageResidual::InitialImageResidual;
+  template <typename T>
+  bool operator()(const T* delta, const T* td, const T* n, T* r) const {
+    const T w = n[0] * T(m_(0)) + n[1] * T(m_(1)) + n[2] * T(m_(2));
+    if (!(w > T(0.0))) return false;
+    return Project(delta, td, w, r);
+  }
+};
+
+struct OffPlanePointResidual : InitialImageResidual {
+  using InitialImageResidual::InitialImageResidual;
+  template <typename T>
+  bool operator()(const T* delta, const T* td, const T* w, T* r) const {
+    if (!(w[0] > T(0.0))) return false;
+    return Project(delta, td, w[0], r);
+  }
+};
+
+struct Candidate {
+  Mat3 R;
+  Vec3 t_d, n;
+  PointVec ratios;
+  double rms = std::numeric_limits<double>::infinity(), max = std::numeric_limits<double>::infinity();
+};
+
+// Step 1 for one sign of M = A^{-1} G A: R^T the rotation nearest M on the plane orthogonal to e-hat, then
+// c n* = u from the plane points, then the ratios (25). False when a point is behind a camera.
+bool ConstrainedDecomposition(const Camera& cam, const Mat3& M, const Vec3& e_hat, const ImageVec& s_ini,
+                              const ImageVec& s_des, const std::array<int, 3>& idx, Candidate* c) {
+  const Mat3 P = Mat3::Identity() - e_hat * e_hat.transpose();
+  const Eigen::JacobiSVD<Mat3> svd(P * M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 D = Mat3::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0.0 ? 1.0 : -1.0;
+  const Mat3 Q = svd.matrixU() * D * svd.matrixV().transpose();  // R_i^T, maximises tr(Q^T P M)
+  // Q m* - e-hat (u^T m*) ~ m_i at the plane points: u^T m* = (m_i x e) . (m_i x Q m*) / |m_i x e|^2.
+  Mat3 A3;
+  Vec3 b;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 md = Normalised(cam, s_des(2 * idx[i]), s_des(2 * idx[i] + 1));
+    const Vec3 mi = Normalised(cam, s_ini(2 * idx[i]), s_ini(2 * idx[i] + 1));
+    const Vec3 a = mi.cross(e_hat);
+    if (!(a.norm() > 1e-12 * mi.norm())) return false;  // a plane point at the epipole
+    A3.row(i) = md.transpose();
+    b(i) = a.dot(mi.cross(Q * md)) / a.squaredNorm();
+  }
+  const Eigen::FullPivLU<Mat3> lu(A3);
+  if (!lu.isInvertible()) return false;
+  const Vec3 u = lu.solve(b);
+  if (!(u.norm() > 0.0) || !u.allFinite()) return false;
+  // c n* = u with n* unit and n*^T m* > 0 at the plane points (Pi in front of F*).
+  const Vec3 md0 = Normalised(cam, s_des(2 * idx[0]), s_des(2 * idx[0] + 1));
+  const double cc = (u.dot(md0) > 0.0 ? 1.0 : -1.0) * u.norm();
+  c->n = u / cc;
+  c->R = Q.transpose();
+  c->t_d = c->R * (cc * e_hat);  // R^T t_d = c e-hat: A R^T t_d ~ e'
+  std::string msg;
+  if (PlaneDistanceRatios(cam, c->R, c->t_d, c->n, s_ini, s_des, &c->ratios, &msg) != EstimateStatus::kOk) return false;
+  for (int i = 0; i < 3; ++i) c->ratios(idx[i]) = 0.0;
+  return ScaledReprojectionErrorPx(cam, c->n, c->ratios, c->R, c->t_d, s_ini, s_des, &c->rms, &c->max) ==
+         EstimateStatus::kOk;
+}
+
+void FailNonPlanar(NonPlanarReconstruction* out, EstimateStatus s, const std::string& m) {
+  out->status = s;
+  out->message = m;
+}
+
+bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                              const std::array<int, 3>& idx, const NonPlanarOptions& opt, NonPlanarReconstruction* out) {
+  *out = NonPlanarReconstruction{};
+  std::string err;
+  if (!opt.IsValid(&err)) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput, "options: " + err);
+    return false;
+  }
+  FundamentalHomographyEstimate f;
+  // The route's kNotConverged keeps its best (G, e'), consistent (F = [e']x G): go on from it.
+  if (!EstimatePlaneHomographyFromFundamental(cam, s_ini, s_des, idx, opt.route, &f) &&
+      f.status != EstimateStatus::kNotConverged) {
+    FailNonPlanar(out, f.status, "plane homography from the fundamental matrix: " + f.message);
+    return false;
+  }
+  out->F = f.F;
+  out->epipole_measured = f.epipole_current;
+  const int n = static_cast<int>(s_ini.size() / 2);
+  Vec3 e_hat = cam.K().inverse() * f.epipole_current;  // A-hat^{-1} e'
+  if (!(e_hat.norm() > 0.0)) {
+    FailNonPlanar(out, EstimateStatus::kRankDeficient, "the epipole is zero");
+    return false;
+  }
+  e_hat.normalize();
+  Candidate best;
+  bool found = false;
+  for (double sign : {1.0, -1.0}) {  // the twisted pair
+    Candidate c;
+    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c) && c.rms < best.rms) {
+      best = c;
+      found = true;
+    }
+  }
+  if (!found) {
+    FailNonPlanar(out, EstimateStatus::kBehindCamera,
+                  "no decomposition constrained to the epipole has every point in front of both cameras");
+    return false;
+  }
+  out->R = best.R;
+  out->t_d = best.t_d;
+  out->n = best.n;
+  out->ratios = best.ratios;
+  out->reprojection_rms_px_linear = out->reprojection_rms_px_refined = best.rms;
+  out->reprojection_max_px_linear = out->reprojection_max_px_refined = best.max;
+  out->status = EstimateStatus::kOk;
+  if (!opt.refine) return true;
+
+  // Step 2: bundle adjustment of the scaled structure, A-hat fixed.
+  const Mat3 R0t = best.R.transpose();
+  double delta[3] = {0.0, 0.0, 0.0};
+  double td[3] = {best.t_d.x(), best.t_d.y(), best.t_d.z()};
+  double nn[3] = {best.n.x(), best.n.y(), best.n.z()};
+  std::vector<bool> on_plane(n, false);
+  for (int i = 0; i < 3; ++i) on_plane[idx[i]] = true;
+  std::vector<double> w(n, 0.0);
+  for (int j = 0; j < n; ++j) {
+    w[j] = best.n.dot(Normalised(cam, s_des(2 * j), s_des(2 * j + 1))) - best.ratios(j);  // d*/Z*_j
+  }
+  auto build = [&](ceres::Problem* problem) {
+    for (int j = 0; j < n; ++j) {
+      const Vec3 md = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
+      const Eigen::Vector2d pi = s_ini.segment<2>(2 * j);
+      if (on_plane[j]) {
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PlanePointResidual, 2, 3, 3, 3>(
+                                      new PlanePointResidual(cam, R0t, md, pi)),
+                                  nullptr, delta, td, nn);
+      } else {
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OffPlanePointResidual, 2, 3, 3, 1>(
+                                      new OffPlanePointResidual(cam, R0t, md, pi)),
+                                  nullptr, delta, td, &w[j]);
+      }
+    }
+    problem->SetManifold(nn, new ceres::SphereManifold<3>());
+  };
+  auto accept = [&](bool improved) {
+    if (!improved) return;
+    Candidate c;
+    Mat3 dR;
+    const Vec3 dv(delta[0], delta[1], delta[2]);
+    dR = ThetaUToRotation(dv);
+    c.R = (dR * R0t).transpose();
+    c.t_d = Vec3(td[0], td[1], td[2]);
+    c.n = Vec3(nn[0], nn[1], nn[2]).normalized();
+    c.ratios.resize(n);
+    for (int j = 0; j < n; ++j) {
+      c.ratios(j) = on_plane[j] ? 0.0 : c.n.dot(Normalised(cam, s_des(2 * j), s_des(2 * j + 1))) - w[j];
+    }
+    if (ScaledReprojectionErrorPx(cam, c.n, c.ratios, c.R, c.t_d, s_ini, s_des, &c.rms, &c.max) !=
+            EstimateStatus::kOk ||
+        !(c.rms <= best.rms)) {
+      return;  // keep the linear step: the refinement is never worse
+    }
+    out->R = c.R;
+    out->t_d = c.t_d;
+    out->n = c.n;
+    out->ratios = c.ratios;
+    out->reprojection_rms_px_refined = c.rms;
+    out->reprojection_max_px_refined = c.max;
+  };
+  return estimators_internal::SolveRefinement(opt.max_iterations, out, build, accept);
+}
+
+}  // namespace
+
+bool ReconstructNonPlanar(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                          const std::array<int, 3>& plane_points, const NonPlanarOptions& opt,
+                          NonPlanarReconstruction* out) {
+  return CatchAll(out, FailNonPlanar,
+                  [&] { return ReconstructNonPlanarImpl(cam, s_ini, s_des, plane_points, opt, out); });
 }
 
 }  // namespace vsplan

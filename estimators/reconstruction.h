@@ -14,6 +14,7 @@
 #include "core/camera.h"
 #include "core/types.h"
 #include "estimators/estimate_status.h"
+#include "estimators/homography.h"
 
 namespace vsplan {
 
@@ -112,5 +113,64 @@ EstimateStatus MakeScaledScene(const Camera& cam, const Eigen::Vector3d& n_star,
 // kBehindCamera (s_k still filled, finite) when a point is at Z_k <= 0. No heap allocation.
 EstimateStatus PredictImage(const ScaledScene& scene, const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk,
                             ImageVec* s_k_px, PointVec* rho_k = nullptr);
+
+// ---- Non-planar target: one consistent scaled reconstruction (issue 16) ----
+//
+// The route "plane homography from F, then DecomposeHomography" decomposes A-hat^{-1} G A-hat on its own: with
+// wrong intrinsics A-hat R^T t_d is then not the epipole of F, and (24) predicts the off-plane points from two
+// inconsistent quantities (12.6 px off the measured initial image at t = 0 on unknown_nonplanar_bad). Here:
+//  1. linear, consistent by construction: F and the plane homography G = [e']x F + e' v^T of the 3 plane points
+//     (EstimatePlaneHomographyFromFundamental), then the decomposition constrained to the measured epipole:
+//     R_i^T t_di = c e-hat with e-hat = A-hat^{-1} e' (so A-hat R_i^T t_di ~ e' exactly), R_i^T the rotation
+//     nearest A-hat^{-1} G A-hat on the plane orthogonal to e-hat (Procrustes: the family G + e' v^T changes
+//     only the e-hat component), c n* from the 3 plane points by (24), the ratios by (25); of the twisted pair
+//     (both signs of A-hat^{-1} G A-hat) the one with every point in front of both cameras and the smaller
+//     reprojection error;
+//  2. refined (opt.refine) by Ceres: a bundle adjustment of the scaled structure with A-hat held fixed, over
+//     (R_i, t_di, n* unit, d*/Z*_j of the off-plane points), the plane points kept on Pi (d*/Z* = n*^T m*, the
+//     gauge d* = 1), each desired ray kept on its measurement m*_j (so the plan still ends exactly at the measured
+//     s*: the desired-image residual is 0 by construction), minimising the pixel reprojection error of (24) in
+//     the initial image, i.e. exactly what PredictImage gives the planner at (R_i, t_di).
+// With the true intrinsics and no noise both steps reproduce the truth. With wrong intrinsics no Euclidean
+// structure seen by A-hat reproduces both images exactly in general (A-hat^T F A-hat is not an essential matrix:
+// two constraints), so a residual remains; it is what reprojection_*_refined report.
+struct NonPlanarOptions {
+  bool refine = true;        // run the bundle adjustment after the linear step
+  int max_iterations = 200;  // Ceres (Levenberg-Marquardt) iterations
+  HomographyOptions route;   // the fundamental-matrix route of step 1 (its own refinement on or off)
+  bool IsValid(std::string* error) const;
+};
+
+struct NonPlanarReconstruction {
+  EstimateStatus status = EstimateStatus::kInvalidInput;
+  std::string message;  // empty on kOk
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // R_i
+  Eigen::Vector3d t_d = Eigen::Vector3d::Zero();    // t_di = t_i / d*, in F*
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();     // n*, unit
+  PointVec ratios;                                  // d(M_j, Pi) / Z*_j, 0 for the 3 plane points
+  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();      // the measured fundamental matrix (p_i^T F p* = 0), ||F|| = 1
+  Eigen::Vector3d epipole_measured = Eigen::Vector3d::Zero();  // e' (F^T e' = 0), unit, pixel homogeneous
+  // Reprojection of (24) at (R_i, t_di) against the measured initial image, px (desired image: 0 by construction).
+  double reprojection_rms_px_linear = 0.0;
+  double reprojection_max_px_linear = 0.0;
+  double reprojection_rms_px_refined = 0.0;  // = linear when refine is false
+  double reprojection_max_px_refined = 0.0;
+  int iterations = 0;
+};
+
+bool ReconstructNonPlanar(const Camera& cam, const ImageVec& s_initial_px, const ImageVec& s_desired_px,
+                          const std::array<int, 3>& plane_points, const NonPlanarOptions& opt,
+                          NonPlanarReconstruction* out);
+
+// The model's epipole A R^T t_d (homogeneous pixels, unnormalised) and F = [A R^T t_d]x A (R^T - R^T t_d n^T) A^{-1}
+// of a scaled pose: the two-view geometry that (24) predicts with.
+Eigen::Vector3d EpipoleFromScaledPose(const Camera& cam, const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk);
+
+// Reprojection of (22)-(24) at (R_k, t_dk) against s_k_px (what PredictImage gives a planner): RMS and max over the
+// points of the 2-D error, px. kBehindCamera / kInvalidInput as MakeScaledScene and PredictImage.
+EstimateStatus ScaledReprojectionErrorPx(const Camera& cam, const Eigen::Vector3d& n_star, const PointVec& ratios,
+                                         const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk,
+                                         const ImageVec& s_k_px, const ImageVec& s_desired_px, double* rms_px,
+                                         double* max_px);
 
 }  // namespace vsplan

@@ -74,22 +74,29 @@ bool ReconstructUnknownTarget(const Scenario& sc, PlanningProblem* p, std::strin
     for (int j = 0; j < n; ++j) planar = planar && std::abs(nn.dot(sc.desired_T_target.Apply(sc.points_target.col(j))) - d) < 1e-9;
   }
   HomographyOptions hopt;
+  if (!planar) {
+    // One consistent reconstruction: the decomposition constrained to the epipole of F, then a bundle
+    // adjustment of the scaled structure with the estimated intrinsics (estimators/reconstruction.h, issue 16).
+    NonPlanarReconstruction r;
+    if (!ReconstructNonPlanar(p->camera, p->initial_image_px, p->desired_image_px, sc.plane_points,
+                              NonPlanarOptions{}, &r) &&
+        r.status != EstimateStatus::kNotConverged) {
+      *why = std::string("non-planar reconstruction: ") + ToString(r.status) + ": " + r.message;
+      return false;
+    }
+    p->initial_scaled = Pose{r.R, r.t_d};
+    p->n_star = r.n;
+    p->plane_ratios = r.ratios;
+    return true;
+  }
   Eigen::Matrix3d G;
-  if (planar) {
+  {
     HomographyEstimate h;
     if (!EstimateHomography(p->camera, p->initial_image_px, p->desired_image_px, hopt, &h)) {
       *why = std::string("homography: ") + ToString(h.status) + ": " + h.message;
       return false;
     }
     G = h.G;
-  } else {
-    FundamentalHomographyEstimate f;
-    if (!EstimatePlaneHomographyFromFundamental(p->camera, p->initial_image_px, p->desired_image_px, sc.plane_points,
-                                                hopt, &f)) {
-      *why = std::string("plane homography from the fundamental matrix: ") + ToString(f.status) + ": " + f.message;
-      return false;
-    }
-    G = f.G;
   }
   HomographyDecomposition dec;
   if (!DecomposeHomography(p->camera, G, p->initial_image_px, p->desired_image_px, DecompositionOptions{}, &dec)) {
@@ -104,7 +111,7 @@ bool ReconstructUnknownTarget(const Scenario& sc, PlanningProblem* p, std::strin
     *why = std::string("ratios (25): ") + ToString(st) + ": " + msg;
     return false;
   }
-  if (planar) ratios.setZero();  // every point is on Pi
+  ratios.setZero();  // planar: every point is on Pi
   p->initial_scaled = Pose{dec.R, dec.t_d};
   p->n_star = dec.n;
   p->plane_ratios = ratios;
