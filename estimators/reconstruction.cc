@@ -397,7 +397,9 @@ struct Candidate {
   Mat3 R;
   Vec3 t_d, n;
   PointVec ratios;
+  int clamped = 0;  // off-plane points whose linear depth was not in front of both cameras (started on Pi)
   double rms = std::numeric_limits<double>::infinity(), max = std::numeric_limits<double>::infinity();
+  bool BetterThan(const Candidate& o) const { return clamped < o.clamped || (clamped == o.clamped && rms < o.rms); }
 };
 
 // Step 1 for one sign of M = A^{-1} G A: R^T the rotation nearest M on the plane orthogonal to e-hat, then
@@ -430,9 +432,48 @@ bool ConstrainedDecomposition(const Camera& cam, const Mat3& M, const Vec3& e_ha
   c->n = u / cc;
   c->R = Q.transpose();
   c->t_d = c->R * (cc * e_hat);  // R^T t_d = c e-hat: A R^T t_d ~ e'
-  std::string msg;
-  if (PlaneDistanceRatios(cam, c->R, c->t_d, c->n, s_ini, s_des, &c->ratios, &msg) != EstimateStatus::kOk) return false;
-  for (int i = 0; i < 3; ++i) c->ratios(idx[i]) = 0.0;
+  // The ratios: w_j = d* / Z*_j from (24) crossed with m_i, in least squares (m_i x (a - w b) = 0 with
+  // a = R^T m*, b = R^T t_d); a point whose w puts it behind a camera (with wrong intrinsics the linear
+  // structure can be that far off) takes the w of smallest pixel error in front of both cameras on a log grid
+  // and counts as clamped; the bundle adjustment moves it on.
+  const int n = static_cast<int>(s_ini.size() / 2);
+  const Vec3 bb = Q * c->t_d;
+  c->ratios.setZero(n);
+  c->clamped = 0;
+  for (int j = 0; j < n; ++j) {
+    const Vec3 md = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
+    const Vec3 mi = Normalised(cam, s_ini(2 * j), s_ini(2 * j + 1));
+    const double w_plane = c->n.dot(md);
+    const bool plane_point = j == idx[0] || j == idx[1] || j == idx[2];
+    if (plane_point) {
+      if (!(w_plane > 0.0) || !((Q * (md - c->t_d * w_plane)).z() > 0.0)) return false;
+      continue;
+    }
+    const Vec3 a = Q * md, mb = mi.cross(bb);
+    const Eigen::Vector2d p = s_ini.segment<2>(2 * j);
+    auto error_px = [&](double w) {  // pixel error of (24) at this w, infinite when behind a camera
+      const Vec3 q = a - w * bb;
+      if (!(w > 0.0) || !(q.z() > 1e-12)) return std::numeric_limits<double>::infinity();
+      return (cam.NormalisedToPixel(Eigen::Vector2d(q.x() / q.z(), q.y() / q.z())) - p).norm();
+    };
+    double w = mb.squaredNorm() > 0.0 ? mi.cross(a).dot(mb) / mb.squaredNorm() : -1.0;
+    if (!std::isfinite(error_px(w))) {
+      // Behind a camera: the best w of a log grid around the plane's scale instead (a start for step 2).
+      ++c->clamped;
+      double best_e = std::numeric_limits<double>::infinity();
+      const double scale = std::max(std::abs(w_plane), 1e-6);
+      for (int g = -200; g <= 200; ++g) {
+        const double wg = scale * std::pow(10.0, g / 50.0);
+        const double e = error_px(wg);
+        if (e < best_e) {
+          best_e = e;
+          w = wg;
+        }
+      }
+      if (!std::isfinite(best_e)) return false;
+    }
+    c->ratios(j) = w_plane - w;
+  }
   return ScaledReprojectionErrorPx(cam, c->n, c->ratios, c->R, c->t_d, s_ini, s_des, &c->rms, &c->max) ==
          EstimateStatus::kOk;
 }
@@ -470,14 +511,14 @@ bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const Im
   bool found = false;
   for (double sign : {1.0, -1.0}) {  // the twisted pair
     Candidate c;
-    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c) && c.rms < best.rms) {
+    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c) && (!found || c.BetterThan(best))) {
       best = c;
       found = true;
     }
   }
   if (!found) {
     FailNonPlanar(out, EstimateStatus::kBehindCamera,
-                  "no decomposition constrained to the epipole has every point in front of both cameras");
+                  "no decomposition constrained to the epipole has the plane points in front of both cameras");
     return false;
   }
   out->R = best.R;

@@ -917,5 +917,163 @@ TEST(Reconstruction, PredictImageDoesNotAllocate) {
   EXPECT_EQ(g_mallocs.load(), 0);
 }
 
+// ---------------------------------------------------------------------------------------------------------------
+// Non-planar target, one consistent reconstruction (issue 16).
+
+// Truth of a scene for the plane of points {0, 1, 2} (z_o = 0): ratios d(M_j, Pi) / Z*_j.
+PointVec TrueRatios(const Scene& sc) {
+  const int n = static_cast<int>(sc.X_o.cols());
+  PointVec r(n);
+  for (int j = 0; j < n; ++j) r(j) = (sc.n.dot(sc.dTo.Apply(sc.X_o.col(j))) - sc.d) / sc.Z_des(j);
+  return r;
+}
+
+// |sin| of the angle between two homogeneous 3-vectors (0: the same point of the projective plane).
+double ProjectiveSin(const Vec3& a, const Vec3& b) { return a.normalized().cross(b.normalized()).norm(); }
+
+// ||sym(G^T F)|| / (||G|| ||F||): 0 iff G is a plane homography of F (G^T F antisymmetric, Hartley-Zisserman 13.3).
+double SymmetricPart(const Mat3& G, const Mat3& F) {
+  const Mat3 S = G.transpose() * F;
+  return (0.5 * (S + S.transpose())).norm() / (G.norm() * F.norm());
+}
+
+TEST(NonPlanarReconstruction, NoiselessRecoversTheTruth) {
+  std::mt19937_64 rng(501);
+  const std::array<int, 3> plane = {0, 1, 2};
+  double worst_R = 0.0, worst_t = 0.0, worst_n = 0.0, worst_ratio = 0.0, worst_px = 0.0, worst_lin_px = 0.0;
+  for (int c = 0; c < 100; ++c) {
+    Scene sc;
+    sc.X_o = c % 2 == 0 ? ThreePlanesNinePoints(0.25) : MixedPoints(rng, 3, 5 + c % 5);
+    MakeScene(rng, &sc);  // any plane orientation: the epipole leaves no twofold ambiguity
+    NonPlanarReconstruction r;
+    ASSERT_TRUE(ReconstructNonPlanar(sc.cam, sc.s_cur, sc.s_des, plane, NonPlanarOptions{}, &r))
+        << "case " << c << ": " << r.message;
+    worst_R = std::max(worst_R, RotationErrorRad(r.R, sc.kInD.R));
+    worst_t = std::max(worst_t, (r.t_d - sc.t_d()).norm());
+    worst_n = std::max(worst_n, (r.n - sc.n).norm());
+    worst_ratio = std::max(worst_ratio, (r.ratios - TrueRatios(sc)).cwiseAbs().maxCoeff());
+    worst_px = std::max(worst_px, r.reprojection_max_px_refined);
+    worst_lin_px = std::max(worst_lin_px, r.reprojection_max_px_linear);
+  }
+  EXPECT_LT(worst_R, 1e-9);
+  EXPECT_LT(worst_t, 1e-9);
+  EXPECT_LT(worst_n, 1e-9);
+  EXPECT_LT(worst_ratio, 1e-9);
+  EXPECT_LT(worst_px, 1e-9);
+  EXPECT_LT(worst_lin_px, 1e-6);
+  std::printf("  non-planar reconstruction, 100 noiseless cases: R %.1e rad, t_d %.1e, n* %.1e, ratios %.1e, "
+              "reprojection %.1e px (linear step %.1e px)\n",
+              worst_R, worst_t, worst_n, worst_ratio, worst_px, worst_lin_px);
+}
+
+// The reconstruction's epipole A-hat R^T t_d is the epipole e' of the measured F for any calibration error
+// (the linear step takes it from there), where the old route (DecomposeHomography of the plane homography of F
+// alone) gives another point; and with the true intrinsics its homography G = A (R^T - R^T t_d n*^T) A^{-1} is a
+// plane homography of that same F: G^T F antisymmetric.
+TEST(NonPlanarReconstruction, EpipoleAndHomographyComeFromTheMeasuredF) {
+  std::mt19937_64 rng(502);
+  const std::array<int, 3> plane = {0, 1, 2};
+  NonPlanarOptions lin;
+  lin.refine = false;
+  double worst_e = 0.0, best_old_e = 1e300, worst_sym = 0.0, worst_sym_ref = 0.0, worst_e_ref = 0.0;
+  for (int c = 0; c < 100; ++c) {
+    Scene sc;
+    sc.X_o = ThreePlanesNinePoints(0.25);
+    MakeScene(rng, &sc, kFrontal);
+    const double err = c % 2 == 0 ? 20.0 : -30.0;
+    const Camera cam_hat = sc.cam.WithError(err);
+    NonPlanarReconstruction r;
+    ASSERT_TRUE(ReconstructNonPlanar(cam_hat, sc.s_cur, sc.s_des, plane, lin, &r)) << r.message;
+    worst_e = std::max(worst_e, ProjectiveSin(EpipoleFromScaledPose(cam_hat, r.R, r.t_d), r.epipole_measured));
+    EXPECT_LT((r.F.transpose() * r.epipole_measured).norm(), 1e-9);  // e' is the epipole of F
+    // The old route: the homography of F decomposed on its own.
+    FundamentalHomographyEstimate f;
+    ASSERT_TRUE(EstimatePlaneHomographyFromFundamental(cam_hat, sc.s_cur, sc.s_des, plane, HomographyOptions{}, &f));
+    ImageVec pk(6), pd(6);
+    for (int i = 0; i < 3; ++i) {
+      pk.segment<2>(2 * i) = sc.s_cur.segment<2>(2 * plane[i]);
+      pd.segment<2>(2 * i) = sc.s_des.segment<2>(2 * plane[i]);
+    }
+    HomographyDecomposition dec;
+    if (DecomposeHomography(cam_hat, f.G, pk, pd, &dec)) {
+      best_old_e = std::min(best_old_e, ProjectiveSin(EpipoleFromScaledPose(cam_hat, dec.R, dec.t_d), f.epipole_current));
+    }
+    // True intrinsics: G of the reconstruction is a plane homography of the measured F, linear and refined.
+    NonPlanarReconstruction rt, rr;
+    ASSERT_TRUE(ReconstructNonPlanar(sc.cam, sc.s_cur, sc.s_des, plane, lin, &rt)) << rt.message;
+    ASSERT_TRUE(ReconstructNonPlanar(sc.cam, sc.s_cur, sc.s_des, plane, NonPlanarOptions{}, &rr)) << rr.message;
+    worst_sym = std::max(worst_sym, SymmetricPart(HomographyFromScaledPose(sc.cam, rt.R, rt.t_d, rt.n), rt.F));
+    worst_sym_ref = std::max(worst_sym_ref, SymmetricPart(HomographyFromScaledPose(sc.cam, rr.R, rr.t_d, rr.n), rr.F));
+    worst_e_ref = std::max(worst_e_ref, ProjectiveSin(EpipoleFromScaledPose(sc.cam, rr.R, rr.t_d), rr.epipole_measured));
+  }
+  EXPECT_LT(worst_e, 1e-9);
+  EXPECT_GT(best_old_e, 1e-4);  // the defect this guards against
+  EXPECT_LT(worst_sym, 1e-9);
+  EXPECT_LT(worst_sym_ref, 1e-9);
+  EXPECT_LT(worst_e_ref, 1e-9);
+  std::printf("  epipole of the reconstruction vs e' of F, 100 cases at 20 / -30 %% intrinsic error: |sin| <= %.1e "
+              "(old route: >= %.1e); true intrinsics: |sym(G^T F)| <= %.1e (refined %.1e)\n",
+              worst_e, best_old_e, worst_sym, worst_sym_ref);
+}
+
+// The bundle adjustment never ends worse than the linear step, on 100 seeded noisy cases with and without
+// calibration error; it does better in the median. With the true intrinsics the residual is the noise's; with
+// wrong ones a model residual remains (no Euclidean structure seen by A-hat fits both images: A-hat^T F A-hat is
+// not essential), printed, not bounded: it reaches several px on some of these wide random views at 50 %.
+TEST(NonPlanarReconstruction, RefinementNeverWorseThanLinear) {
+  std::mt19937_64 rng(503);
+  const std::array<int, 3> plane = {0, 1, 2};
+  std::vector<double> lin, ref;
+  double worst_true_cam = 0.0, worst_wrong_cam = 0.0;
+  for (int c = 0; c < 100; ++c) {
+    Scene sc;
+    sc.X_o = c % 2 == 0 ? ThreePlanesNinePoints(0.25) : MixedPoints(rng, 3, 7);
+    MakeScene(rng, &sc, kFrontal);
+    const ImageVec sk = AddNoise(rng, sc.s_cur, 0.5), sd = AddNoise(rng, sc.s_des, 0.5);
+    const Camera cam_hat = sc.cam.WithError(U(rng, -50.0, 50.0) * (c % 3 == 0 ? 0.0 : 1.0));
+    NonPlanarReconstruction r;
+    const bool ok = ReconstructNonPlanar(cam_hat, sk, sd, plane, NonPlanarOptions{}, &r);
+    ASSERT_TRUE(ok || r.status == EstimateStatus::kNotConverged) << "case " << c << ": " << r.message;
+    ASSERT_LE(r.reprojection_rms_px_refined, r.reprojection_rms_px_linear * (1.0 + 1e-12)) << "case " << c;
+    // What is reported is what PredictImage gives at (R, t_d).
+    double rms = 0.0, mx = 0.0;
+    ASSERT_EQ(ScaledReprojectionErrorPx(cam_hat, r.n, r.ratios, r.R, r.t_d, sk, sd, &rms, &mx), EstimateStatus::kOk);
+    EXPECT_NEAR(rms, r.reprojection_rms_px_refined, 1e-12);
+    lin.push_back(r.reprojection_rms_px_linear);
+    ref.push_back(r.reprojection_rms_px_refined);
+    // With the true intrinsics the residual is the noise's: 0.5 px in each image, below 5 sigma sqrt(2).
+    if (c % 3 == 0) worst_true_cam = std::max(worst_true_cam, r.reprojection_max_px_refined);
+    else worst_wrong_cam = std::max(worst_wrong_cam, r.reprojection_max_px_refined);
+  }
+  EXPECT_LT(worst_true_cam, 5.0 * 0.5 * std::sqrt(2.0));
+  EXPECT_LT(Median(ref), Median(lin));
+  std::printf("  non-planar reconstruction, 100 cases, 0.5 px noise, 0-50 %% intrinsic error: median initial-image "
+              "RMS linear %.3f px, refined %.3f px; worst refined max %.3f px (true intrinsics), %.3f px (wrong)\n",
+              Median(lin), Median(ref), worst_true_cam, worst_wrong_cam);
+}
+
+TEST(NonPlanarReconstruction, NamedStatusesAndOptions) {
+  std::mt19937_64 rng(504);
+  Scene sc;
+  sc.X_o = ThreePlanesNinePoints(0.25);
+  MakeScene(rng, &sc);
+  EXPECT_TRUE(NonPlanarOptions{}.IsValid(nullptr));
+  NonPlanarOptions bad;
+  bad.max_iterations = 0;
+  std::string err;
+  EXPECT_FALSE(bad.IsValid(&err));
+  EXPECT_NE(err.find("max_iterations"), std::string::npos) << err;
+  NonPlanarReconstruction r;
+  EXPECT_FALSE(ReconstructNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 2}, bad, &r));
+  EXPECT_EQ(r.status, EstimateStatus::kInvalidInput);
+  EXPECT_FALSE(ReconstructNonPlanar(sc.cam, sc.s_cur.head(14), sc.s_des.head(14), {0, 1, 2}, NonPlanarOptions{}, &r));
+  EXPECT_EQ(r.status, EstimateStatus::kTooFewPoints);
+  ImageVec nan = sc.s_cur;
+  nan(3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(ReconstructNonPlanar(sc.cam, nan, sc.s_des, {0, 1, 2}, NonPlanarOptions{}, &r));
+  EXPECT_EQ(r.status, EstimateStatus::kInvalidInput);
+  EXPECT_TRUE(r.R.allFinite() && r.t_d.allFinite() && r.n.allFinite());
+}
+
 }  // namespace
 }  // namespace vsplan
