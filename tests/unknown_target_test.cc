@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "estimators/reconstruction.h"
 #include "pipeline/run.h"
 #include "test_util.h"
 
@@ -48,6 +49,61 @@ TEST(UnknownTarget, VisibilityOnlyPlanDoesNotDependOnDhat) {
   EXPECT_LT(worst, 1e-6);
   // The depths do scale with dhat*.
   EXPECT_NEAR(b.depths[0](0) / a.depths[0](0), 3.5, 1e-9);
+}
+
+// Issue 16: the planner's image of the reconstructed initial pose, (22)-(24) at initial_scaled, against the
+// measured initial image. Before, on the non-planar target, the decomposition's A-hat R^T t_d was not the epipole
+// of F and the off-plane points were off by 6.9 px (coarse) and 12.6 px (bad). The files have no noise: with the
+// true intrinsics the match is exact; with wrong ones what remains is the bundle adjustment's model residual
+// (0.61 / 1.03 px measured; no Euclidean structure seen by A-hat fits both images exactly), bounded here by
+// 1.5 px. With 0.5 px noise it stays within 5 sigma sqrt(2) (noise in both images) plus that residual.
+double PredictedInitialErrorPx(const PlanningProblem& p) {
+  ScaledScene scene;
+  ImageVec s;
+  EXPECT_EQ(MakeScaledScene(p.camera, p.n_star, p.desired_image_px, p.plane_ratios, &scene), EstimateStatus::kOk);
+  EXPECT_EQ(PredictImage(scene, p.initial_scaled.R, p.initial_scaled.t, &s), EstimateStatus::kOk);
+  double worst = 0.0;
+  for (int j = 0; j < s.size() / 2; ++j) {
+    worst = std::max(worst, (s.segment<2>(2 * j) - p.initial_image_px.segment<2>(2 * j)).norm());
+  }
+  return worst;
+}
+
+TEST(UnknownTarget, NonPlanarPredictedInitialImageMatchesTheMeasurement) {
+  struct Case {
+    const char* scenario;
+    std::vector<std::string> sets;
+    double bound_px;
+  };
+  const double noisy = 5.0 * 0.5 * std::sqrt(2.0);
+  const std::vector<Case> cases = {
+      {"unknown_nonplanar_correct", {}, 1e-6},
+      {"unknown_nonplanar_coarse", {}, 1.5},
+      {"unknown_nonplanar_bad", {}, 1.5},
+      {"unknown_nonplanar_correct", {"noise.sigma_px=0.5"}, noisy},
+      {"unknown_nonplanar_bad", {"noise.sigma_px=0.5"}, noisy + 1.5},
+  };
+  for (const Case& c : cases) {
+    std::string e;
+    const PlanningProblem p = MakeProblem(LoadPaperScenario(c.scenario, c.sets), &e);
+    ASSERT_TRUE(e.empty()) << c.scenario << ": " << e;
+    const double err = PredictedInitialErrorPx(p);
+    std::printf("%s%s: predicted vs measured initial image, max %.3g px\n", c.scenario,
+                c.sets.empty() ? "" : " (0.5 px noise)", err);
+    EXPECT_LT(err, c.bound_px) << c.scenario;
+  }
+}
+
+// The same independence from dhat* on the non-planar target (a reconstruction of its own, issue 16).
+TEST(UnknownTarget, NonPlanarVisibilityOnlyPlanDoesNotDependOnDhat) {
+  const PlanResult a = Plan(LoadPaperScenario("unknown_nonplanar_bad", {"target.d_hat_m=0.5"}));
+  const PlanResult b = Plan(LoadPaperScenario("unknown_nonplanar_bad", {"target.d_hat_m=1.5"}));
+  ASSERT_EQ(a.status, Status::kSuccess) << a.message;
+  ASSERT_EQ(a.image_px.size(), b.image_px.size());
+  double worst = 0.0;
+  for (size_t k = 0; k < a.image_px.size(); ++k) worst = std::max(worst, (a.image_px[k] - b.image_px[k]).cwiseAbs().maxCoeff());
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_NEAR(b.depths[0](0) / a.depths[0](0), 3.0, 1e-9);
 }
 
 TEST(UnknownTarget, CorrectCalibrationSucceedsAndIsCloseToTheKnownModelPath) {
@@ -146,7 +202,7 @@ INSTANTIATE_TEST_SUITE_P(Planners, UnknownTargetPlanner,
 
 // The paper's figures of VII-C and VII-D, end to end (reconstruction from the images, plan, tracking with the
 // true camera): every run succeeds with every point kept inside the image; on the planar target the tracking
-// error stays below 5 px (correct, coarse) and 10 px (bad).
+// error stays below 5 px (correct, coarse) and 10 px (bad), on the planar and (since issue 16) the non-planar target.
 struct PaperCase {
   const char* scenario;
   double max_tracking_px;  // 0: only success is required
@@ -174,9 +230,9 @@ TEST_P(UnknownTargetPaper, SucceedsInsideTheImage) {
 
 INSTANTIATE_TEST_SUITE_P(Paper, UnknownTargetPaper,
                          testing::Values(PaperCase{"unknown_planar_correct", 5.0}, PaperCase{"unknown_planar_coarse", 5.0},
-                                         PaperCase{"unknown_planar_bad", 10.0}, PaperCase{"unknown_nonplanar_correct", 0.0},
-                                         PaperCase{"unknown_nonplanar_coarse", 0.0},
-                                         PaperCase{"unknown_nonplanar_bad", 0.0}),
+                                         PaperCase{"unknown_planar_bad", 10.0}, PaperCase{"unknown_nonplanar_correct", 5.0},
+                                         PaperCase{"unknown_nonplanar_coarse", 5.0},
+                                         PaperCase{"unknown_nonplanar_bad", 10.0}),
                          [](const testing::TestParamInfo<PaperCase>& i) { return std::string(i.param.scenario); });
 
 }  // namespace
