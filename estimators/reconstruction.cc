@@ -313,6 +313,10 @@ bool NonPlanarOptions::IsValid(std::string* error) const {
     if (error) *error = "max_iterations must be >= 1, got " + std::to_string(max_iterations);
     return false;
   }
+  if (!(other_start_gain_px >= 0.0) || !std::isfinite(other_start_gain_px)) {
+    if (error) *error = "other_start_gain_px must be finite and >= 0, got " + std::to_string(other_start_gain_px);
+    return false;
+  }
   if (route.max_iterations < 1) {
     if (error) *error = "route.max_iterations must be >= 1, got " + std::to_string(route.max_iterations);
     return false;
@@ -402,6 +406,9 @@ struct Candidate {
   bool BetterThan(const Candidate& o) const { return clamped < o.clamped || (clamped == o.clamped && rms < o.rms); }
 };
 
+bool CompleteCandidate(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des, const std::array<int, 3>& idx,
+                       Candidate* c);
+
 // Step 1 for one sign of M = A^{-1} G A: R^T the rotation nearest M on the plane orthogonal to e-hat, then
 // c n* = u from the plane points, then the ratios (25). False when a point is behind a camera.
 bool ConstrainedDecomposition(const Camera& cam, const Mat3& M, const Vec3& e_hat, const ImageVec& s_ini,
@@ -432,6 +439,14 @@ bool ConstrainedDecomposition(const Camera& cam, const Mat3& M, const Vec3& e_ha
   c->n = u / cc;
   c->R = Q.transpose();
   c->t_d = c->R * (cc * e_hat);  // R^T t_d = c e-hat: A R^T t_d ~ e'
+  return CompleteCandidate(cam, s_ini, s_des, idx, c);
+}
+
+// The depths of a candidate (R, t_d, n*): the ratios and the reprojection. False when a plane point is behind a
+// camera or no depth puts an off-plane point in front of both.
+bool CompleteCandidate(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des, const std::array<int, 3>& idx,
+                       Candidate* c) {
+  const Mat3 Q = c->R.transpose();
   // The ratios: w_j = d* / Z*_j from (24) crossed with m_i, in least squares (m_i x (a - w b) = 0 with
   // a = R^T m*, b = R^T t_d); a point whose w puts it behind a camera (with wrong intrinsics the linear
   // structure can be that far off) takes the w of smallest pixel error in front of both cameras on a log grid
@@ -483,63 +498,20 @@ void FailNonPlanar(NonPlanarReconstruction* out, EstimateStatus s, const std::st
   out->message = m;
 }
 
-bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
-                              const std::array<int, 3>& idx, const NonPlanarOptions& opt, NonPlanarReconstruction* out) {
-  *out = NonPlanarReconstruction{};
-  std::string err;
-  if (!opt.IsValid(&err)) {
-    FailNonPlanar(out, EstimateStatus::kInvalidInput, "options: " + err);
-    return false;
-  }
-  FundamentalHomographyEstimate f;
-  // The route's kNotConverged keeps its best (G, e'), consistent (F = [e']x G): go on from it.
-  if (!EstimatePlaneHomographyFromFundamental(cam, s_ini, s_des, idx, opt.route, &f) &&
-      f.status != EstimateStatus::kNotConverged) {
-    FailNonPlanar(out, f.status, "plane homography from the fundamental matrix: " + f.message);
-    return false;
-  }
-  out->F = f.F;
-  out->epipole_measured = f.epipole_current;
+// Step 2: bundle adjustment of the scaled structure, A-hat fixed, from out->(R, t_d, n, ratios); replaces them
+// only by a solution of no larger initial-image RMS.
+bool BundleAdjustInPlace(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                         const std::array<int, 3>& idx, const NonPlanarOptions& opt, NonPlanarReconstruction* out) {
   const int n = static_cast<int>(s_ini.size() / 2);
-  Vec3 e_hat = cam.K().inverse() * f.epipole_current;  // A-hat^{-1} e'
-  if (!(e_hat.norm() > 0.0)) {
-    FailNonPlanar(out, EstimateStatus::kRankDeficient, "the epipole is zero");
-    return false;
-  }
-  e_hat.normalize();
-  Candidate best;
-  bool found = false;
-  for (double sign : {1.0, -1.0}) {  // the twisted pair
-    Candidate c;
-    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c) && (!found || c.BetterThan(best))) {
-      best = c;
-      found = true;
-    }
-  }
-  if (!found) {
-    FailNonPlanar(out, EstimateStatus::kBehindCamera,
-                  "no decomposition constrained to the epipole has the plane points in front of both cameras");
-    return false;
-  }
-  out->R = best.R;
-  out->t_d = best.t_d;
-  out->n = best.n;
-  out->ratios = best.ratios;
-  out->reprojection_rms_px_linear = out->reprojection_rms_px_refined = best.rms;
-  out->reprojection_max_px_linear = out->reprojection_max_px_refined = best.max;
-  out->status = EstimateStatus::kOk;
-  if (!opt.refine) return true;
-
-  // Step 2: bundle adjustment of the scaled structure, A-hat fixed.
-  const Mat3 R0t = best.R.transpose();
+  const Mat3 R0t = out->R.transpose();
   double delta[3] = {0.0, 0.0, 0.0};
-  double td[3] = {best.t_d.x(), best.t_d.y(), best.t_d.z()};
-  double nn[3] = {best.n.x(), best.n.y(), best.n.z()};
+  double td[3] = {out->t_d.x(), out->t_d.y(), out->t_d.z()};
+  double nn[3] = {out->n.x(), out->n.y(), out->n.z()};
   std::vector<bool> on_plane(n, false);
   for (int i = 0; i < 3; ++i) on_plane[idx[i]] = true;
   std::vector<double> w(n, 0.0);
   for (int j = 0; j < n; ++j) {
-    w[j] = best.n.dot(Normalised(cam, s_des(2 * j), s_des(2 * j + 1))) - best.ratios(j);  // d*/Z*_j
+    w[j] = out->n.dot(Normalised(cam, s_des(2 * j), s_des(2 * j + 1))) - out->ratios(j);  // d*/Z*_j
   }
   auto build = [&](ceres::Problem* problem) {
     for (int j = 0; j < n; ++j) {
@@ -572,7 +544,7 @@ bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const Im
     }
     if (ScaledReprojectionErrorPx(cam, c.n, c.ratios, c.R, c.t_d, s_ini, s_des, &c.rms, &c.max) !=
             EstimateStatus::kOk ||
-        !(c.rms <= best.rms)) {
+        !(c.rms <= out->reprojection_rms_px_refined)) {
       return;  // keep the linear step: the refinement is never worse
     }
     out->R = c.R;
@@ -585,6 +557,161 @@ bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const Im
   return estimators_internal::SolveRefinement(opt.max_iterations, out, build, accept);
 }
 
+bool RefineNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                         const std::array<int, 3>& idx, const NonPlanarOptions& opt, const Mat3& R_init,
+                         const Vec3& t_init, const Vec3& n_init, const PointVec& ratios_init,
+                         NonPlanarReconstruction* out) {
+  *out = NonPlanarReconstruction{};
+  std::string err;
+  EstimateStatus st = EstimateStatus::kOk;
+  if (!opt.IsValid(&err)) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput, "options: " + err);
+    return false;
+  }
+  if (!CheckImages(cam, s_ini, s_des, &st, &err)) {
+    FailNonPlanar(out, st, err);
+    return false;
+  }
+  const int n = static_cast<int>(s_ini.size() / 2);
+  if (n < 8) {
+    FailNonPlanar(out, EstimateStatus::kTooFewPoints, "needs >= 8 points, got " + std::to_string(n));
+    return false;
+  }
+  if (idx[0] < 0 || idx[1] < 0 || idx[2] < 0 || idx[0] >= n || idx[1] >= n || idx[2] >= n || idx[0] == idx[1] ||
+      idx[1] == idx[2] || idx[0] == idx[2]) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput, "plane points must be 3 distinct indices of the points");
+    return false;
+  }
+  if (!R_init.allFinite() || !t_init.allFinite() || !n_init.allFinite() || !(n_init.norm() > 0.0) ||
+      ratios_init.size() != n || !ratios_init.allFinite() ||
+      !((R_init.transpose() * R_init - Mat3::Identity()).norm() < 1e-6)) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput,
+                  "initial R (a rotation), t_d, n* (nonzero) and ratios (one per point) must be finite");
+    return false;
+  }
+  out->R = R_init;
+  out->t_d = t_init;
+  out->n = n_init.normalized();
+  out->ratios = ratios_init;
+  for (int i = 0; i < 3; ++i) out->ratios(idx[i]) = 0.0;
+  double rms = 0.0, mx = 0.0;
+  st = ScaledReprojectionErrorPx(cam, out->n, out->ratios, out->R, out->t_d, s_ini, s_des, &rms, &mx);
+  if (st != EstimateStatus::kOk) {
+    FailNonPlanar(out, st, "the initial structure has a point behind a camera");
+    return false;
+  }
+  out->reprojection_rms_px_linear = out->reprojection_rms_px_refined = rms;
+  out->reprojection_max_px_linear = out->reprojection_max_px_refined = mx;
+  out->status = EstimateStatus::kOk;
+  return BundleAdjustInPlace(cam, s_ini, s_des, idx, opt, out);
+}
+
+bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                              const std::array<int, 3>& idx, const NonPlanarOptions& opt, NonPlanarReconstruction* out) {
+  *out = NonPlanarReconstruction{};
+  std::string err;
+  if (!opt.IsValid(&err)) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput, "options: " + err);
+    return false;
+  }
+  FundamentalHomographyEstimate f;
+  // The route's kNotConverged keeps its best (G, e'), consistent (F = [e']x G): go on from it.
+  if (!EstimatePlaneHomographyFromFundamental(cam, s_ini, s_des, idx, opt.route, &f) &&
+      f.status != EstimateStatus::kNotConverged) {
+    FailNonPlanar(out, f.status, "plane homography from the fundamental matrix: " + f.message);
+    return false;
+  }
+  out->F = f.F;
+  out->epipole_measured = f.epipole_current;
+  Vec3 e_hat = cam.K().inverse() * f.epipole_current;  // A-hat^{-1} e'
+  if (!(e_hat.norm() > 0.0)) {
+    FailNonPlanar(out, EstimateStatus::kRankDeficient, "the epipole is zero");
+    return false;
+  }
+  e_hat.normalize();
+  Candidate best;
+  bool found = false;
+  for (double sign : {1.0, -1.0}) {  // the twisted pair
+    Candidate c;
+    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c) && (!found || c.BetterThan(best))) {
+      best = c;
+      found = true;
+    }
+  }
+  if (!found) {
+    FailNonPlanar(out, EstimateStatus::kBehindCamera,
+                  "no decomposition constrained to the epipole has the plane points in front of both cameras");
+    return false;
+  }
+  out->R = best.R;
+  out->t_d = best.t_d;
+  out->n = best.n;
+  out->ratios = best.ratios;
+  out->reprojection_rms_px_linear = out->reprojection_rms_px_refined = best.rms;
+  out->reprojection_max_px_linear = out->reprojection_max_px_refined = best.max;
+  out->status = EstimateStatus::kOk;
+  if (!opt.refine) return true;
+  // Step 2 from several starts, since the bundle adjustment has local minima under calibration error: the two
+  // constrained candidates and the in-front candidates of the unconstrained decomposition of G (the old route).
+  std::vector<Candidate> starts;
+  size_t other_starts = 0;
+  for (double sign : {1.0, -1.0}) {
+    Candidate c;
+    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c)) starts.push_back(c);
+  }
+  {
+    ImageVec pk(6), pd(6);
+    for (int i = 0; i < 3; ++i) {
+      pk.segment<2>(2 * i) = s_ini.segment<2>(2 * idx[i]);
+      pd.segment<2>(2 * i) = s_des.segment<2>(2 * idx[i]);
+    }
+    HomographyDecomposition dec;
+    DecomposeHomography(cam, f.G, pk, pd, &dec);
+    other_starts = starts.size();
+    for (int k = 0; k < dec.num_candidates; ++k) {
+      if (!dec.candidates[k].in_front) continue;
+      Candidate c;
+      c.R = dec.candidates[k].R;
+      c.t_d = dec.candidates[k].t_d;
+      c.n = dec.candidates[k].n;
+      if (CompleteCandidate(cam, s_ini, s_des, idx, &c)) starts.push_back(c);
+    }
+    other_starts = starts.size() - other_starts;
+  }
+  // The first result from a constrained start is the reference (consistent with the epipole of F at its start);
+  // a later start replaces it only when it fits better by more than opt.other_start_gain_px: with a short
+  // baseline and wrong intrinsics the wrong twin of the structure can fit slightly better.
+  NonPlanarReconstruction best_out = *out;
+  bool any = false;
+  const size_t constrained_starts = starts.size() - other_starts;
+  for (const Candidate& c : starts) {
+    const bool constrained = static_cast<size_t>(&c - starts.data()) < constrained_starts;
+    NonPlanarReconstruction trial = *out;
+    trial.R = c.R;
+    trial.t_d = c.t_d;
+    trial.n = c.n;
+    trial.ratios = c.ratios;
+    trial.reprojection_rms_px_refined = c.rms;
+    trial.reprojection_max_px_refined = c.max;
+    const bool ok = BundleAdjustInPlace(cam, s_ini, s_des, idx, opt, &trial);
+    if (!ok && trial.status != EstimateStatus::kNotConverged) continue;
+    const double bar = best_out.reprojection_rms_px_refined - (constrained || !any ? 0.0 : opt.other_start_gain_px);
+    if (!any || trial.reprojection_rms_px_refined < bar) {
+      best_out = trial;
+      any = true;
+    }
+  }
+  if (!any || !(best_out.reprojection_rms_px_refined <= out->reprojection_rms_px_linear)) {
+    out->status = EstimateStatus::kNotConverged;  // keep the linear step
+    out->message = "the bundle adjustment did not run from any start";
+    return false;
+  }
+  best_out.reprojection_rms_px_linear = out->reprojection_rms_px_linear;
+  best_out.reprojection_max_px_linear = out->reprojection_max_px_linear;
+  *out = best_out;
+  return out->status == EstimateStatus::kOk;
+}
+
 }  // namespace
 
 bool ReconstructNonPlanar(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
@@ -592,6 +719,15 @@ bool ReconstructNonPlanar(const Camera& cam, const ImageVec& s_ini, const ImageV
                           NonPlanarReconstruction* out) {
   return CatchAll(out, FailNonPlanar,
                   [&] { return ReconstructNonPlanarImpl(cam, s_ini, s_des, plane_points, opt, out); });
+}
+
+bool RefineNonPlanar(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                     const std::array<int, 3>& plane_points, const NonPlanarOptions& opt, const Mat3& R_init,
+                     const Vec3& t_d_init, const Vec3& n_init, const PointVec& ratios_init,
+                     NonPlanarReconstruction* out) {
+  return CatchAll(out, FailNonPlanar, [&] {
+    return RefineNonPlanarImpl(cam, s_ini, s_des, plane_points, opt, R_init, t_d_init, n_init, ratios_init, out);
+  });
 }
 
 }  // namespace vsplan

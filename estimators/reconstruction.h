@@ -126,7 +126,7 @@ EstimateStatus PredictImage(const ScaledScene& scene, const Eigen::Matrix3d& R_k
 //     only the e-hat component), c n* from the 3 plane points by (24), the ratios by (25); of the twisted pair
 //     (both signs of A-hat^{-1} G A-hat) the one with every point in front of both cameras and the smaller
 //     reprojection error;
-//  2. refined (opt.refine) by Ceres: a bundle adjustment of the scaled structure with A-hat held fixed, over
+//  2. refined (opt.refine) by Ceres (several starts, see NonPlanarOptions): a bundle adjustment of the scaled structure with A-hat held fixed, over
 //     (R_i, t_di, n* unit, d*/Z*_j of the off-plane points), the plane points kept on Pi (d*/Z* = n*^T m*, the
 //     gauge d* = 1), each desired ray kept on its measurement m*_j (so the plan still ends exactly at the measured
 //     s*: the desired-image residual is 0 by construction), minimising the pixel reprojection error of (24) in
@@ -137,7 +137,12 @@ EstimateStatus PredictImage(const ScaledScene& scene, const Eigen::Matrix3d& R_k
 struct NonPlanarOptions {
   bool refine = true;        // run the bundle adjustment after the linear step
   int max_iterations = 200;  // Ceres (Levenberg-Marquardt) iterations
-  HomographyOptions route;   // the fundamental-matrix route of step 1 (its own refinement on or off)
+  // Step 2 runs from the two constrained candidates and from the in-front candidates of the unconstrained
+  // decomposition of G; one of the latter replaces the constrained result only when its RMS is lower by more
+  // than this (px): with a short baseline and wrong intrinsics the wrong twin of the structure can fit slightly
+  // better (measured 0.29 against 0.15 px on a generated case whose closed loop then fails).
+  double other_start_gain_px = 0.5;
+  HomographyOptions route;  // the fundamental-matrix route of step 1 (its own refinement on or off)
   bool IsValid(std::string* error) const;
 };
 
@@ -161,6 +166,14 @@ struct NonPlanarReconstruction {
 bool ReconstructNonPlanar(const Camera& cam, const ImageVec& s_initial_px, const ImageVec& s_desired_px,
                           const std::array<int, 3>& plane_points, const NonPlanarOptions& opt,
                           NonPlanarReconstruction* out);
+
+// Step 2 alone, from a given structure (R_i, t_di, n*, ratios; the ratios of the plane points are set to 0); F
+// and the epipole are not computed (left 0); the *_linear figures are those of the given structure. Checks:
+// n >= 8, finite input, a rotation, distinct plane indices, every point in front of both cameras.
+bool RefineNonPlanar(const Camera& cam, const ImageVec& s_initial_px, const ImageVec& s_desired_px,
+                     const std::array<int, 3>& plane_points, const NonPlanarOptions& opt,
+                     const Eigen::Matrix3d& R_init, const Eigen::Vector3d& t_d_init, const Eigen::Vector3d& n_init,
+                     const PointVec& ratios_init, NonPlanarReconstruction* out);
 
 // The model's epipole A R^T t_d (homogeneous pixels, unnormalised) and F = [A R^T t_d]x A (R^T - R^T t_d n^T) A^{-1}
 // of a scaled pose: the two-view geometry that (24) predicts with.

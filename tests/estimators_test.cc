@@ -1052,6 +1052,64 @@ TEST(NonPlanarReconstruction, RefinementNeverWorseThanLinear) {
               Median(lin), Median(ref), worst_true_cam, worst_wrong_cam);
 }
 
+// The residual left under calibration error is the model's, not a local minimum of the bundle adjustment:
+// started from the true structure (which A-hat does not fit), it ends no lower than ReconstructNonPlanar. (From
+// the constrained linear step alone it did, by up to 1.6 px: hence the several starts of step 2; a start other
+// than the constrained ones is taken only when it gains more than other_start_gain_px.)
+TEST(NonPlanarReconstruction, ResidualUnderCalibrationErrorIsTheModels) {
+  std::mt19937_64 rng(505);
+  const std::array<int, 3> plane = {0, 1, 2};
+  double worst_gap = 0.0, worst_rms = 0.0;
+  int compared = 0;
+  for (int c = 0; c < 30; ++c) {
+    Scene sc;
+    sc.X_o = ThreePlanesNinePoints(0.25);
+    MakeScene(rng, &sc, kFrontal);
+    const Camera cam_hat = sc.cam.WithError(c % 2 == 0 ? 50.0 : -30.0);
+    NonPlanarReconstruction r, from_truth;
+    ASSERT_TRUE(ReconstructNonPlanar(cam_hat, sc.s_cur, sc.s_des, plane, NonPlanarOptions{}, &r)) << r.message;
+    const bool ok = RefineNonPlanar(cam_hat, sc.s_cur, sc.s_des, plane, NonPlanarOptions{}, sc.kInD.R, sc.t_d(), sc.n,
+                                    TrueRatios(sc), &from_truth);
+    if (!ok && from_truth.status == EstimateStatus::kBehindCamera) continue;  // the truth seen by A-hat: a point behind
+    ASSERT_TRUE(ok) << from_truth.message;
+    ++compared;
+    EXPECT_LE(from_truth.reprojection_rms_px_refined, from_truth.reprojection_rms_px_linear * (1.0 + 1e-12));
+    worst_gap = std::max(worst_gap, r.reprojection_rms_px_refined - from_truth.reprojection_rms_px_refined);
+    worst_rms = std::max(worst_rms, r.reprojection_rms_px_refined);
+  }
+  // Within the margin by which a start other than the constrained ones must do better to be taken.
+  EXPECT_LT(worst_gap, NonPlanarOptions{}.other_start_gain_px + 1e-9);
+  EXPECT_GE(compared, 20);
+  std::printf("  non-planar bundle adjustment at 50 / -30 %% error, %d of 30 cases: RMS from the linear step minus from the "
+              "truth <= %.1e px, largest residual %.3f px\n",
+              compared, worst_gap, worst_rms);
+}
+
+TEST(NonPlanarReconstruction, RefineNonPlanarChecksItsStart) {
+  std::mt19937_64 rng(506);
+  Scene sc;
+  sc.X_o = ThreePlanesNinePoints(0.25);
+  MakeScene(rng, &sc);
+  NonPlanarReconstruction r;
+  const NonPlanarOptions o;
+  EXPECT_TRUE(RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 2}, o, sc.kInD.R, sc.t_d(), sc.n, TrueRatios(sc), &r))
+      << r.message;
+  EXPECT_LT(r.reprojection_max_px_refined, 1e-9);
+  EXPECT_FALSE(RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 1}, o, sc.kInD.R, sc.t_d(), sc.n, TrueRatios(sc), &r));
+  EXPECT_EQ(r.status, EstimateStatus::kInvalidInput);
+  EXPECT_FALSE(RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 2}, o, 2.0 * sc.kInD.R, sc.t_d(), sc.n,
+                               TrueRatios(sc), &r));
+  EXPECT_EQ(r.status, EstimateStatus::kInvalidInput);
+  EXPECT_FALSE(RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 2}, o, sc.kInD.R, sc.t_d(), sc.n,
+                               TrueRatios(sc).head(5), &r));
+  EXPECT_EQ(r.status, EstimateStatus::kInvalidInput);
+  // A structure with a point behind the desired camera (d*/Z* <= 0).
+  PointVec far = TrueRatios(sc);
+  far(5) = 10.0;
+  EXPECT_FALSE(RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 2}, o, sc.kInD.R, sc.t_d(), sc.n, far, &r));
+  EXPECT_EQ(r.status, EstimateStatus::kBehindCamera);
+}
+
 TEST(NonPlanarReconstruction, NamedStatusesAndOptions) {
   std::mt19937_64 rng(504);
   Scene sc;
@@ -1063,6 +1121,10 @@ TEST(NonPlanarReconstruction, NamedStatusesAndOptions) {
   std::string err;
   EXPECT_FALSE(bad.IsValid(&err));
   EXPECT_NE(err.find("max_iterations"), std::string::npos) << err;
+  NonPlanarOptions bad_gain;
+  bad_gain.other_start_gain_px = -1.0;
+  EXPECT_FALSE(bad_gain.IsValid(&err));
+  EXPECT_NE(err.find("other_start_gain_px"), std::string::npos) << err;
   NonPlanarReconstruction r;
   EXPECT_FALSE(ReconstructNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 2}, bad, &r));
   EXPECT_EQ(r.status, EstimateStatus::kInvalidInput);
