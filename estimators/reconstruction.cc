@@ -607,7 +607,8 @@ bool RefineNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVe
 }
 
 bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
-                              const std::array<int, 3>& idx, const NonPlanarOptions& opt, NonPlanarReconstruction* out) {
+                              const std::array<int, 3>& idx, const NonPlanarOptions& opt,
+                              NonPlanarReconstruction* out) {
   *out = NonPlanarReconstruction{};
   std::string err;
   if (!opt.IsValid(&err)) {

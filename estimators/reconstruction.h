@@ -123,14 +123,16 @@ EstimateStatus PredictImage(const ScaledScene& scene, const Eigen::Matrix3d& R_k
 //     (EstimatePlaneHomographyFromFundamental), then the decomposition constrained to the measured epipole:
 //     R_i^T t_di = c e-hat with e-hat = A-hat^{-1} e' (so A-hat R_i^T t_di ~ e' exactly), R_i^T the rotation
 //     nearest A-hat^{-1} G A-hat on the plane orthogonal to e-hat (Procrustes: the family G + e' v^T changes
-//     only the e-hat component), c n* from the 3 plane points by (24), the ratios by (25); of the twisted pair
-//     (both signs of A-hat^{-1} G A-hat) the one with every point in front of both cameras and the smaller
-//     reprojection error;
-//  2. refined (opt.refine) by Ceres (several starts, see NonPlanarOptions): a bundle adjustment of the scaled structure with A-hat held fixed, over
-//     (R_i, t_di, n* unit, d*/Z*_j of the off-plane points), the plane points kept on Pi (d*/Z* = n*^T m*, the
-//     gauge d* = 1), each desired ray kept on its measurement m*_j (so the plan still ends exactly at the measured
-//     s*: the desired-image residual is 0 by construction), minimising the pixel reprojection error of (24) in
-//     the initial image, i.e. exactly what PredictImage gives the planner at (R_i, t_di).
+//     only the e-hat component), c n* from the 3 plane points by (24), each other point's d*/Z*_j by least squares
+//     on (24) crossed with m_i (a point that would be behind a camera takes the in-front d*/Z* of smallest pixel
+//     error on a log grid); of the twisted pair (both signs of A-hat^{-1} G A-hat) the one with the fewest such
+//     points, then the smaller reprojection error;
+//  2. refined (opt.refine) by Ceres, from several starts (NonPlanarOptions::other_start_gain_px): a bundle
+//     adjustment of the scaled structure with A-hat held fixed, over (R_i, t_di, n* unit, d*/Z*_j of the
+//     off-plane points), the plane points kept on Pi (d*/Z* = n*^T m*, the gauge d* = 1), each desired ray kept
+//     on its measurement m*_j (so the plan still ends exactly at the measured s*: the desired-image residual is 0
+//     by construction), minimising the pixel reprojection error of (24) in the initial image, i.e. exactly what
+//     PredictImage gives the planner at (R_i, t_di). Never worse than step 1.
 // With the true intrinsics and no noise both steps reproduce the truth. With wrong intrinsics no Euclidean
 // structure seen by A-hat reproduces both images exactly in general (A-hat^T F A-hat is not an essential matrix:
 // two constraints), so a residual remains; it is what reprojection_*_refined report.
@@ -175,8 +177,8 @@ bool RefineNonPlanar(const Camera& cam, const ImageVec& s_initial_px, const Imag
                      const Eigen::Matrix3d& R_init, const Eigen::Vector3d& t_d_init, const Eigen::Vector3d& n_init,
                      const PointVec& ratios_init, NonPlanarReconstruction* out);
 
-// The model's epipole A R^T t_d (homogeneous pixels, unnormalised) and F = [A R^T t_d]x A (R^T - R^T t_d n^T) A^{-1}
-// of a scaled pose: the two-view geometry that (24) predicts with.
+// The epipole A R_k^T t_dk (homogeneous pixels, unnormalised) that (24) predicts with at a scaled pose; with
+// G_k of (22) it gives the model's fundamental matrix [A R_k^T t_dk]x G_k.
 Eigen::Vector3d EpipoleFromScaledPose(const Camera& cam, const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk);
 
 // Reprojection of (22)-(24) at (R_k, t_dk) against s_k_px (what PredictImage gives a planner): RMS and max over the

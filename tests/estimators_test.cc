@@ -996,7 +996,8 @@ TEST(NonPlanarReconstruction, EpipoleAndHomographyComeFromTheMeasuredF) {
     }
     HomographyDecomposition dec;
     if (DecomposeHomography(cam_hat, f.G, pk, pd, &dec)) {
-      best_old_e = std::min(best_old_e, ProjectiveSin(EpipoleFromScaledPose(cam_hat, dec.R, dec.t_d), f.epipole_current));
+      best_old_e =
+          std::min(best_old_e, ProjectiveSin(EpipoleFromScaledPose(cam_hat, dec.R, dec.t_d), f.epipole_current));
     }
     // True intrinsics: G of the reconstruction is a plane homography of the measured F, linear and refined.
     NonPlanarReconstruction rt, rr;
@@ -1004,7 +1005,8 @@ TEST(NonPlanarReconstruction, EpipoleAndHomographyComeFromTheMeasuredF) {
     ASSERT_TRUE(ReconstructNonPlanar(sc.cam, sc.s_cur, sc.s_des, plane, NonPlanarOptions{}, &rr)) << rr.message;
     worst_sym = std::max(worst_sym, SymmetricPart(HomographyFromScaledPose(sc.cam, rt.R, rt.t_d, rt.n), rt.F));
     worst_sym_ref = std::max(worst_sym_ref, SymmetricPart(HomographyFromScaledPose(sc.cam, rr.R, rr.t_d, rr.n), rr.F));
-    worst_e_ref = std::max(worst_e_ref, ProjectiveSin(EpipoleFromScaledPose(sc.cam, rr.R, rr.t_d), rr.epipole_measured));
+    worst_e_ref =
+        std::max(worst_e_ref, ProjectiveSin(EpipoleFromScaledPose(sc.cam, rr.R, rr.t_d), rr.epipole_measured));
   }
   EXPECT_LT(worst_e, 1e-9);
   EXPECT_GT(best_old_e, 1e-4);  // the defect this guards against
@@ -1080,8 +1082,8 @@ TEST(NonPlanarReconstruction, ResidualUnderCalibrationErrorIsTheModels) {
   // Within the margin by which a start other than the constrained ones must do better to be taken.
   EXPECT_LT(worst_gap, NonPlanarOptions{}.other_start_gain_px + 1e-9);
   EXPECT_GE(compared, 20);
-  std::printf("  non-planar bundle adjustment at 50 / -30 %% error, %d of 30 cases: RMS from the linear step minus from the "
-              "truth <= %.1e px, largest residual %.3f px\n",
+  std::printf("  non-planar bundle adjustment at 50 / -30 %% error, %d of 30 cases: RMS from the linear step minus "
+              "from the truth <= %.1e px, largest residual %.3f px\n",
               compared, worst_gap, worst_rms);
 }
 
@@ -1095,7 +1097,8 @@ TEST(NonPlanarReconstruction, RefineNonPlanarChecksItsStart) {
   EXPECT_TRUE(RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 2}, o, sc.kInD.R, sc.t_d(), sc.n, TrueRatios(sc), &r))
       << r.message;
   EXPECT_LT(r.reprojection_max_px_refined, 1e-9);
-  EXPECT_FALSE(RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 1}, o, sc.kInD.R, sc.t_d(), sc.n, TrueRatios(sc), &r));
+  EXPECT_FALSE(
+      RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 1}, o, sc.kInD.R, sc.t_d(), sc.n, TrueRatios(sc), &r));
   EXPECT_EQ(r.status, EstimateStatus::kInvalidInput);
   EXPECT_FALSE(RefineNonPlanar(sc.cam, sc.s_cur, sc.s_des, {0, 1, 2}, o, 2.0 * sc.kInD.R, sc.t_d(), sc.n,
                                TrueRatios(sc), &r));

@@ -101,7 +101,9 @@ TEST(UnknownTarget, NonPlanarVisibilityOnlyPlanDoesNotDependOnDhat) {
   ASSERT_EQ(a.status, Status::kSuccess) << a.message;
   ASSERT_EQ(a.image_px.size(), b.image_px.size());
   double worst = 0.0;
-  for (size_t k = 0; k < a.image_px.size(); ++k) worst = std::max(worst, (a.image_px[k] - b.image_px[k]).cwiseAbs().maxCoeff());
+  for (size_t k = 0; k < a.image_px.size(); ++k) {
+    worst = std::max(worst, (a.image_px[k] - b.image_px[k]).cwiseAbs().maxCoeff());
+  }
   EXPECT_LT(worst, 1e-6);
   EXPECT_NEAR(b.depths[0](0) / a.depths[0](0), 3.0, 1e-9);
 }
