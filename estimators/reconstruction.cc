@@ -3,11 +3,17 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <sstream>
 #include <vector>
 
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include "core/geometry.h"
+#include "estimators/ceres_util.h"
 #include "estimators/homography.h"
 
 namespace vsplan {
@@ -298,6 +304,431 @@ EstimateStatus PredictImage(const ScaledScene& scene, const Mat3& R_k, const Vec
     }
   }
   return st;
+}
+
+// ---- Non-planar target (issue 16) ----
+
+bool NonPlanarOptions::IsValid(std::string* error) const {
+  if (max_iterations < 1) {
+    if (error) *error = "max_iterations must be >= 1, got " + std::to_string(max_iterations);
+    return false;
+  }
+  if (!(other_start_gain_px >= 0.0) || !std::isfinite(other_start_gain_px)) {
+    if (error) *error = "other_start_gain_px must be finite and >= 0, got " + std::to_string(other_start_gain_px);
+    return false;
+  }
+  if (route.max_iterations < 1) {
+    if (error) *error = "route.max_iterations must be >= 1, got " + std::to_string(route.max_iterations);
+    return false;
+  }
+  return true;
+}
+
+Vec3 EpipoleFromScaledPose(const Camera& cam, const Mat3& R_k, const Vec3& t_dk) {
+  return cam.K() * (R_k.transpose() * t_dk);  // the image of the centre of F* in F_k, up to scale (eq. 15)
+}
+
+EstimateStatus ScaledReprojectionErrorPx(const Camera& cam, const Vec3& n_star, const PointVec& ratios, const Mat3& R_k,
+                                         const Vec3& t_dk, const ImageVec& s_k, const ImageVec& s_des, double* rms_px,
+                                         double* max_px) {
+  *rms_px = *max_px = std::numeric_limits<double>::infinity();
+  if (s_k.size() != s_des.size()) return EstimateStatus::kInvalidInput;
+  ScaledScene scene;
+  EstimateStatus st = MakeScaledScene(cam, n_star, s_des, ratios, &scene);
+  if (st != EstimateStatus::kOk) return st;
+  ImageVec pred;
+  st = PredictImage(scene, R_k, t_dk, &pred);
+  if (st != EstimateStatus::kOk) return st;
+  const int n = static_cast<int>(s_k.size() / 2);
+  double sum = 0.0, worst = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double e = (pred.segment<2>(2 * j) - s_k.segment<2>(2 * j)).norm();
+    sum += e * e;
+    worst = std::max(worst, e);
+  }
+  *rms_px = n > 0 ? std::sqrt(sum / n) : 0.0;
+  *max_px = worst;
+  return std::isfinite(*rms_px) ? EstimateStatus::kOk : EstimateStatus::kInvalidInput;
+}
+
+namespace {
+
+// Pixel residual (2) of one point in the initial image: q = R^T (m* - t_d w), w = d*/Z* (eq. 22-24 divided by A),
+// with R^T = exp([delta]x) R0^T. Plane points: w = n^T m* (parameter n); others: w a parameter of its own.
+struct InitialImageResidual {
+  InitialImageResidual(const Camera& cam, const Mat3& R0t, const Vec3& m_des, const Eigen::Vector2d& p_ini)
+      : au_(cam.au), auv_(cam.auv), u0_(cam.u0), av_(cam.av), v0_(cam.v0), R0t_(R0t), m_(m_des), p_(p_ini) {}
+  template <typename T>
+  bool Project(const T* delta, const T* td, const T& w, T* r) const {
+    T x[3];
+    for (int i = 0; i < 3; ++i) x[i] = T(m_(i)) - td[i] * w;
+    T y[3];
+    for (int i = 0; i < 3; ++i) y[i] = T(R0t_(i, 0)) * x[0] + T(R0t_(i, 1)) * x[1] + T(R0t_(i, 2)) * x[2];
+    T q[3];
+    ceres::AngleAxisRotatePoint(delta, y, q);
+    if (!(q[2] > T(1e-12))) return false;  // behind the initial camera: reject the step
+    const T xn = q[0] / q[2], yn = q[1] / q[2];
+    r[0] = T(au_) * xn + T(auv_) * yn + T(u0_) - T(p_(0));
+    r[1] = T(av_) * yn + T(v0_) - T(p_(1));
+    return true;
+  }
+  double au_, auv_, u0_, av_, v0_;
+  Mat3 R0t_;
+  Vec3 m_;
+  Eigen::Vector2d p_;
+};
+
+struct PlanePointResidual : InitialImageResidual {
+  using InitialImageResidual::InitialImageResidual;
+  template <typename T>
+  bool operator()(const T* delta, const T* td, const T* n, T* r) const {
+    const T w = n[0] * T(m_(0)) + n[1] * T(m_(1)) + n[2] * T(m_(2));
+    if (!(w > T(0.0))) return false;
+    return Project(delta, td, w, r);
+  }
+};
+
+struct OffPlanePointResidual : InitialImageResidual {
+  using InitialImageResidual::InitialImageResidual;
+  template <typename T>
+  bool operator()(const T* delta, const T* td, const T* w, T* r) const {
+    if (!(w[0] > T(0.0))) return false;
+    return Project(delta, td, w[0], r);
+  }
+};
+
+struct Candidate {
+  Mat3 R;
+  Vec3 t_d, n;
+  PointVec ratios;
+  int clamped = 0;  // off-plane points whose linear depth was not in front of both cameras (started on Pi)
+  double rms = std::numeric_limits<double>::infinity(), max = std::numeric_limits<double>::infinity();
+  bool BetterThan(const Candidate& o) const { return clamped < o.clamped || (clamped == o.clamped && rms < o.rms); }
+};
+
+bool CompleteCandidate(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des, const std::array<int, 3>& idx,
+                       Candidate* c);
+
+// Step 1 for one sign of M = A^{-1} G A: R^T the rotation nearest M on the plane orthogonal to e-hat, then
+// c n* = u from the plane points, then the ratios (25). False when a point is behind a camera.
+bool ConstrainedDecomposition(const Camera& cam, const Mat3& M, const Vec3& e_hat, const ImageVec& s_ini,
+                              const ImageVec& s_des, const std::array<int, 3>& idx, Candidate* c) {
+  const Mat3 P = Mat3::Identity() - e_hat * e_hat.transpose();
+  const Eigen::JacobiSVD<Mat3> svd(P * M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 D = Mat3::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0.0 ? 1.0 : -1.0;
+  const Mat3 Q = svd.matrixU() * D * svd.matrixV().transpose();  // R_i^T, maximises tr(Q^T P M)
+  // Q m* - e-hat (u^T m*) ~ m_i at the plane points: u^T m* = (m_i x e) . (m_i x Q m*) / |m_i x e|^2.
+  Mat3 A3;
+  Vec3 b;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 md = Normalised(cam, s_des(2 * idx[i]), s_des(2 * idx[i] + 1));
+    const Vec3 mi = Normalised(cam, s_ini(2 * idx[i]), s_ini(2 * idx[i] + 1));
+    const Vec3 a = mi.cross(e_hat);
+    if (!(a.norm() > 1e-12 * mi.norm())) return false;  // a plane point at the epipole
+    A3.row(i) = md.transpose();
+    b(i) = a.dot(mi.cross(Q * md)) / a.squaredNorm();
+  }
+  const Eigen::FullPivLU<Mat3> lu(A3);
+  if (!lu.isInvertible()) return false;
+  const Vec3 u = lu.solve(b);
+  if (!(u.norm() > 0.0) || !u.allFinite()) return false;
+  // c n* = u with n* unit and n*^T m* > 0 at the plane points (Pi in front of F*).
+  const Vec3 md0 = Normalised(cam, s_des(2 * idx[0]), s_des(2 * idx[0] + 1));
+  const double cc = (u.dot(md0) > 0.0 ? 1.0 : -1.0) * u.norm();
+  c->n = u / cc;
+  c->R = Q.transpose();
+  c->t_d = c->R * (cc * e_hat);  // R^T t_d = c e-hat: A R^T t_d ~ e'
+  return CompleteCandidate(cam, s_ini, s_des, idx, c);
+}
+
+// The depths of a candidate (R, t_d, n*): the ratios and the reprojection. False when a plane point is behind a
+// camera or no depth puts an off-plane point in front of both.
+bool CompleteCandidate(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des, const std::array<int, 3>& idx,
+                       Candidate* c) {
+  const Mat3 Q = c->R.transpose();
+  // The ratios: w_j = d* / Z*_j from (24) crossed with m_i, in least squares (m_i x (a - w b) = 0 with
+  // a = R^T m*, b = R^T t_d); a point whose w puts it behind a camera (with wrong intrinsics the linear
+  // structure can be that far off) takes the w of smallest pixel error in front of both cameras on a log grid
+  // and counts as clamped; the bundle adjustment moves it on.
+  const int n = static_cast<int>(s_ini.size() / 2);
+  const Vec3 bb = Q * c->t_d;
+  c->ratios.setZero(n);
+  c->clamped = 0;
+  for (int j = 0; j < n; ++j) {
+    const Vec3 md = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
+    const Vec3 mi = Normalised(cam, s_ini(2 * j), s_ini(2 * j + 1));
+    const double w_plane = c->n.dot(md);
+    const bool plane_point = j == idx[0] || j == idx[1] || j == idx[2];
+    if (plane_point) {
+      if (!(w_plane > 0.0) || !((Q * (md - c->t_d * w_plane)).z() > 0.0)) return false;
+      continue;
+    }
+    const Vec3 a = Q * md, mb = mi.cross(bb);
+    const Eigen::Vector2d p = s_ini.segment<2>(2 * j);
+    auto error_px = [&](double w) {  // pixel error of (24) at this w, infinite when behind a camera
+      const Vec3 q = a - w * bb;
+      if (!(w > 0.0) || !(q.z() > 1e-12)) return std::numeric_limits<double>::infinity();
+      return (cam.NormalisedToPixel(Eigen::Vector2d(q.x() / q.z(), q.y() / q.z())) - p).norm();
+    };
+    double w = mb.squaredNorm() > 0.0 ? mi.cross(a).dot(mb) / mb.squaredNorm() : -1.0;
+    if (!std::isfinite(error_px(w))) {
+      // Behind a camera: the best w of a log grid around the plane's scale instead (a start for step 2).
+      ++c->clamped;
+      double best_e = std::numeric_limits<double>::infinity();
+      const double scale = std::max(std::abs(w_plane), 1e-6);
+      for (int g = -200; g <= 200; ++g) {
+        const double wg = scale * std::pow(10.0, g / 50.0);
+        const double e = error_px(wg);
+        if (e < best_e) {
+          best_e = e;
+          w = wg;
+        }
+      }
+      if (!std::isfinite(best_e)) return false;
+    }
+    c->ratios(j) = w_plane - w;
+  }
+  return ScaledReprojectionErrorPx(cam, c->n, c->ratios, c->R, c->t_d, s_ini, s_des, &c->rms, &c->max) ==
+         EstimateStatus::kOk;
+}
+
+void FailNonPlanar(NonPlanarReconstruction* out, EstimateStatus s, const std::string& m) {
+  out->status = s;
+  out->message = m;
+}
+
+// Step 2: bundle adjustment of the scaled structure, A-hat fixed, from out->(R, t_d, n, ratios); replaces them
+// only by a solution of no larger initial-image RMS.
+bool BundleAdjustInPlace(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                         const std::array<int, 3>& idx, const NonPlanarOptions& opt, NonPlanarReconstruction* out) {
+  const int n = static_cast<int>(s_ini.size() / 2);
+  const Mat3 R0t = out->R.transpose();
+  double delta[3] = {0.0, 0.0, 0.0};
+  double td[3] = {out->t_d.x(), out->t_d.y(), out->t_d.z()};
+  double nn[3] = {out->n.x(), out->n.y(), out->n.z()};
+  std::vector<bool> on_plane(n, false);
+  for (int i = 0; i < 3; ++i) on_plane[idx[i]] = true;
+  std::vector<double> w(n, 0.0);
+  for (int j = 0; j < n; ++j) {
+    w[j] = out->n.dot(Normalised(cam, s_des(2 * j), s_des(2 * j + 1))) - out->ratios(j);  // d*/Z*_j
+  }
+  auto build = [&](ceres::Problem* problem) {
+    for (int j = 0; j < n; ++j) {
+      const Vec3 md = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
+      const Eigen::Vector2d pi = s_ini.segment<2>(2 * j);
+      if (on_plane[j]) {
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PlanePointResidual, 2, 3, 3, 3>(
+                                      new PlanePointResidual(cam, R0t, md, pi)),
+                                  nullptr, delta, td, nn);
+      } else {
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OffPlanePointResidual, 2, 3, 3, 1>(
+                                      new OffPlanePointResidual(cam, R0t, md, pi)),
+                                  nullptr, delta, td, &w[j]);
+      }
+    }
+    problem->SetManifold(nn, new ceres::SphereManifold<3>());
+  };
+  auto accept = [&](bool improved) {
+    if (!improved) return;
+    Candidate c;
+    Mat3 dR;
+    const Vec3 dv(delta[0], delta[1], delta[2]);
+    dR = ThetaUToRotation(dv);
+    c.R = (dR * R0t).transpose();
+    c.t_d = Vec3(td[0], td[1], td[2]);
+    c.n = Vec3(nn[0], nn[1], nn[2]).normalized();
+    c.ratios.resize(n);
+    for (int j = 0; j < n; ++j) {
+      c.ratios(j) = on_plane[j] ? 0.0 : c.n.dot(Normalised(cam, s_des(2 * j), s_des(2 * j + 1))) - w[j];
+    }
+    if (ScaledReprojectionErrorPx(cam, c.n, c.ratios, c.R, c.t_d, s_ini, s_des, &c.rms, &c.max) !=
+            EstimateStatus::kOk ||
+        !(c.rms <= out->reprojection_rms_px_refined)) {
+      return;  // keep the linear step: the refinement is never worse
+    }
+    out->R = c.R;
+    out->t_d = c.t_d;
+    out->n = c.n;
+    out->ratios = c.ratios;
+    out->reprojection_rms_px_refined = c.rms;
+    out->reprojection_max_px_refined = c.max;
+  };
+  return estimators_internal::SolveRefinement(opt.max_iterations, out, build, accept);
+}
+
+bool RefineNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                         const std::array<int, 3>& idx, const NonPlanarOptions& opt, const Mat3& R_init,
+                         const Vec3& t_init, const Vec3& n_init, const PointVec& ratios_init,
+                         NonPlanarReconstruction* out) {
+  *out = NonPlanarReconstruction{};
+  std::string err;
+  EstimateStatus st = EstimateStatus::kOk;
+  if (!opt.IsValid(&err)) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput, "options: " + err);
+    return false;
+  }
+  if (!CheckImages(cam, s_ini, s_des, &st, &err)) {
+    FailNonPlanar(out, st, err);
+    return false;
+  }
+  const int n = static_cast<int>(s_ini.size() / 2);
+  if (n < 8) {
+    FailNonPlanar(out, EstimateStatus::kTooFewPoints, "needs >= 8 points, got " + std::to_string(n));
+    return false;
+  }
+  if (idx[0] < 0 || idx[1] < 0 || idx[2] < 0 || idx[0] >= n || idx[1] >= n || idx[2] >= n || idx[0] == idx[1] ||
+      idx[1] == idx[2] || idx[0] == idx[2]) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput, "plane points must be 3 distinct indices of the points");
+    return false;
+  }
+  if (!R_init.allFinite() || !t_init.allFinite() || !n_init.allFinite() || !(n_init.norm() > 0.0) ||
+      ratios_init.size() != n || !ratios_init.allFinite() ||
+      !((R_init.transpose() * R_init - Mat3::Identity()).norm() < 1e-6)) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput,
+                  "initial R (a rotation), t_d, n* (nonzero) and ratios (one per point) must be finite");
+    return false;
+  }
+  out->R = R_init;
+  out->t_d = t_init;
+  out->n = n_init.normalized();
+  out->ratios = ratios_init;
+  for (int i = 0; i < 3; ++i) out->ratios(idx[i]) = 0.0;
+  double rms = 0.0, mx = 0.0;
+  st = ScaledReprojectionErrorPx(cam, out->n, out->ratios, out->R, out->t_d, s_ini, s_des, &rms, &mx);
+  if (st != EstimateStatus::kOk) {
+    FailNonPlanar(out, st, "the initial structure has a point behind a camera");
+    return false;
+  }
+  out->reprojection_rms_px_linear = out->reprojection_rms_px_refined = rms;
+  out->reprojection_max_px_linear = out->reprojection_max_px_refined = mx;
+  out->status = EstimateStatus::kOk;
+  return BundleAdjustInPlace(cam, s_ini, s_des, idx, opt, out);
+}
+
+bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                              const std::array<int, 3>& idx, const NonPlanarOptions& opt,
+                              NonPlanarReconstruction* out) {
+  *out = NonPlanarReconstruction{};
+  std::string err;
+  if (!opt.IsValid(&err)) {
+    FailNonPlanar(out, EstimateStatus::kInvalidInput, "options: " + err);
+    return false;
+  }
+  FundamentalHomographyEstimate f;
+  // The route's kNotConverged keeps its best (G, e'), consistent (F = [e']x G): go on from it.
+  if (!EstimatePlaneHomographyFromFundamental(cam, s_ini, s_des, idx, opt.route, &f) &&
+      f.status != EstimateStatus::kNotConverged) {
+    FailNonPlanar(out, f.status, "plane homography from the fundamental matrix: " + f.message);
+    return false;
+  }
+  out->F = f.F;
+  out->epipole_measured = f.epipole_current;
+  Vec3 e_hat = cam.K().inverse() * f.epipole_current;  // A-hat^{-1} e'
+  if (!(e_hat.norm() > 0.0)) {
+    FailNonPlanar(out, EstimateStatus::kRankDeficient, "the epipole is zero");
+    return false;
+  }
+  e_hat.normalize();
+  Candidate best;
+  bool found = false;
+  for (double sign : {1.0, -1.0}) {  // the twisted pair
+    Candidate c;
+    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c) && (!found || c.BetterThan(best))) {
+      best = c;
+      found = true;
+    }
+  }
+  if (!found) {
+    FailNonPlanar(out, EstimateStatus::kBehindCamera,
+                  "no decomposition constrained to the epipole has the plane points in front of both cameras");
+    return false;
+  }
+  out->R = best.R;
+  out->t_d = best.t_d;
+  out->n = best.n;
+  out->ratios = best.ratios;
+  out->reprojection_rms_px_linear = out->reprojection_rms_px_refined = best.rms;
+  out->reprojection_max_px_linear = out->reprojection_max_px_refined = best.max;
+  out->status = EstimateStatus::kOk;
+  if (!opt.refine) return true;
+  // Step 2 from several starts, since the bundle adjustment has local minima under calibration error: the two
+  // constrained candidates and the in-front candidates of the unconstrained decomposition of G (the old route).
+  std::vector<Candidate> starts;
+  size_t other_starts = 0;
+  for (double sign : {1.0, -1.0}) {
+    Candidate c;
+    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c)) starts.push_back(c);
+  }
+  {
+    ImageVec pk(6), pd(6);
+    for (int i = 0; i < 3; ++i) {
+      pk.segment<2>(2 * i) = s_ini.segment<2>(2 * idx[i]);
+      pd.segment<2>(2 * i) = s_des.segment<2>(2 * idx[i]);
+    }
+    HomographyDecomposition dec;
+    DecomposeHomography(cam, f.G, pk, pd, &dec);
+    other_starts = starts.size();
+    for (int k = 0; k < dec.num_candidates; ++k) {
+      if (!dec.candidates[k].in_front) continue;
+      Candidate c;
+      c.R = dec.candidates[k].R;
+      c.t_d = dec.candidates[k].t_d;
+      c.n = dec.candidates[k].n;
+      if (CompleteCandidate(cam, s_ini, s_des, idx, &c)) starts.push_back(c);
+    }
+    other_starts = starts.size() - other_starts;
+  }
+  // The first result from a constrained start is the reference (consistent with the epipole of F at its start);
+  // a later start replaces it only when it fits better by more than opt.other_start_gain_px: with a short
+  // baseline and wrong intrinsics the wrong twin of the structure can fit slightly better.
+  NonPlanarReconstruction best_out = *out;
+  bool any = false;
+  const size_t constrained_starts = starts.size() - other_starts;
+  for (const Candidate& c : starts) {
+    const bool constrained = static_cast<size_t>(&c - starts.data()) < constrained_starts;
+    NonPlanarReconstruction trial = *out;
+    trial.R = c.R;
+    trial.t_d = c.t_d;
+    trial.n = c.n;
+    trial.ratios = c.ratios;
+    trial.reprojection_rms_px_refined = c.rms;
+    trial.reprojection_max_px_refined = c.max;
+    const bool ok = BundleAdjustInPlace(cam, s_ini, s_des, idx, opt, &trial);
+    if (!ok && trial.status != EstimateStatus::kNotConverged) continue;
+    const double bar = best_out.reprojection_rms_px_refined - (constrained || !any ? 0.0 : opt.other_start_gain_px);
+    if (!any || trial.reprojection_rms_px_refined < bar) {
+      best_out = trial;
+      any = true;
+    }
+  }
+  if (!any || !(best_out.reprojection_rms_px_refined <= out->reprojection_rms_px_linear)) {
+    out->status = EstimateStatus::kNotConverged;  // keep the linear step
+    out->message = "the bundle adjustment did not run from any start";
+    return false;
+  }
+  best_out.reprojection_rms_px_linear = out->reprojection_rms_px_linear;
+  best_out.reprojection_max_px_linear = out->reprojection_max_px_linear;
+  *out = best_out;
+  return out->status == EstimateStatus::kOk;
+}
+
+}  // namespace
+
+bool ReconstructNonPlanar(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                          const std::array<int, 3>& plane_points, const NonPlanarOptions& opt,
+                          NonPlanarReconstruction* out) {
+  return CatchAll(out, FailNonPlanar,
+                  [&] { return ReconstructNonPlanarImpl(cam, s_ini, s_des, plane_points, opt, out); });
+}
+
+bool RefineNonPlanar(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
+                     const std::array<int, 3>& plane_points, const NonPlanarOptions& opt, const Mat3& R_init,
+                     const Vec3& t_d_init, const Vec3& n_init, const PointVec& ratios_init,
+                     NonPlanarReconstruction* out) {
+  return CatchAll(out, FailNonPlanar, [&] {
+    return RefineNonPlanarImpl(cam, s_ini, s_des, plane_points, opt, R_init, t_d_init, n_init, ratios_init, out);
+  });
 }
 
 }  // namespace vsplan
