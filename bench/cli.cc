@@ -78,7 +78,7 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   // --seed and --index are read as text and parsed strictly below (CLI11 would wrap -1 and overflow silently).
   std::string generate_seed_text = "1", generate_index_text;
   std::vector<std::string> params;
-  generate->add_option("family", family, "Family: random_displacement or optical_axis_rotation")->required();
+  generate->add_option("family", family, "Family (docs/bench.md, Generated families)")->required();
   generate->add_option("--seed", generate_seed_text, "Family seed (default 1)");
   generate->add_option("--index", generate_index_text, "Case index, from 0")->required();
   generate->add_option("--param", params, "Family parameter key=value (repeatable)");

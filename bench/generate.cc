@@ -6,7 +6,12 @@
 #include <random>
 #include <sstream>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
 #include "core/camera.h"
+#include "core/robot.h"
 #include "core/geometry.h"
 #include "core/scenario.h"
 #include "core/text.h"
@@ -95,6 +100,12 @@ double Margin(const Camera& cam, const Pose& cTo, const Points3& X) {
 
 struct Geometry {
   Eigen::Vector3d desired_t, desired_tu_deg, initial_t, initial_tu_deg;
+  // The hard families (below) fill these in; empty: the planar4 target of size_m, frame camera_in_desired.
+  std::string target_yaml;     // the whole `target:` section
+  std::string initial_frame = "camera_in_desired";
+  std::string extra_yaml;      // further sections (robot, estimated_camera), complete lines
+  std::string control_extra;   // further `control:` keys, complete lines indented by two spaces
+  double gain = 1.0;           // control.gain
 };
 
 std::string ScenarioYaml(const FamilyConfig& c, long index, const Geometry& g) {
@@ -109,12 +120,17 @@ std::string ScenarioYaml(const FamilyConfig& c, long index, const Geometry& g) {
   os << "camera:\n  width_px: " << cam.width_px << "\n  height_px: " << cam.height_px << "\n";
   os << "  intrinsics: {au: " << G(cam.au) << ", av: " << G(cam.av) << ", auv: 0, u0: " << G(cam.u0)
      << ", v0: " << G(cam.v0) << "}\n";
-  os << "target:\n  kind: planar4\n  size_m: " << G(c.values.at("size_m")) << "\n";
+  if (g.target_yaml.empty()) {
+    os << "target:\n  kind: planar4\n  size_m: " << G(c.values.at("size_m")) << "\n";
+  } else {
+    os << g.target_yaml;
+  }
   os << "desired:\n  translation_m: " << Vec(g.desired_t) << "\n  theta_u_deg: " << Vec(g.desired_tu_deg) << "\n";
-  os << "initial:\n  frame: camera_in_desired\n  translation_m: " << Vec(g.initial_t)
+  os << "initial:\n  frame: " << g.initial_frame << "\n  translation_m: " << Vec(g.initial_t)
      << "\n  theta_u_deg: " << Vec(g.initial_tu_deg) << "\n";
+  os << g.extra_yaml;
   os << "planner:\n  name: potential_field\n";
-  os << "control:\n  gain: 1\n  period_s: 0.04\n  feed_forward: true\n";
+  os << "control:\n  gain: " << G(g.gain) << "\n  period_s: 0.04\n  feed_forward: true\n" << g.control_extra;
   os << "noise:\n  sigma_px: 0\n  seed: 1\n";
   os << "stop:\n  convergence_px: 0.5\n  extra_time_s: 20\n  max_time_s: 0\n";
   return os.str();
@@ -183,9 +199,281 @@ bool OpticalAxisRotation(const FamilyConfig& c, long index, Geometry* g, std::st
   return true;
 }
 
+
+// ---------------------------------------------------------------------------------------------------------
+// The hard families (docs/bench.md, "The hard families"; issue 12).
+
+Eigen::Vector3d ThetaUDeg(const Eigen::Matrix3d& R) { return RotationToThetaU(R) * (180.0 / kPi); }
+
+// A target pose in a camera: its centre seen at a pixel uniform within +-fraction x (width/2, height/2) of the
+// principal point, at a depth uniform in [depth_min_m, depth_max_m], its plane turned by theta-u with a uniform
+// axis and an angle uniform in [0, tilt_deg].
+Pose DrawTargetPose(Draw* draw, const Camera& cam, double fraction, double depth_min_m, double depth_max_m,
+                    double tilt_deg) {
+  const double Z = draw->Uniform(depth_min_m, depth_max_m);
+  const Eigen::Vector2d px(cam.u0 + draw->Uniform(-fraction, fraction) * 0.5 * cam.width_px,
+                           cam.v0 + draw->Uniform(-fraction, fraction) * 0.5 * cam.height_px);
+  const Eigen::Vector2d m = cam.PixelToNormalised(px);
+  const Eigen::Vector3d tu_deg = draw->Direction() * draw->Uniform(0.0, tilt_deg);
+  return PoseFromDegrees(Eigen::Vector3d(m.x() * Z, m.y() * Z, Z), tu_deg);
+}
+
+// n points uniform in a square of side size_m (z = 0, planar) or in a cube of that side, redrawn until they are
+// well spread: no two closer than size_m / 10, the centred point matrix far from a line (and, not planar, from
+// a plane), so that the loader's degeneracy checks (docs/scenario.md) never refuse them.
+Points3 DrawPoints(Draw* draw, int n, bool planar, double size_m) {
+  Points3 X(3, n);
+  for (;;) {
+    for (int i = 0; i < n; ++i) {
+      X.col(i) = Eigen::Vector3d(draw->Uniform(-0.5, 0.5), draw->Uniform(-0.5, 0.5),
+                                 planar ? 0.0 : draw->Uniform(-0.5, 0.5)) * size_m;
+    }
+    double dmin = INFINITY;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) dmin = std::min(dmin, (X.col(i) - X.col(j)).norm());
+    const Eigen::MatrixXd C = X.colwise() - X.rowwise().mean();
+    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::MatrixXd>(C).singularValues();
+    if (dmin >= 0.1 * size_m && sv(1) >= 0.3 * sv(0) && (planar || sv(2) >= 0.2 * sv(0))) return X;
+  }
+}
+
+std::string PointsTargetYaml(const Points3& X) {
+  std::string s = "target:\n  kind: points\n  points_m: [";
+  for (int i = 0; i < X.cols(); ++i) s += (i ? ", " : "") + Vec(X.col(i));
+  return s + "]\n";
+}
+
+// A rotation of angle_deg about an axis drawn uniformly in the cone of half-angle cone_deg around the optical
+// axis +z or, with probability 1/2, around -z (both senses of turning).
+Eigen::Vector3d ConeAxis(Draw* draw, double cone_deg) {
+  const double cos_a = draw->Uniform(std::cos(cone_deg * kPi / 180.0), 1.0);
+  const double phi = draw->Uniform(0.0, 2.0 * kPi);
+  const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+  const double sign = draw->Unit() < 0.5 ? 1.0 : -1.0;
+  return sign * Eigen::Vector3d(sin_a * std::cos(phi), sin_a * std::sin(phi), cos_a);
+}
+
+// The case text loads (LoadScenarioFromString): the last check of every hard family, so that a draw the
+// loader would refuse (an image spread too small, a point too close) is redrawn instead of shipped.
+bool Loads(const FamilyConfig& c, long index, const Geometry& g) {
+  Scenario sc;
+  std::string error;
+  return LoadScenarioFromString(ScenarioYaml(c, index, g), GeneratedCaseName(c, index), {}, &sc, &error);
+}
+
+std::string NoDraw(const FamilyConfig& c, long index) {
+  return "no draw satisfied the family's conditions in " + std::to_string(static_cast<long>(c.values.at("max_draws"))) +
+         " draws (case " + std::to_string(index) + ")";
+}
+
+void SetInitialInDesired(const Pose& initial_in_desired, Geometry* g) {
+  g->initial_t = initial_in_desired.t;
+  g->initial_tu_deg = ThetaUDeg(initial_in_desired.R);
+}
+
+void SetDesired(const Pose& dTo, Geometry* g) {
+  g->desired_t = dTo.t;
+  g->desired_tu_deg = ThetaUDeg(dTo.R);
+}
+
+bool GivenDisplacement(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
+  const auto& v = c.values;
+  g->gain = v.at("gain");
+  const Camera cam = MakeCamera(c);
+  const double margin = v.at("margin_px");
+  // The convention of bench/scenarios/paper/known_planar.yaml: theta-u is the initial camera's rotation
+  // relative to the desired one, and t the motion from the initial to the desired position, so that the
+  // initial camera sits at -t in F*.
+  const Pose initial_in_desired = PoseFromDegrees(-1e-3 * Eigen::Vector3d(v.at("tx_mm"), v.at("ty_mm"), v.at("tz_mm")),
+                                                  Eigen::Vector3d(v.at("rx_deg"), v.at("ry_deg"), v.at("rz_deg")));
+  const Pose i_from_d = initial_in_desired.Inverse();
+  const int n_lo = static_cast<int>(v.at("points_min")), n_hi = static_cast<int>(v.at("points_max"));
+  Draw draw(c.seed, index);
+  const Points3 centre = Points3::Zero(3, 1);
+  for (long k = 0; k < static_cast<long>(v.at("max_draws")); ++k) {
+    const int n = std::min(n_hi, n_lo + static_cast<int>(draw.Unit() * (n_hi - n_lo + 1)));
+    const bool planar = draw.Unit() < v.at("planar_fraction");
+    const double size = draw.Uniform(v.at("size_min_m"), v.at("size_max_m"));
+    const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
+                                    v.at("tilt_deg"));
+    if (Margin(cam, i_from_d * dTo, centre) < margin) continue;  // cheap: the centre must be seen by both
+    const Points3 X = DrawPoints(&draw, n, planar, size);
+    if (Margin(cam, dTo, X) < margin || Margin(cam, i_from_d * dTo, X) < margin) continue;
+    SetDesired(dTo, g);
+    SetInitialInDesired(initial_in_desired, g);
+    g->target_yaml = PointsTargetYaml(X);
+    if (Loads(c, index, *g)) return true;
+  }
+  *error = NoDraw(c, index);
+  return false;
+}
+
+bool LargeRotation(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
+  const auto& v = c.values;
+  g->gain = v.at("gain");
+  const Camera cam = MakeCamera(c);
+  const Points3 X = PlanarFourPoints(v.at("size_m"));
+  const double margin = v.at("margin_px");
+  Draw draw(c.seed, index);
+  for (long k = 0; k < static_cast<long>(v.at("max_draws")); ++k) {
+    const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
+                                    v.at("tilt_deg"));
+    const double angle_deg = draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg"));
+    const Eigen::Vector3d axis = ConeAxis(&draw, v.at("cone_deg"));
+    const Pose initial_in_desired = PoseFromDegrees(draw.InBall() * v.at("translation_m"), axis * angle_deg);
+    if (Margin(cam, dTo, X) < margin || Margin(cam, initial_in_desired.Inverse() * dTo, X) < margin) continue;
+    SetDesired(dTo, g);
+    SetInitialInDesired(initial_in_desired, g);
+    if (Loads(c, index, *g)) return true;
+  }
+  *error = NoDraw(c, index);
+  return false;
+}
+
+bool BorderStart(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
+  const auto& v = c.values;
+  g->gain = v.at("gain");
+  const Camera cam = MakeCamera(c);
+  const Points3 X = PlanarFourPoints(v.at("size_m"));
+  Draw draw(c.seed, index);
+  for (long k = 0; k < static_cast<long>(v.at("max_draws")); ++k) {
+    const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
+                                    v.at("tilt_deg"));
+    const Pose initial_in_desired = PoseFromDegrees(
+        draw.InBall() * v.at("translation_m"),
+        ConeAxis(&draw, v.at("cone_deg")) * draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg")));
+    const double m0 = Margin(cam, initial_in_desired.Inverse() * dTo, X);
+    if (Margin(cam, dTo, X) < v.at("margin_px") || m0 < v.at("band_min_px") || m0 > v.at("band_max_px")) continue;
+    SetDesired(dTo, g);
+    SetInitialInDesired(initial_in_desired, g);
+    if (Loads(c, index, *g)) return true;
+  }
+  *error = NoDraw(c, index);
+  return false;
+}
+
+bool UnknownCalibrated(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
+  const auto& v = c.values;
+  g->gain = v.at("gain");
+  const Camera cam = MakeCamera(c);
+  const double margin = v.at("margin_px");
+  Draw draw(c.seed, index);
+  for (long k = 0; k < static_cast<long>(v.at("max_draws")); ++k) {
+    const bool planar = draw.Unit() < v.at("planar_fraction");
+    const Points3 X = planar ? PlanarFourPoints(v.at("size_m")) : ThreePlanesNinePoints(v.at("size_m"));
+    const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
+                                    v.at("tilt_deg"));
+    const Pose initial_in_desired = PoseFromDegrees(
+        draw.InBall() * v.at("translation_m"),
+        ConeAxis(&draw, v.at("cone_deg")) * draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg")));
+    const double error_percent = draw.Uniform(v.at("error_min_percent"), v.at("error_max_percent"));
+    const double log_f = std::log(v.at("d_hat_factor"));
+    const double d_hat_scale = std::exp(draw.Uniform(-log_f, log_f));
+    if (Margin(cam, dTo, X) < margin || Margin(cam, initial_in_desired.Inverse() * dTo, X) < margin) continue;
+    // The true d*: the distance from the desired camera to the plane of points 1-3 (the plane Pi).
+    const Eigen::Vector3d p1 = dTo.Apply(X.col(0)), p2 = dTo.Apply(X.col(1)), p3 = dTo.Apply(X.col(2));
+    const double d_star = std::abs((p2 - p1).cross(p3 - p1).normalized().dot(p1));
+    SetDesired(dTo, g);
+    SetInitialInDesired(initial_in_desired, g);
+    g->target_yaml = std::string("target:\n  kind: ") + (planar ? "planar4" : "three_planes9") +
+                     "\n  size_m: " + G(v.at("size_m")) + "\n  known: false\n  plane_points: [1, 2, 3]\n  d_hat_m: " +
+                     G(d_star * d_hat_scale) + "\n";
+    g->extra_yaml = "estimated_camera:\n  error_percent: " + G(error_percent) + "\n";
+    g->control_extra = "  reference_period_s: " + G(v.at("reference_period_s")) + "\n";
+    if (Loads(c, index, *g)) return true;
+  }
+  *error = NoDraw(c, index);
+  return false;
+}
+
+// The joint path of the straight camera path Y(s) = (1 - s) Y0 (what straight_line plans: the potential
+// field without repulsion), by eq. (10) in `steps` equal steps from q_initial. False when the Jacobian's
+// Hadamard ratio (as planners/potential_field) falls below min_ratio on the way: a singular path.
+bool StraightJointPath(const RobotModel& robot, const Joints& q_initial, const Pose& initial_in_desired, int steps,
+                       double min_ratio, double* min_margin, Joints* q_end) {
+  const Vector6d Y0 = PoseToY(initial_in_desired);
+  Joints q = q_initial;
+  double mm = robot.MinJointMargin(q);
+  for (int k = 0; k < steps; ++k) {
+    const Vector6d Y = (1.0 - static_cast<double>(k) / steps) * Y0;
+    const Matrix6d J = robot.CameraJacobian(q);
+    double norms = 1.0;
+    for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
+    const Eigen::PartialPivLU<Matrix6d> lu(J);
+    if (!(std::abs(lu.determinant()) >= min_ratio * norms)) return false;
+    q += lu.solve(MMatrix(Y) * (-Y0 / steps));
+    mm = std::min(mm, robot.MinJointMargin(q));
+  }
+  *min_margin = mm;
+  *q_end = q;
+  return true;
+}
+
+std::string JointsYaml(const Joints& q) {
+  std::string s = "[";
+  for (int i = 0; i < 6; ++i) s += (i ? ", " : "") + G(q(i));
+  return s + "]";
+}
+
+bool ArmWorkspace(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
+  const auto& v = c.values;
+  g->gain = v.at("gain");
+  const Camera cam = MakeCamera(c);
+  const Points3 X = PlanarFourPoints(v.at("size_m"));
+  const double margin = v.at("margin_px");
+  const int which = static_cast<int>(v.at("robot"));
+  const std::string model = which == 1 ? "viper850" : which == 2 ? "afma6" : (index % 2 == 0 ? "viper850" : "afma6");
+  RobotModel robot;
+  MakeRobot(model, &robot);
+  const Joints lo = robot.q_min(), hi = robot.q_max();
+  const double edge = v.at("edge_fraction");
+  Draw draw(c.seed, index);
+  for (long k = 0; k < static_cast<long>(v.at("max_draws")); ++k) {
+    // The desired configuration: uniform within the limits, except one joint (drawn) within edge_fraction of
+    // its range from one of its limits. The initial camera: the desired one turned by an angle in
+    // [rotation_min_deg, rotation_max_deg] about an axis within cone_deg of its optical axis (so that the
+    // target stays in view) and moved within translation_m; q_i by inverse kinematics from q_d (the same arm
+    // configuration). A large rotation about the camera centre is what bends the joint path of the
+    // straight camera path, and the joint near its limit is the one it then drives out of range.
+    Joints q_d;
+    for (int i = 0; i < 6; ++i) q_d(i) = draw.Uniform(lo(i), hi(i));
+    const int j = std::min(5, static_cast<int>(draw.Unit() * 6));
+    const double r = hi(j) - lo(j), u = draw.Uniform(0.005, edge);
+    q_d(j) = draw.Unit() < 0.5 ? lo(j) + u * r : hi(j) - u * r;
+    const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
+                                    v.at("tilt_deg"));
+    const double angle_deg = draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg"));
+    const Eigen::Vector3d axis = ConeAxis(&draw, v.at("cone_deg"));
+    const Pose initial_in_desired = PoseFromDegrees(draw.InBall() * v.at("translation_m"), axis * angle_deg);
+    const Pose iTo = initial_in_desired.Inverse() * dTo;
+    if (Margin(cam, dTo, X) < margin || Margin(cam, iTo, X) < margin) continue;
+    Joints q_i;
+    if (!robot.InverseKinematics(robot.CameraPose(q_d) * initial_in_desired, q_d, &q_i)) continue;
+    if (robot.MinJointMargin(q_i) < 0.005) continue;
+    double path_margin = 0.0;
+    Joints q_end;
+    if (!StraightJointPath(robot, q_i, initial_in_desired, static_cast<int>(v.at("path_steps")),
+                           v.at("min_jacobian_ratio"), &path_margin, &q_end)) {
+      continue;  // a singularity between the two configurations
+    }
+    if (path_margin > -v.at("exit_margin")) continue;  // the straight path must leave a joint range clearly
+    SetDesired(dTo, g);
+    g->initial_frame = "target_in_camera";
+    g->initial_t = iTo.t;
+    g->initial_tu_deg = ThetaUDeg(iTo.R);
+    g->extra_yaml = "robot:\n  model: " + model + "\n  q_initial_rad: " + JointsYaml(q_i) + "\n";
+    if (Loads(c, index, *g)) return true;
+  }
+  *error = NoDraw(c, index);
+  return false;
+}
+
 }  // namespace
 
-std::vector<std::string> FamilyNames() { return {"random_displacement", "optical_axis_rotation"}; }
+std::vector<std::string> FamilyNames() {
+  return {"random_displacement", "optical_axis_rotation", "given_displacement", "large_rotation",
+          "border_start",        "arm_workspace",          "unknown_calibrated"};
+}
 
 std::vector<std::pair<std::string, std::string>> FamilyParameterDefaults(const std::string& family) {
   if (family == "random_displacement") {
@@ -201,6 +489,44 @@ std::vector<std::pair<std::string, std::string>> FamilyParameterDefaults(const s
   }
   if (family == "optical_axis_rotation") {
     return WithCamera({{"from_deg", "0"}, {"to_deg", "180"}, {"size_m", "0.2"}, {"depth_m", "0.6"}});
+  }
+  if (family == "given_displacement") {
+    return WithCamera({{"tx_mm", "300"},          {"ty_mm", "550"},          {"tz_mm", "120"},
+                       {"rx_deg", "28"},          {"ry_deg", "78"},          {"rz_deg", "147"},
+                       {"points_min", "4"},       {"points_max", "12"},      {"planar_fraction", "0.5"},
+                       {"size_min_m", "0.08"},    {"size_max_m", "0.2"},     {"depth_min_m", "0.3"},
+                       {"depth_max_m", "1.2"},    {"centre_fraction", "1"},  {"tilt_deg", "60"},
+                       {"margin_px", "20"},       {"gain", "5"},             {"max_draws", "1000000"}});
+  }
+  if (family == "large_rotation") {
+    return WithCamera({{"size_m", "0.1"},          {"rotation_min_deg", "150"}, {"rotation_max_deg", "180"},
+                       {"cone_deg", "30"},         {"translation_m", "0.3"},    {"margin_px", "20"},
+                       {"depth_min_m", "0.4"},     {"depth_max_m", "0.8"},      {"centre_fraction", "1"},
+                       {"tilt_deg", "30"},         {"gain", "5"},               {"max_draws", "100000"}});
+  }
+  if (family == "border_start") {
+    return WithCamera({{"size_m", "0.2"},       {"translation_m", "0.3"}, {"rotation_min_deg", "150"},
+                       {"rotation_max_deg", "180"},   {"cone_deg", "30"},
+                       {"band_min_px", "10"},   {"band_max_px", "40"},    {"margin_px", "20"},
+                       {"depth_min_m", "0.4"},  {"depth_max_m", "0.8"},   {"centre_fraction", "0.25"},
+                       {"tilt_deg", "15"},      {"gain", "5"},            {"max_draws", "100000"}});
+  }
+  if (family == "arm_workspace") {
+    return {{"robot", "0"},           {"size_m", "0.12"},       {"translation_m", "0.1"},
+            {"rotation_min_deg", "60"}, {"rotation_max_deg", "150"}, {"cone_deg", "30"}, {"margin_px", "20"},      {"depth_min_m", "0.35"},
+            {"depth_max_m", "0.7"},   {"centre_fraction", "0.3"}, {"tilt_deg", "30"},
+            {"edge_fraction", "0.05"}, {"exit_margin", "0.005"},  {"path_steps", "500"},
+            {"min_jacobian_ratio", "0.02"}, {"gain", "1"},          {"max_draws", "100000"}, {"width_px", "640"},
+            {"height_px", "480"},     {"au", "400"},            {"av", "400"},
+            {"u0", "320"},            {"v0", "240"}};
+  }
+  if (family == "unknown_calibrated") {
+    return WithCamera({{"size_m", "0.2"},              {"planar_fraction", "0.5"},    {"translation_m", "0.4"},
+                       {"rotation_min_deg", "160"},    {"rotation_max_deg", "180"},   {"cone_deg", "30"},   {"margin_px", "20"},
+                       {"depth_min_m", "0.5"},         {"depth_max_m", "1"},          {"centre_fraction", "0.25"},
+                       {"tilt_deg", "15"},             {"error_min_percent", "0"},    {"error_max_percent", "50"},
+                       {"d_hat_factor", "2"},          {"reference_period_s", "0.16"}, {"gain", "5"},
+                       {"max_draws", "100000"}});
   }
   return {};
 }
@@ -262,7 +588,20 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
                           {"depth_min_m", 0, true, kInf, false}, {"depth_max_m", 0, true, kInf, false},
                           {"centre_fraction", 0, false, 1, false}, {"tilt_deg", 0, false, 89, false},
                           {"max_draws", 1, false, 1e9, true},    {"depth_m", 0, true, kInf, false},
-                          {"from_deg", -360, false, 360, false}, {"to_deg", -360, false, 360, false}};
+                          {"from_deg", -360, false, 360, false}, {"to_deg", -360, false, 360, false},
+                          {"rotation_min_deg", 0, false, 180, false}, {"rotation_max_deg", 0, false, 180, false},
+                          {"cone_deg", 0, false, 90, false},     {"points_min", 4, false, 32, true},
+                          {"points_max", 4, false, 32, true},    {"planar_fraction", 0, false, 1, false},
+                          {"size_min_m", 0, true, kInf, false},  {"size_max_m", 0, true, kInf, false},
+                          {"band_min_px", 0, false, kInf, false}, {"band_max_px", 0, false, kInf, false},
+                          {"robot", 0, false, 2, true},          {"edge_fraction", 0.01, true, 0.5, false},
+                          {"exit_margin", 0, false, 0.5, false}, {"path_steps", 10, false, 1e6, true},
+                          {"min_jacobian_ratio", 0, false, 0.99, false}, {"error_min_percent", -90, false, 1000, false},
+                          {"error_max_percent", -90, false, 1000, false}, {"d_hat_factor", 1, false, 100, false},
+                          {"reference_period_s", 0, false, 10, false}, {"tx_mm", -1e6, false, 1e6, false},
+                          {"ty_mm", -1e6, false, 1e6, false},    {"tz_mm", -1e6, false, 1e6, false},
+                          {"rx_deg", -360, false, 360, false},   {"ry_deg", -360, false, 360, false},
+                          {"rz_deg", -360, false, 360, false},   {"gain", 0, true, 1e3, false}};
   for (const Bound& b : bounds) {
     const auto it = c.values.find(b.key);
     if (it == c.values.end()) continue;
@@ -277,9 +616,14 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
       return false;
     }
   }
-  if (c.values.count("depth_min_m") && c.values["depth_min_m"] > c.values["depth_max_m"]) {
-    *error = "depth_min_m: must be <= depth_max_m";
-    return false;
+  const char* ordered[][2] = {{"depth_min_m", "depth_max_m"},           {"rotation_min_deg", "rotation_max_deg"},
+                              {"points_min", "points_max"},             {"size_min_m", "size_max_m"},
+                              {"band_min_px", "band_max_px"},           {"error_min_percent", "error_max_percent"}};
+  for (const auto& o : ordered) {
+    if (c.values.count(o[0]) && c.values[o[0]] > c.values[o[1]]) {
+      *error = std::string(o[0]) + ": must be <= " + o[1];
+      return false;
+    }
   }
   *out = c;
   return true;
@@ -295,10 +639,18 @@ bool GenerateCaseYaml(const FamilyConfig& config, long index, std::string* yaml,
     return false;
   }
   Geometry g;
-  const bool ok = config.family == "random_displacement" ? RandomDisplacement(config, index, &g, error)
-                  : config.family == "optical_axis_rotation"
-                      ? OpticalAxisRotation(config, index, &g, error)
-                      : (*error = "family: unknown family '" + config.family + "'", false);
+  using Generator = bool (*)(const FamilyConfig&, long, Geometry*, std::string*);
+  const std::pair<const char*, Generator> generators[] = {
+      {"random_displacement", RandomDisplacement}, {"optical_axis_rotation", OpticalAxisRotation},
+      {"given_displacement", GivenDisplacement},   {"large_rotation", LargeRotation},
+      {"border_start", BorderStart},               {"arm_workspace", ArmWorkspace},
+      {"unknown_calibrated", UnknownCalibrated}};
+  Generator generate = nullptr;
+  for (const auto& kv : generators) {
+    if (config.family == kv.first) generate = kv.second;
+  }
+  const bool ok = generate != nullptr ? generate(config, index, &g, error)
+                                      : (*error = "family: unknown family '" + config.family + "'", false);
   if (!ok) return false;
   *yaml = ScenarioYaml(config, index, g);
   return true;

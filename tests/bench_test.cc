@@ -23,11 +23,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bench/generate.h"
 #include "bench/output_dir.h"
 #include "bench/stats.h"
 #include "bench/suite.h"
 #include "bench/tables.h"
 #include "core/metrics.h"
+#include "core/planner.h"
+#include "core/scenario.h"
+#include "pipeline/run.h"
 #include "test_util.h"
 
 namespace vsplan {
@@ -1106,6 +1110,155 @@ TEST_F(Bench, GenerateIndexAndSeedAreRangeChecked) {
   const Result ok = Vsplan("generate random_displacement --index 3 --seed 18446744073709551615 --out " + out);
   EXPECT_EQ(ok.code, 0) << ok.err;
   EXPECT_NE(Slurp(out).find("name: random_displacement_s18446744073709551615_i3"), std::string::npos);
+}
+
+
+// ---------------------------------------------------------------------------------------------------------
+// The hard families (docs/bench.md, "The hard families"): each generator is deterministic (the same case for
+// the same seed and index, whatever the count), every case loads, and each family's defining property holds
+// on its first cases.
+
+FamilyConfig HardFamily(const std::string& family, long count,
+                        const std::vector<std::pair<std::string, std::string>>& params = {}) {
+  FamilyConfig c;
+  std::string error;
+  EXPECT_TRUE(MakeFamilyConfig(family, 7, count, params, &c, &error)) << error;
+  return c;
+}
+
+std::string HardCase(const FamilyConfig& c, long index) {
+  std::string yaml, error;
+  EXPECT_TRUE(GenerateCaseYaml(c, index, &yaml, &error)) << error;
+  return yaml;
+}
+
+// Generates the first n cases of `family` (seed 7), checks that case 2 is the same text whatever the count,
+// and returns the loaded scenarios.
+std::vector<Scenario> HardCases(const std::string& family, int n) {
+  EXPECT_EQ(HardCase(HardFamily(family, 3), 2), HardCase(HardFamily(family, 100000), 2)) << family;
+  EXPECT_EQ(HardCase(HardFamily(family, 50), 2), HardCase(HardFamily(family, 50), 2)) << family;
+  EXPECT_NE(HardCase(HardFamily(family, 50), 2), HardCase(HardFamily(family, 50), 3)) << family;
+  const FamilyConfig c = HardFamily(family, n);
+  std::vector<Scenario> out;
+  for (int i = 0; i < n; ++i) {
+    Scenario sc;
+    std::string error;
+    EXPECT_TRUE(LoadScenarioFromString(HardCase(c, i), GeneratedCaseName(c, i), {}, &sc, &error)) << error;
+    out.push_back(sc);
+  }
+  return out;
+}
+
+// The min margin of the target's image in the initial (initial = true) or desired camera, true camera.
+double HardMargin(const Scenario& sc, bool initial) {
+  const Pose cTo = initial ? sc.initial_in_desired.Inverse() * sc.desired_T_target : sc.desired_T_target;
+  ImageVec s;
+  PointVec Z;
+  EXPECT_TRUE(ProjectPoints(sc.camera_true, cTo, sc.points_target, &s, &Z, 0.05));
+  return sc.camera_true.MinMarginPx(s);
+}
+
+double RotationDeg(const Pose& p) { return RotationToThetaU(p.R).norm() * 180.0 / 3.14159265358979323846; }
+
+TEST(HardFamilies, GivenDisplacementKeepsThePapersDisplacementAndBothImages) {
+  const std::vector<Scenario> cases = HardCases("given_displacement", 12);
+  // The paper's quoted displacement in the convention of known_planar.yaml: the initial camera at -t in F*.
+  Scenario paper;
+  std::string error;
+  ASSERT_TRUE(LoadScenario(SourcePath("bench/scenarios/paper/known_planar.yaml"), {}, &paper, &error)) << error;
+  int planar = 0;
+  for (const Scenario& sc : cases) {
+    EXPECT_LT((sc.initial_in_desired.t - paper.initial_in_desired.t).norm(), 1e-12) << sc.name;
+    EXPECT_LT((sc.initial_in_desired.R - paper.initial_in_desired.R).norm(), 1e-12) << sc.name;
+    EXPECT_GE(sc.points_target.cols(), 4);
+    EXPECT_LE(sc.points_target.cols(), 12);
+    EXPECT_GE(HardMargin(sc, true), 20.0) << sc.name;
+    EXPECT_GE(HardMargin(sc, false), 20.0) << sc.name;
+    planar += sc.points_target.row(2).cwiseAbs().maxCoeff() == 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(planar, 0);                                     // planar targets ...
+  EXPECT_LT(planar, static_cast<int>(cases.size()));        // ... and non-planar ones
+}
+
+TEST(HardFamilies, LargeRotationTurnsByAtLeast90DegreesAboutANearOpticalAxis) {
+  for (const Scenario& sc : HardCases("large_rotation", 12)) {
+    const double angle = RotationDeg(sc.initial_in_desired);
+    EXPECT_GE(angle, 150.0 - 1e-9) << sc.name;  // the default range [150, 180] of [90, 180]
+    EXPECT_LE(angle, 180.0 + 1e-9) << sc.name;
+    const Eigen::Vector3d axis = RotationToThetaU(sc.initial_in_desired.R).normalized();
+    EXPECT_GE(std::abs(axis.z()), std::cos(30.0 * 3.14159265358979323846 / 180.0) - 1e-9) << sc.name;
+    EXPECT_GE(HardMargin(sc, true), 20.0) << sc.name;
+    EXPECT_GE(HardMargin(sc, false), 20.0) << sc.name;
+  }
+  // The parameters reach the draw: a range of [90, 100] deg is honoured.
+  const FamilyConfig c = HardFamily("large_rotation", 5, {{"rotation_min_deg", "90"}, {"rotation_max_deg", "100"}});
+  for (int i = 0; i < 5; ++i) {
+    Scenario sc;
+    std::string error;
+    ASSERT_TRUE(LoadScenarioFromString(HardCase(c, i), "x", {}, &sc, &error)) << error;
+    EXPECT_GE(RotationDeg(sc.initial_in_desired), 90.0 - 1e-9);
+    EXPECT_LE(RotationDeg(sc.initial_in_desired), 100.0 + 1e-9);
+  }
+}
+
+TEST(HardFamilies, BorderStartBeginsWithinTheBandOfTheBorder) {
+  for (const Scenario& sc : HardCases("border_start", 12)) {
+    EXPECT_GE(HardMargin(sc, true), 10.0) << sc.name;
+    EXPECT_LE(HardMargin(sc, true), 40.0) << sc.name;
+    EXPECT_GE(HardMargin(sc, false), 20.0) << sc.name;
+  }
+}
+
+TEST(HardFamilies, ArmWorkspaceStraightPathLeavesAJointRange) {
+  for (const Scenario& sc : HardCases("arm_workspace", 6)) {
+    ASSERT_TRUE(sc.has_robot);
+    EXPECT_TRUE(sc.robot.WithinLimits(sc.q_initial)) << sc.name;
+    EXPECT_GE(HardMargin(sc, true), 20.0) << sc.name;
+    EXPECT_GE(HardMargin(sc, false), 20.0) << sc.name;
+    // straight_line's own plan (the potential field without repulsion) drives a joint out of its range,
+    // without meeting a singularity of the arm on the way.
+    RunOutput out;
+    std::string error;
+    ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "straight_line", &out, &error)) << error;
+    ASSERT_FALSE(out.plan.joints.empty()) << sc.name << ": " << out.plan.message;
+    EXPECT_EQ(out.plan.message.find("singularity"), std::string::npos) << sc.name << ": " << out.plan.message;
+    EXPECT_LT(out.summary.planned_min_joint_margin, 0.0) << sc.name;
+  }
+  EXPECT_EQ(HardCases("arm_workspace", 2)[0].robot.name(), "viper850");  // even indices: viper850
+  EXPECT_EQ(HardCases("arm_workspace", 2)[1].robot.name(), "afma6");     // odd: afma6
+}
+
+TEST(HardFamilies, UnknownCalibratedHasAWrongCameraAndAWrongDistance) {
+  int planar = 0;
+  const std::vector<Scenario> cases = HardCases("unknown_calibrated", 12);
+  for (const Scenario& sc : cases) {
+    EXPECT_FALSE(sc.target_known) << sc.name;
+    const double error = sc.camera_estimated.au / sc.camera_true.au - 1.0;
+    EXPECT_GE(error, -1e-12) << sc.name;
+    EXPECT_LE(error, 0.5 + 1e-12) << sc.name;
+    Eigen::Vector3d n;
+    double d_star = 0.0;
+    ASSERT_TRUE(TruePlane(sc, &n, &d_star)) << sc.name;
+    EXPECT_GE(sc.d_hat_m / d_star, 0.5 - 1e-9) << sc.name;
+    EXPECT_LE(sc.d_hat_m / d_star, 2.0 + 1e-9) << sc.name;
+    EXPECT_GT(std::abs(sc.d_hat_m / d_star - 1.0), 1e-6) << sc.name;
+    planar += sc.target_kind == "planar4" ? 1 : 0;
+  }
+  EXPECT_GT(planar, 0);
+  EXPECT_LT(planar, static_cast<int>(cases.size()));
+}
+
+TEST(HardFamilies, ShippedHardSuitesLoad) {
+  int suites = 0;
+  for (const auto& e : fs::directory_iterator(SourcePath("bench/suites/hard"))) {
+    if (e.path().extension() != ".yaml") continue;
+    Suite suite;
+    std::string error;
+    EXPECT_TRUE(LoadSuite(e.path().string(), BuiltinRegistry(), &suite, &error)) << error;
+    EXPECT_GE(CaseCount(suite), 500L * 7) << e.path();
+    ++suites;
+  }
+  EXPECT_EQ(suites, 5);
 }
 
 }  // namespace

@@ -1,0 +1,14 @@
+# Hard family arm_workspace (docs/bench.md, "The hard families"): 500 generated cases x the planners that matter.
+# Run: vsplan bench bench/suites/hard/arm_workspace.yaml --out DIR --jobs 2
+name: hard_arm_workspace
+description: "Hard family arm_workspace, 500 cases"
+seed: 1
+scenarios:
+  - {family: arm_workspace, count: 500, seed: 1}
+planners:
+  - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 gradient, .g3 gradient_visibility
+    grid: {repulsion: [pseudo_inverse, gradient, gradient_visibility]}
+  - name: ompl_rrtconnect
+  - name: nlopt_slsqp
+  - name: ibvs_classic
+  - name: pbvs

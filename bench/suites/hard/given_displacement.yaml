@@ -1,0 +1,14 @@
+# Hard family given_displacement (docs/bench.md, "The hard families"): 500 generated cases x the planners that matter.
+# Run: vsplan bench bench/suites/hard/given_displacement.yaml --out DIR --jobs 2
+name: hard_given_displacement
+description: "Hard family given_displacement, 500 cases"
+seed: 1
+scenarios:
+  - {family: given_displacement, count: 500, seed: 1}
+planners:
+  - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 gradient, .g3 gradient_visibility
+    grid: {repulsion: [pseudo_inverse, gradient, gradient_visibility]}
+  - name: ompl_rrtconnect
+  - name: nlopt_slsqp
+  - name: ibvs_classic
+  - name: pbvs

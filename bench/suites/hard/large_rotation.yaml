@@ -1,0 +1,14 @@
+# Hard family large_rotation (docs/bench.md, "The hard families"): 500 generated cases x the planners that matter.
+# Run: vsplan bench bench/suites/hard/large_rotation.yaml --out DIR --jobs 2
+name: hard_large_rotation
+description: "Hard family large_rotation, 500 cases"
+seed: 1
+scenarios:
+  - {family: large_rotation, count: 500, seed: 1}
+planners:
+  - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 gradient, .g3 gradient_visibility
+    grid: {repulsion: [pseudo_inverse, gradient, gradient_visibility]}
+  - name: ompl_rrtconnect
+  - name: nlopt_slsqp
+  - name: ibvs_classic
+  - name: pbvs
