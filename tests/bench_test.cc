@@ -32,6 +32,7 @@
 #include "core/planner.h"
 #include "core/scenario.h"
 #include "pipeline/run.h"
+#include "planners/potential_field/potential_field.h"
 #include "test_util.h"
 
 namespace vsplan {
@@ -1259,6 +1260,62 @@ TEST(HardFamilies, ShippedHardSuitesLoad) {
     ++suites;
   }
   EXPECT_EQ(suites, 5);
+}
+
+// Escape switch_repulsion (planners/potential_field, docs/potential_field.md): case 0 of the shipped
+// given_displacement suite (seed 1) ends in local_minimum with the paper's pseudo-inverse forces; with the
+// escape it is a success whose route (the gradient form, planned again from the start) is in the message.
+RunOutput HardRun(Scenario sc, const std::vector<std::pair<std::string, std::string>>& options) {
+  for (const auto& kv : options) sc.planner_options.Set(kv.first, kv.second);
+  RunOutput out;
+  std::string error;
+  EXPECT_TRUE(RunScenario(sc, BuiltinRegistry(), "potential_field", &out, &error)) << error;
+  return out;
+}
+
+TEST(HardFamilies, SwitchRepulsionEscapeTurnsAStalledCaseIntoASuccess) {
+  FamilyConfig c;
+  std::string error;
+  ASSERT_TRUE(MakeFamilyConfig("given_displacement", 1, 500, {}, &c, &error)) << error;
+  Scenario sc;
+  ASSERT_TRUE(LoadScenarioFromString(HardCase(c, 0), "case0", {}, &sc, &error)) << error;
+  const RunOutput stalled = HardRun(sc, {{"repulsion", "pseudo_inverse"}});
+  ASSERT_EQ(stalled.plan.status, Status::kLocalMinimum) << stalled.plan.message;
+  const RunOutput escaped = HardRun(sc, {{"repulsion", "pseudo_inverse"}, {"escape", "switch_repulsion"}});
+  EXPECT_EQ(escaped.plan.status, Status::kSuccess) << escaped.plan.message;
+  EXPECT_EQ(escaped.summary.status, Status::kSuccess) << escaped.summary.message;
+  EXPECT_NE(escaped.plan.message.find("route: repulsion gradient"), std::string::npos) << escaped.plan.message;
+  EXPECT_GE(escaped.summary.planned_min_margin_px, 0.0);
+  // The default (raise_gains, the paper's) is unchanged: the same stall.
+  EXPECT_EQ(HardRun(sc, {{"repulsion", "pseudo_inverse"}, {"escape", "raise_gains"}}).plan.status,
+            Status::kLocalMinimum);
+  PotentialFieldOptions bad;
+  Options jump;
+  jump.Set("escape", "jump");
+  EXPECT_FALSE(PotentialFieldOptions::FromOptions(jump, &bad, &error));
+  EXPECT_NE(error.find("option 'escape'"), std::string::npos) << error;
+}
+
+// No escape returns a success whose planned margin or joint margin is negative.
+TEST(HardFamilies, SwitchRepulsionEscapeNeverSucceedsOutsideTheImageOrTheJointRanges) {
+  int successes = 0;
+  for (const std::string family : {"given_displacement", "border_start", "arm_workspace"}) {
+    const int n = family == "arm_workspace" ? 4 : 8;
+    const FamilyConfig c = HardFamily(family, n);
+    for (int i = 0; i < n; ++i) {
+      Scenario sc;
+      std::string error;
+      ASSERT_TRUE(LoadScenarioFromString(HardCase(c, i), GeneratedCaseName(c, i), {}, &sc, &error)) << error;
+      const RunOutput out = HardRun(sc, {{"repulsion", "pseudo_inverse"}, {"escape", "switch_repulsion"}});
+      if (out.plan.status != Status::kSuccess) continue;
+      ++successes;
+      EXPECT_GE(out.summary.planned_min_margin_px, 0.0) << sc.name;
+      if (sc.has_robot) {
+        EXPECT_GE(out.summary.planned_min_joint_margin, 0.0) << sc.name;
+      }
+    }
+  }
+  EXPECT_GT(successes, 0);
 }
 
 }  // namespace

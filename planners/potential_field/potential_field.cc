@@ -31,6 +31,19 @@ bool FromString(const std::string& name, Repulsion* r) {
   return true;
 }
 
+const char* ToString(Escape e) { return e == Escape::kSwitchRepulsion ? "switch_repulsion" : "raise_gains"; }
+
+bool FromString(const std::string& name, Escape* e) {
+  if (name == "raise_gains") {
+    *e = Escape::kRaiseGains;
+  } else if (name == "switch_repulsion") {
+    *e = Escape::kSwitchRepulsion;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 const char* ToString(Barrier b) { return b == Barrier::kProduct ? "product" : "per_feature"; }
 
 bool FromString(const std::string& name, Barrier* b) {
@@ -66,7 +79,7 @@ bool PotentialFieldOptions::IsValid(std::string* error) const {
 std::vector<std::string> PotentialFieldOptions::Keys() {
   return {"gamma",       "chi",          "alpha_px",      "joint_influence", "n_poses",          "barrier",
           "stall_window", "stall_progress", "escape_factor", "max_escapes",   "max_steps_factor", "max_step_halvings",
-          "min_jacobian_ratio", "repulsion"};
+          "min_jacobian_ratio", "repulsion", "escape"};
 }
 
 bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error) {
@@ -81,6 +94,12 @@ bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions*
   o.GetString("repulsion", ToString(p.repulsion), &repulsion);
   if (!FromString(repulsion, &p.repulsion)) {
     if (error) *error = "option 'repulsion': expected pseudo_inverse, gradient or gradient_visibility, got '" + repulsion + "'";
+    return false;
+  }
+  std::string escape;
+  o.GetString("escape", ToString(p.escape), &escape);
+  if (!FromString(escape, &p.escape)) {
+    if (error) *error = "option 'escape': expected raise_gains or switch_repulsion, got '" + escape + "'";
     return false;
   }
   const bool ok = o.GetDouble("gamma", p.gamma, &p.gamma, error) && o.GetDouble("chi", p.chi, &p.chi, error) &&
@@ -398,9 +417,12 @@ bool ValidateProblem(const PlanningProblem& p, std::string* why) {
 
 }  // namespace
 
-PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
-  Termination termination = termination_in;
-  termination.Start();
+namespace {
+
+// One descent with the given options, on a termination already started (an escape that plans again shares
+// its clock).
+PlanResult Descend(const PlanningProblem& problem, const Termination& termination,
+                   const PotentialFieldOptions& options) {
   PlanResult r;
   r.control = ControlLaw::kTracking;
   std::string why;
@@ -409,7 +431,7 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     r.message = why;
     return r;
   }
-  PotentialFieldOptions opt = options_;  // a copy: alpha_px is capped at the goal image's margin below
+  PotentialFieldOptions opt = options;  // a copy: alpha_px is capped at the goal image's margin below
   const bool use_vis = opt.gamma > 0.0;
   const bool use_joints = opt.chi > 0.0 && problem.robot != nullptr;
   const bool has_robot = problem.robot != nullptr;
@@ -572,6 +594,34 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
       window_start_best = best;
     }
   }
+}
+
+}  // namespace
+
+PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
+  Termination termination = termination_in;
+  termination.Start();
+  PlanResult first = Descend(problem, termination, options_);
+  if (options_.escape != Escape::kSwitchRepulsion || first.status != Status::kLocalMinimum ||
+      options_.repulsion == Repulsion::kGradient) {
+    return first;
+  }
+  // Escape switch_repulsion: the pseudo-inverse force is not the gradient of any potential and can stall
+  // away from the goal where the gradient of V_Y + gamma V_s + chi V_q still points somewhere; the stalled
+  // path is dropped and the whole plan is made again with the gradient form (every step of it is checked as
+  // any other: a success keeps every point inside the image and every joint within its limits).
+  PotentialFieldOptions other = options_;
+  other.repulsion = Repulsion::kGradient;
+  PlanResult second = Descend(problem, termination, other);
+  second.escapes += first.escapes + 1;
+  second.iterations += first.iterations;
+  std::ostringstream os;
+  os << "route: repulsion gradient (escape switch_repulsion after " << ToString(options_.repulsion)
+     << " ended in local_minimum: " << first.message << ")";
+  if (!second.message.empty()) os << "; " << second.message;
+  second.message = os.str();
+  second.plan_time_ms = 1e3 * termination.ElapsedS();
+  return second;
 }
 
 void RegisterPotentialField(Registry* registry) {

@@ -30,6 +30,16 @@ enum class Repulsion {
 const char* ToString(Repulsion r);
 bool FromString(const std::string& name, Repulsion* r);
 
+// What the planner does when its path stalls (docs/potential_field.md, "Escapes").
+enum class Escape {
+  kRaiseGains,       // the paper's: multiply gamma and chi by escape_factor, at most max_escapes times, then
+                     // report local_minimum
+  kSwitchRepulsion   // as kRaiseGains; if that still ends in local_minimum under a repulsion other than
+                     // gradient, plan again from the start with repulsion: gradient in the time left
+};
+const char* ToString(Escape e);
+bool FromString(const std::string& name, Escape* e);
+
 struct PotentialFieldOptions {
   double gamma = 1.0;              // weight of the visibility force F_s in (7)
   double chi = 1.0;                // weight of the joint-limit force F_q in (7)
@@ -42,13 +52,14 @@ struct PotentialFieldOptions {
   double stall_progress = 0.02;    // a window gaining less than this fraction of (window * eps) is a stall
   double escape_factor = 2.0;      // gamma and chi are multiplied by this at each escape attempt
   int max_escapes = 3;             // stalls allowed before reporting local_minimum
+  Escape escape = Escape::kRaiseGains;  // see Escape
   int max_steps_factor = 20;       // iteration limit = max_steps_factor * n_poses
   double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i|| below this ends the plan: a singular joint path
   int max_step_halvings = 12;      // a step that takes a point out of the image is halved up to this often
 
   bool IsValid(std::string* error) const;
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
-  // as "pseudo_inverse" / "gradient" / "gradient_visibility").
+  // as "pseudo_inverse" / "gradient" / "gradient_visibility", escape as "raise_gains" / "switch_repulsion").
   static bool FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error);
   static std::vector<std::string> Keys();
 };
