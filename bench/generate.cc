@@ -438,7 +438,7 @@ bool ArmWorkspace(const FamilyConfig& c, long index, Geometry* g, std::string* e
     Joints q_d;
     for (int i = 0; i < 6; ++i) q_d(i) = draw.Uniform(lo(i), hi(i));
     const int j = std::min(5, static_cast<int>(draw.Unit() * 6));
-    const double r = hi(j) - lo(j), u = draw.Uniform(0.005, edge);
+    const double r = hi(j) - lo(j), u = draw.Uniform(v.at("edge_min_fraction"), edge);
     q_d(j) = draw.Unit() < 0.5 ? lo(j) + u * r : hi(j) - u * r;
     const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
                                     v.at("tilt_deg"));
@@ -515,7 +515,7 @@ std::vector<std::pair<std::string, std::string>> FamilyParameterDefaults(const s
     return {{"robot", "0"},           {"size_m", "0.12"},       {"translation_m", "0.1"},
             {"rotation_min_deg", "60"}, {"rotation_max_deg", "150"}, {"cone_deg", "30"}, {"margin_px", "20"},      {"depth_min_m", "0.35"},
             {"depth_max_m", "0.7"},   {"centre_fraction", "0.3"}, {"tilt_deg", "30"},
-            {"edge_fraction", "0.05"}, {"exit_margin", "0.005"},  {"path_steps", "500"},
+            {"edge_min_fraction", "0.1"}, {"edge_fraction", "0.2"}, {"exit_margin", "0.005"},  {"path_steps", "500"},
             {"min_jacobian_ratio", "0.02"}, {"gain", "1"},          {"max_draws", "100000"}, {"width_px", "640"},
             {"height_px", "480"},     {"au", "400"},            {"av", "400"},
             {"u0", "320"},            {"v0", "240"}};
@@ -595,6 +595,7 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
                           {"size_min_m", 0, true, kInf, false},  {"size_max_m", 0, true, kInf, false},
                           {"band_min_px", 0, false, kInf, false}, {"band_max_px", 0, false, kInf, false},
                           {"robot", 0, false, 2, true},          {"edge_fraction", 0.01, true, 0.5, false},
+                          {"edge_min_fraction", 0, false, 0.5, false},
                           {"exit_margin", 0, false, 0.5, false}, {"path_steps", 10, false, 1e6, true},
                           {"min_jacobian_ratio", 0, false, 0.99, false}, {"error_min_percent", -90, false, 1000, false},
                           {"error_max_percent", -90, false, 1000, false}, {"d_hat_factor", 1, false, 100, false},
@@ -618,7 +619,8 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
   }
   const char* ordered[][2] = {{"depth_min_m", "depth_max_m"},           {"rotation_min_deg", "rotation_max_deg"},
                               {"points_min", "points_max"},             {"size_min_m", "size_max_m"},
-                              {"band_min_px", "band_max_px"},           {"error_min_percent", "error_max_percent"}};
+                              {"band_min_px", "band_max_px"},           {"error_min_percent", "error_max_percent"},
+                              {"edge_min_fraction", "edge_fraction"}};
   for (const auto& o : ordered) {
     if (c.values.count(o[0]) && c.values[o[0]] > c.values[o[1]]) {
       *error = std::string(o[0]) + ": must be <= " + o[1];

@@ -1256,7 +1256,7 @@ TEST(HardFamilies, ShippedHardSuitesLoad) {
     Suite suite;
     std::string error;
     EXPECT_TRUE(LoadSuite(e.path().string(), BuiltinRegistry(), &suite, &error)) << error;
-    EXPECT_GE(CaseCount(suite), 500L * 7) << e.path();
+    EXPECT_GE(CaseCount(suite), 500L * 8) << e.path();
     ++suites;
   }
   EXPECT_EQ(suites, 5);

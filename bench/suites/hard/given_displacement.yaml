@@ -8,6 +8,8 @@ scenarios:
 planners:
   - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 gradient, .g3 gradient_visibility
     grid: {repulsion: [pseudo_inverse, gradient, gradient_visibility]}
+  - name: potential_field          # the paper's form with the switch_repulsion escape (docs/potential_field.md)
+    options: {repulsion: pseudo_inverse, escape: switch_repulsion}
   - name: ompl_rrtconnect
   - name: nlopt_slsqp
   - name: ibvs_classic
