@@ -349,6 +349,9 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sum.sim_cpu_ms = sim_cpu_ms;
   sum.status = out->record.status;
   sum.message = out->record.message;
+  // Which route the plan took (a planner's escape, a narrowed band...) stays in the row when the run's own
+  // message is empty (a success): "plan: ..." as for a refused plan.
+  if (sum.message.empty() && !out->plan.message.empty()) sum.message = "plan: " + out->plan.message;
   return true;
 }
 
