@@ -73,6 +73,28 @@ find_package(Ceres REQUIRED)
 if(NOT TARGET Ceres::ceres)
   message(FATAL_ERROR "Ceres config at ${Ceres_DIR} defined no Ceres::ceres target")
 endif()
+# Linked as the shared libceres.so when there is one beside the archive: libceres.a holds weak Eigen template
+# instances (PlainObjectBase<MatrixXd>::resize, ColPivHouseholderQR...) that the static link would merge with
+# ours, so that Ceres, built with the default x86-64 flags, would run our copies built with the user's flags
+# (-march=native) or the reverse (see the visibility comment below). Debian's libceres.so keeps its Eigen to
+# itself: it neither exports nor imports an Eigen symbol.
+get_target_property(_vsplan_ceres_a Ceres::ceres IMPORTED_LOCATION_RELEASE)
+if(NOT _vsplan_ceres_a)
+  get_target_property(_vsplan_ceres_a Ceres::ceres IMPORTED_LOCATION)
+endif()
+string(REGEX REPLACE "\\.a$" ".so" _vsplan_ceres_so "${_vsplan_ceres_a}")
+add_library(vsplan::ceres INTERFACE IMPORTED)
+if(_vsplan_ceres_a MATCHES "\\.a$" AND EXISTS "${_vsplan_ceres_so}")
+  get_target_property(_vsplan_ceres_inc Ceres::ceres INTERFACE_INCLUDE_DIRECTORIES)
+  set_target_properties(vsplan::ceres PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${_vsplan_ceres_inc}"
+    INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_vsplan_ceres_inc}"
+    INTERFACE_LINK_LIBRARIES "${_vsplan_ceres_so};glog::glog;gflags;Threads::Threads;Eigen3::Eigen")
+  message(STATUS "Ceres ${Ceres_VERSION}: linking the shared ${_vsplan_ceres_so}")
+else()
+  set_target_properties(vsplan::ceres PROPERTIES INTERFACE_LINK_LIBRARIES Ceres::ceres)
+  message(STATUS "Ceres ${Ceres_VERSION}: ${_vsplan_ceres_a}")
+endif()
 
 # OpenCV: only the components we need, only as imported targets (never OpenCV_INCLUDE_DIRS).
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
@@ -82,6 +104,30 @@ set_target_properties(vsplan::opencv PROPERTIES INTERFACE_LINK_LIBRARIES "opencv
 
 # Our own code is -Wall -Wextra clean; third-party headers come in as SYSTEM through imported targets.
 set(VSPLAN_WARNINGS -Wall -Wextra)
+# GCC 12's own avx512fintrin.h trips -W(maybe-)uninitialized inside Eigen's AVX-512 kernels (GCC PR 105593,
+# fixed in GCC 13) when the flags enable AVX-512 (e.g. -march=native): a false positive, silenced only then.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "${CMAKE_CXX_FLAGS}")
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }"
+    VSPLAN_FLAGS_ENABLE_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(VSPLAN_FLAGS_ENABLE_AVX512)
+    list(APPEND VSPLAN_WARNINGS -Wno-maybe-uninitialized -Wno-uninitialized)
+  endif()
+endif()
+
+# Symbols stay inside the binary that defines them (docs/testing.md, "Compiler flags and OMPL"). The system
+# libompl.so defines and calls, through its PLT, some 600 weak Eigen template instances (`nm -DC libompl.so`);
+# had our executables exported their own instances of the same templates, the dynamic linker would bind
+# libompl's calls to ours. Ours differ whenever our flags do: Eigen allocates dynamic matrices with plain
+# malloc only when its alignment is 16 bytes and AddressSanitizer is off (Eigen/src/Core/util/Memory.h), so
+# with -march=native (AVX: 32/64 bytes) or -fsanitize=address OMPL freed its own matrices with our
+# handmade_aligned_free ("double free or corruption" in ProjectionMatrix::ComputeRandom). Hidden by default,
+# libompl resolves to its own copies whatever flags this project is built with. No vsplan symbol needs to be
+# exported: plugins link their own copy of vsplan_core and are reached through dlsym on their side only.
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
 # core/: geometry, camera, robots, scenario, planning interface, trajectory, control, simulation, metrics.
 add_library(vsplan_core
@@ -133,7 +179,7 @@ add_library(vsplan_estimators STATIC
   estimators/homography.cc
   estimators/reconstruction.cc
 )
-target_link_libraries(vsplan_estimators PUBLIC vsplan_core PRIVATE Ceres::ceres vsplan::opencv)
+target_link_libraries(vsplan_estimators PUBLIC vsplan_core PRIVATE vsplan::ceres vsplan::opencv)
 target_compile_options(vsplan_estimators PRIVATE ${VSPLAN_WARNINGS})
 target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
 

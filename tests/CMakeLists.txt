@@ -34,7 +34,7 @@ add_dependencies(bench_test vsplan)
 # ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----
 # One object library per dependency, so each library's (SYSTEM) include dirs reach only its own file.
 add_executable(deps_test deps_test.cc)
-foreach(_dep IN ITEMS "ompl;vsplan::ompl" "nlopt;vsplan::nlopt" "ceres;Ceres::ceres" "opencv;vsplan::opencv")
+foreach(_dep IN ITEMS "ompl;vsplan::ompl" "nlopt;vsplan::nlopt" "ceres;vsplan::ceres" "opencv;vsplan::opencv")
   list(GET _dep 0 _name)
   list(GET _dep 1 _target)
   add_library(deps_test_${_name} OBJECT deps_${_name}.cc)
@@ -51,3 +51,8 @@ gtest_discover_tests(deps_test DISCOVERY_TIMEOUT 60)
 add_test(NAME plugin.BuildInstallAndLoad
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(plugin.BuildInstallAndLoad PROPERTIES TIMEOUT 300)
+
+# Issue 10: no binary exports an Eigen template instance for libompl.so to bind to (CMakeLists.txt, visibility).
+add_test(NAME build.NoEigenSymbolIsExported
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:vsplan> $<TARGET_FILE:ompl_test>
+          $<TARGET_FILE:conformance_test>)
