@@ -10,8 +10,48 @@ endif()
 
 option(VSPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VSPLAN_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
+# The sanitizer build of CI (scripts/test.sh, build-san/): AddressSanitizer (with LeakSanitizer) and
+# UndefinedBehaviorSanitizer plus float-cast-overflow (not part of GCC's -fsanitize=undefined), every
+# finding fatal, so that a finding fails its test. docs/testing.md.
+option(VSPLAN_SANITIZE "Build everything with -fsanitize=address,undefined,float-cast-overflow (fatal)" OFF)
+if(VSPLAN_SANITIZE)
+  set(_vsplan_san -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all)
+  add_compile_options(${_vsplan_san} -fno-omit-frame-pointer)
+  add_link_options(${_vsplan_san})
+endif()
+# The libFuzzer targets of tests/fuzz/ (scripts/fuzz.sh, docs/testing.md): clang only, everything built with
+# ASan and UBSan (clang's -fsanitize=undefined includes float-cast-overflow) and libFuzzer's coverage. Only the
+# fuzz_* targets need building: they pull in core, planners and bench/suite.cc, not the tests or the CLI.
+option(VSPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz/ (clang)" OFF)
+if(VSPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VSPLAN_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(_vsplan_fuzz_san -fsanitize=address,undefined -fno-sanitize-recover=all)
+  add_compile_options(${_vsplan_fuzz_san} -fsanitize=fuzzer-no-link -fno-omit-frame-pointer)
+  add_link_options(${_vsplan_fuzz_san})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Eigen's alignment is part of vsplan's ABI: with -march=native (AVX-512) Eigen aligns ImageVec, Matrix4d...
+# to 64 bytes, with the default x86-64 flags to 16, which changes the layout of every structure holding them.
+# The values this build compiles with are detected here and made PUBLIC on vsplan_core (and so exported to the
+# installed package), so that whatever links it, a plugin built with other flags included, agrees on them.
+string(MD5 _vsplan_flags_hash "${CMAKE_CXX_COMPILER};${CMAKE_CXX_FLAGS}")
+set(_vsplan_align_dir "${CMAKE_BINARY_DIR}/eigen_align")
+file(WRITE "${_vsplan_align_dir}/eigen_align.cc" "#include <Eigen/Core>\n#include <cstdio>\n"
+  "int main() { std::printf(\"%d;%d\", EIGEN_MAX_ALIGN_BYTES, EIGEN_MAX_STATIC_ALIGN_BYTES); }\n")
+try_run(_vsplan_align_run_${_vsplan_flags_hash} _vsplan_align_compile_${_vsplan_flags_hash}
+  "${_vsplan_align_dir}" "${_vsplan_align_dir}/eigen_align.cc"
+  LINK_LIBRARIES Eigen3::Eigen
+  COMPILE_OUTPUT_VARIABLE _vsplan_align_log RUN_OUTPUT_VARIABLE _vsplan_align)
+if(NOT _vsplan_align_compile_${_vsplan_flags_hash} OR NOT _vsplan_align MATCHES "^[0-9]+;[0-9]+$")
+  message(FATAL_ERROR "Cannot read Eigen's alignment with CMAKE_CXX_FLAGS='${CMAKE_CXX_FLAGS}': ${_vsplan_align_log}")
+endif()
+list(GET _vsplan_align 0 VSPLAN_EIGEN_MAX_ALIGN_BYTES)
+list(GET _vsplan_align 1 VSPLAN_EIGEN_MAX_STATIC_ALIGN_BYTES)
+message(STATUS "Eigen ${Eigen3_VERSION}: EIGEN_MAX_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_ALIGN_BYTES}, "
+  "EIGEN_MAX_STATIC_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_STATIC_ALIGN_BYTES} (exported with vsplan_core)")
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -150,6 +190,8 @@ target_include_directories(vsplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/vsplan>)
 target_link_libraries(vsplan_core PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE yaml-cpp)
+target_compile_definitions(vsplan_core PUBLIC EIGEN_MAX_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_ALIGN_BYTES}
+  EIGEN_MAX_STATIC_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_STATIC_ALIGN_BYTES})
 # Plugins (shared libraries) link the installed core: it must be position independent.
 set_target_properties(vsplan_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(vsplan_core PRIVATE ${VSPLAN_WARNINGS})
@@ -201,6 +243,9 @@ target_compile_options(vsplan PRIVATE ${VSPLAN_WARNINGS})
 if(VSPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(VSPLAN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(VSPLAN_BUILD_BENCHMARKS)

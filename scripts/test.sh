@@ -1,6 +1,12 @@
 #!/usr/bin/env bash
-# The test command of the README: installs what is missing, builds (Release) and runs every test.
+# The test command of the README: installs what is missing, builds (Release) and runs every test, then the
+# checking passes (docs/testing.md): the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
+# built with -march=native (scripts/sanitize.sh, build-san/), and each libFuzzer target for 60 s
+# (scripts/fuzz.sh, build-fuzz/). VSPLAN_RELEASE_TESTS_ONLY=1 stops after the Release tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 --timeout 600
+if [ "${VSPLAN_RELEASE_TESTS_ONLY:-0}" = 1 ]; then exit 0; fi
+bash scripts/sanitize.sh
+bash scripts/fuzz.sh 60

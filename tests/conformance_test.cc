@@ -32,6 +32,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     return p;
   }
   void SolvePaper(const char* name, PlanningProblem* p, PlanResult* r);
+  Scenario paper_;  // the scenario of the last SolvePaper: its problem borrows paper_.robot
 };
 
 void ExpectFinite(const PlanResult& r) {
@@ -47,7 +48,8 @@ void ExpectFinite(const PlanResult& r) {
 
 // The planner of this test on a shipped paper scenario, 10 s at most; its output must be finite.
 void Conformance::SolvePaper(const char* name, PlanningProblem* p, PlanResult* r) {
-  const Scenario sc = LoadPaperScenario(name);
+  paper_ = LoadPaperScenario(name);
+  const Scenario& sc = paper_;
   std::string e;
   *p = MakeProblem(sc, &e);
   ASSERT_TRUE(e.empty()) << e;
