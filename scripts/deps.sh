@@ -8,6 +8,7 @@ PACKAGES=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libnlopt-cxx-dev libceres-dev libopencv-dev
   ompl-demos   # ompl_benchmark_statistics, used by tests/bench_test.cc to load ompl.log into SQLite
+  clang-14 libfuzzer-14-dev python3   # scripts/fuzz.sh: the libFuzzer targets of tests/fuzz/, their seeds
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

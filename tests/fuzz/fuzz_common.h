@@ -1,0 +1,36 @@
+// Shared by the libFuzzer targets of tests/fuzz/ (docs/testing.md, "Fuzzing"): the properties every loader
+// keeps on any input, checked after the sanitizers (ASan, UBSan) have had their say.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace vsplan {
+namespace fuzz {
+
+// A failed load says why, and in one line (docs/cli.md): an empty message is always a finding; with
+// VSPLAN_FUZZ_ONE_LINE=1, so is a message holding a newline, a carriage return or another control character
+// (issue 10, "One line always": off by default until the loaders escape what they quote).
+inline void CheckOneLineMessage(const std::string& what, const std::string& message) {
+  static const bool one_line = [] {
+    const char* v = std::getenv("VSPLAN_FUZZ_ONE_LINE");
+    return v != nullptr && std::string(v) == "1";
+  }();
+  if (message.empty()) {
+    std::fprintf(stderr, "fuzz: %s failed without a message\n", what.c_str());
+    std::abort();
+  }
+  if (!one_line) return;
+  for (const char c : message) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      std::fprintf(stderr, "fuzz: %s: the message is not one line (control character 0x%02x): %s\n",
+                   what.c_str(), u, message.c_str());
+      std::abort();
+    }
+  }
+}
+
+}  // namespace fuzz
+}  // namespace vsplan
