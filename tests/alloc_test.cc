@@ -19,7 +19,7 @@ namespace {
 TEST(NoHeap, MallocCounterSeesAnAllocation) {
   g_mallocs = 0;
   g_counting = true;
-  void* p = std::malloc(64);
+  void* volatile p = std::malloc(64);  // volatile: the compiler may not drop an unused malloc/free pair
   g_counting = false;
   std::free(p);
   EXPECT_EQ(g_mallocs.load(), 1);

@@ -21,7 +21,9 @@
 
 namespace {
 std::atomic<long> g_mallocs{0};
-bool g_counting = false;
+// Atomic, not a plain bool: the compiler knows that the builtin malloc reads no global of ours, and would drop a
+// `g_counting = true` that only a malloc call follows (the sanitizer build, where the counting is in a hook).
+std::atomic<bool> g_counting{false};
 }  // namespace
 
 #ifdef VSPLAN_MALLOC_COUNTER_ASAN
