@@ -173,7 +173,8 @@ def run_one(vsplan, scen_path, planner, out_dir, timeout_s, sigma):
     if p.returncode == 2:
         res["kind"] = "refused"
         msg = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
-        res["detail"] = re.sub(r"[-+]?\d[\d.e+-]*", "#", msg.split(": ", 1)[-1])[:100]
+        reason = msg.split(".yaml: ", 1)[-1]  # the reason, without "vsplan: FILE.yaml: "
+        res["detail"] = re.sub(r"[-+]?\d[\d.e+-]*", "#", reason)[:100]
         return res
     if p.returncode not in (0, 1):
         res["kind"] = "crash"
