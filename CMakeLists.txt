@@ -10,8 +10,48 @@ endif()
 
 option(VSPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VSPLAN_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
+# The sanitizer build of CI (scripts/test.sh, build-san/): AddressSanitizer (with LeakSanitizer) and
+# UndefinedBehaviorSanitizer plus float-cast-overflow (not part of GCC's -fsanitize=undefined), every
+# finding fatal, so that a finding fails its test. docs/testing.md.
+option(VSPLAN_SANITIZE "Build everything with -fsanitize=address,undefined,float-cast-overflow (fatal)" OFF)
+if(VSPLAN_SANITIZE)
+  set(_vsplan_san -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all)
+  add_compile_options(${_vsplan_san} -fno-omit-frame-pointer)
+  add_link_options(${_vsplan_san})
+endif()
+# The libFuzzer targets of tests/fuzz/ (scripts/fuzz.sh, docs/testing.md): clang only, everything built with
+# ASan and UBSan (clang's -fsanitize=undefined includes float-cast-overflow) and libFuzzer's coverage. Only the
+# fuzz_* targets need building: they pull in core, planners and bench/suite.cc, not the tests or the CLI.
+option(VSPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz/ (clang)" OFF)
+if(VSPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VSPLAN_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(_vsplan_fuzz_san -fsanitize=address,undefined -fno-sanitize-recover=all)
+  add_compile_options(${_vsplan_fuzz_san} -fsanitize=fuzzer-no-link -fno-omit-frame-pointer)
+  add_link_options(${_vsplan_fuzz_san})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Eigen's alignment is part of vsplan's ABI: with -march=native (AVX-512) Eigen aligns ImageVec, Matrix4d...
+# to 64 bytes, with the default x86-64 flags to 16, which changes the layout of every structure holding them.
+# The values this build compiles with are detected here and made PUBLIC on vsplan_core (and so exported to the
+# installed package), so that whatever links it, a plugin built with other flags included, agrees on them.
+string(MD5 _vsplan_flags_hash "${CMAKE_CXX_COMPILER};${CMAKE_CXX_FLAGS}")
+set(_vsplan_align_dir "${CMAKE_BINARY_DIR}/eigen_align")
+file(WRITE "${_vsplan_align_dir}/eigen_align.cc" "#include <Eigen/Core>\n#include <cstdio>\n"
+  "int main() { std::printf(\"%d;%d\", EIGEN_MAX_ALIGN_BYTES, EIGEN_MAX_STATIC_ALIGN_BYTES); }\n")
+try_run(_vsplan_align_run_${_vsplan_flags_hash} _vsplan_align_compile_${_vsplan_flags_hash}
+  "${_vsplan_align_dir}" "${_vsplan_align_dir}/eigen_align.cc"
+  LINK_LIBRARIES Eigen3::Eigen
+  COMPILE_OUTPUT_VARIABLE _vsplan_align_log RUN_OUTPUT_VARIABLE _vsplan_align)
+if(NOT _vsplan_align_compile_${_vsplan_flags_hash} OR NOT _vsplan_align MATCHES "^[0-9]+;[0-9]+$")
+  message(FATAL_ERROR "Cannot read Eigen's alignment with CMAKE_CXX_FLAGS='${CMAKE_CXX_FLAGS}': ${_vsplan_align_log}")
+endif()
+list(GET _vsplan_align 0 VSPLAN_EIGEN_MAX_ALIGN_BYTES)
+list(GET _vsplan_align 1 VSPLAN_EIGEN_MAX_STATIC_ALIGN_BYTES)
+message(STATUS "Eigen ${Eigen3_VERSION}: EIGEN_MAX_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_ALIGN_BYTES}, "
+  "EIGEN_MAX_STATIC_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_STATIC_ALIGN_BYTES} (exported with vsplan_core)")
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 # JSON written and read with a library (summary.json, manifest.json, the output marker): nlohmann-json3-dev.
@@ -75,6 +115,28 @@ find_package(Ceres REQUIRED)
 if(NOT TARGET Ceres::ceres)
   message(FATAL_ERROR "Ceres config at ${Ceres_DIR} defined no Ceres::ceres target")
 endif()
+# Linked as the shared libceres.so when there is one beside the archive: libceres.a holds weak Eigen template
+# instances (PlainObjectBase<MatrixXd>::resize, ColPivHouseholderQR...) that the static link would merge with
+# ours, so that Ceres, built with the default x86-64 flags, would run our copies built with the user's flags
+# (-march=native) or the reverse (see the visibility comment below). Debian's libceres.so keeps its Eigen to
+# itself: it neither exports nor imports an Eigen symbol.
+get_target_property(_vsplan_ceres_a Ceres::ceres IMPORTED_LOCATION_RELEASE)
+if(NOT _vsplan_ceres_a)
+  get_target_property(_vsplan_ceres_a Ceres::ceres IMPORTED_LOCATION)
+endif()
+string(REGEX REPLACE "\\.a$" ".so" _vsplan_ceres_so "${_vsplan_ceres_a}")
+add_library(vsplan::ceres INTERFACE IMPORTED)
+if(_vsplan_ceres_a MATCHES "\\.a$" AND EXISTS "${_vsplan_ceres_so}")
+  get_target_property(_vsplan_ceres_inc Ceres::ceres INTERFACE_INCLUDE_DIRECTORIES)
+  set_target_properties(vsplan::ceres PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${_vsplan_ceres_inc}"
+    INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_vsplan_ceres_inc}"
+    INTERFACE_LINK_LIBRARIES "${_vsplan_ceres_so};glog::glog;gflags;Threads::Threads;Eigen3::Eigen")
+  message(STATUS "Ceres ${Ceres_VERSION}: linking the shared ${_vsplan_ceres_so}")
+else()
+  set_target_properties(vsplan::ceres PROPERTIES INTERFACE_LINK_LIBRARIES Ceres::ceres)
+  message(STATUS "Ceres ${Ceres_VERSION}: ${_vsplan_ceres_a}")
+endif()
 
 # OpenCV: only the components we need, only as imported targets (never OpenCV_INCLUDE_DIRS).
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
@@ -84,6 +146,30 @@ set_target_properties(vsplan::opencv PROPERTIES INTERFACE_LINK_LIBRARIES "opencv
 
 # Our own code is -Wall -Wextra clean; third-party headers come in as SYSTEM through imported targets.
 set(VSPLAN_WARNINGS -Wall -Wextra)
+# GCC 12's own avx512fintrin.h trips -W(maybe-)uninitialized inside Eigen's AVX-512 kernels (GCC PR 105593,
+# fixed in GCC 13) when the flags enable AVX-512 (e.g. -march=native): a false positive, silenced only then.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "${CMAKE_CXX_FLAGS}")
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }"
+    VSPLAN_FLAGS_ENABLE_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(VSPLAN_FLAGS_ENABLE_AVX512)
+    list(APPEND VSPLAN_WARNINGS -Wno-maybe-uninitialized -Wno-uninitialized)
+  endif()
+endif()
+
+# Symbols stay inside the binary that defines them (docs/testing.md, "Compiler flags and OMPL"). The system
+# libompl.so defines and calls, through its PLT, some 600 weak Eigen template instances (`nm -DC libompl.so`);
+# had our executables exported their own instances of the same templates, the dynamic linker would bind
+# libompl's calls to ours. Ours differ whenever our flags do: Eigen allocates dynamic matrices with plain
+# malloc only when its alignment is 16 bytes and AddressSanitizer is off (Eigen/src/Core/util/Memory.h), so
+# with -march=native (AVX: 32/64 bytes) or -fsanitize=address OMPL freed its own matrices with our
+# handmade_aligned_free ("double free or corruption" in ProjectionMatrix::ComputeRandom). Hidden by default,
+# libompl resolves to its own copies whatever flags this project is built with. No vsplan symbol needs to be
+# exported: plugins link their own copy of vsplan_core and are reached through dlsym on their side only.
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
 # core/: geometry, camera, robots, scenario, planning interface, trajectory, control, simulation, metrics.
 add_library(vsplan_core
@@ -107,6 +193,8 @@ target_include_directories(vsplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/vsplan>)
 target_link_libraries(vsplan_core PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE yaml-cpp)
+target_compile_definitions(vsplan_core PUBLIC EIGEN_MAX_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_ALIGN_BYTES}
+  EIGEN_MAX_STATIC_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_STATIC_ALIGN_BYTES})
 # Plugins (shared libraries) link the installed core: it must be position independent.
 set_target_properties(vsplan_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(vsplan_core PRIVATE ${VSPLAN_WARNINGS})
@@ -136,7 +224,7 @@ add_library(vsplan_estimators STATIC
   estimators/homography.cc
   estimators/reconstruction.cc
 )
-target_link_libraries(vsplan_estimators PUBLIC vsplan_core PRIVATE Ceres::ceres vsplan::opencv)
+target_link_libraries(vsplan_estimators PUBLIC vsplan_core PRIVATE vsplan::ceres vsplan::opencv)
 target_compile_options(vsplan_estimators PRIVATE ${VSPLAN_WARNINGS})
 target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
 
@@ -173,6 +261,9 @@ target_compile_options(vsplan PRIVATE ${VSPLAN_WARNINGS})
 if(VSPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(VSPLAN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(VSPLAN_BUILD_BENCHMARKS)
