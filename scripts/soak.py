@@ -6,7 +6,7 @@ with and without the two arms, known and unknown targets, calibration errors and
 `vsplan run` with every registered planner (one process per run, so that a crash or a hang is one run). Counts
 per planner: crashes (killed by a signal, or an exit status other than 0, 1, 2), hangs (no exit within the
 timeout), NaN/Inf anywhere in summary.json, trajectory.csv or plan.csv, and statuses whose meaning is violated
-(`success` with a negative tracked margin, or a final error above stop.convergence_px + 3 noise.sigma_px).
+(`success` with a negative tracked margin, or a final error above stop.convergence_px + 5 noise.sigma_px (NoiseAllowancePx)).
 Exit status 2 (input refused at load, one line) is counted as `refused`, with its reasons.
 
 usage: soak.py [--vsplan build/vsplan] [--n 100] [--seed 1] [--jobs 2] [--timeout 120] [--out soak-out]
@@ -195,7 +195,7 @@ def run_one(vsplan, scen_path, planner, out_dir, timeout_s, sigma):
         return res
     if s.get("status") == "success":
         margin, final = s.get("tracked_min_margin_px"), s.get("final_error_px")
-        limit = 0.5 + 3.0 * sigma
+        limit = 0.5 + 5.0 * sigma  # the success tolerance of core/sim.h: convergence_px + NoiseAllowancePx (5 sigma)
         if margin is not None and margin < 0:
             res["kind"] = "violated"
             res["detail"] = f"success with tracked_min_margin_px = {margin:.3g}"
@@ -257,7 +257,7 @@ def main():
     shutil.rmtree(os.path.join(a.out, "runs"), ignore_errors=True)
     cols = ["crash", "hang", "nonfinite", "violated"]
     print(f"soak: {a.n} scenarios (seed {a.seed}; {skipped} without a visible draw), {len(jobs)} runs, "
-          f"timeout {a.timeout:g} s, success threshold stop.convergence_px + 3 noise.sigma_px")
+          f"timeout {a.timeout:g} s, success threshold stop.convergence_px + 5 noise.sigma_px (NoiseAllowancePx)")
     print()
     print("| planner | runs | success | other status | refused (exit 2) | crashes | hangs | NaN/Inf | violated |")
     print("|---|---|---|---|---|---|---|---|---|")
