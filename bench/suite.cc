@@ -101,6 +101,29 @@ bool ReadScenarios(const YAML::Node& list, const fs::path& base, Reader* rd, Sui
   return true;
 }
 
+// A grid (key -> values, in file order): its number of combinations, checked as the product grows (the product
+// of many lists could wrap around); false with the message when above 100000.
+using Grid = std::vector<std::pair<std::string, std::vector<std::string>>>;
+bool GridCombinations(const Grid& grid, const std::string& key, Reader* rd, size_t* combos) {
+  *combos = 1;
+  for (const auto& g : grid) {
+    *combos *= g.second.size();
+    if (*combos > 100000) return rd->Fail(Join(key, "grid"), "more than 100000 combinations");
+  }
+  return true;
+}
+
+// Combination c of a grid, the last key varying fastest: (key, value) in file order.
+std::vector<std::pair<std::string, std::string>> GridCombination(const Grid& grid, size_t c) {
+  std::vector<std::pair<std::string, std::string>> out(grid.size());
+  for (size_t g = grid.size(); g-- > 0;) {
+    const auto& values = grid[g].second;
+    out[g] = {grid[g].first, values[c % values.size()]};
+    c /= values.size();
+  }
+  return out;
+}
+
 bool ReadPlanners(const YAML::Node& list, const Registry& registry, Reader* rd, Suite* s) {
   if (!rd->List(list, "planners")) return false;
   for (size_t i = 0; i < list.size(); ++i) {
@@ -135,7 +158,7 @@ bool ReadPlanners(const YAML::Node& list, const Registry& registry, Reader* rd, 
       }
     }
     // The grid: the cartesian product in file order, the last key varying fastest.
-    std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+    Grid grid;
     const YAML::Node gr = it["grid"];
     if (gr.IsDefined()) {
       const std::string path = Join(key, "grid");
@@ -156,21 +179,13 @@ bool ReadPlanners(const YAML::Node& list, const Registry& registry, Reader* rd, 
         grid.emplace_back(k, values);
       }
     }
-    size_t combos = 1;  // checked as it grows: the product of many lists could wrap around
-    for (const auto& g : grid) {
-      combos *= g.second.size();
-      if (combos > 100000) return rd->Fail(Join(key, "grid"), "more than 100000 combinations");
-    }
+    size_t combos = 1;
+    if (!GridCombinations(grid, key, rd, &combos)) return false;
     for (size_t c = 0; c < combos; ++c) {
       SuitePlanner p;
       p.name = name;
       p.options = base;
-      size_t rest = c;
-      for (size_t g = grid.size(); g-- > 0;) {
-        const auto& values = grid[g].second;
-        p.options.Set(grid[g].first, values[rest % values.size()]);
-        rest /= values.size();
-      }
+      for (const auto& kv : GridCombination(grid, c)) p.options.Set(kv.first, kv.second);
       p.label = combos > 1 ? name + ".g" + std::to_string(c + 1) : name;
       p.item = static_cast<int>(i);
       std::string problem;
@@ -212,8 +227,8 @@ bool ReadVariants(const YAML::Node& list, Reader* rd, Suite* s) {
       }
     }
     // A grid of scenario keys: one variant per combination (the cartesian product in file order, the last key
-    // varying fastest), named NAME.KEY1=V1.KEY2=V2 with each KEY's last segment (sanitised), after `set`.
-    std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+    // varying fastest), named NAME.KEY1+V1.KEY2+V2 with each KEY's last segment (sanitised), after `set`.
+    Grid grid;
     const YAML::Node gr = it["grid"];
     if (gr.IsDefined()) {
       const std::string path = Join(key, "grid");
@@ -228,31 +243,16 @@ bool ReadVariants(const YAML::Node& list, Reader* rd, Suite* s) {
       }
     }
     size_t combos = 1;
-    for (const auto& g : grid) {
-      combos *= g.second.size();
-      if (combos > 100000) return rd->Fail(Join(key, "grid"), "more than 100000 combinations");
-    }
+    if (!GridCombinations(grid, key, rd, &combos)) return false;
     for (size_t c = 0; c < combos; ++c) {
       SuiteVariant g = v;
-      size_t rest = c;
-      std::vector<std::string> parts(grid.size());
-      for (size_t k = grid.size(); k-- > 0;) {
-        const auto& values = grid[k].second;
-        const std::string& value = values[rest % values.size()];
-        rest /= values.size();
-        g.overrides.push_back(grid[k].first + "=" + value);
-        const std::string& full = grid[k].first;
-        parts[k] = full.substr(full.rfind('.') == std::string::npos ? 0 : full.rfind('.') + 1) + "=" + value;
+      std::string label = v.name;
+      for (const auto& kv : GridCombination(grid, c)) {
+        g.overrides.push_back(kv.first + "=" + kv.second);
+        const size_t dot = kv.first.rfind('.');
+        label += "." + kv.first.substr(dot == std::string::npos ? 0 : dot + 1) + "+" + kv.second;  // '=' is not a label character
       }
-      // Overrides in file order (set first, then the grid keys in order).
-      std::reverse(g.overrides.end() - static_cast<long>(grid.size()), g.overrides.end());
-      if (!grid.empty()) {
-        std::string label = v.name;
-        for (const auto& p : parts) label += "." + p;
-        std::string clean;
-        for (char ch : label) clean += (ch == '=') ? '+' : ch;  // '=' is not a label character
-        g.name = Sanitise(clean);
-      }
+      if (!grid.empty()) g.name = Sanitise(label);
       if (!names.insert(g.name).second && !grid.empty()) {
         return rd->Fail(Join(key, "grid"), "two combinations make the same variant name '" + g.name + "'");
       }

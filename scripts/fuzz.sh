@@ -3,7 +3,9 @@
 # libraries they need) and runs each for SECONDS (default 600; scripts/test.sh runs 60). The seed corpus is
 # made from the shipped files (scripts/fuzz_seeds.py); what a run finds new is kept in build-fuzz/corpus/,
 # the crashing inputs of the last run in build-fuzz/crashes/TARGET/. Exit status 1 when a target found a
-# crash, a sanitizer finding, a leak or a hang. VSPLAN_FUZZ_ONE_LINE=1 also checks one-line messages.
+# crash, a sanitizer finding, a leak or a hang. VSPLAN_FUZZ_ONE_LINE=1 also checks one-line messages. The
+# mutation seed is fixed (VSPLAN_FUZZ_SEED, default 1), so that a run explores the same inputs on every machine
+# up to its time limit.
 #   usage: bash scripts/fuzz.sh [SECONDS] [TARGET...]     (targets: scenario set suite)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +27,7 @@ for t in "${targets[@]}"; do
   log="build-fuzz/fuzz_$t.log"
   set +e
   # -timeout: one input taking longer than 30 s is a hang, reported like a crash.
-  "build-fuzz/tests/fuzz/fuzz_$t" -max_total_time="$dur" -timeout=30 -print_final_stats=1 \
+  "build-fuzz/tests/fuzz/fuzz_$t" -max_total_time="$dur" -seed="${VSPLAN_FUZZ_SEED:-1}" -timeout=30 -print_final_stats=1 \
     -artifact_prefix="build-fuzz/crashes/$t/" "build-fuzz/corpus/$t" "build-fuzz/seeds/$t" > "$log" 2>&1
   rc=$?
   set -e
