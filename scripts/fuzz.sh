@@ -3,7 +3,7 @@
 # libraries they need) and runs each for SECONDS (default 600; scripts/test.sh runs 60). The seed corpus is
 # made from the shipped files (scripts/fuzz_seeds.py); what a run finds new is kept in build-fuzz/corpus/,
 # the crashing inputs of the last run in build-fuzz/crashes/TARGET/. Exit status 1 when a target found a
-# crash, a sanitizer finding, a leak or a hang. VSPLAN_FUZZ_ONE_LINE=1 also checks one-line messages. The
+# crash, a sanitizer finding, a leak or a hang. Every rejected input must give a one-line message (VSPLAN_FUZZ_ONE_LINE=0: not checked). The
 # mutation seed is fixed (VSPLAN_FUZZ_SEED, default 1), so that a run explores the same inputs on every machine
 # up to its time limit.
 #   usage: bash scripts/fuzz.sh [SECONDS] [TARGET...]     (targets: scenario set suite)

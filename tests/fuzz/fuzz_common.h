@@ -9,13 +9,13 @@
 namespace vsplan {
 namespace fuzz {
 
-// A failed load says why, and in one line (docs/cli.md): an empty message is always a finding; with
-// VSPLAN_FUZZ_ONE_LINE=1, so is a message holding a newline, a carriage return or another control character
-// (issue 10, "One line always": off by default until the loaders escape what they quote).
+// A failed load says why, and in one line (docs/cli.md): an empty message is a finding, and so is a message
+// holding a newline, a carriage return or another control character (issue 10, "One line always"; the
+// loaders escape what they quote through OneLineMessage). VSPLAN_FUZZ_ONE_LINE=0 turns the second check off.
 inline void CheckOneLineMessage(const std::string& what, const std::string& message) {
   static const bool one_line = [] {
     const char* v = std::getenv("VSPLAN_FUZZ_ONE_LINE");
-    return v != nullptr && std::string(v) == "1";
+    return v == nullptr || std::string(v) != "0";
   }();
   if (message.empty()) {
     std::fprintf(stderr, "fuzz: %s failed without a message\n", what.c_str());
