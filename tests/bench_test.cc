@@ -758,9 +758,12 @@ TEST_F(Bench, TwoConcurrentResumesDoNotDuplicateRows) {
   const fs::path out = dir_ / "shared";
   const std::string common = std::string(VSPLAN_BINARY) + " bench " + suite.string() + " --out " + out.string() +
                              " --jobs 1 --resume";
+  // The second starts once the first has written rows (so it holds the lock, with hundreds of cases to go).
+  const std::string runs = (out / "runs.csv").string();
   const std::string cmd = "(" + common + " > " + (dir_ / "a.log").string() + " 2>&1; echo $? > " +
-                          (dir_ / "a.rc").string() + ") & sleep 0.3; " + common + " > " + (dir_ / "b.log").string() +
-                          " 2>&1; echo $? > " + (dir_ / "b.rc").string() + "; wait";
+                          (dir_ / "a.rc").string() + ") & for i in $(seq 3000); do [ -f " + runs +
+                          " ] && [ $(wc -l < " + runs + ") -ge 3 ] && break; sleep 0.01; done; " + common + " > " +
+                          (dir_ / "b.log").string() + " 2>&1; echo $? > " + (dir_ / "b.rc").string() + "; wait";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const int a = std::atoi(Slurp(dir_ / "a.rc").c_str()), b = std::atoi(Slurp(dir_ / "b.rc").c_str());
   EXPECT_EQ(a + b, 2) << "exactly one refused: " << a << " " << b << "\n" << Slurp(dir_ / "b.log");
