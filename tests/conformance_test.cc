@@ -17,6 +17,7 @@ namespace vsplan {
 namespace {
 
 using testing_util::LoadPaperScenario;
+using testing_util::ThreadCpuS;
 
 class Conformance : public ::testing::TestWithParam<std::string> {
  protected:
@@ -106,13 +107,6 @@ TEST_P(Conformance, UnknownTargetIsPlannedOrRefused) {
   } else {
     EXPECT_NE(r.status, Status::kInvalidInput) << r.BriefReport();
   }
-}
-
-// CPU time of the calling thread (s): what a planner spends, whatever else the machine runs meanwhile.
-double ThreadCpuS() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 // Every planner returns within the limit plus max(10 ms, 5 %) of CPU time, its post-processing (densifying,

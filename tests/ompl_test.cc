@@ -249,16 +249,19 @@ TEST(OmplTimeLimit, ShortTimeIsHonoured) {
   {
     auto planner = Make("ompl_rrtstar", OptionsFor(sc, "ompl_rrtstar", {{"time_s", "0.05"}}));
     const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = testing_util::ThreadCpuS();
     const PlanResult r = planner->Solve(p, Termination());
+    const double cpu_ms = 1e3 * (testing_util::ThreadCpuS() - cpu0);
     const double wall_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(wall_ms, 50.0 + 150.0) << r.BriefReport();
+    EXPECT_LT(cpu_ms, 50.0 + 150.0) << r.BriefReport();  // CPU time: a loaded machine does not stretch it
     EXPECT_LE(r.plan_time_ms, wall_ms);
     EXPECT_GE(r.plan_time_ms, 45.0) << r.BriefReport();
     EXPECT_TRUE(AllFinite(r));
     if (r.status != Status::kSuccess && !r.poses_Y.empty()) {
       EXPECT_GT(r.poses_Y.back().norm(), 0.0);  // an approximate path does not end at the goal
     }
-    std::cout << "rrtstar time_s = 0.05: " << r.BriefReport() << ", wall " << wall_ms << " ms\n";
+    std::cout << "rrtstar time_s = 0.05: " << r.BriefReport() << ", wall " << wall_ms << " ms, CPU " << cpu_ms
+              << " ms\n";
   }
   // A Termination that has already fired: OMPL's TIMEOUT, an honest timeout with no path.
   {
@@ -275,10 +278,9 @@ TEST(OmplTimeLimit, ShortTimeIsHonoured) {
     auto planner = Make("ompl_prmstar", OptionsFor(sc, "ompl_prmstar", {{"time_s", "10"}}));
     Termination term;
     term.max_time_s = 0.05;
-    const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = testing_util::ThreadCpuS();
     const PlanResult r = planner->Solve(p, term);
-    const double wall_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(wall_ms, 50.0 + 150.0) << r.BriefReport();
+    EXPECT_LT(1e3 * (testing_util::ThreadCpuS() - cpu0), 50.0 + 150.0) << r.BriefReport();
     EXPECT_TRUE(AllFinite(r));
   }
 }
@@ -294,10 +296,12 @@ TEST(OmplPlanners, EachRunsOnKnownPlanarAndReportsAStatus) {
       }
       auto planner = Make(name, OptionsFor(sc, name, {{"time_s", "1"}, {"objective", objective}}));
       ASSERT_NE(planner, nullptr);
+      const double cpu0 = testing_util::ThreadCpuS();
       const PlanResult r = planner->Solve(p, Termination());
+      const double cpu_ms = 1e3 * (testing_util::ThreadCpuS() - cpu0);
       EXPECT_TRUE(AllFinite(r)) << name;
       EXPECT_FALSE(r.IsSolutionUsable() && r.poses_Y.empty()) << name;
-      EXPECT_LT(r.plan_time_ms, 1000.0 + 1500.0) << name;
+      EXPECT_LT(cpu_ms, 1000.0 + 1500.0) << name;  // time_s = 1, in CPU time of this thread
       if (r.status == Status::kSuccess) {
         EXPECT_EQ(static_cast<int>(r.poses_Y.size()), 501) << name;
         EXPECT_EQ(r.poses_Y.back().norm(), 0.0) << name;

@@ -1,6 +1,8 @@
 // Shared helpers for the tests: load a shipped scenario and build its planning problem.
 #pragma once
 
+#include <time.h>
+
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,6 +12,14 @@
 
 namespace vsplan {
 namespace testing_util {
+
+// CPU time of the calling thread (s): what a planner spends, whatever else the machine runs meanwhile. Tests
+// bound this, never the wall clock (a loaded 2-core machine stretches wall time arbitrarily).
+inline double ThreadCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 inline std::string SourcePath(const std::string& rel) { return std::string(VSPLAN_SOURCE_DIR) + "/" + rel; }
 
