@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <functional>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -113,6 +114,28 @@ bool GridCombinations(const Grid& grid, const std::string& key, Reader* rd, size
   return true;
 }
 
+// Reads `grid: {key: [values]}` at `path` into *grid: key_ok checks each key (and fails with its message);
+// values are scalars (planner options) or any YAML written back as flow text (scenario overrides).
+bool ReadGrid(const YAML::Node& gr, const std::string& path, Reader* rd,
+              const std::function<bool(const std::string&)>& key_ok, bool scalars_only, Grid* grid) {
+  if (!rd->CheckKeys(gr, path, {}, true)) return false;
+  for (const auto& kv : gr) {
+    const std::string k = kv.first.Scalar();
+    if (!key_ok(k)) return false;
+    if (!rd->List(kv.second, Join(path, k))) return false;
+    std::vector<std::string> values;
+    for (size_t j = 0; j < kv.second.size(); ++j) {
+      if (scalars_only && !kv.second[j].IsScalar()) {
+        return rd->Fail(Join(path, k), "element " + std::to_string(j + 1) + ": expected a scalar value, got " +
+                                           Describe(kv.second[j]));
+      }
+      values.push_back(scalars_only ? kv.second[j].Scalar() : FlowText(kv.second[j]));
+    }
+    grid->emplace_back(k, values);
+  }
+  return true;
+}
+
 // Combination c of a grid, the last key varying fastest: (key, value) in file order.
 std::vector<std::pair<std::string, std::string>> GridCombination(const Grid& grid, size_t c) {
   std::vector<std::pair<std::string, std::string>> out(grid.size());
@@ -162,22 +185,10 @@ bool ReadPlanners(const YAML::Node& list, const Registry& registry, Reader* rd, 
     const YAML::Node gr = it["grid"];
     if (gr.IsDefined()) {
       const std::string path = Join(key, "grid");
-      if (!rd->CheckKeys(gr, path, {}, true)) return false;
-      for (const auto& kv : gr) {
-        const std::string k = kv.first.Scalar();
-        if (!accepted(path, k)) return false;
-        if (base.Has(k)) return rd->Fail(Join(path, k), "also given in options");
-        if (!rd->List(kv.second, Join(path, k))) return false;
-        std::vector<std::string> values;
-        for (size_t j = 0; j < kv.second.size(); ++j) {
-          if (!kv.second[j].IsScalar()) {
-            return rd->Fail(Join(path, k), "element " + std::to_string(j + 1) + ": expected a scalar value, got " +
-                                               Describe(kv.second[j]));
-          }
-          values.push_back(kv.second[j].Scalar());
-        }
-        grid.emplace_back(k, values);
-      }
+      const auto key_ok = [&](const std::string& k) {
+        return accepted(path, k) && (!base.Has(k) || rd->Fail(Join(path, k), "also given in options"));
+      };
+      if (!ReadGrid(gr, path, rd, key_ok, /*scalars_only=*/true, &grid)) return false;
     }
     size_t combos = 1;
     if (!GridCombinations(grid, key, rd, &combos)) return false;
@@ -232,15 +243,8 @@ bool ReadVariants(const YAML::Node& list, Reader* rd, Suite* s) {
     const YAML::Node gr = it["grid"];
     if (gr.IsDefined()) {
       const std::string path = Join(key, "grid");
-      if (!rd->CheckKeys(gr, path, {}, true)) return false;
-      for (const auto& kv : gr) {
-        const std::string k = kv.first.Scalar();
-        if (k.empty()) return rd->Fail(path, "empty key");
-        if (!rd->List(kv.second, Join(path, k))) return false;
-        std::vector<std::string> values;
-        for (size_t j = 0; j < kv.second.size(); ++j) values.push_back(FlowText(kv.second[j]));
-        grid.emplace_back(k, values);
-      }
+      const auto key_ok = [&](const std::string& k) { return !k.empty() || rd->Fail(path, "empty key"); };
+      if (!ReadGrid(gr, path, rd, key_ok, /*scalars_only=*/false, &grid)) return false;
     }
     size_t combos = 1;
     if (!GridCombinations(grid, key, rd, &combos)) return false;

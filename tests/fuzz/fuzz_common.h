@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
+
+#include "core/scenario.h"
 
 namespace vsplan {
 namespace fuzz {
@@ -29,6 +32,23 @@ inline void CheckOneLineMessage(const std::string& what, const std::string& mess
                    what.c_str(), u, message.c_str());
       std::abort();
     }
+  }
+}
+
+// Loads a scenario text with overrides: a rejection must come with a one-line message; an accepted scenario
+// must be valid (Scenario::IsValid). Aborts (a finding) otherwise.
+inline void LoadAndCheck(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
+                         const std::string& what) {
+  Scenario sc;
+  std::string error;
+  if (!LoadScenarioFromString(text, source, overrides, &sc, &error)) {
+    CheckOneLineMessage(what, error);
+    return;
+  }
+  std::string why;
+  if (!sc.IsValid(&why)) {
+    std::fprintf(stderr, "fuzz: an accepted scenario is not valid: %s\n", why.c_str());
+    std::abort();
   }
 }
 

@@ -12,16 +12,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  vsplan::Scenario sc;
-  std::string error;
-  if (!vsplan::LoadScenarioFromString(text, "fuzz.yaml", {}, &sc, &error)) {
-    vsplan::fuzz::CheckOneLineMessage("LoadScenarioFromString", error);
-    return 0;
-  }
-  std::string why;
-  if (!sc.IsValid(&why)) {
-    std::fprintf(stderr, "fuzz: an accepted scenario is not valid: %s\n", why.c_str());
-    std::abort();
-  }
+  vsplan::fuzz::LoadAndCheck(text, "fuzz.yaml", {}, "LoadScenarioFromString");
   return 0;
 }

@@ -37,16 +37,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string line;
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
   while (std::getline(in, line) && overrides.size() < 64) overrides.push_back(line);
-  vsplan::Scenario sc;
-  std::string error;
-  if (!vsplan::LoadScenarioFromString(BaseScenario(), "known_planar.yaml", overrides, &sc, &error)) {
-    vsplan::fuzz::CheckOneLineMessage("--set", error);
-    return 0;
-  }
-  std::string why;
-  if (!sc.IsValid(&why)) {
-    std::fprintf(stderr, "fuzz: an accepted scenario is not valid: %s\n", why.c_str());
-    std::abort();
-  }
+  vsplan::fuzz::LoadAndCheck(BaseScenario(), "known_planar.yaml", overrides, "--set");
   return 0;
 }
