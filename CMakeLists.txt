@@ -181,6 +181,7 @@ add_library(vsplan_core
   core/options.cc
   core/planner.cc
   core/spline.cc
+  core/certificate.cc
   core/control.cc
   core/sim.cc
   core/metrics.cc

@@ -33,7 +33,8 @@ double MaxPointDistance(const ImageVec& a, const ImageVec& b) {
 
 RunSummary::RunSummary()
     : planned_min_margin_px(kNaN), tracked_min_margin_px(kNaN), planned_min_joint_margin(kNaN),
-      tracked_min_joint_margin(kNaN), max_tracking_error_px(kNaN), rms_tracking_error_px(kNaN),
+      tracked_min_joint_margin(kNaN), reference_min_margin_px(kNaN), reference_min_joint_margin(kNaN),
+      max_tracking_error_px(kNaN), rms_tracking_error_px(kNaN),
       final_error_px(kNaN), max_line_deviation_px(kNaN), camera_path_length_m(kNaN), camera_rotation_deg(kNaN), straightness(kNaN),
       max_twist_error(kNaN), plan_time_ms(kNaN), plan_cpu_ms(kNaN), sim_time_ms(kNaN), sim_cpu_ms(kNaN) {}
 
@@ -41,10 +42,13 @@ std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
   return {{"status", ToString(status)},
           {"plan_status", ToString(plan_status)},
           {"plan_check", ToString(plan_check)},
+          {"reference_check", ToString(reference_check)},
           {"planned_min_margin_px", Num(planned_min_margin_px)},
           {"tracked_min_margin_px", Num(tracked_min_margin_px)},
           {"planned_min_joint_margin", Num(planned_min_joint_margin)},
           {"tracked_min_joint_margin", Num(tracked_min_joint_margin)},
+          {"reference_min_margin_px", Num(reference_min_margin_px)},
+          {"reference_min_joint_margin", Num(reference_min_joint_margin)},
           {"max_tracking_error_px", Num(max_tracking_error_px)},
           {"rms_tracking_error_px", Num(rms_tracking_error_px)},
           {"final_error_px", Num(final_error_px)},
@@ -72,16 +76,29 @@ const char* ToString(PlanCheck c) {
   return "none";
 }
 
+const char* ToString(ReferenceCheck c) {
+  switch (c) {
+    case ReferenceCheck::kOk: return "ok";
+    case ReferenceCheck::kLeavesImage: return "leaves_image";
+    case ReferenceCheck::kJointLimit: return "joint_limit";
+    case ReferenceCheck::kNone: return "none";
+  }
+  return "none";
+}
+
 const std::vector<MetricSpec>& MetricSpecs() {
   using D = Direction;
   static const std::vector<MetricSpec> specs = {
       {"status", "-", D::kNeither, "status"},
       {"plan_status", "-", D::kNeither, "status"},
       {"plan_check", "-", D::kNeither, "status"},
+      {"reference_check", "-", D::kNeither, "status"},
       {"planned_min_margin_px", "px", D::kHigherIsBetter, "quality"},
       {"tracked_min_margin_px", "px", D::kHigherIsBetter, "quality"},
       {"planned_min_joint_margin", "-", D::kHigherIsBetter, "quality"},
       {"tracked_min_joint_margin", "-", D::kHigherIsBetter, "quality"},
+      {"reference_min_margin_px", "px", D::kHigherIsBetter, "quality"},
+      {"reference_min_joint_margin", "-", D::kHigherIsBetter, "quality"},
       {"max_tracking_error_px", "px", D::kLowerIsBetter, "quality"},
       {"rms_tracking_error_px", "px", D::kLowerIsBetter, "quality"},
       {"final_error_px", "px", D::kLowerIsBetter, "quality"},

@@ -22,6 +22,16 @@ enum class PlanCheck {
 };
 const char* ToString(PlanCheck c);
 
+// The certificate of the continuous reference (core/certificate.h, docs/metrics.md `reference_check`): the
+// splines s*(t) and q(t) between the samples, with the same tolerances as plan_check.
+enum class ReferenceCheck {
+  kOk,           // s*(t) inside the image and q(t) inside the joint ranges for every t, within the tolerances
+  kLeavesImage,  // the spline s*(t) leaves the image by more than kPlanMarginTolerancePx somewhere
+  kJointLimit,   // the joint spline q(t) passes a limit by more than kPlanJointMarginTolerance somewhere
+  kNone,         // no reference (not the tracking law, or the plan was not used)
+};
+const char* ToString(ReferenceCheck c);
+
 struct RunSummary {
   std::string scenario;
   std::string planner;
@@ -29,12 +39,15 @@ struct RunSummary {
   Status status = Status::kInvalidInput;
   Status plan_status = Status::kInvalidInput;
   PlanCheck plan_check = PlanCheck::kNone;
+  ReferenceCheck reference_check = ReferenceCheck::kNone;
   std::string message;
   // NaN where a metric does not apply (no robot, no reference, no simulation); written as null / empty.
   double planned_min_margin_px;
   double tracked_min_margin_px;
   double planned_min_joint_margin;
   double tracked_min_joint_margin;
+  double reference_min_margin_px;     // exact min image margin of the spline s*(t) (estimated camera)
+  double reference_min_joint_margin;  // exact min joint margin of the joint spline q(t)
   double max_tracking_error_px;
   double rms_tracking_error_px;
   double final_error_px;

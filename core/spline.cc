@@ -66,4 +66,13 @@ void NaturalCubicSpline::Evaluate(double t_s, double* value, double* derivative)
   }
 }
 
+void NaturalCubicSpline::SegmentCoefficients(int k, int j, double c[4]) const {
+  const double h = dt_;
+  const double Mk = m2_(k, j), Mk1 = m2_(k + 1, j);
+  c[0] = y_(k, j);
+  c[1] = (y_(k + 1, j) - y_(k, j)) / h - h * (2.0 * Mk + Mk1) / 6.0;
+  c[2] = 0.5 * Mk;
+  c[3] = (Mk1 - Mk) / (6.0 * h);
+}
+
 }  // namespace vsplan

@@ -21,6 +21,9 @@ class NaturalCubicSpline {
   // Value and first derivative at t (seconds); before 0 and after duration() the curve is held constant
   // (derivative 0). value and derivative point to dim() doubles each; derivative may be null. No heap.
   void Evaluate(double t_s, double* value, double* derivative) const;
+  // Segment k (0 <= k < n_samples() - 1) of component j as a cubic in tau = t - k dt() in [0, dt()]:
+  // value = c[0] + c[1] tau + c[2] tau^2 + c[3] tau^3 (what Evaluate computes, core/certificate.h uses it).
+  void SegmentCoefficients(int k, int j, double c[4]) const;
 
  private:
   double dt_ = 1.0;

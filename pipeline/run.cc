@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/certificate.h"
 #include "core/control.h"
 #include "core/limits.h"
 #include "estimators/homography.h"
@@ -299,6 +300,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
     return true;
   }
+  std::string reference_note;
   if (cs.law == ControlLaw::kTracking) {
     std::string why;
     if (!BuildReference(out->plan, sc.ReferencePeriod(), &ref, &why)) {
@@ -308,6 +310,8 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
       return true;
     }
     cs.reference = &ref;
+    // The certificate of the continuous reference (issue 15, docs/metrics.md reference_check).
+    reference_note = CertifyReference(ref.image, out->plan.joints, sc.camera_estimated, robot, &sum);
     settle = ref.duration_s();
     max_time = ref.duration_s() + sc.extra_time_s;
   }
@@ -352,6 +356,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   // Which route the plan took (a planner's escape, a narrowed band...) stays in the row when the run's own
   // message is empty (a success): "plan: ..." as for a refused plan.
   if (sum.message.empty() && !out->plan.message.empty()) sum.message = "plan: " + out->plan.message;
+  if (!reference_note.empty()) sum.message += (sum.message.empty() ? "" : "; ") + reference_note;
   return true;
 }
 
