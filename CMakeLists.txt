@@ -182,6 +182,7 @@ add_library(vsplan_core
   core/planner.cc
   core/spline.cc
   core/certificate.cc
+  core/timing.cc
   core/control.cc
   core/sim.cc
   core/metrics.cc

@@ -9,10 +9,13 @@ namespace vsplan {
 void ReferenceTrajectory::Evaluate(double t_s, ImageVec* s, ImageVec* ds, PointVec* Z) const {
   s->resize(image.dim());
   if (ds) ds->resize(image.dim());
-  image.Evaluate(t_s, s->data(), ds ? ds->data() : nullptr);
+  double p = t_s, pdot = 1.0;
+  if (time_law.active()) time_law.Map(t_s, &p, &pdot);
+  image.Evaluate(p, s->data(), ds ? ds->data() : nullptr);
+  if (ds && time_law.active()) *ds *= pdot;
   if (Z) {
     Z->resize(depth.dim());
-    depth.Evaluate(t_s, Z->data(), nullptr);
+    depth.Evaluate(p, Z->data(), nullptr);
   }
 }
 

@@ -7,6 +7,7 @@
 #include "core/camera.h"
 #include "core/planner.h"
 #include "core/spline.h"
+#include "core/timing.h"
 #include "core/types.h"
 
 namespace vsplan {
@@ -15,7 +16,10 @@ namespace vsplan {
 struct ReferenceTrajectory {
   NaturalCubicSpline image;   // 2n components, pixels
   NaturalCubicSpline depth;   // n components, metres
-  double duration_s() const { return image.duration(); }
+  // The timing law (core/timing.h): inactive (uniform, the paper's) plays the splines on their own clock;
+  // active (topp) plays them at p(t): s*(p(t)), ds*/dp pdot, Z*(p(t)).
+  TimeLaw time_law;
+  double duration_s() const { return time_law.active() ? time_law.duration_s() : image.duration(); }
   // s*(t), ds*/dt and Z*(t).
   void Evaluate(double t_s, ImageVec* s, ImageVec* ds, PointVec* Z) const;
 };

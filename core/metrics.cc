@@ -34,6 +34,7 @@ double MaxPointDistance(const ImageVec& a, const ImageVec& b) {
 RunSummary::RunSummary()
     : planned_min_margin_px(kNaN), tracked_min_margin_px(kNaN), planned_min_joint_margin(kNaN),
       tracked_min_joint_margin(kNaN), reference_min_margin_px(kNaN), reference_min_joint_margin(kNaN),
+      reference_duration_s(kNaN),
       max_tracking_error_px(kNaN), rms_tracking_error_px(kNaN),
       final_error_px(kNaN), max_line_deviation_px(kNaN), camera_path_length_m(kNaN), camera_rotation_deg(kNaN), straightness(kNaN),
       max_twist_error(kNaN), plan_time_ms(kNaN), plan_cpu_ms(kNaN), sim_time_ms(kNaN), sim_cpu_ms(kNaN) {}
@@ -49,6 +50,7 @@ std::vector<std::pair<std::string, std::string>> RunSummary::Columns() const {
           {"tracked_min_joint_margin", Num(tracked_min_joint_margin)},
           {"reference_min_margin_px", Num(reference_min_margin_px)},
           {"reference_min_joint_margin", Num(reference_min_joint_margin)},
+          {"reference_duration_s", Num(reference_duration_s)},
           {"max_tracking_error_px", Num(max_tracking_error_px)},
           {"rms_tracking_error_px", Num(rms_tracking_error_px)},
           {"final_error_px", Num(final_error_px)},
@@ -99,6 +101,7 @@ const std::vector<MetricSpec>& MetricSpecs() {
       {"tracked_min_joint_margin", "-", D::kHigherIsBetter, "quality"},
       {"reference_min_margin_px", "px", D::kHigherIsBetter, "quality"},
       {"reference_min_joint_margin", "-", D::kHigherIsBetter, "quality"},
+      {"reference_duration_s", "s", D::kLowerIsBetter, "quality"},
       {"max_tracking_error_px", "px", D::kLowerIsBetter, "quality"},
       {"rms_tracking_error_px", "px", D::kLowerIsBetter, "quality"},
       {"final_error_px", "px", D::kLowerIsBetter, "quality"},

@@ -48,6 +48,7 @@ struct RunSummary {
   double tracked_min_joint_margin;
   double reference_min_margin_px;     // exact min image margin of the spline s*(t) (estimated camera)
   double reference_min_joint_margin;  // exact min joint margin of the joint spline q(t)
+  double reference_duration_s;        // time the timing law takes to traverse the reference (core/timing.h)
   double max_tracking_error_px;
   double rms_tracking_error_px;
   double final_error_px;

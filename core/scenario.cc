@@ -327,7 +327,7 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   // An empty document is an empty map: the first message is then the first missing required key.
   const YAML::Node root = document.IsNull() ? YAML::Node(YAML::NodeType::Map) : document;
   if (!rd->CheckKeys(root, "", {"name", "description", "camera", "estimated_camera", "target", "desired", "initial",
-                                "robot", "planner", "control", "noise", "stop", "disturbances"})) {
+                                "robot", "planner", "control", "noise", "stop", "disturbances", "timing"})) {
     return false;
   }
   sc->source = source;
@@ -651,6 +651,29 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
     }
   }
 
+  // timing (issue 15, core/timing.h): the law and its limits, all numbers >= 0 (checked in IsValid).
+  const YAML::Node tm = root["timing"];
+  if (tm.IsDefined()) {
+    TimingLimits& l = sc->timing_limits;
+    const std::pair<const char*, double*> keys[] = {
+        {"max_linear_mps", &l.max_linear_mps},         {"max_angular_radps", &l.max_angular_radps},
+        {"max_linear_mps2", &l.max_linear_mps2},       {"max_angular_radps2", &l.max_angular_radps2},
+        {"max_joint_velocity", &l.max_joint_velocity}, {"max_joint_acceleration", &l.max_joint_acceleration},
+        {"max_image_speed_pxps", &l.max_image_speed_pxps}};
+    std::vector<std::string> allowed = {"law"};
+    for (const auto& k : keys) allowed.push_back(k.first);
+    if (!rd->CheckKeys(tm, "timing", allowed)) return false;
+    for (const auto& k : keys) {
+      if (tm[k.first].IsDefined() && !rd->Number(tm[k.first], std::string("timing.") + k.first, k.second)) return false;
+    }
+    if (tm["law"].IsDefined()) {
+      std::string law;
+      if (!rd->String(tm["law"], "timing.law", &law)) return false;
+      if (law != "uniform" && law != "topp") return rd->Fail("timing.law", "expected uniform or topp, got '" + law + "'");
+      sc->timing_topp = law == "topp";
+    }
+  }
+
   // The semantic checks (camera validity, depths, bounds, joint limits) live in Scenario::IsValid, whose
   // messages are already "KEY: problem".
   std::string problem;
@@ -787,6 +810,7 @@ bool Scenario::IsValid(std::string* error) const {
     if (!ok) return fail(b.key, std::string("must be a finite number ") + (b.strict ? "> 0" : ">= 0") + ", got " +
                                     Num(b.value));
   }
+  if (timing_topp && !timing_limits.IsValid(error)) return false;  // timing (core/timing.h): "KEY: problem"
   // Durations (core/limits.h): at most kMaxTimeS each, and no duration of the loop longer than the control
   // periods of one run (kMaxSimSteps). The quotients are doubles: nothing is converted before the check.
   const std::pair<const char*, double> durations[] = {{"planner.max_time_s", plan_max_time_s},

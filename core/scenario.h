@@ -11,6 +11,7 @@
 #include "core/geometry.h"
 #include "core/options.h"
 #include "core/robot.h"
+#include "core/timing.h"
 #include "core/types.h"
 
 namespace vsplan {
@@ -82,6 +83,11 @@ struct Scenario {
   std::uint64_t noise_seed = 1; // `noise.seed`
 
   Disturbances disturbances;
+
+  // `timing` (issue 15, core/timing.h): `law` uniform (default, one planned pose every reference period) or
+  // topp (time-optimal along the path under the limits, the other keys of the section).
+  bool timing_topp = false;
+  TimingLimits timing_limits;
 
   double convergence_px = 0.5;  // `stop.convergence_px`: success when every point is this close to s*
   double extra_time_s = 20.0;   // `stop.extra_time_s`: time allowed after the reference ends

@@ -303,15 +303,42 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   std::string reference_note;
   if (cs.law == ControlLaw::kTracking) {
     std::string why;
-    if (!BuildReference(out->plan, sc.ReferencePeriod(), &ref, &why)) {
+    // timing (core/timing.h): uniform at the scenario's period, or at the period the limits require; topp below.
+    double ref_period = sc.ReferencePeriod();
+    std::string timing_note;
+    if (!sc.timing_topp && sc.timing_limits.Any() &&
+        !UniformPeriodForLimits(out->plan, sc.ReferencePeriod(), sc.target_known ? 1.0 : out->problem.d_hat_m,
+                                sc.timing_limits, &ref_period, &timing_note, &why)) {
+      ref_period = -1.0;  // BuildReference refuses it; the message is why
+    }
+    if (ref_period < 0.0 || !BuildReference(out->plan, ref_period, &ref, &why)) {
       sum.status = Status::kPlanningFailed;
       sum.message = why;
       ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
       return true;
     }
+    // timing.law: topp (core/timing.h): the same splines, played at the time-optimal p(t).
+    if (sc.timing_topp && !TimeOptimalLaw(out->plan, sc.ReferencePeriod(), sc.target_known ? 1.0 : out->problem.d_hat_m,
+                                          sc.timing_limits, &ref.time_law, &timing_note, &why)) {
+      sum.status = Status::kPlanningFailed;
+      sum.message = why;
+      ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
+      return true;
+    }
+    if ((sc.timing_topp || sc.timing_limits.Any()) && !(ref.duration_s() + sc.extra_time_s <= kMaxSimSteps * sc.period_s)) {
+      sum.status = Status::kInvalidInput;
+      sum.message = "timing: the reference takes " + std::to_string(ref.duration_s()) +
+                    " s, more control periods than the " + std::to_string(kMaxSimSteps) +
+                    " of one run (docs/scenario.md, Limits)";
+      ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
+      return true;
+    }
+    if (!timing_note.empty()) reference_note = "timing: " + timing_note.substr(0, timing_note.size() - 2);
     cs.reference = &ref;
     // The certificate of the continuous reference (issue 15, docs/metrics.md reference_check).
-    reference_note = CertifyReference(ref.image, out->plan.joints, sc.camera_estimated, robot, &sum);
+    const std::string cert = CertifyReference(ref.image, out->plan.joints, sc.camera_estimated, robot, &sum);
+    if (!cert.empty()) reference_note += (reference_note.empty() ? "" : "; ") + cert;
+    sum.reference_duration_s = ref.duration_s();
     settle = ref.duration_s();
     max_time = ref.duration_s() + sc.extra_time_s;
   }

@@ -38,6 +38,9 @@ for suite in paper rotation random; do
   rm -rf "results/bench/$suite"
   "$VS" bench "bench/suites/$suite.yaml" --out "results/bench/$suite"
 done
+# Issue 15: the timing laws (under a second) in results/bench/timing/.
+rm -rf results/bench/timing
+"$VS" bench bench/suites/timing.yaml --out results/bench/timing
 # The robustness sweep (intrinsic error x noise x latency) is a suite with a variant grid.
 rm -rf results/robustness
 "$VS" bench bench/suites/robustness.yaml --out results/robustness
