@@ -117,6 +117,10 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
         const PlannerSpec* s = registry.Find(name);
         out << "\t" << s->description << "\toptions:";
         for (const auto& k : s->option_keys) out << ' ' << k;
+        for (const OptionInfo& o : s->options) {  // one line per option, from the planner's option table
+          out << "\n  " << o.key << " = " << o.default_value << (o.unit.empty() ? "" : " " + o.unit) << "  ("
+              << o.allowed << ")  " << o.help;
+        }
       }
       out << '\n';
     }

@@ -3,6 +3,9 @@
 #include "core/text.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace vsplan {
 
@@ -75,6 +78,59 @@ std::string Options::ToString() const {
   for (const auto& kv : values_) {
     if (!s.empty()) s += ';';
     s += kv.first + '=' + kv.second;
+  }
+  return s;
+}
+
+bool Bound::Holds(double v) const {
+  if (!std::isfinite(v)) return false;
+  const bool lo_ok = lo_open ? v > lo : v >= lo;
+  const bool hi_ok = hi_open ? v < hi : v <= hi;
+  return lo_ok && hi_ok;
+}
+
+std::string Bound::Text() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) {
+    return std::string("in ") + (lo_open ? "(" : "[") + OptionNumber(lo) + ", " + OptionNumber(hi) +
+           (hi_open ? ")" : "]");
+  }
+  if (has_lo) return (lo_open ? "> " : ">= ") + OptionNumber(lo);
+  if (has_hi) return (hi_open ? "< " : "<= ") + OptionNumber(hi);
+  return "finite";
+}
+
+std::string OptionNumber(double v) {
+  char buf[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::string s = buf;
+  if (s.find('e') != std::string::npos && v == std::floor(v) && std::abs(v) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);  // 40, not 4e+01
+    return buf;
+  }
+  // 1e-06 -> 1e-6, 1e+20 -> 1e20
+  const auto e = s.find('e');
+  if (e != std::string::npos) {
+    std::string mantissa = s.substr(0, e), exponent = s.substr(e + 1);
+    std::string sign;
+    if (!exponent.empty() && (exponent[0] == '-' || exponent[0] == '+')) {
+      if (exponent[0] == '-') sign = "-";
+      exponent = exponent.substr(1);
+    }
+    while (exponent.size() > 1 && exponent[0] == '0') exponent = exponent.substr(1);
+    s = mantissa + "e" + sign + exponent;
+  }
+  return s;
+}
+
+std::string OptionChoices(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) s += i + 1 == names.size() ? " or " : ", ";
+    s += names[i];
   }
   return s;
 }

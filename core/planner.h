@@ -129,9 +129,20 @@ struct PlannerSpec {
               PlannerFactory factory_in, PlannerCapabilities capabilities_in = {})
       : name(std::move(name_in)), description(std::move(description_in)), option_keys(std::move(option_keys_in)),
         factory(std::move(factory_in)), capabilities(capabilities_in) {}
+  // From the planner's option table (OptionTable::Info): the keys, and what `list planners --verbose` shows.
+  static PlannerSpec WithOptions(std::string name_in, std::string description_in, std::vector<OptionInfo> options_in,
+                                 PlannerFactory factory_in, PlannerCapabilities capabilities_in = {}) {
+    std::vector<std::string> keys;
+    for (const auto& o : options_in) keys.push_back(o.key);
+    PlannerSpec s(std::move(name_in), std::move(description_in), std::move(keys), std::move(factory_in),
+                  capabilities_in);
+    s.options = std::move(options_in);
+    return s;
+  }
   std::string name;
   std::string description;               // one line, shown by `vsplan list planners --verbose`
   std::vector<std::string> option_keys;  // the options it accepts; others are rejected by name
+  std::vector<OptionInfo> options;       // default, unit, bound and help of each (empty for a spec given keys only)
   PlannerFactory factory;
   PlannerCapabilities capabilities;
 };

@@ -28,6 +28,7 @@ vsplan_test(estimators_test)
 target_link_libraries(estimators_test PRIVATE vsplan_estimators)
 vsplan_test(nlopt_test)
 vsplan_test(ompl_test)
+vsplan_test(options_test)
 vsplan_test(bench_test)
 add_dependencies(bench_test vsplan)
 

@@ -105,41 +105,53 @@ class ImageLinePlanner final : public Planner {
 
 }  // namespace
 
+namespace {
+
+struct IbvsClassicOptions {
+  InteractionAt interaction = InteractionAt::kCurrent;
+  static const OptionTable<IbvsClassicOptions>& Table() {
+    static const OptionTable<IbvsClassicOptions> table = OptionTable<IbvsClassicOptions>().Choice(
+        "interaction", &IbvsClassicOptions::interaction,
+        {{"current", InteractionAt::kCurrent}, {"desired", InteractionAt::kDesired}, {"mean", InteractionAt::kMean}},
+        "where Lhat is evaluated: at the current image, the desired one, or their mean");
+    return table;
+  }
+};
+
+struct ImageLineOptions {
+  int n_poses = 500;  // the plan has n_poses + 1 poses
+  static const OptionTable<ImageLineOptions>& Table() {
+    static const OptionTable<ImageLineOptions> table = OptionTable<ImageLineOptions>().Integer(
+        "n_poses", &ImageLineOptions::n_poses, Bound::AtLeast(2), "poses", "the plan has n_poses + 1 poses");
+    return table;
+  }
+};
+
+}  // namespace
+
 void RegisterClassic(Registry* registry) {
-  registry->Add(PlannerSpec{
+  registry->Add(PlannerSpec::WithOptions(
       "ibvs_classic",
       "Classical IBVS, constant reference: Tc = -lambda Lhat^+ (s - s*); option interaction = current|desired|mean",
-      {"interaction"},
+      IbvsClassicOptions::Table().Info(),
       [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
-        std::string at;
-        o.GetString("interaction", "current", &at);
-        InteractionAt a;
-        if (at == "current") a = InteractionAt::kCurrent;
-        else if (at == "desired") a = InteractionAt::kDesired;
-        else if (at == "mean") a = InteractionAt::kMean;
-        else {
-          *error = "option 'interaction': expected current, desired or mean, got '" + at + "'";
-          return nullptr;
-        }
-        return std::make_unique<UnplannedController>("ibvs_classic", ControlLaw::kIbvsConstant, a);
-      }});
-  registry->Add(PlannerSpec{
+        IbvsClassicOptions p;
+        if (!IbvsClassicOptions::Table().Read(o, &p, error)) return nullptr;
+        return std::make_unique<UnplannedController>("ibvs_classic", ControlLaw::kIbvsConstant, p.interaction);
+      }));
+  registry->Add(PlannerSpec::WithOptions(
       "image_line", "Straight image lines from the measured initial to the desired image (the paper's Fig. 10c)",
-      {"n_poses"},
+      ImageLineOptions::Table().Info(),
       [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
-        int n = 500;
-        if (!o.GetInt("n_poses", 500, &n, error)) return nullptr;
-        if (n < 2) {
-          *error = "option 'n_poses' must be >= 2, got " + std::to_string(n);
-          return nullptr;
-        }
-        return std::make_unique<ImageLinePlanner>(n);
-      }});
-  registry->Add(PlannerSpec{
+        ImageLineOptions p;
+        if (!ImageLineOptions::Table().Read(o, &p, error)) return nullptr;
+        return std::make_unique<ImageLinePlanner>(p.n_poses);
+      }));
+  registry->Add(PlannerSpec::WithOptions(
       "pbvs", "Classical PBVS: v = -lambda R^T t, w = -lambda theta u, pose estimated from the current image", {},
       [](const Options&, std::string*) -> std::unique_ptr<Planner> {
         return std::make_unique<UnplannedController>("pbvs", ControlLaw::kPbvs, InteractionAt::kCurrent);
-      }});
+      }));
 }
 
 }  // namespace vsplan

@@ -23,42 +23,36 @@ using nlopt_traj::PathCost;
 using nlopt_traj::TrajectoryModel;
 using nlopt_traj::Violation;
 
-bool NloptPlannerOptions::IsValid(std::string* error) const {
-  std::ostringstream os;
-  PathCost c;
-  if (max_eval < 1) os << "max_eval must be >= 1, got " << max_eval;
-  else if (!(time_s > 0.0 && std::isfinite(time_s))) os << "time_s must be a finite number > 0, got " << time_s;
-  else if (!(xtol_rel >= 0.0 && xtol_rel < 1.0)) os << "xtol_rel must be in [0, 1), got " << xtol_rel;
-  else if (n_ctrl < 2 || n_ctrl > 40) os << "n_ctrl must be in [2, 40], got " << n_ctrl;
-  else if (n_samples < 2 || n_samples > 2000) os << "n_samples must be in [2, 2000], got " << n_samples;
-  else if (!nlopt_traj::FromString(cost, &c)) os << "option 'cost': expected length or energy, got '" << cost << "'";
-  else if (!(alpha_px >= 0.0 && std::isfinite(alpha_px))) os << "alpha_px must be >= 0, got " << alpha_px;
-  else if (!(joint_margin >= 0.0 && joint_margin < 0.5)) os << "joint_margin must be in [0, 0.5), got " << joint_margin;
-  else if (n_poses < 2) os << "n_poses must be >= 2, got " << n_poses;
-  else if (!(min_jacobian_ratio >= 0.0 && min_jacobian_ratio < 1.0)) os << "min_jacobian_ratio must be in [0, 1), got " << min_jacobian_ratio;
-  else return true;
-  if (error) *error = os.str();
-  return false;
+const OptionTable<NloptPlannerOptions>& NloptPlannerOptions::Table() {
+  using P = NloptPlannerOptions;
+  static const OptionTable<P> table =
+      OptionTable<P>()
+          .Integer("max_eval", &P::max_eval, Bound::AtLeast(1), "evaluations",
+                   "NLopt objective evaluations over all rounds (also bounded by planner.max_iterations)")
+          .Real("time_s", &P::time_s, Bound::Above(0), "s", "search time (also bounded by planner.max_time_s)")
+          .Real("xtol_rel", &P::xtol_rel, Bound::In(0, 1, false, true), "", "NLopt relative tolerance on the variables")
+          .Integer("n_ctrl", &P::n_ctrl, Bound::In(2, 40, false, false), "control points",
+                   "K, free B-spline control points per component of Y (6 K variables)")
+          .Integer("n_samples", &P::n_samples, Bound::In(2, 2000, false, false), "samples",
+                   "m, constraint samples along the path")
+          .Choice("cost", &P::cost, {{"length", std::string("length")}, {"energy", std::string("energy")}},
+                  "integral of ||dY/ds|| (length) or of ||dY/ds||^2 (energy)")
+          .Real("alpha_px", &P::alpha_px, Bound::AtLeast(0), "px", "image margin, px")
+          .Real("joint_margin", &P::joint_margin, Bound::In(0, 0.5, false, true), "fraction of range",
+                "kept from each joint limit (arm only)")
+          .Integer("n_poses", &P::n_poses, Bound::AtLeast(2), "poses", "the plan has n_poses + 1 poses")
+          .Real("min_jacobian_ratio", &P::min_jacobian_ratio, Bound::In(0, 1, false, true), "",
+                "singularity threshold on |det J| / prod ||J_i|| (arm only, as potential_field)");
+  return table;
 }
 
-std::vector<std::string> NloptPlannerOptions::Keys() {
-  return {"max_eval", "time_s",       "xtol_rel", "n_ctrl",  "n_samples",
-          "cost",     "alpha_px",     "joint_margin", "n_poses", "min_jacobian_ratio"};
-}
+bool NloptPlannerOptions::IsValid(std::string* error) const { return Table().Check(*this, error); }
+
+std::vector<std::string> NloptPlannerOptions::Keys() { return Table().Keys(); }
 
 bool NloptPlannerOptions::FromOptions(const Options& o, NloptPlannerOptions* out, std::string* error) {
   NloptPlannerOptions p;
-  o.GetString("cost", p.cost, &p.cost);
-  const bool ok = o.GetInt("max_eval", p.max_eval, &p.max_eval, error) &&
-                  o.GetDouble("time_s", p.time_s, &p.time_s, error) &&
-                  o.GetDouble("xtol_rel", p.xtol_rel, &p.xtol_rel, error) &&
-                  o.GetInt("n_ctrl", p.n_ctrl, &p.n_ctrl, error) &&
-                  o.GetInt("n_samples", p.n_samples, &p.n_samples, error) &&
-                  o.GetDouble("alpha_px", p.alpha_px, &p.alpha_px, error) &&
-                  o.GetDouble("joint_margin", p.joint_margin, &p.joint_margin, error) &&
-                  o.GetInt("n_poses", p.n_poses, &p.n_poses, error) &&
-                  o.GetDouble("min_jacobian_ratio", p.min_jacobian_ratio, &p.min_jacobian_ratio, error);
-  if (!ok || !p.IsValid(error)) return false;
+  if (!Table().Read(o, &p, error)) return false;
   *out = p;
   return true;
 }
@@ -435,12 +429,12 @@ void RegisterNlopt(Registry* registry) {
   };
   for (const Entry& e : entries) {
     const NloptAlgorithm a = e.a;
-    registry->Add(PlannerSpec{AlgorithmName(a), e.description, NloptPlannerOptions::Keys(),
+    registry->Add(PlannerSpec::WithOptions(AlgorithmName(a), e.description, NloptPlannerOptions::Table().Info(),
                               [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
                                 NloptPlannerOptions p;
                                 if (!NloptPlannerOptions::FromOptions(o, &p, error)) return nullptr;
                                 return std::make_unique<NloptPlanner>(a, p);
-                              }});
+                              }));
   }
 }
 

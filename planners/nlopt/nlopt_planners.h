@@ -74,6 +74,7 @@ struct NloptPlannerOptions {
   bool IsValid(std::string* error) const;
   static bool FromOptions(const Options& o, NloptPlannerOptions* out, std::string* error);
   static std::vector<std::string> Keys();
+  static const OptionTable<NloptPlannerOptions>& Table();  // the rows the above come from (core/options.h)
 };
 
 void RegisterNlopt(Registry* registry);

@@ -55,68 +55,66 @@ constexpr double kMinStepFraction = 1e-6;   // smallest halved step, fraction of
 constexpr double kClearanceOffset = 0.05;   // c + 0.05 in the clearance cost 1 / (c + 0.05)
 constexpr int kRandomIkSeeds = 48;
 
+// The keys, bounds and help of every field: Table() below (and docs/planner_options.md).
 struct OmplOptions {
-  Algorithm algorithm = Algorithm::kRRTConnect;
-  double time_s = 1.0;
-  int seed = 1;
-  double range = 0.0;
+  Algorithm algorithm = Algorithm::kRRTConnect;  // not an option: one registered planner per algorithm
+  double time_s = 1.0;               // s
+  int seed = 1;                      // >= 1
+  double range = 0.0;                // state units (0: OMPL's default)
   Objective objective = Objective::kLength;
-  double clearance_weight = 0.1;
+  double clearance_weight = 0.1;     // length_clearance only
   bool simplify = true;
-  int n_poses = 500;
-  double alpha_px = 20.0;
-  double joint_margin = 0.02;
-  double box_margin = 0.5;
-  double min_jacobian_ratio = 5e-3;
+  int n_poses = 500;                 // the plan has n_poses + 1 poses
+  double alpha_px = 20.0;            // px, hard margin of every point to the image border
+  double joint_margin = 0.02;        // fraction of each joint's range
+  double box_margin = 0.5;           // m (translation) or rad (theta-u)
+  double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i||
 
-  static std::vector<std::string> Keys(Algorithm a) {
-    std::vector<std::string> k = {"time_s",  "seed",     "objective", "clearance_weight",   "simplify",  "n_poses",
-                                  "alpha_px", "joint_margin", "box_margin", "min_jacobian_ratio"};
-    if (a == Algorithm::kRRTConnect || a == Algorithm::kRRTstar) k.push_back("range");
-    return k;
+  bool IsValid(std::string* error) const;
+  // The keys that algorithm a does not have (range belongs to the two RRTs only).
+  static std::vector<std::string> Without(Algorithm a) {
+    if (a == Algorithm::kRRTConnect || a == Algorithm::kRRTstar) return {};
+    return {"range"};
   }
-
+  static const OptionTable<OmplOptions>& Table();
   static bool FromOptions(Algorithm a, const Options& o, OmplOptions* out, std::string* error) {
     OmplOptions p;
     p.algorithm = a;
-    std::string objective;
-    o.GetString("objective", "length", &objective);
-    if (objective == "length") {
-      p.objective = Objective::kLength;
-    } else if (objective == "length_clearance") {
-      p.objective = Objective::kLengthClearance;
-    } else {
-      *error = "option 'objective': expected length or length_clearance, got '" + objective + "'";
-      return false;
-    }
-    const bool ok = o.GetDouble("time_s", p.time_s, &p.time_s, error) && o.GetInt("seed", p.seed, &p.seed, error) &&
-                    o.GetDouble("range", p.range, &p.range, error) &&
-                    o.GetDouble("clearance_weight", p.clearance_weight, &p.clearance_weight, error) &&
-                    o.GetBool("simplify", p.simplify, &p.simplify, error) &&
-                    o.GetInt("n_poses", p.n_poses, &p.n_poses, error) &&
-                    o.GetDouble("alpha_px", p.alpha_px, &p.alpha_px, error) &&
-                    o.GetDouble("joint_margin", p.joint_margin, &p.joint_margin, error) &&
-                    o.GetDouble("box_margin", p.box_margin, &p.box_margin, error) &&
-                    o.GetDouble("min_jacobian_ratio", p.min_jacobian_ratio, &p.min_jacobian_ratio, error);
-    if (!ok) return false;
-    std::ostringstream os;
-    if (!(p.time_s > 0.0)) os << "time_s must be > 0, got " << p.time_s;
-    else if (p.seed < 1) os << "seed must be >= 1 (OMPL ignores 0), got " << p.seed;
-    else if (!(p.range >= 0.0)) os << "range must be >= 0 (0: OMPL's default), got " << p.range;
-    else if (!(p.clearance_weight >= 0.0)) os << "clearance_weight must be >= 0, got " << p.clearance_weight;
-    else if (p.n_poses < 2) os << "n_poses must be >= 2, got " << p.n_poses;
-    else if (!(p.alpha_px > 0.0)) os << "alpha_px must be > 0, got " << p.alpha_px;
-    else if (!(p.joint_margin >= 0.0 && p.joint_margin < 0.5)) os << "joint_margin must be in [0, 0.5), got " << p.joint_margin;
-    else if (!(p.box_margin > 0.0)) os << "box_margin must be > 0, got " << p.box_margin;
-    else if (!(p.min_jacobian_ratio >= 0.0 && p.min_jacobian_ratio < 1.0)) os << "min_jacobian_ratio must be in [0, 1), got " << p.min_jacobian_ratio;
-    else {
-      *out = p;
-      return true;
-    }
-    *error = os.str();
-    return false;
+    if (!Table().Read(o, &p, error)) return false;
+    *out = p;
+    return true;
   }
 };
+
+const OptionTable<OmplOptions>& OmplOptions::Table() {
+  using P = OmplOptions;
+  static const OptionTable<P> table =
+      OptionTable<P>()
+          .Real("time_s", &P::time_s, Bound::Above(0), "s",
+                "OMPL solve time (also cut by planner.max_time_s); RRTConnect stops at its first solution")
+          .Integer("seed", &P::seed, Bound::AtLeast(1), "",
+                   "ompl::RNG::setSeed before the space is built (OMPL ignores 0)")
+          .Real("range", &P::range, Bound::AtLeast(0), "state units",
+                "RRT step (0: OMPL's default, 0.2 * maximum extent); the two RRTs only")
+          .Choice("objective", &P::objective,
+                  {{"length", Objective::kLength}, {"length_clearance", Objective::kLengthClearance}},
+                  "path length, or length + clearance_weight * integral of 1 / (c + 0.05)")
+          .Real("clearance_weight", &P::clearance_weight, Bound::AtLeast(0), "",
+                "weight of the clearance term (length_clearance only)")
+          .Flag("simplify", &P::simplify, "simplify the path before resampling")
+          .Integer("n_poses", &P::n_poses, Bound::AtLeast(2), "poses", "the plan has n_poses + 1 poses")
+          .Real("alpha_px", &P::alpha_px, Bound::Above(0), "px",
+                "minimum distance of every point to the image border")
+          .Real("joint_margin", &P::joint_margin, Bound::In(0, 0.5, false, true), "fraction of range",
+                "removed from each joint's range at both ends (arm only)")
+          .Real("box_margin", &P::box_margin, Bound::Above(0), "m or rad",
+                "enlargement of the Y box on every axis (free flyer, unknown target)")
+          .Real("min_jacobian_ratio", &P::min_jacobian_ratio, Bound::In(0, 1, false, true), "",
+                "singularity threshold on |det J| / prod ||J_i|| (arm only)");
+  return table;
+}
+
+bool OmplOptions::IsValid(std::string* error) const { return Table().Check(*this, error); }
 
 // ---------------------------------------------------------------------------------------------------------
 // The geometry of one problem, independent of OMPL: a state x is Y (free flyer, or any unknown target: the
@@ -438,6 +436,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     return std::move(r);  // r is not used after finish: no copy of a large plan
   };
   std::string why;
+  if (!o_.IsValid(&why)) return finish(Status::kInvalidInput, "options: " + why);
   if (!ValidateProblem(problem, &why)) return finish(Status::kInvalidInput, why);
 
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
@@ -776,12 +775,12 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
 }
 
 void Add(Registry* registry, Algorithm a, const char* description) {
-  registry->Add(PlannerSpec{AlgorithmName(a), description, OmplOptions::Keys(a),
+  registry->Add(PlannerSpec::WithOptions(AlgorithmName(a), description, OmplOptions::Table().Info(OmplOptions::Without(a)),
                             [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
                               OmplOptions p;
                               if (!OmplOptions::FromOptions(a, o, &p, error)) return nullptr;
                               return std::make_unique<OmplPlanner>(p);
-                            }});
+                            }));
 }
 
 }  // namespace

@@ -50,27 +50,12 @@
 // against the problem) -> invalid_input; IK failure, CRASH / ABORT / an exception, an invalid resampled path
 // -> planning_failed. OMPL's console output is silenced (LOG_NONE and no output handler).
 //
-// Options (keys; the `range` key only for the two RRTs):
-//   time_s 1          OMPL solve time (s); also cut by Termination::max_time_s / cancel. RRTConnect stops at its
-//                     first solution, the three others use the whole time. Simplification comes after.
-//   seed 1            >= 1; ompl::RNG::setSeed before the space is built. Same seed => same path for
-//                     ompl_rrtconnect (it stops at its first solution); the anytime planners' paths also depend
-//                     on how many iterations fit in time_s. OMPL 1.5's seed is process-global: Solve calls of
-//                     these planners are serialised by a process-wide mutex (the clock starts once it is held);
-//                     different seeds in parallel threads are not supported by OMPL itself.
-//   range 0           RRT step in state units (0: OMPL's default, 0.2 * maximum extent)
-//   objective length  `length` (path length in the state space: the mixed m/rad norm of Y, or rad in joint space) or `length_clearance` (path length + clearance_weight * the
-//                     integral of 1 / (c + 0.05), c = (margin - alpha_px) / (min(W, H) / 2), a
-//                     MultiOptimizationObjective)
-//   clearance_weight 0.1   >= 0, weight of the clearance term (length_clearance only)
-//   simplify true     simplify the path before resampling
-//   n_poses 500       >= 2; the plan has n_poses + 1 poses
-//   alpha_px 20       > 0, minimum distance of every point to the image border (px)
-//   joint_margin 0.02 in [0, 0.5), fraction of each joint's range removed at both ends (arm only)
-//   box_margin 0.5    > 0, enlargement of the Y box (free flyer only)
-//   min_jacobian_ratio 5e-3  in [0, 1), singularity threshold (arm only)
-// Termination::max_iterations is not used (OMPL's iterations differ per planner). `iterations` reports
-// RRTstar / BITstar numIterations(), PRMstar milestoneCount(), RRTConnect the number of tree vertices.
+// Options: the table OmplOptions::Table() in ompl_planners.cc (keys, defaults, bounds, units), documented in
+// docs/planner_options.md. OMPL 1.5's seed is process-global: Solve calls of these planners are serialised by a
+// process-wide mutex (the clock starts once it is held); different seeds in parallel threads are not supported
+// by OMPL itself. Termination::max_iterations bounds OMPL's own iterations (evaluations of the termination
+// condition). `iterations` reports RRTstar / BITstar numIterations(), PRMstar milestoneCount(), RRTConnect the
+// number of tree vertices.
 #pragma once
 
 #include "core/planner.h"

@@ -57,63 +57,48 @@ bool FromString(const std::string& name, Barrier* b) {
   return true;
 }
 
-bool PotentialFieldOptions::IsValid(std::string* error) const {
-  std::ostringstream os;
-  if (!(gamma >= 0.0 && std::isfinite(gamma))) os << "gamma must be >= 0, got " << gamma;
-  else if (!(chi >= 0.0 && std::isfinite(chi))) os << "chi must be >= 0, got " << chi;
-  else if (!(alpha_px > 0.0 && std::isfinite(alpha_px))) os << "alpha_px must be > 0, got " << alpha_px;
-  else if (!(joint_influence > 0.0 && joint_influence < 0.5)) os << "joint_influence must be in (0, 0.5), got " << joint_influence;
-  else if (n_poses < 2) os << "n_poses must be >= 2, got " << n_poses;
-  else if (stall_window < 2) os << "stall_window must be >= 2, got " << stall_window;
-  else if (!(stall_progress > 0.0 && stall_progress < 1.0)) os << "stall_progress must be in (0, 1), got " << stall_progress;
-  else if (!(escape_factor >= 1.0)) os << "escape_factor must be >= 1, got " << escape_factor;
-  else if (max_escapes < 0) os << "max_escapes must be >= 0, got " << max_escapes;
-  else if (max_steps_factor < 1) os << "max_steps_factor must be >= 1, got " << max_steps_factor;
-  else if (max_step_halvings < 0) os << "max_step_halvings must be >= 0, got " << max_step_halvings;
-  else if (!(min_jacobian_ratio >= 0.0 && min_jacobian_ratio < 1.0)) os << "min_jacobian_ratio must be in [0, 1), got " << min_jacobian_ratio;
-  else return true;
-  if (error) *error = os.str();
-  return false;
+const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
+  using P = PotentialFieldOptions;
+  static const OptionTable<P> table =
+      OptionTable<P>()
+          .Real("gamma", &P::gamma, Bound::AtLeast(0), "", "weight of F_s in (7); 0 turns visibility off")
+          .Real("chi", &P::chi, Bound::AtLeast(0), "", "weight of F_q in (7); 0 (or no robot) turns joints off")
+          .Real("alpha_px", &P::alpha_px, Bound::Above(0), "px",
+                "influence band of the image border: repulsion inside it, not a guaranteed margin")
+          .Real("joint_influence", &P::joint_influence, Bound::In(0, 0.5, true, true), "fraction of range",
+                "l_j / (q_max,j - q_min,j), the influence band of each joint limit")
+          .Integer("n_poses", &P::n_poses, Bound::AtLeast(2), "poses", "eps = ||Y_0|| / n_poses")
+          .Choice("barrier", &P::barrier, {{"product", Barrier::kProduct}, {"per_feature", Barrier::kPerFeature}},
+                  "how the repulsive potentials combine their features")
+          .Choice("repulsion", &P::repulsion,
+                  {{"pseudo_inverse", Repulsion::kPseudoInverse},
+                   {"gradient", Repulsion::kGradient},
+                   {"gradient_visibility", Repulsion::kGradientVisibility}},
+                  "how a repulsive potential becomes a force in Y")
+          .Integer("stall_window", &P::stall_window, Bound::AtLeast(2), "steps", "stagnation window")
+          .Real("stall_progress", &P::stall_progress, Bound::In(0, 1, true, true), "fraction",
+                "minimum gain per window, in units of stall_window * eps")
+          .Real("escape_factor", &P::escape_factor, Bound::AtLeast(1), "", "gamma, chi multiplier per escape")
+          .Integer("max_escapes", &P::max_escapes, Bound::AtLeast(0), "escapes",
+                   "stalls tolerated before local_minimum")
+          .Choice("escape", &P::escape, {{"raise_gains", Escape::kRaiseGains}, {"switch_repulsion", Escape::kSwitchRepulsion}},
+                  "what follows a stall (docs/potential_field.md, Stagnation and escape)")
+          .Integer("max_steps_factor", &P::max_steps_factor, Bound::AtLeast(1), "",
+                   "step limit = max_steps_factor * n_poses")
+          .Real("min_jacobian_ratio", &P::min_jacobian_ratio, Bound::In(0, 1, false, true), "",
+                "|det J| / prod ||J_i|| below this ends the plan (a singular joint path)")
+          .Integer("max_step_halvings", &P::max_step_halvings, Bound::AtLeast(0), "halvings",
+                   "halvings tried per step");
+  return table;
 }
 
-std::vector<std::string> PotentialFieldOptions::Keys() {
-  return {"gamma",       "chi",          "alpha_px",      "joint_influence", "n_poses",          "barrier",
-          "stall_window", "stall_progress", "escape_factor", "max_escapes",   "max_steps_factor", "max_step_halvings",
-          "min_jacobian_ratio", "repulsion", "escape"};
-}
+bool PotentialFieldOptions::IsValid(std::string* error) const { return Table().Check(*this, error); }
+
+std::vector<std::string> PotentialFieldOptions::Keys() { return Table().Keys(); }
 
 bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error) {
   PotentialFieldOptions p;
-  std::string barrier;
-  o.GetString("barrier", ToString(p.barrier), &barrier);
-  if (!FromString(barrier, &p.barrier)) {
-    if (error) *error = "option 'barrier': expected product or per_feature, got '" + barrier + "'";
-    return false;
-  }
-  std::string repulsion;
-  o.GetString("repulsion", ToString(p.repulsion), &repulsion);
-  if (!FromString(repulsion, &p.repulsion)) {
-    if (error) *error = "option 'repulsion': expected pseudo_inverse, gradient or gradient_visibility, got '" + repulsion + "'";
-    return false;
-  }
-  std::string escape;
-  o.GetString("escape", ToString(p.escape), &escape);
-  if (!FromString(escape, &p.escape)) {
-    if (error) *error = "option 'escape': expected raise_gains or switch_repulsion, got '" + escape + "'";
-    return false;
-  }
-  const bool ok = o.GetDouble("gamma", p.gamma, &p.gamma, error) && o.GetDouble("chi", p.chi, &p.chi, error) &&
-                  o.GetDouble("alpha_px", p.alpha_px, &p.alpha_px, error) &&
-                  o.GetDouble("joint_influence", p.joint_influence, &p.joint_influence, error) &&
-                  o.GetInt("n_poses", p.n_poses, &p.n_poses, error) &&
-                  o.GetInt("stall_window", p.stall_window, &p.stall_window, error) &&
-                  o.GetDouble("stall_progress", p.stall_progress, &p.stall_progress, error) &&
-                  o.GetDouble("escape_factor", p.escape_factor, &p.escape_factor, error) &&
-                  o.GetInt("max_escapes", p.max_escapes, &p.max_escapes, error) &&
-                  o.GetInt("max_steps_factor", p.max_steps_factor, &p.max_steps_factor, error) &&
-                  o.GetInt("max_step_halvings", p.max_step_halvings, &p.max_step_halvings, error) &&
-                  o.GetDouble("min_jacobian_ratio", p.min_jacobian_ratio, &p.min_jacobian_ratio, error);
-  if (!ok || !p.IsValid(error)) return false;
+  if (!Table().Read(o, &p, error)) return false;
   *out = p;
   return true;
 }
@@ -625,28 +610,25 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
 }
 
 void RegisterPotentialField(Registry* registry) {
-  registry->Add(PlannerSpec{
+  registry->Add(PlannerSpec::WithOptions(
       "potential_field",
       "Mezouar-Chaumette potential field: attraction to the goal, repulsion from the image border and joint limits",
-      PotentialFieldOptions::Keys(),
+      PotentialFieldOptions::Table().Info(),
       [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
         PotentialFieldOptions p;
         if (!PotentialFieldOptions::FromOptions(o, &p, error)) return nullptr;
         return std::make_unique<PotentialFieldPlanner>("potential_field", p);
-      }});
-  std::vector<std::string> keys;
-  for (const auto& k : PotentialFieldOptions::Keys()) {
-    if (k != "gamma" && k != "chi") keys.push_back(k);
-  }
-  registry->Add(PlannerSpec{
-      "straight_line", "The potential field with both repulsions off (gamma = chi = 0): a straight camera path", keys,
+      }));
+  registry->Add(PlannerSpec::WithOptions(
+      "straight_line", "The potential field with both repulsions off (gamma = chi = 0): a straight camera path",
+      PotentialFieldOptions::Table().Info({"gamma", "chi"}),
       [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
         PotentialFieldOptions p;
         if (!PotentialFieldOptions::FromOptions(o, &p, error)) return nullptr;
         p.gamma = 0.0;
         p.chi = 0.0;
         return std::make_unique<PotentialFieldPlanner>("straight_line", p);
-      }});
+      }));
 }
 
 }  // namespace vsplan

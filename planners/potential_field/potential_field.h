@@ -62,6 +62,8 @@ struct PotentialFieldOptions {
   // as "pseudo_inverse" / "gradient" / "gradient_visibility", escape as "raise_gains" / "switch_repulsion").
   static bool FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error);
   static std::vector<std::string> Keys();
+  // The rows every one of the above comes from (core/options.h).
+  static const OptionTable<PotentialFieldOptions>& Table();
 };
 
 // A start with ||Y|| <= kGoalToleranceY (m and rad, or the scaled units of an unknown target) is the goal: a
