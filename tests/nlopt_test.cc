@@ -239,6 +239,31 @@ TEST(NloptPlanner, IsDeterministic) {
   }
 }
 
+// ftol_rel (0 by default: off) reaches NLopt: a coarse relative tolerance on the cost ends the search on it,
+// with fewer evaluations than the default, and the path still keeps every constraint.
+TEST(NloptPlanner, FtolRelStopsTheSearchOnTheCostTolerance) {
+  const Scenario sc = LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  Options o = BuiltinRegistry().AcceptedOptions("nlopt_slsqp", sc.planner_options);
+  o.Set("time_s", "30");
+  auto fine = BuiltinRegistry().Create("nlopt_slsqp", o, &e);
+  ASSERT_NE(fine, nullptr) << e;
+  o.Set("ftol_rel", "1e-3");
+  auto coarse = BuiltinRegistry().Create("nlopt_slsqp", o, &e);
+  ASSERT_NE(coarse, nullptr) << e;
+  const PlanResult a = fine->Solve(p, Termination{});
+  const PlanResult b = coarse->Solve(p, Termination{});
+  ASSERT_EQ(a.status, Status::kSuccess) << a.message;
+  ASSERT_EQ(b.status, Status::kSuccess) << b.message;
+  EXPECT_NE(b.message.find("FTOL_REACHED"), std::string::npos) << b.message;
+  EXPECT_EQ(a.message.find("FTOL_REACHED"), std::string::npos) << a.message;
+  EXPECT_LT(b.iterations, a.iterations);
+  o.Set("ftol_rel", "1");
+  EXPECT_EQ(BuiltinRegistry().Create("nlopt_slsqp", o, &e), nullptr);
+  EXPECT_EQ(e, "planner 'nlopt_slsqp': ftol_rel must be in [0, 1), got 1");
+}
+
 // A desired point outside the image: no admissible path exists. Every planner says so, without NaN, and the run
 // is not simulated.
 TEST(NloptPlanner, InfeasibleGoalIsAnHonestFailure) {

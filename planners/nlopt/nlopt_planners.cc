@@ -31,6 +31,8 @@ const OptionTable<NloptPlannerOptions>& NloptPlannerOptions::Table() {
                    "NLopt objective evaluations over all rounds (also bounded by planner.max_iterations)")
           .Real("time_s", &P::time_s, Bound::Above(0), "s", "search time (also bounded by planner.max_time_s)")
           .Real("xtol_rel", &P::xtol_rel, Bound::In(0, 1, false, true), "", "NLopt relative tolerance on the variables")
+          .Real("ftol_rel", &P::ftol_rel, Bound::In(0, 1, false, true), "",
+                "NLopt relative tolerance on the cost (0: off): stop once a step improves it by less")
           .Integer("n_ctrl", &P::n_ctrl, Bound::In(2, 40, false, false), "control points",
                    "K, free B-spline control points per component of Y (6 K variables)")
           .Integer("n_samples", &P::n_samples, Bound::In(2, 2000, false, false), "samples",
@@ -345,6 +347,7 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
       o.set_min_objective(Objective, &S);
       o.add_inequality_mconstraint(Constraints, &S, tol);
       o.set_xtol_rel(opt.xtol_rel);
+      o.set_ftol_rel(opt.ftol_rel);
       o.set_maxeval(static_cast<int>(std::min<long>(evals_left, std::numeric_limits<int>::max())));
       o.set_maxtime(time_left);
       if (algorithm_ == NloptAlgorithm::kCobyla) {

@@ -63,6 +63,7 @@ struct NloptPlannerOptions {
   int max_eval = 3000;          // NLopt objective evaluations, over all rounds (also bounded by the Termination)
   double time_s = 2.0;          // wall time, s (also bounded by the Termination)
   double xtol_rel = 1e-6;       // NLopt relative tolerance on the variables
+  double ftol_rel = 0.0;        // NLopt relative tolerance on the cost (0: off, NLopt's default)
   int n_ctrl = 4;               // K, free B-spline control points per component of Y (6 K variables)
   int n_samples = 60;           // m, constraint samples along the path
   std::string cost = "length";  // "length" or "energy"
