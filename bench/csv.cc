@@ -4,8 +4,11 @@
 #include <cstdio>
 
 #include "core/metrics.h"
+#include "core/text.h"
 
 namespace vsplan {
+
+std::string CsvNumber(double v) { return ShortestNumber(v); }
 
 std::string CsvNumber(double v, const char* fmt) {
   if (!std::isfinite(v)) return "";

@@ -11,8 +11,11 @@ std::string CsvCell(const std::string& s);
 // Splits one CSV line (without its newline); false on an unterminated quote.
 bool CsvSplit(const std::string& line, std::vector<std::string>* cells);
 
-// A number as the CSV files write it (printf format, %.10g by default); "" for NaN and infinities.
-std::string CsvNumber(double v, const char* fmt = "%.10g");
+// A number as the CSV files write it: the shortest form that reads back as the same double (ShortestNumber,
+// core/text.h); "" for NaN and infinities.
+std::string CsvNumber(double v);
+// The same with a printf format (a rounded figure for a table, e.g. "%.4g"); "" for NaN and infinities.
+std::string CsvNumber(double v, const char* fmt);
 
 // runs.csv columns: case_id, suite, scenario_group (the suite item: a file's stem or a family), scenario (the
 // instance), planner, options, variant, repetition, seed (the case's seed), noise_seed, every

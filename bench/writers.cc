@@ -12,14 +12,13 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/csv.h"
+#include "core/text.h"
 
 namespace vsplan {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string Num(double v) { return CsvNumber(v, "%.12g"); }
 
 bool Close(std::ofstream& f, const std::string& path, std::string* error) {
   f.close();
@@ -63,19 +62,27 @@ bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std
     for (int i = 1; i <= 6; ++i) f << ",q" << i << "_norm";
   }
   f << '\n';
+  // Each row is formatted into one string (shortest round-trip numbers, core/text.h) and written at once.
+  std::string row;
+  auto put = [&row](double v) {
+    row += ',';
+    AppendShortestNumber(v, &row);
+  };
   for (size_t k = 0; k < r.t_s.size(); ++k) {
-    f << Num(r.t_s[k]);
-    for (int i = 0; i < 2 * n; ++i) f << ',' << Num(r.s_px[k](i));
-    for (int i = 0; i < 2 * n; ++i) f << ',' << Num(r.s_ref_px[k](i));
+    row.clear();
+    AppendShortestNumber(r.t_s[k], &row);
+    for (int i = 0; i < 2 * n; ++i) put(r.s_px[k](i));
+    for (int i = 0; i < 2 * n; ++i) put(r.s_ref_px[k](i));
     const Vector6d Y = PoseToY(r.camera_in_desired[k]);
-    for (int i = 0; i < 6; ++i) f << ',' << Num(Y(i));
-    for (int i = 0; i < 6; ++i) f << ',' << Num(r.twist[k](i));
-    for (int i = 0; i < 6; ++i) f << ',' << Num(r.twist_realised[k](i));
+    for (int i = 0; i < 6; ++i) put(Y(i));
+    for (int i = 0; i < 6; ++i) put(r.twist[k](i));
+    for (int i = 0; i < 6; ++i) put(r.twist_realised[k](i));
     if (robot) {
       const Joints qn = robot->Normalise(r.q[k]);
-      for (int i = 0; i < 6; ++i) f << ',' << Num(qn(i));
+      for (int i = 0; i < 6; ++i) put(qn(i));
     }
-    f << '\n';
+    row += '\n';
+    f << row;
   }
   return Close(f, path, error);
 }
@@ -101,23 +108,30 @@ bool WritePlanCsv(const RunOutput& run, const RobotModel* robot, const std::stri
   f << '\n';
   // One row per planned sample; a planner that plans images only (image_line) leaves the pose columns empty.
   const size_t rows = std::max(p.poses_Y.size(), p.image_px.size());
+  std::string row;
+  // An empty cell for a missing value (NaN and the infinities too, as CsvNumber).
+  auto put = [&row](bool have, double v) {
+    row += ',';
+    if (have) AppendShortestNumber(v, &row);
+  };
   for (size_t k = 0; k < rows; ++k) {
-    f << k;
-    for (int i = 0; i < 6; ++i) f << ',' << (k < p.poses_Y.size() ? Num(p.poses_Y[k](i)) : std::string());
-    for (int i = 0; i < 2 * n; ++i) f << ',' << (k < p.image_px.size() ? Num(p.image_px[k](i)) : std::string());
-    for (int i = 0; i < n; ++i) f << ',' << (k < p.depths.size() ? Num(p.depths[k](i)) : std::string());
+    row = std::to_string(k);
+    for (int i = 0; i < 6; ++i) put(k < p.poses_Y.size(), k < p.poses_Y.size() ? p.poses_Y[k](i) : 0.0);
+    for (int i = 0; i < 2 * n; ++i) put(k < p.image_px.size(), k < p.image_px.size() ? p.image_px[k](i) : 0.0);
+    for (int i = 0; i < n; ++i) put(k < p.depths.size(), k < p.depths.size() ? p.depths[k](i) : 0.0);
     if (joints && k < p.joints.size()) {
       const Joints qn = robot->Normalise(p.joints[k]);
-      for (int i = 0; i < 6; ++i) f << ',' << Num(qn(i));
+      for (int i = 0; i < 6; ++i) put(true, qn(i));
     } else if (joints) {
-      f << ",,,,,,";
+      row += ",,,,,,";
     }
     for (const auto* F : {&p.force_attractive, &p.force_visibility, &p.force_joints}) {
       // A planner that computes no forces may leave them empty: 0 then (docs/cli.md).
       const Vector6d v = k < F->size() ? (*F)[k] : Vector6d::Zero();
-      for (int i = 0; i < 6; ++i) f << ',' << Num(v(i));
+      for (int i = 0; i < 6; ++i) put(true, v(i));
     }
-    f << '\n';
+    row += '\n';
+    f << row;
   }
   return Close(f, path, error);
 }

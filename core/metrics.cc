@@ -5,17 +5,15 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/text.h"
+
 namespace vsplan {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+// Shortest round-trip form ("" for NaN and infinities): runs.csv holds the metrics exactly.
+std::string Num(double v) { return ShortestNumber(v); }
 
 double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;

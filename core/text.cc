@@ -1,6 +1,7 @@
 #include "core/text.h"
 
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cfloat>
 #include <cmath>
@@ -147,6 +148,19 @@ bool ParseUnsigned64(const std::string& text, std::uint64_t* out, std::string* p
   }
   *out = static_cast<std::uint64_t>(v);
   return true;
+}
+
+void AppendShortestNumber(double v, std::string* out) {
+  if (!std::isfinite(v)) return;
+  char buf[32];  // the longest shortest form is 24 characters ("-2.2250738585072014e-308")
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+  out->append(buf, r.ptr);
+}
+
+std::string ShortestNumber(double v) {
+  std::string s;
+  AppendShortestNumber(v, &s);
+  return s;
 }
 
 std::string OneLineMessage(const std::string& text) {

@@ -22,6 +22,13 @@ bool ParseDecimalInteger(const std::string& text, long long lo, long long hi, lo
 // An unsigned 64-bit decimal integer: digits only (no sign), at most 18446744073709551615.
 bool ParseUnsigned64(const std::string& text, std::uint64_t* out, std::string* problem);
 
+// A double in the shortest decimal form that reads back (strtod, ParseDecimal) as the very same double
+// (std::to_chars, e.g. "0.1", "1e+22", "4.9406564584124654e-324"), or "" for NaN and the infinities (the empty
+// cell of the CSV files). The number form of every CSV file written.
+std::string ShortestNumber(double v);
+// The same appended to *out (no temporary string: the writers of long CSV files use it).
+void AppendShortestNumber(double v, std::string* out);
+
 // `text` made one line: every control character (newline, carriage return, tab, the other bytes below 0x20,
 // and 0x7f) written as an escape (\n, \r, \t, \xHH). Other bytes are kept. Idempotent (a backslash is kept
 // as it is). Every error message that may carry text from the input goes through it.

@@ -13,30 +13,38 @@ SCENARIO=${3:-bench/scenarios/paper/known_planar.yaml}
 T=$(mktemp -d /tmp/vsplan-ptime.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 echo "load before: $(uptime)"
-# One timed command: its wall time in ms (bash's EPOCHREALTIME, microseconds) appended to $T/NAME.
-timed() {
-  local name=$1; shift
-  local a b
-  a=$EPOCHREALTIME
-  "$@" > /dev/null 2>&1
-  b=$EPOCHREALTIME
-  echo "$a $b" | awk '{printf "%.3f\n", ($2 - $1) * 1000}' >> "$T/$name"
-}
 "$VS" run "$SCENARIO" --out "$T/warm" > /dev/null 2>&1  # page cache warm
-for i in $(seq 1 "$N"); do
-  timed run "$VS" run "$SCENARIO" --out "$T/out$i"
-  timed list "$VS" list planners
-  timed true /bin/true
-  rm -rf "$T/out$i"
-done
+# Each process is timed from posix_spawn to wait4: wall time, and CPU time (user + sys, from the rusage of wait4, in
+# microseconds), which a loaded machine stretches much less than the wall time.
+python3 - "$VS" "$SCENARIO" "$T" "$N" <<'PY'
+import os, sys, time, statistics
+vs, scenario, tmp, n = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+def timed(argv):
+    t = time.perf_counter()
+    pid = os.posix_spawn(argv[0], argv, os.environ, file_actions=[
+        (os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0), (os.POSIX_SPAWN_OPEN, 2, os.devnull, os.O_WRONLY, 0)])
+    _, status, ru = os.wait4(pid, 0)
+    wall = time.perf_counter() - t
+    assert os.waitstatus_to_exitcode(status) == 0, argv
+    return 1e3 * wall, 1e3 * (ru.ru_utime + ru.ru_stime)
+runs = {"run": [], "list": [], "true": []}
+for i in range(n):
+    out = f"{tmp}/out{i}"
+    runs["run"].append(timed([vs, "run", scenario, "--out", out]))
+    runs["list"].append(timed([vs, "list", "planners"]))
+    runs["true"].append(timed(["/bin/true"]))
+    os.system(f"rm -rf '{out}'")
+med = {}
+for k, v in runs.items():
+    w = [x[0] for x in v]; c = [x[1] for x in v]
+    med[k] = (statistics.median(w), statistics.median(c))
+    print(f"{k:5s} wall median {med[k][0]:8.2f} ms (min {min(w):7.2f}, max {max(w):7.2f})   "
+          f"CPU median {med[k][1]:8.2f} ms (min {min(c):7.2f}, max {max(c):7.2f})   n = {len(v)}")
+for i, what in ((0, "wall"), (1, "CPU")):
+    r, l, t = med["run"][i], med["list"][i], med["true"][i]
+    print(f"ratios of the {what} medians: run / list = {r / l:.2f}, run / true = {r / t:.1f}, list / true = {l / t:.1f}")
+PY
 echo "load after:  $(uptime)"
-stats() { sort -g "$T/$1" | awk -v name="$1" '{v[NR] = $1} END {
-  m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
-  printf "%-5s median %8.2f ms  min %8.2f  max %8.2f  (n = %d)\n", name, m, v[1], v[NR], NR }'; }
-stats run; stats list; stats true
-med() { sort -g "$T/$1" | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
-awk -v r="$(med run)" -v l="$(med list)" -v t="$(med true)" 'BEGIN {
-  printf "ratios of medians: run / list = %.2f, run / true = %.1f, list / true = %.1f\n", r / l, r / t, l / t }'
 echo "shared libraries (ldd): $(ldd "$VS" | grep -c '=>\|ld-linux')"
 LD_DEBUG=statistics "$VS" list planners 2>&1 >/dev/null |
   awk '/number of relocations:/ && !r {r = $NF} /relocations from cache:/ && !c {c = $NF}

@@ -1,0 +1,125 @@
+// The numbers of the CSV files (issue 13): the shortest form that reads back as the very same double, the
+// empty cell for NaN and the infinities, and the metrics of a runs.csv row exact when parsed back.
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "bench/csv.h"
+#include "core/metrics.h"
+#include "core/planner.h"
+#include "core/scenario.h"
+#include "core/text.h"
+#include "pipeline/run.h"
+#include "test_util.h"
+
+namespace vsplan {
+namespace {
+
+std::uint64_t Bits(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+double FromBits(std::uint64_t b) {
+  double v;
+  std::memcpy(&v, &b, sizeof v);
+  return v;
+}
+
+// strtod of the whole text, as bench/runs_table.cc reads a cell.
+double Parse(const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  EXPECT_EQ(*end, '\0') << s;
+  return v;
+}
+
+TEST(CsvNumber, EveryFiniteDoubleReadsBackBitIdentical) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int tested = 0;
+  for (int k = 0; k < 200000; ++k) {
+    // Random bit patterns (every exponent, subnormals included) and ordinary values of every scale.
+    const double v = (k % 2 == 0) ? FromBits(rng()) : unit(rng) * std::pow(10.0, static_cast<int>(rng() % 40) - 20);
+    if (!std::isfinite(v)) continue;
+    const std::string s = CsvNumber(v);
+    ASSERT_EQ(Bits(Parse(s)), Bits(v)) << s;
+    ASSERT_LE(s.size(), 24u) << s;
+    ++tested;
+  }
+  EXPECT_GT(tested, 190000);
+}
+
+TEST(CsvNumber, SubnormalsAndEdgesReadBackBitIdentical) {
+  const double cases[] = {0.0,
+                          -0.0,
+                          std::numeric_limits<double>::denorm_min(),
+                          -std::numeric_limits<double>::denorm_min(),
+                          FromBits(0x000fffffffffffffull),  // the largest subnormal
+                          std::numeric_limits<double>::min(),
+                          std::numeric_limits<double>::max(),
+                          -std::numeric_limits<double>::max(),
+                          std::numeric_limits<double>::epsilon(),
+                          1.0 + std::numeric_limits<double>::epsilon(),
+                          0.1,
+                          1e22,
+                          1e23,
+                          123456789012345678.0};
+  for (double v : cases) {
+    const std::string s = CsvNumber(v);
+    EXPECT_EQ(Bits(Parse(s)), Bits(v)) << s;
+  }
+  // The shortest form: no digit more than needed.
+  EXPECT_EQ(CsvNumber(0.1), "0.1");
+  EXPECT_EQ(CsvNumber(2.0), "2");
+  EXPECT_EQ(CsvNumber(-0.0), "-0");
+  EXPECT_EQ(CsvNumber(1e22), "1e+22");
+  EXPECT_EQ(CsvNumber(std::numeric_limits<double>::denorm_min()), "5e-324");
+}
+
+TEST(CsvNumber, NanAndInfinitiesAreEmptyCells) {
+  EXPECT_EQ(CsvNumber(std::numeric_limits<double>::quiet_NaN()), "");
+  EXPECT_EQ(CsvNumber(-std::numeric_limits<double>::quiet_NaN()), "");
+  EXPECT_EQ(CsvNumber(std::numeric_limits<double>::infinity()), "");
+  EXPECT_EQ(CsvNumber(-std::numeric_limits<double>::infinity()), "");
+  std::string s = "x";
+  AppendShortestNumber(std::numeric_limits<double>::infinity(), &s);
+  EXPECT_EQ(s, "x");
+  // A printf format still rounds on purpose (the tables' figures).
+  EXPECT_EQ(CsvNumber(0.123456, "%.3g"), "0.123");
+  EXPECT_EQ(CsvNumber(std::numeric_limits<double>::quiet_NaN(), "%.3g"), "");
+}
+
+// The metrics of a row of runs.csv are the run's values exactly (they were rounded to 10 digits before).
+TEST(CsvNumber, RunsRowMetricsAreExact) {
+  const Scenario sc = testing_util::LoadPaperScenario("known_planar");
+  std::string error;
+  RunOutput run;
+  ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "", &run, &error)) << error;
+  const RunSummary& s = run.summary;
+  const double values[] = {s.planned_min_margin_px, s.tracked_min_margin_px, s.max_tracking_error_px,
+                           s.rms_tracking_error_px,  s.final_error_px,        s.camera_path_length_m,
+                           s.camera_rotation_deg,    s.straightness,          s.max_twist_error};
+  const auto columns = s.Columns();
+  const char* names[] = {"planned_min_margin_px", "tracked_min_margin_px", "max_tracking_error_px",
+                         "rms_tracking_error_px", "final_error_px",        "camera_path_length_m",
+                         "camera_rotation_deg",   "straightness",          "max_twist_error"};
+  for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k) {
+    std::string cell;
+    for (const auto& kv : columns) {
+      if (kv.first == names[k]) cell = kv.second;
+    }
+    ASSERT_TRUE(std::isfinite(values[k])) << names[k];
+    EXPECT_EQ(Bits(Parse(cell)), Bits(values[k])) << names[k] << " = " << cell;
+  }
+}
+
+}  // namespace
+}  // namespace vsplan
