@@ -144,6 +144,12 @@ add_library(vsplan::opencv INTERFACE IMPORTED)
 set_target_properties(vsplan::opencv PROPERTIES INTERFACE_LINK_LIBRARIES "opencv_core;opencv_calib3d")
 # ---- END third-party deps ----
 
+# Only the shared libraries a binary calls directly are recorded as its DT_NEEDED (issue 13: every library
+# loaded costs start-up time in the dynamic loader); the ones they need come in through their own DT_NEEDED.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+  add_link_options(LINKER:--as-needed)
+endif()
+
 # Our own code is -Wall -Wextra clean; third-party headers come in as SYSTEM through imported targets.
 set(VSPLAN_WARNINGS -Wall -Wextra)
 # GCC 12's own avx512fintrin.h trips -W(maybe-)uninitialized inside Eigen's AVX-512 kernels (GCC PR 105593,
