@@ -331,6 +331,322 @@ std::string FingerprintChange(const nlohmann::ordered_json& was, const nlohmann:
   return "the fingerprint's format";
 }
 
+// ---- RunBench, in stages. Each stage prints its own one-line message on `err` and returns an exit status
+// (kExitOk: go on). ----
+
+// What the stages of one `vsplan bench` share.
+struct BenchRun {
+  BenchRun(const BenchOptions& options, const Registry& reg) : o(options), registry(reg) {}
+  const BenchOptions& o;
+  const Registry& registry;
+  Clock::time_point t0 = Clock::now();
+  std::time_t started = std::time(nullptr);
+  Suite suite;
+  long total = 0;       // cases of the suite
+  long first = 0;       // the shard's k-th case is first + k * shard_count (computed, never stored: up to 1e9)
+  long shard_size = 0;  // cases of the shard
+  std::string dir, runs;  // the folder (absolute) and its runs.csv
+  nlohmann::ordered_json fingerprint;
+  std::string shard_text, cases_hash;
+  std::set<long> done;  // case indices already in runs.csv (--resume)
+  bool exists = false;  // runs.csv was there
+  int jobs = 1;
+  int fd = -1;          // runs.csv, O_APPEND
+  long finished = 0;    // rows run and fsync'd by this process
+};
+
+int Fail(std::ostream& err, int code, const std::string& message) {
+  err << "vsplan: " << OneLineMessage(message) << '\n';
+  return code;
+}
+
+// The suite, checked (every key; the first kEagerFamilyInstances instances of each family loaded, on `jobs`
+// threads), and the shard's extent.
+int LoadCheckedSuite(BenchRun* r, std::ostream& err) {
+  const BenchOptions& o = r->o;
+  std::string error;
+  int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  if (!LoadSuite(o.suite_path, r->registry, &r->suite, &error) ||
+      !ValidateSuiteCases(&r->suite, r->registry, &error, std::max(1, jobs))) {
+    return Fail(err, kExitBadInput, error);
+  }
+  r->total = CaseCount(r->suite);
+  r->first = o.shard_index - 1;
+  r->shard_size = r->first < r->total ? (r->total - r->first + o.shard_count - 1) / o.shard_count : 0;
+  r->fingerprint = CasesFingerprint(r->suite);
+  r->shard_text = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+  r->cases_hash = Fnv1a(r->fingerprint.dump());
+  return kExitOk;
+}
+
+// The folder: absent, empty, or a `vsplan bench` folder (never a user's folder, never `.`; bench/output_dir.h),
+// created, and locked for the whole run (a second process on it is refused and changes nothing).
+int LockFolder(BenchRun* r, FolderLock* lock, std::ostream& err) {
+  std::string error;
+  r->dir = AbsolutePath(r->o.out_dir);
+  r->runs = r->dir + "/runs.csv";
+  if (!CheckOutputTarget(r->o.out_dir, OutputKind::kBench, &error)) return Fail(err, kExitBadInput, error);
+  std::error_code ec;
+  fs::create_directories(r->dir, ec);
+  if (ec) return Fail(err, kExitIoError, r->dir + ": cannot create: " + ec.message());
+  if (!lock->Acquire(r->dir, /*exclusive=*/true, &error)) return Fail(err, kExitBadInput, error);
+  std::error_code ec2;
+  r->exists = fs::exists(r->runs, ec2);
+  if (r->exists && !r->o.resume) {
+    return Fail(err, kExitBadInput, r->runs + ": exists (use --resume to complete it, or choose another folder)");
+  }
+  return kExitOk;
+}
+
+// --resume: the rows there must come from the same expanded cases (same scenarios, planners, variants,
+// seeds, shard); a partial last line is cut off; r->done receives the cases already run.
+int ReadDoneCases(BenchRun* r, std::ostream& err) {
+  const BenchOptions& o = r->o;
+  std::string error;
+  OutputKind kind;
+  std::string marker;
+  if (!ReadMarker(r->dir, &kind, &marker)) {
+    return Fail(err, kExitBadInput, r->dir + ": --resume: no " + kOutputMarker + " (not started by this version of vsplan)");
+  }
+  const auto m = nlohmann::ordered_json::parse(marker, nullptr, false);
+  if (!m.is_object() || !m.contains("cases_hash") || !m.contains("cases")) {
+    return Fail(err, kExitBadInput, r->dir + "/" + kOutputMarker + ": --resume: no record of the cases it was started with");
+  }
+  if (m["cases_hash"] != r->cases_hash) {
+    return Fail(err, kExitBadInput, r->dir + ": --resume: the cases differ from those the folder was started with (" +
+                                        OneLine(FingerprintChange(m["cases"], r->fingerprint)) + "); refused, nothing changed");
+  }
+  const std::string was_shard = m.value("shard", std::string("1/1"));
+  if (was_shard != r->shard_text) {
+    return Fail(err, kExitBadInput, r->dir + ": --resume: the folder holds shard " + was_shard + ", not shard " +
+                                        r->shard_text + "; refused, nothing changed");
+  }
+  bool truncated = false;
+  if (!TruncatePartialLine(r->runs, &truncated, &error)) return Fail(err, kExitIoError, error);
+  std::vector<RowRef> rows;
+  std::vector<std::string> ids;
+  if (!ScanRows(r->runs, 0, &rows, &ids, &error)) return Fail(err, kExitBadInput, error);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const long idx = rows[k].index;
+    const bool in_shard = idx < r->total && idx % o.shard_count == o.shard_index - 1;
+    if (!in_shard || CaseId(r->suite, CaseAt(r->suite, idx)) != ids[k]) {
+      return Fail(err, kExitBadInput, r->runs + ": row " + std::to_string(k + 1) + ": case id '" + ids[k] +
+                                          "' is not a case of " + o.suite_path +
+                                          (o.shard_count > 1 ? " (shard " + r->shard_text + ")" : std::string()));
+    }
+    if (!r->done.insert(idx).second) {
+      return Fail(err, kExitBadInput, r->runs + ": case id '" + ids[k] + "' appears twice");
+    }
+  }
+  return kExitOk;
+}
+
+// runs.csv opened for appending; a new folder gets its marker, the header (fsync'd, with the folder), and
+// every run a copy of the suite file.
+int OpenRuns(BenchRun* r, std::ostream& err) {
+  std::string error;
+  r->fd = ::open(r->runs.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (r->fd < 0) return Fail(err, kExitIoError, r->runs + ": cannot open: " + std::strerror(errno));
+  if (!r->exists) {
+    nlohmann::ordered_json marker = {{"vsplan_output", "bench"},
+                                     {"shard", r->shard_text},
+                                     {"cases_hash", r->cases_hash},
+                                     {"cases", r->fingerprint}};
+    if (!WriteFileAtomically(r->dir + "/" + kOutputMarker,
+                             marker.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n",
+                             &error)) {
+      return Fail(err, kExitIoError, error);
+    }
+  }
+  struct stat st;
+  if (::fstat(r->fd, &st) == 0 && st.st_size == 0) {
+    if (!WriteLine(r->fd, HeaderLine(), &error) || !SyncFile(r->fd, &error)) {
+      return Fail(err, kExitIoError, r->runs + ": " + error);
+    }
+    SyncFolder(r->dir);
+  }
+  if (!WriteFileAtomically(r->dir + "/suite.yaml", r->suite.text, &error)) return Fail(err, kExitIoError, error);
+  return kExitOk;
+}
+
+// One case, from its index to its runs.csv line: the worker builds (generates, parses) the scenario itself.
+int RunCase(const BenchRun& r, long index, std::string* line, std::string* error) {
+  const BenchCase c = CaseAt(r.suite, index);
+  const std::string id = CaseId(r.suite, c);
+  Scenario sc;
+  CaseSeeds seeds;
+  if (!BuildCaseScenario(r.suite, c, r.registry, &sc, error, &seeds)) return kExitBadInput;
+  RunSummary summary;
+  {
+    RunOutput result;  // one per worker at a time: only the summary is kept
+    bool ok = false;
+    std::string e;
+    try {
+      ok = RunScenario(sc, r.registry, "", &result, &e);
+    } catch (const std::exception& ex) {
+      e = std::string("exception: ") + ex.what();
+    }
+    if (!ok) {
+      *error = r.o.suite_path + ": case " + id + ": planner: " + e;
+      return kExitBadInput;
+    }
+    summary = result.summary;
+  }
+  *line = FormatRow(id, r.suite, c, seeds, sc, summary);
+  return kExitOk;
+}
+
+// The cases still to run, on r->jobs workers. Each worker takes the next case, runs it and appends its row
+// with one write(2). The calling thread fsyncs runs.csv in batches (SyncSchedule: at most one fsync started
+// per kSyncPeriodS, the first row after a quiet spell at once), so that the workers never wait for the disk
+// and a row written at time w is covered by an fsync started before w + kSyncPeriodS. A row counts as done
+// once an fsync has covered it.
+class CaseWorkers {
+ public:
+  explicit CaseWorkers(BenchRun* r) : r_(*r), todo_(r->shard_size - static_cast<long>(r->done.size())) {}
+
+  // Runs every case left; kExitOk, or the first failure's status with its message in *error.
+  int Run(std::ostream& err, std::string* error) {
+    Progress progress(err, r_.shard_size - todo_, r_.shard_size);
+    std::vector<std::thread> threads;
+    if (todo_ > 0) {
+      for (int j = 0; j < r_.jobs; ++j) threads.emplace_back([this] { Work(); });
+      SyncUntilDone(&progress);
+    }
+    for (auto& t : threads) t.join();
+    if (code_ == kExitOk) Sync();
+    if (code_ != kExitOk) {
+      *error = first_error_;
+      return code_;
+    }
+    progress.Update(synced_.load(), true);
+    r_.finished = synced_.load();
+    return kExitOk;
+  }
+
+ private:
+  void Fail(int code, const std::string& e) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (first_error_.empty()) {
+      first_error_ = e;
+      code_ = code;
+    }
+    stop_ = true;
+    cv_.notify_all();
+  }
+
+  void Work() {
+    std::string line, e;
+    while (!stop_) {
+      const long k = static_cast<long>(next_.fetch_add(1));
+      if (k >= r_.shard_size) break;
+      const long index = r_.first + k * r_.o.shard_count;
+      if (r_.done.count(index) != 0) continue;  // in runs.csv already (--resume)
+      const int code = RunCase(r_, index, &line, &e);
+      if (code != kExitOk) return Fail(code, e);
+      if (!WriteLine(r_.fd, line, &e)) return Fail(kExitIoError, r_.runs + ": " + e);
+      // Wake the syncing thread only when it may be waiting for a first pending row, or for the last one.
+      const long now_written = written_.fetch_add(1) + 1;
+      if (now_written == synced_.load() + 1 || now_written == todo_) {
+        { std::lock_guard<std::mutex> lock(mu_); }
+        cv_.notify_all();
+      }
+    }
+  }
+
+  double Now() const { return std::chrono::duration<double>(Clock::now() - r_.t0).count(); }
+
+  void Sync() {
+    const long target = written_.load();
+    if (target == synced_.load()) return;
+    schedule_.Started(Now());
+    std::string e;
+    if (!SyncFile(r_.fd, &e)) return Fail(kExitIoError, r_.runs + ": " + e);
+    synced_ = target;
+  }
+
+  void SyncUntilDone(Progress* progress) {
+    while (!stop_ && synced_.load() < todo_) {
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        if (written_.load() == synced_.load()) {
+          // Nothing to sync: sleep until a row comes (or the progress line is due).
+          cv_.wait_for(lock, std::chrono::milliseconds(200),
+                       [&] { return stop_.load() || written_.load() > synced_.load(); });
+        } else {
+          // Rows pending: sleep until the batch is due, or the last row is written.
+          const auto due = r_.t0 + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(schedule_.NextStart()));
+          cv_.wait_until(lock, due, [&] { return stop_.load() || written_.load() == todo_; });
+        }
+      }
+      if (written_.load() == todo_ || schedule_.Due(written_.load() > synced_.load(), Now())) Sync();
+      progress->Update(synced_.load(), false);
+    }
+  }
+
+  BenchRun& r_;
+  const long todo_;
+  SyncSchedule schedule_{kSyncPeriodS};
+  std::atomic<size_t> next_{0};
+  std::atomic<long> written_{0}, synced_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::string first_error_;
+  int code_ = kExitOk;
+};
+
+int RunCases(BenchRun* r, std::ostream& err) {
+  std::string error;
+  const int code = CaseWorkers(r).Run(err, &error);
+  ::close(r->fd);
+  r->fd = -1;
+  return code == kExitOk ? kExitOk : Fail(err, code, error);
+}
+
+// The derived files, from runs.csv: first runs.csv itself, sorted by case id, then the tables, the manifest
+// and the OMPL log (WriteDerivedFiles); the closing line on `out`.
+int WriteResults(BenchRun* r, std::ostream& out, std::ostream& err) {
+  const BenchOptions& o = r->o;
+  std::vector<RowRef> rows;
+  std::vector<std::string> ids;
+  std::string error;
+  if (!ScanRows(r->runs, 0, &rows, &ids, &error) || !WriteSorted({r->runs}, rows, r->runs, &error)) {
+    return Fail(err, kExitIoError, error);
+  }
+  ManifestInfo info;
+  info.suite_name = r->suite.name;
+  info.suite_file = AbsolutePath(r->suite.path);
+  info.suite_text = r->suite.text;
+  info.seeds_json = SeedsJson(r->suite);
+  info.cases_total = r->total;
+  info.cases_hash = r->cases_hash;
+  info.cases_json = r->fingerprint.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+  for (const auto& p : o.plugins) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    info.plugins.emplace_back(AbsolutePath(p), in ? Fnv1a(ss.str()) : std::string("unreadable"));
+  }
+  info.plan_time_limit_s = r->suite.plan_time_limit_s;
+  info.budget_time_s = r->suite.time_s;
+  info.budget_iterations = r->suite.max_iterations;
+  info.ompl_seed = OmplSeed(r->suite);
+  info.shard = r->shard_text;
+  info.jobs = r->jobs;
+  info.started = r->started;
+  info.wall_time_s = std::chrono::duration<double>(Clock::now() - r->t0).count();
+  if (!WriteDerivedFiles(r->dir, info, &error)) return Fail(err, kExitIoError, error);
+  const double wall = std::chrono::duration<double>(Clock::now() - r->t0).count();
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.1f", wall > 0 ? r->finished / wall : 0.0);
+  out << "bench " << r->suite.name << ": " << rows.size() << "/" << r->shard_size << " cases in runs.csv ("
+      << r->finished << " run now on " << r->jobs << " jobs in " << std::lround(wall * 10) / 10.0 << " s, " << rate
+      << " cases/s" << (o.shard_count > 1 ? ", shard " + info.shard : std::string()) << "): " << r->dir << '\n';
+  return kExitOk;
+}
+
 }  // namespace
 
 bool ParseShard(const std::string& text, int* index, int* count, std::string* error) {
@@ -348,270 +664,31 @@ bool ParseShard(const std::string& text, int* index, int* count, std::string* er
   return true;
 }
 
+bool SyncSchedule::Due(bool pending, double now_s) const { return pending && now_s >= NextStart(); }
+
+double SyncSchedule::NextStart() const { return started_ ? last_start_s_ + period_s_ : 0.0; }
+
+void SyncSchedule::Started(double now_s) {
+  started_ = true;
+  last_start_s_ = now_s;
+}
+
 int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
-  const auto t0 = Clock::now();
-  const std::time_t started = std::time(nullptr);
-  const Registry& registry = BuiltinRegistry();
-  Suite suite;
-  std::string error;
-  if (!LoadSuite(o.suite_path, registry, &suite, &error) || !ValidateSuiteCases(&suite, registry, &error)) {
-    err << "vsplan: " << OneLineMessage(error) << '\n';
-    return kExitBadInput;
-  }
-  const long total = CaseCount(suite);
-  // The shard's cases, computed, never stored (a suite may have up to 1e9 cases): the k-th is
-  // first + k * shard_count.
-  const long first = o.shard_index - 1;
-  const long shard_size = first < total ? (total - first + o.shard_count - 1) / o.shard_count : 0;
-
-  const std::string dir = AbsolutePath(o.out_dir);
-  const std::string runs = dir + "/runs.csv";
-  // The folder: absent, empty, or a `vsplan bench` folder (never a user's folder, never `.`; bench/output_dir.h).
-  if (!CheckOutputTarget(o.out_dir, OutputKind::kBench, &error)) {
-    err << "vsplan: " << OneLineMessage(error) << '\n';
-    return kExitBadInput;
-  }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    err << "vsplan: " << dir << ": cannot create: " << ec.message() << '\n';
-    return kExitIoError;
-  }
-  // One process at a time in a bench folder, for the whole run (a second one is refused and changes nothing).
+  BenchRun r(o, BuiltinRegistry());
   FolderLock lock;
-  if (!lock.Acquire(dir, /*exclusive=*/true, &error)) {
-    err << "vsplan: " << OneLineMessage(error) << '\n';
-    return kExitBadInput;
+  int code = LoadCheckedSuite(&r, err);
+  if (code == kExitOk) code = LockFolder(&r, &lock, err);
+  if (code == kExitOk && r.exists) code = ReadDoneCases(&r, err);
+  if (code == kExitOk) code = OpenRuns(&r, err);
+  if (code == kExitOk) {
+    const long todo_count = r.shard_size - static_cast<long>(r.done.size());
+    const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
+    r.jobs = static_cast<int>(std::max<long>(1, std::min<long>(jobs, std::max<long>(1, todo_count))));
+    code = RunCases(&r, err);
   }
-  const nlohmann::ordered_json fingerprint = CasesFingerprint(suite);
-  const std::string shard_text = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
-  const std::string cases_hash = Fnv1a(fingerprint.dump());
-  std::set<long> done;
-  const bool exists = fs::exists(runs, ec);
-  if (exists && !o.resume) {
-    err << "vsplan: " << runs << ": exists (use --resume to complete it, or choose another folder)\n";
-    return kExitBadInput;
-  }
-  if (exists) {
-    // The rows there must come from the same expanded cases: same scenarios, planners, variants, seeds.
-    OutputKind kind;
-    std::string marker;
-    if (!ReadMarker(dir, &kind, &marker)) {
-      err << "vsplan: " << dir << ": --resume: no " << kOutputMarker << " (not started by this version of vsplan)\n";
-      return kExitBadInput;
-    }
-    const auto m = nlohmann::ordered_json::parse(marker, nullptr, false);
-    if (!m.is_object() || !m.contains("cases_hash") || !m.contains("cases")) {
-      err << "vsplan: " << dir << "/" << kOutputMarker << ": --resume: no record of the cases it was started with\n";
-      return kExitBadInput;
-    }
-    if (m["cases_hash"] != cases_hash) {
-      err << "vsplan: " << dir << ": --resume: the cases differ from those the folder was started with ("
-          << OneLine(FingerprintChange(m["cases"], fingerprint)) << "); refused, nothing changed\n";
-      return kExitBadInput;
-    }
-    if (m.value("shard", std::string("1/1")) != shard_text) {
-      err << "vsplan: " << dir << ": --resume: the folder holds shard " << m.value("shard", std::string("1/1"))
-          << ", not shard " << shard_text << "; refused, nothing changed\n";
-      return kExitBadInput;
-    }
-    bool truncated = false;
-    if (!TruncatePartialLine(runs, &truncated, &error)) {
-      err << "vsplan: " << OneLineMessage(error) << '\n';
-      return kExitIoError;
-    }
-    std::vector<RowRef> rows;
-    std::vector<std::string> ids;
-    if (!ScanRows(runs, 0, &rows, &ids, &error)) {
-      err << "vsplan: " << OneLineMessage(error) << '\n';
-      return kExitBadInput;
-    }
-    for (size_t k = 0; k < rows.size(); ++k) {
-      const long idx = rows[k].index;
-      const bool in_shard = idx < total && idx % o.shard_count == o.shard_index - 1;
-      if (!in_shard || CaseId(suite, CaseAt(suite, idx)) != ids[k]) {
-        err << "vsplan: " << runs << ": row " << k + 1 << ": case id '" << ids[k] << "' is not a case of "
-            << o.suite_path << (o.shard_count > 1 ? " (shard " + std::to_string(o.shard_index) + "/" +
-                                                        std::to_string(o.shard_count) + ")"
-                                                  : std::string())
-            << '\n';
-        return kExitBadInput;
-      }
-      if (!done.insert(idx).second) {
-        err << "vsplan: " << runs << ": case id '" << ids[k] << "' appears twice\n";
-        return kExitBadInput;
-      }
-    }
-  }
-  const int fd = ::open(runs.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    err << "vsplan: " << runs << ": cannot open: " << std::strerror(errno) << '\n';
-    return kExitIoError;
-  }
-  if (!exists) {
-    nlohmann::ordered_json marker = {
-        {"vsplan_output", "bench"}, {"shard", shard_text}, {"cases_hash", cases_hash}, {"cases", fingerprint}};
-    if (!WriteFileAtomically(dir + "/" + kOutputMarker,
-                             marker.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n",
-                             &error)) {
-      err << "vsplan: " << OneLineMessage(error) << '\n';
-      ::close(fd);
-      return kExitIoError;
-    }
-  }
-  struct stat st;
-  if (::fstat(fd, &st) == 0 && st.st_size == 0) {
-    if (!WriteLine(fd, HeaderLine(), &error) || !SyncFile(fd, &error)) {
-      err << "vsplan: " << runs << ": " << error << '\n';
-      ::close(fd);
-      return kExitIoError;
-    }
-    SyncFolder(dir);
-  }
-  if (!WriteFileAtomically(dir + "/suite.yaml", suite.text, &error)) {
-    err << "vsplan: " << OneLineMessage(error) << '\n';
-    ::close(fd);
-    return kExitIoError;
-  }
-
-  const long todo_count = shard_size - static_cast<long>(done.size());
-  int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
-  jobs = static_cast<int>(std::max<long>(1, std::min<long>(jobs, std::max<long>(1, todo_count))));
-
-  // The workers: each takes the next case, runs it and appends its row with one write(2). Only RunSummary
-  // rows are kept (one RunOutput per worker at a time). This thread fsyncs: every fsync covers all the rows
-  // written before it (a group commit, so that the workers never wait for the disk), and a row counts as
-  // done once an fsync has covered it.
-  std::atomic<size_t> next{0};
-  std::atomic<long> written{0};
-  long synced = 0;
-  std::atomic<bool> stop{false};
-  std::mutex mu;
-  std::condition_variable cv;
-  std::string first_error;
-  int error_code = kExitOk;
-  auto fail = [&](int code, const std::string& e) {
-    std::lock_guard<std::mutex> lock(mu);
-    if (first_error.empty()) {
-      first_error = e;
-      error_code = code;
-    }
-    stop = true;
-    cv.notify_all();
-  };
-  auto worker = [&]() {
-    while (!stop) {
-      const long k = static_cast<long>(next.fetch_add(1));
-      if (k >= shard_size) break;
-      const long index = first + k * o.shard_count;
-      if (done.count(index) != 0) continue;  // in runs.csv already (--resume)
-      const BenchCase c = CaseAt(suite, index);
-      const std::string id = CaseId(suite, c);
-      std::string e;
-      Scenario sc;
-      CaseSeeds seeds;
-      if (!BuildCaseScenario(suite, c, registry, &sc, &e, &seeds)) {
-        fail(kExitBadInput, e);
-        break;
-      }
-      RunSummary summary;
-      {
-        RunOutput result;
-        bool ok = false;
-        try {
-          ok = RunScenario(sc, registry, "", &result, &e);
-        } catch (const std::exception& ex) {
-          e = std::string("exception: ") + ex.what();
-        }
-        if (!ok) {
-          fail(kExitBadInput, o.suite_path + ": case " + id + ": planner: " + e);
-          break;
-        }
-        summary = result.summary;
-      }
-      const std::string line = FormatRow(id, suite, c, seeds, sc, summary);
-      if (!WriteLine(fd, line, &e)) {
-        fail(kExitIoError, runs + ": " + e);
-        break;
-      }
-      written.fetch_add(1);
-      cv.notify_all();
-    }
-  };
-  Progress progress(err, shard_size - todo_count, shard_size);
-  std::vector<std::thread> threads;
-  auto sync = [&]() {
-    const long target = written.load();
-    if (target == synced) return;
-    std::string e;
-    if (!SyncFile(fd, &e)) {
-      fail(kExitIoError, runs + ": " + e);
-      return;
-    }
-    synced = target;
-  };
-  if (todo_count > 0) {
-    for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-    while (!stop && synced < todo_count) {
-      {
-        std::unique_lock<std::mutex> lock(mu);
-        cv.wait_for(lock, std::chrono::milliseconds(200),
-                    [&] { return stop.load() || written.load() > synced; });
-      }
-      sync();
-      progress.Update(synced, false);
-    }
-  }
-  for (auto& t : threads) t.join();
-  if (error_code == kExitOk) sync();
-  ::close(fd);
-  if (error_code != kExitOk) {
-    err << "vsplan: " << OneLineMessage(first_error) << '\n';
-    return error_code;
-  }
-  progress.Update(synced, true);
-  const long finished = synced;
-
-  // The derived files, from runs.csv: first runs.csv itself, sorted by case id.
-  std::vector<RowRef> rows;
-  std::vector<std::string> ids;
-  if (!ScanRows(runs, 0, &rows, &ids, &error) || !WriteSorted({runs}, rows, runs, &error)) {
-    err << "vsplan: " << OneLineMessage(error) << '\n';
-    return kExitIoError;
-  }
-  ManifestInfo info;
-  info.suite_name = suite.name;
-  info.suite_file = AbsolutePath(suite.path);
-  info.suite_text = suite.text;
-  info.seeds_json = SeedsJson(suite);
-  info.cases_total = total;
-  info.cases_hash = cases_hash;
-  info.cases_json = fingerprint.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
-  for (const auto& p : o.plugins) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    info.plugins.emplace_back(AbsolutePath(p), in ? Fnv1a(ss.str()) : std::string("unreadable"));
-  }
-  info.plan_time_limit_s = suite.plan_time_limit_s;
-  info.budget_time_s = suite.time_s;
-  info.budget_iterations = suite.max_iterations;
-  info.ompl_seed = OmplSeed(suite);
-  info.shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
-  info.jobs = jobs;
-  info.started = started;
-  info.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (!WriteDerivedFiles(dir, info, &error)) {
-    err << "vsplan: " << OneLineMessage(error) << '\n';
-    return kExitIoError;
-  }
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  char rate[32];
-  std::snprintf(rate, sizeof rate, "%.1f", wall > 0 ? finished / wall : 0.0);
-  out << "bench " << suite.name << ": " << rows.size() << "/" << shard_size << " cases in runs.csv ("
-      << finished << " run now on " << jobs << " jobs in " << std::lround(wall * 10) / 10.0 << " s, " << rate
-      << " cases/s" << (o.shard_count > 1 ? ", shard " + info.shard : std::string()) << "): " << dir << '\n';
-  return kExitOk;
+  if (r.fd >= 0) ::close(r.fd);
+  if (code == kExitOk) code = WriteResults(&r, out, err);
+  return code;
 }
 
 int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {

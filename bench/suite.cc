@@ -5,14 +5,17 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <atomic>
 #include <functional>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 namespace vsplan {
 
@@ -497,54 +500,102 @@ bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& r
   return true;
 }
 
-bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* error) {
-  double limit = 0.0;
-  for (size_t item = 0; item < suite->scenarios.size(); ++item) {
-    // A generated family is checked here for its first kEagerFamilyInstances instances, the others as each
-    // case runs (BuildCaseScenario, then the planner built by RunScenario): a family of 1e8 cases does not
-    // wait hours before its first run. plan_time_limit_s is exact all the same: a generated text never sets
-    // planner.max_time_s, so it depends on the variant only.
-    const long checked = std::min<long>(suite->scenarios[item].instances(), kEagerFamilyInstances);
-    for (long inst = 0; inst < checked; ++inst) {
-      for (size_t v = 0; v < suite->variants.size(); ++v) {
-        Scenario loaded;
-        if (!LoadInstance(*suite, static_cast<int>(item), inst, static_cast<int>(v), &loaded, error)) {
-          *error = OneLineMessage(*error);
-          return false;
-        }
-        limit = std::max(limit, loaded.plan_max_time_s);
-        // A planner option that a variant sets and no planner of the suite has is a typo, not a carried key.
-        for (const std::string& k : loaded.planner_options_set) {
-          bool used = false;
-          for (const SuitePlanner& p : suite->planners) {
-            const PlannerSpec* spec = registry.Find(p.name);
-            used = used || (spec != nullptr && std::find(spec->option_keys.begin(), spec->option_keys.end(), k) !=
-                                                   spec->option_keys.end());
-          }
-          if (!used) {
-            *error = OneLineMessage(suite->path + ": " + Item("variants", v) + ".set: planner.options." + k +
-                                    ": no planner of the suite has this option");
-            return false;
-          }
-        }
-        for (size_t p = 0; p < suite->planners.size(); ++p) {
-          BenchCase c;
-          c.item = static_cast<int>(item);
-          c.instance = inst;
-          c.variant = static_cast<int>(v);
-          c.planner = static_cast<int>(p);
-          Scenario sc = loaded;
-          ApplyPlanner(*suite, c, registry, &sc);
-          std::string problem;
-          if (!registry.Create(sc.planner, sc.planner_options, &problem)) {
-            *error = OneLineMessage(suite->path + ": " + Item("planners", static_cast<size_t>(suite->planners[p].item)) +
-                                    " on " + Item("scenarios", item) + " (" + sc.name + ") with variant '" +
-                                    suite->variants[v].name + "': " + problem);
-            return false;
-          }
-        }
-      }
+namespace {
+
+// Checks one (scenario instance, variant): it loads, a planner option it sets belongs to some planner of the
+// suite, every planner of the suite is built on it. *limit_s: its planner.max_time_s.
+bool ValidateInstance(const Suite& suite, const Registry& registry, size_t item, long inst, size_t v,
+                      double* limit_s, std::string* error) {
+  Scenario loaded;
+  if (!LoadInstance(suite, static_cast<int>(item), inst, static_cast<int>(v), &loaded, error)) {
+    *error = OneLineMessage(*error);
+    return false;
+  }
+  *limit_s = loaded.plan_max_time_s;
+  // A planner option that a variant sets and no planner of the suite has is a typo, not a carried key.
+  for (const std::string& k : loaded.planner_options_set) {
+    bool used = false;
+    for (const SuitePlanner& p : suite.planners) {
+      const PlannerSpec* spec = registry.Find(p.name);
+      used = used || (spec != nullptr && std::find(spec->option_keys.begin(), spec->option_keys.end(), k) !=
+                                             spec->option_keys.end());
     }
+    if (!used) {
+      *error = OneLineMessage(suite.path + ": " + Item("variants", v) + ".set: planner.options." + k +
+                              ": no planner of the suite has this option");
+      return false;
+    }
+  }
+  for (size_t p = 0; p < suite.planners.size(); ++p) {
+    BenchCase c;
+    c.item = static_cast<int>(item);
+    c.instance = inst;
+    c.variant = static_cast<int>(v);
+    c.planner = static_cast<int>(p);
+    Scenario sc = loaded;
+    ApplyPlanner(suite, c, registry, &sc);
+    std::string problem;
+    if (!registry.Create(sc.planner, sc.planner_options, &problem)) {
+      *error = OneLineMessage(suite.path + ": " + Item("planners", static_cast<size_t>(suite.planners[p].item)) +
+                              " on " + Item("scenarios", item) + " (" + sc.name + ") with variant '" +
+                              suite.variants[v].name + "': " + problem);
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* error, int jobs) {
+  // A generated family is checked here for its first kEagerFamilyInstances instances, the others as each
+  // case runs (BuildCaseScenario, then the planner built by RunScenario): a family of 1e8 cases does not
+  // wait hours before its first run. plan_time_limit_s is exact all the same: a generated text never sets
+  // planner.max_time_s, so it depends on the variant only.
+  // The checks, (item, instance, variant) in suite order, numbered 0..n-1: `jobs` threads take them in turn;
+  // the error reported is the one of the lowest number, whatever the threads' timing (the serial message).
+  std::vector<std::pair<size_t, long>> items;  // (item, instances checked)
+  long n = 0;
+  for (size_t item = 0; item < suite->scenarios.size(); ++item) {
+    const long checked = std::min<long>(suite->scenarios[item].instances(), kEagerFamilyInstances);
+    items.emplace_back(item, checked);
+    n += checked * static_cast<long>(suite->variants.size());
+  }
+  const long n_variants = static_cast<long>(suite->variants.size());
+  std::atomic<long> next{0}, first_bad{n};
+  std::mutex mu;
+  std::string bad_error;
+  double limit = 0.0;
+  auto work = [&]() {
+    double my_limit = 0.0;
+    for (long k = next.fetch_add(1); k < first_bad.load(); k = next.fetch_add(1)) {
+      long rest = k;
+      size_t i = 0;
+      while (rest >= items[i].second * n_variants) rest -= items[i++].second * n_variants;
+      double l = 0.0;
+      std::string e;
+      if (!ValidateInstance(*suite, registry, items[i].first, rest / n_variants, static_cast<size_t>(rest % n_variants),
+                            &l, &e)) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (k < first_bad.load()) {
+          first_bad = k;
+          bad_error = e;
+        }
+        break;
+      }
+      my_limit = std::max(my_limit, l);
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    limit = std::max(limit, my_limit);
+  };
+  const long threads = std::max<long>(1, std::min<long>(jobs, n));
+  std::vector<std::thread> pool;
+  for (long t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (first_bad.load() < n) {
+    *error = bad_error;
+    return false;
   }
   suite->plan_time_limit_s = suite->time_s > 0.0 ? suite->time_s : limit;
   return true;

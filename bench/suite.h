@@ -113,8 +113,9 @@ bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& r
 // Loads every (scenario instance, variant) and builds every planner on it, so that a bad override, a bad
 // generated family or a bad option stops the suite before anything runs; a family only for its first
 // kEagerFamilyInstances instances (the others are checked as each case runs, BuildCaseScenario). Also
-// refuses a variant's planner option that no planner of the suite has. Sets plan_time_limit_s.
+// refuses a variant's planner option that no planner of the suite has. Sets plan_time_limit_s. The checks run
+// on `jobs` threads; the error is the one the serial order meets first.
 constexpr long kEagerFamilyInstances = 1000;
-bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* error);
+bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* error, int jobs = 1);
 
 }  // namespace vsplan

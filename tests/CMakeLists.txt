@@ -30,6 +30,7 @@ vsplan_test(nlopt_test)
 vsplan_test(ompl_test)
 vsplan_test(bench_test)
 vsplan_test(csv_test)
+vsplan_test(runner_test)
 add_dependencies(bench_test vsplan)
 
 # ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----
