@@ -56,6 +56,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 # JSON written and read with a library (summary.json, manifest.json, the output marker): nlohmann-json3-dev.
 find_package(nlohmann_json 3 REQUIRED)
+# Leveled logging (core/log.cc only; no header includes spdlog): libspdlog-dev 1.10.
+find_package(spdlog REQUIRED)
 
 # ---- BEGIN third-party deps for planners/estimators (OMPL, NLopt, Ceres, OpenCV) ----
 # Debian 12 packages: libompl-dev 1.5.2, libnlopt(-cxx)-dev 2.7.1, libceres-dev 2.1, libopencv-dev 4.6.
@@ -188,11 +190,12 @@ add_library(vsplan_core
   core/plugin.cc
   core/yaml_util.cc
   core/text.cc
+  core/log.cc
 )
 target_include_directories(vsplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/vsplan>)
-target_link_libraries(vsplan_core PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE yaml-cpp)
+target_link_libraries(vsplan_core PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE yaml-cpp spdlog::spdlog)
 target_compile_definitions(vsplan_core PUBLIC EIGEN_MAX_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_ALIGN_BYTES}
   EIGEN_MAX_STATIC_ALIGN_BYTES=${VSPLAN_EIGEN_MAX_STATIC_ALIGN_BYTES})
 # Plugins (shared libraries) link the installed core: it must be position independent.
@@ -211,7 +214,7 @@ target_link_libraries(vsplan_planners PUBLIC vsplan_core vsplan_estimators PRIVA
 add_library(vsplan_planner_common STATIC planners/common/image_model.cc)
 target_link_libraries(vsplan_planner_common PUBLIC vsplan_core vsplan_estimators)
 target_compile_options(vsplan_planner_common PRIVATE ${VSPLAN_WARNINGS})
-add_library(vsplan_ompl_planners STATIC planners/ompl/ompl_planners.cc)
+add_library(vsplan_ompl_planners STATIC planners/ompl/ompl_planners.cc planners/ompl/ompl_messages.cc)
 target_link_libraries(vsplan_ompl_planners PUBLIC vsplan_core vsplan_planner_common vsplan_estimators PRIVATE vsplan::ompl)
 target_compile_options(vsplan_ompl_planners PRIVATE ${VSPLAN_WARNINGS})
 add_library(vsplan_nlopt_planners STATIC planners/nlopt/nlopt_planners.cc planners/nlopt/trajectory_model.cc)

@@ -14,6 +14,7 @@
 #include "bench/slurm.h"
 #include "bench/tables.h"
 #include "bench/writers.h"
+#include "core/log.h"
 #include "core/plugin.h"
 #include "pipeline/run.h"
 #include "core/scenario.h"
@@ -29,6 +30,12 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   app.add_option("--plugin", plugins, "Load planners from a plugin library (repeatable; docs/writing_a_planner.md)");
   bool version = false;
   app.add_flag("--version", version, "Print the version, the source revision and the libraries, and exit");
+  // Messages on stderr (progress, warnings, OMPL's), results on stdout (docs/cli.md, "Logging").
+  std::string log_level_text;
+  int verbose_count = 0, quiet_count = 0;
+  app.add_option("--log-level", log_level_text, "Messages on stderr from this level up: trace, debug, info (default), warn, error, off");
+  app.add_flag("-v", verbose_count, "More messages: -v debug, -vv trace");
+  app.add_flag("-q,--quiet", quiet_count, "Fewer messages: -q warnings and errors only (no progress), -qq errors only");
 
   auto* list = app.add_subcommand("list", "List registered components");
   std::string what;
@@ -101,6 +108,19 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     err << "vsplan: " << OneLineMessage(e.what()) << '\n';
     return kExitBadInput;
   }
+  LogLevel log_level = LogLevel::kInfo;
+  if (!log_level_text.empty() && !LogLevelFromString(log_level_text, &log_level)) {
+    err << "vsplan: --log-level: '" << OneLineMessage(log_level_text)
+        << "' is not a level (trace, debug, info, warn, error, off)\n";
+    return kExitBadInput;
+  }
+  if ((!log_level_text.empty()) + (verbose_count > 0) + (quiet_count > 0) > 1) {
+    err << "vsplan: --log-level, -v and -q exclude each other\n";
+    return kExitBadInput;
+  }
+  if (verbose_count > 0) log_level = verbose_count == 1 ? LogLevel::kDebug : LogLevel::kTrace;
+  if (quiet_count > 0) log_level = quiet_count == 1 ? LogLevel::kWarn : LogLevel::kError;
+  const LogSinkScope log_scope(&err, log_level);
 
   for (const auto& path : plugins) {
     std::string why;
@@ -222,6 +242,7 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
+  LogDebug("run: " + scenario_path + ": scenario " + sc.name + " loaded, planning and simulating");
   RunOutput result;
   if (!RunScenario(sc, registry, planner, &result, &error)) {
     err << "vsplan: " << OneLineMessage(scenario_path + ": planner: " + error) << '\n';
@@ -251,10 +272,10 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
   const RunSummary& s = result.summary;
   for (const std::string& k : s.unused_keys) {
-    err << "vsplan: warning: " << OneLineMessage(scenario_path + ": " + k + ": not used by planner '" + s.planner +
-                                                 "' (listed in summary.json unused_keys)")
-        << '\n';
+    LogWarn(OneLineMessage(scenario_path + ": " + k + ": not used by planner '" + s.planner +
+                           "' (listed in summary.json unused_keys)"));
   }
+  LogInfo("run: wrote " + out_dir + " (plan.csv, trajectory.csv, summary.json)");
   out << OneLineMessage(sc.name) << " " << s.planner << ": " << ToString(s.status) << " (plan " << ToString(s.plan_status)
       << (s.plan_check == PlanCheck::kLeavesImage || s.plan_check == PlanCheck::kJointLimit
               ? std::string(", plan check ") + ToString(s.plan_check)

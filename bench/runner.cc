@@ -26,6 +26,7 @@
 #include "bench/tables.h"
 #include "bench/writers.h"
 #include "bench/output_dir.h"
+#include "core/log.h"
 #include "core/text.h"
 #include "pipeline/run.h"
 
@@ -231,6 +232,7 @@ class Progress {
         last_(start_) {}
 
   void Update(long finished, bool final) {
+    if (!LogEnabled(LogLevel::kInfo)) return;  // progress is info (-q, --log-level warn: none)
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     if (!final && since < (tty_ ? 0.2 : 2.0)) return;

@@ -3,7 +3,7 @@
 set -euo pipefail
 PACKAGES=(
   cmake g++ make pkg-config
-  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
   libgtest-dev libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libnlopt-cxx-dev libceres-dev libopencv-dev

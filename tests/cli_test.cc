@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/log.h"
 #include "test_util.h"
 
 namespace vsplan {
@@ -289,7 +290,9 @@ TEST_F(Cli, PlannerSwapRefusesSetOptionsAndReportsFileOptions) {
               std::string::npos)
         << r.err;
   }
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 4) << r.err;
+  // The four warnings and the progress line (info) that names the output folder.
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 5) << r.err;
+  EXPECT_NE(r.err.find("vsplan: run: wrote " + out.string()), std::string::npos) << r.err;
   // The shared keys carry over without a word.
   const Result same = Vsplan("run " + kp.string() + " --planner image_line --set planner.options.n_poses=300 --out " +
                              (dir_ / "line").string());
@@ -305,6 +308,103 @@ TEST_F(Cli, RunLineIsOneLine) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_EQ(r.out.rfind("a\\nb\\x01c potential_field: ", 0), 0u) << r.out;
+}
+
+// ---- Logging (core/log.h; docs/cli.md, "Logging"): levels filter, progress on stderr, results on stdout ----
+
+TEST(Log, LevelsFilterAndOneLinePerMessage) {
+  std::ostringstream os;
+  {
+    const LogSinkScope scope(&os, LogLevel::kWarn);
+    LogDebug("not shown");
+    LogInfo("not shown either");
+    LogWarn("two\nlines");
+    Log(LogLevel::kError, "bad");
+    EXPECT_TRUE(LogEnabled(LogLevel::kWarn));
+    EXPECT_FALSE(LogEnabled(LogLevel::kInfo));
+  }
+  EXPECT_EQ(os.str(), "vsplan: warning: two lines\nvsplan: error: bad\n");
+  LogWarn("after the scope: nowhere");
+  EXPECT_EQ(CurrentLogLevel(), LogLevel::kOff);
+  EXPECT_EQ(os.str(), "vsplan: warning: two lines\nvsplan: error: bad\n");
+  LogLevel l = LogLevel::kInfo;
+  for (const char* t : {"trace", "debug", "info", "warn", "error", "off"}) {
+    ASSERT_TRUE(LogLevelFromString(t, &l)) << t;
+    EXPECT_STREQ(ToString(l), t);
+  }
+  EXPECT_FALSE(LogLevelFromString("warning", &l));
+}
+
+TEST_F(Cli, ProgressOnStderrResultsOnStdoutAndQuietPrintsNoProgress) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const Result def = Vsplan("run " + sc + " --out " + (dir_ / "a").string());
+  ASSERT_EQ(def.code, 0) << def.err;
+  EXPECT_EQ(std::count(def.out.begin(), def.out.end(), '\n'), 1) << def.out;  // the result line only
+  EXPECT_EQ(def.out.rfind("known_planar potential_field: success (", 0), 0u) << def.out;
+  EXPECT_NE(def.err.find("vsplan: run: wrote " + (dir_ / "a").string()), std::string::npos) << def.err;
+  EXPECT_EQ(def.err.find("debug:"), std::string::npos) << def.err;
+
+  const Result quiet = Vsplan("-q run " + sc + " --out " + (dir_ / "b").string());
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, def.out);
+
+  const Result verbose = Vsplan("run " + sc + " --out " + (dir_ / "c").string() + " -v");  // after the subcommand too
+  ASSERT_EQ(verbose.code, 0) << verbose.err;
+  EXPECT_NE(verbose.err.find("vsplan: debug: run: "), std::string::npos) << verbose.err;
+  EXPECT_EQ(verbose.out, def.out);
+
+  const Result off = Vsplan("run " + sc + " --out " + (dir_ / "d").string() + " --log-level off");
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_EQ(off.err, "");
+}
+
+TEST_F(Cli, WarningsStayUnderQuietAndGoUnderLogLevelError) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const Result q = Vsplan("run " + sc + " --planner pbvs -q --out " + (dir_ / "a").string());
+  ASSERT_EQ(q.code, 0) << q.err;
+  EXPECT_NE(q.err.find("vsplan: warning: "), std::string::npos) << q.err;
+  EXPECT_EQ(q.err.find("vsplan: run: wrote"), std::string::npos) << q.err;
+  const Result e = Vsplan("run " + sc + " --planner pbvs --log-level error --out " + (dir_ / "b").string());
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_EQ(e.err, "");
+}
+
+TEST_F(Cli, OmplMessagesAreRoutedIntoTheLogAtDebug) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const std::string set = " --planner ompl_rrtconnect ";
+  const Result def = Vsplan("run " + sc + set + "--out " + (dir_ / "a").string());
+  ASSERT_EQ(def.code, 0) << def.err;
+  EXPECT_EQ(def.err.find("ompl:"), std::string::npos) << def.err;  // OMPL's info is vsplan's debug
+  const Result v = Vsplan("run " + sc + set + "-v --out " + (dir_ / "b").string());
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.err.find("vsplan: debug: ompl: RRTConnect: "), std::string::npos) << v.err;
+  EXPECT_EQ(v.out, def.out);  // stdout is the result whatever the level
+}
+
+TEST_F(Cli, BadLogLevelIsOneLineExit2) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  Result r = Vsplan("run " + sc + " --log-level loud --out " + (dir_ / "a").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "vsplan: --log-level: 'loud' is not a level (trace, debug, info, warn, error, off)\n");
+  r = Vsplan("-q -v run " + sc + " --out " + (dir_ / "a").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "a"));
+}
+
+TEST_F(Cli, BenchProgressIsInfo) {
+  const fs::path suite = dir_ / "one.yaml";
+  std::ofstream(suite) << "name: one\nscenarios:\n  - file: "
+                       << testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml")
+                       << "\nplanners:\n  - name: straight_line\n";
+  const Result def = Vsplan("bench " + suite.string() + " --jobs 1 --out " + (dir_ / "a").string());
+  ASSERT_EQ(def.code, 0) << def.err;
+  EXPECT_NE(def.err.find("bench: 1/1 done"), std::string::npos) << def.err;
+  EXPECT_EQ(def.out.rfind("bench one: 1/1 cases in runs.csv", 0), 0u) << def.out;
+  const Result quiet = Vsplan("bench " + suite.string() + " -q --jobs 1 --out " + (dir_ / "b").string());
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "core/metrics.h"
 #include "planners/common/image_model.h"
+#include "planners/ompl/ompl_messages.h"
 
 #include <algorithm>
 #include <chrono>
@@ -440,8 +441,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   std::string why;
   if (!ValidateProblem(problem, &why)) return finish(Status::kInvalidInput, why);
 
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  ompl::msg::noOutputHandler();
+  RouteOmplMessages();  // OMPL's messages into vsplan's log (core/log.h)
 
   Model model(problem, o_);
   if (!model.Init(&why)) return finish(Status::kInvalidInput, why);
