@@ -407,5 +407,45 @@ TEST_F(Cli, BenchProgressIsInfo) {
   EXPECT_EQ(quiet.err, "");
 }
 
+// ---- --help (docs/cli.md): every subcommand has an example and its exit codes ----
+
+TEST_F(Cli, HelpOfEverySubcommandHasAnExampleAndTheExitCodes) {
+  for (const std::string sub : {"", "list", "run", "bench", "bench merge", "generate"}) {
+    SCOPED_TRACE(sub);
+    const Result r = Vsplan(sub + " --help");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const std::string example = "Example:\n  vsplan " + (sub.empty() ? std::string("run") : sub) + " ";
+    EXPECT_NE(r.out.find(example), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Exit status:\n  0  done"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("  2  bad input"), std::string::npos) << r.out;
+    if (sub != "list") {
+      EXPECT_NE(r.out.find("  3  an output could not be written"), std::string::npos) << r.out;
+    }
+    if (!sub.empty()) {
+      EXPECT_NE(r.out.find("Usage: " + sub.substr(sub.rfind(' ') + 1)), std::string::npos) << r.out;
+    }
+  }
+}
+
+// The examples of `run --help` and `generate --help` run as printed (from the source folder).
+TEST_F(Cli, HelpExamplesRun) {
+  for (const std::string sub : {"run", "generate"}) {
+    const Result h = Vsplan(sub + " --help");
+    const size_t at = h.out.find("Example:\n  vsplan ");
+    ASSERT_NE(at, std::string::npos) << h.out;
+    const size_t from = at + std::string("Example:\n  vsplan ").size();
+    std::string args = h.out.substr(from, h.out.find('\n', from) - from);
+    for (const char* out : {"out/kp", "case3.yaml"}) {
+      const size_t k = args.find(out);
+      if (k != std::string::npos) args.replace(k, std::string(out).size(), (dir_ / out).string());
+    }
+    const size_t b = args.find(" bench/");
+    if (b != std::string::npos) args.insert(b + 1, std::string(VSPLAN_SOURCE_DIR) + "/");
+    const Result r = Vsplan("-q " + args);
+    EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace vsplan
