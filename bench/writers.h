@@ -1,4 +1,5 @@
-// Output files of one run: trajectory.csv, plan.csv, summary.json (docs/cli.md, docs/metrics.md).
+// Output files of one run: trajectory.csv, plan.csv, summary.json (their columns: docs/outputs.md; the metrics:
+// docs/metrics.md).
 #pragma once
 
 #include <functional>

@@ -55,7 +55,8 @@ struct Termination {
   long max_iterations = std::numeric_limits<long>::max();
   std::function<bool()> cancel;  // returns true to stop
 
-  // Starts the clock; planners call Started() once and then Reached(iteration) in their loop.
+  // Starts the clock: a planner calls Start() on its copy once, then TimeUp() in its loop (wall time or the
+  // cancel callback), and stops by itself at max_iterations of its own iteration count.
   void Start() { start_ = std::chrono::steady_clock::now(); }
   double ElapsedS() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

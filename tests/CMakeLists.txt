@@ -29,6 +29,7 @@ target_link_libraries(estimators_test PRIVATE vsplan_estimators)
 vsplan_test(nlopt_test)
 vsplan_test(ompl_test)
 vsplan_test(bench_test)
+vsplan_test(docs_test)
 add_dependencies(bench_test vsplan)
 
 # ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----

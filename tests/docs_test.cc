@@ -1,0 +1,154 @@
+// The docs say what the code does: the lists and tables of docs/ that can be checked against the code are.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "bench/suite.h"
+#include "bench/writers.h"
+#include "core/metrics.h"
+#include "pipeline/run.h"
+#include "test_util.h"
+
+namespace vsplan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::SourcePath;
+
+std::string Slurp(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// The text of `doc` from the first line holding `from` to the next line starting with `until` (or the end).
+std::string Section(const std::string& doc, const std::string& from, const std::string& until) {
+  const size_t a = doc.find(from);
+  if (a == std::string::npos) return "";
+  const size_t b = doc.find("\n" + until, a + from.size());
+  return doc.substr(a, b == std::string::npos ? std::string::npos : b - a);
+}
+
+// docs/cli.md, `vsplan list planners`: the names it lists are the registry's (plugins aside).
+TEST(Docs, CliListsEveryRegisteredPlanner) {
+  const std::string section = Section(Slurp(SourcePath("docs/cli.md")), "## `vsplan list planners", "## ");
+  ASSERT_FALSE(section.empty());
+  const std::string list = section.substr(0, section.find("plus any loaded with"));
+  std::set<std::string> documented;
+  const std::regex name("`([a-z_0-9]+)`");
+  for (auto it = std::sregex_iterator(list.begin(), list.end(), name); it != std::sregex_iterator(); ++it) {
+    documented.insert((*it)[1]);
+  }
+  documented.erase("planners");
+  const std::vector<std::string> names = BuiltinRegistry().Names();
+  EXPECT_EQ(documented, std::set<std::string>(names.begin(), names.end()));
+}
+
+// docs/bench.md's table of shipped suites: the case counts are those the suites expand to.
+TEST(Docs, BenchCaseCountsAreTheSuites) {
+  const std::string doc = Slurp(SourcePath("docs/bench.md"));
+  const std::regex row("\\n\\| `([a-z/A-Z]+)\\.yaml` \\| ([0-9]+)( each)? \\|");
+  int checked = 0;
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), row); it != std::sregex_iterator(); ++it) {
+    const std::string stem = (*it)[1];
+    const long documented = std::stol((*it)[2]);
+    std::vector<std::string> files;
+    if (stem == "hard/FAMILY") {
+      for (const auto& e : fs::directory_iterator(SourcePath("bench/suites/hard"))) files.push_back(e.path().string());
+    } else {
+      files.push_back(SourcePath("bench/suites/" + stem + ".yaml"));
+    }
+    ASSERT_FALSE(files.empty()) << stem;
+    for (const auto& f : files) {
+      Suite s;
+      std::string error;
+      ASSERT_TRUE(LoadSuite(f, BuiltinRegistry(), &s, &error)) << error;
+      EXPECT_EQ(CaseCount(s), documented) << f;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 5);  // smoke, paper, random, robustness and the hard suites
+  for (const auto& e : fs::directory_iterator(SourcePath("bench/suites"))) {
+    if (e.path().extension() == ".yaml") {
+      EXPECT_NE(doc.find("| `" + e.path().filename().string() + "` |"), std::string::npos) << e.path();
+    }
+  }
+}
+
+// A column as docs/outputs.md writes it: its first index 1 (u7_px -> u1_px, q3_norm -> q1_norm, Fa4 -> Fa1).
+std::string Canonical(const std::string& column) {
+  static const std::regex index("[0-9]+");
+  return std::regex_replace(column, index, "1", std::regex_constants::format_first_only);
+}
+
+void ExpectColumnsDocumented(const std::string& header, const std::string& section, const std::string& file) {
+  ASSERT_FALSE(section.empty()) << file;
+  std::stringstream cols(header);
+  std::string c;
+  int n = 0;
+  while (std::getline(cols, c, ',')) {
+    const std::string want = Canonical(c);
+    const std::regex token("[`,.]" + want + "[`,.]");
+    EXPECT_TRUE(std::regex_search(section, token)) << file << ": column " << c << " (" << want
+                                                   << ") is not in docs/outputs.md";
+    ++n;
+  }
+  EXPECT_GT(n, 10) << header;
+}
+
+// docs/outputs.md's tables of plan.csv and trajectory.csv name every column the writers write (with a robot,
+// so that the joint columns are there).
+TEST(Docs, OutputsListEveryColumnOfPlanAndTrajectory) {
+  const Scenario sc = testing_util::LoadPaperScenario("joint_limits");
+  RunOutput run;
+  std::string error;
+  ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "", &run, &error)) << error;
+  ASSERT_FALSE(run.plan.joints.empty());
+  const fs::path dir = fs::temp_directory_path() / ("vsplan_docs_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  ASSERT_TRUE(WritePlanCsv(run, &sc.robot, (dir / "plan.csv").string(), &error)) << error;
+  ASSERT_TRUE(WriteTrajectoryCsv(run, &sc.robot, (dir / "trajectory.csv").string(), &error)) << error;
+  const std::string doc = Slurp(SourcePath("docs/outputs.md"));
+  for (const char* file : {"plan.csv", "trajectory.csv"}) {
+    std::ifstream in(dir / file);
+    std::string header;
+    std::getline(in, header);
+    ExpectColumnsDocumented(header, Section(doc, std::string("**`") + file + "`**", "**`"), file);
+  }
+  fs::remove_all(dir);
+  EXPECT_NE(Section(doc, "**`trajectory.csv`**", "**`").find("real_vx_mps"), std::string::npos);
+}
+
+// Every metric of summary.json is in docs/outputs.md's pointer and docs/metrics.md (the metric table itself
+// is checked by bench_test's MetricSpecs test, max_twist_error included).
+TEST(Docs, MetricsIncludeMaxTwistError) {
+  const auto columns = RunSummary().Columns();
+  EXPECT_TRUE(std::any_of(columns.begin(), columns.end(), [](const auto& kv) { return kv.first == "max_twist_error"; }));
+  EXPECT_NE(Slurp(SourcePath("docs/metrics.md")).find("| `max_twist_error` |"), std::string::npos);
+}
+
+// Pointers from the code to docs/ lead to files that exist.
+TEST(Docs, PointersFromHeadersExist) {
+  const std::regex ref("docs/([a-z_]+\\.md)");
+  for (const char* dir : {"core", "bench", "pipeline", "planners", "estimators"}) {
+    for (const auto& e : fs::recursive_directory_iterator(SourcePath(dir))) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".h" && ext != ".cc") continue;
+      const std::string text = Slurp(e.path().string());
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), ref); it != std::sregex_iterator(); ++it) {
+        EXPECT_TRUE(fs::exists(SourcePath("docs/" + std::string((*it)[1])))) << e.path() << " points to docs/" << (*it)[1];
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vsplan
