@@ -1,5 +1,6 @@
 #include "bench/cli.h"
 
+#include <algorithm>
 #include <climits>
 #include <filesystem>
 #include <iostream>
@@ -8,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench/conformance.h"
 #include "bench/generate.h"
 #include "bench/runner.h"
 #include "bench/provenance.h"
@@ -45,6 +47,8 @@ struct CliArgs {
   // --seed and --index are read as text and parsed strictly (CLI11 would wrap -1 and overflow silently).
   std::string generate_seed_text = "1", generate_index_text;
   std::vector<std::string> params;
+
+  std::vector<std::string> conformance_planners;  // conformance --planner
 };
 
 struct Commands {
@@ -53,6 +57,7 @@ struct Commands {
   CLI::App* bench = nullptr;
   CLI::App* merge = nullptr;
   CLI::App* generate = nullptr;
+  CLI::App* conformance = nullptr;
 };
 
 void Fail(std::ostream& err, const std::string& message) { err << "vsplan: " << OneLineMessage(message) << '\n'; }
@@ -77,7 +82,7 @@ void DefineGlobal(CLI::App* app, CliArgs* a) {
   app->add_flag("-v", a->verbose_count, "More messages: -v debug, -vv trace");
   app->add_flag("-q,--quiet", a->quiet_count, "Fewer messages: -q warnings and errors only (no progress), -qq errors only");
   app->footer(Footer("vsplan run bench/scenarios/paper/known_planar.yaml --out out/kp\n"
-                     "  vsplan <subcommand> --help   (list, run, bench, generate)",
+                     "  vsplan <subcommand> --help   (list, run, bench, generate, conformance)",
                      std::string(kIoCode) + "  4  vsplan bench --slurm: sbatch failed\n"));
 }
 
@@ -145,6 +150,16 @@ CLI::App* DefineGenerate(CLI::App* app, CliArgs* a) {
   generate->add_option("--out", a->generate_out, "Scenario file to write")->required();
   generate->footer(Footer("vsplan generate random_displacement --seed 7 --index 3 --out case3.yaml", kIoCode));
   return generate;
+}
+
+// vsplan conformance --plugin LIB [--planner NAME ...] (docs/writing_a_planner.md)
+CLI::App* DefineConformance(CLI::App* app, CliArgs* a) {
+  auto* conformance = app->add_subcommand(
+      "conformance", "Run the conformance checks on planners (default: those the --plugin libraries add; no plugin: all)");
+  conformance->add_option("--planner", a->conformance_planners, "Check only this planner (repeatable)");
+  conformance->footer(Footer("vsplan conformance --plugin build/libvsplan_example_planner.so",
+                             "  1  a check failed (one line per check on stdout: PASS, FAIL or SKIP)\n"));
+  return conformance;
 }
 
 // The help of the deepest subcommand given (`vsplan bench merge --help` is merge's).
@@ -280,6 +295,40 @@ int RunGenerate(const CliArgs& a, std::ostream& out, std::ostream& err) {
   return kExitOk;
 }
 
+// One line per planner and check on stdout ("PASS planner check: detail"); exit 1 when a check failed.
+int RunConformance(const CliArgs& a, const Registry& registry, const std::vector<std::string>& builtin_names,
+                   std::ostream& out, std::ostream& err) {
+  std::vector<std::string> planners = a.conformance_planners;
+  for (const auto& p : planners) {
+    if (registry.Find(p) == nullptr) {
+      Fail(err, "conformance: --planner " + p + ": no such planner (vsplan list planners)");
+      return kExitBadInput;
+    }
+  }
+  if (planners.empty()) {
+    for (const auto& n : registry.Names()) {
+      const bool builtin = std::find(builtin_names.begin(), builtin_names.end(), n) != builtin_names.end();
+      if (a.plugins.empty() || !builtin) planners.push_back(n);
+    }
+  }
+  const PaperScenarioLoader load = EmbeddedPaperScenarios();
+  int failed = 0, total = 0;
+  for (const auto& p : planners) {
+    for (const auto& check : ConformanceCheckNames()) {
+      LogDebug("conformance: " + p + ": " + check);
+      const CheckResult r = RunConformanceCheck(check, registry, p, load);
+      failed += r.outcome == CheckOutcome::kFailed;
+      ++total;
+      out << ToString(r.outcome) << ' ' << p << ' ' << check;
+      if (!r.detail.empty()) out << ": " << OneLineMessage(r.detail);
+      out << '\n' << std::flush;
+    }
+  }
+  LogInfo("conformance: " + std::to_string(total - failed) + " of " + std::to_string(total) + " checks passed or skipped on " +
+          std::to_string(planners.size()) + " planner(s)");
+  return failed > 0 ? kExitCheckFailed : kExitOk;
+}
+
 // The result line of `vsplan run` (docs/cli.md).
 void PrintRunLine(const Scenario& sc, const RunSummary& s, std::ostream& out) {
   out << OneLineMessage(sc.name) << " " << s.planner << ": " << ToString(s.status) << " (plan " << ToString(s.plan_status)
@@ -357,6 +406,7 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   c.run = DefineRun(&app, &a);
   DefineBench(&app, &a, &c);
   c.generate = DefineGenerate(&app, &a);
+  c.conformance = DefineConformance(&app, &a);
 
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--version") {  // before the subcommand check: `vsplan --version` alone
@@ -378,6 +428,7 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   if (!LogLevelOf(a, &log_level, err)) return kExitBadInput;
   const LogSinkScope log_scope(&err, log_level);
 
+  const std::vector<std::string> builtin_names = BuiltinRegistry().Names();
   for (const auto& path : a.plugins) {
     std::string why;
     if (!LoadPlugin(path, MutableBuiltinRegistry(), &why)) {
@@ -389,6 +440,7 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   if (c.list->parsed()) return RunList(a, registry, out);
   if (c.bench->parsed()) return RunBenchCommand(a, c, out, err);
   if (c.generate->parsed()) return RunGenerate(a, out, err);
+  if (c.conformance->parsed()) return RunConformance(a, registry, builtin_names, out, err);
   return RunRun(a, registry, out, err);
 }
 

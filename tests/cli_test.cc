@@ -410,7 +410,7 @@ TEST_F(Cli, BenchProgressIsInfo) {
 // ---- --help (docs/cli.md): every subcommand has an example and its exit codes ----
 
 TEST_F(Cli, HelpOfEverySubcommandHasAnExampleAndTheExitCodes) {
-  for (const std::string sub : {"", "list", "run", "bench", "bench merge", "generate"}) {
+  for (const std::string sub : {"", "list", "run", "bench", "bench merge", "generate", "conformance"}) {
     SCOPED_TRACE(sub);
     const Result r = Vsplan(sub + " --help");
     EXPECT_EQ(r.code, 0) << r.err;
@@ -419,7 +419,7 @@ TEST_F(Cli, HelpOfEverySubcommandHasAnExampleAndTheExitCodes) {
     EXPECT_NE(r.out.find(example), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("Exit status:\n  0  done"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("  2  bad input"), std::string::npos) << r.out;
-    if (sub != "list") {
+    if (sub != "list" && sub != "conformance") {
       EXPECT_NE(r.out.find("  3  an output could not be written"), std::string::npos) << r.out;
     }
     if (!sub.empty()) {
@@ -445,6 +445,20 @@ TEST_F(Cli, HelpExamplesRun) {
     const Result r = Vsplan("-q " + args);
     EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
   }
+}
+
+// `vsplan conformance`: one line per check on stdout, exit 0 when none failed, 2 for an unknown planner.
+TEST_F(Cli, ConformanceOnePlannerOneLinePerCheck) {
+  const Result r = Vsplan("conformance --planner straight_line");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 5) << r.out;
+  EXPECT_EQ(r.out.rfind("PASS straight_line SolvesThePaperScenariosItPromisesToAndNeverReturnsNaN\n", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\nSKIP straight_line InfeasibleProblemIsAnHonestFailure: promises no visibility\n"),
+            std::string::npos) << r.out;
+  const Result bad = Vsplan("conformance --planner nope");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "vsplan: conformance: --planner nope: no such planner (vsplan list planners)\n");
+  EXPECT_EQ(bad.out, "");
 }
 
 }  // namespace

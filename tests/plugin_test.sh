@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs vsplan into a scratch prefix, builds examples/planner_plugin against the install, and checks that
-# `vsplan --plugin` lists and runs its planner, and that the conformance suite passes on it.
+# `vsplan --plugin` lists and runs its planner, and that the conformance suite (conformance_test and the
+# installed `vsplan conformance`) passes on it.
 # usage: plugin_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1
@@ -26,4 +27,14 @@ set -e
 grep -q "not a vsplan plugin" "$work/err"
 VSPLAN_PLUGIN="$lib" "$build/tests/conformance_test" --gtest_filter='*example_slerp*' > "$work/conf.log" || { cat "$work/conf.log"; exit 1; }
 grep -q "example_slerp" "$work/conf.log" || { echo "conformance did not see the plugin"; exit 1; }
+# The installed command line runs the same checks on the plugin's planners only (one line per check, exit 0).
+"$vs" --plugin "$lib" conformance > "$work/cli_conf.out" 2> "$work/cli_conf.err" || { cat "$work/cli_conf.out" "$work/cli_conf.err"; exit 1; }
+[ "$(wc -l < "$work/cli_conf.out")" -eq 5 ] || { echo "expected 5 check lines"; cat "$work/cli_conf.out"; exit 1; }
+[ "$(grep -cE '^(PASS|SKIP) example_slerp ' "$work/cli_conf.out")" -eq 5 ] || { cat "$work/cli_conf.out"; exit 1; }
+grep -q '^SKIP example_slerp InfeasibleProblemIsAnHonestFailure: promises no visibility$' "$work/cli_conf.out"
+set +e
+"$vs" --plugin "$lib" conformance --planner nope > /dev/null 2> "$work/err"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "unknown --planner: rc=$rc"; exit 1; }
 echo "plugin_test: 1 passed, 0 failed"

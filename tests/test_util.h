@@ -3,12 +3,14 @@
 
 #include <time.h>
 
+#include <ostream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "pipeline/run.h"
 #include "core/scenario.h"
+#include "core/status.h"
 
 namespace vsplan {
 namespace testing_util {
@@ -32,4 +34,8 @@ inline Scenario LoadPaperScenario(const std::string& name, const std::vector<std
 }
 
 }  // namespace testing_util
+
+// GoogleTest prints a Status by its name in a failure ("timeout"), not as "4-byte object <...>".
+inline void PrintTo(Status s, std::ostream* os) { *os << ToString(s); }
+
 }  // namespace vsplan

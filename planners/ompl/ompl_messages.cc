@@ -39,10 +39,16 @@ ompl::msg::LogLevel OmplThreshold(LogLevel level) {
   return ompl::msg::LOG_NONE;
 }
 
+// OMPL reports every ompl::RNG::setSeed after the first sample as an error ("Random number generation already
+// started..."): the planners re-seed before each solve on purpose, and OMPL's seed generator is re-seeded all
+// the same (RandomNumbers.cpp, RNGSeedGenerator::setSeed), so the generators created afterwards, each solve's
+// samplers, follow the new seed (only RNG::getSeed() keeps the first). For vsplan it is a debug message.
+bool IsReseedNotice(const std::string& text) { return text.rfind("Random number generation already started", 0) == 0; }
+
 class LogHandler : public ompl::msg::OutputHandler {
  public:
   void log(const std::string& text, ompl::msg::LogLevel level, const char* /*filename*/, int /*line*/) override {
-    Log(MappedLevel(level), "ompl: " + text);
+    Log(IsReseedNotice(text) ? LogLevel::kDebug : MappedLevel(level), "ompl: " + text);
   }
 };
 
