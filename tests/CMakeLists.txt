@@ -32,6 +32,7 @@ vsplan_test(options_test)
 vsplan_test(bench_test)
 vsplan_test(csv_test)
 vsplan_test(runner_test)
+vsplan_test(docs_test)
 add_dependencies(bench_test vsplan)
 
 # ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----
