@@ -30,7 +30,11 @@ vsplan_test(estimators_test)
 target_link_libraries(estimators_test PRIVATE vsplan_estimators)
 vsplan_test(nlopt_test)
 vsplan_test(ompl_test)
+vsplan_test(options_test)
 vsplan_test(bench_test)
+vsplan_test(csv_test)
+vsplan_test(runner_test)
+vsplan_test(docs_test)
 add_dependencies(bench_test vsplan)
 
 # ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----
