@@ -214,9 +214,10 @@ target_compile_options(vsplan_core PRIVATE ${VSPLAN_WARNINGS})
 add_library(vsplan_planners
   planners/potential_field/potential_field.cc
   planners/classic/classic.cc
+  planners/classic/predictive.cc
   planners/register_all.cc
 )
-target_link_libraries(vsplan_planners PUBLIC vsplan_core vsplan_estimators PRIVATE vsplan_ompl_planners vsplan_nlopt_planners)
+target_link_libraries(vsplan_planners PUBLIC vsplan_core vsplan_estimators PRIVATE vsplan_ompl_planners vsplan_nlopt_planners vsplan::nlopt)
 
 # OMPL and NLopt are linked only by their planner folders. planners/common/: what both share (the image model).
 add_library(vsplan_planner_common STATIC planners/common/image_model.cc)
@@ -299,6 +300,14 @@ if(VSPLAN_BUILD_BENCHMARKS)
   target_link_libraries(vsplan_microbench PRIVATE vsplan_pipeline benchmark::benchmark)
   target_compile_definitions(vsplan_microbench PRIVATE VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(vsplan_microbench PRIVATE ${VSPLAN_WARNINGS})
+endif()
+
+# Issue 15: one step of the predictive tracker against one step of the feed-forward tracking law.
+if(VSPLAN_BUILD_BENCHMARKS)
+  add_executable(vsplan_predictive_bench bench/predictive_bench.cc)
+  target_link_libraries(vsplan_predictive_bench PRIVATE vsplan_pipeline benchmark::benchmark)
+  target_compile_definitions(vsplan_predictive_bench PRIVATE VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(vsplan_predictive_bench PRIVATE ${VSPLAN_WARNINGS})
 endif()
 
 # Microbenchmarks of the estimators (linear step and Ceres refinement separately).

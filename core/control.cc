@@ -65,6 +65,7 @@ bool Controller::Compute(double t_s, const ImageVec& s_measured, const PointVec&
   const PointVec Z_current = disturb(c.depth_from_desired ? c.desired_depth_m : Z_current_in);
   switch (c.law) {
     case ControlLaw::kTracking: {
+      if (c.tracker != nullptr) return c.tracker->Compute(t_s, s_measured, twist);  // control.tracker
       // e = Lhat^+ (s - s*(t)), Tc = -lambda e + Lhat^+ ds*/dt, Lhat = L(s*(t), Z*(t)) (section VI).
       ImageVec s_ref, ds_ref;
       PointVec Z_ref;

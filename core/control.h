@@ -8,6 +8,7 @@
 #include "core/planner.h"
 #include "core/spline.h"
 #include "core/timing.h"
+#include "core/tracker.h"
 #include "core/types.h"
 
 namespace vsplan {
@@ -47,6 +48,8 @@ struct ControllerSetup {
   // Unknown target: no depth is measured along the way; classical IBVS at the current features uses the
   // reconstructed desired depths rho*_j dhat* (desired_depth_m) instead of Z_current.
   bool depth_from_desired = false;
+  // control.tracker: predictive (issue 15): the tracking law's twist comes from this tracker (not owned).
+  ReferenceTracker* tracker = nullptr;
 };
 
 class Controller {

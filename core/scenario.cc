@@ -553,7 +553,28 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   // control, noise, stop: flat maps of numbers (and one flag)
   const YAML::Node ct = root["control"];
   if (ct.IsDefined()) {
-    if (!rd->CheckKeys(ct, "control", {"gain", "period_s", "reference_period_s", "feed_forward"})) return false;
+    if (!rd->CheckKeys(ct, "control", {"gain", "period_s", "reference_period_s", "feed_forward", "tracker", "horizon",
+                                       "effort_weight"})) {
+      return false;
+    }
+    // control.tracker and its two options (issue 15, planners/classic/predictive.h).
+    if (ct["tracker"].IsDefined()) {
+      std::string tracker;
+      if (!rd->String(ct["tracker"], "control.tracker", &tracker)) return false;
+      if (tracker != "feed_forward" && tracker != "predictive") {
+        return rd->Fail("control.tracker", "expected feed_forward or predictive, got '" + tracker + "'");
+      }
+      sc->tracker_predictive = tracker == "predictive";
+    }
+    if (ct["horizon"].IsDefined()) {
+      long long h = 0;
+      if (!rd->Integer(ct["horizon"], "control.horizon", 1, 50, &h)) return false;
+      sc->predictive_horizon = static_cast<int>(h);
+    }
+    if (ct["effort_weight"].IsDefined() &&
+        !rd->Number(ct["effort_weight"], "control.effort_weight", &sc->predictive_effort_weight)) {
+      return false;
+    }
     if (ct["gain"].IsDefined() && !rd->Number(ct["gain"], "control.gain", &sc->gain)) return false;
     if (ct["period_s"].IsDefined() && !rd->Number(ct["period_s"], "control.period_s", &sc->period_s)) return false;
     if (ct["reference_period_s"].IsDefined() &&
@@ -793,6 +814,7 @@ bool Scenario::IsValid(std::string* error) const {
   const Bound bounds[] = {{"control.gain", gain, true},
                           {"control.period_s", period_s, true},
                           {"control.reference_period_s", reference_period_s, false},
+                          {"control.effort_weight", predictive_effort_weight, false},
                           {"noise.sigma_px", noise_sigma_px, false},
                           {"stop.convergence_px", convergence_px, true},
                           {"stop.extra_time_s", extra_time_s, false},

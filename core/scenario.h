@@ -78,6 +78,11 @@ struct Scenario {
   double reference_period_s = 0.0;
   double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }
   bool feed_forward = true;     // `control.feed_forward`: the Lhat^+ ds*/dt term of the tracking law
+  // `control.tracker` (issue 15): feed_forward (the paper's tracking law, default) or predictive (the visual
+  // predictive tracker, planners/classic/predictive.h) with `control.horizon` twists and `control.effort_weight`.
+  bool tracker_predictive = false;
+  int predictive_horizon = 5;
+  double predictive_effort_weight = 1.0;
 
   double noise_sigma_px = 0.0;  // `noise.sigma_px`: Gaussian pixel noise on every measurement
   std::uint64_t noise_seed = 1; // `noise.seed`

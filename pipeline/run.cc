@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -15,6 +16,7 @@
 #include "core/control.h"
 #include "core/limits.h"
 #include "estimators/homography.h"
+#include "planners/classic/predictive.h"
 #include "estimators/pose.h"
 #include "estimators/reconstruction.h"
 
@@ -341,6 +343,21 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     sum.reference_duration_s = ref.duration_s();
     settle = ref.duration_s();
     max_time = ref.duration_s() + sc.extra_time_s;
+  }
+  // control.tracker: predictive (issue 15): the visual predictive tracker replaces the feed-forward law.
+  std::unique_ptr<PredictiveTracker> predictive;
+  if (sc.tracker_predictive && cs.law == ControlLaw::kTracking) {
+    PredictiveOptions po;
+    po.horizon = sc.predictive_horizon;
+    po.period_s = sc.period_s;
+    po.latency_periods = std::min(sc.disturbances.latency_periods, 16);
+    if (sc.disturbances.max_linear_mps > 0.0) po.max_linear_mps = sc.disturbances.max_linear_mps;
+    if (sc.disturbances.max_angular_radps > 0.0) po.max_angular_radps = sc.disturbances.max_angular_radps;
+    po.effort_weight = sc.predictive_effort_weight;
+    po.depth_scale = sc.disturbances.depth_scale;
+    po.depth_bias_m = sc.disturbances.depth_bias_m;
+    predictive = std::make_unique<PredictiveTracker>(sc.camera_estimated, &ref, po);
+    cs.tracker = predictive.get();
   }
   Controller controller(cs);
   controller.SetInitialPose(sc.initial_in_desired.Inverse() * sc.desired_T_target);
