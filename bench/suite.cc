@@ -66,7 +66,17 @@ bool ReadScenarios(const YAML::Node& list, const fs::path& base, Reader* rd, Sui
     const bool has_file = it["file"].IsDefined(), has_family = it["family"].IsDefined();
     if (has_file == has_family) return rd->Fail(key, "give exactly one of file or family");
     if (has_file) {
-      if (!rd->CheckKeys(it, key, {"file"})) return false;
+      if (!rd->CheckKeys(it, key, {"file", "options"})) return false;
+      if (it["options"].IsDefined()) {
+        const std::string path = Join(key, "options");
+        if (!rd->CheckKeys(it["options"], path, {}, true)) return false;
+        for (const auto& kv : it["options"]) {
+          if (!kv.second.IsScalar()) {
+            return rd->Fail(Join(path, kv.first.Scalar()), "expected a scalar value, got " + Describe(kv.second));
+          }
+          sc.planner_options.Set(kv.first.Scalar(), kv.second.Scalar());
+        }
+      }
       std::string file;
       if (!rd->String(it["file"], Join(key, "file"), &file)) return false;
       if (file.empty()) return rd->Fail(Join(key, "file"), "must not be empty");
@@ -164,9 +174,7 @@ bool ReadPlanners(const YAML::Node& list, const Registry& registry, Reader* rd, 
     }
     auto accepted = [&](const std::string& path, const std::string& k) {
       if (std::find(spec->option_keys.begin(), spec->option_keys.end(), k) != spec->option_keys.end()) return true;
-      std::string known;
-      for (const auto& o : spec->option_keys) known += (known.empty() ? "" : " ") + o;
-      return rd->Fail(Join(path, k), "planner '" + name + "' has no option '" + k + "' (accepted: " + known + ")");
+      return rd->Fail(Join(path, k), spec->NoOption(k));
     };
     Options base;
     const YAML::Node opts = it["options"];
@@ -310,6 +318,20 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
     if (ok && !root["planners"].IsDefined()) ok = rd.Fail("planners", "missing required key");
     if (ok) ok = ReadPlanners(root["planners"], registry, &rd, &s);
     if (ok) ok = ReadVariants(root["variants"], &rd, &s);
+    for (size_t i = 0; ok && i < s.scenarios.size(); ++i) {  // a scenario's option no planner has is a typo
+      for (const auto& kv : s.scenarios[i].planner_options.values()) {
+        bool used = false;
+        for (const SuitePlanner& p : s.planners) {
+          const PlannerSpec* spec = registry.Find(p.name);
+          used = used || (spec != nullptr && std::find(spec->option_keys.begin(), spec->option_keys.end(), kv.first) !=
+                                                 spec->option_keys.end());
+        }
+        if (!used) {
+          ok = rd.Fail(Join(Join(Item("scenarios", i), "options"), kv.first), "no planner of the suite has this option");
+          break;
+        }
+      }
+    }
     if (ok) {
       // The number of cases, in doubles (CaseCount's long product could overflow): at most kMaxSuiteCases.
       double instances = 0.0;
@@ -450,6 +472,8 @@ void ApplyPlanner(const Suite& suite, const BenchCase& c, const Registry& regist
       std::find(spec->option_keys.begin(), spec->option_keys.end(), "seed") != spec->option_keys.end()) {
     sc->planner_options.Set("seed", std::to_string(seeds.planner));
   }
+  const Options scenario_options = registry.AcceptedOptions(p.name, suite.scenarios[static_cast<size_t>(c.item)].planner_options);
+  for (const auto& kv : scenario_options.values()) sc->planner_options.Set(kv.first, kv.second);
   for (const auto& kv : p.options.values()) sc->planner_options.Set(kv.first, kv.second);
 }
 

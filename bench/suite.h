@@ -21,6 +21,10 @@ struct SuiteScenario {
   std::string path, text;  // file
   FamilyConfig family;     // family (count, seed, parameters)
   std::string label;       // the file's stem or the family name, as used in case ids
+  // `options` of a file item: planner options for this scenario, given to each planner of the suite that has
+  // the key (e.g. the hard image margin min_margin_px of the OMPL and NLopt planners); a planner item's own
+  // options win.
+  Options planner_options;
   long instances() const { return is_family ? family.count : 1; }
 };
 

@@ -64,6 +64,15 @@ std::string PlanResult::BriefReport() const {
   return os.str();
 }
 
+std::string PlannerSpec::NoOption(const std::string& key) const {
+  for (const auto& r : retired_options) {
+    if (r.first == key) return "planner '" + name + "': option '" + key + "': " + r.second;
+  }
+  std::string accepted;
+  for (const auto& k : option_keys) accepted += (accepted.empty() ? "" : ", ") + k;
+  return "planner '" + name + "' has no option '" + key + "' (accepted: " + accepted + ")";
+}
+
 bool Registry::Add(PlannerSpec spec) {
   if (spec.name.empty() || Find(spec.name) != nullptr || !spec.factory) return false;
   specs_.push_back(std::move(spec));
@@ -98,9 +107,11 @@ std::unique_ptr<Planner> Registry::Create(const std::string& name, const Options
   }
   const auto unknown = options.UnknownKeys(spec->option_keys);
   if (!unknown.empty()) {
-    std::string accepted;
-    for (const auto& k : spec->option_keys) accepted += (accepted.empty() ? "" : ", ") + k;
-    if (error) *error = "planner '" + name + "' has no option '" + unknown.front() + "' (accepted: " + accepted + ")";
+    std::string key = unknown.front();
+    for (const auto& r : spec->retired_options) {  // a renamed key first: its message names the new one
+      if (options.Has(r.first)) key = r.first;
+    }
+    if (error) *error = spec->NoOption(key);
     return nullptr;
   }
   // The documented maximum of the poses-per-plan option that the path planners share (core/limits.h).

@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/camera.h"
@@ -130,19 +131,26 @@ struct PlannerSpec {
       : name(std::move(name_in)), description(std::move(description_in)), option_keys(std::move(option_keys_in)),
         factory(std::move(factory_in)), capabilities(capabilities_in) {}
   // From the planner's option table (OptionTable::Info): the keys, and what `list planners --verbose` shows.
+  // `retired`: keys no longer accepted, with what to use instead (OptionTable::retired()).
   static PlannerSpec WithOptions(std::string name_in, std::string description_in, std::vector<OptionInfo> options_in,
-                                 PlannerFactory factory_in, PlannerCapabilities capabilities_in = {}) {
+                                 PlannerFactory factory_in, PlannerCapabilities capabilities_in = {},
+                                 std::vector<std::pair<std::string, std::string>> retired = {}) {
     std::vector<std::string> keys;
     for (const auto& o : options_in) keys.push_back(o.key);
     PlannerSpec s(std::move(name_in), std::move(description_in), std::move(keys), std::move(factory_in),
                   capabilities_in);
     s.options = std::move(options_in);
+    s.retired_options = std::move(retired);
     return s;
   }
+  // Why `key` is refused, one line: "planner 'N' has no option 'K' (accepted: ...)", or for a retired key
+  // "planner 'N': option 'K': renamed ...".
+  std::string NoOption(const std::string& key) const;
   std::string name;
   std::string description;               // one line, shown by `vsplan list planners --verbose`
   std::vector<std::string> option_keys;  // the options it accepts; others are rejected by name
   std::vector<OptionInfo> options;       // default, unit, bound and help of each (empty for a spec given keys only)
+  std::vector<std::pair<std::string, std::string>> retired_options;  // old key -> what to use instead
   PlannerFactory factory;
   PlannerCapabilities capabilities;
 };

@@ -188,12 +188,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
       const bool from_set = std::find(sc.planner_options_set.begin(), sc.planner_options_set.end(), kv.first) !=
                             sc.planner_options_set.end();
       if (from_set) {
-        std::string accepted;
-        for (const auto& k : spec->option_keys) accepted += (accepted.empty() ? "" : ", ") + k;
-        if (error) {
-          *error = "--set planner.options." + kv.first + ": planner '" + name + "' has no option '" + kv.first +
-                   "' (accepted: " + accepted + ")";
-        }
+        if (error) *error = "--set planner.options." + kv.first + ": " + spec->NoOption(kv.first);
         return false;
       }
       unused.push_back("planner.options." + kv.first);

@@ -18,8 +18,12 @@ run() {  # run SCENARIO PLANNER LABEL [--set k=v ...]
   shift 3
   "$VS" run "bench/scenarios/paper/$sc.yaml" --planner "$planner" "$@" --out "$OUT/$sc/$label"
 }
-for p in potential_field straight_line ibvs_classic pbvs ompl_rrtconnect nlopt_slsqp; do run known_planar "$p" "$p"; done
-for p in potential_field straight_line ompl_rrtconnect nlopt_slsqp; do run joint_limits "$p" "$p"; done
+# The OMPL and NLopt planners' hard image margin min_margin_px is set to the scenarios' potential-field band
+# (alpha_px 40): two different guarantees, docs/planner_options.md.
+for p in potential_field straight_line ibvs_classic pbvs; do run known_planar "$p" "$p"; done
+for p in ompl_rrtconnect nlopt_slsqp; do run known_planar "$p" "$p" --set planner.options.min_margin_px=40; done
+for p in potential_field straight_line; do run joint_limits "$p" "$p"; done
+for p in ompl_rrtconnect nlopt_slsqp; do run joint_limits "$p" "$p" --set planner.options.min_margin_px=40; done
 run joint_limits potential_field visibility_only --set planner.options.chi=0
 run joint_limits potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility
 run known_planar potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility

@@ -22,6 +22,15 @@ using nlopt_traj::ModelSettings;
 using nlopt_traj::TrajectoryModel;
 using testing_util::LoadPaperScenario;
 
+// A paper scenario whose planner options also give the OMPL / NLopt planners' hard image margin
+// (min_margin_px) the value of the scenario's potential-field band (alpha_px), as the paper suite does
+// (bench/suites/paper.yaml): the two are separate keys, a planner swap does not carry one into the other.
+Scenario LoadPaperScenarioWithMargin(const std::string& name) {
+  Scenario sc = LoadPaperScenario(name);
+  if (sc.planner_options.Has("alpha_px")) sc.planner_options.Set("min_margin_px", sc.planner_options.values().at("alpha_px"));
+  return sc;
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // B-spline basis: partition of unity, exact end values, and dN/ds against central differences.
 TEST(NloptBSpline, BasisIsAPartitionOfUnityWithExactEnds) {
@@ -69,7 +78,7 @@ TEST(NloptBSpline, DerivativeMatchesFiniteDifference) {
 // energy ||Y_i||^2; for a correction c, energy = ||Y_i||^2 + integral ||c'||^2 (c vanishes at both ends), which
 // checks dN/ds inside the cost; the output has n_poses + 1 poses, the last exactly 0.
 TEST(NloptModel, EndsAreExactAndTheCostsAreRight) {
-  const Scenario sc = LoadPaperScenario("known_planar");
+  const Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   const PlanningProblem p = MakeProblem(sc);
   const Vector6d Yi = PoseToY(p.initial_in_desired);
   ModelSettings ms;
@@ -121,7 +130,7 @@ TEST(NloptOptions, DefaultsAndBadValuesAreNamed) {
   EXPECT_EQ(d.n_ctrl, 4);
   EXPECT_EQ(d.n_samples, 60);
   EXPECT_EQ(d.cost, "length");
-  EXPECT_EQ(d.alpha_px, 20.0);
+  EXPECT_EQ(d.min_margin_px, 20.0);
   EXPECT_EQ(d.joint_margin, 0.02);
   EXPECT_EQ(d.n_poses, 500);
   for (const char* name : {"nlopt_slsqp", "nlopt_cobyla"}) {
@@ -129,7 +138,7 @@ TEST(NloptOptions, DefaultsAndBadValuesAreNamed) {
     EXPECT_NE(BuiltinRegistry().Create(name, Options{}, &e), nullptr) << e;
   }
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {"cost", "width"}, {"n_ctrl", "1"}, {"n_samples", "x"}, {"alpha_px", "-1"},
+      {"cost", "width"}, {"n_ctrl", "1"}, {"n_samples", "x"}, {"min_margin_px", "-1"},
       {"joint_margin", "0.5"}, {"max_eval", "0"}, {"time_s", "0"}, {"n_poses", "1"}};
   for (const auto& kv : bad) {
     Options o;
@@ -167,7 +176,7 @@ class NloptScenario : public ::testing::TestWithParam<Case> {};
 
 TEST_P(NloptScenario, PlansInsideTheLimitsAndTracks) {
   const Case c = GetParam();
-  const Scenario sc = LoadPaperScenario(c.scenario);
+  const Scenario sc = LoadPaperScenarioWithMargin(c.scenario);
   std::string e;
   RunOutput straight;
   ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "straight_line", &straight, &e)) << e;
@@ -198,7 +207,7 @@ TEST_P(NloptScenario, PlansInsideTheLimitsAndTracks) {
   EXPECT_EQ(r.poses_Y.front(), PoseToY(out.problem.initial_in_desired));
   EXPECT_EQ(r.poses_Y.back(), Vector6d::Zero());
   EXPECT_GT(r.iterations, 0);
-  const double alpha = 40.0;  // the scenarios' alpha_px, carried over by RunScenario
+  const double alpha = 40.0;  // the scenarios' margin, min_margin_px (LoadPaperScenarioWithMargin)
   EXPECT_GE(m.planned_min_margin_px, alpha);
   EXPECT_GE(m.planned_min_margin_px, 0.0);
   if (sc.has_robot) {
@@ -220,7 +229,7 @@ INSTANTIATE_TEST_SUITE_P(Paper, NloptScenario,
 
 // Same input, same output.
 TEST(NloptPlanner, IsDeterministic) {
-  const Scenario sc = LoadPaperScenario("joint_limits");
+  const Scenario sc = LoadPaperScenarioWithMargin("joint_limits");
   const PlanningProblem p = MakeProblem(sc);
   std::string e;
   Options o = BuiltinRegistry().AcceptedOptions("nlopt_slsqp", sc.planner_options);
@@ -242,7 +251,7 @@ TEST(NloptPlanner, IsDeterministic) {
 // ftol_rel (0 by default: off) reaches NLopt: a coarse relative tolerance on the cost ends the search on it,
 // with fewer evaluations than the default, and the path still keeps every constraint.
 TEST(NloptPlanner, FtolRelStopsTheSearchOnTheCostTolerance) {
-  const Scenario sc = LoadPaperScenario("known_planar");
+  const Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   const PlanningProblem p = MakeProblem(sc);
   std::string e;
   Options o = BuiltinRegistry().AcceptedOptions("nlopt_slsqp", sc.planner_options);
@@ -267,7 +276,7 @@ TEST(NloptPlanner, FtolRelStopsTheSearchOnTheCostTolerance) {
 // A desired point outside the image: no admissible path exists. Every planner says so, without NaN, and the run
 // is not simulated.
 TEST(NloptPlanner, InfeasibleGoalIsAnHonestFailure) {
-  Scenario sc = LoadPaperScenario("known_planar");
+  Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   // The target moves 0.2 m to the right in F*, and the initial camera with it, so that the initial image is the
   // scenario's own (every point 42.9 px inside) while a point of the desired image is outside.
   const Pose iTo = sc.initial_in_desired.Inverse() * sc.desired_T_target;
@@ -297,7 +306,7 @@ TEST(NloptPlanner, InfeasibleGoalIsAnHonestFailure) {
 // The same shift with the scenario's own initial pose: here a point is outside the initial image, which makes the
 // problem itself invalid.
 TEST(NloptPlanner, InitialPointOutsideIsInvalidInput) {
-  Scenario sc = LoadPaperScenario("known_planar");
+  Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   sc.desired_T_target.t.x() += 0.2;
   const PlanningProblem p = MakeProblem(sc);
   std::string e;
@@ -318,7 +327,7 @@ TEST(NloptPlanner, InitialPointOutsideIsInvalidInput) {
 // A starved search cannot pass the dense check from the straight path: an honest non-success, with the
 // constraint violation in the message.
 TEST(NloptPlanner, StarvedSearchIsNotASuccess) {
-  const Scenario sc = LoadPaperScenario("known_planar");
+  const Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   const PlanningProblem p = MakeProblem(sc);
   std::string e;
   Options o;
@@ -345,7 +354,7 @@ TEST(NloptPlanner, StarvedSearchIsNotASuccess) {
 // its 240 fine steps: the samples pass and the dense check does not, so the planner tightens the samples and
 // searches again (the repair round), and what it returns passes the dense check.
 TEST(NloptPlanner, RepairRoundFixesADenseViolation) {
-  const Scenario sc = LoadPaperScenario("joint_limits");
+  const Scenario sc = LoadPaperScenarioWithMargin("joint_limits");
   const PlanningProblem p = MakeProblem(sc);
   std::string e;
   Options o = BuiltinRegistry().AcceptedOptions("nlopt_slsqp", sc.planner_options);

@@ -17,6 +17,15 @@ namespace {
 
 using testing_util::LoadPaperScenario;
 
+// A paper scenario whose planner options also give the OMPL / NLopt planners' hard image margin
+// (min_margin_px) the value of the scenario's potential-field band (alpha_px), as the paper suite does
+// (bench/suites/paper.yaml): the two are separate keys, a planner swap does not carry one into the other.
+Scenario LoadPaperScenarioWithMargin(const std::string& name) {
+  Scenario sc = LoadPaperScenario(name);
+  if (sc.planner_options.Has("alpha_px")) sc.planner_options.Set("min_margin_px", sc.planner_options.values().at("alpha_px"));
+  return sc;
+}
+
 const char* const kPlanners[] = {"ompl_rrtconnect", "ompl_rrtstar", "ompl_prmstar", "ompl_bitstar"};
 
 std::unique_ptr<Planner> Make(const std::string& name, const Options& o) {
@@ -26,7 +35,7 @@ std::unique_ptr<Planner> Make(const std::string& name, const Options& o) {
   return p;
 }
 
-// The scenario's options that this planner accepts (alpha_px and n_poses carry over), plus extra ones.
+// The scenario's options that this planner accepts (min_margin_px and n_poses carry over), plus extra ones.
 Options OptionsFor(const Scenario& sc, const std::string& name, const std::map<std::string, std::string>& extra = {}) {
   Options o = BuiltinRegistry().AcceptedOptions(name, sc.planner_options);
   for (const auto& kv : extra) o.Set(kv.first, kv.second);
@@ -133,12 +142,12 @@ TEST(OmplOptions, BadValuesAndKeysAreRejectedByName) {
 }
 
 TEST(OmplRRTConnect, KnownPlanarFreeFlyerPlansAndTracks) {
-  const Scenario sc = LoadPaperScenario("known_planar");
+  const Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   const PlanningProblem p = MakeProblem(sc);
   ASSERT_EQ(p.robot, nullptr);
   const Options o = OptionsFor(sc, "ompl_rrtconnect");
   double alpha = 20.0;
-  if (o.Has("alpha_px")) alpha = std::stod(o.values().at("alpha_px"));
+  if (o.Has("min_margin_px")) alpha = std::stod(o.values().at("min_margin_px"));
   auto planner = Make("ompl_rrtconnect", o);
   ASSERT_NE(planner, nullptr);
   const PlanResult r = planner->Solve(p, Termination());
@@ -155,12 +164,12 @@ TEST(OmplRRTConnect, KnownPlanarFreeFlyerPlansAndTracks) {
 }
 
 TEST(OmplRRTConnect, JointLimitsArmPlansInJointSpaceAndTracks) {
-  const Scenario sc = LoadPaperScenario("joint_limits");
+  const Scenario sc = LoadPaperScenarioWithMargin("joint_limits");
   const PlanningProblem p = MakeProblem(sc);
   ASSERT_NE(p.robot, nullptr);
   const Options o = OptionsFor(sc, "ompl_rrtconnect");
   double alpha = 20.0;
-  if (o.Has("alpha_px")) alpha = std::stod(o.values().at("alpha_px"));
+  if (o.Has("min_margin_px")) alpha = std::stod(o.values().at("min_margin_px"));
   auto planner = Make("ompl_rrtconnect", o);
   ASSERT_NE(planner, nullptr);
   const PlanResult r = planner->Solve(p, Termination());
@@ -180,7 +189,7 @@ TEST(OmplRRTConnect, JointLimitsArmPlansInJointSpaceAndTracks) {
 
 TEST(OmplRRTConnect, InfeasibleGoalIsAnHonestFailure) {
   for (const bool with_arm : {false, true}) {
-    Scenario sc = LoadPaperScenario(with_arm ? "joint_limits" : "known_planar");
+    Scenario sc = LoadPaperScenarioWithMargin(with_arm ? "joint_limits" : "known_planar");
     // Move the desired target to the right (0.2 m; 0.5 m for the wide-angle camera of joint_limits): a point of
     // the desired image is outside the image.
     sc.desired_T_target.t.x() += with_arm ? 0.5 : 0.2;
@@ -204,7 +213,7 @@ TEST(OmplRRTConnect, InfeasibleGoalIsAnHonestFailure) {
 }
 
 TEST(OmplRRTConnect, StartAtTheGoalIsATrivialSuccess) {
-  Scenario sc = LoadPaperScenario("known_planar");
+  Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   sc.initial_in_desired = Pose();
   const PlanningProblem p = MakeProblem(sc);
   const PlanResult r = Make("ompl_rrtconnect", OptionsFor(sc, "ompl_rrtconnect"))->Solve(p, Termination());
@@ -215,7 +224,7 @@ TEST(OmplRRTConnect, StartAtTheGoalIsATrivialSuccess) {
 }
 
 TEST(OmplRRTConnect, SameSeedSamePath) {
-  const Scenario sc = LoadPaperScenario("known_planar");
+  const Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   const PlanningProblem p = MakeProblem(sc);
   const Options o = OptionsFor(sc, "ompl_rrtconnect", {{"seed", "7"}});
   const PlanResult a = Make("ompl_rrtconnect", o)->Solve(p, Termination());
@@ -232,7 +241,7 @@ TEST(OmplRRTConnect, SameSeedSamePath) {
   for (size_t k = 0; !differs && k < a.poses_Y.size(); ++k) differs = a.poses_Y[k] != c.poses_Y[k];
   EXPECT_TRUE(differs);
   // The joint-space planner too.
-  const Scenario sj = LoadPaperScenario("joint_limits");
+  const Scenario sj = LoadPaperScenarioWithMargin("joint_limits");
   const PlanningProblem pj = MakeProblem(sj);
   const Options oj = OptionsFor(sj, "ompl_rrtconnect", {{"seed", "3"}});
   const PlanResult ja = Make("ompl_rrtconnect", oj)->Solve(pj, Termination());
@@ -243,7 +252,7 @@ TEST(OmplRRTConnect, SameSeedSamePath) {
 }
 
 TEST(OmplTimeLimit, ShortTimeIsHonoured) {
-  const Scenario sc = LoadPaperScenario("known_planar");
+  const Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   const PlanningProblem p = MakeProblem(sc);
   // RRT* uses its whole budget: time_s = 0.05 s.
   {
@@ -286,7 +295,7 @@ TEST(OmplTimeLimit, ShortTimeIsHonoured) {
 }
 
 TEST(OmplPlanners, EachRunsOnKnownPlanarAndReportsAStatus) {
-  const Scenario sc = LoadPaperScenario("known_planar");
+  const Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   const PlanningProblem p = MakeProblem(sc);
   for (const char* name : kPlanners) {
     for (const char* objective : {"length", "length_clearance"}) {

@@ -191,5 +191,28 @@ TEST(PlannerOptions, DocsListExactlyTheKeysOfEachPlannerWithTheirDefaults) {
   }
 }
 
+// alpha_px is potential_field's repulsion band; the OMPL and NLopt planners' hard margin is min_margin_px. The old
+// key on those planners is refused with a message naming the new one, and a swap does not carry the band over.
+TEST(PlannerOptions, AlphaPxOnAConstraintPlannerNamesMinMarginPx) {
+  const Registry& r = BuiltinRegistry();
+  for (const char* name : {"ompl_rrtconnect", "ompl_rrtstar", "ompl_prmstar", "ompl_bitstar", "nlopt_slsqp", "nlopt_cobyla"}) {
+    std::string e;
+    EXPECT_EQ(r.Create(name, One("alpha_px", "40"), &e), nullptr) << name;
+    EXPECT_EQ(e.find("planner '" + std::string(name) + "': option 'alpha_px': renamed min_margin_px"), 0u) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    EXPECT_NE(r.Create(name, One("min_margin_px", "40"), &e), nullptr) << name << ": " << e;
+    Options band;
+    band.Set("alpha_px", "40");
+    band.Set("n_poses", "300");
+    const Options kept = r.AcceptedOptions(name, band);
+    EXPECT_FALSE(kept.Has("alpha_px")) << name;
+    EXPECT_FALSE(kept.Has("min_margin_px")) << name;
+    EXPECT_TRUE(kept.Has("n_poses")) << name;
+  }
+  std::string e;
+  EXPECT_NE(r.Create("potential_field", One("alpha_px", "40"), &e), nullptr) << e;
+  EXPECT_EQ(r.Create("potential_field", One("min_margin_px", "40"), &e), nullptr);
+}
+
 }  // namespace
 }  // namespace vsplan

@@ -23,6 +23,10 @@ using nlopt_traj::PathCost;
 using nlopt_traj::TrajectoryModel;
 using nlopt_traj::Violation;
 
+// The image margin was called alpha_px, like potential_field's band; a swap carried one into the other.
+constexpr const char* kAlphaPxRenamed =
+    "renamed min_margin_px (a hard margin here; alpha_px is potential_field's repulsion band, docs/planner_options.md)";
+
 const OptionTable<NloptPlannerOptions>& NloptPlannerOptions::Table() {
   using P = NloptPlannerOptions;
   static const OptionTable<P> table =
@@ -39,12 +43,13 @@ const OptionTable<NloptPlannerOptions>& NloptPlannerOptions::Table() {
                    "m, constraint samples along the path")
           .Choice("cost", &P::cost, {{"length", std::string("length")}, {"energy", std::string("energy")}},
                   "integral of ||dY/ds|| (length) or of ||dY/ds||^2 (energy)")
-          .Real("alpha_px", &P::alpha_px, Bound::AtLeast(0), "px", "image margin, px")
+          .Real("min_margin_px", &P::min_margin_px, Bound::AtLeast(0), "px", "image margin, px")
           .Real("joint_margin", &P::joint_margin, Bound::In(0, 0.5, false, true), "fraction of range",
                 "kept from each joint limit (arm only)")
           .Integer("n_poses", &P::n_poses, Bound::AtLeast(2), "poses", "the plan has n_poses + 1 poses")
           .Real("min_jacobian_ratio", &P::min_jacobian_ratio, Bound::In(0, 1, false, true), "",
-                "singularity threshold on |det J| / prod ||J_i|| (arm only, as potential_field)");
+                "singularity threshold on |det J| / prod ||J_i|| (arm only, as potential_field)")
+          .Retired("alpha_px", kAlphaPxRenamed);
   return table;
 }
 
@@ -229,8 +234,8 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
   std::string why;
   if (!ValidateProblem(problem, &why)) return finish(Status::kInvalidInput, why);
   const Camera& cam = problem.camera;
-  if (!(opt.alpha_px < 0.5 * std::min(cam.width_px, cam.height_px))) {
-    return finish(Status::kInvalidInput, "alpha_px = " + Num(opt.alpha_px) + " leaves no admissible image region");
+  if (!(opt.min_margin_px < 0.5 * std::min(cam.width_px, cam.height_px))) {
+    return finish(Status::kInvalidInput, "min_margin_px = " + Num(opt.min_margin_px) + " leaves no admissible image region");
   }
   ImageModel image;
   if (!image.Init(problem, &why)) return finish(Status::kInvalidInput, why);
@@ -246,14 +251,14 @@ PlanResult NloptPlanner::Solve(const PlanningProblem& problem, const Termination
   PathCost cost_kind = PathCost::kLength;
   nlopt_traj::FromString(opt.cost, &cost_kind);
   ms.cost = cost_kind;
-  ms.alpha_px = opt.alpha_px;
+  ms.min_margin_px = opt.min_margin_px;
   ms.joint_margin = opt.joint_margin;
   ms.min_jacobian_ratio = opt.min_jacobian_ratio;
   ms.aggregate_per_sample = algorithm_ == NloptAlgorithm::kCobyla;
   const bool desired_outside = !(m_d > 0.0);
-  if (!desired_outside && std::min(m_i, m_d) < opt.alpha_px) {
-    ms.alpha_px = 0.5 * std::min(m_i, m_d);
-    notes += "; alpha lowered to " + Num(ms.alpha_px) + " px (an end image is " + Num(std::min(m_i, m_d)) +
+  if (!desired_outside && std::min(m_i, m_d) < opt.min_margin_px) {
+    ms.min_margin_px = 0.5 * std::min(m_i, m_d);
+    notes += "; min_margin_px lowered to " + Num(ms.min_margin_px) + " px (an end image is " + Num(std::min(m_i, m_d)) +
              " px from the border)";
   }
   bool start_singular = false;
@@ -437,7 +442,8 @@ void RegisterNlopt(Registry* registry) {
                                 NloptPlannerOptions p;
                                 if (!NloptPlannerOptions::FromOptions(o, &p, error)) return nullptr;
                                 return std::make_unique<NloptPlanner>(a, p);
-                              }));
+                              },
+                            PlannerCapabilities{}, NloptPlannerOptions::Table().retired()));
   }
 }
 

@@ -21,11 +21,11 @@
 // of the same curve; energy is a strictly convex quadratic (||Y_i||^2 + integral ||c'||^2).
 //
 // Constraints (vector-valued, add_inequality_mconstraint), per sample s_j = j/m, j = 1..m, each the maximum over
-// the fine poses of (s_{j-1}, s_j]: every point at least alpha px inside the image (one smooth constraint per
+// the fine poses of (s_{j-1}, s_j]: every point at least min_margin_px inside the image (one smooth constraint per
 // image coordinate, ~px), in front (Z > 1e-3 m, mm), and with an arm every joint within its limits minus
 // joint_margin (one per joint, ~percent of range) along the joint path integrated by (10) on the fine sampling
 // from q_initial, and |det J| / prod ||J_i|| >= min_jacobian_ratio (the potential field's singularity test).
-// If an end of the path is closer to a limit than alpha_px (joint_margin), the margin is lowered to half the
+// If an end of the path is closer to a limit than min_margin_px (joint_margin), the margin is lowered to half the
 // end's margin and the message says so; a point outside the initial image (or q_initial beyond a limit) is
 // invalid_input, a point outside the desired image is planning_failed without optimisation.
 //
@@ -67,7 +67,7 @@ struct NloptPlannerOptions {
   int n_ctrl = 4;               // K, free B-spline control points per component of Y (6 K variables)
   int n_samples = 60;           // m, constraint samples along the path
   std::string cost = "length";  // "length" or "energy"
-  double alpha_px = 20.0;       // image margin, px
+  double min_margin_px = 20.0;       // image margin, px
   double joint_margin = 0.02;   // joint margin, fraction of each joint's range
   int n_poses = 500;            // output poses - 1
   double min_jacobian_ratio = 5e-3;  // singularity threshold on |det J| / prod ||J_i|| (as potential_field)

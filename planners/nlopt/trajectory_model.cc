@@ -189,7 +189,7 @@ void TrajectoryModel::Evaluate(const double* x, double pad, double* cost, double
   for (int i = 0; i < nc; ++i) g[i] = -std::numeric_limits<double>::infinity();
   const Camera& cam = p_.camera;
   const double cu = 0.5 * cam.width_px, cv = 0.5 * cam.height_px;
-  const double hu = cu - st_.alpha_px, hv = cv - st_.alpha_px;  // > 0, checked by the planner
+  const double hu = cu - st_.min_margin_px, hv = cv - st_.min_margin_px;  // > 0, checked by the planner
   const bool robot = p_.robot != nullptr;
   const double bq = 1.0 - 2.0 * st_.joint_margin;
   Joints q = p_.q_initial;
@@ -277,7 +277,7 @@ Violation TrajectoryModel::Output(const double* x, int n_poses, PlanResult* r, c
     PointVec Z(n_);
     img_.Image(Y, &img, &Z);
     for (int j = 0; j < n_; ++j) v.depth_m = std::max(v.depth_m, st_.min_depth_m - Z(j));
-    v.image_px = std::max(v.image_px, st_.alpha_px - cam.MinMarginPx(img));
+    v.image_px = std::max(v.image_px, st_.min_margin_px - cam.MinMarginPx(img));
     r->poses_Y.push_back(Y);
     r->image_px.push_back(img);
     r->depths.push_back(Z);

@@ -33,7 +33,7 @@ struct ModelSettings {
   int n_samples = 60;             // m: constraint samples s_j = j / m, j = 1..m
   int min_fine_steps = 240;       // the fine sampling has r m steps, r = ceil(min_fine_steps / m) (+1 if r m is odd)
   PathCost cost = PathCost::kLength;
-  double alpha_px = 20.0;         // every point at least alpha_px inside the image
+  double min_margin_px = 20.0;         // every point at least min_margin_px inside the image
   double joint_margin = 0.02;     // every joint at least this fraction of its range inside its limits
   double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i|| below this: near-singular arm (as the potential field)
   double min_depth_m = 1e-3;      // every point at Z > min_depth_m
@@ -46,14 +46,14 @@ struct ModelSettings {
 // Dense re-check of a path (every pose of the output), in natural units. Each is the largest amount by which
 // a constraint is broken (0 when none is).
 struct Violation {
-  double image_px = 0.0;       // alpha_px - margin (px)
+  double image_px = 0.0;       // min_margin_px - margin (px)
   double depth_m = 0.0;        // min_depth_m - Z (m)
   double joint_fraction = 0.0; // joint_margin - MinJointMargin (fraction of range)
   double jacobian_ratio = 0.0; // min_jacobian_ratio - |det J| / prod ||J_i||
   bool joint_path_broken = false;  // the joint step (10) was not finite (singular J): q held from there on
   bool has_robot = false;          // ToString mentions the joint terms only with an arm
   bool truncated = false;          // Output stopped at the Termination: only the poses before it were checked
-  // The dense check allows the one plan-check tolerance of core/metrics.h below alpha_px and the joint margin
+  // The dense check allows the one plan-check tolerance of core/metrics.h below min_margin_px and the joint margin
   // (kPlanMarginTolerancePx, kPlanJointMarginTolerance): rounding in the dense output never fails a plan.
   bool Ok() const {
     return image_px <= kPlanMarginTolerancePx && depth_m <= 0.0 && joint_fraction <= kPlanJointMarginTolerance &&
@@ -71,8 +71,8 @@ struct Violation {
 // Constraints g(x) <= 0 (the layout below; with aggregate_per_sample each group is reduced to its maximum),
 // per sample j = 1..m, each the maximum over the fine poses k in (r (j-1), r j]
 // (the fine poses between samples are covered, the fixed start k = 0 is not):
-//   image, per point and coordinate (2n):  ((u - W/2)^2 - (W/2 - alpha)^2) / (2 (W/2 - alpha))  [~ px near the
-//     border: alpha - (distance to the nearer border)], the same for v with H; the fixed goal image at
+//   image, per point and coordinate (2n):  ((u - W/2)^2 - (W/2 - a)^2) / (2 (W/2 - a))  [~ px near the
+//     border: a - (distance to the nearer border)], the same for v with H; the fixed goal image at
 //     s = 1 is left out;
 //   depth, per point (n):                 1000 (min_depth - Z)   [mm];
 //   with a robot, per joint (6):          100 (q'^2 - b^2) / (4 b), b = 1 - 2 joint_margin  [~ percent of range:

@@ -65,7 +65,7 @@ struct OmplOptions {
   double clearance_weight = 0.1;     // length_clearance only
   bool simplify = true;
   int n_poses = 500;                 // the plan has n_poses + 1 poses
-  double alpha_px = 20.0;            // px, hard margin of every point to the image border
+  double min_margin_px = 20.0;            // px, hard margin of every point to the image border
   double joint_margin = 0.02;        // fraction of each joint's range
   double box_margin = 0.5;           // m (translation) or rad (theta-u)
   double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i||
@@ -86,6 +86,10 @@ struct OmplOptions {
   }
 };
 
+// The image margin was called alpha_px, like potential_field's band; a swap carried one into the other.
+constexpr const char* kAlphaPxRenamed =
+    "renamed min_margin_px (a hard margin here; alpha_px is potential_field's repulsion band, docs/planner_options.md)";
+
 const OptionTable<OmplOptions>& OmplOptions::Table() {
   using P = OmplOptions;
   static const OptionTable<P> table =
@@ -103,14 +107,15 @@ const OptionTable<OmplOptions>& OmplOptions::Table() {
                 "weight of the clearance term (length_clearance only)")
           .Flag("simplify", &P::simplify, "simplify the path before resampling")
           .Integer("n_poses", &P::n_poses, Bound::AtLeast(2), "poses", "the plan has n_poses + 1 poses")
-          .Real("alpha_px", &P::alpha_px, Bound::Above(0), "px",
+          .Real("min_margin_px", &P::min_margin_px, Bound::Above(0), "px",
                 "minimum distance of every point to the image border")
           .Real("joint_margin", &P::joint_margin, Bound::In(0, 0.5, false, true), "fraction of range",
                 "removed from each joint's range at both ends (arm only)")
           .Real("box_margin", &P::box_margin, Bound::Above(0), "m or rad",
                 "enlargement of the Y box on every axis (free flyer, unknown target)")
           .Real("min_jacobian_ratio", &P::min_jacobian_ratio, Bound::In(0, 1, false, true), "",
-                "singularity threshold on |det J| / prod ||J_i|| (arm only)");
+                "singularity threshold on |det J| / prod ||J_i|| (arm only)")
+          .Retired("alpha_px", kAlphaPxRenamed);
   return table;
 }
 
@@ -121,14 +126,14 @@ bool OmplOptions::IsValid(std::string* error) const { return Table().Check(*this
 // scaled Y of eq. 20) or q (arm, known target).
 class Model {
  public:
-  // The margin the re-check of the resampled path allows below alpha_px: the one plan-check tolerance of
+  // The margin the re-check of the resampled path allows below min_margin_px: the one plan-check tolerance of
   // core/metrics.h (kPlanMarginTolerancePx), so that an interpolated pose 0.003 px inside the band does not
   // turn a valid search result into planning_failed. The search itself uses 0.
   void SetTolerancePx(double t) { tolerance_px_ = t; }
   Model(const PlanningProblem& p, const OmplOptions& o)
       : p_(p), o_(o), arm_(p.robot != nullptr && p.target_known) {
     if (arm_) desired_T_base_ = p.base_T_desired.Inverse();
-    max_step_px_ = 0.5 * o.alpha_px;
+    max_step_px_ = 0.5 * o.min_margin_px;
     half_min_px_ = 0.5 * std::min(p.camera.width_px, p.camera.height_px);
   }
 
@@ -169,7 +174,7 @@ class Model {
   // Full validity check; *s (and *Z) receive the image (and the depths) when every point is in front.
   bool Valid(const Vector6d& x, ImageVec* s, PointVec* Z) const {
     if (!InBounds(x) || !Image(x, s, Z)) return false;
-    return p_.camera.MinMarginPx(*s) >= o_.alpha_px - tolerance_px_ && JacobianOk(x);
+    return p_.camera.MinMarginPx(*s) >= o_.min_margin_px - tolerance_px_ && JacobianOk(x);
   }
   bool Valid(const Vector6d& x, ImageVec* s) const {
     PointVec Z;
@@ -179,12 +184,12 @@ class Model {
     ImageVec s;
     return Valid(x, &s);
   }
-  // Pixels beyond the alpha band (negative inside it or outside the image; -inf behind the camera).
+  // Pixels beyond the margin min_margin_px (negative inside it or outside the image; -inf behind the camera).
   double ClearancePx(const Vector6d& x) const {
     ImageVec s;
     PointVec Z;
     if (!Image(x, &s, &Z)) return -std::numeric_limits<double>::infinity();
-    return p_.camera.MinMarginPx(s) - o_.alpha_px;
+    return p_.camera.MinMarginPx(s) - o_.min_margin_px;
   }
   double ClearanceCost(const Vector6d& x) const {
     const double c = std::max(0.0, ClearancePx(x)) / half_min_px_;
@@ -209,8 +214,8 @@ class Model {
       }
     } else if (!Image(x, &s, &Z)) {
       os << "a point is behind the camera (Z <= " << kMinDepthM << " m)";
-    } else if (p_.camera.MinMarginPx(s) < o_.alpha_px - tolerance_px_) {
-      os << "a point is " << p_.camera.MinMarginPx(s) << " px from the image border, alpha_px = " << o_.alpha_px;
+    } else if (p_.camera.MinMarginPx(s) < o_.min_margin_px - tolerance_px_) {
+      os << "a point is " << p_.camera.MinMarginPx(s) << " px from the image border, min_margin_px = " << o_.min_margin_px;
     } else if (!JacobianOk(x)) {
       os << "the arm is at a singularity (|det J| / prod ||J_i|| < " << o_.min_jacobian_ratio << ")";
     } else {
@@ -220,7 +225,7 @@ class Model {
   }
 
   // The segment a -> b (linear interpolation in state coordinates), a assumed valid. Walks from a with the
-  // base step, halving a step while some image point moves by more than alpha_px / 2 between two checked
+  // base step, halving a step while some image point moves by more than min_margin_px / 2 between two checked
   // states. *last_valid_t receives the fraction of the segment known valid. s_a: the image at a when the
   // caller has it (else it is computed); s_b, Z_b (optional) receive the image and depths at b when the
   // segment is valid (b is the last state checked).
@@ -356,7 +361,7 @@ class MotionValidator : public ob::MotionValidator {
   const Model* m_;
 };
 
-// Integral of 1 / (c + 0.05) along the path, c the normalised clearance beyond the alpha band.
+// Integral of 1 / (c + 0.05) along the path, c the normalised clearance beyond the margin min_margin_px.
 class ClearanceObjective : public ob::StateCostIntegralObjective {
  public:
   ClearanceObjective(const ob::SpaceInformationPtr& si, const Model* m)
@@ -468,10 +473,10 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     PointVec Z;
     const bool front = model.image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
     if (!front) return finish(Status::kInvalidInput, "invalid goal: a point is behind the desired camera");
-    if (problem.camera.MinMarginPx(s) < o_.alpha_px) {
+    if (problem.camera.MinMarginPx(s) < o_.min_margin_px) {
       std::ostringstream os;
       os << "invalid goal: a point of the desired image is " << problem.camera.MinMarginPx(s)
-         << " px from the image border, alpha_px = " << o_.alpha_px;
+         << " px from the image border, min_margin_px = " << o_.min_margin_px;
       return finish(Status::kInvalidInput, os.str());
     }
   }
@@ -780,14 +785,15 @@ void Add(Registry* registry, Algorithm a, const char* description) {
                               OmplOptions p;
                               if (!OmplOptions::FromOptions(a, o, &p, error)) return nullptr;
                               return std::make_unique<OmplPlanner>(p);
-                            }));
+                            },
+                            PlannerCapabilities{}, OmplOptions::Table().retired()));
 }
 
 }  // namespace
 
 void RegisterOmpl(Registry* registry) {
   Add(registry, Algorithm::kRRTConnect,
-      "OMPL RRTConnect in joint space (arm) or in Y (free camera); points kept alpha_px inside the image");
+      "OMPL RRTConnect in joint space (arm) or in Y (free camera); points kept min_margin_px inside the image");
   Add(registry, Algorithm::kRRTstar, "OMPL RRT* (anytime, uses all of time_s), same spaces and constraints");
   Add(registry, Algorithm::kPRMstar, "OMPL PRM* (anytime, uses all of time_s), same spaces and constraints");
   Add(registry, Algorithm::kBITstar, "OMPL BIT* (anytime, uses all of time_s), same spaces and constraints");

@@ -17,14 +17,14 @@
 //     eq. (10), dq = J^{-1}(q) M(Y, dhat*) dY from q_initial; a joint outside its limits shrunk by joint_margin,
 //     or a near-singular J (min_jacobian_ratio), makes the result planning_failed.
 //
-// State validity: every point strictly in front (Z > 1e-3 m) and at least alpha_px inside the estimated
-// camera's image (Camera::MinMarginPx >= alpha_px); with an arm also inside the shrunk joint box and away from
+// State validity: every point strictly in front (Z > 1e-3 m) and at least min_margin_px inside the estimated
+// camera's image (Camera::MinMarginPx >= min_margin_px); with an arm also inside the shrunk joint box and away from
 // a singularity (|det J| / prod_i ||J_i|| >= min_jacobian_ratio, the potential field's test).
 //
 // Motion validity (our own ompl::base::MotionValidator): the segment is walked from its start with a base step
 // of 0.002 * the space's maximum extent (setStateValidityCheckingResolution(0.002)), and a step is halved
-// (down to 1e-6 of the base step) until no image point moves by more than alpha_px / 2 between two checked
-// states. A point that is >= alpha_px inside at every checked state and moves <= alpha_px / 2 between them
+// (down to 1e-6 of the base step) until no image point moves by more than min_margin_px / 2 between two checked
+// states. A point that is >= min_margin_px inside at every checked state and moves <= min_margin_px / 2 between them
 // cannot cross the border between two checks (to first order in the step), whatever the depth or the arm's
 // lever arm; the fixed 0.002 alone does not ensure this (in joint space 0.002 * extent is ~0.03 rad, which
 // moves the viper850's camera image by ~25-40 px).
@@ -42,7 +42,7 @@
 // used up its share). The resampling re-check polls the Termination every 64 poses and, once it fires, stops:
 // timeout, the poses checked so far kept.
 //
-// A start closer than joint_margin to a joint limit, or a start / desired image with a point less than alpha_px
+// A start closer than joint_margin to a joint limit, or a start / desired image with a point less than min_margin_px
 // inside, is invalid_input (checked before OMPL runs, with a message naming the cause).
 //
 // Statuses: EXACT_SOLUTION -> success; APPROXIMATE_SOLUTION -> not_converged (path kept, not simplified);

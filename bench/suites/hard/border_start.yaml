@@ -1,6 +1,6 @@
 # Hard family border_start (docs/bench.md, "The hard families"): 500 generated cases x the planners that matter.
-# The initial image is 10-40 px from the border: alpha_px 5 for ompl_rrtconnect and nlopt_slsqp (their
-# default 20 px band would refuse most starts as invalid); potential_field keeps its own band (a start inside
+# The initial image is 10-40 px from the border: min_margin_px 5 for ompl_rrtconnect and nlopt_slsqp (their
+# default 20 px margin would refuse most starts as invalid); potential_field keeps its own band (a start inside
 # it only means a strong repulsion).
 # Run: vsplan bench bench/suites/hard/border_start.yaml --out DIR --jobs 2
 name: hard_border_start
@@ -14,8 +14,8 @@ planners:
   - name: potential_field          # the paper's form with the switch_repulsion escape (docs/potential_field.md)
     options: {repulsion: pseudo_inverse, escape: switch_repulsion}
   - name: ompl_rrtconnect
-    options: {alpha_px: 5}
+    options: {min_margin_px: 5}
   - name: nlopt_slsqp
-    options: {alpha_px: 5}
+    options: {min_margin_px: 5}
   - name: ibvs_classic
   - name: pbvs
