@@ -201,7 +201,7 @@ int RunList(const CliArgs& a, const Registry& registry, std::ostream& out) {
   return kExitOk;
 }
 
-int RunBenchCommand(CliArgs& a, const Commands& c, std::ostream& out, std::ostream& err) {
+int RunBenchCommand(CliArgs& a, const Commands& c, const Registry& registry, std::ostream& out, std::ostream& err) {
   if (c.merge->parsed()) return MergeBench(a.merge, out, err);
   BenchOptions& b = a.bench;
   if (b.suite_path.empty() || b.out_dir.empty()) {
@@ -216,7 +216,7 @@ int RunBenchCommand(CliArgs& a, const Commands& c, std::ostream& out, std::ostre
     }
     a.slurm.suite_path = b.suite_path;
     a.slurm.out_dir = b.out_dir;
-    return RunSlurm(a.slurm, out, err);
+    return RunSlurm(a.slurm, registry, out, err);
   }
   for (const char* flag : {"--slurm-cpus", "--slurm-time", "--slurm-mem", "--slurm-partition", "--slurm-option",
                            "--dry-run"}) {
@@ -231,7 +231,7 @@ int RunBenchCommand(CliArgs& a, const Commands& c, std::ostream& out, std::ostre
     return kExitBadInput;
   }
   b.plugins = a.plugins;
-  return RunBench(b, out, err);
+  return RunBench(b, registry, out, err);
 }
 
 // --param k=v into the family's parameters, `count` apart (random_displacement: the count does not change a
@@ -433,16 +433,16 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   const LogSinkScope log_scope(&err, log_level);
 
   const std::vector<std::string> builtin_names = BuiltinRegistry().Names();
+  Registry registry = MakeBuiltinRegistry();  // built once, the plugins' planners added, passed down
   for (const auto& path : a.plugins) {
     std::string why;
-    if (!LoadPlugin(path, MutableBuiltinRegistry(), &why)) {
+    if (!LoadPlugin(path, &registry, &why)) {
       Fail(err, why);
       return kExitBadInput;
     }
   }
-  const Registry& registry = BuiltinRegistry();
   if (c.list->parsed()) return RunList(a, registry, out);
-  if (c.bench->parsed()) return RunBenchCommand(a, c, out, err);
+  if (c.bench->parsed()) return RunBenchCommand(a, c, registry, out, err);
   if (c.generate->parsed()) return RunGenerate(a, out, err);
   if (c.conformance->parsed()) return RunConformance(a, registry, builtin_names, out, err);
   return RunRun(a, registry, out, err);

@@ -675,8 +675,8 @@ void SyncSchedule::Started(double now_s) {
   last_start_s_ = now_s;
 }
 
-int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
-  BenchRun r(o, BuiltinRegistry());
+int RunBench(const BenchOptions& o, const Registry& registry, std::ostream& out, std::ostream& err) {
+  BenchRun r(o, registry);
   FolderLock lock;
   int code = LoadCheckedSuite(&r, err);
   if (code == kExitOk) code = LockFolder(&r, &lock, err);

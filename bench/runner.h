@@ -8,6 +8,8 @@
 
 namespace vsplan {
 
+class Registry;
+
 struct BenchOptions {
   std::string suite_path;
   std::string out_dir;
@@ -45,7 +47,7 @@ class SyncSchedule {
 constexpr double kSyncPeriodS = 0.1;  // the batch period of runs.csv's fsyncs
 
 // Returns the exit status (bench/cli.h): 0 done, 2 bad input (one line on `err`), 3 an output failed.
-int RunBench(const BenchOptions& options, std::ostream& out, std::ostream& err);
+int RunBench(const BenchOptions& options, const Registry& registry, std::ostream& out, std::ostream& err);
 
 struct MergeOptions {
   std::string out_dir;                  // the merged folder (--out)

@@ -144,7 +144,7 @@ std::vector<int> IncompleteShards(const std::string& shards_dir, int tasks) {
   return todo;
 }
 
-int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
+int RunSlurm(const SlurmOptions& o, const Registry& registry, std::ostream& out, std::ostream& err) {
   if (o.tasks < 1 || o.tasks > 100000) {
     err << "vsplan: bench: --slurm " << o.tasks << ": expected a number of array tasks in [1, 100000]\n";
     return kExitBadInput;
@@ -171,7 +171,6 @@ int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
     extra.push_back("#SBATCH --" + kv);
   }
   // The suite is checked here, on the submitting machine, so that a bad suite fails now and not in 4 jobs.
-  const Registry& registry = BuiltinRegistry();
   Suite suite;
   std::string error;
   if (!LoadSuite(o.suite_path, registry, &suite, &error)) {

@@ -12,6 +12,8 @@
 
 namespace vsplan {
 
+class Registry;
+
 struct SlurmOptions {
   std::string suite_path;
   std::string out_dir;                // the merged folder
@@ -27,7 +29,7 @@ struct SlurmOptions {
 
 // Returns the exit status: 0 written (and submitted), 2 bad input (one line), 3 a file could not be written,
 // 4 sbatch failed (its message in one line).
-int RunSlurm(const SlurmOptions& options, std::ostream& out, std::ostream& err);
+int RunSlurm(const SlurmOptions& options, const Registry& registry, std::ostream& out, std::ostream& err);
 
 // The shards of a folder DIR.slurm/shards that are not complete: an index I (1..tasks) is complete when
 // shards/sI/manifest.json exists and says that every case of the shard is in its runs.csv.

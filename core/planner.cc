@@ -79,16 +79,6 @@ bool Registry::Add(PlannerSpec spec) {
   return true;
 }
 
-bool Registry::SetCapabilities(const std::string& name, const PlannerCapabilities& caps) {
-  for (auto& s : specs_) {
-    if (s.name == name) {
-      s.capabilities = caps;
-      return true;
-    }
-  }
-  return false;
-}
-
 const PlannerSpec* Registry::Find(const std::string& name) const {
   for (const auto& s : specs_) {
     if (s.name == name) return &s;

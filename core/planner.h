@@ -160,8 +160,6 @@ class Registry {
  public:
   // False if the name is taken or empty.
   bool Add(PlannerSpec spec);
-  // Declares what planner `name` promises; false for an unknown name.
-  bool SetCapabilities(const std::string& name, const PlannerCapabilities& caps);
   const PlannerSpec* Find(const std::string& name) const;
   // nullptr with *error set for an unknown name, an unknown option or an invalid value.
   std::unique_ptr<Planner> Create(const std::string& name, const Options& options, std::string* error) const;
@@ -174,8 +172,12 @@ class Registry {
   std::vector<PlannerSpec> specs_;
 };
 
-// The registry with every built-in planner (planners/register_all.cc).
+// A registry value with every built-in planner (planners/register_all.cc), each with the capabilities its
+// family declares where it registers it. The CLI builds one, adds the plugins' planners to it (LoadPlugin) and
+// passes it down; nothing in the library holds a mutable registry.
+Registry MakeBuiltinRegistry();
+// One MakeBuiltinRegistry() built on first use and never changed: for code that loads no plugin (tests, the
+// microbenchmarks).
 const Registry& BuiltinRegistry();
-Registry* MutableBuiltinRegistry();
 
 }  // namespace vsplan

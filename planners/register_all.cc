@@ -1,4 +1,5 @@
-// The only place that knows every built-in planner family.
+// The only place that knows every built-in planner family. What each planner promises is declared where its
+// family registers it (the PlannerCapabilities of its PlannerSpec), not here.
 #include "core/planner.h"
 #include "planners/classic/classic.h"
 #include "planners/nlopt/nlopt_planners.h"
@@ -7,33 +8,18 @@
 
 namespace vsplan {
 
-Registry* MutableBuiltinRegistry() {
-  static Registry* registry = [] {
-    auto* r = new Registry;
-    RegisterPotentialField(r);
-    RegisterClassic(r);
-    RegisterOmpl(r);
-    RegisterNlopt(r);
-    // What each built-in planner promises (checked by tests/conformance_test.cc).
-    PlannerCapabilities unconstrained;
-    unconstrained.keeps_visibility = false;
-    unconstrained.keeps_joint_limits = false;
-    r->SetCapabilities("straight_line", unconstrained);
-    r->SetCapabilities("image_line", unconstrained);
-    PlannerCapabilities unplanned = unconstrained;
-    unplanned.plans_path = false;
-    r->SetCapabilities("ibvs_classic", unplanned);
-    PlannerCapabilities needs_model = unplanned;
-    needs_model.unknown_target = false;
-    r->SetCapabilities("pbvs", needs_model);
-    PlannerCapabilities anytime;
-    anytime.deterministic = false;
-    for (const char* n : {"ompl_rrtstar", "ompl_prmstar", "ompl_bitstar"}) r->SetCapabilities(n, anytime);
-    return r;
-  }();
-  return registry;
+Registry MakeBuiltinRegistry() {
+  Registry r;
+  RegisterPotentialField(&r);
+  RegisterClassic(&r);
+  RegisterOmpl(&r);
+  RegisterNlopt(&r);
+  return r;
 }
 
-const Registry& BuiltinRegistry() { return *MutableBuiltinRegistry(); }
+const Registry& BuiltinRegistry() {
+  static const Registry registry = MakeBuiltinRegistry();
+  return registry;
+}
 
 }  // namespace vsplan

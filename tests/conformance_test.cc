@@ -19,10 +19,25 @@ bool LoadFromSource(const std::string& name, Scenario* sc, std::string* error) {
   return LoadScenario(testing_util::SourcePath("bench/scenarios/paper/" + name + ".yaml"), {}, sc, error);
 }
 
+// The built-in planners; VSPLAN_PLUGIN=path/to/lib.so adds a plugin's planners (tests/plugin_test.sh does).
+const Registry& Planners() {
+  static const Registry registry = [] {
+    Registry r = MakeBuiltinRegistry();
+    const char* path = std::getenv("VSPLAN_PLUGIN");
+    std::string e;
+    if (path != nullptr && !LoadPlugin(path, &r, &e)) {
+      std::fprintf(stderr, "%s\n", e.c_str());
+      std::abort();
+    }
+    return r;
+  }();
+  return registry;
+}
+
 class Conformance : public ::testing::TestWithParam<std::string> {
  protected:
   void Run(const std::string& check) {
-    const CheckResult r = RunConformanceCheck(check, BuiltinRegistry(), GetParam(), LoadFromSource);
+    const CheckResult r = RunConformanceCheck(check, Planners(), GetParam(), LoadFromSource);
     if (!r.detail.empty()) std::printf("%s %s: %s\n", GetParam().c_str(), check.c_str(), r.detail.c_str());
     if (r.outcome == CheckOutcome::kSkipped) GTEST_SKIP() << r.detail;
     EXPECT_EQ(r.outcome, CheckOutcome::kPassed) << r.detail;
@@ -103,19 +118,7 @@ TEST(ConformanceChecks, ABrokenPromiseFailsAndNamesTheStatus) {
   EXPECT_EQ(RunConformanceCheck("SameInputSamePath", registry, "nobody", LoadFromSource).detail, "no planner 'nobody'");
 }
 
-// VSPLAN_PLUGIN=path/to/lib.so adds a plugin's planners to the suite (tests/plugin_test.sh does).
-const bool kPluginLoaded = [] {
-  const char* path = std::getenv("VSPLAN_PLUGIN");
-  if (path == nullptr) return false;
-  std::string e;
-  if (!LoadPlugin(path, MutableBuiltinRegistry(), &e)) {
-    std::fprintf(stderr, "%s\n", e.c_str());
-    std::abort();
-  }
-  return true;
-}();
-
-INSTANTIATE_TEST_SUITE_P(EveryPlanner, Conformance, ::testing::ValuesIn(BuiltinRegistry().Names()),
+INSTANTIATE_TEST_SUITE_P(EveryPlanner, Conformance, ::testing::ValuesIn(Planners().Names()),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 }  // namespace

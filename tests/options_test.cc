@@ -13,7 +13,9 @@
 #include <string>
 
 #include "core/options.h"
+#include "bench/suite.h"
 #include "core/planner.h"
+#include "core/scenario.h"
 
 namespace vsplan {
 namespace {
@@ -212,6 +214,73 @@ TEST(PlannerOptions, AlphaPxOnAConstraintPlannerNamesMinMarginPx) {
   std::string e;
   EXPECT_NE(r.Create("potential_field", One("alpha_px", "40"), &e), nullptr) << e;
   EXPECT_EQ(r.Create("potential_field", One("min_margin_px", "40"), &e), nullptr);
+}
+
+// What each built-in planner promises is declared where its family registers it (they were assigned by name
+// in planners/register_all.cc before): the same promises as then.
+TEST(Registry, CapabilitiesAreDeclaredAtRegistration) {
+  struct Expected {
+    const char* name;
+    bool plans_path, keeps_visibility, keeps_joint_limits, deterministic, unknown_target;
+  };
+  const Expected expected[] = {
+      {"potential_field", true, true, true, true, true},    {"straight_line", true, false, false, true, true},
+      {"image_line", true, false, false, true, true},       {"ibvs_classic", false, false, false, true, true},
+      {"pbvs", false, false, false, true, false},           {"ompl_rrtconnect", true, true, true, true, true},
+      {"ompl_rrtstar", true, true, true, false, true},      {"ompl_prmstar", true, true, true, false, true},
+      {"ompl_bitstar", true, true, true, false, true},      {"nlopt_slsqp", true, true, true, true, true},
+      {"nlopt_cobyla", true, true, true, true, true},
+  };
+  const Registry r = MakeBuiltinRegistry();
+  EXPECT_EQ(r.Names().size(), sizeof expected / sizeof expected[0]);
+  for (const Expected& x : expected) {
+    const PlannerSpec* s = r.Find(x.name);
+    ASSERT_NE(s, nullptr) << x.name;
+    const PlannerCapabilities& c = s->capabilities;
+    EXPECT_EQ(c.plans_path, x.plans_path) << x.name;
+    EXPECT_EQ(c.keeps_visibility, x.keeps_visibility) << x.name;
+    EXPECT_EQ(c.keeps_joint_limits, x.keeps_joint_limits) << x.name;
+    EXPECT_EQ(c.deterministic, x.deterministic) << x.name;
+    EXPECT_EQ(c.unknown_target, x.unknown_target) << x.name;
+  }
+}
+
+// The registry is a value: adding a planner to one (as a plugin does) changes no other.
+TEST(Registry, ABuiltinRegistryIsAValueThatPluginsAddTo) {
+  Registry mine = MakeBuiltinRegistry();
+  ASSERT_TRUE(mine.Add(PlannerSpec("extra", "test", {}, [](const Options&, std::string*) -> std::unique_ptr<Planner> {
+    return nullptr;
+  })));
+  EXPECT_NE(mine.Find("extra"), nullptr);
+  EXPECT_EQ(BuiltinRegistry().Find("extra"), nullptr);
+  EXPECT_EQ(MakeBuiltinRegistry().Find("extra"), nullptr);
+}
+
+// A suite's file item `options` reach each planner of the suite that has the key, and only those; a key no
+// planner of the suite has is refused.
+TEST(SuiteScenarioOptions, GoToThePlannersThatHaveTheKey) {
+  const std::string dir = std::string(VSPLAN_SOURCE_DIR) + "/bench/suites/";
+  const std::string text =
+      "name: t\nscenarios:\n  - {file: ../scenarios/paper/known_planar.yaml, options: {min_margin_px: 33}}\n"
+      "planners:\n  - name: potential_field\n  - name: ompl_rrtconnect\n  - name: nlopt_slsqp\n"
+      "    options: {min_margin_px: 12}\n";
+  Suite suite;
+  std::string e;
+  ASSERT_TRUE(LoadSuiteFromString(text, dir + "t.yaml", BuiltinRegistry(), &suite, &e)) << e;
+  Scenario pf, ompl, nlopt;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 0), BuiltinRegistry(), &pf, &e)) << e;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 1), BuiltinRegistry(), &ompl, &e)) << e;
+  ASSERT_TRUE(BuildCaseScenario(suite, CaseAt(suite, 2), BuiltinRegistry(), &nlopt, &e)) << e;
+  EXPECT_FALSE(pf.planner_options.Has("min_margin_px"));
+  EXPECT_EQ(pf.planner_options.values().at("alpha_px"), "40");  // the scenario's own band
+  EXPECT_EQ(ompl.planner_options.values().at("min_margin_px"), "33");
+  EXPECT_FALSE(ompl.planner_options.Has("alpha_px"));
+  EXPECT_EQ(nlopt.planner_options.values().at("min_margin_px"), "12");  // the planner item's own option wins
+
+  const std::string typo = "name: t\nscenarios:\n  - {file: ../scenarios/paper/known_planar.yaml, options: "
+                           "{min_margin: 33}}\nplanners:\n  - name: ompl_rrtconnect\n";
+  EXPECT_FALSE(LoadSuiteFromString(typo, dir + "t.yaml", BuiltinRegistry(), &suite, &e));
+  EXPECT_NE(e.find("scenarios[1].options.min_margin: no planner of the suite has this option"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -127,6 +127,21 @@ struct ImageLineOptions {
   }
 };
 
+// What the classical controllers and image_line promise: no path checked against the image or the joint limits;
+// the controllers plan no path at all, pbvs needs the target model.
+PlannerCapabilities Unconstrained() {
+  PlannerCapabilities c;
+  c.keeps_visibility = false;
+  c.keeps_joint_limits = false;
+  return c;
+}
+PlannerCapabilities Unplanned(bool unknown_target) {
+  PlannerCapabilities c = Unconstrained();
+  c.plans_path = false;
+  c.unknown_target = unknown_target;
+  return c;
+}
+
 }  // namespace
 
 void RegisterClassic(Registry* registry) {
@@ -138,7 +153,8 @@ void RegisterClassic(Registry* registry) {
         IbvsClassicOptions p;
         if (!IbvsClassicOptions::Table().Read(o, &p, error)) return nullptr;
         return std::make_unique<UnplannedController>("ibvs_classic", ControlLaw::kIbvsConstant, p.interaction);
-      }));
+      },
+      Unplanned(true)));
   registry->Add(PlannerSpec::WithOptions(
       "image_line", "Straight image lines from the measured initial to the desired image (the paper's Fig. 10c)",
       ImageLineOptions::Table().Info(),
@@ -146,12 +162,14 @@ void RegisterClassic(Registry* registry) {
         ImageLineOptions p;
         if (!ImageLineOptions::Table().Read(o, &p, error)) return nullptr;
         return std::make_unique<ImageLinePlanner>(p.n_poses);
-      }));
+      },
+      Unconstrained()));
   registry->Add(PlannerSpec::WithOptions(
       "pbvs", "Classical PBVS: v = -lambda R^T t, w = -lambda theta u, pose estimated from the current image", {},
       [](const Options&, std::string*) -> std::unique_ptr<Planner> {
         return std::make_unique<UnplannedController>("pbvs", ControlLaw::kPbvs, InteractionAt::kCurrent);
-      }));
+      },
+      Unplanned(false)));
 }
 
 }  // namespace vsplan

@@ -779,6 +779,14 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   return finish(Status::kSuccess, "");
 }
 
+// RRT*, PRM* and BIT* are anytime planners that use their whole time budget: the path depends on how many
+// iterations fit in it, so they are not deterministic. RRTConnect stops at its first solution.
+PlannerCapabilities Capabilities(Algorithm a) {
+  PlannerCapabilities c;
+  c.deterministic = a == Algorithm::kRRTConnect;
+  return c;
+}
+
 void Add(Registry* registry, Algorithm a, const char* description) {
   registry->Add(PlannerSpec::WithOptions(AlgorithmName(a), description, OmplOptions::Table().Info(OmplOptions::Without(a)),
                             [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
@@ -786,7 +794,7 @@ void Add(Registry* registry, Algorithm a, const char* description) {
                               if (!OmplOptions::FromOptions(a, o, &p, error)) return nullptr;
                               return std::make_unique<OmplPlanner>(p);
                             },
-                            PlannerCapabilities{}, OmplOptions::Table().retired()));
+                            Capabilities(a), OmplOptions::Table().retired()));
 }
 
 }  // namespace

@@ -609,6 +609,16 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
   return second;
 }
 
+namespace {
+// gamma = chi = 0: nothing keeps the straight path in the image or the joints within their limits.
+PlannerCapabilities StraightLineCapabilities() {
+  PlannerCapabilities c;
+  c.keeps_visibility = false;
+  c.keeps_joint_limits = false;
+  return c;
+}
+}  // namespace
+
 void RegisterPotentialField(Registry* registry) {
   registry->Add(PlannerSpec::WithOptions(
       "potential_field",
@@ -628,7 +638,8 @@ void RegisterPotentialField(Registry* registry) {
         p.gamma = 0.0;
         p.chi = 0.0;
         return std::make_unique<PotentialFieldPlanner>("straight_line", p);
-      }));
+      },
+      StraightLineCapabilities()));
 }
 
 }  // namespace vsplan
