@@ -30,6 +30,7 @@ vsplan_test(nlopt_test)
 vsplan_test(ompl_test)
 vsplan_test(bench_test)
 vsplan_test(docs_test)
+vsplan_test(robot_fixture_test)
 add_dependencies(bench_test vsplan)
 
 # ---- BEGIN deps_test: OMPL, NLopt, Ceres and OpenCV each link and run ----
@@ -57,3 +58,14 @@ set_tests_properties(plugin.BuildInstallAndLoad PROPERTIES TIMEOUT 300)
 add_test(NAME build.NoEigenSymbolIsExported
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:vsplan> $<TARGET_FILE:ompl_test>
           $<TARGET_FILE:conformance_test>)
+
+# ViSP's Viper 850 and Afma6 models as committed data (tests/visp_fixture/visp_robots.txt), compared with
+# vsplan's by robot_fixture_test without ViSP. The generator is built only where ViSP is installed
+# (libvisp-dev, not a dependency of vsplan); regenerate with: visp_robot_fixture > tests/visp_fixture/visp_robots.txt
+find_package(VISP QUIET COMPONENTS visp_core visp_robot)
+if(VISP_FOUND)
+  add_executable(visp_robot_fixture visp_fixture/visp_robot_fixture.cc)
+  target_include_directories(visp_robot_fixture SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(visp_robot_fixture PRIVATE ${VISP_LIBRARIES})
+  target_compile_options(visp_robot_fixture PRIVATE ${VSPLAN_WARNINGS})
+endif()
