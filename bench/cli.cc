@@ -100,7 +100,7 @@ CLI::App* DefineRun(CLI::App* app, CliArgs* a) {
   run->add_option("--planner", a->planner, "Planner name (overrides planner.name)");
   // One value per --set (allow_extra_args(false)), so that --set may come before or after the scenario.
   run->add_option("--set", a->sets, "Override a scenario key: key.path=value (repeatable)")->allow_extra_args(false);
-  run->add_option("--out", a->out_dir, "Output folder (trajectory.csv, plan.csv, summary.json)")->required();
+  run->add_option("--out", a->out_dir, "Output folder (trajectory.csv, plan.csv, summary.json, camera.csv)")->required();
   run->footer(Footer("vsplan run bench/scenarios/paper/known_planar.yaml --planner straight_line "
                      "--set planner.options.n_poses=300 --out out/kp",
                      kIoCode));
@@ -378,7 +378,8 @@ int RunRun(const CliArgs& a, const Registry& registry, std::ostream& out, std::o
       [&](const std::string& dir, std::string* why) {
         return WritePlanCsv(result, robot, dir + "/plan.csv", why) &&
                WriteTrajectoryCsv(result, robot, dir + "/trajectory.csv", why) &&
-               WriteSummaryJson(result.summary, dir + "/summary.json", why);
+               WriteSummaryJson(result.summary, dir + "/summary.json", why) &&
+               WriteCameraCsv(sc, dir + "/camera.csv", why);
       },
       &error, &refused);
   if (!ok) {
@@ -390,7 +391,7 @@ int RunRun(const CliArgs& a, const Registry& registry, std::ostream& out, std::o
     LogWarn(OneLineMessage(a.scenario_path + ": " + k + ": not used by planner '" + s.planner +
                            "' (listed in summary.json unused_keys)"));
   }
-  LogInfo("run: wrote " + a.out_dir + " (plan.csv, trajectory.csv, summary.json)");
+  LogInfo("run: wrote " + a.out_dir + " (plan.csv, trajectory.csv, summary.json, camera.csv)");
   PrintRunLine(sc, s, out);
   return kExitOk;
 }

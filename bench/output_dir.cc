@@ -30,7 +30,7 @@ const char* ToString(OutputKind kind) {
 }
 
 const std::vector<std::string>& OutputFileNames(OutputKind kind) {
-  static const std::vector<std::string> run = {"plan.csv", "trajectory.csv", "summary.json"};
+  static const std::vector<std::string> run = {"plan.csv", "trajectory.csv", "summary.json", "camera.csv"};
   static const std::vector<std::string> bench = {"runs.csv",     "summary.csv",  "table.md",    "table.tex",
                                                  "paired.csv",   "profiles.csv", "anytime.csv", "manifest.json",
                                                  "suite.yaml"};

@@ -13,6 +13,8 @@ namespace vsplan {
 bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std::string& path, std::string* error);
 bool WritePlanCsv(const RunOutput& run, const RobotModel* robot, const std::string& path, std::string* error);
 bool WriteSummaryJson(const RunSummary& summary, const std::string& path, std::string* error);
+// camera.csv: the true and the estimated camera (image size and intrinsics), for figures drawn from CSV only.
+bool WriteCameraCsv(const Scenario& scenario, const std::string& path, std::string* error);
 
 // Writes into a fresh sibling folder (with the marker of `kind`) and renames it onto `dir` only when everything
 // was written, so that `dir` is never left half-written. `write` fills the folder it is given. An existing `dir`

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job of the README: installs what is missing, builds, then runs
 #   - every shipped paper scenario with the planners it compares, one folder per run (trajectory.csv,
-#     plan.csv, summary.json) under results/paper_runs/, and their table results/paper_runs/summary.md;
+#     plan.csv, summary.json, camera.csv) under results/paper_runs/, and their table results/paper_runs/summary.md;
 #   - the benchmark suites bench/suites/{paper,rotation,random}.yaml under results/bench/<suite>/
 #     (runs.csv, summary.csv, table.md, table.tex, paired.csv, profiles.csv, anytime.csv, manifest.json,
 #     ompl_GROUP.log);

@@ -89,22 +89,23 @@ std::string Canonical(const std::string& column) {
   return std::regex_replace(column, index, "1", std::regex_constants::format_first_only);
 }
 
-void ExpectColumnsDocumented(const std::string& header, const std::string& section, const std::string& file) {
+void ExpectColumnsDocumented(const std::string& header, const std::string& section, const std::string& file,
+                             bool indexed = true) {
   ASSERT_FALSE(section.empty()) << file;
   std::stringstream cols(header);
   std::string c;
   int n = 0;
   while (std::getline(cols, c, ',')) {
-    const std::string want = Canonical(c);
+    const std::string want = indexed ? Canonical(c) : c;
     const std::regex token("[`,.]" + want + "[`,.]");
     EXPECT_TRUE(std::regex_search(section, token)) << file << ": column " << c << " (" << want
                                                    << ") is not in docs/outputs.md";
     ++n;
   }
-  EXPECT_GT(n, 10) << header;
+  EXPECT_GE(n, indexed ? 10 : 5) << header;
 }
 
-// docs/outputs.md's tables of plan.csv and trajectory.csv name every column the writers write (with a robot,
+// docs/outputs.md's tables of plan.csv, trajectory.csv and camera.csv name every column the writers write (with a robot,
 // so that the joint columns are there).
 TEST(Docs, OutputsListEveryColumnOfPlanAndTrajectory) {
   const Scenario sc = testing_util::LoadPaperScenario("joint_limits");
@@ -123,6 +124,11 @@ TEST(Docs, OutputsListEveryColumnOfPlanAndTrajectory) {
     std::getline(in, header);
     ExpectColumnsDocumented(header, Section(doc, std::string("**`") + file + "`**", "**`"), file);
   }
+  ASSERT_TRUE(WriteCameraCsv(sc, (dir / "camera.csv").string(), &error)) << error;
+  std::ifstream cam(dir / "camera.csv");
+  std::string header;
+  std::getline(cam, header);
+  ExpectColumnsDocumented(header, Section(doc, "**`camera.csv`**", "## "), "camera.csv", false);
   fs::remove_all(dir);
   EXPECT_NE(Section(doc, "**`trajectory.csv`**", "**`").find("real_vx_mps"), std::string::npos);
 }
@@ -148,6 +154,27 @@ TEST(Docs, PointersFromHeadersExist) {
       }
     }
   }
+}
+
+// The notebooks (notebooks_export/*.ipynb) read only CSV files and take the image size from camera.csv, not a
+// hard-coded 640 x 480.
+TEST(Docs, NotebooksReadOnlyCsvAndNoFixedImageSize) {
+  int notebooks = 0;
+  for (const auto& e : fs::directory_iterator(SourcePath("notebooks_export"))) {
+    if (e.path().extension() != ".ipynb") continue;
+    ++notebooks;
+    const std::string text = Slurp(e.path().string());
+    // the code as it is stored: JSON strings, so look for the calls themselves
+    const std::regex read("read_[a-z]+\\(|open\\(|np\\.load|loadtxt");
+    int reads = 0;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), read); it != std::sregex_iterator(); ++it, ++reads) {
+      EXPECT_EQ((*it).str(), "read_csv(") << e.path() << ": " << text.substr((*it).position(), 60);
+    }
+    EXPECT_GT(reads, 0) << e.path();
+    EXPECT_EQ(text.find("640, 480"), std::string::npos) << e.path();
+  }
+  EXPECT_EQ(notebooks, 2);
+  EXPECT_NE(Slurp(SourcePath("notebooks_export/run_figures.ipynb")).find("camera.csv"), std::string::npos);
 }
 
 }  // namespace
