@@ -191,6 +191,10 @@ int RunList(const CliArgs& a, const Registry& registry, std::ostream& out) {
       const PlannerSpec* s = registry.Find(name);
       out << "\t" << s->description << "\toptions:";
       for (const auto& k : s->option_keys) out << ' ' << k;
+      for (const OptionInfo& o : s->options) {  // one line per option, from the planner's option table
+        out << "\n  " << o.key << " = " << o.default_value << (o.unit.empty() ? "" : " " + o.unit) << "  ("
+            << o.allowed << ")  " << o.help;
+      }
     }
     out << '\n';
   }
