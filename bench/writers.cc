@@ -141,8 +141,8 @@ bool WriteCameraCsv(const Scenario& sc, const std::string& path, std::string* er
   os << "camera,width_px,height_px,au_px,av_px,auv_px,u0_px,v0_px\n";
   for (const auto& [name, c] : {std::pair<const char*, const Camera*>{"true", &sc.camera_true},
                                 std::pair<const char*, const Camera*>{"estimated", &sc.camera_estimated}}) {
-    os << name << ',' << c->width_px << ',' << c->height_px << ',' << Num(c->au) << ',' << Num(c->av) << ','
-       << Num(c->auv) << ',' << Num(c->u0) << ',' << Num(c->v0) << '\n';
+    os << name << ',' << c->width_px << ',' << c->height_px << ',' << CsvNumber(c->au) << ',' << CsvNumber(c->av)
+       << ',' << CsvNumber(c->auv) << ',' << CsvNumber(c->u0) << ',' << CsvNumber(c->v0) << '\n';
   }
   return WriteTextFile(path, os.str(), error);
 }
