@@ -272,6 +272,11 @@ if(VSPLAN_BUILD_BENCHMARKS)
   target_link_libraries(vsplan_microbench PRIVATE vsplan_pipeline benchmark::benchmark)
   target_compile_definitions(vsplan_microbench PRIVATE VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(vsplan_microbench PRIVATE ${VSPLAN_WARNINGS})
+  # Fixed amounts of work for callgrind instruction counts and cold-process timings (docs/performance.md).
+  add_executable(vsplan_perf_probe bench/perf_probe.cc)
+  target_link_libraries(vsplan_perf_probe PRIVATE vsplan_pipeline)
+  target_compile_definitions(vsplan_perf_probe PRIVATE VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(vsplan_perf_probe PRIVATE ${VSPLAN_WARNINGS})
 endif()
 
 # Microbenchmarks of the estimators (linear step and Ceres refinement separately).

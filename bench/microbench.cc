@@ -10,55 +10,29 @@
 #include "pipeline/run.h"
 #include "core/scenario.h"
 #include "planners/potential_field/potential_field.h"
+#include "bench/step_fixture.h"
 
 namespace vsplan {
 namespace {
 
-Scenario Load(const char* name) {
-  Scenario sc;
-  std::string error;
-  const std::string path = std::string(VSPLAN_SOURCE_DIR) + "/bench/scenarios/paper/" + name + ".yaml";
-  if (!LoadScenario(path, {}, &sc, &error)) {
-    std::cerr << error << '\n';
-    std::exit(2);
-  }
-  return sc;
-}
+using bench_fixture::Load;
 
-// One potential-field step with n = 4 points and both potentials active: the forces (projection, L, M,
-// barrier gradients, pseudo-inverses, robot Jacobian), the transition (1) and the joint path (10) exactly as
-// the planner does them (the planner evaluates the robot Jacobian once per step: in the joint force at the
-// new pose and in the joint step).
-// The influence distances are widened so that both repulsions are non-zero at every pose.
-// Argument: 0 the paper's pseudo-inverse forces, 1 `repulsion: gradient` (transposes).
+// One potential-field step with n = 4 points (bench/step_fixture.h): the forces, the transition (1) and, with
+// an arm, the joint path (10) exactly as the planner does them. The influence distances are widened so that
+// both repulsions are non-zero at every pose.
+// Arguments: repulsion 0 the paper's pseudo-inverse forces, 1 `repulsion: gradient`, 2 `gradient_visibility`;
+// arm 0 without the robot (visibility force only), 1 with it.
 void BM_PotentialFieldStep(benchmark::State& state) {
-  const Scenario sc = Load("joint_limits");
-  const PlanningProblem p = MakeProblem(sc);
-  PotentialFieldOptions opt;
-  opt.repulsion = state.range(0) == 1 ? Repulsion::kGradient : Repulsion::kPseudoInverse;
-  opt.alpha_px = 200.0;
-  opt.joint_influence = 0.45;
-  const Vector6d Y0 = PoseToY(p.initial_in_desired);
-  Vector6d Y = Y0;
-  Joints q = p.q_initial;
-  ForceTerms ft;
-  const double eps = Y0.norm() / 500;
+  bench_fixture::StepFixture fx(static_cast<int>(state.range(0)), state.range(1) == 1);
   long active = 0;
   for (auto _ : state) {
-    ComputeForces(p, opt, Y, q, true, true, &ft);
-    const Vector6d F = ft.attractive + ft.visibility + ft.joints;
-    const Vector6d Yn = Y + eps * F / F.norm();
-    Joints dq;
-    JointStep(ft.J_q, Y, Yn - Y, opt.min_jacobian_ratio, &dq);
-    benchmark::DoNotOptimize(dq);
-    active += (ft.V_s > 0.0 && ft.V_q > 0.0);
-    // Stay near the start so that every iteration does the same work.
-    Y = Y0 + 1e-3 * (Yn - Y0);
-    q = p.q_initial;
+    active += fx.Step();
+    benchmark::DoNotOptimize(fx.ft.visibility);
   }
+  benchmark::DoNotOptimize(fx.sink());
   state.counters["both_active_fraction"] = double(active) / state.iterations();
 }
-BENCHMARK(BM_PotentialFieldStep)->ArgName("gradient")->Arg(0)->Arg(1);
+BENCHMARK(BM_PotentialFieldStep)->ArgNames({"repulsion", "arm"})->ArgsProduct({{0, 1, 2}, {0, 1}});
 
 // The pieces of one step (same problem and pose as BM_PotentialFieldStep), to see where its time goes.
 struct StepPieces {
@@ -135,6 +109,26 @@ BENCHMARK(BM_PotentialFieldPlan500)->Unit(benchmark::kMillisecond);
 // unknown_planar_coarse as shipped (repulsion: gradient, the image by (22)-(24)).
 void BM_PotentialFieldPlanUnknownCoarse(benchmark::State& state) { PlanScenario(state, "unknown_planar_coarse"); }
 BENCHMARK(BM_PotentialFieldPlanUnknownCoarse)->Unit(benchmark::kMillisecond);
+
+// Plan + reference spline + closed loop + metrics of the paper's known planar case (610 poses), the work of
+// one `vsplan run` after the scenario is read, in a warm process (the cold figure, the first run in a fresh
+// process, is `vsplan_perf_probe cold_run`).
+void BM_RunKnownPlanar(benchmark::State& state) {
+  const Scenario sc = Load("known_planar");
+  long steps = 0;
+  for (auto _ : state) {
+    RunOutput out;
+    std::string e;
+    if (!RunScenario(sc, BuiltinRegistry(), "", &out, &e)) {
+      state.SkipWithError(e.c_str());
+      break;
+    }
+    steps = static_cast<long>(out.record.t_s.size());
+    benchmark::DoNotOptimize(out.summary);
+  }
+  state.counters["loop_steps"] = steps;
+}
+BENCHMARK(BM_RunKnownPlanar)->Unit(benchmark::kMillisecond);
 
 // One step of the tracking law: spline evaluation of s*(t), ds*/dt and Z*(t), Lhat, and the pseudo-inverse.
 void BM_TrackingControlStep(benchmark::State& state) {

@@ -1,0 +1,84 @@
+// Fixed amounts of work for instruction counts and cold-process timings (docs/performance.md):
+//   vsplan_perf_probe steps REPULSION ARM N   N potential-field steps (bench/step_fixture.h); under
+//                                             callgrind, instructions per step = (Ir(2N) - Ir(N)) / N
+//   vsplan_perf_probe plans N                 N plans of known_planar (BM_PotentialFieldPlan500's work)
+//   vsplan_perf_probe cold_plan               thread CPU time of the first plan of known_planar in this process
+//   vsplan_perf_probe cold_run                thread CPU time of the first run (plan + spline + closed loop +
+//                                             metrics) of known_planar in this process
+#include <time.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "bench/step_fixture.h"
+
+namespace vsplan {
+namespace {
+
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+int Usage() {
+  std::fprintf(stderr, "usage: vsplan_perf_probe steps REPULSION(0-2) ARM(0|1) N | plans N | cold_plan | cold_run\n");
+  return 2;
+}
+
+int Main(int argc, char** argv) {
+  if (argc < 2) return Usage();
+  const std::string what = argv[1];
+  if (what == "steps" && argc == 5) {
+    bench_fixture::StepFixture fx(std::atoi(argv[2]), std::atoi(argv[3]) == 1);
+    const long n = std::atol(argv[4]);
+    long active = 0;
+    for (long k = 0; k < n; ++k) active += fx.Step();
+    std::printf("%ld steps, %ld with both potentials active, sink %.17g\n", n, active, fx.sink());
+    return 0;
+  }
+  if (what == "plans" && argc == 3) {
+    const Scenario sc = bench_fixture::Load("known_planar");
+    std::string e;
+    const PlanningProblem p = MakeProblem(sc, &e);
+    auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
+    const long n = std::atol(argv[2]);
+    size_t poses = 0;
+    for (long k = 0; k < n; ++k) poses += planner->Solve(p, Termination{}).poses_Y.size();
+    std::printf("%ld plans, %zu poses\n", n, poses);
+    return 0;
+  }
+  if (what == "cold_plan" && argc == 2) {
+    const Scenario sc = bench_fixture::Load("known_planar");
+    std::string e;
+    const PlanningProblem p = MakeProblem(sc, &e);
+    auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
+    const double t0 = ThreadCpuMs();
+    const size_t poses = planner->Solve(p, Termination{}).poses_Y.size();
+    std::printf("first_plan_cpu_ms %.4f poses %zu\n", ThreadCpuMs() - t0, poses);
+    return 0;
+  }
+  if (what == "cold_run" && argc == 2) {
+    const Scenario sc = bench_fixture::Load("known_planar");
+    std::string e;
+    RunOutput out;
+    const double t0 = ThreadCpuMs();
+    const bool ok = RunScenario(sc, BuiltinRegistry(), "", &out, &e);
+    const double run_ms = ThreadCpuMs() - t0;
+    if (!ok) {
+      std::fprintf(stderr, "%s\n", e.c_str());
+      return 1;
+    }
+    std::printf("first_run_cpu_ms %.4f poses %zu loop_steps %zu\n", run_ms, out.plan.poses_Y.size(),
+                out.record.t_s.size());
+    return 0;
+  }
+  return Usage();
+}
+
+}  // namespace
+}  // namespace vsplan
+
+int main(int argc, char** argv) { return vsplan::Main(argc, argv); }
