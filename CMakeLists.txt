@@ -175,6 +175,7 @@ set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 add_library(vsplan_core
   core/status.cc
   core/geometry.cc
+  core/joint_path.cc
   core/camera.cc
   core/interaction.cc
   core/robot.cc

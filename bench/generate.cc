@@ -11,6 +11,7 @@
 #include <Eigen/SVD>
 
 #include "core/camera.h"
+#include "core/joint_path.h"
 #include "core/robot.h"
 #include "core/geometry.h"
 #include "core/scenario.h"
@@ -396,12 +397,9 @@ bool StraightJointPath(const RobotModel& robot, const Joints& q_initial, const P
   double mm = robot.MinJointMargin(q);
   for (int k = 0; k < steps; ++k) {
     const Vector6d Y = (1.0 - static_cast<double>(k) / steps) * Y0;
-    const Matrix6d J = robot.CameraJacobian(q);
-    double norms = 1.0;
-    for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
-    const Eigen::PartialPivLU<Matrix6d> lu(J);
-    if (!(std::abs(lu.determinant()) >= min_ratio * norms)) return false;
-    q += lu.solve(MMatrix(Y) * (-Y0 / steps));
+    Joints dq;  // the joint path of eq. (10), core/joint_path.h
+    if (!JointPathStep(robot.CameraJacobian(q), Y, -Y0 / steps, min_ratio, 1.0, &dq)) return false;
+    q += dq;
     mm = std::min(mm, robot.MinJointMargin(q));
   }
   *min_margin = mm;

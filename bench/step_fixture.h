@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/interaction.h"
+#include "core/joint_path.h"
 #include "core/scenario.h"
 #include "pipeline/run.h"
 #include "planners/potential_field/potential_field.h"
@@ -55,8 +56,9 @@ struct StepFixture {
     const Vector6d F = ft.attractive + ft.visibility + ft.joints;
     const Vector6d Yn = Y + eps * F / F.norm();
     Joints dq = Joints::Zero();
-    if (p.robot != nullptr) {
-      JointStep(ft.has_J ? ft.J_q : p.robot->CameraJacobian(q), Y, Yn - Y, opt.min_jacobian_ratio, &dq);
+    if (p.robot != nullptr) {  // as the planner: J factored once (or reused), M(Y) from the forces' trigonometry
+      const JacobianLu lu = ft.has_J_lu ? ft.J_lu : JacobianLu(ft.has_J ? ft.J_q : p.robot->CameraJacobian(q));
+      if (lu.WellConditioned(opt.min_jacobian_ratio)) dq = lu.Solve(ApplyM(ft.trig, ft.R, Yn - Y, 1.0));
     }
     sink_ += dq(0);
     const bool active = ft.V_s > 0.0 && (p.robot == nullptr || ft.V_q > 0.0);

@@ -71,8 +71,16 @@ Eigen::Matrix3d ThetaUTrig::RightJacobian() const {
   return IdentityPlusSkewTerms(w_, a, b, true);
 }
 
-// Needs no sin/cos: tan(th/2) only.
-Eigen::Matrix3d ThetaUTrig::RightJacobianInverse() const { return RightJacobianSO3Inverse(w_); }
+// tan(th/2) = sin(th) / (1 + cos(th)) from the sin and cos already evaluated (no tan).
+Eigen::Matrix3d ThetaUTrig::RightJacobianInverse() const {
+  double b;  // Jr^{-1} = I + 1/2 [w]x + b [w]x^2
+  if (small_) {
+    b = 1.0 / 12.0 + th2_ / 720.0;
+  } else {
+    b = (1.0 - 0.5 * th_ * (1.0 + cos_) / sin_) / th2_;
+  }
+  return IdentityPlusSkewTerms(w_, 0.5, b, false);
+}
 
 Eigen::Matrix3d ThetaUToRotation(const Eigen::Vector3d& theta_u) { return ThetaUTrig(theta_u).Rotation(); }
 

@@ -26,8 +26,8 @@ Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& theta_u);
 Eigen::Matrix3d RightJacobianSO3Inverse(const Eigen::Vector3d& theta_u);
 
 // The rotation, Jr and Jr^{-1} of one theta-u with a single sin/cos evaluation (ThetaUToRotation and
-// RightJacobianSO3 each evaluate their own). Bit-identical to ThetaUToRotation, RightJacobianSO3 and
-// RightJacobianSO3Inverse.
+// RightJacobianSO3 each evaluate their own). Bit-identical to ThetaUToRotation and RightJacobianSO3; Jr^{-1}
+// takes tan(th/2) as sin(th) / (1 + cos(th)), so it equals RightJacobianSO3Inverse up to rounding.
 class ThetaUTrig {
  public:
   explicit ThetaUTrig(const Eigen::Vector3d& theta_u);

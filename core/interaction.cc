@@ -52,11 +52,12 @@ bool RankRevealingSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x)
 
 namespace {
 
-// Step K of a right-looking LDLT of the symmetric 6 x 6 A (lower triangle used): column K of L and the update
-// of the trailing block, unrolled at compile time. False at a zero pivot.
+// Step K of a right-looking LDLT of the symmetric 6 x 6 A (lower triangle used): pivot K, column K of L and the
+// update of the trailing block, unrolled at compile time; one division per pivot. False at a pivot that is not
+// positive (L^T L is positive semi-definite: a zero or negative pivot is rank deficiency, or NaN).
 template <int K>
 bool LdltStep(double (&A)[6][6], double (&inv_d)[6]) {
-  if (A[K][K] == 0.0) return false;
+  if (!(A[K][K] > 0.0)) return false;
   inv_d[K] = 1.0 / A[K][K];
   for (int i = K + 1; i < 6; ++i) {
     const double l = A[i][K] * inv_d[K];
@@ -72,32 +73,23 @@ bool LdltStep(double (&A)[6][6], double (&inv_d)[6]) {
 
 }  // namespace
 
-// LDLT of L^T L with the pivoting of Eigen::LDLT, which takes at step k the remaining *input* diagonal entry
-// of largest magnitude (its left-looking update leaves the diagonal below k untouched): the pivot order is a
-// selection sort of |diag|, fixed before the factorisation. Then an unpivoted LDLT of the permuted matrix,
-// with one division per pivot.
+// LDLT without pivoting of the accumulated lower triangle. The pivots of an unpivoted LDLT of a positive
+// semi-definite matrix are its successive Schur complements, so a (numerically) rank-deficient L^T L shows a
+// pivot that is tiny against the largest, as with Eigen::LDLT's diagonal pivoting.
 bool NormalEquations::Solve(Vector6d* x) const {
-  int perm[6] = {0, 1, 2, 3, 4, 5};
-  for (int k = 0; k < 5; ++k) {
-    int p = k;
-    for (int i = k + 1; i < 6; ++i) {
-      if (std::abs(LtL_(perm[i], perm[i])) > std::abs(LtL_(perm[p], perm[p]))) p = i;
-    }
-    std::swap(perm[k], perm[p]);
-  }
-  double A[6][6];  // lower triangle of the permuted L^T L, overwritten by L (below the diagonal) and D
+  double A[6][6];
   double y[6];
   for (int i = 0; i < 6; ++i) {
-    for (int j = 0; j <= i; ++j) A[i][j] = LtL_(perm[i], perm[j]);
-    y[i] = Ltb_(perm[i]);
+    for (int j = 0; j <= i; ++j) A[i][j] = A_[i][j];
+    y[i] = Ltb_[i];
   }
   double inv_d[6];
-  if (!LdltStep<0>(A, inv_d)) return false;  // a zero pivot: rank-deficient
+  if (!LdltStep<0>(A, inv_d)) return false;
   // Reject a (numerically) rank-deficient L: smallest pivot relative to the largest.
-  double dmin = std::abs(A[0][0]), dmax = dmin;
+  double dmin = A[0][0], dmax = dmin;
   for (int k = 1; k < 6; ++k) {
-    dmin = std::min(dmin, std::abs(A[k][k]));
-    dmax = std::max(dmax, std::abs(A[k][k]));
+    dmin = std::min(dmin, A[k][k]);
+    dmax = std::max(dmax, A[k][k]);
   }
   if (!(dmin > 1e-12 * dmax)) return false;
   for (int i = 1; i < 6; ++i) {  // L z = y
@@ -107,7 +99,7 @@ bool NormalEquations::Solve(Vector6d* x) const {
   for (int i = 4; i >= 0; --i) {  // L^T x = z
     for (int j = i + 1; j < 6; ++j) y[i] -= A[j][i] * y[j];
   }
-  for (int i = 0; i < 6; ++i) (*x)(perm[i]) = y[i];
+  for (int i = 0; i < 6; ++i) (*x)(i) = y[i];
   return x->allFinite();
 }
 

@@ -42,22 +42,24 @@ bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x)
 bool RankRevealingSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x);
 
 // The 6 x 6 normal equations L^T L x = L^T b of a least-squares problem, accumulated one row of L at a time
-// (so L need not be stored). Solve() is PseudoInverseSolve's LDLT and rank test on them, written out for 6 x 6
-// (faster; the same result up to rounding, as the sums are not formed in Eigen's order).
+// (so L need not be stored), only the lower triangle of L^T L. Solve() is a square-root-free Cholesky (LDLT)
+// of that triangle with PseudoInverseSolve's kind of rank test on its pivots (the same result up to rounding).
 class NormalEquations {
  public:
   using Row = Eigen::Matrix<double, 1, 6>;
   void Add(const Row& l, double b) {
-    LtL_.noalias() += l.transpose() * l;
-    Ltb_ += b * l.transpose();
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j <= i; ++j) A_[i][j] += l(i) * l(j);
+      Ltb_[i] += b * l(i);
+    }
   }
-  // LDLT with Eigen::LDLT's diagonal pivoting, written out for the fixed 6 x 6 size. False when the smallest
-  // pivot is not above 1e-12 times the largest (a numerically rank-deficient L) or the solution is not finite.
+  // LDLT without pivoting (L^T L is symmetric positive semi-definite). False when the smallest pivot is not
+  // above 1e-12 times the largest (a numerically rank-deficient L) or the solution is not finite.
   bool Solve(Vector6d* x) const;
 
  private:
-  Matrix6d LtL_ = Matrix6d::Zero();
-  Vector6d Ltb_ = Vector6d::Zero();
+  double A_[6][6] = {};  // lower triangle of L^T L
+  double Ltb_[6] = {};
 };
 
 // Moore-Penrose pseudo-inverse of a 6 x 6 matrix by SVD (singular values below tol * max are dropped).

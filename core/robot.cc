@@ -94,32 +94,50 @@ Pose RobotModel::CameraPose(const Joints& q) const {
   return T * eMc_;
 }
 
-// Geometric Jacobian in the base frame (e.g. Siciliano et al., Robotics, sec. 3.1.3): for joint i, with z_{i-1}
-// and o_{i-1} the axis and origin of DH frame i-1 in the base frame and p the camera origin,
+// Geometric Jacobian (e.g. Siciliano et al., Robotics, sec. 3.1.3): for joint i, with z_{i-1} and o_{i-1} the
+// axis and origin of DH frame i-1 and p the camera origin,
 //   revolute:  J_v = z_{i-1} x (p - o_{i-1}),  J_w = z_{i-1}
-//   prismatic: J_v = z_{i-1},                  J_w = 0.
-// It gives (dt/dt, w_base). The camera-frame twist is v = R^T dt/dt, w = R^T w_base (dR/dt = [w_base]x R =
-// R [w]x), so J_camera = blockdiag(R^T, R^T) J_base.
+//   prismatic: J_v = z_{i-1},                  J_w = 0,
+// which gives (dt/dt, w) in the frame the vectors are expressed in. The camera-frame twist (v = R^T dt/dt,
+// dR/dt = R [w]x) needs them in the camera frame, built directly: with (R_k, t_k) the camera pose in DH frame
+// k, (R_5, t_5) = A_6 eMc, (R_{k-1}, t_{k-1}) = A_k (R_k, t_k), the axis z_{k-1} in the camera frame is
+// R_{k-1}^T e_z (row 2 of R_{k-1}) and p - o_{k-1} is R_{k-1}^T t_{k-1}. One sin/cos per joint, and A_k applied
+// as Rot_x(alpha), Trans(a, 0, d), Rot_z(theta) (no 4 x 4 or 3 x 3 product).
 Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
-  Eigen::Matrix<double, 3, 6> axes, origins;  // column i: z_{i-1} and o_{i-1} in the base frame
-  Pose T;
-  for (int i = 0; i < 6; ++i) {
-    axes.col(i) = T.R.col(2);
-    origins.col(i) = T.t;
-    T = T * DhTransform(joints_[static_cast<size_t>(i)], q(i), cos_alpha_[static_cast<size_t>(i)],
-                        sin_alpha_[static_cast<size_t>(i)]);
-  }
-  const Pose bTc = T * eMc_;
-  const Eigen::Matrix3d Rt = bTc.R.transpose();
+  Eigen::Matrix3d R = eMc_.R;  // camera pose in DH frame k, from k = 6 down to 0
+  Eigen::Vector3d t = eMc_.t;
   Matrix6d J;
-  for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector3d z = axes.col(i);
-    if (joints_[static_cast<size_t>(i)].type == JointType::kRevolute) {
-      J.block<3, 1>(0, i) = Rt * z.cross(bTc.t - origins.col(i));
-      J.block<3, 1>(3, i) = Rt * z;
+  for (int k = 5; k >= 0; --k) {
+    const DhJoint& j = joints_[static_cast<size_t>(k)];
+    const bool revolute = j.type == JointType::kRevolute;
+    const double theta = revolute ? q(k) + j.theta_rad : j.theta_rad;
+    const double d = revolute ? j.d_m : q(k) + j.d_m;
+    const double ca = cos_alpha_[static_cast<size_t>(k)], sa = sin_alpha_[static_cast<size_t>(k)];
+    const double ct = std::cos(theta), st = std::sin(theta);
+    // Rot_x(alpha): rows 1 and 2.
+    for (int c = 0; c < 3; ++c) {
+      const double r1 = R(1, c), r2 = R(2, c);
+      R(1, c) = ca * r1 - sa * r2;
+      R(2, c) = sa * r1 + ca * r2;
+    }
+    double t1 = ca * t.y() - sa * t.z(), t2 = sa * t.y() + ca * t.z();
+    // Trans_z(d) Trans_x(a), then Rot_z(theta): rows 0 and 1.
+    const double t0 = t.x() + j.a_m;
+    t2 += d;
+    for (int c = 0; c < 3; ++c) {
+      const double r0 = R(0, c), r1 = R(1, c);
+      R(0, c) = ct * r0 - st * r1;
+      R(1, c) = st * r0 + ct * r1;
+    }
+    t << ct * t0 - st * t1, st * t0 + ct * t1, t2;
+    // Column k: joint k turns about (or slides along) z of DH frame k, in which (R, t) is now the camera pose.
+    const Eigen::Vector3d z = R.row(2).transpose();
+    if (revolute) {
+      J.block<3, 1>(0, k) = z.cross(R.transpose() * t);
+      J.block<3, 1>(3, k) = z;
     } else {
-      J.block<3, 1>(0, i) = Rt * z;
-      J.block<3, 1>(3, i).setZero();
+      J.block<3, 1>(0, k) = z;
+      J.block<3, 1>(3, k).setZero();
     }
   }
   return J;

@@ -1,5 +1,7 @@
 #include "planners/nlopt/trajectory_model.h"
 
+#include "core/joint_path.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -95,15 +97,8 @@ std::string Violation::ToString() const {
 
 bool JointStep(const RobotModel& robot, const Joints& q, const Vector6d& Y, const Vector6d& dY, double* ratio,
                Joints* dq, double translation_scale) {
-  const Matrix6d J = robot.CameraJacobian(q);
-  const Eigen::PartialPivLU<Matrix6d> lu(J);
-  double norms = 1.0;
-  for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
-  *ratio = norms > 0.0 ? std::abs(lu.determinant()) / norms : 0.0;
-  if (!std::isfinite(*ratio)) *ratio = 0.0;
-  if (!(*ratio > 1e-12)) return false;
-  *dq = lu.solve(MMatrix(Y, translation_scale) * dY);
-  return dq->allFinite();
+  // core/joint_path.h; a ratio at or below 1e-12 is a singular J.
+  return JointPathStep(robot.CameraJacobian(q), Y, dY, 1e-12, translation_scale, dq, ratio) && *ratio > 1e-12;
 }
 
 // ---------------------------------------------------------------------------------------------------------

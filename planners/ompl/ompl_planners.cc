@@ -2,6 +2,7 @@
 // the statuses.
 #include "planners/ompl/ompl_planners.h"
 
+#include "core/joint_path.h"
 #include "core/metrics.h"
 #include "planners/common/image_model.h"
 
@@ -163,10 +164,7 @@ class Model {
   }
   bool JacobianOk(const Vector6d& q) const {
     if (!arm_) return true;
-    const Matrix6d J = p_.robot->CameraJacobian(q);
-    double norms = 1.0;
-    for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
-    return std::abs(Eigen::PartialPivLU<Matrix6d>(J).determinant()) >= o_.min_jacobian_ratio * norms;
+    return JacobianLu(p_.robot->CameraJacobian(q)).WellConditioned(o_.min_jacobian_ratio);  // core/joint_path.h
   }
   // Full validity check; *s (and *Z) receive the image (and the depths) when every point is in front.
   bool Valid(const Vector6d& x, ImageVec* s, PointVec* Z) const {
@@ -749,17 +747,14 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
       }
       r.joints.push_back(q);
       if (k == N) break;
-      const Matrix6d J = robot.CameraJacobian(q);
-      double norms = 1.0;
-      for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
-      const Eigen::PartialPivLU<Matrix6d> lu(J);
-      if (!(std::abs(lu.determinant()) >= o_.min_jacobian_ratio * norms)) {
+      const JacobianLu lu(robot.CameraJacobian(q));  // core/joint_path.h
+      if (!lu.WellConditioned(o_.min_jacobian_ratio)) {
         std::ostringstream os;
         os << "joint path by eq. (10): the arm is near-singular at pose " << k << " (|det J| / prod ||J_i|| < "
            << o_.min_jacobian_ratio << ")";
         return finish(Status::kPlanningFailed, os.str());
       }
-      const Joints dq = lu.solve(MMatrix(ys[k], scale) * (ys[k + 1] - ys[k]));
+      const Joints dq = lu.Solve(ApplyM(ys[k], ys[k + 1] - ys[k], scale));
       if (!dq.allFinite()) return finish(Status::kPlanningFailed, "joint path by eq. (10): non-finite joint step");
       q += dq;
     }

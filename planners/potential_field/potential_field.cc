@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/interaction.h"
+#include "core/joint_path.h"
 
 namespace vsplan {
 
@@ -169,90 +170,6 @@ template double BarrierPotential<ImageVec>(Barrier, const ImageVec&, const Image
 template double BarrierPotential<Vector6d>(Barrier, const Vector6d&, const Vector6d&, Vector6d*);
 
 // ---------------------------------------------------------------------------------------------------------
-namespace {
-
-// sum_{j < N} a[j] x[j] with the products summed as Eigen's unrolled (non-vectorised) reductions do: split in
-// halves, recursively.
-template <int N>
-double TreeDot(const double* a, const double* x) {
-  if constexpr (N == 1) {
-    return a[0] * x[0];
-  } else {
-    return TreeDot<N / 2>(a, x) + TreeDot<N - N / 2>(a + N / 2, x + N / 2);
-  }
-}
-
-// Eigen::PartialPivLU<Matrix6d> written out, with the same operations in the same order (so the same
-// results, bit for bit), on a row-major copy and unrolled at compile time: Eigen's version goes through
-// dynamic-size blocks and costs about twice as much at this size.
-class Lu6 {
- public:
-  explicit Lu6(const Matrix6d& A) {
-    for (int i = 0; i < 6; ++i) {
-      for (int j = 0; j < 6; ++j) lu_[i][j] = A(i, j);
-    }
-    Factor<0>();
-  }
-  double Determinant() const {  // Eigen's product order
-    return det_sign_ * ((lu_[0][0] * (lu_[1][1] * lu_[2][2])) * (lu_[3][3] * (lu_[4][4] * lu_[5][5])));
-  }
-  // A^{-1} b: the row swaps, then the unit-lower and the upper triangular solves (row by row, as Eigen's
-  // unrolled solver for a fixed-size vector).
-  Vector6d Solve(const Vector6d& b) const {
-    double x[6];
-    for (int k = 0; k < 6; ++k) x[k] = b(k);
-    for (int k = 0; k < 5; ++k) std::swap(x[k], x[perm_[k]]);
-    Forward<1>(x);
-    Backward<5>(x);
-    return Eigen::Map<const Vector6d>(x);
-  }
-
- private:
-  // Step K of Eigen's unblocked LU: pivot on the first largest |entry| of column K at or below the diagonal,
-  // divide the column below it by the pivot, rank-1 update of the trailing block. (The last step, K = 5, has
-  // nothing to do.)
-  template <int K>
-  void Factor() {
-    int p = K;
-    double biggest = std::abs(lu_[K][K]);
-    for (int i = K + 1; i < 6; ++i) {
-      if (std::abs(lu_[i][K]) > biggest) {
-        biggest = std::abs(lu_[i][K]);
-        p = i;
-      }
-    }
-    perm_[K] = p;
-    if (biggest != 0.0) {
-      if (p != K) {
-        for (int j = 0; j < 6; ++j) std::swap(lu_[K][j], lu_[p][j]);
-        det_sign_ = -det_sign_;
-      }
-      for (int i = K + 1; i < 6; ++i) lu_[i][K] /= lu_[K][K];
-    }
-    for (int i = K + 1; i < 6; ++i) {
-      for (int j = K + 1; j < 6; ++j) lu_[i][j] -= lu_[i][K] * lu_[K][j];
-    }
-    if constexpr (K < 4) Factor<K + 1>();
-  }
-  template <int I>
-  void Forward(double* x) const {  // unit lower: x_I -= sum_{j < I} L_Ij x_j
-    x[I] -= TreeDot<I>(lu_[I], x);
-    if constexpr (I < 5) Forward<I + 1>(x);
-  }
-  template <int I>
-  void Backward(double* x) const {  // upper: x_I = (x_I - sum_{j > I} U_Ij x_j) / U_II
-    if constexpr (I < 5) x[I] -= TreeDot<5 - I>(lu_[I] + I + 1, x + I + 1);
-    x[I] /= lu_[I][I];
-    if constexpr (I > 0) Backward<I - 1>(x);
-  }
-
-  double lu_[6][6];
-  int perm_[5];  // step K swapped rows K and perm_[K]
-  double det_sign_ = 1.0;
-};
-
-}  // namespace
-
 void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Vector6d& Y,
                    const Joints& q, bool want_visibility, bool want_joints, ForceTerms* out,
                    const ScaledScene* scene) {
@@ -260,18 +177,42 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
   const int n = problem.n_points();
   double scale = 1.0;  // translation scale of M: 1 (known target) or dhat* (eq. 20)
   // sin and cos of theta once, for the pose and for M (YToPose and MMatrix each would evaluate them).
-  const ThetaUTrig trig(Y.tail<3>());
-  const Eigen::Matrix3d R = trig.Rotation();
+  out->trig = ThetaUTrig(Y.tail<3>());
+  out->R = out->trig.Rotation();
+  const ThetaUTrig& trig = out->trig;
+  const Eigen::Matrix3d& R = out->R;
+  // Normalised coordinates of each point, kept from the projection (known target) so that L needs no
+  // pixel -> normalised round trip.
+  double xs[kMaxPoints], ys[kMaxPoints];
   if (scene == nullptr) {
-    const Pose cam_in_desired{R, Y.head<3>()};  // YToPose(Y)
+    // ProjectPoints(cam, YToPose(Y)^{-1} * desired_T_target, ...) written out.
+    const Pose cam_in_desired{R, Y.head<3>()};
     const Pose kTo = cam_in_desired.Inverse() * problem.desired_T_target;
-    out->in_front = ProjectPoints(cam, kTo, problem.points_target, &out->s_px, &out->Z_m);
+    out->s_px.resize(2 * n);
+    out->Z_m.resize(n);
+    bool in_front = true;
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector3d X = kTo.Apply(problem.points_target.col(j));
+      if (X.z() <= 1e-6) in_front = false;  // ProjectPoints' min_depth_m
+      const double x = X.x() / X.z(), y = X.y() / X.z();
+      out->s_px(2 * j) = cam.au * x + cam.auv * y + cam.u0;
+      out->s_px(2 * j + 1) = cam.av * y + cam.v0;
+      out->Z_m(j) = X.z();
+      xs[j] = x;
+      ys[j] = y;
+    }
+    out->in_front = in_front;
   } else {
     // Unknown target: image by (22)-(24) at the scaled pose, depths Z = rho dhat* for L (eq. 21).
     scale = problem.d_hat_m;
     PointVec rho;
     out->in_front = PredictImage(*scene, R, Y.head<3>(), &out->s_px, &rho) == EstimateStatus::kOk;
     out->Z_m = rho * scale;
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector2d m = cam.PixelToNormalised(out->s_px.segment<2>(2 * j));
+      xs[j] = m.x();
+      ys[j] = m.y();
+    }
   }
   out->attractive = -Y;  // eq. (11): V_Y = 1/2 ||Y||^2
   out->visibility.setZero();
@@ -279,33 +220,42 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
   out->V_s = out->V_q = 0.0;
   out->ok = true;
   out->has_J = false;
+  out->has_J_lu = false;
 
   // Normalised image coordinates f = (u - W/2) / (W/2), (v - H/2) / (H/2): the border is |f| = 1.
   const double hu = 0.5 * cam.width_px, hv = 0.5 * cam.height_px;
+  const double ihu = 1.0 / hu, ihv = 1.0 / hv;
   ImageVec f(2 * n);
-  out->inside = true;
+  bool inside = true;
   for (int j = 0; j < n; ++j) {
-    f(2 * j) = (out->s_px(2 * j) - hu) / hu;
-    f(2 * j + 1) = (out->s_px(2 * j + 1) - hv) / hv;
-    out->inside = out->inside && std::abs(f(2 * j)) < 1.0 && std::abs(f(2 * j + 1)) < 1.0;
+    f(2 * j) = (out->s_px(2 * j) - hu) * ihu;
+    f(2 * j + 1) = (out->s_px(2 * j + 1) - hv) * ihv;
+    inside = inside && std::abs(f(2 * j)) < 1.0 && std::abs(f(2 * j + 1)) < 1.0;
   }
+  out->inside = inside;
 
   const bool need_M = (want_visibility || want_joints);
   if (!need_M) return;
-  // M for the gradient forces, M^{-1} for the pseudo-inverse ones (MMatrix(Y, scale), MMatrixInverse(Y, scale)
-  // from the sin/cos above), each only when a force of that kind is asked for.
+  // M = blockdiag(s R^T, Jr) for the gradient forces, M^{-1} = blockdiag(R / s, Jr^{-1}) for the
+  // pseudo-inverse ones, applied as their 3 x 3 blocks, each only when a force of that kind is asked for.
   const bool vis_gradient = opt.repulsion != Repulsion::kPseudoInverse;
   const bool joint_gradient = opt.repulsion == Repulsion::kGradient;
   const bool want_j = want_joints && problem.robot != nullptr;
-  Matrix6d M = Matrix6d::Zero(), Minv = Matrix6d::Zero();
-  if ((want_visibility && vis_gradient) || (want_j && joint_gradient)) {
-    M.topLeftCorner<3, 3>() = scale * R.transpose();
-    M.bottomRightCorner<3, 3>() = trig.RightJacobian();
-  }
-  if ((want_visibility && !vis_gradient) || (want_j && !joint_gradient)) {
-    Minv.topLeftCorner<3, 3>() = R / scale;
-    Minv.bottomRightCorner<3, 3>() = trig.RightJacobianInverse();
-  }
+  Eigen::Matrix3d Jr = Eigen::Matrix3d::Identity(), Jr_inv = Eigen::Matrix3d::Identity();
+  if ((want_visibility && vis_gradient) || (want_j && joint_gradient)) Jr = trig.RightJacobian();
+  if ((want_visibility && !vis_gradient) || (want_j && !joint_gradient)) Jr_inv = trig.RightJacobianInverse();
+  auto minus_Mt = [&](const Vector6d& v) {  // -M^T v
+    Vector6d r;
+    r.head<3>() = -(scale * (R * v.head<3>()));
+    r.tail<3>() = -(Jr.transpose() * v.tail<3>());
+    return r;
+  };
+  auto minus_Minv = [&](const Vector6d& v) {  // -M^{-1} v
+    Vector6d r;
+    r.head<3>() = -((R * v.head<3>()) / scale);
+    r.tail<3>() = -(Jr_inv * v.tail<3>());
+    return r;
+  };
 
   if (want_visibility && out->in_front && out->inside) {
     ImageVec b(2 * n), grad(2 * n);
@@ -317,19 +267,21 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
     out->V_s = BarrierPotential(opt.barrier, f, b, &grad);
     if (out->V_s > 0.0) {
       // F_s = -(L' M)^+ grad V_s = -M^{-1} L'^+ grad V_s (eq. 14), L' the interaction of f: the rows of
-      // L (StackedInteraction) divided by W/2 and H/2. L' is never stored: the pseudo-inverse needs only
+      // L (PointInteraction) divided by W/2 and H/2. L' is never stored: the pseudo-inverse needs only
       // L'^T L' and L'^T grad, the gradient force only L'^T grad, accumulated point by point.
       NormalEquations ne;
-      // L'^T grad as the sum of the u rows plus the sum of the v rows: the order in which Eigen's
-      // matrix-vector product over the stacked L' added them (the same result). A point whose gradient
-      // entries are both zero adds nothing.
       Vector6d Ltg_u = Vector6d::Zero(), Ltg_v = Vector6d::Zero();
+      const double au = cam.au * ihu, auv = cam.auv * ihu, av = cam.av * ihv;  // a of L, divided by W/2, H/2
       for (int j = 0; j < n; ++j) {
         const double gu = grad(2 * j), gv = grad(2 * j + 1);
-        if (vis_gradient && gu == 0.0 && gv == 0.0) continue;
-        const Eigen::Vector2d m = cam.PixelToNormalised(out->s_px.segment<2>(2 * j));
-        const Eigen::Matrix<double, 2, 6> Lj = PointInteraction(cam, m.x(), m.y(), out->Z_m(j));
-        const NormalEquations::Row l_u = Lj.row(0) / hu, l_v = Lj.row(1) / hv;
+        if (vis_gradient && gu == 0.0 && gv == 0.0) continue;  // a point outside the band adds nothing
+        const double x = xs[j], y = ys[j], iz = 1.0 / out->Z_m(j);
+        // The rows of the normalised point's interaction (PointInteraction), then L' = diag(1/hu, 1/hv) a Lm.
+        const double xy = x * y;
+        NormalEquations::Row l0, l1;
+        l0 << -iz, 0.0, x * iz, xy, -(1.0 + x * x), y;
+        l1 << 0.0, -iz, y * iz, 1.0 + y * y, -xy, -x;
+        const NormalEquations::Row l_u = au * l0 + auv * l1, l_v = av * l1;
         if (vis_gradient) {
           Ltg_u += gu * l_u.transpose();
           Ltg_v += gv * l_v.transpose();
@@ -340,11 +292,11 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
       }
       if (vis_gradient) {
         // F_s = -(L' M)^T grad V_s = -grad_Y V_s.
-        out->visibility = -M.transpose() * Vector6d(Ltg_u + Ltg_v);
+        out->visibility = minus_Mt(Ltg_u + Ltg_v);
       } else {
         Vector6d x;
         if (ne.Solve(&x)) {
-          out->visibility = -Minv * x;
+          out->visibility = minus_Minv(x);
         } else {
           out->ok = false;
         }
@@ -352,7 +304,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
     }
   }
 
-  if (want_joints && problem.robot != nullptr) {
+  if (want_j) {
     const RobotModel& robot = *problem.robot;
     const Joints qn = robot.Normalise(q);
     const Vector6d b = Vector6d::Constant(1.0 - 2.0 * opt.joint_influence);
@@ -368,15 +320,18 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         out->has_J = true;
         const Vector6d D = robot.NormaliseScale();
         if (joint_gradient) {
-          // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q.
-          const Vector6d x = Lu6(out->J_q.transpose()).Solve(grad.cwiseProduct(D));
+          // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q. The factor of J is kept for
+          // the joint step from this pose.
+          out->J_lu = JacobianLu(out->J_q);
+          out->has_J_lu = true;
+          const Vector6d x = out->J_lu.SolveTransposed(grad.cwiseProduct(D));
           if (x.allFinite()) {
-            out->joints = -M.transpose() * x;
+            out->joints = minus_Mt(x);
           } else {
             out->ok = false;
           }
         } else {
-          out->joints = -Minv * (out->J_q * grad.cwiseQuotient(D));
+          out->joints = minus_Minv(out->J_q * grad.cwiseQuotient(D));
         }
       }
     } else {
@@ -386,17 +341,10 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Joint step of eq. (10), q_{k+1} - q_k = J^{-1}(q_k) M(Y_k) (Y_{k+1} - Y_k), by LU (J is square). Returns
-// false when J is near-singular: |det J| / prod_i ||J_i|| (Hadamard's ratio, 1 for orthogonal columns, 0 at
-// a singularity) below min_ratio. A path through a singularity is not one an arm can follow.
+// Joint step of eq. (10) (core/joint_path.h, shared with the other planner families).
 bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq,
                double translation_scale) {
-  const Lu6 lu(J);
-  double norms = 1.0;
-  for (int i = 0; i < 6; ++i) norms *= J.col(i).norm();
-  if (!(std::abs(lu.Determinant()) >= min_ratio * norms)) return false;
-  *dq = lu.Solve(MMatrix(Y, translation_scale) * dY);
-  return true;
+  return JointPathStep(J, Y, dY, min_ratio, translation_scale, dq);
 }
 
 bool MakeProblemScene(const PlanningProblem& p, ScaledScene* scene, std::string* error) {
@@ -452,7 +400,10 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   Vector6d Y = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
   const double eps = Y.norm() / opt.n_poses;
   const long max_steps = std::min<long>(termination.max_iterations, long(opt.max_steps_factor) * opt.n_poses);
-  const size_t cap = static_cast<size_t>(std::min<long>(max_steps, 200000)) + 2;
+  // Room for the straight path and a quarter more (a path that goes round a border or a joint limit is longer;
+  // beyond that the vectors grow geometrically): reserving for max_steps would make every plan touch, and
+  // glibc give back, megabytes it never uses.
+  const size_t cap = static_cast<size_t>(std::min<long>(max_steps, long(opt.n_poses) + opt.n_poses / 4)) + 2;
   r.poses_Y.reserve(cap);
   r.image_px.reserve(cap);
   r.depths.reserve(cap);
@@ -463,7 +414,11 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
 
   Joints q = problem.q_initial;
   double gamma = opt.gamma, chi = opt.chi;
-  ForceTerms ft;
+  // The forces at the current pose and at the candidate next one: two buffers whose roles swap at each
+  // accepted step (no copy of the image, depths and Jacobian per pose).
+  ForceTerms ft_buffers[2];
+  ForceTerms* ftp = &ft_buffers[0];
+  ForceTerms* fnextp = &ft_buffers[1];
   auto record = [&](const Vector6d& Yk, const Joints& qk, const ForceTerms& f) {
     r.poses_Y.push_back(Yk);
     r.image_px.push_back(f.s_px);
@@ -482,8 +437,8 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   };
 
   if (Y.norm() <= kGoalToleranceY) {  // already at the goal: the problem is solved, one pose (Y* = 0)
-    ComputeForces(problem, opt, Vector6d::Zero(), q, false, false, &ft, scene);
-    record(Vector6d::Zero(), q, ft);
+    ComputeForces(problem, opt, Vector6d::Zero(), q, false, false, ftp, scene);
+    record(Vector6d::Zero(), q, *ftp);
     std::ostringstream os;
     os << "initial pose is the desired pose (||Y|| = " << Y.norm() << " <= " << kGoalToleranceY << ")";
     return finish(Status::kSuccess, os.str());
@@ -505,9 +460,9 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     }
   }
 
-  ComputeForces(problem, opt, Y, q, use_vis, use_joints, &ft, scene);
-  if (use_vis && !(ft.in_front && ft.inside)) {
-    record(Y, q, ft);
+  ComputeForces(problem, opt, Y, q, use_vis, use_joints, ftp, scene);
+  if (use_vis && !(ftp->in_front && ftp->inside)) {
+    record(Y, q, *ftp);
     return finish(Status::kInvalidInput, "a target point is outside the initial image or behind the camera");
   }
   double best = Y.norm();
@@ -515,20 +470,22 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   long window_start = 0;
 
   for (long k = 0;; ++k) {
+    const ForceTerms& ft = *ftp;
     record(Y, q, ft);
     r.iterations = k;
     if (Y.norm() <= eps * (1.0 + 1e-9)) {
       // Last step: reach Y* = 0 exactly (a step no longer than eps).
       const Vector6d dY = -Y;
       Joints dq = Joints::Zero();
-      if (has_robot && !JointStep(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q), Y, dY,
-                                  opt.min_jacobian_ratio, &dq, scale)) {
+      if (has_robot && !(ft.has_J_lu ? JointPathStep(ft.J_lu, Y, dY, opt.min_jacobian_ratio, scale, &dq)
+                                     : JointStep(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q), Y, dY,
+                                                 opt.min_jacobian_ratio, &dq, scale))) {
         return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm");
       }
       q += dq;
       Y.setZero();
-      ComputeForces(problem, opt, Y, q, false, false, &ft, scene);
-      record(Y, q, ft);
+      ComputeForces(problem, opt, Y, q, false, false, fnextp, scene);
+      record(Y, q, *fnextp);
       r.iterations = k + 1;
       return finish(Status::kSuccess, note);
     }
@@ -548,20 +505,21 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     double step = eps;
     Vector6d Ynext;
     Joints qnext = q;
-    ForceTerms fnext;
+    ForceTerms& fnext = *fnextp;
     bool accepted = false;
-    const Matrix6d J = has_robot ? (ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q)) : Matrix6d::Identity();
+    // Joint path (10): q_{k+1} = q_k + J^{-1}(q_k) M(Y_k) (Y_{k+1} - Y_k), J factored once for every halving
+    // (and not again when the joint force already did), M(Y_k) from one evaluation of the pose's trigonometry.
+    JacobianLu lu;
+    if (has_robot) {
+      lu = ft.has_J_lu ? ft.J_lu : JacobianLu(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q));
+      if (!lu.WellConditioned(opt.min_jacobian_ratio)) {
+        return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm at ||Y|| = " +
+                                                   std::to_string(Y.norm()));
+      }
+    }
     for (int h = 0; h <= opt.max_step_halvings; ++h, step *= 0.5) {
       Ynext = Y + step * F / Fn;
-      if (has_robot) {
-        // Joint path (10): q_{k+1} = q_k + J^+(q_k) M (Y_{k+1} - Y_k).
-        Joints dq;
-        if (!JointStep(J, Y, Ynext - Y, opt.min_jacobian_ratio, &dq, scale)) {
-          return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm at ||Y|| = " +
-                                                     std::to_string(Y.norm()));
-        }
-        qnext = q + dq;
-      }
+      if (has_robot) qnext = q + lu.Solve(ApplyM(ft.trig, ft.R, Ynext - Y, scale));
       ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext, scene);
       const bool image_ok = !use_vis || (fnext.in_front && fnext.inside);
       const bool joints_ok = !use_joints || fnext.ok;  // ok is false once a joint is at or beyond its limit
@@ -573,7 +531,7 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     if (!accepted) return finish(Status::kPlanningFailed, "no step keeps every point inside the image and every joint within its limits");
     Y = Ynext;
     q = qnext;
-    ft = fnext;
+    std::swap(ftp, fnextp);
 
     // Stagnation: over a window, the best ||Y|| must drop by a fraction of what free motion would give.
     best = std::min(best, Y.norm());

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "core/joint_path.h"
 #include "core/planner.h"
 #include "estimators/reconstruction.h"
 
@@ -97,6 +98,10 @@ struct ForceTerms {
   PointVec Z_m;    // depths at this pose
   Matrix6d J_q = Matrix6d::Zero();  // robot Jacobian at q, when the joint force needed it (reused by the joint step)
   bool has_J = false;
+  JacobianLu J_lu;        // its LU, when the gradient joint force needed it (reused by the joint step)
+  bool has_J_lu = false;
+  ThetaUTrig trig{Eigen::Vector3d::Zero()};  // sin and cos of the pose's theta-u, and
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // its rotation: M(Y) of the joint step from this pose
   double V_s = 0.0, V_q = 0.0;
   bool in_front = true;   // every point in front of the camera
   bool inside = true;     // every point strictly inside the image
