@@ -75,6 +75,38 @@ TEST(NoHeap, UnknownTargetStep) {
   EXPECT_EQ(g_mallocs.load(), 0);
 }
 
+// A whole potential-field plan allocates a fixed number of blocks (its recorded vectors, reserved once for about
+// n_poses, and its message), none per pose: twice as many poses cost no more allocations. Both plans go through
+// the same planner instance after a warm-up plan.
+TEST(NoHeap, PotentialFieldPlanAllocatesNothingPerPose) {
+  const Scenario sc = testing_util::LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  long counts[2] = {0, 0};
+  size_t poses[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    Options o = sc.planner_options;
+    o.Set("n_poses", k == 0 ? "500" : "1000");
+    auto planner = BuiltinRegistry().Create("potential_field", o, &e);
+    ASSERT_NE(planner, nullptr) << e;
+    ASSERT_TRUE(planner->Solve(p, Termination{}).IsSolutionUsable());  // warm-up
+    g_mallocs = 0;
+    g_counting = true;
+    PlanResult r = planner->Solve(p, Termination{});
+    g_counting = false;
+    ASSERT_TRUE(r.IsSolutionUsable()) << r.message;
+    counts[k] = g_mallocs.load();
+    poses[k] = r.poses_Y.size();
+    // Reserved for about the poses it records, not for the iteration limit (20 n_poses): a plan that touches
+    // megabytes it never uses pays for them in page faults.
+    EXPECT_LE(r.image_px.capacity(), 2 * r.image_px.size());
+    EXPECT_LE(r.poses_Y.capacity(), 2 * r.poses_Y.size());
+  }
+  ASSERT_GT(poses[1], poses[0] + 400);
+  EXPECT_EQ(counts[1], counts[0]) << poses[0] << " vs " << poses[1] << " poses";
+  EXPECT_LE(counts[0], 16);  // 7 recorded vectors and a few strings, not one per pose
+}
+
 TEST(NoHeap, TrackingControlStep) {
   const Scenario sc = testing_util::LoadPaperScenario("known_planar");
   const PlanningProblem p = MakeProblem(sc);
