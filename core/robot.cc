@@ -77,6 +77,8 @@ RobotModel::RobotModel(std::string name, std::array<DhJoint, 6> joints, Pose fla
   for (size_t i = 0; i < 6; ++i) {
     cos_alpha_[i] = std::cos(joints_[i].alpha_rad);
     sin_alpha_[i] = std::sin(joints_[i].alpha_rad);
+    const double al = joints_[i].alpha_rad;
+    alpha_kind_[i] = al == 0.0 ? 0 : std::abs(al - kPi / 2.0) < 1e-12 ? 1 : std::abs(al + kPi / 2.0) < 1e-12 ? -1 : 2;
     q_min_(int(i)) = joints_[i].q_min;
     q_max_(int(i)) = joints_[i].q_max;
   }
@@ -102,7 +104,8 @@ Pose RobotModel::CameraPose(const Joints& q) const {
 // dR/dt = R [w]x) needs them in the camera frame, built directly: with (R_k, t_k) the camera pose in DH frame
 // k, (R_5, t_5) = A_6 eMc, (R_{k-1}, t_{k-1}) = A_k (R_k, t_k), the axis z_{k-1} in the camera frame is
 // R_{k-1}^T e_z (row 2 of R_{k-1}) and p - o_{k-1} is R_{k-1}^T t_{k-1}. One sin/cos per joint, and A_k applied
-// as Rot_x(alpha), Trans(a, 0, d), Rot_z(theta) (no 4 x 4 or 3 x 3 product).
+// as Rot_x(alpha), Trans(a, 0, d), Rot_z(theta) (no 4 x 4 or 3 x 3 product; a quarter-turn alpha, the usual DH
+// twist, as a swap of two rows: exact, where cos(pi/2) = 6e-17 in doubles).
 Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
   Eigen::Matrix3d R = eMc_.R;  // camera pose in DH frame k, from k = 6 down to 0
   Eigen::Vector3d t = eMc_.t;
@@ -114,13 +117,40 @@ Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
     const double d = revolute ? j.d_m : q(k) + j.d_m;
     const double ca = cos_alpha_[static_cast<size_t>(k)], sa = sin_alpha_[static_cast<size_t>(k)];
     const double ct = std::cos(theta), st = std::sin(theta);
-    // Rot_x(alpha): rows 1 and 2.
-    for (int c = 0; c < 3; ++c) {
-      const double r1 = R(1, c), r2 = R(2, c);
-      R(1, c) = ca * r1 - sa * r2;
-      R(2, c) = sa * r1 + ca * r2;
+    // Rot_x(alpha): rows 1 and 2 (a swap with a sign for the usual quarter turns, nothing for alpha = 0).
+    double t1, t2;
+    switch (alpha_kind_[static_cast<size_t>(k)]) {
+      case 0:
+        t1 = t.y();
+        t2 = t.z();
+        break;
+      case 1:  // (y, z) -> (-z, y)
+        for (int c = 0; c < 3; ++c) {
+          const double r1 = R(1, c);
+          R(1, c) = -R(2, c);
+          R(2, c) = r1;
+        }
+        t1 = -t.z();
+        t2 = t.y();
+        break;
+      case -1:  // (y, z) -> (z, -y)
+        for (int c = 0; c < 3; ++c) {
+          const double r1 = R(1, c);
+          R(1, c) = R(2, c);
+          R(2, c) = -r1;
+        }
+        t1 = t.z();
+        t2 = -t.y();
+        break;
+      default:
+        for (int c = 0; c < 3; ++c) {
+          const double r1 = R(1, c), r2 = R(2, c);
+          R(1, c) = ca * r1 - sa * r2;
+          R(2, c) = sa * r1 + ca * r2;
+        }
+        t1 = ca * t.y() - sa * t.z();
+        t2 = sa * t.y() + ca * t.z();
     }
-    double t1 = ca * t.y() - sa * t.z(), t2 = sa * t.y() + ca * t.z();
     // Trans_z(d) Trans_x(a), then Rot_z(theta): rows 0 and 1.
     const double t0 = t.x() + j.a_m;
     t2 += d;

@@ -70,6 +70,9 @@ class RobotModel {
   // cos and sin of each joint's constant alpha, the limits, NormaliseScale().
   std::array<double, 6> cos_alpha_{{1.0, 1.0, 1.0, 1.0, 1.0, 1.0}};
   std::array<double, 6> sin_alpha_{};
+  // alpha of each joint as the Jacobian applies Rot_x(alpha): 0 none (alpha = 0), +1 / -1 a quarter turn
+  // (alpha = +-pi/2 to 1e-12 rad, taken as exact), 2 any other angle.
+  std::array<int, 6> alpha_kind_{{2, 2, 2, 2, 2, 2}};
   Joints q_min_ = Joints::Zero(), q_max_ = Joints::Zero();
   Vector6d normalise_scale_ = (2.0 * Vector6d::Ones()).cwiseQuotient(Joints::Zero());
 };
