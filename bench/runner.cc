@@ -154,10 +154,12 @@ bool ScanRows(const std::string& path, int source, std::vector<RowRef>* rows, st
   std::vector<std::string> cells;
   const size_t width = RunsHeader().size();
   long row = 0;
+  std::streamoff next = static_cast<std::streamoff>(line.size()) + 1;  // counted, not asked (tellg: an lseek)
   for (;;) {
-    const std::streamoff at = in.tellg();
+    const std::streamoff at = next;
     if (!std::getline(in, line)) break;
     if (in.eof()) break;  // no newline: a partial last line
+    next += static_cast<std::streamoff>(line.size()) + 1;
     ++row;
     if (!CsvSplit(line, &cells) || cells.size() != width) {
       *error = path + ": row " + std::to_string(row) + ": expected " + std::to_string(width) + " cells";
@@ -182,6 +184,16 @@ std::string ReadRow(std::ifstream& in, const RowRef& r) {
   return s;
 }
 
+// The same, seeking only when the row is not the next one (*at: where the stream is, -1 unknown): a seekg
+// drops the stream's buffer (one lseek and one read per row), and the rows of a run are mostly in order.
+std::string ReadRowAt(std::ifstream& in, std::streamoff* at, const RowRef& r) {
+  if (*at != r.offset) return *at = r.offset + static_cast<std::streamoff>(r.length), ReadRow(in, r);
+  std::string s(r.length, '\0');
+  in.read(&s[0], static_cast<std::streamsize>(r.length));
+  *at = in ? r.offset + static_cast<std::streamoff>(r.length) : -1;
+  return s;
+}
+
 // Writes the header and the rows sorted by case index to `out_path` (atomically).
 bool WriteSorted(const std::vector<std::string>& sources, std::vector<RowRef> rows, const std::string& out_path,
                  std::string* error) {
@@ -190,7 +202,11 @@ bool WriteSorted(const std::vector<std::string>& sources, std::vector<RowRef> ro
   for (const auto& s : sources) in.emplace_back(s, std::ios::binary);
   AtomicFile f(out_path);
   f.Write(HeaderLine());
-  for (const RowRef& r : rows) f.Write(ReadRow(in[static_cast<size_t>(r.source)], r));
+  std::vector<std::streamoff> at(sources.size(), -1);
+  for (const RowRef& r : rows) {
+    const size_t k = static_cast<size_t>(r.source);
+    f.Write(ReadRowAt(in[k], &at[k], r));
+  }
   return f.Commit(error);
 }
 
