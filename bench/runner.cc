@@ -1,6 +1,7 @@
 #include "bench/runner.h"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -689,6 +690,23 @@ void SyncSchedule::Started(double now_s) {
   last_start_s_ = now_s;
 }
 
+// glibc's heap as the workers use it: every case allocates and frees the same few megabytes (the plan's and the
+// closed loop's records), and by default glibc gives the top of each thread's heap back to the kernel after
+// every case (madvise) and serves large vectors with fresh mmaps, so that the next case page-faults the same
+// memory in again (about a quarter of the CPU time of the random suite). The memory is kept for the run
+// instead (the next case reuses it), and handed back once before the derived files are written, so that the
+// peak stays what one case per worker plus the tables need, whatever the number of cases.
+static void KeepHeapForCases() {
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64 bits
+}
+
+static void ReturnHeap() {
+  mallopt(M_TRIM_THRESHOLD, 128 << 10);  // glibc's defaults (the tables' large vectors mmap'd again)
+  mallopt(M_MMAP_THRESHOLD, 128 << 10);
+  malloc_trim(0);
+}
+
 int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   BenchRun r(o, BuiltinRegistry());
   FolderLock lock;
@@ -700,7 +718,9 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     const long todo_count = r.shard_size - static_cast<long>(r.done.size());
     const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
     r.jobs = static_cast<int>(std::max<long>(1, std::min<long>(jobs, std::max<long>(1, todo_count))));
+    KeepHeapForCases();
     code = RunCases(&r, err);
+    ReturnHeap();
   }
   if (r.fd >= 0) ::close(r.fd);
   if (code == kExitOk) code = WriteResults(&r, out, err);
