@@ -144,7 +144,7 @@ void BM_TrackingControlStep(benchmark::State& state) {
   auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
   const PlanResult plan = planner->Solve(p, Termination{});
   ReferenceTrajectory ref;
-  BuildReference(plan, sc.ReferencePeriod(), &ref, &e);
+  BuildReference(plan, sc.control.ReferencePeriod(), &ref, &e);
   ControllerSetup cs;
   cs.camera = sc.camera_estimated;
   cs.reference = &ref;

@@ -60,7 +60,7 @@ std::string FormatRow(const std::string& id, const Suite& suite, const BenchCase
                      CsvCell(suite.scenarios[static_cast<size_t>(c.item)].label) + "," + CsvCell(sc.name) + "," +
                      CsvCell(p.name) + "," + CsvCell(p.options.ToString()) + "," + CsvCell(v.name) + "," +
                      std::to_string(c.repetition) + "," + std::to_string(seeds.case_seed) + "," +
-                     std::to_string(sc.noise_seed);
+                     std::to_string(sc.noise.seed);
   for (const auto& kv : sum.Columns()) line += "," + CsvCell(kv.second);
   line += "," + CsvCell(OneLine(sum.message));
   return line + "\n";

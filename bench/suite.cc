@@ -428,8 +428,8 @@ bool LoadInstance(const Suite& suite, int item, long instance, int variant, Scen
 }
 
 void ApplyPlanner(const Suite& suite, const BenchCase& c, const Registry& registry, Scenario* sc) {
-  const CaseSeeds seeds = CaseSeedsOf(suite, c, sc->noise_seed);
-  sc->noise_seed = seeds.noise;
+  const CaseSeeds seeds = CaseSeedsOf(suite, c, sc->noise.seed);
+  sc->noise.seed = seeds.noise;
   if (suite.time_s > 0.0) sc->plan_max_time_s = suite.time_s;
   if (suite.max_iterations > 0) sc->plan_max_iterations = suite.max_iterations;
   const SuitePlanner& p = suite.planners[static_cast<size_t>(c.planner)];
@@ -492,7 +492,7 @@ bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& r
     *error = OneLineMessage(*error);
     return false;
   }
-  if (seeds != nullptr) *seeds = CaseSeedsOf(suite, c, sc->noise_seed);
+  if (seeds != nullptr) *seeds = CaseSeedsOf(suite, c, sc->noise.seed);
   ApplyPlanner(suite, c, registry, sc);
   return true;
 }

@@ -323,6 +323,121 @@ std::string ImageSpreadProblem(const Camera& cam, const Pose& cTo, const Points3
          "collinear)";
 }
 
+// The keys of the flat sections the loop consumes as they are (control, noise, stop): the name, the field of
+// the section's struct (core/scenario.h) and what Scenario::IsValid requires of it. The reader's key list,
+// the reading and the checks all come from these rows.
+enum class Bound { kNone, kPositive, kNonNegative };  // > 0, >= 0 (and finite)
+enum class Span { kNone, kDuration, kLoop };  // kDuration: at most kMaxTimeS; kLoop: also at most kMaxSimSteps periods
+
+template <class S>
+struct Key {
+  const char* name;
+  double S::*number;         // a number bounded by `bound`,
+  bool S::*flag;             // or a flag,
+  std::uint64_t S::*seed;    // or a 64-bit seed
+  Bound bound;
+  Span span;
+};
+
+template <class S>
+Key<S> Number(const char* name, double S::*field, Bound bound, Span span = Span::kNone) {
+  return {name, field, nullptr, nullptr, bound, span};
+}
+template <class S>
+Key<S> Flag(const char* name, bool S::*field) {
+  return {name, nullptr, field, nullptr, Bound::kNone, Span::kNone};
+}
+template <class S>
+Key<S> Seed(const char* name, std::uint64_t S::*field) {
+  return {name, nullptr, nullptr, field, Bound::kNone, Span::kNone};
+}
+
+const Key<ControlSettings> kControlKeys[] = {
+    Number("gain", &ControlSettings::gain, Bound::kPositive),
+    Number("period_s", &ControlSettings::period_s, Bound::kPositive, Span::kDuration),
+    Number("reference_period_s", &ControlSettings::reference_period_s, Bound::kNonNegative, Span::kLoop),
+    Flag("feed_forward", &ControlSettings::feed_forward),
+    Number("ramp_s", &ControlSettings::ramp_s, Bound::kNonNegative, Span::kDuration)};
+const Key<NoiseSettings> kNoiseKeys[] = {Number("sigma_px", &NoiseSettings::sigma_px, Bound::kNonNegative),
+                                         Seed("seed", &NoiseSettings::seed),
+                                         Flag("quantise", &NoiseSettings::quantise)};
+const Key<StopSettings> kStopKeys[] = {
+    Number("convergence_px", &StopSettings::convergence_px, Bound::kPositive),
+    Number("extra_time_s", &StopSettings::extra_time_s, Bound::kNonNegative, Span::kLoop),
+    Number("max_time_s", &StopSettings::max_time_s, Bound::kNonNegative, Span::kLoop),
+    Number("max_wall_s", &StopSettings::max_wall_s, Bound::kNonNegative, Span::kDuration)};
+
+// Reads the optional section `name` of `root` into *out, key by key as its rows say.
+template <class S, std::size_t N>
+bool ReadSection(const YAML::Node& root, const char* name, const Key<S> (&keys)[N], S* out, Reader* rd) {
+  const YAML::Node m = root[name];
+  if (!m.IsDefined()) return true;
+  std::vector<std::string> names;
+  for (const Key<S>& k : keys) names.push_back(k.name);
+  if (!rd->CheckKeys(m, name, names)) return false;
+  for (const Key<S>& k : keys) {
+    const YAML::Node v = m[k.name];
+    if (!v.IsDefined()) continue;
+    const std::string key = Join(name, k.name);
+    const bool ok = k.number != nullptr ? rd->Number(v, key, &(out->*k.number))
+                    : k.flag != nullptr ? rd->Bool(v, key, &(out->*k.flag))
+                                        : rd->Unsigned64(v, key, &(out->*k.seed));
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::string BoundProblem(const std::string& key, double value, Bound bound) {
+  const bool strict = bound == Bound::kPositive;
+  if (bound == Bound::kNone || (std::isfinite(value) && (strict ? value > 0.0 : value >= 0.0))) return "";
+  return key + ": must be a finite number " + (strict ? "> 0" : ">= 0") + ", got " + Num(value);
+}
+
+// "" or "KEY: problem" for the first number of the section out of its bound.
+template <class S, std::size_t N>
+std::string SectionBoundProblem(const char* name, const Key<S> (&keys)[N], const S& s) {
+  for (const Key<S>& k : keys) {
+    const std::string problem = k.number != nullptr ? BoundProblem(Join(name, k.name), s.*k.number, k.bound) : "";
+    if (!problem.empty()) return problem;
+  }
+  return "";
+}
+
+std::string DurationProblem(const std::string& key, double value_s) {
+  if (value_s > kMaxTimeS) return key + ": must be <= " + Num(kMaxTimeS) + " s, got " + Num(value_s);
+  return "";
+}
+
+// A duration of the loop in control periods, checked in doubles before any conversion.
+std::string PeriodsProblem(const std::string& key, double value_s, double period_s) {
+  const double periods = std::ceil(value_s / period_s);
+  if (periods <= static_cast<double>(kMaxSimSteps)) return "";
+  return key + ": " + Num(value_s) + " s at control.period_s = " + Num(period_s) + " s is " + Num(periods) +
+         " control periods, more than the " + std::to_string(kMaxSimSteps) + " of one run (docs/scenario.md, Limits)";
+}
+
+// "" or "KEY: problem" for the first duration of the section over kMaxTimeS.
+template <class S, std::size_t N>
+std::string SectionDurationProblem(const char* name, const Key<S> (&keys)[N], const S& s) {
+  for (const Key<S>& k : keys) {
+    if (k.number == nullptr || k.span == Span::kNone) continue;
+    const std::string problem = DurationProblem(Join(name, k.name), s.*k.number);
+    if (!problem.empty()) return problem;
+  }
+  return "";
+}
+
+// The same for the durations of the loop (kLoop) over kMaxSimSteps control periods.
+template <class S, std::size_t N>
+std::string SectionPeriodsProblem(const char* name, const Key<S> (&keys)[N], const S& s, double period_s) {
+  for (const Key<S>& k : keys) {
+    if (k.number == nullptr || k.span != Span::kLoop) continue;
+    const std::string problem = PeriodsProblem(Join(name, k.name), s.*k.number, period_s);
+    if (!problem.empty()) return problem;
+  }
+  return "";
+}
+
 bool ReadScenario(const YAML::Node& document, const std::string& source, Scenario* sc, Reader* rd) {
   // An empty document is an empty map: the first message is then the first missing required key.
   const YAML::Node root = document.IsNull() ? YAML::Node(YAML::NodeType::Map) : document;
@@ -550,42 +665,10 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
     }
   }
 
-  // control, noise, stop: flat maps of numbers (and one flag)
-  const YAML::Node ct = root["control"];
-  if (ct.IsDefined()) {
-    if (!rd->CheckKeys(ct, "control", {"gain", "period_s", "reference_period_s", "feed_forward"})) return false;
-    if (ct["gain"].IsDefined() && !rd->Number(ct["gain"], "control.gain", &sc->gain)) return false;
-    if (ct["period_s"].IsDefined() && !rd->Number(ct["period_s"], "control.period_s", &sc->period_s)) return false;
-    if (ct["reference_period_s"].IsDefined() &&
-        !rd->Number(ct["reference_period_s"], "control.reference_period_s", &sc->reference_period_s)) {
-      return false;
-    }
-    if (ct["feed_forward"].IsDefined() && !rd->Bool(ct["feed_forward"], "control.feed_forward", &sc->feed_forward)) {
-      return false;
-    }
-  }
-  const YAML::Node nz = root["noise"];
-  if (nz.IsDefined()) {
-    if (!rd->CheckKeys(nz, "noise", {"sigma_px", "seed", "quantise"})) return false;
-    if (nz["quantise"].IsDefined() && !rd->Bool(nz["quantise"], "noise.quantise", &sc->disturbances.quantise)) {
-      return false;
-    }
-    if (nz["sigma_px"].IsDefined() && !rd->Number(nz["sigma_px"], "noise.sigma_px", &sc->noise_sigma_px)) {
-      return false;
-    }
-    if (nz["seed"].IsDefined() && !rd->Unsigned64(nz["seed"], "noise.seed", &sc->noise_seed)) return false;
-  }
-  const YAML::Node st = root["stop"];
-  if (st.IsDefined()) {
-    if (!rd->CheckKeys(st, "stop", {"convergence_px", "extra_time_s", "max_time_s", "max_wall_s"})) return false;
-    const std::pair<const char*, double*> fields[] = {{"convergence_px", &sc->convergence_px},
-                                                      {"extra_time_s", &sc->extra_time_s},
-                                                      {"max_time_s", &sc->max_time_s},
-                                                      {"max_wall_s", &sc->max_wall_s}};
-    for (const auto& f : fields) {
-      if (st[f.first].IsDefined() && !rd->Number(st[f.first], Join("stop", f.first), f.second)) return false;
-    }
-  }
+  // control, noise, stop: the sections the loop consumes as they are
+  if (!ReadSection(root, "control", kControlKeys, &sc->control, rd)) return false;
+  if (!ReadSection(root, "noise", kNoiseKeys, &sc->noise, rd)) return false;
+  if (!ReadSection(root, "stop", kStopKeys, &sc->stop, rd)) return false;
 
   // disturbances (optional; docs/simulation.md)
   const YAML::Node ds = root["disturbances"];
@@ -683,9 +766,12 @@ Points3 ThreePlanesNinePoints(double size_m) {
 }
 
 bool Scenario::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& key, const std::string& problem) {
-    if (error) *error = key + ": " + problem;
+  auto fail_with = [error](const std::string& key_and_problem) {
+    if (error) *error = key_and_problem;
     return false;
+  };
+  auto fail = [&fail_with](const std::string& key, const std::string& problem) {
+    return fail_with(key + ": " + problem);
   };
   std::string problem;
   if (!camera_true.IsValid(&problem)) return fail("camera", problem);
@@ -756,60 +842,43 @@ bool Scenario::IsValid(std::string* error) const {
   if (!(plan_max_time_s > 0.0) || !std::isfinite(plan_max_time_s)) {
     return fail("planner.max_time_s", "must be a finite number > 0, got " + Num(plan_max_time_s));
   }
-  if (!(max_wall_s >= 0.0) || !std::isfinite(max_wall_s)) {
-    return fail("stop.max_wall_s", "must be a finite number >= 0, got " + Num(max_wall_s));
-  }
   if (plan_max_iterations <= 0) {
     return fail("planner.max_iterations", "must be > 0, got " + std::to_string(plan_max_iterations));
   }
-  struct Bound {
+  for (const std::string& p : {SectionBoundProblem("control", kControlKeys, control),
+                               SectionBoundProblem("noise", kNoiseKeys, noise),
+                               SectionBoundProblem("stop", kStopKeys, stop)}) {
+    if (!p.empty()) return fail_with(p);
+  }
+  struct DisturbanceBound {
     const char* key;
     double value;
-    bool strict;  // > 0 (true) or >= 0 (false)
+    Bound bound;
   };
-  const Bound bounds[] = {{"control.gain", gain, true},
-                          {"control.period_s", period_s, true},
-                          {"control.reference_period_s", reference_period_s, false},
-                          {"noise.sigma_px", noise_sigma_px, false},
-                          {"stop.convergence_px", convergence_px, true},
-                          {"stop.extra_time_s", extra_time_s, false},
-                          {"stop.max_time_s", max_time_s, false},
-                          {"disturbances.depth_scale", disturbances.depth_scale, true},
-                          {"disturbances.frame_period_s", disturbances.frame_period_s, false},
-                          {"disturbances.velocity_limits.linear_mps", disturbances.max_linear_mps, false},
-                          {"disturbances.velocity_limits.angular_radps", disturbances.max_angular_radps, false},
-                          {"disturbances.velocity_limits.joint", disturbances.max_joint_velocity, false},
-                          {"disturbances.acceleration_limits.linear_mps2", disturbances.max_linear_mps2, false},
-                          {"disturbances.acceleration_limits.angular_radps2", disturbances.max_angular_radps2, false},
-                          {"disturbances.acceleration_limits.joint", disturbances.max_joint_acceleration, false}};
-  for (const Bound& b : bounds) {
-    const bool ok = std::isfinite(b.value) && (b.strict ? b.value > 0.0 : b.value >= 0.0);
-    if (!ok) return fail(b.key, std::string("must be a finite number ") + (b.strict ? "> 0" : ">= 0") + ", got " +
-                                    Num(b.value));
+  const DisturbanceBound bounds[] = {
+      {"disturbances.depth_scale", disturbances.depth_scale, Bound::kPositive},
+      {"disturbances.frame_period_s", disturbances.frame_period_s, Bound::kNonNegative},
+      {"disturbances.velocity_limits.linear_mps", disturbances.max_linear_mps, Bound::kNonNegative},
+      {"disturbances.velocity_limits.angular_radps", disturbances.max_angular_radps, Bound::kNonNegative},
+      {"disturbances.velocity_limits.joint", disturbances.max_joint_velocity, Bound::kNonNegative},
+      {"disturbances.acceleration_limits.linear_mps2", disturbances.max_linear_mps2, Bound::kNonNegative},
+      {"disturbances.acceleration_limits.angular_radps2", disturbances.max_angular_radps2, Bound::kNonNegative},
+      {"disturbances.acceleration_limits.joint", disturbances.max_joint_acceleration, Bound::kNonNegative}};
+  for (const DisturbanceBound& b : bounds) {
+    problem = BoundProblem(b.key, b.value, b.bound);
+    if (!problem.empty()) return fail_with(problem);
   }
   // Durations (core/limits.h): at most kMaxTimeS each, and no duration of the loop longer than the control
   // periods of one run (kMaxSimSteps). The quotients are doubles: nothing is converted before the check.
-  const std::pair<const char*, double> durations[] = {{"planner.max_time_s", plan_max_time_s},
-                                                      {"control.period_s", period_s},
-                                                      {"control.reference_period_s", reference_period_s},
-                                                      {"stop.extra_time_s", extra_time_s},
-                                                      {"stop.max_time_s", max_time_s},
-                                                      {"stop.max_wall_s", max_wall_s},
-                                                      {"disturbances.frame_period_s", disturbances.frame_period_s}};
-  for (const auto& d : durations) {
-    if (d.second > kMaxTimeS) return fail(d.first, "must be <= " + Num(kMaxTimeS) + " s, got " + Num(d.second));
-  }
-  const std::pair<const char*, double> in_periods[] = {{"stop.extra_time_s", extra_time_s},
-                                                       {"stop.max_time_s", max_time_s},
-                                                       {"control.reference_period_s", reference_period_s},
-                                                       {"disturbances.frame_period_s", disturbances.frame_period_s}};
-  for (const auto& d : in_periods) {
-    const double periods = std::ceil(d.second / period_s);
-    if (!(periods <= static_cast<double>(kMaxSimSteps))) {
-      return fail(d.first, Num(d.second) + " s at control.period_s = " + Num(period_s) + " s is " + Num(periods) +
-                               " control periods, more than the " + std::to_string(kMaxSimSteps) +
-                               " of one run (docs/scenario.md, Limits)");
-    }
+  for (const std::string& p : {DurationProblem("planner.max_time_s", plan_max_time_s),
+                               SectionDurationProblem("control", kControlKeys, control),
+                               SectionDurationProblem("stop", kStopKeys, stop),
+                               DurationProblem("disturbances.frame_period_s", disturbances.frame_period_s),
+                               SectionPeriodsProblem("stop", kStopKeys, stop, control.period_s),
+                               SectionPeriodsProblem("control", kControlKeys, control, control.period_s),
+                               PeriodsProblem("disturbances.frame_period_s", disturbances.frame_period_s,
+                                              control.period_s)}) {
+    if (!p.empty()) return fail_with(p);
   }
   return true;
 }

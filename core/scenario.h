@@ -23,12 +23,43 @@ struct Disturbances {
   Pose hand_eye_error;        // `disturbances.hand_eye_error`: true eMc = estimated eMc * error
   double frame_period_s = 0.0;  // `disturbances.frame_period_s`: a new image every this long (0: every period)
   int latency_periods = 0;      // `disturbances.latency_periods`: the image used at step k is from step k - this
-  bool quantise = false;        // `noise.quantise`: measurements rounded to whole pixels (after the noise)
   // Velocity and acceleration limits (0: none). Camera limits act on the commanded twist; joint limits on
   // qdot = J^+ Tc. `limit_mode`: scale (the whole vector, keeping its direction) or clip (each axis).
   double max_linear_mps = 0.0, max_angular_radps = 0.0, max_joint_velocity = 0.0;  // rad/s or m/s per joint
   double max_linear_mps2 = 0.0, max_angular_radps2 = 0.0, max_joint_acceleration = 0.0;
   bool limit_clip = false;      // false: scale (default), true: clip per axis
+};
+
+// The sections the closed loop consumes as they are (the scenario holds them, Simulate takes them): a key of
+// one is a field with its default here, a row of its reader (core/scenario.cc) and its use.
+
+// `control`: the control loop.
+struct ControlSettings {
+  double gain = 1.0;            // `control.gain`, lambda, 1/s
+  double period_s = 0.04;       // `control.period_s`, sampling period of the control loop
+  // `control.reference_period_s`: time between two planned poses on the reference s*(t), the spline knot
+  // spacing (the paper's T); 0 (default) means period_s. Larger values play the same path more slowly.
+  double reference_period_s = 0.0;
+  bool feed_forward = true;     // `control.feed_forward`: the Lhat^+ ds*/dt term of the tracking law
+  // `control.ramp_s`: soft start; the commanded twist is scaled by min(1, t / ramp_s), so the camera starts
+  // from rest instead of jumping to the law's first twist (0, default: no ramp).
+  double ramp_s = 0.0;
+  double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }
+};
+
+// `noise`: what the camera adds to every measurement.
+struct NoiseSettings {
+  double sigma_px = 0.0;        // `noise.sigma_px`: Gaussian pixel noise on every measurement
+  std::uint64_t seed = 1;       // `noise.seed`
+  bool quantise = false;        // `noise.quantise`: measurements rounded to whole pixels (after the noise)
+};
+
+// `stop`: when a run ends.
+struct StopSettings {
+  double convergence_px = 0.5;  // `stop.convergence_px`: success when every point is this close to s*
+  double extra_time_s = 20.0;   // `stop.extra_time_s`: time allowed after the reference ends
+  double max_time_s = 0.0;      // `stop.max_time_s`: hard limit for unplanned controllers (0: 60 s)
+  double max_wall_s = 600.0;    // `stop.max_wall_s`: wall-clock limit of the simulation, s (0: none): timeout
 };
 
 struct Scenario {
@@ -70,23 +101,10 @@ struct Scenario {
   // are estimated from the measured images with the estimated camera, as the paper did).
   bool poses_from_images = false;
 
-  double gain = 1.0;            // `control.gain`, lambda, 1/s
-  double period_s = 0.04;       // `control.period_s`, sampling period of the control loop
-  // `control.reference_period_s`: time between two planned poses on the reference s*(t), the spline knot
-  // spacing (the paper's T); 0 (default) means period_s. Larger values play the same path more slowly.
-  double reference_period_s = 0.0;
-  double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }
-  bool feed_forward = true;     // `control.feed_forward`: the Lhat^+ ds*/dt term of the tracking law
-
-  double noise_sigma_px = 0.0;  // `noise.sigma_px`: Gaussian pixel noise on every measurement
-  std::uint64_t noise_seed = 1; // `noise.seed`
-
-  Disturbances disturbances;
-
-  double convergence_px = 0.5;  // `stop.convergence_px`: success when every point is this close to s*
-  double extra_time_s = 20.0;   // `stop.extra_time_s`: time allowed after the reference ends
-  double max_time_s = 0.0;      // `stop.max_time_s`: hard limit for unplanned controllers (0: 60 s)
-  double max_wall_s = 600.0;    // `stop.max_wall_s`: wall-clock limit of the simulation, s (0: none): timeout
+  ControlSettings control;      // `control`
+  NoiseSettings noise;          // `noise`
+  StopSettings stop;            // `stop`
+  Disturbances disturbances;    // `disturbances`
 
   bool IsValid(std::string* error) const;
 };

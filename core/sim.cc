@@ -51,14 +51,14 @@ double NoiseAllowancePx(double noise_sigma_px, bool quantise) {
 }
 
 double SuccessTolerancePx(const SimSetup& setup) {
-  return setup.convergence_px + NoiseAllowancePx(setup.noise_sigma_px, setup.disturbances.quantise);
+  return setup.stop.convergence_px + NoiseAllowancePx(setup.noise.sigma_px, setup.noise.quantise);
 }
 
 RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   const auto start = std::chrono::steady_clock::now();
   const Disturbances& d = sim.disturbances;
   RunRecord rec;
-  std::mt19937_64 rng(sim.noise_seed);
+  std::mt19937_64 rng(sim.noise.seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   const ImageVec goal = controller->GoalImage();
   // How far the controller's goal is from the true desired image: beyond the success tolerance, the run cannot
@@ -71,13 +71,13 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   }
   const RobotModel* robot_true = sim.robot_true != nullptr ? sim.robot_true : sim.robot;
   // Step counts are 64-bit and range-checked in doubles before any conversion (core/limits.h).
-  const double steps = std::ceil(sim.max_time_s / sim.period_s);
-  const double frames = d.frame_period_s > 0.0 ? std::round(d.frame_period_s / sim.period_s) : 1.0;
+  const double steps = std::ceil(sim.time_limit_s / sim.control.period_s);
+  const double frames = d.frame_period_s > 0.0 ? std::round(d.frame_period_s / sim.control.period_s) : 1.0;
   if (!(steps >= 0.0 && steps <= static_cast<double>(kMaxSimSteps)) || !(frames <= static_cast<double>(kMaxSimSteps))) {
     rec.status = Status::kInvalidInput;
-    rec.message = "the time limit " + std::to_string(sim.max_time_s) + " s or the frame period " +
+    rec.message = "the time limit " + std::to_string(sim.time_limit_s) + " s or the frame period " +
                   std::to_string(d.frame_period_s) + " s is more than " + std::to_string(kMaxSimSteps) +
-                  " control periods of " + std::to_string(sim.period_s) + " s";
+                  " control periods of " + std::to_string(sim.control.period_s) + " s";
     return rec;
   }
   const long long frame_every = std::max(1LL, static_cast<long long>(frames));
@@ -102,7 +102,7 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
   };
 
   for (long long k = 0;; ++k) {
-    const double t = static_cast<double>(k) * sim.period_s;
+    const double t = static_cast<double>(k) * sim.control.period_s;
     Pose cTo;
     if (sim.robot != nullptr) {
       const Pose bTc = robot_true->CameraPose(q);
@@ -143,7 +143,7 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
     // The loop has settled once it is on either image: the goal the law drives to (the end of the planned
     // reference, or the measured s*) or the true desired image. Only the true one is a success; settled on a
     // goal away from it (a reference planned with a wrong camera model, ...) is goal_missed.
-    if (t >= sim.settle_after_s && std::min(err, err_desired) < sim.convergence_px) {
+    if (t >= sim.settle_after_s && std::min(err, err_desired) < sim.stop.convergence_px) {
       stop_sample();
       const double tol = SuccessTolerancePx(sim);
       if (err_desired <= tol) return finish(Status::kSuccess, "");
@@ -155,28 +155,28 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
     if (k >= n_steps) {
       stop_sample();
       if (goal_offset_px > SuccessTolerancePx(sim)) {
-        return finish(Status::kGoalMissed, "time limit " + std::to_string(sim.max_time_s) + " s reached; the controller's goal image is " +
+        return finish(Status::kGoalMissed, "time limit " + std::to_string(sim.time_limit_s) + " s reached; the controller's goal image is " +
                                                std::to_string(goal_offset_px) + " px from the true desired image (success needs <= " +
                                                std::to_string(SuccessTolerancePx(sim)) + " px)");
       }
-      return finish(Status::kNotConverged, "time limit " + std::to_string(sim.max_time_s) + " s reached, error " +
+      return finish(Status::kNotConverged, "time limit " + std::to_string(sim.time_limit_s) + " s reached, error " +
                                                std::to_string(err) + " px");
     }
     // The wall-clock limit, read every 64 steps.
-    if (sim.max_wall_s > 0.0 && k % 64 == 63 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > sim.max_wall_s) {
+    if (sim.stop.max_wall_s > 0.0 && k % 64 == 63 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > sim.stop.max_wall_s) {
       stop_sample();
-      return finish(Status::kTimeout, "wall-clock limit stop.max_wall_s = " + std::to_string(sim.max_wall_s) +
+      return finish(Status::kTimeout, "wall-clock limit stop.max_wall_s = " + std::to_string(sim.stop.max_wall_s) +
                                           " s reached at t = " + std::to_string(t) + " s, error " +
                                           std::to_string(err) + " px");
     }
     // The camera takes an image every frame_every periods; noise, then quantisation.
     if (k % frame_every == 0) {
       Capture c{k, s, Z};
-      if (sim.noise_sigma_px > 0.0) {
-        for (int i = 0; i < c.s.size(); ++i) c.s(i) += sim.noise_sigma_px * noise(rng);
+      if (sim.noise.sigma_px > 0.0) {
+        for (int i = 0; i < c.s.size(); ++i) c.s(i) += sim.noise.sigma_px * noise(rng);
       }
-      if (d.quantise) c.s = c.s.array().round().matrix();
+      if (sim.noise.quantise) c.s = c.s.array().round().matrix();
       captures.push_back(c);
     }
     // The newest image that has arrived (taken at a step <= k - latency); none yet: the camera stays still.
@@ -194,12 +194,13 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
       return finish(Status::kPlanningFailed, "the control law is undefined at t = " + std::to_string(t) + " s");
     }
     if (seen != nullptr) captures.erase(captures.begin(), captures.begin() + (seen - captures.data()));
+    if (sim.control.ramp_s > 0.0) Tc *= std::min(1.0, t / sim.control.ramp_s);  // soft start (control.ramp_s)
     rec.twist.push_back(Tc);
     // Camera velocity and acceleration limits on the commanded twist.
     Vector6d applied = LimitTwist(Tc, d.max_linear_mps, d.max_angular_radps, d.limit_clip);
     if (d.max_linear_mps2 > 0.0 || d.max_angular_radps2 > 0.0) {
-      applied = applied_prev + LimitTwist(applied - applied_prev, d.max_linear_mps2 * sim.period_s,
-                                          d.max_angular_radps2 * sim.period_s, d.limit_clip);
+      applied = applied_prev + LimitTwist(applied - applied_prev, d.max_linear_mps2 * sim.control.period_s,
+                                          d.max_angular_radps2 * sim.control.period_s, d.limit_clip);
     }
     applied_prev = applied;
     if (sim.robot != nullptr) {
@@ -208,13 +209,13 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
       Joints qdot = PseudoInverse6(sim.robot->CameraJacobian(q)) * applied;
       qdot = LimitJoints(qdot, d.max_joint_velocity, d.limit_clip);
       if (d.max_joint_acceleration > 0.0) {
-        qdot = qdot_prev + LimitJoints(qdot - qdot_prev, d.max_joint_acceleration * sim.period_s, d.limit_clip);
+        qdot = qdot_prev + LimitJoints(qdot - qdot_prev, d.max_joint_acceleration * sim.control.period_s, d.limit_clip);
       }
       qdot_prev = qdot;
       const Vector6d realised = robot_true->CameraJacobian(q) * qdot;
       rec.twist_realised.push_back(realised);
       rec.max_twist_error = std::max(rec.max_twist_error, (realised - Tc).norm());
-      Joints qn = q + sim.period_s * qdot;
+      Joints qn = q + sim.control.period_s * qdot;
       const Joints lo = sim.robot->q_min(), hi = sim.robot->q_max();
       bool hit = false;
       int joint = 0;
@@ -229,21 +230,21 @@ RunRecord Simulate(const SimSetup& sim, Controller* controller) {
       if (hit) {
         const Pose bTc = robot_true->CameraPose(q);
         const Pose cTo_hit = bTc.Inverse() * sim.base_T_target;
-        rec.t_s.push_back(t + sim.period_s);
+        rec.t_s.push_back(t + sim.control.period_s);
         ProjectPoints(sim.camera_true, cTo_hit, sim.points_target, &s, &Z);
         rec.s_px.push_back(s);
-        rec.s_ref_px.push_back(controller->ReferenceAt(t + sim.period_s));
+        rec.s_ref_px.push_back(controller->ReferenceAt(t + sim.control.period_s));
         rec.camera_in_desired.push_back(sim.desired_T_target * cTo_hit.Inverse());
         rec.q.push_back(q);
         stop_sample();
         return finish(Status::kJointLimit, "joint " + std::to_string(joint + 1) + " reached its limit at t = " +
-                                               std::to_string(t + sim.period_s) + " s");
+                                               std::to_string(t + sim.control.period_s) + " s");
       }
     } else {
       // Exact integration of the constant twist over the period.
       rec.twist_realised.push_back(applied);
       rec.max_twist_error = std::max(rec.max_twist_error, (applied - Tc).norm());
-      cam_in_desired = cam_in_desired * ExpTwist(applied, sim.period_s);
+      cam_in_desired = cam_in_desired * ExpTwist(applied, sim.control.period_s);
     }
   }
 }

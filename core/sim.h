@@ -22,18 +22,18 @@ struct SimSetup {
   const RobotModel* robot_true = nullptr;  // the arm as it is (hand-eye error); null: the same as robot
   Pose base_T_target;            // the target in the robot base frame
   Joints q_initial = Joints::Zero();
-  double period_s = 0.04;
-  double noise_sigma_px = 0.0;
-  std::uint64_t noise_seed = 1;
   ImageVec desired_image_px;     // the true desired image (optional; without it, the controller's goal is)
-  double convergence_px = 0.5;   // the loop stops once every point is within this of the controller's goal image
-                                 // or of desired_image_px, at a time t >= settle_after_s (the end of the
-                                 // reference); success if then every point is within SuccessTolerancePx of
-                                 // desired_image_px, else goal_missed
-  double settle_after_s = 0.0;
-  double max_time_s = 60.0;      // not_converged after this
-  double max_wall_s = 0.0;       // wall-clock limit of the loop, s (0: none): timeout after this
+  // The scenario's sections as they are. From `control`: period_s and ramp_s (gain and feed_forward are the
+  // controller's); from `stop`: convergence_px (the loop stops once every point is within it of the
+  // controller's goal image or of desired_image_px, at a time t >= settle_after_s; success if then every point
+  // is within SuccessTolerancePx of desired_image_px, else goal_missed) and max_wall_s (wall-clock limit, s,
+  // 0: none: timeout after it); stop.max_time_s and extra_time_s are resolved by the caller into time_limit_s.
+  ControlSettings control;
+  NoiseSettings noise;
+  StopSettings stop;
   Disturbances disturbances;     // depth errors are applied by the controller, the rest here
+  double settle_after_s = 0.0;   // the end of the reference
+  double time_limit_s = 60.0;    // not_converged after this
 };
 
 struct RunRecord {

@@ -130,10 +130,10 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
   const Pose iTo = sc.initial_in_desired.Inverse() * sc.desired_T_target;
   ProjectPoints(sc.camera_true, iTo, sc.points_target, &p.initial_image_px, nullptr);
   ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &p.desired_image_px, nullptr);
-  if (sc.noise_sigma_px > 0.0) {
+  if (sc.noise.sigma_px > 0.0) {
     // A stream of its own (seed + 1), so that the closed loop's noise does not depend on this draw.
-    std::mt19937_64 rng(sc.noise_seed + 1);
-    std::normal_distribution<double> g(0.0, sc.noise_sigma_px);
+    std::mt19937_64 rng(sc.noise.seed + 1);
+    std::normal_distribution<double> g(0.0, sc.noise.sigma_px);
     for (int i = 0; i < p.initial_image_px.size(); ++i) p.initial_image_px(i) += g(rng);
     for (int i = 0; i < p.desired_image_px.size(); ++i) p.desired_image_px(i) += g(rng);
   }
@@ -244,10 +244,10 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   ReferenceTrajectory ref;
   ControllerSetup cs;
   cs.camera = sc.camera_estimated;
-  cs.gain = sc.gain;
+  cs.gain = sc.control.gain;
   cs.law = out->plan.control;
   cs.interaction = out->plan.interaction;
-  cs.feed_forward = sc.feed_forward && out->plan.feed_forward;
+  cs.feed_forward = sc.control.feed_forward && out->plan.feed_forward;
   cs.desired_image_px = out->problem.desired_image_px;
   if (sc.target_known) {
     ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, nullptr, &cs.desired_depth_m);
@@ -272,24 +272,24 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   cs.desired_T_target = sc.desired_T_target;
   cs.depth_scale = sc.disturbances.depth_scale;
   cs.depth_bias_m = sc.disturbances.depth_bias_m;
-  double settle = 0.0, max_time = sc.max_time_s > 0.0 ? sc.max_time_s : 60.0;
+  double settle = 0.0, max_time = sc.stop.max_time_s > 0.0 ? sc.stop.max_time_s : 60.0;
   // The work of the run (core/limits.h), in doubles before any conversion and before the reference is
   // built: a reference of at most kMaxSimSteps knots, a run of at most kMaxSimSteps control periods. More is
   // invalid input, with the figures.
   std::ostringstream too_much;
   const double knots = std::max<double>(2.0, static_cast<double>(out->plan.image_px.size()));
-  const double ref_duration_s = (knots - 1.0) * sc.ReferencePeriod();  // BuildReference's spline
-  if (cs.law == ControlLaw::kTracking) max_time = ref_duration_s + sc.extra_time_s;
-  const double periods = std::ceil(max_time / sc.period_s);
+  const double ref_duration_s = (knots - 1.0) * sc.control.ReferencePeriod();  // BuildReference's spline
+  if (cs.law == ControlLaw::kTracking) max_time = ref_duration_s + sc.stop.extra_time_s;
+  const double periods = std::ceil(max_time / sc.control.period_s);
   if (cs.law == ControlLaw::kTracking && knots > static_cast<double>(kMaxSimSteps)) {
     too_much << "the plan has " << out->plan.image_px.size() << " poses, more than the " << kMaxSimSteps
              << " a reference may have (docs/scenario.md, Limits)";
   } else if (!(periods <= static_cast<double>(kMaxSimSteps))) {
-    too_much << "the run would take " << periods << " control periods of control.period_s = " << sc.period_s << " s (";
+    too_much << "the run would take " << periods << " control periods of control.period_s = " << sc.control.period_s << " s (";
     if (cs.law == ControlLaw::kTracking) {
-      too_much << "the reference of " << ref_duration_s << " s + stop.extra_time_s = " << sc.extra_time_s << " s";
+      too_much << "the reference of " << ref_duration_s << " s + stop.extra_time_s = " << sc.stop.extra_time_s << " s";
     } else {
-      too_much << (sc.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
+      too_much << (sc.stop.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
     }
     too_much << "), more than the " << kMaxSimSteps << " of one run (docs/scenario.md, Limits)";
   }
@@ -301,7 +301,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   }
   if (cs.law == ControlLaw::kTracking) {
     std::string why;
-    if (!BuildReference(out->plan, sc.ReferencePeriod(), &ref, &why)) {
+    if (!BuildReference(out->plan, sc.control.ReferencePeriod(), &ref, &why)) {
       sum.status = Status::kPlanningFailed;
       sum.message = why;
       ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
@@ -309,7 +309,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     }
     cs.reference = &ref;
     settle = ref.duration_s();
-    max_time = ref.duration_s() + sc.extra_time_s;
+    max_time = ref.duration_s() + sc.stop.extra_time_s;
   }
   Controller controller(cs);
   controller.SetInitialPose(sc.initial_in_desired.Inverse() * sc.desired_T_target);
@@ -327,17 +327,15 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     robot_true.set_hand_eye(robot->hand_eye() * sc.disturbances.hand_eye_error);
     sim.robot_true = &robot_true;
   }
-  sim.disturbances = sc.disturbances;
   sim.base_T_target = sc.base_T_target;
   sim.q_initial = sc.q_initial;
-  sim.period_s = sc.period_s;
-  sim.noise_sigma_px = sc.noise_sigma_px;
-  sim.noise_seed = sc.noise_seed;
-  sim.convergence_px = sc.convergence_px;
   sim.desired_image_px = out->desired_image_true_px;
+  sim.control = sc.control;
+  sim.noise = sc.noise;
+  sim.stop = sc.stop;
+  sim.disturbances = sc.disturbances;
   sim.settle_after_s = settle;
-  sim.max_time_s = max_time;
-  sim.max_wall_s = sc.max_wall_s;
+  sim.time_limit_s = max_time;
   const CostClock sim_clock;
   out->record = Simulate(sim, &controller);
   const double sim_wall_ms = sim_clock.WallMs(), sim_cpu_ms = sim_clock.CpuMs();

@@ -82,7 +82,7 @@ TEST(NoHeap, TrackingControlStep) {
   auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
   const PlanResult plan = planner->Solve(p, Termination{});
   ReferenceTrajectory ref;
-  ASSERT_TRUE(BuildReference(plan, sc.period_s, &ref, &e)) << e;
+  ASSERT_TRUE(BuildReference(plan, sc.control.period_s, &ref, &e)) << e;
   ControllerSetup cs;
   cs.camera = sc.camera_estimated;
   cs.reference = &ref;

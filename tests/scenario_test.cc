@@ -146,14 +146,14 @@ TEST(ScenarioTest, FullScenarioFieldsAreAsWritten) {
   EXPECT_EQ(mode, "fast");
   EXPECT_DOUBLE_EQ(sc.plan_max_time_s, 12.5);
   EXPECT_EQ(sc.plan_max_iterations, 5000);
-  EXPECT_DOUBLE_EQ(sc.gain, 0.7);
-  EXPECT_DOUBLE_EQ(sc.period_s, 0.02);
-  EXPECT_FALSE(sc.feed_forward);
-  EXPECT_DOUBLE_EQ(sc.noise_sigma_px, 0.25);
-  EXPECT_EQ(sc.noise_seed, 42u);
-  EXPECT_DOUBLE_EQ(sc.convergence_px, 0.3);
-  EXPECT_DOUBLE_EQ(sc.extra_time_s, 5.0);
-  EXPECT_DOUBLE_EQ(sc.max_time_s, 90.0);
+  EXPECT_DOUBLE_EQ(sc.control.gain, 0.7);
+  EXPECT_DOUBLE_EQ(sc.control.period_s, 0.02);
+  EXPECT_FALSE(sc.control.feed_forward);
+  EXPECT_DOUBLE_EQ(sc.noise.sigma_px, 0.25);
+  EXPECT_EQ(sc.noise.seed, 42u);
+  EXPECT_DOUBLE_EQ(sc.stop.convergence_px, 0.3);
+  EXPECT_DOUBLE_EQ(sc.stop.extra_time_s, 5.0);
+  EXPECT_DOUBLE_EQ(sc.stop.max_time_s, 90.0);
   EXPECT_TRUE(sc.IsValid(&error)) << error;
 }
 
@@ -182,14 +182,26 @@ TEST(ScenarioTest, DefaultsWhenOptionalKeysAreAbsent) {
   EXPECT_TRUE(sc.planner_options.values().empty());
   EXPECT_DOUBLE_EQ(sc.plan_max_time_s, 30.0);
   EXPECT_EQ(sc.plan_max_iterations, 1000000);
-  EXPECT_DOUBLE_EQ(sc.gain, 1.0);
-  EXPECT_DOUBLE_EQ(sc.period_s, 0.04);
-  EXPECT_TRUE(sc.feed_forward);
-  EXPECT_DOUBLE_EQ(sc.noise_sigma_px, 0.0);
-  EXPECT_EQ(sc.noise_seed, 1u);
-  EXPECT_DOUBLE_EQ(sc.convergence_px, 0.5);
-  EXPECT_DOUBLE_EQ(sc.extra_time_s, 20.0);
-  EXPECT_DOUBLE_EQ(sc.max_time_s, 0.0);
+  EXPECT_DOUBLE_EQ(sc.control.gain, 1.0);
+  EXPECT_DOUBLE_EQ(sc.control.period_s, 0.04);
+  EXPECT_TRUE(sc.control.feed_forward);
+  EXPECT_DOUBLE_EQ(sc.noise.sigma_px, 0.0);
+  EXPECT_EQ(sc.noise.seed, 1u);
+  EXPECT_DOUBLE_EQ(sc.stop.convergence_px, 0.5);
+  EXPECT_DOUBLE_EQ(sc.stop.extra_time_s, 20.0);
+  EXPECT_DOUBLE_EQ(sc.stop.max_time_s, 0.0);
+  EXPECT_EQ(sc.control.ramp_s, 0.0);
+}
+
+// control.ramp_s (the soft start): read into the control section, >= 0 and a duration.
+TEST(ScenarioTest, ControlRampIsReadAndBounded) {
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(kMinimal, &sc, &error, {"control.ramp_s=1.5"})) << error;
+  EXPECT_DOUBLE_EQ(sc.control.ramp_s, 1.5);
+  ExpectError(kMinimal, {"control.ramp_s: must be a finite number >= 0, got -1"}, {"control.ramp_s=-1"});
+  ExpectError(kMinimal, {"control.ramp_s: must be <= 1e+06 s, got 1e+07"}, {"control.ramp_s=1e7"});
+  ExpectError(kMinimal, {"control.ramp_s: expected a number"}, {"control.ramp_s=soon"});
 }
 
 TEST(ScenarioTest, BuiltInTargetSizeAndIntrinsicMatrix) {
@@ -322,16 +334,16 @@ TEST(ScenarioTest, Overrides) {
                    {"control.gain=2.5", "desired.translation_m=[0, 0, 0.6]", "noise.seed = 7",
                     "planner.options.beta=3", "stop.max_time_s=0"}))
       << error;
-  EXPECT_DOUBLE_EQ(sc.gain, 2.5);
+  EXPECT_DOUBLE_EQ(sc.control.gain, 2.5);
   EXPECT_TRUE(sc.desired_T_target.t.isApprox(Eigen::Vector3d(0, 0, 0.6)));
-  EXPECT_EQ(sc.noise_seed, 7u);
+  EXPECT_EQ(sc.noise.seed, 7u);
   EXPECT_EQ(sc.planner_options.values().at("beta"), "3");
-  EXPECT_DOUBLE_EQ(sc.max_time_s, 0.0);
+  EXPECT_DOUBLE_EQ(sc.stop.max_time_s, 0.0);
 
   // New key paths: the sections are absent from kMinimal and get created.
   ASSERT_TRUE(Load(kMinimal, &sc, &error, {"noise.sigma_px=0.5", "planner.options.gamma=4", "robot.model=none"}))
       << error;
-  EXPECT_DOUBLE_EQ(sc.noise_sigma_px, 0.5);
+  EXPECT_DOUBLE_EQ(sc.noise.sigma_px, 0.5);
   EXPECT_EQ(sc.planner_options.values().at("gamma"), "4");
 
   // An override is read like the file: a bad value fails with the key.
@@ -446,7 +458,7 @@ TEST(ScenarioTest, LoadFromFile) {
   ASSERT_TRUE(LoadScenario(path, {"control.gain=3"}, &sc, &error)) << error;
   EXPECT_EQ(sc.name, "scenario_test_file");
   EXPECT_EQ(sc.source, path);
-  EXPECT_DOUBLE_EQ(sc.gain, 3.0);
+  EXPECT_DOUBLE_EQ(sc.control.gain, 3.0);
   EXPECT_FALSE(LoadScenario(path, {"control.gain=x"}, &sc, &error));
   EXPECT_EQ(error.rfind(path + ": control.gain: ", 0), 0u) << error;
   std::remove(path.c_str());
@@ -460,7 +472,7 @@ TEST(ScenarioTest, IsValidChecksTheStruct) {
   ASSERT_TRUE(Load(kMinimal, &sc, &error)) << error;
   EXPECT_TRUE(sc.IsValid(&error)) << error;
   Scenario bad = sc;
-  bad.gain = std::nan("");
+  bad.control.gain = std::nan("");
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_EQ(error.rfind("control.gain: ", 0), 0u) << error;
   bad = sc;
@@ -485,7 +497,7 @@ TEST(ScenarioTest, NonDecimalNumbersAreRejected) {
   Scenario sc;
   std::string error;
   ASSERT_TRUE(Load(Replace(kFull, "gain: 0.7", "gain: +.7e0"), &sc, &error)) << error;
-  EXPECT_DOUBLE_EQ(sc.gain, 0.7);
+  EXPECT_DOUBLE_EQ(sc.control.gain, 0.7);
   ASSERT_TRUE(Load(Replace(kFull, "width_px: 800", "width_px: 8e2"), &sc, &error)) << error;
   EXPECT_EQ(sc.camera_true.width_px, 800);
   ASSERT_TRUE(Load(Replace(kFull, "width_px: 800", "width_px: 0800"), &sc, &error)) << error;
@@ -531,7 +543,7 @@ TEST(ScenarioTest, ControlPeriodsPerRunHaveADocumentedMaximum) {
   Scenario sc;
   std::string error;
   EXPECT_TRUE(Load(kMinimal, &sc, &error, {"stop.max_time_s=8000", "control.period_s=0.04"})) << error;
-  EXPECT_DOUBLE_EQ(sc.max_wall_s, kDefaultMaxWallS);
+  EXPECT_DOUBLE_EQ(sc.stop.max_wall_s, kDefaultMaxWallS);
 }
 
 TEST(ScenarioTest, DegenerateTargetsAreRejectedWithTheReason) {

@@ -45,8 +45,8 @@ TEST(HonestSuccess, NoiseAllowanceIsFiveSigmaPlusHalfAPixelDiagonalWhenQuantised
   EXPECT_DOUBLE_EQ(NoiseAllowancePx(0.5, false), 2.5);
   EXPECT_DOUBLE_EQ(NoiseAllowancePx(0.0, true), 0.5 * std::sqrt(2.0));
   SimSetup sim;
-  sim.convergence_px = 1.5;
-  sim.noise_sigma_px = 0.5;
+  sim.stop.convergence_px = 1.5;
+  sim.noise.sigma_px = 0.5;
   EXPECT_DOUBLE_EQ(SuccessTolerancePx(sim), 4.0);
 }
 
@@ -106,8 +106,8 @@ RunRecord SimulateShiftedGoal(double shift_px, double max_time_s) {
   sim.desired_T_target = sc.desired_T_target;
   sim.initial_in_desired = Pose::FromThetaU({0.01, -0.01, 0.02}, {0.0, 0.0, 0.05});
   sim.desired_image_px = s_true;
-  sim.convergence_px = 0.5;
-  sim.max_time_s = max_time_s;
+  sim.stop.convergence_px = 0.5;
+  sim.time_limit_s = max_time_s;
   return Simulate(sim, &c);
 }
 
@@ -138,8 +138,8 @@ TEST(HonestSuccess, CalibrationErrorAndNoiseWithinTheAllowanceIsASuccess) {
                                          "stop.convergence_px=1.5", "planner.poses=from_images"});
   const RunSummary s = RunIt(sc);
   EXPECT_EQ(s.status, Status::kSuccess) << s.message;
-  EXPECT_GT(s.final_error_px, sc.convergence_px);
-  EXPECT_LE(s.final_error_px, sc.convergence_px + NoiseAllowancePx(sc.noise_sigma_px, sc.disturbances.quantise));
+  EXPECT_GT(s.final_error_px, sc.stop.convergence_px);
+  EXPECT_LE(s.final_error_px, sc.stop.convergence_px + NoiseAllowancePx(sc.noise.sigma_px, sc.noise.quantise));
 }
 
 // Every success of the shipped paper scenarios is within the tolerance of the true desired image.
@@ -148,7 +148,7 @@ TEST(HonestSuccess, EveryPaperSuccessEndsWithinTheToleranceOfTheTrueDesiredImage
     const Scenario sc = LoadPaperScenario(name);
     const RunSummary s = RunIt(sc);
     if (s.status != Status::kSuccess) continue;
-    EXPECT_LE(s.final_error_px, sc.convergence_px + NoiseAllowancePx(sc.noise_sigma_px, sc.disturbances.quantise))
+    EXPECT_LE(s.final_error_px, sc.stop.convergence_px + NoiseAllowancePx(sc.noise.sigma_px, sc.noise.quantise))
         << name;
   }
 }
@@ -169,7 +169,7 @@ TEST(ClassicalIbvs, MeanInteractionConvergesFromNinetyDegreesAboutTheOpticalAxis
                                                   "initial.theta_u_deg=[0,0,90]", "estimated_camera.error_percent=0"});
   const RunSummary s = RunIt(sc, "ibvs_classic");
   EXPECT_EQ(s.status, Status::kSuccess) << s.message;
-  EXPECT_LT(s.final_error_px, sc.convergence_px);
+  EXPECT_LT(s.final_error_px, sc.stop.convergence_px);
   EXPECT_NEAR(s.camera_rotation_deg, 90.0, 1.0);
 }
 
@@ -243,8 +243,8 @@ TEST(Tracking, SlowerReferenceSamePathSmallerLag) {
   EXPECT_LT(slow.summary.max_tracking_error_px, 0.5 * fast.summary.max_tracking_error_px);
   // 0 (the default) is the control period.
   const Scenario d = LoadPaperScenario("known_planar");
-  EXPECT_EQ(d.reference_period_s, 0.0);
-  EXPECT_EQ(d.ReferencePeriod(), d.period_s);
+  EXPECT_EQ(d.control.reference_period_s, 0.0);
+  EXPECT_EQ(d.control.ReferencePeriod(), d.control.period_s);
 }
 
 // planner.poses: from_images estimates both poses from the measured images with the estimated camera
@@ -391,8 +391,8 @@ TEST(BoundedWork, SimulateRefusesTooLongARun) {
   sim.points_target = sc.points_target;
   sim.desired_T_target = sc.desired_T_target;
   sim.initial_in_desired = sc.initial_in_desired;
-  sim.period_s = 1e-300;
-  sim.max_time_s = 1e10;
+  sim.control.period_s = 1e-300;
+  sim.time_limit_s = 1e10;
   const RunRecord rec = Simulate(sim, &controller);
   EXPECT_EQ(rec.status, Status::kInvalidInput) << rec.message;
   EXPECT_TRUE(rec.t_s.empty());
@@ -421,6 +421,31 @@ TEST(BoundedWork, LongFramePeriodIsOneFrame) {
   for (size_t k = 0; k + 1 < out.record.twist.size(); ++k) {  // the last sample is the stop
     EXPECT_EQ(out.record.twist[k], out.record.twist[0]) << "step " << k;
   }
+}
+
+// control.ramp_s: the commanded twist grows as min(1, t / ramp_s) from rest, then is the law's own; the run
+// still converges (classical IBVS starts with its largest twist).
+TEST(SoftStart, RampScalesTheCommandedTwistFromRest) {
+  RunOutput plain, ramped;
+  std::string e;
+  ASSERT_TRUE(RunScenario(LoadPaperScenario("fig10"), BuiltinRegistry(), "ibvs_classic", &plain, &e)) << e;
+  ASSERT_TRUE(RunScenario(LoadPaperScenario("fig10", {"control.ramp_s=0.4"}), BuiltinRegistry(), "ibvs_classic",
+                          &ramped, &e))
+      << e;
+  ASSERT_GT(ramped.record.twist.size(), 12u);
+  EXPECT_EQ(ramped.record.twist[0], Vector6d::Zero());  // t = 0: the camera stays where it is
+  // Step 1 (t = 0.04 s, no noise) sees the initial image again: a tenth of the law's first twist.
+  EXPECT_TRUE(ramped.record.twist[1].isApprox(0.1 * plain.record.twist[0], 1e-9))
+      << ramped.record.twist[1].transpose() << " vs " << plain.record.twist[0].transpose();
+  // The largest commanded twist is lower: classical IBVS starts with its largest.
+  auto peak = [](const RunRecord& r) {
+    double m = 0.0;
+    for (const Vector6d& v : r.twist) m = std::max(m, v.norm());
+    return m;
+  };
+  EXPECT_LT(peak(ramped.record), 0.9 * peak(plain.record));
+  EXPECT_EQ(ramped.summary.status, Status::kSuccess) << ramped.summary.message;
+  EXPECT_EQ(plain.summary.status, Status::kSuccess) << plain.summary.message;
 }
 
 }  // namespace
