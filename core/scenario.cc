@@ -18,6 +18,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace vsplan {
 
@@ -438,75 +439,70 @@ std::string SectionPeriodsProblem(const char* name, const Key<S> (&keys)[N], con
   return "";
 }
 
-bool ReadScenario(const YAML::Node& document, const std::string& source, Scenario* sc, Reader* rd) {
-  // An empty document is an empty map: the first message is then the first missing required key.
-  const YAML::Node root = document.IsNull() ? YAML::Node(YAML::NodeType::Map) : document;
-  if (!rd->CheckKeys(root, "", {"name", "description", "camera", "estimated_camera", "target", "desired", "initial",
-                                "robot", "planner", "control", "noise", "stop", "disturbances"})) {
-    return false;
-  }
-  sc->source = source;
+// The reader, one stage per section, in the order of the file format (docs/scenario.md). Each returns false
+// with the first problem in the Reader.
 
-  // name, description
+bool ReadNameAndDescription(const YAML::Node& root, const std::string& source, Scenario* sc, Reader* rd) {
   sc->name = std::filesystem::path(source).stem().string();
   if (root["name"].IsDefined()) {
     if (!rd->String(root["name"], "name", &sc->name)) return false;
     if (sc->name.empty()) return rd->Fail("name", "must not be empty");
   }
-  if (root["description"].IsDefined() && !rd->String(root["description"], "description", &sc->description)) {
-    return false;
-  }
+  return !root["description"].IsDefined() || rd->String(root["description"], "description", &sc->description);
+}
 
-  // camera (required)
+// `camera` (required): the true camera.
+bool ReadCamera(const YAML::Node& root, Scenario* sc, Reader* rd) {
   const YAML::Node cam = root["camera"];
   if (!cam.IsDefined()) return rd->Fail("camera", "missing required key");
   if (!rd->CheckKeys(cam, "camera", {"width_px", "height_px", "intrinsics", "matrix"})) return false;
-  {
-    long long w = sc->camera_true.width_px, h = sc->camera_true.height_px;
-    if (cam["width_px"].IsDefined() && !rd->Integer(cam["width_px"], "camera.width_px", 1, INT_MAX, &w)) return false;
-    if (cam["height_px"].IsDefined() && !rd->Integer(cam["height_px"], "camera.height_px", 1, INT_MAX, &h)) {
-      return false;
-    }
-    sc->camera_true.width_px = static_cast<int>(w);
-    sc->camera_true.height_px = static_cast<int>(h);
+  long long w = sc->camera_true.width_px, h = sc->camera_true.height_px;
+  if (cam["width_px"].IsDefined() && !rd->Integer(cam["width_px"], "camera.width_px", 1, INT_MAX, &w)) return false;
+  if (cam["height_px"].IsDefined() && !rd->Integer(cam["height_px"], "camera.height_px", 1, INT_MAX, &h)) {
+    return false;
   }
-  if (!rd->ReadIntrinsics(cam, "camera", &sc->camera_true)) return false;
+  sc->camera_true.width_px = static_cast<int>(w);
+  sc->camera_true.height_px = static_cast<int>(h);
+  return rd->ReadIntrinsics(cam, "camera", &sc->camera_true);
+}
 
-  // estimated_camera (optional): error_percent, or explicit intrinsics (missing ones: the true camera's).
+// `estimated_camera` (optional): error_percent, errors_percent, or explicit intrinsics (missing ones: the true
+// camera's).
+bool ReadEstimatedCamera(const YAML::Node& root, Scenario* sc, Reader* rd) {
   sc->camera_estimated = sc->camera_true;
   const YAML::Node est = root["estimated_camera"];
-  if (est.IsDefined()) {
-    if (!rd->CheckKeys(est, "estimated_camera", {"error_percent", "errors_percent", "intrinsics", "matrix"})) {
-      return false;
-    }
-    const int forms = est["error_percent"].IsDefined() + est["errors_percent"].IsDefined() +
-                      (est["intrinsics"].IsDefined() || est["matrix"].IsDefined());
-    if (forms > 1) return rd->Fail("estimated_camera", "give one of error_percent, errors_percent or intrinsics");
-    if (est["errors_percent"].IsDefined()) {
-      const YAML::Node e = est["errors_percent"];
-      if (!rd->CheckKeys(e, "estimated_camera.errors_percent", {"au", "av", "auv", "u0", "v0"})) return false;
-      double pc[5] = {0, 0, 0, 0, 0};
-      const char* names[5] = {"au", "av", "auv", "u0", "v0"};
-      for (int i = 0; i < 5; ++i) {
-        if (e[names[i]].IsDefined() &&
-            !rd->Number(e[names[i]], Join("estimated_camera.errors_percent", names[i]), &pc[i])) {
-          return false;
-        }
-      }
-      sc->camera_estimated = sc->camera_true.WithErrors(pc[0], pc[1], pc[2], pc[3], pc[4]);
-    } else if (est["error_percent"].IsDefined()) {
-      double p = 0.0;
-      if (!rd->Number(est["error_percent"], "estimated_camera.error_percent", &p)) return false;
-      sc->camera_estimated = sc->camera_true.WithError(p);
-    } else if (!rd->ReadIntrinsics(est, "estimated_camera", &sc->camera_estimated)) {
-      return false;
-    }
+  if (!est.IsDefined()) return true;
+  if (!rd->CheckKeys(est, "estimated_camera", {"error_percent", "errors_percent", "intrinsics", "matrix"})) {
+    return false;
   }
+  const int forms = est["error_percent"].IsDefined() + est["errors_percent"].IsDefined() +
+                    (est["intrinsics"].IsDefined() || est["matrix"].IsDefined());
+  if (forms > 1) return rd->Fail("estimated_camera", "give one of error_percent, errors_percent or intrinsics");
+  if (est["errors_percent"].IsDefined()) {
+    const YAML::Node e = est["errors_percent"];
+    if (!rd->CheckKeys(e, "estimated_camera.errors_percent", {"au", "av", "auv", "u0", "v0"})) return false;
+    double pc[5] = {0, 0, 0, 0, 0};
+    const char* names[5] = {"au", "av", "auv", "u0", "v0"};
+    for (int i = 0; i < 5; ++i) {
+      if (e[names[i]].IsDefined() &&
+          !rd->Number(e[names[i]], Join("estimated_camera.errors_percent", names[i]), &pc[i])) {
+        return false;
+      }
+    }
+    sc->camera_estimated = sc->camera_true.WithErrors(pc[0], pc[1], pc[2], pc[3], pc[4]);
+    return true;
+  }
+  if (est["error_percent"].IsDefined()) {
+    double p = 0.0;
+    if (!rd->Number(est["error_percent"], "estimated_camera.error_percent", &p)) return false;
+    sc->camera_estimated = sc->camera_true.WithError(p);
+    return true;
+  }
+  return rd->ReadIntrinsics(est, "estimated_camera", &sc->camera_estimated);
+}
 
-  // target (required)
-  const YAML::Node tg = root["target"];
-  if (!tg.IsDefined()) return rd->Fail("target", "missing required key");
-  if (!rd->CheckKeys(tg, "target", {"kind", "size_m", "points_m", "known", "plane_points", "d_hat_m"})) return false;
+// `target.known`, `target.plane_points` (1-based in the file) and `target.d_hat_m`.
+bool ReadTargetKnowledge(const YAML::Node& tg, Scenario* sc, Reader* rd) {
   if (tg["known"].IsDefined() && !rd->Bool(tg["known"], "target.known", &sc->target_known)) return false;
   if (tg["plane_points"].IsDefined()) {
     double idx[3];
@@ -521,46 +517,58 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
       sc->plane_points[i] = static_cast<int>(idx[i]) - 1;
     }
   }
-  if (tg["d_hat_m"].IsDefined() && !rd->Number(tg["d_hat_m"], "target.d_hat_m", &sc->d_hat_m)) return false;
+  return !tg["d_hat_m"].IsDefined() || rd->Number(tg["d_hat_m"], "target.d_hat_m", &sc->d_hat_m);
+}
+
+// `target.points_m` of `kind: points`.
+bool ReadTargetPoints(const YAML::Node& tg, Scenario* sc, Reader* rd) {
+  if (tg["size_m"].IsDefined()) {
+    return rd->Fail("target.size_m", "only used by the built-in kinds (planar4, three_planes9)");
+  }
+  const YAML::Node pts = tg["points_m"];
+  if (!pts.IsDefined()) return rd->Fail("target.points_m", "missing required key (kind: points)");
+  if (!pts.IsSequence()) return rd->Fail("target.points_m", "expected a list of [x, y, z], got " + Describe(pts));
+  const int n = static_cast<int>(pts.size());
+  if (n < 4 || n > kMaxPoints) {
+    return rd->Fail("target.points_m",
+                    "expected 4 to " + std::to_string(kMaxPoints) + " points, got " + std::to_string(n));
+  }
+  sc->points_target.resize(3, n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::Vector3d p;
+    if (!rd->Numbers(pts[j], "target.points_m", 3, p.data(), "point " + std::to_string(j + 1) + ": ")) return false;
+    sc->points_target.col(j) = p;
+  }
+  return true;
+}
+
+// `target` (required): a built-in kind of size `size_m`, or the points of `kind: points`.
+bool ReadTarget(const YAML::Node& root, Scenario* sc, Reader* rd) {
+  const YAML::Node tg = root["target"];
+  if (!tg.IsDefined()) return rd->Fail("target", "missing required key");
+  if (!rd->CheckKeys(tg, "target", {"kind", "size_m", "points_m", "known", "plane_points", "d_hat_m"})) return false;
+  if (!ReadTargetKnowledge(tg, sc, rd)) return false;
   if (!tg["kind"].IsDefined()) return rd->Fail("target.kind", "missing required key");
   if (!rd->String(tg["kind"], "target.kind", &sc->target_kind)) return false;
-  if (sc->target_kind == "planar4" || sc->target_kind == "three_planes9") {
-    if (tg["points_m"].IsDefined()) return rd->Fail("target.points_m", "only allowed with kind: points");
-    double size = 0.2;
-    if (tg["size_m"].IsDefined() && !rd->Number(tg["size_m"], "target.size_m", &size)) return false;
-    if (!(size > 0.0)) return rd->Fail("target.size_m", "must be > 0, got " + Num(size));
-    sc->points_target = sc->target_kind == "planar4" ? PlanarFourPoints(size) : ThreePlanesNinePoints(size);
-  } else if (sc->target_kind == "points") {
-    if (tg["size_m"].IsDefined()) {
-      return rd->Fail("target.size_m", "only used by the built-in kinds (planar4, three_planes9)");
-    }
-    const YAML::Node pts = tg["points_m"];
-    if (!pts.IsDefined()) return rd->Fail("target.points_m", "missing required key (kind: points)");
-    if (!pts.IsSequence()) return rd->Fail("target.points_m", "expected a list of [x, y, z], got " + Describe(pts));
-    const int n = static_cast<int>(pts.size());
-    if (n < 4 || n > kMaxPoints) {
-      return rd->Fail("target.points_m",
-                      "expected 4 to " + std::to_string(kMaxPoints) + " points, got " + std::to_string(n));
-    }
-    sc->points_target.resize(3, n);
-    for (int j = 0; j < n; ++j) {
-      Eigen::Vector3d p;
-      if (!rd->Numbers(pts[j], "target.points_m", 3, p.data(), "point " + std::to_string(j + 1) + ": ")) {
-        return false;
-      }
-      sc->points_target.col(j) = p;
-    }
-  } else {
+  if (sc->target_kind == "points") return ReadTargetPoints(tg, sc, rd);
+  if (sc->target_kind != "planar4" && sc->target_kind != "three_planes9") {
     return rd->Fail("target.kind", "expected planar4, three_planes9 or points, got '" + sc->target_kind + "'");
   }
+  if (tg["points_m"].IsDefined()) return rd->Fail("target.points_m", "only allowed with kind: points");
+  double size = 0.2;
+  if (tg["size_m"].IsDefined() && !rd->Number(tg["size_m"], "target.size_m", &size)) return false;
+  if (!(size > 0.0)) return rd->Fail("target.size_m", "must be > 0, got " + Num(size));
+  sc->points_target = sc->target_kind == "planar4" ? PlanarFourPoints(size) : ThreePlanesNinePoints(size);
+  return true;
+}
 
-  // desired (required): *T_o
+// `desired` (required): *T_o; `initial` (required): the initial camera in F*, or the target in it (`frame`).
+bool ReadPoses(const YAML::Node& root, Scenario* sc, Reader* rd) {
   const YAML::Node des = root["desired"];
   if (!des.IsDefined()) return rd->Fail("desired", "missing required key");
   if (!rd->CheckKeys(des, "desired", kPoseKeys)) return false;
   if (!rd->ReadPose(des, "desired", &sc->desired_T_target)) return false;
 
-  // initial (required)
   const YAML::Node ini = root["initial"];
   if (!ini.IsDefined()) return rd->Fail("initial", "missing required key");
   if (!rd->CheckKeys(ini, "initial", WithPoseKeys({"frame"}))) return false;
@@ -575,165 +583,197 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   } else {
     return rd->Fail("initial.frame", "expected camera_in_desired or target_in_camera, got '" + frame + "'");
   }
+  return true;
+}
+
+// The initial joints of a robot: `q_initial_rad` as given, or solved by inverse kinematics from
+// `target_in_base` (and the seed `q_seed_rad`); either way base_T_target follows.
+bool ReadInitialJoints(const YAML::Node& rb, Scenario* sc, Reader* rd) {
+  const YAML::Node qi = rb["q_initial_rad"], tib = rb["target_in_base"], seed = rb["q_seed_rad"];
+  if (qi.IsDefined() && tib.IsDefined()) return rd->Fail("robot", "give q_initial_rad or target_in_base, not both");
+  if (!qi.IsDefined() && !tib.IsDefined()) {
+    return rd->Fail("robot.q_initial_rad", "missing required key (or robot.target_in_base)");
+  }
+  if (seed.IsDefined() && !tib.IsDefined()) return rd->Fail("robot.q_seed_rad", "only used with robot.target_in_base");
   const Pose initial_T_target = sc->initial_in_desired.Inverse() * sc->desired_T_target;
+  std::string problem;
+  if (qi.IsDefined()) {
+    if (!rd->Vector<6>(qi, "robot.q_initial_rad", &sc->q_initial)) return false;
+    problem = JointLimitProblem(sc->robot, sc->q_initial);
+    if (!problem.empty()) return rd->Fail("robot.q_initial_rad", problem);
+    sc->base_T_target = sc->robot.CameraPose(sc->q_initial) * initial_T_target;
+    return true;
+  }
+  if (!rd->CheckKeys(tib, "robot.target_in_base", kPoseKeys)) return false;
+  if (!rd->ReadPose(tib, "robot.target_in_base", &sc->base_T_target)) return false;
+  Joints q_seed = 0.5 * (sc->robot.q_min() + sc->robot.q_max());
+  if (seed.IsDefined()) {
+    if (!rd->Vector<6>(seed, "robot.q_seed_rad", &q_seed)) return false;
+    problem = JointLimitProblem(sc->robot, q_seed);
+    if (!problem.empty()) return rd->Fail("robot.q_seed_rad", problem);
+  }
+  const Pose bTc_initial = sc->base_T_target * initial_T_target.Inverse();
+  Joints q;
+  if (!sc->robot.InverseKinematics(bTc_initial, q_seed, &q) || !sc->robot.WithinLimits(q)) {
+    return rd->Fail("robot.target_in_base",
+                    "the initial camera pose is not reachable within the joint limits (inverse kinematics "
+                    "from the seed did not converge)");
+  }
+  sc->q_initial = q;
+  return true;
+}
 
-  // robot (optional)
+// `robot` (optional): the model and its initial joints.
+bool ReadRobot(const YAML::Node& root, Scenario* sc, Reader* rd) {
   const YAML::Node rb = root["robot"];
-  if (rb.IsDefined()) {
-    if (!rd->CheckKeys(rb, "robot", {"model", "q_initial_rad", "target_in_base", "q_seed_rad"})) return false;
-    std::string model = "none";
-    if (rb["model"].IsDefined() && !rd->String(rb["model"], "robot.model", &model)) return false;
-    const YAML::Node qi = rb["q_initial_rad"], tib = rb["target_in_base"], seed = rb["q_seed_rad"];
-    if (model == "none") {
-      for (const char* k : {"q_initial_rad", "target_in_base", "q_seed_rad"}) {
-        if (rb[k].IsDefined()) return rd->Fail(Join("robot", k), "needs a robot.model other than none");
-      }
-    } else {
-      if (!MakeRobot(model, &sc->robot)) {
-        std::string known = "none";
-        for (const auto& r : RobotNames()) known += ", " + r;
-        return rd->Fail("robot.model", "unknown robot '" + model + "' (known: " + known + ")");
-      }
-      sc->has_robot = true;
-      std::string problem;
-      if (!sc->robot.IsValid(&problem)) return rd->Fail("robot.model", problem);
-      if (qi.IsDefined() && tib.IsDefined()) return rd->Fail("robot", "give q_initial_rad or target_in_base, not both");
-      if (!qi.IsDefined() && !tib.IsDefined()) {
-        return rd->Fail("robot.q_initial_rad", "missing required key (or robot.target_in_base)");
-      }
-      if (seed.IsDefined() && !tib.IsDefined()) {
-        return rd->Fail("robot.q_seed_rad", "only used with robot.target_in_base");
-      }
-      if (qi.IsDefined()) {
-        if (!rd->Vector<6>(qi, "robot.q_initial_rad", &sc->q_initial)) return false;
-        problem = JointLimitProblem(sc->robot, sc->q_initial);
-        if (!problem.empty()) return rd->Fail("robot.q_initial_rad", problem);
-        sc->base_T_target = sc->robot.CameraPose(sc->q_initial) * initial_T_target;
-      } else {
-        if (!rd->CheckKeys(tib, "robot.target_in_base", kPoseKeys)) return false;
-        if (!rd->ReadPose(tib, "robot.target_in_base", &sc->base_T_target)) return false;
-        Joints q_seed = 0.5 * (sc->robot.q_min() + sc->robot.q_max());
-        if (seed.IsDefined()) {
-          if (!rd->Vector<6>(seed, "robot.q_seed_rad", &q_seed)) return false;
-          problem = JointLimitProblem(sc->robot, q_seed);
-          if (!problem.empty()) return rd->Fail("robot.q_seed_rad", problem);
-        }
-        const Pose bTc_initial = sc->base_T_target * initial_T_target.Inverse();
-        Joints q;
-        if (!sc->robot.InverseKinematics(bTc_initial, q_seed, &q) || !sc->robot.WithinLimits(q)) {
-          return rd->Fail("robot.target_in_base",
-                          "the initial camera pose is not reachable within the joint limits (inverse kinematics "
-                          "from the seed did not converge)");
-        }
-        sc->q_initial = q;
-      }
+  if (!rb.IsDefined()) return true;
+  if (!rd->CheckKeys(rb, "robot", {"model", "q_initial_rad", "target_in_base", "q_seed_rad"})) return false;
+  std::string model = "none";
+  if (rb["model"].IsDefined() && !rd->String(rb["model"], "robot.model", &model)) return false;
+  if (model == "none") {
+    for (const char* k : {"q_initial_rad", "target_in_base", "q_seed_rad"}) {
+      if (rb[k].IsDefined()) return rd->Fail(Join("robot", k), "needs a robot.model other than none");
     }
+    return true;
   }
+  if (!MakeRobot(model, &sc->robot)) {
+    std::string known = "none";
+    for (const auto& r : RobotNames()) known += ", " + r;
+    return rd->Fail("robot.model", "unknown robot '" + model + "' (known: " + known + ")");
+  }
+  sc->has_robot = true;
+  std::string problem;
+  if (!sc->robot.IsValid(&problem)) return rd->Fail("robot.model", problem);
+  return ReadInitialJoints(rb, sc, rd);
+}
 
-  // planner
+// `planner.options`: a flat map of scalars, kept as strings.
+bool ReadPlannerOptions(const YAML::Node& opts, Scenario* sc, Reader* rd) {
+  if (!rd->RequireMap(opts, "planner.options")) return false;
+  std::set<std::string> seen;
+  for (const auto& kv : opts) {
+    if (!kv.first.IsScalar()) return rd->Fail("planner.options", "keys must be plain names");
+    const std::string key = Join("planner.options", kv.first.Scalar());
+    if (!seen.insert(kv.first.Scalar()).second) return rd->Fail(key, "duplicate key");
+    if (!kv.second.IsScalar()) return rd->Fail(key, "expected a scalar value, got " + Describe(kv.second));
+    sc->planner_options.Set(kv.first.Scalar(), kv.second.Scalar());
+  }
+  return true;
+}
+
+// `planner` (optional).
+bool ReadPlanner(const YAML::Node& root, Scenario* sc, Reader* rd) {
   const YAML::Node pl = root["planner"];
-  if (pl.IsDefined()) {
-    if (!rd->CheckKeys(pl, "planner", {"name", "options", "max_time_s", "max_iterations", "poses"})) return false;
-    if (pl["poses"].IsDefined()) {
-      std::string src;
-      if (!rd->String(pl["poses"], "planner.poses", &src)) return false;
-      if (src != "given" && src != "from_images") {
-        return rd->Fail("planner.poses", "expected given or from_images, got '" + src + "'");
-      }
-      sc->poses_from_images = src == "from_images";
+  if (!pl.IsDefined()) return true;
+  if (!rd->CheckKeys(pl, "planner", {"name", "options", "max_time_s", "max_iterations", "poses"})) return false;
+  if (pl["poses"].IsDefined()) {
+    std::string src;
+    if (!rd->String(pl["poses"], "planner.poses", &src)) return false;
+    if (src != "given" && src != "from_images") {
+      return rd->Fail("planner.poses", "expected given or from_images, got '" + src + "'");
     }
-    if (pl["name"].IsDefined() && !rd->String(pl["name"], "planner.name", &sc->planner)) return false;
-    const YAML::Node opts = pl["options"];
-    if (opts.IsDefined()) {
-      if (!rd->RequireMap(opts, "planner.options")) return false;
-      std::set<std::string> seen;
-      for (const auto& kv : opts) {
-        if (!kv.first.IsScalar()) return rd->Fail("planner.options", "keys must be plain names");
-        const std::string key = Join("planner.options", kv.first.Scalar());
-        if (!seen.insert(kv.first.Scalar()).second) return rd->Fail(key, "duplicate key");
-        if (!kv.second.IsScalar()) return rd->Fail(key, "expected a scalar value, got " + Describe(kv.second));
-        sc->planner_options.Set(kv.first.Scalar(), kv.second.Scalar());
-      }
-    }
-    if (pl["max_time_s"].IsDefined() && !rd->Number(pl["max_time_s"], "planner.max_time_s", &sc->plan_max_time_s)) {
-      return false;
-    }
-    if (pl["max_iterations"].IsDefined()) {
-      long long it = 0;
-      if (!rd->Integer(pl["max_iterations"], "planner.max_iterations", 1, LONG_MAX, &it)) return false;
-      sc->plan_max_iterations = static_cast<long>(it);
+    sc->poses_from_images = src == "from_images";
+  }
+  if (pl["name"].IsDefined() && !rd->String(pl["name"], "planner.name", &sc->planner)) return false;
+  if (pl["options"].IsDefined() && !ReadPlannerOptions(pl["options"], sc, rd)) return false;
+  if (pl["max_time_s"].IsDefined() && !rd->Number(pl["max_time_s"], "planner.max_time_s", &sc->plan_max_time_s)) {
+    return false;
+  }
+  if (pl["max_iterations"].IsDefined()) {
+    long long it = 0;
+    if (!rd->Integer(pl["max_iterations"], "planner.max_iterations", 1, LONG_MAX, &it)) return false;
+    sc->plan_max_iterations = static_cast<long>(it);
+  }
+  return true;
+}
+
+// `disturbances.velocity_limits` and `disturbances.acceleration_limits`: {linear, angular, joint} each.
+bool ReadMotionLimits(const YAML::Node& ds, Disturbances* d, Reader* rd) {
+  struct Limits {
+    const char* section;
+    const char* keys[3];
+    double* out[3];
+  };
+  const Limits limits[] = {
+      {"velocity_limits", {"linear_mps", "angular_radps", "joint"}, {&d->max_linear_mps, &d->max_angular_radps, &d->max_joint_velocity}},
+      {"acceleration_limits", {"linear_mps2", "angular_radps2", "joint"},
+       {&d->max_linear_mps2, &d->max_angular_radps2, &d->max_joint_acceleration}}};
+  for (const Limits& l : limits) {
+    const YAML::Node n = ds[l.section];
+    if (!n.IsDefined()) continue;
+    const std::string path = Join("disturbances", l.section);
+    if (!rd->CheckKeys(n, path, {l.keys[0], l.keys[1], l.keys[2]})) return false;
+    for (int i = 0; i < 3; ++i) {
+      if (n[l.keys[i]].IsDefined() && !rd->Number(n[l.keys[i]], Join(path, l.keys[i]), l.out[i])) return false;
     }
   }
+  if (ds["limit_mode"].IsDefined()) {
+    std::string mode;
+    if (!rd->String(ds["limit_mode"], "disturbances.limit_mode", &mode)) return false;
+    if (mode != "scale" && mode != "clip") {
+      return rd->Fail("disturbances.limit_mode", "expected scale or clip, got '" + mode + "'");
+    }
+    d->limit_clip = mode == "clip";
+  }
+  return true;
+}
 
-  // control, noise, stop: the sections the loop consumes as they are
-  if (!ReadSection(root, "control", kControlKeys, &sc->control, rd)) return false;
-  if (!ReadSection(root, "noise", kNoiseKeys, &sc->noise, rd)) return false;
-  if (!ReadSection(root, "stop", kStopKeys, &sc->stop, rd)) return false;
-
-  // disturbances (optional; docs/simulation.md)
+// `disturbances` (optional; docs/simulation.md).
+bool ReadDisturbances(const YAML::Node& root, Scenario* sc, Reader* rd) {
   const YAML::Node ds = root["disturbances"];
-  if (ds.IsDefined()) {
-    Disturbances& d = sc->disturbances;
-    if (!rd->CheckKeys(ds, "disturbances",
-                       {"depth_scale", "depth_bias_m", "hand_eye_error", "frame_period_s", "latency_periods",
-                        "velocity_limits", "acceleration_limits", "limit_mode"})) {
-      return false;
-    }
-    // What acts on the arm needs one: without it the key would be silently unused.
-    if (!sc->has_robot) {
-      if (ds["hand_eye_error"].IsDefined()) {
-        return rd->Fail("disturbances.hand_eye_error", "needs a robot (robot.model other than none)");
-      }
-      for (const char* l : {"velocity_limits", "acceleration_limits"}) {
-        const YAML::Node n = ds[l];
-        if (n.IsDefined() && n.IsMap() && n["joint"].IsDefined()) {
-          return rd->Fail(Join(Join("disturbances", l), "joint"), "needs a robot (robot.model other than none)");
-        }
-      }
-    }
-    const std::pair<const char*, double*> nums[] = {
-        {"depth_scale", &d.depth_scale}, {"depth_bias_m", &d.depth_bias_m}, {"frame_period_s", &d.frame_period_s}};
-    for (const auto& f : nums) {
-      if (ds[f.first].IsDefined() && !rd->Number(ds[f.first], Join("disturbances", f.first), f.second)) return false;
-    }
-    if (ds["latency_periods"].IsDefined()) {
-      long long k = 0;
-      if (!rd->Integer(ds["latency_periods"], "disturbances.latency_periods", 0, 1000, &k)) return false;
-      d.latency_periods = static_cast<int>(k);
-    }
+  if (!ds.IsDefined()) return true;
+  Disturbances& d = sc->disturbances;
+  if (!rd->CheckKeys(ds, "disturbances",
+                     {"depth_scale", "depth_bias_m", "hand_eye_error", "frame_period_s", "latency_periods",
+                      "velocity_limits", "acceleration_limits", "limit_mode"})) {
+    return false;
+  }
+  // What acts on the arm needs one: without it the key would be silently unused.
+  if (!sc->has_robot) {
     if (ds["hand_eye_error"].IsDefined()) {
-      const YAML::Node he = ds["hand_eye_error"];
-      if (!rd->CheckKeys(he, "disturbances.hand_eye_error", WithPoseKeys({}))) return false;
-      if (!rd->ReadPose(he, "disturbances.hand_eye_error", &d.hand_eye_error)) return false;
+      return rd->Fail("disturbances.hand_eye_error", "needs a robot (robot.model other than none)");
     }
-    struct Limits {
-      const char* section;
-      const char* keys[3];
-      double* out[3];
-    };
-    const Limits limits[] = {
-        {"velocity_limits", {"linear_mps", "angular_radps", "joint"}, {&d.max_linear_mps, &d.max_angular_radps, &d.max_joint_velocity}},
-        {"acceleration_limits", {"linear_mps2", "angular_radps2", "joint"},
-         {&d.max_linear_mps2, &d.max_angular_radps2, &d.max_joint_acceleration}}};
-    for (const Limits& l : limits) {
-      const YAML::Node n = ds[l.section];
-      if (!n.IsDefined()) continue;
-      const std::string path = Join("disturbances", l.section);
-      if (!rd->CheckKeys(n, path, {l.keys[0], l.keys[1], l.keys[2]})) return false;
-      for (int i = 0; i < 3; ++i) {
-        if (n[l.keys[i]].IsDefined() && !rd->Number(n[l.keys[i]], Join(path, l.keys[i]), l.out[i])) return false;
+    for (const char* l : {"velocity_limits", "acceleration_limits"}) {
+      const YAML::Node n = ds[l];
+      if (n.IsDefined() && n.IsMap() && n["joint"].IsDefined()) {
+        return rd->Fail(Join(Join("disturbances", l), "joint"), "needs a robot (robot.model other than none)");
       }
-    }
-    if (ds["limit_mode"].IsDefined()) {
-      std::string mode;
-      if (!rd->String(ds["limit_mode"], "disturbances.limit_mode", &mode)) return false;
-      if (mode != "scale" && mode != "clip") {
-        return rd->Fail("disturbances.limit_mode", "expected scale or clip, got '" + mode + "'");
-      }
-      d.limit_clip = mode == "clip";
     }
   }
+  const std::pair<const char*, double*> nums[] = {
+      {"depth_scale", &d.depth_scale}, {"depth_bias_m", &d.depth_bias_m}, {"frame_period_s", &d.frame_period_s}};
+  for (const auto& f : nums) {
+    if (ds[f.first].IsDefined() && !rd->Number(ds[f.first], Join("disturbances", f.first), f.second)) return false;
+  }
+  if (ds["latency_periods"].IsDefined()) {
+    long long k = 0;
+    if (!rd->Integer(ds["latency_periods"], "disturbances.latency_periods", 0, 1000, &k)) return false;
+    d.latency_periods = static_cast<int>(k);
+  }
+  if (ds["hand_eye_error"].IsDefined()) {
+    const YAML::Node he = ds["hand_eye_error"];
+    if (!rd->CheckKeys(he, "disturbances.hand_eye_error", WithPoseKeys({}))) return false;
+    if (!rd->ReadPose(he, "disturbances.hand_eye_error", &d.hand_eye_error)) return false;
+  }
+  return ReadMotionLimits(ds, &d, rd);
+}
 
+bool ReadScenario(const YAML::Node& document, const std::string& source, Scenario* sc, Reader* rd) {
+  // An empty document is an empty map: the first message is then the first missing required key.
+  const YAML::Node root = document.IsNull() ? YAML::Node(YAML::NodeType::Map) : document;
+  if (!rd->CheckKeys(root, "", {"name", "description", "camera", "estimated_camera", "target", "desired", "initial",
+                                "robot", "planner", "control", "noise", "stop", "disturbances"})) {
+    return false;
+  }
+  sc->source = source;
+  if (!ReadNameAndDescription(root, source, sc, rd) || !ReadCamera(root, sc, rd) ||
+      !ReadEstimatedCamera(root, sc, rd) || !ReadTarget(root, sc, rd) || !ReadPoses(root, sc, rd) ||
+      !ReadRobot(root, sc, rd) || !ReadPlanner(root, sc, rd) ||
+      !ReadSection(root, "control", kControlKeys, &sc->control, rd) ||
+      !ReadSection(root, "noise", kNoiseKeys, &sc->noise, rd) ||
+      !ReadSection(root, "stop", kStopKeys, &sc->stop, rd) || !ReadDisturbances(root, sc, rd)) {
+    return false;
+  }
   // The semantic checks (camera validity, depths, bounds, joint limits) live in Scenario::IsValid, whose
   // messages are already "KEY: problem".
   std::string problem;
@@ -765,120 +805,161 @@ Points3 ThreePlanesNinePoints(double size_m) {
   return P;
 }
 
-bool Scenario::IsValid(std::string* error) const {
-  auto fail_with = [error](const std::string& key_and_problem) {
-    if (error) *error = key_and_problem;
-    return false;
-  };
-  auto fail = [&fail_with](const std::string& key, const std::string& problem) {
-    return fail_with(key + ": " + problem);
-  };
+namespace {
+
+// The stages of Scenario::IsValid, in order; each returns "" or "KEY: problem".
+
+std::string At(const std::string& key, const std::string& problem) {
+  return problem.empty() ? "" : key + ": " + problem;
+}
+
+std::string CamerasProblem(const Scenario& sc) {
   std::string problem;
-  if (!camera_true.IsValid(&problem)) return fail("camera", problem);
-  if (!camera_estimated.IsValid(&problem)) return fail("estimated_camera", problem);
-  if (camera_estimated.width_px != camera_true.width_px || camera_estimated.height_px != camera_true.height_px) {
-    return fail("estimated_camera", "the image size must be the true camera's");
+  if (!sc.camera_true.IsValid(&problem)) return At("camera", problem);
+  if (!sc.camera_estimated.IsValid(&problem)) return At("estimated_camera", problem);
+  if (sc.camera_estimated.width_px != sc.camera_true.width_px ||
+      sc.camera_estimated.height_px != sc.camera_true.height_px) {
+    return At("estimated_camera", "the image size must be the true camera's");
   }
+  return "";
+}
 
-  const int n = static_cast<int>(points_target.cols());
+// The key a problem of the target's shape or image is reported under.
+std::string TargetKey(const Scenario& sc) { return sc.target_kind == "points" ? "target.points_m" : "target.size_m"; }
+
+std::string TargetProblem(const Scenario& sc) {
+  const int n = static_cast<int>(sc.points_target.cols());
   if (n < 4 || n > kMaxPoints) {
-    return fail("target", "expected 4 to " + std::to_string(kMaxPoints) + " points, got " + std::to_string(n));
+    return At("target", "expected 4 to " + std::to_string(kMaxPoints) + " points, got " + std::to_string(n));
   }
-  if (!points_target.allFinite()) return fail("target", "the points must be finite");
-  const std::string target_key = target_kind == "points" ? "target.points_m" : "target.size_m";
-  problem = TargetShapeProblem(points_target);
-  if (!problem.empty()) return fail(target_key, problem);
+  if (!sc.points_target.allFinite()) return At("target", "the points must be finite");
+  return At(TargetKey(sc), TargetShapeProblem(sc.points_target));
+}
 
-  if (!PoseIsRigid(desired_T_target)) return fail("desired", "not a finite rigid transform");
-  if (!PoseIsRigid(initial_in_desired)) return fail("initial", "not a finite rigid transform");
-  problem = DepthProblem(desired_T_target, points_target, "desired");
-  if (!problem.empty()) return fail("desired", problem);
-  problem = DepthProblem(initial_in_desired.Inverse() * desired_T_target, points_target, "initial");
-  if (!problem.empty()) return fail("initial", problem);
-  problem = ImageSpreadProblem(camera_true, desired_T_target, points_target, "desired");
-  if (!problem.empty()) return fail(target_key, problem);
-  problem = ImageSpreadProblem(camera_true, initial_in_desired.Inverse() * desired_T_target, points_target,
-                               "initial");
-  if (!problem.empty()) return fail(target_key, problem);
+// The desired and initial poses: rigid, the target in front of both cameras and spread in both images.
+std::string PosesProblem(const Scenario& sc) {
+  if (!PoseIsRigid(sc.desired_T_target)) return At("desired", "not a finite rigid transform");
+  if (!PoseIsRigid(sc.initial_in_desired)) return At("initial", "not a finite rigid transform");
+  const Pose initial_T_target = sc.initial_in_desired.Inverse() * sc.desired_T_target;
+  std::string problem = DepthProblem(sc.desired_T_target, sc.points_target, "desired");
+  if (!problem.empty()) return At("desired", problem);
+  problem = DepthProblem(initial_T_target, sc.points_target, "initial");
+  if (!problem.empty()) return At("initial", problem);
+  problem = ImageSpreadProblem(sc.camera_true, sc.desired_T_target, sc.points_target, "desired");
+  if (problem.empty()) problem = ImageSpreadProblem(sc.camera_true, initial_T_target, sc.points_target, "initial");
+  return At(TargetKey(sc), problem);
+}
 
-  if (has_robot) {
-    if (!robot.IsValid(&problem)) return fail("robot.model", problem);
-    problem = JointLimitProblem(robot, q_initial);
-    if (!problem.empty()) return fail("robot.q_initial_rad", problem);
-    if (!PoseIsRigid(base_T_target)) return fail("robot", "base_T_target is not a finite rigid transform");
-    const Pose predicted = robot.CameraPose(q_initial) * initial_in_desired.Inverse() * desired_T_target;
-    const double err = std::max((predicted.t - base_T_target.t).cwiseAbs().maxCoeff(),
-                                (predicted.R - base_T_target.R).cwiseAbs().maxCoeff());
-    if (!(err <= kConsistencyTol)) {
-      return fail("robot", "q_initial and base_T_target disagree on the initial pose (by " + Num(err) + ")");
-    }
+// The robot: a valid model, q_initial within its limits and consistent with base_T_target.
+std::string RobotProblem(const Scenario& sc) {
+  if (!sc.has_robot) return "";
+  std::string problem;
+  if (!sc.robot.IsValid(&problem)) return At("robot.model", problem);
+  problem = JointLimitProblem(sc.robot, sc.q_initial);
+  if (!problem.empty()) return At("robot.q_initial_rad", problem);
+  if (!PoseIsRigid(sc.base_T_target)) return At("robot", "base_T_target is not a finite rigid transform");
+  const Pose predicted = sc.robot.CameraPose(sc.q_initial) * sc.initial_in_desired.Inverse() * sc.desired_T_target;
+  const double err = std::max((predicted.t - sc.base_T_target.t).cwiseAbs().maxCoeff(),
+                              (predicted.R - sc.base_T_target.R).cwiseAbs().maxCoeff());
+  if (!(err <= kConsistencyTol)) {
+    return At("robot", "q_initial and base_T_target disagree on the initial pose (by " + Num(err) + ")");
   }
+  return "";
+}
 
-  if (!std::isfinite(disturbances.depth_bias_m)) return fail("disturbances.depth_bias_m", "must be finite");
+// The plane Pi of an unknown target: three distinct existing points that span a plane (core/limits.h); d_hat.
+std::string PlaneProblem(const Scenario& sc) {
+  const std::array<int, 3>& pp = sc.plane_points;
   for (int i = 0; i < 3; ++i) {
-    if (plane_points[i] < 0 || plane_points[i] >= n) {
-      return fail("target.plane_points", "point " + std::to_string(plane_points[i] + 1) + " does not exist");
+    if (pp[i] < 0 || pp[i] >= sc.points_target.cols()) {
+      return At("target.plane_points", "point " + std::to_string(pp[i] + 1) + " does not exist");
     }
   }
-  if (plane_points[0] == plane_points[1] || plane_points[1] == plane_points[2] || plane_points[0] == plane_points[2]) {
-    return fail("target.plane_points", "the three points must be distinct");
+  if (pp[0] == pp[1] || pp[1] == pp[2] || pp[0] == pp[2]) {
+    return At("target.plane_points", "the three points must be distinct");
   }
-  if (!target_known) {
-    // The plane Pi of the reconstruction: its three points must span a plane (core/limits.h).
-    const Eigen::Vector3d a = points_target.col(plane_points[0]), b = points_target.col(plane_points[1]),
-                          c = points_target.col(plane_points[2]);
+  if (!sc.target_known) {
+    const Eigen::Vector3d a = sc.points_target.col(pp[0]), b = sc.points_target.col(pp[1]),
+                          c = sc.points_target.col(pp[2]);
     const double side = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
     const double area2 = (b - a).cross(c - a).norm();  // twice the area
     if (!(area2 > kDegenerateRelTol * side * side)) {
-      return fail("target.plane_points", "points " + std::to_string(plane_points[0] + 1) + ", " +
-                                             std::to_string(plane_points[1] + 1) + " and " +
-                                             std::to_string(plane_points[2] + 1) +
-                                             " are collinear: they do not define the plane Pi");
+      return At("target.plane_points", "points " + std::to_string(pp[0] + 1) + ", " + std::to_string(pp[1] + 1) +
+                                           " and " + std::to_string(pp[2] + 1) +
+                                           " are collinear: they do not define the plane Pi");
     }
   }
-  if (!(d_hat_m >= 0.0) || !std::isfinite(d_hat_m)) return fail("target.d_hat_m", "must be a finite number > 0");
-  if (!PoseIsRigid(disturbances.hand_eye_error)) return fail("disturbances.hand_eye_error", "not a rigid transform");
-  if (planner.empty()) return fail("planner.name", "must not be empty");
-  if (!(plan_max_time_s > 0.0) || !std::isfinite(plan_max_time_s)) {
-    return fail("planner.max_time_s", "must be a finite number > 0, got " + Num(plan_max_time_s));
+  if (!(sc.d_hat_m >= 0.0) || !std::isfinite(sc.d_hat_m)) return At("target.d_hat_m", "must be a finite number > 0");
+  return "";
+}
+
+std::string PlannerProblem(const Scenario& sc) {
+  if (sc.planner.empty()) return At("planner.name", "must not be empty");
+  if (!(sc.plan_max_time_s > 0.0) || !std::isfinite(sc.plan_max_time_s)) {
+    return At("planner.max_time_s", "must be a finite number > 0, got " + Num(sc.plan_max_time_s));
   }
-  if (plan_max_iterations <= 0) {
-    return fail("planner.max_iterations", "must be > 0, got " + std::to_string(plan_max_iterations));
+  if (sc.plan_max_iterations <= 0) {
+    return At("planner.max_iterations", "must be > 0, got " + std::to_string(sc.plan_max_iterations));
   }
-  for (const std::string& p : {SectionBoundProblem("control", kControlKeys, control),
-                               SectionBoundProblem("noise", kNoiseKeys, noise),
-                               SectionBoundProblem("stop", kStopKeys, stop)}) {
-    if (!p.empty()) return fail_with(p);
+  return "";
+}
+
+std::string DisturbancesProblem(const Disturbances& d) {
+  if (!std::isfinite(d.depth_bias_m)) return At("disturbances.depth_bias_m", "must be finite");
+  if (!PoseIsRigid(d.hand_eye_error)) return At("disturbances.hand_eye_error", "not a rigid transform");
+  const std::tuple<const char*, double, Bound> bounds[] = {
+      {"disturbances.depth_scale", d.depth_scale, Bound::kPositive},
+      {"disturbances.frame_period_s", d.frame_period_s, Bound::kNonNegative},
+      {"disturbances.velocity_limits.linear_mps", d.max_linear_mps, Bound::kNonNegative},
+      {"disturbances.velocity_limits.angular_radps", d.max_angular_radps, Bound::kNonNegative},
+      {"disturbances.velocity_limits.joint", d.max_joint_velocity, Bound::kNonNegative},
+      {"disturbances.acceleration_limits.linear_mps2", d.max_linear_mps2, Bound::kNonNegative},
+      {"disturbances.acceleration_limits.angular_radps2", d.max_angular_radps2, Bound::kNonNegative},
+      {"disturbances.acceleration_limits.joint", d.max_joint_acceleration, Bound::kNonNegative}};
+  for (const auto& b : bounds) {
+    const std::string problem = BoundProblem(std::get<0>(b), std::get<1>(b), std::get<2>(b));
+    if (!problem.empty()) return problem;
   }
-  struct DisturbanceBound {
-    const char* key;
-    double value;
-    Bound bound;
-  };
-  const DisturbanceBound bounds[] = {
-      {"disturbances.depth_scale", disturbances.depth_scale, Bound::kPositive},
-      {"disturbances.frame_period_s", disturbances.frame_period_s, Bound::kNonNegative},
-      {"disturbances.velocity_limits.linear_mps", disturbances.max_linear_mps, Bound::kNonNegative},
-      {"disturbances.velocity_limits.angular_radps", disturbances.max_angular_radps, Bound::kNonNegative},
-      {"disturbances.velocity_limits.joint", disturbances.max_joint_velocity, Bound::kNonNegative},
-      {"disturbances.acceleration_limits.linear_mps2", disturbances.max_linear_mps2, Bound::kNonNegative},
-      {"disturbances.acceleration_limits.angular_radps2", disturbances.max_angular_radps2, Bound::kNonNegative},
-      {"disturbances.acceleration_limits.joint", disturbances.max_joint_acceleration, Bound::kNonNegative}};
-  for (const DisturbanceBound& b : bounds) {
-    problem = BoundProblem(b.key, b.value, b.bound);
-    if (!problem.empty()) return fail_with(problem);
+  return "";
+}
+
+// The bounds of the sections the loop consumes (their key tables, and the disturbances).
+std::string SectionsProblem(const Scenario& sc) {
+  for (const std::string& p : {SectionBoundProblem("control", kControlKeys, sc.control),
+                               SectionBoundProblem("noise", kNoiseKeys, sc.noise),
+                               SectionBoundProblem("stop", kStopKeys, sc.stop), DisturbancesProblem(sc.disturbances)}) {
+    if (!p.empty()) return p;
   }
-  // Durations (core/limits.h): at most kMaxTimeS each, and no duration of the loop longer than the control
-  // periods of one run (kMaxSimSteps). The quotients are doubles: nothing is converted before the check.
-  for (const std::string& p : {DurationProblem("planner.max_time_s", plan_max_time_s),
-                               SectionDurationProblem("control", kControlKeys, control),
-                               SectionDurationProblem("stop", kStopKeys, stop),
-                               DurationProblem("disturbances.frame_period_s", disturbances.frame_period_s),
-                               SectionPeriodsProblem("stop", kStopKeys, stop, control.period_s),
-                               SectionPeriodsProblem("control", kControlKeys, control, control.period_s),
-                               PeriodsProblem("disturbances.frame_period_s", disturbances.frame_period_s,
-                                              control.period_s)}) {
-    if (!p.empty()) return fail_with(p);
+  return "";
+}
+
+// Durations (core/limits.h): at most kMaxTimeS each, and no duration of the loop longer than the control
+// periods of one run (kMaxSimSteps). The quotients are doubles: nothing is converted before the check.
+std::string DurationsProblem(const Scenario& sc) {
+  const double period_s = sc.control.period_s, frame_s = sc.disturbances.frame_period_s;
+  for (const std::string& p : {DurationProblem("planner.max_time_s", sc.plan_max_time_s),
+                               SectionDurationProblem("control", kControlKeys, sc.control),
+                               SectionDurationProblem("stop", kStopKeys, sc.stop),
+                               DurationProblem("disturbances.frame_period_s", frame_s),
+                               SectionPeriodsProblem("stop", kStopKeys, sc.stop, period_s),
+                               SectionPeriodsProblem("control", kControlKeys, sc.control, period_s),
+                               PeriodsProblem("disturbances.frame_period_s", frame_s, period_s)}) {
+    if (!p.empty()) return p;
+  }
+  return "";
+}
+
+}  // namespace
+
+bool Scenario::IsValid(std::string* error) const {
+  using Stage = std::string (*)(const Scenario&);
+  for (const Stage stage : {CamerasProblem, TargetProblem, PosesProblem, RobotProblem, PlaneProblem, PlannerProblem,
+                            SectionsProblem, DurationsProblem}) {
+    const std::string problem = stage(*this);
+    if (!problem.empty()) {
+      if (error) *error = problem;
+      return false;
+    }
   }
   return true;
 }
