@@ -38,12 +38,6 @@ Joints LimitJoints(const Joints& x, double a, bool clip) {
   return m > a ? Joints(x * (a / m)) : x;
 }
 
-struct Capture {
-  long long step = 0;
-  ImageVec s;  // measured image
-  PointVec Z;  // true depths at the capture
-};
-
 }  // namespace
 
 double NoiseAllowancePx(double noise_sigma_px, bool quantise) {
@@ -54,199 +48,280 @@ double SuccessTolerancePx(const SimSetup& setup) {
   return setup.stop.convergence_px + NoiseAllowancePx(setup.noise.sigma_px, setup.noise.quantise);
 }
 
-RunRecord Simulate(const SimSetup& sim, Controller* controller) {
-  const auto start = std::chrono::steady_clock::now();
-  const Disturbances& d = sim.disturbances;
-  RunRecord rec;
-  std::mt19937_64 rng(sim.noise.seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  const ImageVec goal = controller->GoalImage();
-  // How far the controller's goal is from the true desired image: beyond the success tolerance, the run cannot
-  // succeed by converging (a reference planned with a wrong camera model ends there).
-  double goal_offset_px = 0.0;
-  if (sim.desired_image_px.size() == goal.size()) {
-    for (int j = 0; j < goal.size() / 2; ++j) {
-      goal_offset_px = std::max(goal_offset_px, (goal.segment<2>(2 * j) - sim.desired_image_px.segment<2>(2 * j)).norm());
-    }
-  }
-  const RobotModel* robot_true = sim.robot_true != nullptr ? sim.robot_true : sim.robot;
-  // Step counts are 64-bit and range-checked in doubles before any conversion (core/limits.h).
-  const double steps = std::ceil(sim.time_limit_s / sim.control.period_s);
-  const double frames = d.frame_period_s > 0.0 ? std::round(d.frame_period_s / sim.control.period_s) : 1.0;
-  if (!(steps >= 0.0 && steps <= static_cast<double>(kMaxSimSteps)) || !(frames <= static_cast<double>(kMaxSimSteps))) {
-    rec.status = Status::kInvalidInput;
-    rec.message = "the time limit " + std::to_string(sim.time_limit_s) + " s or the frame period " +
-                  std::to_string(d.frame_period_s) + " s is more than " + std::to_string(kMaxSimSteps) +
-                  " control periods of " + std::to_string(sim.control.period_s) + " s";
-    return rec;
-  }
-  const long long frame_every = std::max(1LL, static_cast<long long>(frames));
+namespace {
 
-  Joints q = sim.q_initial;
-  Joints qdot_prev = Joints::Zero();
-  Pose cam_in_desired = sim.initial_in_desired;  // free-flying camera state
-  const long long n_steps = static_cast<long long>(steps);
-  ImageVec s;
-  PointVec Z;
-  Vector6d Tc = Vector6d::Zero(), applied_prev = Vector6d::Zero();
-  std::vector<Capture> captures;  // in capture order; the controller sees the newest at step <= k - latency
-  auto finish = [&](Status st, std::string msg) {
-    rec.status = st;
-    rec.message = std::move(msg);
-    rec.sim_time_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return rec;
-  };
-  auto stop_sample = [&]() {
-    rec.twist.push_back(Vector6d::Zero());
-    rec.twist_realised.push_back(Vector6d::Zero());
-  };
+// The largest distance (px) of a point of image a from the same point of image b.
+double MaxPointDistancePx(const ImageVec& a, const ImageVec& b) {
+  double m = 0.0;
+  for (int j = 0; j < a.size() / 2; ++j) m = std::max(m, (a.segment<2>(2 * j) - b.segment<2>(2 * j)).norm());
+  return m;
+}
 
-  for (long long k = 0;; ++k) {
-    const double t = static_cast<double>(k) * sim.control.period_s;
-    Pose cTo;
-    if (sim.robot != nullptr) {
-      const Pose bTc = robot_true->CameraPose(q);
-      cTo = bTc.Inverse() * sim.base_T_target;
-      cam_in_desired = sim.desired_T_target * cTo.Inverse();
+// One run of the closed loop. Run() reads as the stages of one control period, each a method named after
+// what it does (the way Ceres' trust-region minimiser reads): Observe the true image; end the run if the
+// target is lost; MeasureErrors; end it if it has settled or run out of time; Capture an image; Command a
+// twist from the newest image that has arrived; Move the camera (or the arm). A stage that ends the run
+// calls Stop, which closes the record with a zero-twist sample and returns true.
+class Loop {
+ public:
+  Loop(const SimSetup& sim, Controller* controller)
+      : sim_(sim),
+        d_(sim.disturbances),
+        controller_(controller),
+        robot_true_(sim.robot_true != nullptr ? sim.robot_true : sim.robot),
+        start_(std::chrono::steady_clock::now()),
+        rng_(sim.noise.seed),
+        goal_(controller->GoalImage()),
+        q_(sim.q_initial),
+        desired_T_camera_(sim.desired_T_initial) {}
+
+  RunRecord Run() {
+    if (!WorkIsBounded()) return std::move(rec_);
+    for (long long k = 0;; ++k) {
+      const double t = static_cast<double>(k) * sim_.control.period_s;
+      const bool in_front = Observe(t);
+      if (LostTheTarget(t, in_front)) break;
+      MeasureErrors();
+      if (Settled(t) || OutOfTime(k) || OutOfWallClock(k, t)) break;
+      Capture(k);
+      if (!Command(k, t) || !Move(t)) break;
+    }
+    return std::move(rec_);
+  }
+
+ private:
+  // Step counts are 64-bit and range-checked in doubles before any conversion (core/limits.h): a time limit
+  // or a frame period of more than kMaxSimSteps control periods is invalid input, not run.
+  bool WorkIsBounded() {
+    const double period_s = sim_.control.period_s;
+    const double steps = std::ceil(sim_.time_limit_s / period_s);
+    const double frames = d_.frame_period_s > 0.0 ? std::round(d_.frame_period_s / period_s) : 1.0;
+    if (!(steps >= 0.0 && steps <= static_cast<double>(kMaxSimSteps)) ||
+        !(frames <= static_cast<double>(kMaxSimSteps))) {
+      rec_.status = Status::kInvalidInput;
+      rec_.message = "the time limit " + std::to_string(sim_.time_limit_s) + " s or the frame period " +
+                     std::to_string(d_.frame_period_s) + " s is more than " + std::to_string(kMaxSimSteps) +
+                     " control periods of " + std::to_string(period_s) + " s";
+      return false;
+    }
+    n_steps_ = static_cast<long long>(steps);
+    frame_every_ = std::max(1LL, static_cast<long long>(frames));
+    // How far the controller's goal is from the true desired image: beyond the success tolerance, the run
+    // cannot succeed by converging (a reference planned with a wrong camera model ends there).
+    if (sim_.desired_image_px.size() == goal_.size()) {
+      goal_offset_px_ = MaxPointDistancePx(goal_, sim_.desired_image_px);
+    }
+    return true;
+  }
+
+  // The camera pose from the arm's joints (or the free-flying state), its true image, one sample of the
+  // record. Returns whether every point is in front of the camera.
+  bool Observe(double t) {
+    if (sim_.robot != nullptr) {
+      const Pose bTc = robot_true_->CameraPose(q_);
+      cTo_ = bTc.Inverse() * sim_.base_T_target;
+      desired_T_camera_ = sim_.desired_T_target * cTo_.Inverse();
     } else {
-      cTo = cam_in_desired.Inverse() * sim.desired_T_target;
+      cTo_ = desired_T_camera_.Inverse() * sim_.desired_T_target;
     }
-    const bool in_front = ProjectPoints(sim.camera_true, cTo, sim.points_target, &s, &Z);
-    rec.t_s.push_back(t);
-    rec.s_px.push_back(s);
-    rec.s_ref_px.push_back(controller->ReferenceAt(t));
-    rec.camera_in_desired.push_back(cam_in_desired);
-    if (sim.robot != nullptr) rec.q.push_back(q);
-    // A pose that overflowed (an absurd gain) must end the run: a NaN error would pass every comparison below.
-    if (!cTo.R.allFinite() || !cTo.t.allFinite() || !s.allFinite()) {
-      stop_sample();
-      return finish(Status::kPlanningFailed, "the camera pose is not finite at t = " + std::to_string(t) +
-                                                 " s (the applied twist overflowed)");
+    const bool in_front = ProjectPoints(sim_.camera_true, cTo_, sim_.points_target, &s_, &Z_);
+    rec_.t_s.push_back(t);
+    rec_.s_px.push_back(s_);
+    rec_.s_ref_px.push_back(controller_->ReferenceAt(t));
+    rec_.camera_in_desired.push_back(desired_T_camera_);
+    if (sim_.robot != nullptr) rec_.q.push_back(q_);
+    return in_front;
+  }
+
+  // A pose that overflowed (an absurd gain) must end the run: a NaN error would pass every comparison below.
+  // Then a point behind the camera or out of the image.
+  bool LostTheTarget(double t, bool in_front) {
+    if (!cTo_.R.allFinite() || !cTo_.t.allFinite() || !s_.allFinite()) {
+      return Stop(Status::kPlanningFailed,
+                  "the camera pose is not finite at t = " + std::to_string(t) + " s (the applied twist overflowed)");
     }
-    if (!in_front) {
-      stop_sample();
-      return finish(Status::kFeatureLost, "a point went behind the camera at t = " + std::to_string(t) + " s");
+    if (!in_front) return Stop(Status::kFeatureLost, "a point went behind the camera at t = " + std::to_string(t) + " s");
+    if (sim_.camera_true.MinMarginPx(s_) < 0.0) {
+      return Stop(Status::kFeatureLost, "a point left the image at t = " + std::to_string(t) + " s");
     }
-    if (sim.camera_true.MinMarginPx(s) < 0.0) {
-      stop_sample();
-      return finish(Status::kFeatureLost, "a point left the image at t = " + std::to_string(t) + " s");
+    return false;
+  }
+
+  // The error to the controller's goal image and to the true desired image (the goal's without one).
+  void MeasureErrors() {
+    err_px_ = MaxPointDistancePx(s_, goal_);
+    err_desired_px_ = sim_.desired_image_px.size() == s_.size() ? MaxPointDistancePx(s_, sim_.desired_image_px)
+                                                                 : err_px_;
+  }
+
+  // The loop has settled once it is on either image: the goal the law drives to (the end of the planned
+  // reference, or the measured s*) or the true desired image. Only the true one is a success; settled on a
+  // goal away from it (a reference planned with a wrong camera model, ...) is goal_missed.
+  bool Settled(double t) {
+    if (!(t >= sim_.settle_after_s && std::min(err_px_, err_desired_px_) < sim_.stop.convergence_px)) return false;
+    const double tol = SuccessTolerancePx(sim_);
+    if (err_desired_px_ <= tol) return Stop(Status::kSuccess, "");
+    return Stop(Status::kGoalMissed, "settled on the controller's goal image at t = " + std::to_string(t) + " s, " +
+                                         std::to_string(err_desired_px_) +
+                                         " px from the true desired image (success needs <= " + std::to_string(tol) +
+                                         " px: convergence_px + noise allowance)");
+  }
+
+  bool OutOfTime(long long k) {
+    if (k < n_steps_) return false;
+    const double tol = SuccessTolerancePx(sim_);
+    if (goal_offset_px_ > tol) {
+      return Stop(Status::kGoalMissed, "time limit " + std::to_string(sim_.time_limit_s) +
+                                           " s reached; the controller's goal image is " +
+                                           std::to_string(goal_offset_px_) +
+                                           " px from the true desired image (success needs <= " +
+                                           std::to_string(tol) + " px)");
     }
-    double err = 0.0, err_desired = 0.0;
-    for (int j = 0; j < s.size() / 2; ++j) err = std::max(err, (s.segment<2>(2 * j) - goal.segment<2>(2 * j)).norm());
-    if (sim.desired_image_px.size() == s.size()) {
-      for (int j = 0; j < s.size() / 2; ++j) {
-        err_desired = std::max(err_desired, (s.segment<2>(2 * j) - sim.desired_image_px.segment<2>(2 * j)).norm());
-      }
-    } else {
-      err_desired = err;
+    return Stop(Status::kNotConverged,
+                "time limit " + std::to_string(sim_.time_limit_s) + " s reached, error " + std::to_string(err_px_) + " px");
+  }
+
+  // The wall-clock limit, read every 64 steps.
+  bool OutOfWallClock(long long k, double t) {
+    if (!(sim_.stop.max_wall_s > 0.0 && k % 64 == 63 && ElapsedS() > sim_.stop.max_wall_s)) return false;
+    return Stop(Status::kTimeout, "wall-clock limit stop.max_wall_s = " + std::to_string(sim_.stop.max_wall_s) +
+                                      " s reached at t = " + std::to_string(t) + " s, error " +
+                                      std::to_string(err_px_) + " px");
+  }
+
+  // The camera takes an image every frame_every periods; noise, then quantisation.
+  void Capture(long long k) {
+    if (k % frame_every_ != 0) return;
+    CaptureRecord c{k, s_, Z_};
+    if (sim_.noise.sigma_px > 0.0) {
+      for (int i = 0; i < c.s.size(); ++i) c.s(i) += sim_.noise.sigma_px * noise_(rng_);
     }
-    // The loop has settled once it is on either image: the goal the law drives to (the end of the planned
-    // reference, or the measured s*) or the true desired image. Only the true one is a success; settled on a
-    // goal away from it (a reference planned with a wrong camera model, ...) is goal_missed.
-    if (t >= sim.settle_after_s && std::min(err, err_desired) < sim.stop.convergence_px) {
-      stop_sample();
-      const double tol = SuccessTolerancePx(sim);
-      if (err_desired <= tol) return finish(Status::kSuccess, "");
-      return finish(Status::kGoalMissed, "settled on the controller's goal image at t = " + std::to_string(t) +
-                                             " s, " + std::to_string(err_desired) +
-                                             " px from the true desired image (success needs <= " +
-                                             std::to_string(tol) + " px: convergence_px + noise allowance)");
-    }
-    if (k >= n_steps) {
-      stop_sample();
-      if (goal_offset_px > SuccessTolerancePx(sim)) {
-        return finish(Status::kGoalMissed, "time limit " + std::to_string(sim.time_limit_s) + " s reached; the controller's goal image is " +
-                                               std::to_string(goal_offset_px) + " px from the true desired image (success needs <= " +
-                                               std::to_string(SuccessTolerancePx(sim)) + " px)");
-      }
-      return finish(Status::kNotConverged, "time limit " + std::to_string(sim.time_limit_s) + " s reached, error " +
-                                               std::to_string(err) + " px");
-    }
-    // The wall-clock limit, read every 64 steps.
-    if (sim.stop.max_wall_s > 0.0 && k % 64 == 63 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > sim.stop.max_wall_s) {
-      stop_sample();
-      return finish(Status::kTimeout, "wall-clock limit stop.max_wall_s = " + std::to_string(sim.stop.max_wall_s) +
-                                          " s reached at t = " + std::to_string(t) + " s, error " +
-                                          std::to_string(err) + " px");
-    }
-    // The camera takes an image every frame_every periods; noise, then quantisation.
-    if (k % frame_every == 0) {
-      Capture c{k, s, Z};
-      if (sim.noise.sigma_px > 0.0) {
-        for (int i = 0; i < c.s.size(); ++i) c.s(i) += sim.noise.sigma_px * noise(rng);
-      }
-      if (sim.noise.quantise) c.s = c.s.array().round().matrix();
-      captures.push_back(c);
-    }
-    // The newest image that has arrived (taken at a step <= k - latency); none yet: the camera stays still.
-    const Capture* seen = nullptr;
-    for (auto it = captures.rbegin(); it != captures.rend(); ++it) {
-      if (it->step <= k - d.latency_periods) {
+    if (sim_.noise.quantise) c.s = c.s.array().round().matrix();
+    captures_.push_back(c);
+  }
+
+  // The controller's twist from the newest image that has arrived (taken at a step <= k - latency); none yet:
+  // the camera stays still. The soft start (control.ramp_s) scales it. Returns false if the law failed.
+  bool Command(long long k, double t) {
+    const CaptureRecord* seen = nullptr;
+    for (auto it = captures_.rbegin(); it != captures_.rend(); ++it) {
+      if (it->step <= k - d_.latency_periods) {
         seen = &*it;
         break;
       }
     }
     if (seen == nullptr) {
-      Tc.setZero();
-    } else if (!controller->Compute(t, seen->s, seen->Z, &Tc) || !Tc.allFinite()) {
-      stop_sample();
-      return finish(Status::kPlanningFailed, "the control law is undefined at t = " + std::to_string(t) + " s");
+      Tc_.setZero();
+    } else if (!controller_->Compute(t, seen->s, seen->Z, &Tc_) || !Tc_.allFinite()) {
+      Stop(Status::kPlanningFailed, "the control law is undefined at t = " + std::to_string(t) + " s");
+      return false;
     }
-    if (seen != nullptr) captures.erase(captures.begin(), captures.begin() + (seen - captures.data()));
-    if (sim.control.ramp_s > 0.0) Tc *= std::min(1.0, t / sim.control.ramp_s);  // soft start (control.ramp_s)
-    rec.twist.push_back(Tc);
-    // Camera velocity and acceleration limits on the commanded twist.
-    Vector6d applied = LimitTwist(Tc, d.max_linear_mps, d.max_angular_radps, d.limit_clip);
-    if (d.max_linear_mps2 > 0.0 || d.max_angular_radps2 > 0.0) {
-      applied = applied_prev + LimitTwist(applied - applied_prev, d.max_linear_mps2 * sim.control.period_s,
-                                          d.max_angular_radps2 * sim.control.period_s, d.limit_clip);
-    }
-    applied_prev = applied;
-    if (sim.robot != nullptr) {
-      // qdot = J^+ Tc with the controller's arm model, held over the period (a velocity-controlled arm);
-      // joint velocity and acceleration limits; the joint limits are hard stops.
-      Joints qdot = PseudoInverse6(sim.robot->CameraJacobian(q)) * applied;
-      qdot = LimitJoints(qdot, d.max_joint_velocity, d.limit_clip);
-      if (d.max_joint_acceleration > 0.0) {
-        qdot = qdot_prev + LimitJoints(qdot - qdot_prev, d.max_joint_acceleration * sim.control.period_s, d.limit_clip);
-      }
-      qdot_prev = qdot;
-      const Vector6d realised = robot_true->CameraJacobian(q) * qdot;
-      rec.twist_realised.push_back(realised);
-      rec.max_twist_error = std::max(rec.max_twist_error, (realised - Tc).norm());
-      Joints qn = q + sim.control.period_s * qdot;
-      const Joints lo = sim.robot->q_min(), hi = sim.robot->q_max();
-      bool hit = false;
-      int joint = 0;
-      for (int i = 0; i < 6; ++i) {
-        if (qn(i) <= lo(i) || qn(i) >= hi(i)) {
-          if (!hit) joint = i;  // the message names the first joint at a limit
-          hit = true;
-          qn(i) = std::min(std::max(qn(i), lo(i)), hi(i));
-        }
-      }
-      q = qn;
-      if (hit) {
-        const Pose bTc = robot_true->CameraPose(q);
-        const Pose cTo_hit = bTc.Inverse() * sim.base_T_target;
-        rec.t_s.push_back(t + sim.control.period_s);
-        ProjectPoints(sim.camera_true, cTo_hit, sim.points_target, &s, &Z);
-        rec.s_px.push_back(s);
-        rec.s_ref_px.push_back(controller->ReferenceAt(t + sim.control.period_s));
-        rec.camera_in_desired.push_back(sim.desired_T_target * cTo_hit.Inverse());
-        rec.q.push_back(q);
-        stop_sample();
-        return finish(Status::kJointLimit, "joint " + std::to_string(joint + 1) + " reached its limit at t = " +
-                                               std::to_string(t + sim.control.period_s) + " s");
-      }
-    } else {
-      // Exact integration of the constant twist over the period.
-      rec.twist_realised.push_back(applied);
-      rec.max_twist_error = std::max(rec.max_twist_error, (applied - Tc).norm());
-      cam_in_desired = cam_in_desired * ExpTwist(applied, sim.control.period_s);
-    }
+    if (seen != nullptr) captures_.erase(captures_.begin(), captures_.begin() + (seen - captures_.data()));
+    if (sim_.control.ramp_s > 0.0) Tc_ *= std::min(1.0, t / sim_.control.ramp_s);
+    rec_.twist.push_back(Tc_);
+    return true;
   }
-}
+
+  // The commanded twist under the camera's velocity and acceleration limits, held over the period; on an arm
+  // (MoveArm) or a free-flying camera (exact integration of the constant twist). Returns false if the run
+  // ended (a joint at its limit).
+  bool Move(double t) {
+    Vector6d applied = LimitTwist(Tc_, d_.max_linear_mps, d_.max_angular_radps, d_.limit_clip);
+    if (d_.max_linear_mps2 > 0.0 || d_.max_angular_radps2 > 0.0) {
+      applied = applied_prev_ + LimitTwist(applied - applied_prev_, d_.max_linear_mps2 * sim_.control.period_s,
+                                           d_.max_angular_radps2 * sim_.control.period_s, d_.limit_clip);
+    }
+    applied_prev_ = applied;
+    if (sim_.robot != nullptr) return MoveArm(t, applied);
+    rec_.twist_realised.push_back(applied);
+    rec_.max_twist_error = std::max(rec_.max_twist_error, (applied - Tc_).norm());
+    desired_T_camera_ = desired_T_camera_ * ExpTwist(applied, sim_.control.period_s);
+    return true;
+  }
+
+  // qdot = J^+ Tc with the controller's arm model, held over the period (a velocity-controlled arm); joint
+  // velocity and acceleration limits; the joint limits are hard stops, which end the run.
+  bool MoveArm(double t, const Vector6d& applied) {
+    const double period_s = sim_.control.period_s;
+    Joints qdot = PseudoInverse6(sim_.robot->CameraJacobian(q_)) * applied;
+    qdot = LimitJoints(qdot, d_.max_joint_velocity, d_.limit_clip);
+    if (d_.max_joint_acceleration > 0.0) {
+      qdot = qdot_prev_ + LimitJoints(qdot - qdot_prev_, d_.max_joint_acceleration * period_s, d_.limit_clip);
+    }
+    qdot_prev_ = qdot;
+    const Vector6d realised = robot_true_->CameraJacobian(q_) * qdot;
+    rec_.twist_realised.push_back(realised);
+    rec_.max_twist_error = std::max(rec_.max_twist_error, (realised - Tc_).norm());
+    Joints qn = q_ + period_s * qdot;
+    const Joints lo = sim_.robot->q_min(), hi = sim_.robot->q_max();
+    int joint = -1;  // the message names the first joint at a limit
+    for (int i = 0; i < 6; ++i) {
+      if (qn(i) <= lo(i) || qn(i) >= hi(i)) {
+        if (joint < 0) joint = i;
+        qn(i) = std::min(std::max(qn(i), lo(i)), hi(i));
+      }
+    }
+    q_ = qn;
+    if (joint < 0) return true;
+    // The sample at the limit, then the stop.
+    const Pose cTo_hit = robot_true_->CameraPose(q_).Inverse() * sim_.base_T_target;
+    rec_.t_s.push_back(t + period_s);
+    ProjectPoints(sim_.camera_true, cTo_hit, sim_.points_target, &s_, &Z_);
+    rec_.s_px.push_back(s_);
+    rec_.s_ref_px.push_back(controller_->ReferenceAt(t + period_s));
+    rec_.camera_in_desired.push_back(sim_.desired_T_target * cTo_hit.Inverse());
+    rec_.q.push_back(q_);
+    Stop(Status::kJointLimit, "joint " + std::to_string(joint + 1) + " reached its limit at t = " +
+                                  std::to_string(t + period_s) + " s");
+    return false;
+  }
+
+  double ElapsedS() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+  // Ends the run: a zero-twist last sample, the status, the message and the loop's wall time.
+  bool Stop(Status status, std::string message) {
+    rec_.twist.push_back(Vector6d::Zero());
+    rec_.twist_realised.push_back(Vector6d::Zero());
+    rec_.status = status;
+    rec_.message = std::move(message);
+    rec_.sim_time_ms = 1e3 * ElapsedS();
+    return true;
+  }
+
+  struct CaptureRecord {
+    long long step = 0;
+    ImageVec s;  // measured image
+    PointVec Z;  // true depths at the capture
+  };
+
+  const SimSetup& sim_;
+  const Disturbances& d_;
+  Controller* controller_;
+  const RobotModel* robot_true_;  // the arm as it is (the model when no hand-eye error is given)
+  const std::chrono::steady_clock::time_point start_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  const ImageVec goal_;
+  long long n_steps_ = 0, frame_every_ = 1;
+  double goal_offset_px_ = 0.0;
+  RunRecord rec_;
+  // The state: joints (arm) or the camera pose in F* (free-flying), the last joint velocities and applied
+  // twist (acceleration limits), the images taken and not yet superseded (in capture order).
+  Joints q_;
+  Joints qdot_prev_ = Joints::Zero();
+  Pose desired_T_camera_;
+  Vector6d applied_prev_ = Vector6d::Zero();
+  std::vector<CaptureRecord> captures_;
+  // This period's: the camera pose cTo, true image and depths, errors (px) and commanded twist.
+  Pose cTo_;
+  ImageVec s_;
+  PointVec Z_;
+  double err_px_ = 0.0, err_desired_px_ = 0.0;
+  Vector6d Tc_ = Vector6d::Zero();
+};
+
+}  // namespace
+
+RunRecord Simulate(const SimSetup& sim, Controller* controller) { return Loop(sim, controller).Run(); }
 
 }  // namespace vsplan

@@ -17,7 +17,7 @@ struct SimSetup {
   Camera camera_true;
   Points3 points_target;
   Pose desired_T_target;         // *T_o (true): defines F*, in which camera poses are reported
-  Pose initial_in_desired;       // initial camera pose in F* (free-flying camera)
+  Pose desired_T_initial;        // the initial camera in F* (free-flying camera)
   const RobotModel* robot = nullptr;       // with an arm: the model the controller uses (J^+ of the twist)
   const RobotModel* robot_true = nullptr;  // the arm as it is (hand-eye error); null: the same as robot
   Pose base_T_target;            // the target in the robot base frame

@@ -318,7 +318,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sim.camera_true = sc.camera_true;
   sim.points_target = sc.points_target;
   sim.desired_T_target = sc.desired_T_target;
-  sim.initial_in_desired = sc.initial_in_desired;
+  sim.desired_T_initial = sc.initial_in_desired;
   sim.robot = robot;
   // Hand-eye error: the arm as it is differs from the model the controller (and the planner) use.
   RobotModel robot_true;

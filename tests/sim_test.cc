@@ -104,7 +104,7 @@ RunRecord SimulateShiftedGoal(double shift_px, double max_time_s) {
   sim.camera_true = sc.camera_true;
   sim.points_target = sc.points_target;
   sim.desired_T_target = sc.desired_T_target;
-  sim.initial_in_desired = Pose::FromThetaU({0.01, -0.01, 0.02}, {0.0, 0.0, 0.05});
+  sim.desired_T_initial = Pose::FromThetaU({0.01, -0.01, 0.02}, {0.0, 0.0, 0.05});
   sim.desired_image_px = s_true;
   sim.stop.convergence_px = 0.5;
   sim.time_limit_s = max_time_s;
@@ -390,7 +390,7 @@ TEST(BoundedWork, SimulateRefusesTooLongARun) {
   sim.camera_true = sc.camera_true;
   sim.points_target = sc.points_target;
   sim.desired_T_target = sc.desired_T_target;
-  sim.initial_in_desired = sc.initial_in_desired;
+  sim.desired_T_initial = sc.initial_in_desired;
   sim.control.period_s = 1e-300;
   sim.time_limit_s = 1e10;
   const RunRecord rec = Simulate(sim, &controller);
