@@ -144,7 +144,11 @@ std::vector<int> IncompleteShards(const std::string& shards_dir, int tasks) {
   return todo;
 }
 
-int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
+namespace {
+
+// The resources and the extra sbatch options (as "#SBATCH --KEY=VALUE" lines): kExitOk, or kExitBadInput
+// with the message on err.
+int CheckResources(const SlurmOptions& o, std::vector<std::string>* extra, std::ostream& err) {
   if (o.tasks < 1 || o.tasks > 100000) {
     err << "vsplan: bench: --slurm " << o.tasks << ": expected a number of array tasks in [1, 100000]\n";
     return kExitBadInput;
@@ -159,7 +163,6 @@ int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
       return kExitBadInput;
     }
   }
-  std::vector<std::string> extra;
   for (const auto& kv : o.extra) {
     const auto eq = kv.find('=');
     const std::string k = kv.substr(0, eq);
@@ -168,138 +171,182 @@ int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
           << "': expected KEY=VALUE with KEY an sbatch long option name (e.g. account=proj, qos=short)\n";
       return kExitBadInput;
     }
-    extra.push_back("#SBATCH --" + kv);
+    extra->push_back("#SBATCH --" + kv);
   }
-  // The suite is checked here, on the submitting machine, so that a bad suite fails now and not in 4 jobs.
-  const Registry& registry = BuiltinRegistry();
-  Suite suite;
+  return kExitOk;
+}
+
+// DIR (the merged output), DIR.slurm and its logs/ and shards/.
+struct SlurmPaths {
+  fs::path out, work, logs, shards;
+};
+
+// Checks the output targets and prepares DIR.slurm: new, or one written for the same number of tasks (then
+// only incomplete shards are resubmitted). kExitOk, or the exit code with the message on err.
+int PrepareWorkDir(const SlurmOptions& o, SlurmPaths* p, std::ostream& err) {
   std::string error;
-  if (!LoadSuite(o.suite_path, registry, &suite, &error)) {
-    err << "vsplan: " << OneLineMessage(error) << '\n';
-    return kExitBadInput;
-  }
   if (!CheckOutputTarget(o.out_dir, OutputKind::kMerge, &error)) {
     err << "vsplan: bench --slurm: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   std::error_code ec;
-  const fs::path out_abs = fs::absolute(o.out_dir, ec).lexically_normal();
-  fs::path out_path = out_abs;
-  if (out_path.filename().empty()) out_path = out_path.parent_path();
-  const fs::path work = out_path.string() + ".slurm";
-  const fs::path logs = work / "logs", shards = work / "shards";
-  // DIR.slurm: new, or one written for the same number of tasks (then only incomplete shards are resubmitted).
-  if (!CheckOutputTarget(work.string(), OutputKind::kSlurm, &error)) {
+  p->out = fs::absolute(o.out_dir, ec).lexically_normal();
+  if (p->out.filename().empty()) p->out = p->out.parent_path();
+  p->work = p->out.string() + ".slurm";
+  p->logs = p->work / "logs";
+  p->shards = p->work / "shards";
+  if (!CheckOutputTarget(p->work.string(), OutputKind::kSlurm, &error)) {
     err << "vsplan: bench --slurm: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   OutputKind kind;
   std::string marker;
-  if (ReadMarker(work.string(), &kind, &marker)) {
+  if (ReadMarker(p->work.string(), &kind, &marker)) {
     const auto m = nlohmann::json::parse(marker, nullptr, false);
     if (m.is_object() && m.value("tasks", 0) != o.tasks) {
-      err << "vsplan: bench --slurm: " << work.string() << " was started with " << m.value("tasks", 0)
+      err << "vsplan: bench --slurm: " << p->work.string() << " was started with " << m.value("tasks", 0)
           << " tasks, not " << o.tasks << " (the shards would not match); refused, nothing changed\n";
       return kExitBadInput;
     }
   }
-  fs::create_directories(logs, ec);
-  if (!ec) fs::create_directories(shards, ec);
+  fs::create_directories(p->logs, ec);
+  if (!ec) fs::create_directories(p->shards, ec);
   if (ec) {
-    err << "vsplan: " << work.string() << ": cannot create: " << ec.message() << '\n';
+    err << "vsplan: " << p->work.string() << ": cannot create: " << ec.message() << '\n';
     return kExitIoError;
   }
   const nlohmann::json m = {{"vsplan_output", "slurm"}, {"tasks", o.tasks}, {"suite", fs::absolute(o.suite_path).string()},
-                            {"out", out_path.string()}};
-  if (!WriteFileAtomically((work / kOutputMarker).string(), m.dump() + "\n", &error)) {
+                            {"out", p->out.string()}};
+  if (!WriteFileAtomically((p->work / kOutputMarker).string(), m.dump() + "\n", &error)) {
     err << "vsplan: " << OneLineMessage(error) << '\n';
     return kExitIoError;
   }
+  return kExitOk;
+}
 
+// The lines both job scripts start with.
+void WriteScriptHead(const SlurmOptions& o, const SlurmPaths& p, const std::vector<std::string>& extra,
+                     const std::string& job_name, std::ostream& s) {
+  s << "#!/bin/bash\n";
+  s << "# Written by vsplan bench --slurm (docs/bench.md, \"On a Slurm cluster\"). Shared filesystem assumed:\n";
+  s << "# every node sees " << p.work.string() << ", the suite and the vsplan binary at these paths.\n";
+  s << "#SBATCH --job-name=" << job_name << "\n";
+  s << "#SBATCH --time=" << o.time << "\n";
+  if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
+  for (const auto& line : extra) s << line << "\n";
+}
+
+// array.sbatch: task i runs shard i of the suite, resuming a shard that was cut short.
+std::string ArrayScript(const SlurmOptions& o, const SlurmPaths& p, const std::vector<std::string>& extra,
+                        const std::string& name) {
   const std::string exe = SelfExe(), suite_abs = fs::absolute(o.suite_path).lexically_normal().string();
-  const std::string name = "vsplan-" + suite.name;
-  auto header = [&](std::ostream& s, const std::string& job_name) {
-    s << "#!/bin/bash\n";
-    s << "# Written by vsplan bench --slurm (docs/bench.md, \"On a Slurm cluster\"). Shared filesystem assumed:\n";
-    s << "# every node sees " << work.string() << ", the suite and the vsplan binary at these paths.\n";
-    s << "#SBATCH --job-name=" << job_name << "\n";
-    s << "#SBATCH --time=" << o.time << "\n";
-    if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
-    for (const auto& line : extra) s << line << "\n";
-  };
   std::ostringstream array;
-  header(array, name);
+  WriteScriptHead(o, p, extra, name, array);
   array << "#SBATCH --array=1-" << o.tasks << "\n";
   array << "#SBATCH --cpus-per-task=" << o.cpus_per_task << "\n";
   array << "#SBATCH --mem=" << o.mem << "\n";
-  array << "#SBATCH --output=" << (logs / "task-%a.log").string() << "\n";
+  array << "#SBATCH --output=" << (p.logs / "task-%a.log").string() << "\n";
   array << "set -euo pipefail\n";
   array << "i=$SLURM_ARRAY_TASK_ID\n";
   array << "# --resume: a task that was cut short (time limit, preemption) continues where it stopped.\n";
-  array << "exec " << Quote(exe) << " bench " << Quote(suite_abs) << " --out " << Quote(shards.string())
+  array << "exec " << Quote(exe) << " bench " << Quote(suite_abs) << " --out " << Quote(p.shards.string())
         << "/s$i --shard $i/" << o.tasks << " --jobs \"${SLURM_CPUS_PER_TASK:-" << o.cpus_per_task
         << "}\" --resume\n";
+  return array.str();
+}
+
+// merge.sbatch: merges the shards into DIR.
+std::string MergeScript(const SlurmOptions& o, const SlurmPaths& p, const std::vector<std::string>& extra,
+                        const std::string& name) {
   std::ostringstream merge;
-  header(merge, name + "-merge");
+  WriteScriptHead(o, p, extra, name + "-merge", merge);
   merge << "#SBATCH --cpus-per-task=1\n";
   merge << "#SBATCH --mem=" << o.mem << "\n";
-  merge << "#SBATCH --output=" << (logs / "merge.log").string() << "\n";
+  merge << "#SBATCH --output=" << (p.logs / "merge.log").string() << "\n";
   merge << "set -euo pipefail\n";
-  merge << "exec " << Quote(exe) << " bench merge --out " << Quote(out_path.string());
-  for (int i = 1; i <= o.tasks; ++i) merge << " " << Quote((shards / ("s" + std::to_string(i))).string());
+  merge << "exec " << Quote(SelfExe()) << " bench merge --out " << Quote(p.out.string());
+  for (int i = 1; i <= o.tasks; ++i) merge << " " << Quote((p.shards / ("s" + std::to_string(i))).string());
   merge << "\n";
-  const std::string array_path = (work / "array.sbatch").string(), merge_path = (work / "merge.sbatch").string();
-  if (!WriteFileAtomically(array_path, array.str(), &error) || !WriteFileAtomically(merge_path, merge.str(), &error)) {
-    err << "vsplan: " << OneLineMessage(error) << '\n';
-    return kExitIoError;
-  }
+  return merge.str();
+}
 
-  const std::vector<int> todo = IncompleteShards(shards.string(), o.tasks);
-  const char* env_sbatch = std::getenv("VSPLAN_SBATCH");
-  const std::string sbatch = env_sbatch != nullptr && *env_sbatch ? env_sbatch : o.sbatch;
-  std::vector<std::string> array_cmd = {sbatch, "--parsable", "--array=" + ArraySpec(todo, o.tasks), array_path};
-  auto show = [](const std::vector<std::string>& cmd) {
-    std::string s;
-    for (const auto& a : cmd) s += (s.empty() ? "" : " ") + a;
-    return s;
-  };
-  out << "slurm: " << work.string() << ": " << todo.size() << " of " << o.tasks << " shards to run"
-      << (todo.empty() ? " (all complete: the merge only)" : "") << '\n';
-  if (o.dry_run) {
-    if (!todo.empty()) out << "slurm: would run: " << show(array_cmd) << '\n';
-    out << "slurm: would run: " << sbatch << " --parsable" << (todo.empty() ? "" : " --dependency=afterok:ARRAY_JOB_ID")
-        << " " << merge_path << '\n';
-    return kExitOk;
+std::string Show(const std::vector<std::string>& cmd) {
+  std::string s;
+  for (const auto& a : cmd) s += (s.empty() ? "" : " ") + a;
+  return s;
+}
+
+// Runs sbatch --parsable; false (with the message on err) unless it printed a job id.
+bool Submit(const std::vector<std::string>& cmd, std::string* job, std::ostream& err) {
+  std::string so, se;
+  const int rc = RunCapture(cmd, &so, &se);
+  so = OneLineOf(so);
+  const std::string id = so.substr(0, so.find(';'));  // --parsable: "JOBID" or "JOBID;CLUSTER"
+  if (rc != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
+    err << "vsplan: bench --slurm: `" << Show(cmd) << "` failed (exit " << rc << "): " << OneLineMessage(OneLineOf(se + " " + so))
+        << '\n';
+    return false;
   }
-  auto submit = [&](const std::vector<std::string>& cmd, std::string* job) {
-    std::string so, se;
-    const int rc = RunCapture(cmd, &so, &se);
-    so = OneLineOf(so);
-    const std::string id = so.substr(0, so.find(';'));  // --parsable: "JOBID" or "JOBID;CLUSTER"
-    if (rc != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
-      err << "vsplan: bench --slurm: `" << show(cmd) << "` failed (exit " << rc << "): " << OneLineMessage(OneLineOf(se + " " + so))
-          << '\n';
-      return false;
-    }
-    *job = id;
-    return true;
-  };
+  *job = id;
+  return true;
+}
+
+// Submits the array job for the shards `todo` (if any), then the merge job after it.
+int SubmitJobs(const SlurmOptions& o, const SlurmPaths& p, const std::vector<int>& todo, const std::string& sbatch,
+               const std::vector<std::string>& array_cmd, const std::string& merge_path, std::ostream& out,
+               std::ostream& err) {
   std::string array_job, merge_job;
-  if (!todo.empty() && !submit(array_cmd, &array_job)) return kExitSubmitFailed;
+  if (!todo.empty() && !Submit(array_cmd, &array_job, err)) return kExitSubmitFailed;
   std::vector<std::string> merge_cmd = {sbatch, "--parsable"};
   if (!array_job.empty()) merge_cmd.push_back("--dependency=afterok:" + array_job);
   merge_cmd.push_back(merge_path);
-  if (!submit(merge_cmd, &merge_job)) {
+  if (!Submit(merge_cmd, &merge_job, err)) {
     if (!array_job.empty()) err << "vsplan: bench --slurm: the array job " << array_job << " was submitted\n";
     return kExitSubmitFailed;
   }
   if (!array_job.empty()) {
     out << "slurm: array job " << array_job << " (tasks " << ArraySpec(todo, o.tasks) << " of " << o.tasks
-        << "), logs " << (logs / "task-N.log").string() << '\n';
+        << "), logs " << (p.logs / "task-N.log").string() << '\n';
   }
   out << "slurm: merge job " << merge_job << (array_job.empty() ? "" : " (afterok:" + array_job + ")") << " -> "
-      << out_path.string() << '\n';
+      << p.out.string() << '\n';
   return kExitOk;
+}
+
+}  // namespace
+
+int RunSlurm(const SlurmOptions& o, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> extra;
+  if (const int rc = CheckResources(o, &extra, err); rc != kExitOk) return rc;
+  // The suite is checked here, on the submitting machine, so that a bad suite fails now and not in 4 jobs.
+  Suite suite;
+  std::string error;
+  if (!LoadSuite(o.suite_path, BuiltinRegistry(), &suite, &error)) {
+    err << "vsplan: " << OneLineMessage(error) << '\n';
+    return kExitBadInput;
+  }
+  SlurmPaths p;
+  if (const int rc = PrepareWorkDir(o, &p, err); rc != kExitOk) return rc;
+  const std::string name = "vsplan-" + suite.name;
+  const std::string array_path = (p.work / "array.sbatch").string(), merge_path = (p.work / "merge.sbatch").string();
+  if (!WriteFileAtomically(array_path, ArrayScript(o, p, extra, name), &error) ||
+      !WriteFileAtomically(merge_path, MergeScript(o, p, extra, name), &error)) {
+    err << "vsplan: " << OneLineMessage(error) << '\n';
+    return kExitIoError;
+  }
+  const std::vector<int> todo = IncompleteShards(p.shards.string(), o.tasks);
+  const char* env_sbatch = std::getenv("VSPLAN_SBATCH");
+  const std::string sbatch = env_sbatch != nullptr && *env_sbatch ? env_sbatch : o.sbatch;
+  const std::vector<std::string> array_cmd = {sbatch, "--parsable", "--array=" + ArraySpec(todo, o.tasks), array_path};
+  out << "slurm: " << p.work.string() << ": " << todo.size() << " of " << o.tasks << " shards to run"
+      << (todo.empty() ? " (all complete: the merge only)" : "") << '\n';
+  if (o.dry_run) {
+    if (!todo.empty()) out << "slurm: would run: " << Show(array_cmd) << '\n';
+    out << "slurm: would run: " << sbatch << " --parsable" << (todo.empty() ? "" : " --dependency=afterok:ARRAY_JOB_ID")
+        << " " << merge_path << '\n';
+    return kExitOk;
+  }
+  return SubmitJobs(o, p, todo, sbatch, array_cmd, merge_path, out, err);
 }
 
 }  // namespace vsplan

@@ -9,6 +9,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "bench/ompl_log.h"
 #include "bench/runs_table.h"
@@ -94,19 +96,18 @@ constexpr ProfileMetric kProfileMetrics[] = {{"plan_time_ms", false, 1e-3},
                                              {"max_tracking_error_px", false, 1e-3},
                                              {"tracked_min_margin_px", true, 1e-6}};
 
-}  // namespace
+// The index of metric `name` in runs.csv, -1 if absent.
+int MetricIndex(const Runs& runs, const std::string& name) {
+  const auto it = std::find(runs.metric_names.begin(), runs.metric_names.end(), name);
+  return it == runs.metric_names.end() ? -1 : static_cast<int>(it - runs.metric_names.begin());
+}
 
-bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::string* error) {
-  Runs runs;
-  if (!ReadRuns(dir + "/runs.csv", &runs, error)) return false;
+double Rate(long k, long n) { return n > 0 ? static_cast<double>(k) / static_cast<double>(n) : NAN; }
+
+// The cells, in suite order (group, then variant, then configuration), their metrics sorted.
+std::vector<Cell> MakeCells(const Runs& runs) {
   const size_t M = runs.metric_names.size();
-  auto metric_index = [&](const std::string& name) -> int {
-    const auto it = std::find(runs.metric_names.begin(), runs.metric_names.end(), name);
-    return it == runs.metric_names.end() ? -1 : static_cast<int>(it - runs.metric_names.begin());
-  };
-
-  const int over_budget = metric_index("over_budget");
-  // The cells, in the order of first appearance (suite order): group, then variant, then configuration.
+  const int over_budget = MetricIndex(runs, "over_budget");
   std::vector<Cell> cells;
   std::map<std::tuple<int, int, int>, size_t> cell_at;
   for (const auto& r : runs.rows) {
@@ -142,240 +143,282 @@ bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::st
   for (Cell& c : cells) {
     for (auto& v : c.success_values) std::sort(v.begin(), v.end());
   }
-  auto rate = [](long k, long n) { return n > 0 ? static_cast<double>(k) / static_cast<double>(n) : NAN; };
+  return cells;
+}
 
-  // summary.csv: one row per cell; rates over the runs that were not refused; metrics over the successes.
-  {
-    std::ostringstream os;
-    os << "scenario_group,variant,planner,options,n,refused,success,success_rate,success_ci95_lo,success_ci95_hi,"
-          "plan_success_rate,over_budget";
-    for (Status s : AllStatuses()) os << ",status_" << ToString(s);
-    for (const auto& m : runs.metric_names) os << ',' << m << "_n," << m << "_median," << m << "_q25," << m << "_q75";
+// summary.csv: one row per cell; rates over the runs that were not refused; metrics over the successes.
+std::string SummaryCsv(const Runs& runs, const std::vector<Cell>& cells) {
+  std::ostringstream os;
+  os << "scenario_group,variant,planner,options,n,refused,success,success_rate,success_ci95_lo,success_ci95_hi,"
+        "plan_success_rate,over_budget";
+  for (Status s : AllStatuses()) os << ",status_" << ToString(s);
+  for (const auto& m : runs.metric_names) os << ',' << m << "_n," << m << "_median," << m << "_q25," << m << "_q75";
+  os << '\n';
+  for (const Cell& c : cells) {
+    const long evaluated = c.n - c.refused;
+    const Interval ci = WilsonInterval(c.success, evaluated);
+    os << CsvCell(runs.groups[c.group]) << ',' << CsvCell(runs.variants[c.variant]) << ','
+       << CsvCell(runs.config_planner[c.config]) << ',' << CsvCell(runs.config_options[c.config]) << ',' << c.n << ','
+       << c.refused << ',' << c.success << ',' << Num(Rate(c.success, evaluated)) << ','
+       << (evaluated > 0 ? Num(ci.lo) : "") << ',' << (evaluated > 0 ? Num(ci.hi) : "") << ','
+       << Num(Rate(c.plan_success, evaluated)) << ',' << c.over_budget;
+    for (Status s : AllStatuses()) {
+      const auto it = c.statuses.find(s);
+      os << ',' << (it == c.statuses.end() ? 0 : it->second);
+    }
+    for (const auto& v : c.success_values) {
+      os << ',' << v.size() << ',' << Num(Quantile(v, 0.5)) << ',' << Num(Quantile(v, 0.25)) << ','
+         << Num(Quantile(v, 0.75));
+    }
     os << '\n';
-    for (const Cell& c : cells) {
-      const long evaluated = c.n - c.refused;
-      const Interval ci = WilsonInterval(c.success, evaluated);
-      os << CsvCell(runs.groups[c.group]) << ',' << CsvCell(runs.variants[c.variant]) << ','
-         << CsvCell(runs.config_planner[c.config]) << ',' << CsvCell(runs.config_options[c.config]) << ',' << c.n << ','
-         << c.refused << ',' << c.success << ',' << Num(rate(c.success, evaluated)) << ','
-         << (evaluated > 0 ? Num(ci.lo) : "") << ',' << (evaluated > 0 ? Num(ci.hi) : "") << ','
-         << Num(rate(c.plan_success, evaluated)) << ',' << c.over_budget;
-      for (Status s : AllStatuses()) {
-        const auto it = c.statuses.find(s);
-        os << ',' << (it == c.statuses.end() ? 0 : it->second);
-      }
-      for (const auto& v : c.success_values) {
-        os << ',' << v.size() << ',' << Num(Quantile(v, 0.5)) << ',' << Num(Quantile(v, 0.25)) << ','
-           << Num(Quantile(v, 0.75));
-      }
-      os << '\n';
-    }
-    if (!WriteFileAtomically(dir + "/summary.csv", os.str(), error)) return false;
   }
+  return os.str();
+}
 
-  // table.md and table.tex: one table per scenario group.
-  {
-    std::ostringstream md, tex;
-    md << "# " << MdEscape(info.suite_name) << "\n\n";
-    if (info.partial) {
-      md << "**Partial**: " << runs.rows.size() << " of " << info.cases_total
-         << " cases (merged with --allow-partial; a shard is missing or incomplete).\n\n";
-    }
-    md << "One table per scenario (a file) or generated family. n: runs; refused: `invalid_input` (the planner "
-          "declined the problem), excluded from the rates. Success: runs with status `success` among the others, "
-          "with its Wilson 95 % interval. Metrics: median [q25, q75] over the successful runs. "
-          "Other outcomes: the counts of every other status, and of the runs over the time budget.\n";
-    if (info.budget_iterations > 0) {
-      md << "\nBudget: deterministic, every planner got planner.max_iterations = " << info.budget_iterations
-         << (info.budget_time_s > 0.0 ? " and planner.max_time_s = " + Num(info.budget_time_s) + " s" : std::string())
-         << ".\n";
-    } else if (info.budget_time_s > 0.0) {
-      md << "\nBudget: time, every planner got planner.max_time_s = " << Num(info.budget_time_s)
-         << " s; over budget: plan CPU time above it by more than max(10 ms, 5 %). Rows of time-bounded planners "
-            "may depend on the machine's load.\n";
-    } else {
-      md << "\nBudget: each scenario's own planner.max_time_s (at most " << Num(info.plan_time_limit_s)
-         << " s) and planner.max_iterations.\n";
-    }
-    tex << "% " << TexEscape(info.suite_name)
-        << ": generated by vsplan bench (docs/bench.md). Needs \\usepackage{booktabs}.\n";
-    int group = -1;
-    for (const Cell& c : cells) {
-      if (c.group != group) {
-        if (group >= 0) tex << "\\bottomrule\n\\end{tabular}\n\n";
-        group = c.group;
-        long n_instances = 0;
-        {
-          std::set<int> inst;
-          for (const auto& r : runs.rows) {
-            if (r.group == group) inst.insert(r.instance);
-          }
-          n_instances = static_cast<long>(inst.size());
-        }
-        md << "\n## " << MdEscape(runs.groups[group]) << " (" << n_instances << " problem instance"
-           << (n_instances == 1 ? "" : "s") << ")\n\n";
-        md << "| Variant | Planner | Options | n | refused | Success [95 % CI] | Other outcomes |";
-        tex << "% " << TexEscape(runs.groups[group]) << "\n\\begin{tabular}{llrrr";
-        for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
-          const MetricSpec* s = FindMetricSpec(kTableMetrics[k]);
-          md << ' ' << kTableTitles[k] << " (" << (s ? s->unit : "") << ", " << Arrow(s) << ") |";
-          tex << 'r';
-        }
-        tex << "}\n\\toprule\n\\multicolumn{" << (5 + std::size(kTableMetrics)) << "}{l}{"
-            << TexEscape(runs.groups[group]) << "} \\\\\n";
-        tex << "Variant & Planner & $n$ & Refused & Success (\\%)";
-        for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
-          const MetricSpec* s = FindMetricSpec(kTableMetrics[k]);
-          tex << " & " << kTableTitles[k] << " (" << TexEscape(s ? s->unit : "") << ")"
-              << (s && s->direction == Direction::kHigherIsBetter ? " $\\uparrow$" : " $\\downarrow$");
-        }
-        tex << " \\\\\n\\midrule\n";
-        md << "\n|---|---|---|---:|---:|---:|---|";
-        for (size_t k = 0; k < std::size(kTableMetrics); ++k) md << "---:|";
-        md << '\n';
-      }
-      const long evaluated = c.n - c.refused;
-      const Interval ci = WilsonInterval(c.success, evaluated);
-      std::string others;
-      for (const auto& kv : c.statuses) {
-        if (kv.first == Status::kSuccess || kv.first == Status::kInvalidInput) continue;
-        others += (others.empty() ? "" : ", ") + std::string(ToString(kv.first)) + " " + std::to_string(kv.second);
-      }
-      if (c.over_budget > 0) others += (others.empty() ? "" : ", ") + std::string("over budget ") + std::to_string(c.over_budget);
-      const std::string success = evaluated > 0 ? Percent(rate(c.success, evaluated)) + " % [" + Percent(ci.lo) +
-                                                      ", " + Percent(ci.hi) + "]"
-                                                : "-";
-      md << "| " << MdEscape(runs.variants[c.variant]) << " | " << MdEscape(runs.config_planner[c.config]) << " | "
-         << MdEscape(runs.config_options[c.config].empty() ? "-" : runs.config_options[c.config]) << " | " << c.n
-         << " | " << c.refused << " | " << success << " | " << (others.empty() ? "-" : MdEscape(others)) << " |";
-      tex << TexEscape(runs.variants[c.variant]) << " & " << TexEscape(runs.configs[c.config]) << " & " << c.n
-          << " & " << c.refused << " & "
-          << (evaluated > 0 ? Percent(rate(c.success, evaluated)) + " [" + Percent(ci.lo) + ", " + Percent(ci.hi) + "]"
-                            : std::string("-"));
-      for (const char* m : kTableMetrics) {
-        const int k = metric_index(m);
-        const std::string v = k < 0 ? "-" : MedianIqr(c.success_values[static_cast<size_t>(k)]);
-        md << ' ' << v << " |";
-        tex << " & " << TexEscape(v);
-      }
-      md << '\n';
-      tex << " \\\\\n";
-    }
-    if (group >= 0) tex << "\\bottomrule\n\\end{tabular}\n";
-    md << "\nPaired comparisons (each pair of planner configurations on the cases both solved): paired.csv. "
-          "Performance profiles: profiles.csv, anytime.csv (docs/bench.md).\n";
-    if (!WriteFileAtomically(dir + "/table.md", md.str(), error)) return false;
-    if (!WriteFileAtomically(dir + "/table.tex", tex.str(), error)) return false;
+// The head of table.md: the title, a partial merge, how to read the tables, the budget.
+std::string TableMdHead(const Runs& runs, const ManifestInfo& info) {
+  std::ostringstream md;
+  md << "# " << MdEscape(info.suite_name) << "\n\n";
+  if (info.partial) {
+    md << "**Partial**: " << runs.rows.size() << " of " << info.cases_total
+       << " cases (merged with --allow-partial; a shard is missing or incomplete).\n\n";
   }
-
-  // paired.csv: for each (group, variant) and each pair of configurations, the cases both solved.
-  {
-    std::ostringstream os;
-    os << "scenario_group,variant,planner_a,planner_b,instances,both_success,a_only,b_only,neither";
-    for (const char* m : kTableMetrics) os << ',' << m << "_median_a," << m << "_median_b";
-    os << '\n';
-    // (group, variant) -> instance -> config -> row
-    std::map<std::pair<int, int>, std::map<int, std::map<int, const Runs::Row*>>> by;
-    for (const auto& r : runs.rows) by[{r.group, r.variant}][r.instance][r.config] = &r;
-    for (const auto& gv : by) {
-      std::set<int> configs;
-      for (const auto& inst : gv.second) {
-        for (const auto& kv : inst.second) configs.insert(kv.first);
-      }
-      for (int a : configs) {
-        for (int b : configs) {
-          if (b <= a) continue;
-          long instances = 0, both = 0, a_only = 0, b_only = 0, neither = 0;
-          std::vector<std::vector<double>> va(std::size(kTableMetrics)), vb(std::size(kTableMetrics));
-          for (const auto& inst : gv.second) {
-            const auto ia = inst.second.find(a), ib = inst.second.find(b);
-            if (ia == inst.second.end() || ib == inst.second.end()) continue;
-            if (ia->second->status == Status::kInvalidInput || ib->second->status == Status::kInvalidInput) continue;
-            ++instances;
-            const bool sa = ia->second->status == Status::kSuccess, sb = ib->second->status == Status::kSuccess;
-            both += sa && sb;
-            a_only += sa && !sb;
-            b_only += sb && !sa;
-            neither += !sa && !sb;
-            if (!(sa && sb)) continue;
-            for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
-              const int m = metric_index(kTableMetrics[k]);
-              if (m < 0) continue;
-              const double x = ia->second->m[static_cast<size_t>(m)], y = ib->second->m[static_cast<size_t>(m)];
-              if (std::isfinite(x) && std::isfinite(y)) {
-                va[k].push_back(x);
-                vb[k].push_back(y);
-              }
-            }
-          }
-          os << CsvCell(runs.groups[static_cast<size_t>(gv.first.first)]) << ','
-             << CsvCell(runs.variants[static_cast<size_t>(gv.first.second)]) << ',' << CsvCell(runs.configs[a]) << ','
-             << CsvCell(runs.configs[b]) << ',' << instances << ',' << both << ',' << a_only << ',' << b_only << ','
-             << neither;
-          for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
-            std::sort(va[k].begin(), va[k].end());
-            std::sort(vb[k].begin(), vb[k].end());
-            os << ',' << Num(Quantile(va[k], 0.5)) << ',' << Num(Quantile(vb[k], 0.5));
-          }
-          os << '\n';
-        }
-      }
-    }
-    if (!WriteFileAtomically(dir + "/paired.csv", os.str(), error)) return false;
+  md << "One table per scenario (a file) or generated family. n: runs; refused: `invalid_input` (the planner "
+        "declined the problem), excluded from the rates. Success: runs with status `success` among the others, "
+        "with its Wilson 95 % interval. Metrics: median [q25, q75] over the successful runs. "
+        "Other outcomes: the counts of every other status, and of the runs over the time budget.\n";
+  if (info.budget_iterations > 0) {
+    md << "\nBudget: deterministic, every planner got planner.max_iterations = " << info.budget_iterations
+       << (info.budget_time_s > 0.0 ? " and planner.max_time_s = " + Num(info.budget_time_s) + " s" : std::string())
+       << ".\n";
+  } else if (info.budget_time_s > 0.0) {
+    md << "\nBudget: time, every planner got planner.max_time_s = " << Num(info.budget_time_s)
+       << " s; over budget: plan CPU time above it by more than max(10 ms, 5 %). Rows of time-bounded planners "
+          "may depend on the machine's load.\n";
+  } else {
+    md << "\nBudget: each scenario's own planner.max_time_s (at most " << Num(info.plan_time_limit_s)
+       << " s) and planner.max_iterations.\n";
   }
+  return md.str();
+}
 
-  // profiles.csv: performance profiles over every problem instance of the suite (a refused or failed run is
-  // an infinite cost); anytime.csv: the fraction of instances solved within a plan time.
-  {
-    const size_t P = runs.instances.size(), S = runs.configs.size();
-    std::ostringstream os;
-    os << "metric,planner,tau,rho\n";
-    for (const ProfileMetric& pm : kProfileMetrics) {
-      const int m = metric_index(pm.metric);
+// The head of one scenario group's table in table.md and table.tex.
+void WriteGroupHead(const Runs& runs, int group, std::ostream& md, std::ostream& tex) {
+  std::set<int> inst;
+  for (const auto& r : runs.rows) {
+    if (r.group == group) inst.insert(r.instance);
+  }
+  const long n_instances = static_cast<long>(inst.size());
+  md << "\n## " << MdEscape(runs.groups[group]) << " (" << n_instances << " problem instance"
+     << (n_instances == 1 ? "" : "s") << ")\n\n";
+  md << "| Variant | Planner | Options | n | refused | Success [95 % CI] | Other outcomes |";
+  tex << "% " << TexEscape(runs.groups[group]) << "\n\\begin{tabular}{llrrr";
+  for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
+    const MetricSpec* s = FindMetricSpec(kTableMetrics[k]);
+    md << ' ' << kTableTitles[k] << " (" << (s ? s->unit : "") << ", " << Arrow(s) << ") |";
+    tex << 'r';
+  }
+  tex << "}\n\\toprule\n\\multicolumn{" << (5 + std::size(kTableMetrics)) << "}{l}{" << TexEscape(runs.groups[group])
+      << "} \\\\\n";
+  tex << "Variant & Planner & $n$ & Refused & Success (\\%)";
+  for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
+    const MetricSpec* s = FindMetricSpec(kTableMetrics[k]);
+    tex << " & " << kTableTitles[k] << " (" << TexEscape(s ? s->unit : "") << ")"
+        << (s && s->direction == Direction::kHigherIsBetter ? " $\\uparrow$" : " $\\downarrow$");
+  }
+  tex << " \\\\\n\\midrule\n";
+  md << "\n|---|---|---|---:|---:|---:|---|";
+  for (size_t k = 0; k < std::size(kTableMetrics); ++k) md << "---:|";
+  md << '\n';
+}
+
+// One cell's row of table.md and table.tex.
+void WriteCellRow(const Runs& runs, const Cell& c, std::ostream& md, std::ostream& tex) {
+  const long evaluated = c.n - c.refused;
+  const Interval ci = WilsonInterval(c.success, evaluated);
+  std::string others;
+  for (const auto& kv : c.statuses) {
+    if (kv.first == Status::kSuccess || kv.first == Status::kInvalidInput) continue;
+    others += (others.empty() ? "" : ", ") + std::string(ToString(kv.first)) + " " + std::to_string(kv.second);
+  }
+  if (c.over_budget > 0) others += (others.empty() ? "" : ", ") + std::string("over budget ") + std::to_string(c.over_budget);
+  const std::string success = evaluated > 0 ? Percent(Rate(c.success, evaluated)) + " % [" + Percent(ci.lo) +
+                                                  ", " + Percent(ci.hi) + "]"
+                                            : "-";
+  md << "| " << MdEscape(runs.variants[c.variant]) << " | " << MdEscape(runs.config_planner[c.config]) << " | "
+     << MdEscape(runs.config_options[c.config].empty() ? "-" : runs.config_options[c.config]) << " | " << c.n
+     << " | " << c.refused << " | " << success << " | " << (others.empty() ? "-" : MdEscape(others)) << " |";
+  tex << TexEscape(runs.variants[c.variant]) << " & " << TexEscape(runs.configs[c.config]) << " & " << c.n << " & "
+      << c.refused << " & "
+      << (evaluated > 0 ? Percent(Rate(c.success, evaluated)) + " [" + Percent(ci.lo) + ", " + Percent(ci.hi) + "]"
+                        : std::string("-"));
+  for (const char* m : kTableMetrics) {
+    const int k = MetricIndex(runs, m);
+    const std::string v = k < 0 ? "-" : MedianIqr(c.success_values[static_cast<size_t>(k)]);
+    md << ' ' << v << " |";
+    tex << " & " << TexEscape(v);
+  }
+  md << '\n';
+  tex << " \\\\\n";
+}
+
+// table.md and table.tex: one table per scenario group.
+void MakeTables(const Runs& runs, const std::vector<Cell>& cells, const ManifestInfo& info, std::string* md_text,
+                std::string* tex_text) {
+  std::ostringstream md, tex;
+  md << TableMdHead(runs, info);
+  tex << "% " << TexEscape(info.suite_name) << ": generated by vsplan bench (docs/bench.md). Needs \\usepackage{booktabs}.\n";
+  int group = -1;
+  for (const Cell& c : cells) {
+    if (c.group != group) {
+      if (group >= 0) tex << "\\bottomrule\n\\end{tabular}\n\n";
+      group = c.group;
+      WriteGroupHead(runs, group, md, tex);
+    }
+    WriteCellRow(runs, c, md, tex);
+  }
+  if (group >= 0) tex << "\\bottomrule\n\\end{tabular}\n";
+  md << "\nPaired comparisons (each pair of planner configurations on the cases both solved): paired.csv. "
+        "Performance profiles: profiles.csv, anytime.csv (docs/bench.md).\n";
+  *md_text = md.str();
+  *tex_text = tex.str();
+}
+
+// The rows of one (group, variant): instance -> configuration -> row.
+using InstanceRows = std::map<int, std::map<int, const Runs::Row*>>;
+
+// One row of paired.csv: configurations a and b on the instances of one (group, variant) that neither refused.
+void WritePairRow(const Runs& runs, std::pair<int, int> group_variant, const InstanceRows& rows, int a, int b,
+                  std::ostream& os) {
+  long instances = 0, both = 0, a_only = 0, b_only = 0, neither = 0;
+  std::vector<std::vector<double>> va(std::size(kTableMetrics)), vb(std::size(kTableMetrics));
+  for (const auto& inst : rows) {
+    const auto ia = inst.second.find(a), ib = inst.second.find(b);
+    if (ia == inst.second.end() || ib == inst.second.end()) continue;
+    if (ia->second->status == Status::kInvalidInput || ib->second->status == Status::kInvalidInput) continue;
+    ++instances;
+    const bool sa = ia->second->status == Status::kSuccess, sb = ib->second->status == Status::kSuccess;
+    both += sa && sb;
+    a_only += sa && !sb;
+    b_only += sb && !sa;
+    neither += !sa && !sb;
+    if (!(sa && sb)) continue;
+    for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
+      const int m = MetricIndex(runs, kTableMetrics[k]);
       if (m < 0) continue;
-      std::vector<std::vector<double>> cost(P, std::vector<double>(S, kFailed));
-      std::vector<bool> present(P, false);
-      for (const auto& r : runs.rows) {
-        present[static_cast<size_t>(r.instance)] = true;
-        if (r.status != Status::kSuccess) continue;
-        double v = r.m[static_cast<size_t>(m)];
-        if (!std::isfinite(v)) continue;
-        if (pm.invert) {
-          if (v <= 0.0) continue;
-          v = 1.0 / v;
-        }
-        cost[static_cast<size_t>(r.instance)][static_cast<size_t>(r.config)] = std::max(v, pm.floor);
-      }
-      const auto profiles = PerformanceProfiles(cost);
-      for (size_t s = 0; s < S; ++s) {
-        for (const ProfileStep& st : profiles[s]) {
-          os << pm.metric << (pm.invert ? "_inverted" : "") << ',' << CsvCell(runs.configs[s]) << ','
-             << Num(st.tau) << ',' << Num(st.rho) << '\n';
-        }
+      const double x = ia->second->m[static_cast<size_t>(m)], y = ib->second->m[static_cast<size_t>(m)];
+      if (std::isfinite(x) && std::isfinite(y)) {
+        va[k].push_back(x);
+        vb[k].push_back(y);
       }
     }
-    if (!WriteFileAtomically(dir + "/profiles.csv", os.str(), error)) return false;
-    std::ostringstream any;
-    any << "planner,plan_time_ms,fraction_solved\n";
-    const int t = metric_index("plan_time_ms");
-    for (size_t s = 0; s < S && t >= 0; ++s) {
-      std::vector<double> times;
-      for (const auto& r : runs.rows) {
-        if (static_cast<size_t>(r.config) == s && r.status == Status::kSuccess &&
-            std::isfinite(r.m[static_cast<size_t>(t)])) {
-          times.push_back(r.m[static_cast<size_t>(t)]);
-        }
-      }
-      std::sort(times.begin(), times.end());
-      any << CsvCell(runs.configs[s]) << ",0,0\n";
-      for (size_t i = 0; i < times.size(); ++i) {
-        if (i + 1 < times.size() && times[i + 1] == times[i]) continue;
-        any << CsvCell(runs.configs[s]) << ',' << Num(times[i]) << ',' << Num(static_cast<double>(i + 1) / P) << '\n';
-      }
-    }
-    if (!WriteFileAtomically(dir + "/anytime.csv", any.str(), error)) return false;
   }
+  os << CsvCell(runs.groups[static_cast<size_t>(group_variant.first)]) << ','
+     << CsvCell(runs.variants[static_cast<size_t>(group_variant.second)]) << ',' << CsvCell(runs.configs[a]) << ','
+     << CsvCell(runs.configs[b]) << ',' << instances << ',' << both << ',' << a_only << ',' << b_only << ','
+     << neither;
+  for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
+    std::sort(va[k].begin(), va[k].end());
+    std::sort(vb[k].begin(), vb[k].end());
+    os << ',' << Num(Quantile(va[k], 0.5)) << ',' << Num(Quantile(vb[k], 0.5));
+  }
+  os << '\n';
+}
 
+// paired.csv: for each (group, variant) and each pair of configurations, the cases both solved.
+std::string PairedCsv(const Runs& runs) {
+  std::ostringstream os;
+  os << "scenario_group,variant,planner_a,planner_b,instances,both_success,a_only,b_only,neither";
+  for (const char* m : kTableMetrics) os << ',' << m << "_median_a," << m << "_median_b";
+  os << '\n';
+  std::map<std::pair<int, int>, InstanceRows> by;
+  for (const auto& r : runs.rows) by[{r.group, r.variant}][r.instance][r.config] = &r;
+  for (const auto& gv : by) {
+    std::set<int> configs;
+    for (const auto& inst : gv.second) {
+      for (const auto& kv : inst.second) configs.insert(kv.first);
+    }
+    for (int a : configs) {
+      for (int b : configs) {
+        if (b > a) WritePairRow(runs, gv.first, gv.second, a, b, os);
+      }
+    }
+  }
+  return os.str();
+}
+
+// profiles.csv: performance profiles over every problem instance of the suite (a refused or failed run is an
+// infinite cost).
+std::string ProfilesCsv(const Runs& runs) {
+  const size_t P = runs.instances.size(), S = runs.configs.size();
+  std::ostringstream os;
+  os << "metric,planner,tau,rho\n";
+  for (const ProfileMetric& pm : kProfileMetrics) {
+    const int m = MetricIndex(runs, pm.metric);
+    if (m < 0) continue;
+    std::vector<std::vector<double>> cost(P, std::vector<double>(S, kFailed));
+    for (const auto& r : runs.rows) {
+      if (r.status != Status::kSuccess) continue;
+      double v = r.m[static_cast<size_t>(m)];
+      if (!std::isfinite(v)) continue;
+      if (pm.invert) {
+        if (v <= 0.0) continue;
+        v = 1.0 / v;
+      }
+      cost[static_cast<size_t>(r.instance)][static_cast<size_t>(r.config)] = std::max(v, pm.floor);
+    }
+    const auto profiles = PerformanceProfiles(cost);
+    for (size_t s = 0; s < S; ++s) {
+      for (const ProfileStep& st : profiles[s]) {
+        os << pm.metric << (pm.invert ? "_inverted" : "") << ',' << CsvCell(runs.configs[s]) << ',' << Num(st.tau)
+           << ',' << Num(st.rho) << '\n';
+      }
+    }
+  }
+  return os.str();
+}
+
+// anytime.csv: the fraction of instances solved within a plan time.
+std::string AnytimeCsv(const Runs& runs) {
+  const size_t P = runs.instances.size(), S = runs.configs.size();
+  std::ostringstream any;
+  any << "planner,plan_time_ms,fraction_solved\n";
+  const int t = MetricIndex(runs, "plan_time_ms");
+  for (size_t s = 0; s < S && t >= 0; ++s) {
+    std::vector<double> times;
+    for (const auto& r : runs.rows) {
+      if (static_cast<size_t>(r.config) == s && r.status == Status::kSuccess &&
+          std::isfinite(r.m[static_cast<size_t>(t)])) {
+        times.push_back(r.m[static_cast<size_t>(t)]);
+      }
+    }
+    std::sort(times.begin(), times.end());
+    any << CsvCell(runs.configs[s]) << ",0,0\n";
+    for (size_t i = 0; i < times.size(); ++i) {
+      if (i + 1 < times.size() && times[i + 1] == times[i]) continue;
+      any << CsvCell(runs.configs[s]) << ',' << Num(times[i]) << ',' << Num(static_cast<double>(i + 1) / P) << '\n';
+    }
+  }
+  return any.str();
+}
+
+}  // namespace
+
+bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::string* error) {
+  Runs runs;
+  if (!ReadRuns(dir + "/runs.csv", &runs, error)) return false;
+  const std::vector<Cell> cells = MakeCells(runs);
+  std::string md, tex;
+  MakeTables(runs, cells, info, &md, &tex);
+  const std::pair<const char*, std::string> files[] = {{"summary.csv", SummaryCsv(runs, cells)},
+                                                       {"table.md", md},
+                                                       {"table.tex", tex},
+                                                       {"paired.csv", PairedCsv(runs)},
+                                                       {"profiles.csv", ProfilesCsv(runs)},
+                                                       {"anytime.csv", AnytimeCsv(runs)}};
+  for (const auto& f : files) {
+    if (!WriteFileAtomically(dir + "/" + f.first, f.second, error)) return false;
+  }
   if (!WriteOmplLogs(dir, info, runs, error)) return false;
   return WriteManifest(dir, info, static_cast<long>(runs.rows.size()), error);
 }
