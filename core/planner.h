@@ -165,7 +165,7 @@ class Registry {
   std::unique_ptr<Planner> Create(const std::string& name, const Options& options, std::string* error) const;
   std::vector<std::string> Names() const;  // sorted
   // The subset of `options` that planner `name` accepts (all of them for an unknown name): used when a run
-  // swaps the scenario's planner for another one, so that shared keys (n_poses, alpha_px) carry over.
+  // swaps the scenario's planner for another one, so that shared keys (n_poses; alpha_px from potential_field to straight_line) carry over.
   Options AcceptedOptions(const std::string& name, const Options& options) const;
 
  private:
