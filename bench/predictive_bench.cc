@@ -31,7 +31,7 @@ struct Fixture {
     auto planner = BuiltinRegistry().Create(sc.planner, sc.planner_options, &e);
     const PlanningProblem p = MakeProblem(sc, &e);
     plan = planner->Solve(p, Termination{});
-    if (!BuildReference(plan, sc.ReferencePeriod(), &ref, &e)) {
+    if (!BuildReference(plan, sc.control.ReferencePeriod(), &ref, &e)) {
       std::cerr << e << '\n';
       std::exit(2);
     }
@@ -50,7 +50,7 @@ void BM_FeedForwardTrackingStep(benchmark::State& state) {
   const Fixture& f = Fix();
   ControllerSetup cs;
   cs.camera = f.sc.camera_estimated;
-  cs.gain = f.sc.gain;
+  cs.gain = f.sc.control.gain;
   cs.reference = &f.ref;
   Controller c(cs);
   Vector6d v;
@@ -67,7 +67,7 @@ void BM_PredictiveTrackingStep(benchmark::State& state) {
   const Fixture& f = Fix();
   PredictiveOptions o;
   o.horizon = static_cast<int>(state.range(0));
-  o.period_s = f.sc.period_s;
+  o.period_s = f.sc.control.period_s;
   PredictiveTracker tr(f.sc.camera_estimated, &f.ref, o);
   Vector6d v;
   double evaluations = 0.0;

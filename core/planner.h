@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/camera.h"
@@ -131,19 +132,26 @@ struct PlannerSpec {
       : name(std::move(name_in)), description(std::move(description_in)), option_keys(std::move(option_keys_in)),
         factory(std::move(factory_in)), capabilities(capabilities_in) {}
   // From the planner's option table (OptionTable::Info): the keys, and what `list planners --verbose` shows.
+  // `retired`: keys no longer accepted, with what to use instead (OptionTable::retired()).
   static PlannerSpec WithOptions(std::string name_in, std::string description_in, std::vector<OptionInfo> options_in,
-                                 PlannerFactory factory_in, PlannerCapabilities capabilities_in = {}) {
+                                 PlannerFactory factory_in, PlannerCapabilities capabilities_in = {},
+                                 std::vector<std::pair<std::string, std::string>> retired = {}) {
     std::vector<std::string> keys;
     for (const auto& o : options_in) keys.push_back(o.key);
     PlannerSpec s(std::move(name_in), std::move(description_in), std::move(keys), std::move(factory_in),
                   capabilities_in);
     s.options = std::move(options_in);
+    s.retired_options = std::move(retired);
     return s;
   }
+  // Why `key` is refused, one line: "planner 'N' has no option 'K' (accepted: ...)", or for a retired key
+  // "planner 'N': option 'K': renamed ...".
+  std::string NoOption(const std::string& key) const;
   std::string name;
   std::string description;               // one line, shown by `vsplan list planners --verbose`
   std::vector<std::string> option_keys;  // the options it accepts; others are rejected by name
   std::vector<OptionInfo> options;       // default, unit, bound and help of each (empty for a spec given keys only)
+  std::vector<std::pair<std::string, std::string>> retired_options;  // old key -> what to use instead
   PlannerFactory factory;
   PlannerCapabilities capabilities;
 };
@@ -152,22 +160,24 @@ class Registry {
  public:
   // False if the name is taken or empty.
   bool Add(PlannerSpec spec);
-  // Declares what planner `name` promises; false for an unknown name.
-  bool SetCapabilities(const std::string& name, const PlannerCapabilities& caps);
   const PlannerSpec* Find(const std::string& name) const;
   // nullptr with *error set for an unknown name, an unknown option or an invalid value.
   std::unique_ptr<Planner> Create(const std::string& name, const Options& options, std::string* error) const;
   std::vector<std::string> Names() const;  // sorted
   // The subset of `options` that planner `name` accepts (all of them for an unknown name): used when a run
-  // swaps the scenario's planner for another one, so that shared keys (n_poses, alpha_px) carry over.
+  // swaps the scenario's planner for another one, so that shared keys (n_poses; alpha_px from potential_field to straight_line) carry over.
   Options AcceptedOptions(const std::string& name, const Options& options) const;
 
  private:
   std::vector<PlannerSpec> specs_;
 };
 
-// The registry with every built-in planner (planners/register_all.cc).
+// A registry value with every built-in planner (planners/register_all.cc), each with the capabilities its
+// family declares where it registers it. The CLI builds one, adds the plugins' planners to it (LoadPlugin) and
+// passes it down; nothing in the library holds a mutable registry.
+Registry MakeBuiltinRegistry();
+// One MakeBuiltinRegistry() built on first use and never changed: for code that loads no plugin (tests, the
+// microbenchmarks).
 const Registry& BuiltinRegistry();
-Registry* MutableBuiltinRegistry();
 
 }  // namespace vsplan

@@ -133,10 +133,10 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
   const Pose iTo = sc.initial_in_desired.Inverse() * sc.desired_T_target;
   ProjectPoints(sc.camera_true, iTo, sc.points_target, &p.initial_image_px, nullptr);
   ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &p.desired_image_px, nullptr);
-  if (sc.noise_sigma_px > 0.0) {
+  if (sc.noise.sigma_px > 0.0) {
     // A stream of its own (seed + 1), so that the closed loop's noise does not depend on this draw.
-    std::mt19937_64 rng(sc.noise_seed + 1);
-    std::normal_distribution<double> g(0.0, sc.noise_sigma_px);
+    std::mt19937_64 rng(sc.noise.seed + 1);
+    std::normal_distribution<double> g(0.0, sc.noise.sigma_px);
     for (int i = 0; i < p.initial_image_px.size(); ++i) p.initial_image_px(i) += g(rng);
     for (int i = 0; i < p.desired_image_px.size(); ++i) p.desired_image_px(i) += g(rng);
   }
@@ -191,12 +191,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
       const bool from_set = std::find(sc.planner_options_set.begin(), sc.planner_options_set.end(), kv.first) !=
                             sc.planner_options_set.end();
       if (from_set) {
-        std::string accepted;
-        for (const auto& k : spec->option_keys) accepted += (accepted.empty() ? "" : ", ") + k;
-        if (error) {
-          *error = "--set planner.options." + kv.first + ": planner '" + name + "' has no option '" + kv.first +
-                   "' (accepted: " + accepted + ")";
-        }
+        if (error) *error = "--set planner.options." + kv.first + ": " + spec->NoOption(kv.first);
         return false;
       }
       unused.push_back("planner.options." + kv.first);
@@ -247,10 +242,10 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   ReferenceTrajectory ref;
   ControllerSetup cs;
   cs.camera = sc.camera_estimated;
-  cs.gain = sc.gain;
+  cs.gain = sc.control.gain;
   cs.law = out->plan.control;
   cs.interaction = out->plan.interaction;
-  cs.feed_forward = sc.feed_forward && out->plan.feed_forward;
+  cs.feed_forward = sc.control.feed_forward && out->plan.feed_forward;
   cs.desired_image_px = out->problem.desired_image_px;
   if (sc.target_known) {
     ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, nullptr, &cs.desired_depth_m);
@@ -275,24 +270,24 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   cs.desired_T_target = sc.desired_T_target;
   cs.depth_scale = sc.disturbances.depth_scale;
   cs.depth_bias_m = sc.disturbances.depth_bias_m;
-  double settle = 0.0, max_time = sc.max_time_s > 0.0 ? sc.max_time_s : 60.0;
+  double settle = 0.0, max_time = sc.stop.max_time_s > 0.0 ? sc.stop.max_time_s : 60.0;
   // The work of the run (core/limits.h), in doubles before any conversion and before the reference is
   // built: a reference of at most kMaxSimSteps knots, a run of at most kMaxSimSteps control periods. More is
   // invalid input, with the figures.
   std::ostringstream too_much;
   const double knots = std::max<double>(2.0, static_cast<double>(out->plan.image_px.size()));
-  const double ref_duration_s = (knots - 1.0) * sc.ReferencePeriod();  // BuildReference's spline
-  if (cs.law == ControlLaw::kTracking) max_time = ref_duration_s + sc.extra_time_s;
-  const double periods = std::ceil(max_time / sc.period_s);
+  const double ref_duration_s = (knots - 1.0) * sc.control.ReferencePeriod();  // BuildReference's spline
+  if (cs.law == ControlLaw::kTracking) max_time = ref_duration_s + sc.stop.extra_time_s;
+  const double periods = std::ceil(max_time / sc.control.period_s);
   if (cs.law == ControlLaw::kTracking && knots > static_cast<double>(kMaxSimSteps)) {
     too_much << "the plan has " << out->plan.image_px.size() << " poses, more than the " << kMaxSimSteps
              << " a reference may have (docs/scenario.md, Limits)";
   } else if (!(periods <= static_cast<double>(kMaxSimSteps))) {
-    too_much << "the run would take " << periods << " control periods of control.period_s = " << sc.period_s << " s (";
+    too_much << "the run would take " << periods << " control periods of control.period_s = " << sc.control.period_s << " s (";
     if (cs.law == ControlLaw::kTracking) {
-      too_much << "the reference of " << ref_duration_s << " s + stop.extra_time_s = " << sc.extra_time_s << " s";
+      too_much << "the reference of " << ref_duration_s << " s + stop.extra_time_s = " << sc.stop.extra_time_s << " s";
     } else {
-      too_much << (sc.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
+      too_much << (sc.stop.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
     }
     too_much << "), more than the " << kMaxSimSteps << " of one run (docs/scenario.md, Limits)";
   }
@@ -306,11 +301,11 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   if (cs.law == ControlLaw::kTracking) {
     std::string why;
     // timing (core/timing.h): uniform at the scenario's period, or at the period the limits require; topp below.
-    double ref_period = sc.ReferencePeriod();
+    double ref_period = sc.control.ReferencePeriod();
     std::string timing_note;
-    if (!sc.timing_topp && sc.timing_limits.Any() &&
-        !UniformPeriodForLimits(out->plan, sc.ReferencePeriod(), sc.target_known ? 1.0 : out->problem.d_hat_m,
-                                sc.timing_limits, &ref_period, &timing_note, &why)) {
+    if (!sc.timing.topp && sc.timing.limits.Any() &&
+        !UniformPeriodForLimits(out->plan, sc.control.ReferencePeriod(), sc.target_known ? 1.0 : out->problem.d_hat_m,
+                                sc.timing.limits, &ref_period, &timing_note, &why)) {
       ref_period = -1.0;  // BuildReference refuses it; the message is why
     }
     if (ref_period < 0.0 || !BuildReference(out->plan, ref_period, &ref, &why)) {
@@ -320,14 +315,16 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
       return true;
     }
     // timing.law: topp (core/timing.h): the same splines, played at the time-optimal p(t).
-    if (sc.timing_topp && !TimeOptimalLaw(out->plan, sc.ReferencePeriod(), sc.target_known ? 1.0 : out->problem.d_hat_m,
-                                          sc.timing_limits, &ref.time_law, &timing_note, &why)) {
+    if (sc.timing.topp && !TimeOptimalLaw(out->plan, sc.control.ReferencePeriod(),
+                                          sc.target_known ? 1.0 : out->problem.d_hat_m, sc.timing.limits,
+                                          &ref.time_law, &timing_note, &why)) {
       sum.status = Status::kPlanningFailed;
       sum.message = why;
       ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
       return true;
     }
-    if ((sc.timing_topp || sc.timing_limits.Any()) && !(ref.duration_s() + sc.extra_time_s <= kMaxSimSteps * sc.period_s)) {
+    if ((sc.timing.topp || sc.timing.limits.Any()) &&
+        !(ref.duration_s() + sc.stop.extra_time_s <= kMaxSimSteps * sc.control.period_s)) {
       sum.status = Status::kInvalidInput;
       sum.message = "timing: the reference takes " + std::to_string(ref.duration_s()) +
                     " s, more control periods than the " + std::to_string(kMaxSimSteps) +
@@ -342,18 +339,18 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     if (!cert.empty()) reference_note += (reference_note.empty() ? "" : "; ") + cert;
     sum.reference_duration_s = ref.duration_s();
     settle = ref.duration_s();
-    max_time = ref.duration_s() + sc.extra_time_s;
+    max_time = ref.duration_s() + sc.stop.extra_time_s;
   }
   // control.tracker: predictive (issue 15): the visual predictive tracker replaces the feed-forward law.
   std::unique_ptr<PredictiveTracker> predictive;
-  if (sc.tracker_predictive && cs.law == ControlLaw::kTracking) {
+  if (sc.control.tracker_predictive && cs.law == ControlLaw::kTracking) {
     PredictiveOptions po;
-    po.horizon = sc.predictive_horizon;
-    po.period_s = sc.period_s;
+    po.horizon = sc.control.horizon;
+    po.period_s = sc.control.period_s;
     po.latency_periods = std::min(sc.disturbances.latency_periods, 16);
     if (sc.disturbances.max_linear_mps > 0.0) po.max_linear_mps = sc.disturbances.max_linear_mps;
     if (sc.disturbances.max_angular_radps > 0.0) po.max_angular_radps = sc.disturbances.max_angular_radps;
-    po.effort_weight = sc.predictive_effort_weight;
+    po.effort_weight = sc.control.effort_weight;
     po.depth_scale = sc.disturbances.depth_scale;
     po.depth_bias_m = sc.disturbances.depth_bias_m;
     predictive = std::make_unique<PredictiveTracker>(sc.camera_estimated, &ref, po);
@@ -366,7 +363,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   sim.camera_true = sc.camera_true;
   sim.points_target = sc.points_target;
   sim.desired_T_target = sc.desired_T_target;
-  sim.initial_in_desired = sc.initial_in_desired;
+  sim.desired_T_initial = sc.initial_in_desired;
   sim.robot = robot;
   // Hand-eye error: the arm as it is differs from the model the controller (and the planner) use.
   RobotModel robot_true;
@@ -375,17 +372,15 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     robot_true.set_hand_eye(robot->hand_eye() * sc.disturbances.hand_eye_error);
     sim.robot_true = &robot_true;
   }
-  sim.disturbances = sc.disturbances;
   sim.base_T_target = sc.base_T_target;
   sim.q_initial = sc.q_initial;
-  sim.period_s = sc.period_s;
-  sim.noise_sigma_px = sc.noise_sigma_px;
-  sim.noise_seed = sc.noise_seed;
-  sim.convergence_px = sc.convergence_px;
   sim.desired_image_px = out->desired_image_true_px;
+  sim.control = sc.control;
+  sim.noise = sc.noise;
+  sim.stop = sc.stop;
+  sim.disturbances = sc.disturbances;
   sim.settle_after_s = settle;
-  sim.max_time_s = max_time;
-  sim.max_wall_s = sc.max_wall_s;
+  sim.time_limit_s = max_time;
   const CostClock sim_clock;
   out->record = Simulate(sim, &controller);
   const double sim_wall_ms = sim_clock.WallMs(), sim_cpu_ms = sim_clock.CpuMs();

@@ -76,7 +76,7 @@ TEST(PredictiveTracker, GradientsMatchFiniteDifferences) {
 // keeps the twists within their bounds.
 TEST(PredictiveTracker, KnownPlanarSucceedsAndTracksTightly) {
   Scenario sc = LoadPaperScenario("known_planar", {"control.tracker=predictive"});
-  EXPECT_TRUE(sc.tracker_predictive);
+  EXPECT_TRUE(sc.control.tracker_predictive);
   RunOutput out;
   std::string e;
   ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "", &out, &e)) << e;
@@ -92,9 +92,23 @@ TEST(PredictiveTracker, ScenarioKeysAreChecked) {
   Scenario sc;
   std::string e;
   const std::string path = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  // The rows of kControlKeys (a choice, an integer, a number) land in ControlSettings.
+  ASSERT_TRUE(LoadScenario(path, {"control.tracker=predictive", "control.horizon=7", "control.effort_weight=0.5"},
+                           &sc, &e))
+      << e;
+  EXPECT_TRUE(sc.control.tracker_predictive);
+  EXPECT_EQ(sc.control.horizon, 7);
+  EXPECT_EQ(sc.control.effort_weight, 0.5);
+  ASSERT_TRUE(LoadScenario(path, {"control.tracker=feed_forward"}, &sc, &e)) << e;
+  EXPECT_FALSE(sc.control.tracker_predictive);
+  EXPECT_EQ(sc.control.horizon, 5);
   EXPECT_FALSE(LoadScenario(path, {"control.tracker=mpc"}, &sc, &e));
-  EXPECT_NE(e.find("control.tracker"), std::string::npos) << e;
+  EXPECT_NE(e.find("control.tracker: expected feed_forward or predictive, got 'mpc'"), std::string::npos) << e;
   EXPECT_FALSE(LoadScenario(path, {"control.horizon=0"}, &sc, &e));
+  EXPECT_NE(e.find("control.horizon"), std::string::npos) << e;
+  EXPECT_FALSE(LoadScenario(path, {"control.horizon=51"}, &sc, &e));
+  EXPECT_NE(e.find("control.horizon"), std::string::npos) << e;
+  EXPECT_FALSE(LoadScenario(path, {"control.horizon=2.5"}, &sc, &e));
   EXPECT_NE(e.find("control.horizon"), std::string::npos) << e;
   EXPECT_FALSE(LoadScenario(path, {"control.effort_weight=-1"}, &sc, &e));
   EXPECT_NE(e.find("control.effort_weight"), std::string::npos) << e;

@@ -59,9 +59,9 @@ void CheckLimitsAtEverySample(const std::string& name) {
   const TimingLimits lim = PaperLimits();
   TimingPath path;
   std::string note, e;
-  ASSERT_TRUE(BuildTimingPath(plan, sc.ReferencePeriod(), 1.0, lim, &path, &note, &e)) << e;
+  ASSERT_TRUE(BuildTimingPath(plan, sc.control.ReferencePeriod(), 1.0, lim, &path, &note, &e)) << e;
   ReferenceTrajectory ref;
-  ASSERT_TRUE(BuildReference(plan, sc.ReferencePeriod(), &ref, &e)) << e;
+  ASSERT_TRUE(BuildReference(plan, sc.control.ReferencePeriod(), &ref, &e)) << e;
   ASSERT_TRUE(ToppRa(path, &ref.time_law, &e)) << e;
   EXPECT_LE(MaxRelativeViolation(path, ref.time_law), 1e-9);
   const auto& t = ref.time_law.t();
@@ -182,10 +182,13 @@ TEST(TimingScenario, KeysAreReadAndChecked) {
   std::string e;
   const std::string path = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
   EXPECT_TRUE(LoadScenario(path, {"timing.law=topp", "timing.max_image_speed_pxps=80"}, &sc, &e)) << e;
-  EXPECT_TRUE(sc.timing_topp);
-  EXPECT_EQ(sc.timing_limits.max_image_speed_pxps, 80.0);
+  EXPECT_TRUE(sc.timing.topp);
+  EXPECT_EQ(sc.timing.limits.max_image_speed_pxps, 80.0);
   EXPECT_FALSE(LoadScenario(path, {"timing.law=fast"}, &sc, &e));
-  EXPECT_NE(e.find("timing.law"), std::string::npos) << e;
+  EXPECT_NE(e.find("timing.law: expected uniform or topp, got 'fast'"), std::string::npos) << e;
+  EXPECT_TRUE(LoadScenario(path, {"timing.law=uniform", "timing.max_joint_velocity=0.5"}, &sc, &e)) << e;
+  EXPECT_FALSE(sc.timing.topp);
+  EXPECT_EQ(sc.timing.limits.max_joint_velocity, 0.5);
   EXPECT_FALSE(LoadScenario(path, {"timing.law=topp", "timing.max_linear_mps=-1"}, &sc, &e));
   EXPECT_NE(e.find("timing.max_linear_mps"), std::string::npos) << e;
   EXPECT_FALSE(LoadScenario(path, {"timing.law=topp"}, &sc, &e));
@@ -210,7 +213,7 @@ TEST(TimingScenario, ToppRunFollowsTheSamePath) {
   EXPECT_NEAR((out.record.s_ref_px.front() - out.plan.image_px.front()).norm(), 0.0, 1e-9);
   EXPECT_NEAR((out.record.s_ref_px.back() - out.plan.image_px.back()).norm(), 0.0, 1e-9);
   // uniform with the same limits: the knot spacing at which the peaks meet the limits.
-  sc.timing_topp = false;
+  sc.timing.topp = false;
   RunOutput uni;
   ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "", &uni, &e)) << e;
   EXPECT_EQ(uni.summary.status, Status::kSuccess) << uni.summary.message;
