@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
 #include <utility>
 
@@ -31,17 +33,26 @@ bool FromString(const std::string& name, Repulsion* r) {
   return true;
 }
 
-const char* ToString(Escape e) { return e == Escape::kSwitchRepulsion ? "switch_repulsion" : "raise_gains"; }
+const char* ToString(Escape e) {
+  switch (e) {
+    case Escape::kSwitchRepulsion: return "switch_repulsion";
+    case Escape::kRandomWalk: return "random_walk";
+    case Escape::kVirtualGoal: return "virtual_goal";
+    case Escape::kHybridRrtConnect: return "hybrid_rrtconnect";
+    case Escape::kRaiseGains: break;
+  }
+  return "raise_gains";
+}
 
 bool FromString(const std::string& name, Escape* e) {
-  if (name == "raise_gains") {
-    *e = Escape::kRaiseGains;
-  } else if (name == "switch_repulsion") {
-    *e = Escape::kSwitchRepulsion;
-  } else {
-    return false;
+  for (Escape c : {Escape::kRaiseGains, Escape::kSwitchRepulsion, Escape::kRandomWalk, Escape::kVirtualGoal,
+                   Escape::kHybridRrtConnect}) {
+    if (name == ToString(c)) {
+      *e = c;
+      return true;
+    }
   }
-  return true;
+  return false;
 }
 
 const char* ToString(Barrier b) { return b == Barrier::kProduct ? "product" : "per_feature"; }
@@ -71,6 +82,11 @@ bool PotentialFieldOptions::IsValid(std::string* error) const {
   else if (max_steps_factor < 1) os << "max_steps_factor must be >= 1, got " << max_steps_factor;
   else if (max_step_halvings < 0) os << "max_step_halvings must be >= 0, got " << max_step_halvings;
   else if (!(min_jacobian_ratio >= 0.0 && min_jacobian_ratio < 1.0)) os << "min_jacobian_ratio must be in [0, 1), got " << min_jacobian_ratio;
+  else if (escape_attempts < 1) os << "escape_attempts must be >= 1, got " << escape_attempts;
+  else if (!(escape_scale > 0.0 && std::isfinite(escape_scale))) os << "escape_scale must be > 0, got " << escape_scale;
+  else if (seed < 1) os << "seed must be >= 1, got " << seed;
+  else if (hybrid_waypoints < 1) os << "hybrid_waypoints must be >= 1, got " << hybrid_waypoints;
+  else if (!(joint_fade_Y >= 0.0 && std::isfinite(joint_fade_Y))) os << "joint_fade_Y must be >= 0, got " << joint_fade_Y;
   else return true;
   if (error) *error = os.str();
   return false;
@@ -79,7 +95,8 @@ bool PotentialFieldOptions::IsValid(std::string* error) const {
 std::vector<std::string> PotentialFieldOptions::Keys() {
   return {"gamma",       "chi",          "alpha_px",      "joint_influence", "n_poses",          "barrier",
           "stall_window", "stall_progress", "escape_factor", "max_escapes",   "max_steps_factor", "max_step_halvings",
-          "min_jacobian_ratio", "repulsion", "escape"};
+          "min_jacobian_ratio", "repulsion", "escape", "escape_attempts", "escape_scale", "seed", "hybrid_waypoints",
+          "joint_fade_Y"};
 }
 
 bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error) {
@@ -99,7 +116,10 @@ bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions*
   std::string escape;
   o.GetString("escape", ToString(p.escape), &escape);
   if (!FromString(escape, &p.escape)) {
-    if (error) *error = "option 'escape': expected raise_gains or switch_repulsion, got '" + escape + "'";
+    if (error) {
+      *error = "option 'escape': expected raise_gains, switch_repulsion, random_walk, virtual_goal or "
+               "hybrid_rrtconnect, got '" + escape + "'";
+    }
     return false;
   }
   const bool ok = o.GetDouble("gamma", p.gamma, &p.gamma, error) && o.GetDouble("chi", p.chi, &p.chi, error) &&
@@ -112,7 +132,12 @@ bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions*
                   o.GetInt("max_escapes", p.max_escapes, &p.max_escapes, error) &&
                   o.GetInt("max_steps_factor", p.max_steps_factor, &p.max_steps_factor, error) &&
                   o.GetInt("max_step_halvings", p.max_step_halvings, &p.max_step_halvings, error) &&
-                  o.GetDouble("min_jacobian_ratio", p.min_jacobian_ratio, &p.min_jacobian_ratio, error);
+                  o.GetDouble("min_jacobian_ratio", p.min_jacobian_ratio, &p.min_jacobian_ratio, error) &&
+                  o.GetInt("escape_attempts", p.escape_attempts, &p.escape_attempts, error) &&
+                  o.GetDouble("escape_scale", p.escape_scale, &p.escape_scale, error) &&
+                  o.GetInt("seed", p.seed, &p.seed, error) &&
+                  o.GetInt("hybrid_waypoints", p.hybrid_waypoints, &p.hybrid_waypoints, error) &&
+                  o.GetDouble("joint_fade_Y", p.joint_fade_Y, &p.joint_fade_Y, error);
   if (!ok || !p.IsValid(error)) return false;
   *out = p;
   return true;
@@ -409,7 +434,23 @@ bool MakeProblemScene(const PlanningProblem& p, ScaledScene* scene, std::string*
   return true;
 }
 
+// The joint-band fade, kept apart from the force kernel: Descend multiplies chi by it.
+double JointFade(const PotentialFieldOptions& options, double distance_to_goal) {
+  if (!(options.joint_fade_Y > 0.0)) return 1.0;
+  return std::min(1.0, distance_to_goal / options.joint_fade_Y);
+}
+
 namespace {
+
+// One leg of an escape: a descent from (Y, q) attracted to `goal`, with step eps, at most max_steps steps
+// (-1: the usual limit).
+struct DescentLeg {
+  Vector6d Y = Vector6d::Zero();
+  Joints q = Joints::Zero();
+  Vector6d goal = Vector6d::Zero();
+  double eps = 0.0;
+  long max_steps = -1;
+};
 
 bool ValidateProblem(const PlanningProblem& p, std::string* why) {
   return p.IsValid(false, "potential_field", why);
@@ -420,9 +461,10 @@ bool ValidateProblem(const PlanningProblem& p, std::string* why) {
 namespace {
 
 // One descent with the given options, on a termination already started (an escape that plans again shares
-// its clock).
+// its clock). With a leg (the escapes), the descent starts at leg->Y, leg->q with the step leg->eps and is
+// attracted to leg->goal instead of Y* = 0, for at most leg->max_steps steps.
 PlanResult Descend(const PlanningProblem& problem, const Termination& termination,
-                   const PotentialFieldOptions& options) {
+                   const PotentialFieldOptions& options, const DescentLeg* leg = nullptr) {
   PlanResult r;
   r.control = ControlLaw::kTracking;
   std::string why;
@@ -449,9 +491,11 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     scene = &scene_storage;
     scale = problem.d_hat_m;
   }
-  Vector6d Y = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
-  const double eps = Y.norm() / opt.n_poses;
-  const long max_steps = std::min<long>(termination.max_iterations, long(opt.max_steps_factor) * opt.n_poses);
+  Vector6d Y = leg ? leg->Y : PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
+  const Vector6d goal = leg ? leg->goal : Vector6d::Zero();
+  const double eps = leg ? leg->eps : Y.norm() / opt.n_poses;
+  long max_steps = std::min<long>(termination.max_iterations, long(opt.max_steps_factor) * opt.n_poses);
+  if (leg && leg->max_steps >= 0) max_steps = std::min(max_steps, leg->max_steps);
   const size_t cap = static_cast<size_t>(std::min<long>(max_steps, 200000)) + 2;
   r.poses_Y.reserve(cap);
   r.image_px.reserve(cap);
@@ -461,7 +505,7 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   r.force_joints.reserve(cap);
   if (has_robot) r.joints.reserve(cap);
 
-  Joints q = problem.q_initial;
+  Joints q = leg ? leg->q : problem.q_initial;
   double gamma = opt.gamma, chi = opt.chi;
   ForceTerms ft;
   auto record = [&](const Vector6d& Yk, const Joints& qk, const ForceTerms& f) {
@@ -476,12 +520,12 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   auto finish = [&](Status s, std::string msg) {
     r.status = s;
     r.message = std::move(msg);
-    r.final_distance = r.poses_Y.empty() ? Y.norm() : r.poses_Y.back().norm();
+    r.final_distance = (r.poses_Y.empty() ? Y : r.poses_Y.back()).norm();
     r.plan_time_ms = 1e3 * termination.ElapsedS();
     return std::move(r);  // r is not used after finish: no copy of a large plan
   };
 
-  if (Y.norm() <= kGoalToleranceY) {  // already at the goal: the problem is solved, one pose (Y* = 0)
+  if (!leg && Y.norm() <= kGoalToleranceY) {  // already at the goal: the problem is solved, one pose (Y* = 0)
     ComputeForces(problem, opt, Vector6d::Zero(), q, false, false, &ft, scene);
     record(Vector6d::Zero(), q, ft);
     std::ostringstream os;
@@ -510,24 +554,31 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     record(Y, q, ft);
     return finish(Status::kInvalidInput, "a target point is outside the initial image or behind the camera");
   }
-  double best = Y.norm();
+  double best = (Y - goal).norm();
   double window_start_best = best;
   long window_start = 0;
 
   for (long k = 0;; ++k) {
     record(Y, q, ft);
     r.iterations = k;
-    if (Y.norm() <= eps * (1.0 + 1e-9)) {
-      // Last step: reach Y* = 0 exactly (a step no longer than eps).
-      const Vector6d dY = -Y;
+    if ((Y - goal).norm() <= eps * (1.0 + 1e-9)) {
+      // Last step: reach Y* = 0 (or the leg's goal) exactly (a step no longer than eps).
+      const Vector6d dY = goal - Y;
       Joints dq = Joints::Zero();
       if (has_robot && !JointStep(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q), Y, dY,
                                   opt.min_jacobian_ratio, &dq, scale)) {
         return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm");
       }
       q += dq;
-      Y.setZero();
-      ComputeForces(problem, opt, Y, q, false, false, &ft, scene);
+      Y = goal;
+      if (leg) {  // an intermediate goal is checked as any other step
+        ComputeForces(problem, opt, Y, q, use_vis, use_joints, &ft, scene);
+        if ((use_vis && !(ft.in_front && ft.inside)) || (use_joints && !ft.ok)) {
+          return finish(Status::kPlanningFailed, "the leg's goal is outside the image or the joint ranges");
+        }
+      } else {
+        ComputeForces(problem, opt, Y, q, false, false, &ft, scene);
+      }
       record(Y, q, ft);
       r.iterations = k + 1;
       return finish(Status::kSuccess, note);
@@ -538,7 +589,8 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     }
     if (termination.TimeUp()) return finish(Status::kTimeout, "time limit reached");
 
-    Vector6d F = ft.attractive + gamma * ft.visibility + chi * ft.joints;  // eq. (7)
+    Vector6d F = ft.attractive + goal + gamma * ft.visibility +
+                 chi * JointFade(opt, (Y - goal).norm()) * ft.joints;  // eq. (7); attraction to the goal
     const double Fn = F.norm();
     if (!(Fn > 1e-12) || !ft.ok) {
       if (!ft.ok) return finish(Status::kPlanningFailed, "rank-deficient interaction matrix or a joint beyond its limit");
@@ -576,7 +628,7 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     ft = fnext;
 
     // Stagnation: over a window, the best ||Y|| must drop by a fraction of what free motion would give.
-    best = std::min(best, Y.norm());
+    best = std::min(best, (Y - goal).norm());
     if (k + 1 - window_start >= opt.stall_window) {
       const double gained = window_start_best - best;
       if (gained < opt.stall_progress * opt.stall_window * eps) {
@@ -598,30 +650,261 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
 
 }  // namespace
 
+namespace {
+
+// SplitMix64: the escapes' generator, seeded by the option `seed` and the bits of the problem's start, so that
+// a case always gives the same plan whatever ran before it.
+class EscapeRng {
+ public:
+  EscapeRng(int seed, const PlanningProblem& problem) : state_(0x9e3779b97f4a7c15ULL * std::uint64_t(seed)) {
+    const Vector6d Y0 = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
+    for (int i = 0; i < 6; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &Y0(i), sizeof bits);
+      state_ ^= bits;
+      Next();
+    }
+  }
+  std::uint64_t Next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  double Unit() { return double(Next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double Normal() {  // Box-Muller
+    const double u = 1.0 - Unit(), v = Unit();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(6.283185307179586 * v);
+  }
+  Vector6d Direction() {
+    Vector6d d;
+    do {
+      for (int i = 0; i < 6; ++i) d(i) = Normal();
+    } while (!(d.norm() > 1e-9));
+    return d.normalized();
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+bool Escapable(Status s) {
+  return s == Status::kLocalMinimum || s == Status::kNotConverged || s == Status::kPlanningFailed;
+}
+
+// The plan cut after its pose nearest the goal (a stall dithers about its minimum; what comes after adds
+// nothing). Every kept pose passed the step checks.
+void CutAtBest(PlanResult* r) {
+  if (r->poses_Y.empty()) return;
+  size_t best = 0;
+  for (size_t k = 1; k < r->poses_Y.size(); ++k) {
+    if (r->poses_Y[k].norm() < r->poses_Y[best].norm()) best = k;
+  }
+  const size_t n = best + 1;
+  r->poses_Y.resize(n);
+  if (r->image_px.size() > n) r->image_px.resize(n);
+  if (r->depths.size() > n) r->depths.resize(n);
+  if (r->joints.size() > n) r->joints.resize(n);
+  if (r->force_attractive.size() > n) r->force_attractive.resize(n);
+  if (r->force_visibility.size() > n) r->force_visibility.resize(n);
+  if (r->force_joints.size() > n) r->force_joints.resize(n);
+  r->final_distance = r->poses_Y.back().norm();
+}
+
+// `tail` continues `head` from its last pose (tail's first pose is that pose, dropped). Status and message are
+// tail's.
+PlanResult Join(const PlanResult& head, const PlanResult& tail) {
+  PlanResult r = head;
+  auto append = [](auto* to, const auto& from) {
+    if (from.size() > 1) to->insert(to->end(), from.begin() + 1, from.end());
+  };
+  append(&r.poses_Y, tail.poses_Y);
+  append(&r.image_px, tail.image_px);
+  append(&r.depths, tail.depths);
+  append(&r.joints, tail.joints);
+  append(&r.force_attractive, tail.force_attractive);
+  append(&r.force_visibility, tail.force_visibility);
+  append(&r.force_joints, tail.force_joints);
+  r.status = tail.status;
+  r.message = tail.message;
+  r.iterations = head.iterations + tail.iterations;
+  r.escapes = head.escapes + tail.escapes;
+  r.final_distance = r.poses_Y.empty() ? tail.final_distance : r.poses_Y.back().norm();
+  return r;
+}
+
+DescentLeg LegFrom(const PlanResult& from, const PlanningProblem& problem, double eps, const Vector6d& goal,
+                   long max_steps = -1) {
+  DescentLeg leg;
+  leg.Y = from.poses_Y.back();
+  leg.q = from.joints.empty() ? problem.q_initial : from.joints.back();
+  leg.goal = goal;
+  leg.eps = eps;
+  leg.max_steps = max_steps;
+  return leg;
+}
+
+std::string Fmt(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+
+}  // namespace
+
 PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
   Termination termination = termination_in;
   termination.Start();
   PlanResult first = Descend(problem, termination, options_);
-  if (options_.escape != Escape::kSwitchRepulsion || first.status != Status::kLocalMinimum ||
-      options_.repulsion == Repulsion::kGradient) {
-    return first;
+  const Escape escape = options_.escape;
+  if (escape == Escape::kRaiseGains) return first;
+  if (escape == Escape::kSwitchRepulsion) {
+    if (first.status != Status::kLocalMinimum || options_.repulsion == Repulsion::kGradient) return first;
+    // Escape switch_repulsion: the pseudo-inverse force is not the gradient of any potential and can stall
+    // away from the goal where the gradient of V_Y + gamma V_s + chi V_q still points somewhere; the stalled
+    // path is dropped and the whole plan is made again with the gradient form (every step of it is checked as
+    // any other: a success keeps every point inside the image and every joint within its limits).
+    PotentialFieldOptions other = options_;
+    other.repulsion = Repulsion::kGradient;
+    PlanResult second = Descend(problem, termination, other);
+    second.escapes += first.escapes + 1;
+    second.iterations += first.iterations;
+    std::ostringstream os;
+    os << "route: repulsion gradient (escape switch_repulsion after " << ToString(options_.repulsion)
+       << " ended in local_minimum: " << first.message << ")";
+    if (!second.message.empty()) os << "; " << second.message;
+    second.message = os.str();
+    second.plan_time_ms = 1e3 * termination.ElapsedS();
+    return second;
   }
-  // Escape switch_repulsion: the pseudo-inverse force is not the gradient of any potential and can stall
-  // away from the goal where the gradient of V_Y + gamma V_s + chi V_q still points somewhere; the stalled
-  // path is dropped and the whole plan is made again with the gradient form (every step of it is checked as
-  // any other: a success keeps every point inside the image and every joint within its limits).
-  PotentialFieldOptions other = options_;
-  other.repulsion = Repulsion::kGradient;
-  PlanResult second = Descend(problem, termination, other);
-  second.escapes += first.escapes + 1;
-  second.iterations += first.iterations;
-  std::ostringstream os;
-  os << "route: repulsion gradient (escape switch_repulsion after " << ToString(options_.repulsion)
-     << " ended in local_minimum: " << first.message << ")";
-  if (!second.message.empty()) os << "; " << second.message;
-  second.message = os.str();
-  second.plan_time_ms = 1e3 * termination.ElapsedS();
-  return second;
+  if (!Escapable(first.status) || first.poses_Y.empty()) return first;
+  const Vector6d Y0 = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
+  const double eps = Y0.norm() / options_.n_poses;
+  const std::string why = std::string(ToString(first.status)) + ": " + first.message;
+  auto done = [&](PlanResult r, const std::string& route) {
+    r.message = route + (r.message.empty() ? "" : "; " + r.message);
+    r.plan_time_ms = 1e3 * termination.ElapsedS();
+    return r;
+  };
+
+  if (escape == Escape::kHybridRrtConnect) {
+    // A sampled path from the start, then potential-field descents through its waypoints. The sampling
+    // planner's start checks are loosened to the start's own margins (it refuses a point nearer than its
+    // alpha_px to the border, a joint nearer than joint_margin to a limit), which the descent does not need.
+    const PlannerSpec* spec = registry_ ? registry_->Find("ompl_rrtconnect") : nullptr;
+    if (spec == nullptr) return done(first, "hybrid_rrtconnect: no ompl_rrtconnect in the registry after " + why);
+    Options o;
+    o.Set("n_poses", std::to_string(options_.n_poses));
+    o.Set("seed", std::to_string(options_.seed));
+    double margin_px = problem.camera.MinMarginPx(problem.initial_image_px);
+    margin_px = std::min(margin_px, problem.camera.MinMarginPx(problem.desired_image_px));
+    o.Set("alpha_px", Fmt(std::max(1e-3, std::min(options_.alpha_px, 0.9 * margin_px))));
+    if (problem.robot != nullptr) {
+      o.Set("joint_margin", Fmt(std::max(0.0, std::min(0.02, 0.9 * problem.robot->MinJointMargin(problem.q_initial)))));
+    }
+    std::string error;
+    std::unique_ptr<Planner> rrt = registry_->Create("ompl_rrtconnect", o, &error);
+    if (!rrt) return done(first, "hybrid_rrtconnect: " + error);
+    Termination rest = termination_in;
+    rest.max_time_s = termination_in.max_time_s - termination.ElapsedS();
+    PlanResult sampled = rrt->Solve(problem, rest);
+    if (sampled.status != Status::kSuccess || sampled.poses_Y.size() < 2) {
+      first.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + std::string(ToString(sampled.status)) + " (" +
+                      sampled.message + ") after " + why;
+      first.plan_time_ms = 1e3 * termination.ElapsedS();
+      return first;
+    }
+    // Re-smoothing: descents from waypoint to waypoint (the last one is Y* = 0), from the start.
+    const size_t n = sampled.poses_Y.size();
+    const int m = options_.hybrid_waypoints;
+    PlanResult path;
+    bool smooth = true;
+    std::string stop;
+    for (int w = 1; w <= m && smooth; ++w) {
+      const size_t idx = std::min(n - 1, (n - 1) * size_t(w) / size_t(m));
+      const Vector6d goal = w == m ? Vector6d::Zero() : sampled.poses_Y[idx];
+      PlanResult leg;
+      if (w == 1) {
+        DescentLeg l;
+        l.Y = Y0;
+        l.q = problem.q_initial;
+        l.goal = goal;
+        l.eps = eps;
+        leg = Descend(problem, termination, options_, &l);
+        path = leg;
+      } else {
+        const DescentLeg l = LegFrom(path, problem, eps, goal);
+        leg = Descend(problem, termination, options_, &l);
+        path = Join(path, leg);
+      }
+      if (leg.status != Status::kSuccess) {
+        smooth = false;
+        stop = "leg " + std::to_string(w) + " ended in " + ToString(leg.status) + ": " + leg.message;
+      }
+    }
+    if (smooth) {
+      path.escapes = first.escapes + 1;
+      path.message.clear();
+      return done(path, "route: hybrid_rrtconnect, the ompl_rrtconnect path re-smoothed by the potential field "
+                        "through " + std::to_string(m) + " waypoints (after " + why + ")");
+    }
+    sampled.escapes = first.escapes + 1;
+    sampled.message.clear();
+    sampled.control = ControlLaw::kTracking;
+    return done(sampled, "route: hybrid_rrtconnect, the ompl_rrtconnect path as sampled (re-smoothing stopped, " +
+                             stop + ") (after " + why + ")");
+  }
+
+  // random_walk and virtual_goal: from the stalled path cut at its pose nearest the goal.
+  EscapeRng rng(options_.seed, problem);
+  PlanResult base = first;
+  CutAtBest(&base);
+  const PlanResult stalled = base;
+  const char* name = ToString(escape);
+  for (int a = 0; a < options_.escape_attempts && !termination.TimeUp(); ++a) {
+    const PlanResult& from = escape == Escape::kRandomWalk ? base : stalled;
+    const Vector6d Ys = from.poses_Y.back();
+    const double d = std::max(Ys.norm(), eps);
+    Vector6d W;
+    long walk_steps = -1;
+    if (escape == Escape::kRandomWalk) {
+      W = Ys + options_.escape_scale * d * rng.Direction();
+      walk_steps = options_.n_poses / 2;
+    } else {
+      Vector6d e = rng.Direction();
+      if (Ys.norm() > 0.0) e -= e.dot(Ys) / Ys.squaredNorm() * Ys;
+      if (!(e.norm() > 1e-9)) continue;
+      W = 0.5 * Ys + options_.escape_scale * d * (1.0 + 0.5 * a) * e.normalized();
+    }
+    const DescentLeg to_w = LegFrom(from, problem, eps, W, walk_steps);
+    const PlanResult walk = Descend(problem, termination, options_, &to_w);
+    if (walk.status == Status::kInvalidInput || walk.status == Status::kTimeout) break;
+    const PlanResult via = Join(from, walk);
+    const DescentLeg to_goal = LegFrom(via, problem, eps, Vector6d::Zero());
+    const PlanResult home = Descend(problem, termination, options_, &to_goal);
+    PlanResult joined = Join(via, home);
+    joined.escapes = first.escapes + a + 1;
+    if (home.status == Status::kSuccess) {
+      std::ostringstream os;
+      os << "route: " << name << ", attempt " << a + 1 << " (via Y = [" << W.transpose().format(
+          Eigen::IOFormat(4, Eigen::DontAlignCols, " ", " ")) << "], after " << why << ")";
+      joined.message.clear();
+      return done(joined, os.str());
+    }
+    if (escape == Escape::kRandomWalk) {
+      CutAtBest(&joined);
+      if (joined.final_distance < base.final_distance) base = joined;  // RPP keeps the lower minimum
+    }
+  }
+  PlanResult out = escape == Escape::kRandomWalk ? base : first;
+  out.status = first.status == Status::kPlanningFailed && escape == Escape::kVirtualGoal ? first.status
+                                                                                           : Status::kLocalMinimum;
+  if (termination.TimeUp()) out.status = Status::kTimeout;
+  out.escapes = first.escapes + options_.escape_attempts;
+  out.message = std::string(name) + ": no attempt of " + std::to_string(options_.escape_attempts) +
+                " reached the goal (nearest ||Y|| = " + Fmt(base.final_distance) + ") after " + why;
+  out.plan_time_ms = 1e3 * termination.ElapsedS();
+  return out;
 }
 
 void RegisterPotentialField(Registry* registry) {
@@ -629,10 +912,10 @@ void RegisterPotentialField(Registry* registry) {
       "potential_field",
       "Mezouar-Chaumette potential field: attraction to the goal, repulsion from the image border and joint limits",
       PotentialFieldOptions::Keys(),
-      [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
+      [registry](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
         PotentialFieldOptions p;
         if (!PotentialFieldOptions::FromOptions(o, &p, error)) return nullptr;
-        return std::make_unique<PotentialFieldPlanner>("potential_field", p);
+        return std::make_unique<PotentialFieldPlanner>("potential_field", p, registry);
       }});
   std::vector<std::string> keys;
   for (const auto& k : PotentialFieldOptions::Keys()) {

@@ -34,8 +34,21 @@ bool FromString(const std::string& name, Repulsion* r);
 enum class Escape {
   kRaiseGains,       // the paper's: multiply gamma and chi by escape_factor, at most max_escapes times, then
                      // report local_minimum
-  kSwitchRepulsion   // as kRaiseGains; if that still ends in local_minimum under a repulsion other than
+  kSwitchRepulsion,  // as kRaiseGains; if that still ends in local_minimum under a repulsion other than
                      // gradient, plan again from the start with repulsion: gradient in the time left
+  // The three below act when the descent ends in local_minimum, not_converged or planning_failed (a stall, the
+  // iteration limit, a singular or blocked step); each draws from a generator seeded by `seed` and the problem
+  // (so the same case gives the same plan), and each continues from the stalled path cut at its pose nearest
+  // the goal. Their rows' messages name the route that solved the case.
+  kRandomWalk,       // Barraquand-Latombe RPP: a walk towards a random point escape_scale * ||Y_stall|| away
+                     // (at most n_poses / 2 steps, both repulsions on), then a descent to Y* = 0; a walk whose
+                     // descent ends nearer the goal becomes the new stalled path; at most escape_attempts walks
+  kVirtualGoal,      // a descent to an intermediate goal W = Y_stall / 2 + r e (e a random unit direction
+                     // orthogonal to Y_stall, r = escape_scale * ||Y_stall|| * (1 + attempt / 2)), then to
+                     // Y* = 0; each attempt from the same stalled path; at most escape_attempts goals
+  kHybridRrtConnect  // ompl_rrtconnect (from the registry) plans from the start; its path, cut into
+                     // hybrid_waypoints waypoints, is followed by potential-field descents from one waypoint to
+                     // the next (the re-smoothing); when one of them fails, the sampled path itself is returned
 };
 const char* ToString(Escape e);
 bool FromString(const std::string& name, Escape* e);
@@ -56,6 +69,11 @@ struct PotentialFieldOptions {
   int max_steps_factor = 20;       // iteration limit = max_steps_factor * n_poses
   double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i|| below this ends the plan: a singular joint path
   int max_step_halvings = 12;      // a step that takes a point out of the image is halved up to this often
+  int escape_attempts = 8;         // walks (random_walk) or intermediate goals (virtual_goal) tried
+  double escape_scale = 0.5;       // walk length / intermediate-goal offset as a fraction of ||Y_stall||
+  int seed = 1;                    // >= 1; with the problem, seeds the escapes' generator (and ompl_rrtconnect's)
+  int hybrid_waypoints = 8;        // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
+  double joint_fade_Y = 0.0;       // > 0: the joint force is scaled by JointFade (0: off, the paper's)
 
   bool IsValid(std::string* error) const;
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
@@ -64,20 +82,29 @@ struct PotentialFieldOptions {
   static std::vector<std::string> Keys();
 };
 
+// The joint-band fade (docs/potential_field.md, "Joint band fade"): the joint-limit force is multiplied by
+// w(d) = min(1, d / joint_fade_Y), d = ||Y - Y_goal||, so that near the goal the attraction wins over a joint
+// that sits in its band (an active joint repulsion moves the minimum of the total potential off Y* = 0). The
+// barrier still diverges at the limit and every step is still checked, so the path never leaves a joint range.
+// 1 when joint_fade_Y is 0.
+double JointFade(const PotentialFieldOptions& options, double distance_to_goal);
+
 // A start with ||Y|| <= kGoalToleranceY (m and rad, or the scaled units of an unknown target) is the goal: a
 // success with the single pose Y* = 0.
 constexpr double kGoalToleranceY = 1e-9;
 
 class PotentialFieldPlanner final : public Planner {
  public:
-  PotentialFieldPlanner(std::string name, PotentialFieldOptions options)
-      : name_(std::move(name)), options_(options) {}
+  // `registry` (not owned, may be null) provides ompl_rrtconnect to the hybrid_rrtconnect escape.
+  PotentialFieldPlanner(std::string name, PotentialFieldOptions options, const Registry* registry = nullptr)
+      : name_(std::move(name)), options_(options), registry_(registry) {}
   std::string name() const override { return name_; }
   PlanResult Solve(const PlanningProblem& problem, const Termination& termination) override;
 
  private:
   std::string name_;
   PotentialFieldOptions options_;
+  const Registry* registry_;
 };
 
 // The repulsive potential of one feature set in normalised units: features f_i with |f_i| < 1 inside the
