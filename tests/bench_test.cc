@@ -1417,5 +1417,72 @@ TEST(HardFamilies, SwitchRepulsionEscapeNeverSucceedsOutsideTheImageOrTheJointRa
   EXPECT_GT(successes, 0);
 }
 
+// Escapes random_walk, virtual_goal and hybrid_rrtconnect (docs/potential_field.md, "Escapes"): generated
+// cases of the arm_workspace suite (seed 1) that stall with the gradient form and the joint fade and that each
+// escape solves; the route is in the message, and the same case gives the same plan twice.
+Scenario ArmCase(long index) {
+  FamilyConfig c;
+  std::string error;
+  EXPECT_TRUE(MakeFamilyConfig("arm_workspace", 1, 500, {}, &c, &error)) << error;
+  Scenario sc;
+  EXPECT_TRUE(LoadScenarioFromString(HardCase(c, index), GeneratedCaseName(c, index), {}, &sc, &error)) << error;
+  return sc;
+}
+
+void ExpectEscapeSolves(long index, const std::string& escape) {
+  const Scenario sc = ArmCase(index);
+  const std::vector<std::pair<std::string, std::string>> base = {
+      {"repulsion", "gradient"}, {"joint_fade_Y", "2"}, {"escape", "raise_gains"}};
+  const RunOutput stalled = HardRun(sc, base);
+  ASSERT_NE(stalled.plan.status, Status::kSuccess) << sc.name << ": " << stalled.plan.message;
+  auto with = base;
+  with.back().second = escape;
+  const RunOutput escaped = HardRun(sc, with);
+  EXPECT_EQ(escaped.plan.status, Status::kSuccess) << sc.name << ": " << escaped.plan.message;
+  EXPECT_EQ(escaped.summary.status, Status::kSuccess) << sc.name << ": " << escaped.summary.message;
+  EXPECT_NE(escaped.plan.message.find("route: " + escape), std::string::npos) << escaped.plan.message;
+  EXPECT_GE(escaped.summary.planned_min_margin_px, 0.0);
+  EXPECT_GE(escaped.summary.planned_min_joint_margin, 0.0);
+  const RunOutput again = HardRun(sc, with);
+  ASSERT_EQ(again.plan.poses_Y.size(), escaped.plan.poses_Y.size());
+  EXPECT_EQ(again.plan.poses_Y.back(), escaped.plan.poses_Y.back());
+  EXPECT_EQ(again.plan.message, escaped.plan.message);
+}
+
+TEST(HardFamilies, RandomWalkEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(107, "random_walk"); }
+TEST(HardFamilies, VirtualGoalEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(182, "virtual_goal"); }
+TEST(HardFamilies, HybridRrtConnectEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(13, "hybrid_rrtconnect"); }
+
+// The invariant of every escape: a success never has a planned point outside the image or a planned joint
+// outside its range, over generated cases of four families (seed 7) and several escape seeds.
+TEST(HardFamilies, NoEscapeSucceedsOutsideTheImageOrTheJointRanges) {
+  int successes = 0, escaped = 0;
+  for (const std::string family : {"given_displacement", "border_start", "large_rotation", "arm_workspace"}) {
+    const int n = family == "arm_workspace" ? 6 : 4;
+    const FamilyConfig c = HardFamily(family, n);
+    for (int i = 0; i < n; ++i) {
+      Scenario sc;
+      std::string error;
+      ASSERT_TRUE(LoadScenarioFromString(HardCase(c, i), GeneratedCaseName(c, i), {}, &sc, &error)) << error;
+      for (const std::string escape : {"random_walk", "virtual_goal", "hybrid_rrtconnect"}) {
+        for (const std::string repulsion : {"pseudo_inverse", "gradient"}) {
+          const std::string seed = std::to_string(1 + (i % 3));
+          const RunOutput out =
+              HardRun(sc, {{"repulsion", repulsion}, {"escape", escape}, {"seed", seed}, {"joint_fade_Y", "2"}});
+          if (out.plan.status != Status::kSuccess) continue;
+          ++successes;
+          escaped += out.plan.message.find("route: ") != std::string::npos ? 1 : 0;
+          EXPECT_GE(out.summary.planned_min_margin_px, 0.0) << sc.name << " " << escape << " " << repulsion;
+          if (sc.has_robot) {
+            EXPECT_GE(out.summary.planned_min_joint_margin, 0.0) << sc.name << " " << escape << " " << repulsion;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(successes, 0);
+  EXPECT_GT(escaped, 0);
+}
+
 }  // namespace
 }  // namespace vsplan

@@ -798,10 +798,11 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     o.Set("seed", std::to_string(options_.seed));
     double margin_px = problem.camera.MinMarginPx(problem.initial_image_px);
     margin_px = std::min(margin_px, problem.camera.MinMarginPx(problem.desired_image_px));
-    o.Set("alpha_px", Fmt(std::max(1e-3, std::min(options_.alpha_px, 0.9 * margin_px))));
-    if (problem.robot != nullptr) {
-      o.Set("joint_margin", Fmt(std::max(0.0, std::min(0.02, 0.9 * problem.robot->MinJointMargin(problem.q_initial)))));
-    }
+    const double rrt_alpha_px = std::max(1e-3, std::min(options_.alpha_px, 0.9 * margin_px));
+    const double rrt_joint_margin =
+        problem.robot ? std::max(0.0, std::min(0.02, 0.9 * problem.robot->MinJointMargin(problem.q_initial))) : 0.0;
+    o.Set("alpha_px", Fmt(rrt_alpha_px));
+    if (problem.robot != nullptr) o.Set("joint_margin", Fmt(rrt_joint_margin));
     std::string error;
     std::unique_ptr<Planner> rrt = registry_->Create("ompl_rrtconnect", o, &error);
     if (!rrt) return done(first, "hybrid_rrtconnect: " + error);
@@ -814,14 +815,24 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
       first.plan_time_ms = 1e3 * termination.ElapsedS();
       return first;
     }
-    // Re-smoothing: descents from waypoint to waypoint (the last one is Y* = 0), from the start.
+    // Re-smoothing: descents from waypoint to waypoint (the last one is Y* = 0), from the start, with the
+    // repulsion bands inside the sampled path's clearance (half its alpha_px and joint_margin): the sampled
+    // path runs inside the planner's own bands, where their repulsion would push the descent off it.
+    PotentialFieldOptions smooth_opt = options_;
+    smooth_opt.alpha_px = 0.5 * rrt_alpha_px;
+    smooth_opt.joint_influence = std::max(1e-3, 0.5 * rrt_joint_margin);
+    // The waypoints split the sampled path into hybrid_waypoints pieces of equal length in Y (a joint-space
+    // path, equally spaced in the joints, can make long excursions in Y between two of its poses).
     const size_t n = sampled.poses_Y.size();
+    std::vector<double> arc(n, 0.0);
+    for (size_t k = 1; k < n; ++k) arc[k] = arc[k - 1] + (sampled.poses_Y[k] - sampled.poses_Y[k - 1]).norm();
     const int m = options_.hybrid_waypoints;
     PlanResult path;
     bool smooth = true;
     std::string stop;
+    size_t idx = 0;
     for (int w = 1; w <= m && smooth; ++w) {
-      const size_t idx = std::min(n - 1, (n - 1) * size_t(w) / size_t(m));
+      while (idx + 1 < n && arc[idx] < arc[n - 1] * w / m) ++idx;
       const Vector6d goal = w == m ? Vector6d::Zero() : sampled.poses_Y[idx];
       PlanResult leg;
       if (w == 1) {
@@ -830,11 +841,11 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
         l.q = problem.q_initial;
         l.goal = goal;
         l.eps = eps;
-        leg = Descend(problem, termination, options_, &l);
+        leg = Descend(problem, termination, smooth_opt, &l);
         path = leg;
       } else {
         const DescentLeg l = LegFrom(path, problem, eps, goal);
-        leg = Descend(problem, termination, options_, &l);
+        leg = Descend(problem, termination, smooth_opt, &l);
         path = Join(path, leg);
       }
       if (leg.status != Status::kSuccess) {

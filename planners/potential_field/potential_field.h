@@ -72,7 +72,7 @@ struct PotentialFieldOptions {
   int escape_attempts = 8;         // walks (random_walk) or intermediate goals (virtual_goal) tried
   double escape_scale = 0.5;       // walk length / intermediate-goal offset as a fraction of ||Y_stall||
   int seed = 1;                    // >= 1; with the problem, seeds the escapes' generator (and ompl_rrtconnect's)
-  int hybrid_waypoints = 8;        // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
+  int hybrid_waypoints = 128;        // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
   double joint_fade_Y = 0.0;       // > 0: the joint force is scaled by JointFade (0: off, the paper's)
 
   bool IsValid(std::string* error) const;
