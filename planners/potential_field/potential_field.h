@@ -60,12 +60,12 @@ struct PotentialFieldOptions {
   double joint_influence = 0.1;    // l_j as a fraction of each joint's range
   int n_poses = 500;               // step length eps = ||Y_i|| / n_poses (the straight path has n_poses + 1 poses)
   Barrier barrier = Barrier::kPerFeature;  // see Barrier
-  Repulsion repulsion = Repulsion::kPseudoInverse;  // see Repulsion
+  Repulsion repulsion = Repulsion::kGradient;  // see Repulsion (the paper's: kPseudoInverse)
   int stall_window = 100;          // steps over which progress towards Y* = 0 is measured
   double stall_progress = 0.02;    // a window gaining less than this fraction of (window * eps) is a stall
   double escape_factor = 2.0;      // gamma and chi are multiplied by this at each escape attempt
   int max_escapes = 3;             // stalls allowed before reporting local_minimum
-  Escape escape = Escape::kRaiseGains;  // see Escape
+  Escape escape = Escape::kHybridRrtConnect;  // see Escape (the paper's: kRaiseGains)
   int max_steps_factor = 20;       // iteration limit = max_steps_factor * n_poses
   double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i|| below this ends the plan: a singular joint path
   int max_step_halvings = 12;      // a step that takes a point out of the image is halved up to this often
@@ -73,7 +73,7 @@ struct PotentialFieldOptions {
   double escape_scale = 0.5;       // walk length / intermediate-goal offset as a fraction of ||Y_stall||
   int seed = 1;                    // >= 1; with the problem, seeds the escapes' generator (and ompl_rrtconnect's)
   int hybrid_waypoints = 128;        // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
-  double joint_fade_Y = 0.0;       // > 0: the joint force is scaled by JointFade (0: off, the paper's)
+  double joint_fade_Y = 2.0;       // > 0: the joint force is scaled by JointFade (0: off, the paper's)
 
   bool IsValid(std::string* error) const;
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
