@@ -1484,5 +1484,32 @@ TEST(HardFamilies, NoEscapeSucceedsOutsideTheImageOrTheJointRanges) {
   EXPECT_GT(escaped, 0);
 }
 
+// bench/scenarios/arm/visibility_hits_joint_limit.yaml (the paper's Figs. 20-21): the straight path leaves the
+// image; visibility alone (chi = 0) acts, keeps every point inside and bends the path, and still takes a joint
+// out of its range; the default configuration keeps both.
+TEST(ArmScenarios, VisibilityAloneActsAndStillHitsAJointLimit) {
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(LoadScenario(SourcePath("bench/scenarios/arm/visibility_hits_joint_limit.yaml"), {}, &sc, &error))
+      << error;
+  RunOutput straight;
+  ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "straight_line", &straight, &error)) << error;
+  EXPECT_LT(straight.summary.planned_min_margin_px, 0.0);
+  const RunOutput vis =
+      HardRun(sc, {{"chi", "0"}, {"repulsion", "pseudo_inverse"}, {"escape", "raise_gains"}, {"joint_fade_Y", "0"}});
+  ASSERT_EQ(vis.plan.status, Status::kSuccess) << vis.plan.message;
+  EXPECT_GT(vis.summary.planned_min_margin_px, 0.0);
+  EXPECT_LT(vis.summary.planned_min_margin_px, 40.0);  // inside the band (alpha_px 40): the force acted
+  double largest_visibility_force = 0.0;
+  for (const auto& f : vis.plan.force_visibility) largest_visibility_force = std::max(largest_visibility_force, f.norm());
+  EXPECT_GT(largest_visibility_force, 0.0);  // the visibility force acted
+  EXPECT_LT(vis.summary.planned_min_joint_margin, 0.0);  // and a joint still left its range
+  EXPECT_NE(vis.summary.status, Status::kSuccess);
+  const RunOutput both = HardRun(sc, {});
+  EXPECT_EQ(both.summary.status, Status::kSuccess) << both.summary.message;
+  EXPECT_GE(both.summary.planned_min_margin_px, 0.0);
+  EXPECT_GE(both.summary.planned_min_joint_margin, 0.0);
+}
+
 }  // namespace
 }  // namespace vsplan
