@@ -72,14 +72,17 @@ struct PotentialFieldOptions {
   int escape_attempts = 8;         // walks (random_walk) or intermediate goals (virtual_goal) tried
   double escape_scale = 0.5;       // walk length / intermediate-goal offset as a fraction of ||Y_stall||
   int seed = 1;                    // >= 1; with the problem, seeds the escapes' generator (and ompl_rrtconnect's)
-  int hybrid_waypoints = 128;        // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
+  int hybrid_waypoints = 128;      // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
   double joint_fade_Y = 2.0;       // > 0: the joint force is scaled by JointFade (0: off, the paper's)
 
   bool IsValid(std::string* error) const;
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
-  // as "pseudo_inverse" / "gradient" / "gradient_visibility", escape as "raise_gains" / "switch_repulsion").
+  // as "pseudo_inverse" / "gradient" / "gradient_visibility", escape as "raise_gains" / "switch_repulsion" /
+  // "random_walk" / "virtual_goal" / "hybrid_rrtconnect").
   static bool FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error);
   static std::vector<std::string> Keys();
+  // The rows every one of the above comes from (core/options.h).
+  static const OptionTable<PotentialFieldOptions>& Table();
 };
 
 // The joint-band fade (docs/potential_field.md, "Joint band fade"): the joint-limit force is multiplied by
