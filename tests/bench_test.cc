@@ -1378,7 +1378,7 @@ TEST(HardFamilies, SwitchRepulsionEscapeTurnsAStalledCaseIntoASuccess) {
   ASSERT_TRUE(MakeFamilyConfig("given_displacement", 1, 500, {}, &c, &error)) << error;
   Scenario sc;
   ASSERT_TRUE(LoadScenarioFromString(HardCase(c, 0), "case0", {}, &sc, &error)) << error;
-  const RunOutput stalled = HardRun(sc, {{"repulsion", "pseudo_inverse"}});
+  const RunOutput stalled = HardRun(sc, {{"repulsion", "pseudo_inverse"}, {"escape", "raise_gains"}});
   ASSERT_EQ(stalled.plan.status, Status::kLocalMinimum) << stalled.plan.message;
   const RunOutput escaped = HardRun(sc, {{"repulsion", "pseudo_inverse"}, {"escape", "switch_repulsion"}});
   EXPECT_EQ(escaped.plan.status, Status::kSuccess) << escaped.plan.message;
@@ -1432,7 +1432,7 @@ Scenario ArmCase(long index) {
 void ExpectEscapeSolves(long index, const std::string& escape) {
   const Scenario sc = ArmCase(index);
   const std::vector<std::pair<std::string, std::string>> base = {
-      {"repulsion", "gradient"}, {"joint_fade_Y", "2"}, {"escape", "raise_gains"}};
+      {"repulsion", "gradient"}, {"joint_fade_radius", "2"}, {"escape", "raise_gains"}};
   const RunOutput stalled = HardRun(sc, base);
   ASSERT_NE(stalled.plan.status, Status::kSuccess) << sc.name << ": " << stalled.plan.message;
   auto with = base;
@@ -1468,7 +1468,7 @@ TEST(HardFamilies, NoEscapeSucceedsOutsideTheImageOrTheJointRanges) {
         for (const std::string repulsion : {"pseudo_inverse", "gradient"}) {
           const std::string seed = std::to_string(1 + (i % 3));
           const RunOutput out =
-              HardRun(sc, {{"repulsion", repulsion}, {"escape", escape}, {"seed", seed}, {"joint_fade_Y", "2"}});
+              HardRun(sc, {{"repulsion", repulsion}, {"escape", escape}, {"seed", seed}, {"joint_fade_radius", "2"}});
           if (out.plan.status != Status::kSuccess) continue;
           ++successes;
           escaped += out.plan.message.find("route: ") != std::string::npos ? 1 : 0;
@@ -1496,7 +1496,7 @@ TEST(ArmScenarios, VisibilityAloneActsAndStillHitsAJointLimit) {
   ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "straight_line", &straight, &error)) << error;
   EXPECT_LT(straight.summary.planned_min_margin_px, 0.0);
   const RunOutput vis =
-      HardRun(sc, {{"chi", "0"}, {"repulsion", "pseudo_inverse"}, {"escape", "raise_gains"}, {"joint_fade_Y", "0"}});
+      HardRun(sc, {{"chi", "0"}, {"repulsion", "pseudo_inverse"}, {"escape", "raise_gains"}, {"joint_fade_radius", "0"}});
   ASSERT_EQ(vis.plan.status, Status::kSuccess) << vis.plan.message;
   EXPECT_GT(vis.summary.planned_min_margin_px, 0.0);
   EXPECT_LT(vis.summary.planned_min_margin_px, 40.0);  // inside the band (alpha_px 40): the force acted

@@ -158,9 +158,11 @@ TEST(Disturbances, QuantisationRoundsMeasurementsAndPerturbsTheRun) {
 }
 
 TEST(Disturbances, LatencyAndFrameRateRaiseTheTrackingError) {
-  const RunOutput base = RunOut(LoadPaperScenario("known_planar"));
-  const RunOutput lat = RunOut(LoadPaperScenario("known_planar", {"disturbances.latency_periods=2"}));
-  const RunOutput slow = RunOut(LoadPaperScenario("known_planar", {"disturbances.frame_period_s=0.12"}));
+  // On the paper's plan (pseudo-inverse forces): the default gradient plan is tracked with a different error.
+  const std::string paper = "planner.options.repulsion=pseudo_inverse";
+  const RunOutput base = RunOut(LoadPaperScenario("known_planar", {paper}));
+  const RunOutput lat = RunOut(LoadPaperScenario("known_planar", {paper, "disturbances.latency_periods=2"}));
+  const RunOutput slow = RunOut(LoadPaperScenario("known_planar", {paper, "disturbances.frame_period_s=0.12"}));
   EXPECT_GT(MaxTrackingError(lat), MaxTrackingError(base) + 0.5);
   EXPECT_GT(MaxTrackingError(slow), MaxTrackingError(base) + 0.5);
   // With latency k the camera does not move during the first k periods.

@@ -16,10 +16,16 @@ namespace {
 
 using testing_util::LoadPaperScenario;
 
+// The scenario's options over the paper's exact form (pseudo-inverse forces, no joint fade, raise_gains): the
+// force tests below check the paper's equations.
 PotentialFieldOptions Opts(const Scenario& sc) {
+  Options paper = sc.planner_options;
+  if (!paper.Has("repulsion")) paper.Set("repulsion", "pseudo_inverse");
+  if (!paper.Has("escape")) paper.Set("escape", "raise_gains");
+  if (!paper.Has("joint_fade_radius")) paper.Set("joint_fade_radius", "0");
   PotentialFieldOptions o;
   std::string e;
-  EXPECT_TRUE(PotentialFieldOptions::FromOptions(sc.planner_options, &o, &e)) << e;
+  EXPECT_TRUE(PotentialFieldOptions::FromOptions(paper, &o, &e)) << e;
   return o;
 }
 
@@ -178,6 +184,8 @@ TEST(PotentialField, GradientRepulsionSucceedsWhereThePseudoInverseStalls) {
   for (const char* mode : {"pseudo_inverse", "gradient"}) {
     Options o = sc.planner_options;
     o.Set("repulsion", mode);
+    o.Set("escape", "raise_gains");  // the forms alone, without an escape or the joint fade
+    o.Set("joint_fade_radius", "0");
     auto planner = BuiltinRegistry().Create("potential_field", o, &e);
     ASSERT_NE(planner, nullptr) << e;
     const PlanResult r = planner->Solve(p, Termination{});
@@ -227,6 +235,8 @@ TEST(PotentialField, GradientVisibilityMixesTheTwoForms) {
   for (const char* mode : {"gradient_visibility", "gradient"}) {
     Options o = sc.planner_options;
     o.Set("repulsion", mode);
+    o.Set("escape", "raise_gains");  // the forms alone, without an escape or the joint fade
+    o.Set("joint_fade_radius", "0");
     auto planner = BuiltinRegistry().Create("potential_field", o, &e);
     ASSERT_NE(planner, nullptr) << e;
     const PlanResult r = planner->Solve(p, Termination{});
@@ -252,7 +262,7 @@ TEST(PotentialFieldOptions, RepulsionIsParsedAndABadValueIsNamed) {
   ASSERT_TRUE(PotentialFieldOptions::FromOptions(gv, &o, &e)) << e;
   EXPECT_EQ(o.repulsion, Repulsion::kGradientVisibility);
   EXPECT_STREQ(ToString(o.repulsion), "gradient_visibility");
-  EXPECT_EQ(PotentialFieldOptions{}.repulsion, Repulsion::kPseudoInverse);  // the paper's, by default
+  EXPECT_EQ(PotentialFieldOptions{}.repulsion, Repulsion::kGradient);  // the default (the paper's: pseudo_inverse)
   Options bad;
   bad.Set("repulsion", "transpose");
   EXPECT_FALSE(PotentialFieldOptions::FromOptions(bad, &o, &e));
@@ -427,6 +437,7 @@ TEST(JointForce, MatchesPseudoInverseOfFiniteDifferenceJacobian) {
     ASSERT_TRUE(MakeRobot(model, &sc.robot));
     const PlanningProblem p0 = MakeProblem(sc);
     PotentialFieldOptions opt;
+    opt.repulsion = Repulsion::kPseudoInverse;  // the paper's (12)
     opt.joint_influence = 0.45;  // a wide band, so that V_q > 0 at the configurations drawn below
     std::mt19937_64 rng(17);
     std::uniform_real_distribution<double> U(-0.6, 0.6);

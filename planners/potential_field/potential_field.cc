@@ -112,7 +112,7 @@ const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
           .Integer("seed", &P::seed, Bound::AtLeast(1), "", "seeds the escapes (with the problem) and ompl_rrtconnect")
           .Integer("hybrid_waypoints", &P::hybrid_waypoints, Bound::AtLeast(1), "waypoints",
                    "pieces of the sampled path re-smoothed by hybrid_rrtconnect")
-          .Real("joint_fade_Y", &P::joint_fade_Y, Bound::AtLeast(0), "Y units (m, rad)",
+          .Real("joint_fade_radius", &P::joint_fade_radius, Bound::AtLeast(0), "Y units (m, rad)",
                 "joint-band fade radius (JointFade); 0 is off, the paper's");
   return table;
 }
@@ -421,8 +421,8 @@ bool MakeProblemScene(const PlanningProblem& p, ScaledScene* scene, std::string*
 
 // The joint-band fade, kept apart from the force kernel: Descend multiplies chi by it.
 double JointFade(const PotentialFieldOptions& options, double distance_to_goal) {
-  if (!(options.joint_fade_Y > 0.0)) return 1.0;
-  return std::min(1.0, distance_to_goal / options.joint_fade_Y);
+  if (!(options.joint_fade_radius > 0.0)) return 1.0;
+  return std::min(1.0, distance_to_goal / options.joint_fade_radius);
 }
 
 namespace {

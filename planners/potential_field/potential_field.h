@@ -73,7 +73,7 @@ struct PotentialFieldOptions {
   double escape_scale = 0.5;       // walk length / intermediate-goal offset as a fraction of ||Y_stall||
   int seed = 1;                    // >= 1; with the problem, seeds the escapes' generator (and ompl_rrtconnect's)
   int hybrid_waypoints = 128;      // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
-  double joint_fade_Y = 2.0;       // > 0: the joint force is scaled by JointFade (0: off, the paper's)
+  double joint_fade_radius = 2.0;  // Y units; > 0: the joint force is scaled by JointFade (0: off, the paper's)
 
   bool IsValid(std::string* error) const;
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
@@ -86,10 +86,10 @@ struct PotentialFieldOptions {
 };
 
 // The joint-band fade (docs/potential_field.md, "Joint band fade"): the joint-limit force is multiplied by
-// w(d) = min(1, d / joint_fade_Y), d = ||Y - Y_goal||, so that near the goal the attraction wins over a joint
+// w(d) = min(1, d / joint_fade_radius), d = ||Y - Y_goal||, so that near the goal the attraction wins over a joint
 // that sits in its band (an active joint repulsion moves the minimum of the total potential off Y* = 0). The
 // barrier still diverges at the limit and every step is still checked, so the path never leaves a joint range.
-// 1 when joint_fade_Y is 0.
+// 1 when joint_fade_radius is 0.
 double JointFade(const PotentialFieldOptions& options, double distance_to_goal);
 
 // A start with ||Y|| <= kGoalToleranceY (m and rad, or the scaled units of an unknown target) is the goal: a
