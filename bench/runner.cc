@@ -1,6 +1,7 @@
 #include "bench/runner.h"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -61,7 +62,7 @@ std::string FormatRow(const std::string& id, const Suite& suite, const BenchCase
                      CsvCell(suite.scenarios[static_cast<size_t>(c.item)].label) + "," + CsvCell(sc.name) + "," +
                      CsvCell(p.name) + "," + CsvCell(p.options.ToString()) + "," + CsvCell(v.name) + "," +
                      std::to_string(c.repetition) + "," + std::to_string(seeds.case_seed) + "," +
-                     std::to_string(sc.noise_seed);
+                     std::to_string(sc.noise.seed);
   for (const auto& kv : sum.Columns()) line += "," + CsvCell(kv.second);
   line += "," + CsvCell(OneLine(sum.message));
   return line + "\n";
@@ -155,10 +156,12 @@ bool ScanRows(const std::string& path, int source, std::vector<RowRef>* rows, st
   std::vector<std::string> cells;
   const size_t width = RunsHeader().size();
   long row = 0;
+  std::streamoff next = static_cast<std::streamoff>(line.size()) + 1;  // counted, not asked (tellg: an lseek)
   for (;;) {
-    const std::streamoff at = in.tellg();
+    const std::streamoff at = next;
     if (!std::getline(in, line)) break;
     if (in.eof()) break;  // no newline: a partial last line
+    next += static_cast<std::streamoff>(line.size()) + 1;
     ++row;
     if (!CsvSplit(line, &cells) || cells.size() != width) {
       *error = path + ": row " + std::to_string(row) + ": expected " + std::to_string(width) + " cells";
@@ -183,6 +186,16 @@ std::string ReadRow(std::ifstream& in, const RowRef& r) {
   return s;
 }
 
+// The same, seeking only when the row is not the next one (*at: where the stream is, -1 unknown): a seekg
+// drops the stream's buffer (one lseek and one read per row), and the rows of a run are mostly in order.
+std::string ReadRowAt(std::ifstream& in, std::streamoff* at, const RowRef& r) {
+  if (*at != r.offset) return *at = r.offset + static_cast<std::streamoff>(r.length), ReadRow(in, r);
+  std::string s(r.length, '\0');
+  in.read(&s[0], static_cast<std::streamsize>(r.length));
+  *at = in ? r.offset + static_cast<std::streamoff>(r.length) : -1;
+  return s;
+}
+
 // Writes the header and the rows sorted by case index to `out_path` (atomically).
 bool WriteSorted(const std::vector<std::string>& sources, std::vector<RowRef> rows, const std::string& out_path,
                  std::string* error) {
@@ -191,7 +204,11 @@ bool WriteSorted(const std::vector<std::string>& sources, std::vector<RowRef> ro
   for (const auto& s : sources) in.emplace_back(s, std::ios::binary);
   AtomicFile f(out_path);
   f.Write(HeaderLine());
-  for (const RowRef& r : rows) f.Write(ReadRow(in[static_cast<size_t>(r.source)], r));
+  std::vector<std::streamoff> at(sources.size(), -1);
+  for (const RowRef& r : rows) {
+    const size_t k = static_cast<size_t>(r.source);
+    f.Write(ReadRowAt(in[k], &at[k], r));
+  }
   return f.Commit(error);
 }
 
@@ -675,6 +692,23 @@ void SyncSchedule::Started(double now_s) {
   last_start_s_ = now_s;
 }
 
+// glibc's heap as the workers use it: every case allocates and frees the same few megabytes (the plan's and the
+// closed loop's records), and by default glibc gives the top of each thread's heap back to the kernel after
+// every case (madvise) and serves large vectors with fresh mmaps, so that the next case page-faults the same
+// memory in again (about a quarter of the CPU time of the random suite). The memory is kept for the run
+// instead (the next case reuses it), and handed back once before the derived files are written, so that the
+// peak stays what one case per worker plus the tables need, whatever the number of cases.
+static void KeepHeapForCases() {
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64 bits
+}
+
+static void ReturnHeap() {
+  mallopt(M_TRIM_THRESHOLD, 128 << 10);  // glibc's defaults (the tables' large vectors mmap'd again)
+  mallopt(M_MMAP_THRESHOLD, 128 << 10);
+  malloc_trim(0);
+}
+
 int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
   BenchRun r(o, BuiltinRegistry());
   FolderLock lock;
@@ -686,7 +720,9 @@ int RunBench(const BenchOptions& o, std::ostream& out, std::ostream& err) {
     const long todo_count = r.shard_size - static_cast<long>(r.done.size());
     const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
     r.jobs = static_cast<int>(std::max<long>(1, std::min<long>(jobs, std::max<long>(1, todo_count))));
+    KeepHeapForCases();
     code = RunCases(&r, err);
+    ReturnHeap();
   }
   if (r.fd >= 0) ::close(r.fd);
   if (code == kExitOk) code = WriteResults(&r, out, err);
