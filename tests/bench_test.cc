@@ -1378,7 +1378,7 @@ TEST(HardFamilies, SwitchRepulsionEscapeTurnsAStalledCaseIntoASuccess) {
   ASSERT_TRUE(MakeFamilyConfig("given_displacement", 1, 500, {}, &c, &error)) << error;
   Scenario sc;
   ASSERT_TRUE(LoadScenarioFromString(HardCase(c, 0), "case0", {}, &sc, &error)) << error;
-  const RunOutput stalled = HardRun(sc, {{"repulsion", "pseudo_inverse"}});
+  const RunOutput stalled = HardRun(sc, {{"repulsion", "pseudo_inverse"}, {"escape", "raise_gains"}});
   ASSERT_EQ(stalled.plan.status, Status::kLocalMinimum) << stalled.plan.message;
   const RunOutput escaped = HardRun(sc, {{"repulsion", "pseudo_inverse"}, {"escape", "switch_repulsion"}});
   EXPECT_EQ(escaped.plan.status, Status::kSuccess) << escaped.plan.message;
@@ -1415,6 +1415,100 @@ TEST(HardFamilies, SwitchRepulsionEscapeNeverSucceedsOutsideTheImageOrTheJointRa
     }
   }
   EXPECT_GT(successes, 0);
+}
+
+// Escapes random_walk, virtual_goal and hybrid_rrtconnect (docs/potential_field.md, "Escapes"): generated
+// cases of the arm_workspace suite (seed 1) that stall with the gradient form and the joint fade and that each
+// escape solves; the route is in the message, and the same case gives the same plan twice.
+Scenario ArmCase(long index) {
+  FamilyConfig c;
+  std::string error;
+  EXPECT_TRUE(MakeFamilyConfig("arm_workspace", 1, 500, {}, &c, &error)) << error;
+  Scenario sc;
+  EXPECT_TRUE(LoadScenarioFromString(HardCase(c, index), GeneratedCaseName(c, index), {}, &sc, &error)) << error;
+  return sc;
+}
+
+void ExpectEscapeSolves(long index, const std::string& escape) {
+  const Scenario sc = ArmCase(index);
+  const std::vector<std::pair<std::string, std::string>> base = {
+      {"repulsion", "gradient"}, {"joint_fade_radius", "2"}, {"escape", "raise_gains"}};
+  const RunOutput stalled = HardRun(sc, base);
+  ASSERT_NE(stalled.plan.status, Status::kSuccess) << sc.name << ": " << stalled.plan.message;
+  auto with = base;
+  with.back().second = escape;
+  const RunOutput escaped = HardRun(sc, with);
+  EXPECT_EQ(escaped.plan.status, Status::kSuccess) << sc.name << ": " << escaped.plan.message;
+  EXPECT_EQ(escaped.summary.status, Status::kSuccess) << sc.name << ": " << escaped.summary.message;
+  EXPECT_NE(escaped.plan.message.find("route: " + escape), std::string::npos) << escaped.plan.message;
+  EXPECT_GE(escaped.summary.planned_min_margin_px, 0.0);
+  EXPECT_GE(escaped.summary.planned_min_joint_margin, 0.0);
+  const RunOutput again = HardRun(sc, with);
+  ASSERT_EQ(again.plan.poses_Y.size(), escaped.plan.poses_Y.size());
+  EXPECT_EQ(again.plan.poses_Y.back(), escaped.plan.poses_Y.back());
+  EXPECT_EQ(again.plan.message, escaped.plan.message);
+}
+
+TEST(HardFamilies, RandomWalkEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(107, "random_walk"); }
+TEST(HardFamilies, VirtualGoalEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(182, "virtual_goal"); }
+TEST(HardFamilies, HybridRrtConnectEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(13, "hybrid_rrtconnect"); }
+
+// The invariant of every escape: a success never has a planned point outside the image or a planned joint
+// outside its range, over generated cases of four families (seed 7) and several escape seeds.
+TEST(HardFamilies, NoEscapeSucceedsOutsideTheImageOrTheJointRanges) {
+  int successes = 0, escaped = 0;
+  for (const std::string family : {"given_displacement", "border_start", "large_rotation", "arm_workspace"}) {
+    const int n = family == "arm_workspace" ? 6 : 4;
+    const FamilyConfig c = HardFamily(family, n);
+    for (int i = 0; i < n; ++i) {
+      Scenario sc;
+      std::string error;
+      ASSERT_TRUE(LoadScenarioFromString(HardCase(c, i), GeneratedCaseName(c, i), {}, &sc, &error)) << error;
+      for (const std::string escape : {"random_walk", "virtual_goal", "hybrid_rrtconnect"}) {
+        for (const std::string repulsion : {"pseudo_inverse", "gradient"}) {
+          const std::string seed = std::to_string(1 + (i % 3));
+          const RunOutput out =
+              HardRun(sc, {{"repulsion", repulsion}, {"escape", escape}, {"seed", seed}, {"joint_fade_radius", "2"}});
+          if (out.plan.status != Status::kSuccess) continue;
+          ++successes;
+          escaped += out.plan.message.find("route: ") != std::string::npos ? 1 : 0;
+          EXPECT_GE(out.summary.planned_min_margin_px, 0.0) << sc.name << " " << escape << " " << repulsion;
+          if (sc.has_robot) {
+            EXPECT_GE(out.summary.planned_min_joint_margin, 0.0) << sc.name << " " << escape << " " << repulsion;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(successes, 0);
+  EXPECT_GT(escaped, 0);
+}
+
+// bench/scenarios/arm/visibility_hits_joint_limit.yaml (the paper's Figs. 20-21): the straight path leaves the
+// image; visibility alone (chi = 0) acts, keeps every point inside and bends the path, and still takes a joint
+// out of its range; the default configuration keeps both.
+TEST(ArmScenarios, VisibilityAloneActsAndStillHitsAJointLimit) {
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(LoadScenario(SourcePath("bench/scenarios/arm/visibility_hits_joint_limit.yaml"), {}, &sc, &error))
+      << error;
+  RunOutput straight;
+  ASSERT_TRUE(RunScenario(sc, BuiltinRegistry(), "straight_line", &straight, &error)) << error;
+  EXPECT_LT(straight.summary.planned_min_margin_px, 0.0);
+  const RunOutput vis =
+      HardRun(sc, {{"chi", "0"}, {"repulsion", "pseudo_inverse"}, {"escape", "raise_gains"}, {"joint_fade_radius", "0"}});
+  ASSERT_EQ(vis.plan.status, Status::kSuccess) << vis.plan.message;
+  EXPECT_GT(vis.summary.planned_min_margin_px, 0.0);
+  EXPECT_LT(vis.summary.planned_min_margin_px, 40.0);  // inside the band (alpha_px 40): the force acted
+  double largest_visibility_force = 0.0;
+  for (const auto& f : vis.plan.force_visibility) largest_visibility_force = std::max(largest_visibility_force, f.norm());
+  EXPECT_GT(largest_visibility_force, 0.0);  // the visibility force acted
+  EXPECT_LT(vis.summary.planned_min_joint_margin, 0.0);  // and a joint still left its range
+  EXPECT_NE(vis.summary.status, Status::kSuccess);
+  const RunOutput both = HardRun(sc, {});
+  EXPECT_EQ(both.summary.status, Status::kSuccess) << both.summary.message;
+  EXPECT_GE(both.summary.planned_min_margin_px, 0.0);
+  EXPECT_GE(both.summary.planned_min_joint_margin, 0.0);
 }
 
 }  // namespace
