@@ -744,7 +744,7 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     const double rrt_alpha_px = std::max(1e-3, std::min(options_.alpha_px, 0.9 * margin_px));
     const double rrt_joint_margin =
         problem.robot ? std::max(0.0, std::min(0.02, 0.9 * problem.robot->MinJointMargin(problem.q_initial))) : 0.0;
-    o.Set("alpha_px", Fmt(rrt_alpha_px));
+    o.Set("min_margin_px", Fmt(rrt_alpha_px));  // the sampling planner's hard margin (docs/planner_options.md)
     if (problem.robot != nullptr) o.Set("joint_margin", Fmt(rrt_joint_margin));
     std::string error;
     std::unique_ptr<Planner> rrt = registry_->Create("ompl_rrtconnect", o, &error);
