@@ -53,7 +53,12 @@ TEST(TimingLimits, DefaultsAreNoLimitAndTheLawNeedsAVelocityLimit) {
 // law follows (ReferenceTrajectory with the time law), the image speed of every point at every knot time.
 void CheckLimitsAtEverySample(const std::string& name) {
   SCOPED_TRACE(name);
-  const Scenario sc = LoadPaperScenario(name);
+  // On the paper's plan (its exact form: pseudo-inverse forces, raise_gains, no joint fade), the plan
+  // docs/simulation.md's figures were measured on; under the default (gradient) plan of joint_limits the topp
+  // law's image speed peaks at 38 px/s, under half its limit, so the room check below would not apply.
+  const Scenario sc = LoadPaperScenario(name, {"planner.options.repulsion=pseudo_inverse",
+                                               "planner.options.escape=raise_gains",
+                                               "planner.options.joint_fade_radius=0"});
   const PlanResult plan = PlanOf(sc);
   ASSERT_EQ(plan.status, Status::kSuccess);
   const TimingLimits lim = PaperLimits();
