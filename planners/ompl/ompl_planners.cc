@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -391,6 +392,110 @@ const char* AlgorithmName(Algorithm a) {
   return "ompl";
 }
 
+// The ends and bounds of the search: joint space (arm) or Y (free camera).
+struct SearchSpace {
+  Vector6d x_start, x_goal, lo, hi;
+};
+
+// The planners whose iteration count OMPL reports in their own way (null unless the one in use).
+struct PlannerHandles {
+  std::shared_ptr<og::RRTstar> rrtstar;
+  std::shared_ptr<og::PRMstar> prmstar;
+  std::shared_ptr<og::BITstar> bitstar;
+};
+
+// Sets the outcome of the plan; false, so that a stage that ends the plan can `return Stop(...)`.
+bool Stop(PlanResult* r, Status s, std::string msg) {
+  r->status = s;
+  r->message = std::move(msg);
+  return false;
+}
+
+// Stop at the top level: the plan, moved out (r is not used after Finish: no copy of a large plan).
+PlanResult Finish(PlanResult* r, Status s, std::string msg) {
+  Stop(r, s, std::move(msg));
+  return std::move(*r);
+}
+
+constexpr int kPosesPerTimeCheck = 64;  // resampled poses between two polls of the Termination
+
+// A 6-D real vector space bounded by [lo, hi].
+std::shared_ptr<ob::RealVectorStateSpace> BoundedSpace(const Vector6d& lo, const Vector6d& hi) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(6);
+  ob::RealVectorBounds bounds(6);
+  for (int i = 0; i < 6; ++i) {
+    bounds.setLow(i, lo(i));
+    bounds.setHigh(i, hi(i));
+  }
+  space->setBounds(bounds);
+  return space;
+}
+
+// The plan ends at pose k of n_poses + 1, cut by the time limit while doing `what`: the poses so far are kept.
+bool OutOfTime(PlanResult* r, int k, int n_poses, const char* what) {
+  std::ostringstream os;
+  os << "time limit reached while " << what << ": " << k << " of the " << n_poses + 1
+     << " poses kept, the rest not computed";
+  r->final_distance = r->poses_Y.empty() ? r->final_distance : r->poses_Y.back().norm();
+  return Stop(r, Status::kTimeout, os.str());
+}
+
+// n_poses + 1 states equally spaced along the path xs (state-space arc length), the ends kept exactly.
+std::vector<Vector6d> Resample(const std::vector<Vector6d>& xs, int n_poses) {
+  std::vector<double> cum(xs.size(), 0.0);
+  for (size_t k = 1; k < xs.size(); ++k) cum[k] = cum[k - 1] + (xs[k] - xs[k - 1]).norm();
+  const double L = cum.back();
+  const int N = n_poses;
+  std::vector<Vector6d> dense(N + 1);
+  size_t seg = 0;
+  for (int k = 0; k <= N; ++k) {
+    if (k == 0) {
+      dense[k] = xs.front();
+      continue;
+    }
+    if (k == N) {
+      dense[k] = xs.back();
+      continue;
+    }
+    const double sk = L * k / N;
+    while (seg + 2 < xs.size() && cum[seg + 1] < sk) ++seg;
+    const double len = cum[seg + 1] - cum[seg];
+    const double a = len > 0.0 ? std::clamp((sk - cum[seg]) / len, 0.0, 1.0) : 0.0;
+    dense[k] = xs[seg] + a * (xs[seg + 1] - xs[seg]);
+  }
+  return dense;
+}
+
+// Iterations done by the planner, each counted the way its algorithm counts them.
+long Iterations(const og::SimpleSetup& ss, const PlannerHandles& h) {
+  if (h.rrtstar) return h.rrtstar->numIterations();
+  if (h.prmstar) return static_cast<long>(h.prmstar->milestoneCount());
+  if (h.bitstar) return h.bitstar->numIterations();
+  ob::PlannerData pd(ss.getSpaceInformation());
+  ss.getPlanner()->getPlannerData(pd);
+  return static_cast<long>(pd.numVertices());
+}
+
+// OMPL's status mapped to the plan's: true when OMPL has a solution (exact or approximate) to take further.
+bool AcceptStatus(const ob::PlannerStatus& status, double budget_s, PlanResult* r) {
+  switch (static_cast<ob::PlannerStatus::StatusType>(status)) {
+    case ob::PlannerStatus::EXACT_SOLUTION:
+    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+      return true;
+    case ob::PlannerStatus::INVALID_START:
+      return Stop(r, Status::kInvalidInput, "OMPL: invalid start state");
+    case ob::PlannerStatus::INVALID_GOAL:
+      return Stop(r, Status::kInvalidInput, "OMPL: invalid goal state");
+    case ob::PlannerStatus::TIMEOUT: {
+      std::ostringstream os;
+      os << "no path found within " << budget_s << " s";
+      return Stop(r, Status::kTimeout, os.str());
+    }
+    default:
+      return Stop(r, Status::kPlanningFailed, "OMPL: " + status.asString());
+  }
+}
+
 class OmplPlanner final : public Planner {
  public:
   explicit OmplPlanner(OmplOptions o) : o_(o) {}
@@ -399,6 +504,19 @@ class OmplPlanner final : public Planner {
 
  private:
   PlanResult SolveLocked(const PlanningProblem& problem, Termination* term);
+  // Stages of SolveLocked, in the order it calls them; a stage returning false has ended the plan in *r.
+  bool SetUpEnds(const PlanningProblem& problem, Model* model, SearchSpace* sp, PlanResult* r) const;
+  bool FindGoalJoints(const PlanningProblem& problem, const Model& model, SearchSpace* sp, PlanResult* r) const;
+  PlannerHandles ConfigureSetup(og::SimpleSetup* ss, const SearchSpace& sp, Model* model) const;
+  double PostReserveS(const Model& model, const Vector6d& x_start, const Termination& t) const;
+  ob::PlannerStatus RunSearch(og::SimpleSetup* ss, const Termination& t, double search_end_s,
+                              const std::function<bool()>& search_over, double* budget_s) const;
+  bool TakePath(og::SimpleSetup* ss, bool exact, const std::function<bool()>& search_over, const Vector6d& x_goal,
+                std::vector<Vector6d>* xs, bool* reached, PlanResult* r) const;
+  bool FillPlan(Model* model, const std::vector<Vector6d>& dense, const std::vector<Vector6d>& ys, bool arm,
+                bool reached, const Termination& t, PlanResult* r) const;
+  bool FollowJointsBy10(const PlanningProblem& problem, const Model& model, const std::vector<Vector6d>& ys,
+                        const Termination& t, PlanResult* r) const;
   OmplOptions o_;
 };
 
@@ -431,149 +549,191 @@ PlanResult OmplPlanner::Solve(const PlanningProblem& problem, const Termination&
 }
 
 PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination* term) {
-  PlanResult r;
+  PlanResult r;  // returned by value at every exit: moved, no copy of a large plan
   r.control = ControlLaw::kTracking;
   r.final_distance = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled).norm();
-  auto finish = [&r](Status s, std::string msg) {
-    r.status = s;
-    r.message = std::move(msg);
-    return std::move(r);  // r is not used after finish: no copy of a large plan
-  };
   std::string why;
-  if (!o_.IsValid(&why)) return finish(Status::kInvalidInput, "options: " + why);
-  if (!ValidateProblem(problem, &why)) return finish(Status::kInvalidInput, why);
+  if (!o_.IsValid(&why)) return Finish(&r, Status::kInvalidInput, "options: " + why);
+  if (!ValidateProblem(problem, &why)) return Finish(&r, Status::kInvalidInput, why);
 
   RouteOmplMessages();  // OMPL's messages into vsplan's log (core/log.h)
 
   Model model(problem, o_);
-  if (!model.Init(&why)) return finish(Status::kInvalidInput, why);
+  if (!model.Init(&why)) return Finish(&r, Status::kInvalidInput, why);
   const bool arm = model.arm();
   // Unknown target with an arm: the search is in Y, the joints follow by eq. (10) afterwards.
   const bool joints_by_10 = !arm && problem.robot != nullptr;
-  Vector6d x_start, x_goal, lo, hi;
-  if (arm) {
-    const RobotModel& robot = *problem.robot;
-    const Joints qmin = robot.q_min(), qmax = robot.q_max();
-    lo = qmin + o_.joint_margin * (qmax - qmin);
-    hi = qmax - o_.joint_margin * (qmax - qmin);
-    model.SetBounds(lo, hi);
-    x_start = problem.q_initial;
-  } else {
-    x_start = model.image().StartY();
-    x_goal.setZero();
-    lo = x_start.cwiseMin(x_goal) - Vector6d::Constant(o_.box_margin);
-    hi = x_start.cwiseMax(x_goal) + Vector6d::Constant(o_.box_margin);
-    model.SetBounds(lo, hi);
-  }
-  if (!model.Valid(x_start)) return finish(Status::kInvalidInput, "invalid start: " + model.WhyInvalid(x_start));
-  {  // The goal image does not depend on the arm: check it before the inverse kinematics.
-    ImageVec s;
-    PointVec Z;
-    const bool front = model.image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
-    if (!front) return finish(Status::kInvalidInput, "invalid goal: a point is behind the desired camera");
-    if (problem.camera.MinMarginPx(s) < o_.min_margin_px) {
-      std::ostringstream os;
-      os << "invalid goal: a point of the desired image is " << problem.camera.MinMarginPx(s)
-         << " px from the image border, min_margin_px = " << o_.min_margin_px;
-      return finish(Status::kInvalidInput, os.str());
-    }
-  }
-  if (arm) {
-    const RobotModel& robot = *problem.robot;
-    std::vector<Joints> seeds = {problem.q_initial, 0.5 * (lo + hi)};
-    std::mt19937_64 rng(20020501);  // fixed: the goal configuration does not depend on the `seed` option
-    for (int k = 0; k < kRandomIkSeeds; ++k) {
-      Joints q;
-      for (int i = 0; i < 6; ++i) q(i) = std::uniform_real_distribution<double>(lo(i), hi(i))(rng);
-      seeds.push_back(q);
-    }
-    bool found = false;
-    for (const Joints& seed : seeds) {
-      Joints q;
-      if (robot.InverseKinematics(problem.base_T_desired, seed, &q) && model.Valid(q)) {
-        x_goal = q;
-        found = true;
-        break;
-      }
-    }
-    if (!found) {
-      return finish(Status::kPlanningFailed, "no inverse-kinematics solution of the desired pose inside the joint limits "
-                                           "(shrunk by joint_margin) and away from singularities, from " +
-                                               std::to_string(seeds.size()) + " seeds");
-    }
-  }
+  SearchSpace sp;
+  if (!SetUpEnds(problem, &model, &sp, &r)) return r;
+  if (arm && !FindGoalJoints(problem, model, &sp, &r)) return r;
 
   // Same seed => same sequence of RNG seeds for every RNG built from here on (space samplers, planner,
   // simplifier). OMPL 1.5 reseeds its global seed generator on every call (the "already started" error it
   // logs is silenced).
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(o_.seed));
 
-  auto space = std::make_shared<ob::RealVectorStateSpace>(6);
-  ob::RealVectorBounds bounds(6);
-  for (int i = 0; i < 6; ++i) {
-    bounds.setLow(i, lo(i));
-    bounds.setHigh(i, hi(i));
+  og::SimpleSetup ss(BoundedSpace(sp.lo, sp.hi));
+  const PlannerHandles handles = ConfigureSetup(&ss, sp, &model);
+
+  const Termination& t = *term;
+  const double search_end_s = t.max_time_s - PostReserveS(model, sp.x_start, t);  // elapsed time at which the search stops
+  const std::function<bool()> search_over = [&t, search_end_s] { return t.ElapsedS() > search_end_s || t.TimeUp(); };
+  double budget_s = 0.0;
+  const ob::PlannerStatus status = RunSearch(&ss, t, search_end_s, search_over, &budget_s);
+  r.iterations = Iterations(ss, handles);
+  if (!AcceptStatus(status, budget_s, &r)) return r;
+  const bool exact = static_cast<ob::PlannerStatus::StatusType>(status) == ob::PlannerStatus::EXACT_SOLUTION;
+  std::vector<Vector6d> xs;
+  bool reached = false;
+  if (!TakePath(&ss, exact, search_over, sp.x_goal, &xs, &reached, &r)) return r;
+
+  const std::vector<Vector6d> dense = Resample(xs, o_.n_poses);
+  std::vector<Vector6d> ys = model.PathY(dense);
+  if (reached) {
+    if (!(ys.back().norm() < 1e-8)) {
+      std::ostringstream os;
+      os << "the goal joints do not give the desired pose (||Y|| = " << ys.back().norm() << ")";
+      return Finish(&r, Status::kPlanningFailed, os.str());
+    }
+    ys.back().setZero();
   }
-  space->setBounds(bounds);
-  og::SimpleSetup ss(space);
-  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
-  si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, &model));
-  si->setMotionValidator(std::make_shared<MotionValidator>(si, &model));
+  if (!FillPlan(&model, dense, ys, arm, reached, t, &r)) return r;
+  if (joints_by_10 && !FollowJointsBy10(problem, model, ys, t, &r)) return r;
+  if (!reached) {
+    std::ostringstream os;
+    os << (exact ? "OMPL reported an exact solution that does not end on the goal"
+                 : "OMPL found an approximate solution only")
+       << ": it ends at ||Y|| = " << r.final_distance << " from the goal";
+    if (arm) os << " (joint-space distance " << (xs.back() - sp.x_goal).norm() << ")";
+    return Finish(&r, Status::kNotConverged, os.str());
+  }
+  return Finish(&r, Status::kSuccess, "");
+}
+
+// The bounds of the search (the joint limits shrunk by joint_margin, or the box around the start and the goal
+// in Y) and its start; the start and the goal image checked.
+bool OmplPlanner::SetUpEnds(const PlanningProblem& problem, Model* model, SearchSpace* sp, PlanResult* r) const {
+  Vector6d& x_start = sp->x_start;
+  Vector6d& x_goal = sp->x_goal;
+  Vector6d& lo = sp->lo;
+  Vector6d& hi = sp->hi;
+  if (model->arm()) {
+    const RobotModel& robot = *problem.robot;
+    const Joints qmin = robot.q_min(), qmax = robot.q_max();
+    lo = qmin + o_.joint_margin * (qmax - qmin);
+    hi = qmax - o_.joint_margin * (qmax - qmin);
+    model->SetBounds(lo, hi);
+    x_start = problem.q_initial;
+  } else {
+    x_start = model->image().StartY();
+    x_goal.setZero();
+    lo = x_start.cwiseMin(x_goal) - Vector6d::Constant(o_.box_margin);
+    hi = x_start.cwiseMax(x_goal) + Vector6d::Constant(o_.box_margin);
+    model->SetBounds(lo, hi);
+  }
+  if (!model->Valid(x_start)) return Stop(r, Status::kInvalidInput, "invalid start: " + model->WhyInvalid(x_start));
+  // The goal image does not depend on the arm: check it before the inverse kinematics.
+  ImageVec s;
+  PointVec Z;
+  const bool front = model->image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
+  if (!front) return Stop(r, Status::kInvalidInput, "invalid goal: a point is behind the desired camera");
+  if (problem.camera.MinMarginPx(s) < o_.min_margin_px) {
+    std::ostringstream os;
+    os << "invalid goal: a point of the desired image is " << problem.camera.MinMarginPx(s)
+       << " px from the image border, min_margin_px = " << o_.min_margin_px;
+    return Stop(r, Status::kInvalidInput, os.str());
+  }
+  return true;
+}
+
+// The goal joints of an arm: the first valid inverse-kinematics solution of the desired pose, from q_initial,
+// the middle of the bounds, then kRandomIkSeeds seeds drawn from a fixed generator.
+bool OmplPlanner::FindGoalJoints(const PlanningProblem& problem, const Model& model, SearchSpace* sp,
+                                 PlanResult* r) const {
+  const RobotModel& robot = *problem.robot;
+  const Vector6d& lo = sp->lo;
+  const Vector6d& hi = sp->hi;
+  std::vector<Joints> seeds = {problem.q_initial, 0.5 * (lo + hi)};
+  std::mt19937_64 rng(20020501);  // fixed: the goal configuration does not depend on the `seed` option
+  for (int k = 0; k < kRandomIkSeeds; ++k) {
+    Joints q;
+    for (int i = 0; i < 6; ++i) q(i) = std::uniform_real_distribution<double>(lo(i), hi(i))(rng);
+    seeds.push_back(q);
+  }
+  for (const Joints& seed : seeds) {
+    Joints q;
+    if (robot.InverseKinematics(problem.base_T_desired, seed, &q) && model.Valid(q)) {
+      sp->x_goal = q;
+      return true;
+    }
+  }
+  return Stop(r, Status::kPlanningFailed, "no inverse-kinematics solution of the desired pose inside the joint limits "
+                                          "(shrunk by joint_margin) and away from singularities, from " +
+                                              std::to_string(seeds.size()) + " seeds");
+}
+
+// The validity checker, the motion validator, the start and the goal, the objective and the planner of the
+// chosen algorithm; the setup done.
+PlannerHandles OmplPlanner::ConfigureSetup(og::SimpleSetup* ss, const SearchSpace& sp, Model* model) const {
+  const ob::StateSpacePtr& space = ss->getStateSpace();
+  const ob::SpaceInformationPtr si = ss->getSpaceInformation();
+  si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, model));
+  si->setMotionValidator(std::make_shared<MotionValidator>(si, model));
   si->setStateValidityCheckingResolution(kBaseResolution);
-  model.SetBaseStep(kBaseResolution * space->getMaximumExtent());
+  model->SetBaseStep(kBaseResolution * space->getMaximumExtent());
 
   ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
   for (int i = 0; i < 6; ++i) {
-    start[i] = x_start(i);
-    goal[i] = x_goal(i);
+    start[i] = sp.x_start(i);
+    goal[i] = sp.x_goal(i);
   }
-  ss.setStartAndGoalStates(start, goal);
+  ss->setStartAndGoalStates(start, goal);
 
   ob::OptimizationObjectivePtr objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
   if (o_.objective == Objective::kLengthClearance) {
     auto multi = std::make_shared<ob::MultiOptimizationObjective>(si);
     multi->addObjective(objective, 1.0);
-    multi->addObjective(std::make_shared<ClearanceObjective>(si, &model), o_.clearance_weight);
+    multi->addObjective(std::make_shared<ClearanceObjective>(si, model), o_.clearance_weight);
     multi->lock();
     // Admissible: the length term alone, the clearance term is >= 0.
     multi->setCostToGoHeuristic(&ob::goalRegionCostToGo);
     objective = multi;
   }
-  ss.setOptimizationObjective(objective);
+  ss->setOptimizationObjective(objective);
 
-  std::shared_ptr<og::RRTstar> rrtstar;
-  std::shared_ptr<og::PRMstar> prmstar;
-  std::shared_ptr<og::BITstar> bitstar;
+  PlannerHandles h;
   switch (o_.algorithm) {
     case Algorithm::kRRTConnect: {
       auto p = std::make_shared<og::RRTConnect>(si);
       if (o_.range > 0.0) p->setRange(o_.range);
-      ss.setPlanner(p);
+      ss->setPlanner(p);
       break;
     }
     case Algorithm::kRRTstar: {
-      rrtstar = std::make_shared<og::RRTstar>(si);
-      if (o_.range > 0.0) rrtstar->setRange(o_.range);
-      ss.setPlanner(rrtstar);
+      h.rrtstar = std::make_shared<og::RRTstar>(si);
+      if (o_.range > 0.0) h.rrtstar->setRange(o_.range);
+      ss->setPlanner(h.rrtstar);
       break;
     }
     case Algorithm::kPRMstar:
-      prmstar = std::make_shared<og::PRMstar>(si);
-      ss.setPlanner(prmstar);
+      h.prmstar = std::make_shared<og::PRMstar>(si);
+      ss->setPlanner(h.prmstar);
       break;
     case Algorithm::kBITstar:
-      bitstar = std::make_shared<og::BITstar>(si);
-      ss.setPlanner(bitstar);
+      h.bitstar = std::make_shared<og::BITstar>(si);
+      ss->setPlanner(h.bitstar);
       break;
   }
-  ss.setup();
+  ss->setup();
+  return h;
+}
 
-  const Termination& t = *term;
-  // The Termination bounds all the work, post-processing included: the search and the simplifier stop
-  // post_reserve_s before its limit, and the post-processing stops at the limit (timeout, the poses checked so
-  // far kept). The post-processing costs about one validity check per resampled pose: time a few checks now,
-  // keep twice that for the n_poses + 1 poses plus 1 ms, at least a tenth of what is left (OMPL overruns its
-  // termination condition by a few ms) and at most half.
+// The Termination bounds all the work, post-processing included: the search and the simplifier stop
+// post_reserve_s before its limit, and the post-processing stops at the limit (timeout, the poses checked so
+// far kept). The post-processing costs about one validity check per resampled pose: time a few checks now,
+// keep twice that for the n_poses + 1 poses plus 1 ms, at least a tenth of what is left (OMPL overruns its
+// termination condition by a few ms) and at most half.
+double OmplPlanner::PostReserveS(const Model& model, const Vector6d& x_start, const Termination& t) const {
   double post_reserve_s = 0.0;
   if (std::isfinite(t.max_time_s)) {
     constexpr int kProbeChecks = 8;
@@ -585,9 +745,14 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
     const double left_s = std::max(0.0, t.max_time_s - t.ElapsedS());
     post_reserve_s = std::min(0.5 * left_s, std::max(0.1 * left_s, 2.0 * (o_.n_poses + 1) * per_check_s + 1e-3));
   }
-  const double search_end_s = t.max_time_s - post_reserve_s;  // elapsed time at which the search stops
-  const auto search_over = [&t, search_end_s] { return t.ElapsedS() > search_end_s || t.TimeUp(); };
+  return post_reserve_s;
+}
+
+// The search, within time_s and the search's share of the Termination (*budget_s: the time it was given).
+ob::PlannerStatus OmplPlanner::RunSearch(og::SimpleSetup* ss, const Termination& t, double search_end_s,
+                                         const std::function<bool()>& search_over, double* budget_s) const {
   const double budget = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
+  *budget_s = budget;
   ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
       ob::timedPlannerTerminationCondition(budget), ob::PlannerTerminationCondition(search_over));
   // A deterministic budget (planner.max_iterations, a suite's max_iterations): the planner's own iterations,
@@ -599,179 +764,113 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
         static_cast<unsigned int>(std::min<long>(t.max_iterations, std::numeric_limits<unsigned int>::max())));
     ptc = ob::plannerOrTerminationCondition(ptc, *iterations);
   }
-  const ob::PlannerStatus status = ss.solve(ptc);
+  return ss->solve(ptc);
+}
 
-  if (rrtstar) {
-    r.iterations = rrtstar->numIterations();
-  } else if (prmstar) {
-    r.iterations = static_cast<long>(prmstar->milestoneCount());
-  } else if (bitstar) {
-    r.iterations = bitstar->numIterations();
-  } else {
-    ob::PlannerData pd(si);
-    ss.getPlanner()->getPlannerData(pd);
-    r.iterations = static_cast<long>(pd.numVertices());
-  }
-
-  const auto st = static_cast<ob::PlannerStatus::StatusType>(status);
-  switch (st) {
-    case ob::PlannerStatus::EXACT_SOLUTION:
-    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
-      break;
-    case ob::PlannerStatus::INVALID_START:
-      return finish(Status::kInvalidInput, "OMPL: invalid start state");
-    case ob::PlannerStatus::INVALID_GOAL:
-      return finish(Status::kInvalidInput, "OMPL: invalid goal state");
-    case ob::PlannerStatus::TIMEOUT: {
-      std::ostringstream os;
-      os << "no path found within " << budget << " s";
-      return finish(Status::kTimeout, os.str());
-    }
-    default:
-      return finish(Status::kPlanningFailed, "OMPL: " + status.asString());
-  }
-  if (!ss.haveSolutionPath()) return finish(Status::kPlanningFailed, "OMPL reported a solution but gave no path");
-  og::PathGeometric path = ss.getSolutionPath();
-  const bool exact = st == ob::PlannerStatus::EXACT_SOLUTION;
+// The solution path, simplified when exact and time is left, as states *xs (at least two); *reached when it
+// ends on the goal.
+bool OmplPlanner::TakePath(og::SimpleSetup* ss, bool exact, const std::function<bool()>& search_over,
+                           const Vector6d& x_goal, std::vector<Vector6d>* xs, bool* reached, PlanResult* r) const {
+  if (!ss->haveSolutionPath()) return Stop(r, Status::kPlanningFailed, "OMPL reported a solution but gave no path");
+  og::PathGeometric path = ss->getSolutionPath();
   if (exact && o_.simplify && path.getStateCount() > 2 && !search_over()) {
     // Bounded by the simplifier's own loop caps (deterministic); only the search's share of the Termination
     // cuts it short (and when that is used up, the path is not simplified: OMPL's simplifier does a round of
     // work even with a condition that has already fired).
-    ss.getPathSimplifier()->simplify(path, ob::PlannerTerminationCondition(search_over));
+    ss->getPathSimplifier()->simplify(path, ob::PlannerTerminationCondition(search_over));
   }
-  std::vector<Vector6d> xs;
-  for (std::size_t k = 0; k < path.getStateCount(); ++k) xs.push_back(ToVec(path.getState(k)));
-  if (xs.empty()) return finish(Status::kPlanningFailed, "OMPL returned an empty path");
-  if (xs.size() == 1) xs.push_back(xs.front());
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) xs->push_back(ToVec(path.getState(k)));
+  if (xs->empty()) return Stop(r, Status::kPlanningFailed, "OMPL returned an empty path");
+  if (xs->size() == 1) xs->push_back(xs->front());
   // With a GoalState an exact path ends on a copy of the goal; a residual within 1e-9 (state units) is
   // snapped onto it. Anything farther is not the goal.
-  bool reached = false;
-  if (exact && (xs.back() - x_goal).norm() <= 1e-9) {
-    xs.back() = x_goal;
-    reached = true;
+  *reached = false;
+  if (exact && (xs->back() - x_goal).norm() <= 1e-9) {
+    xs->back() = x_goal;
+    *reached = true;
   }
+  return true;
+}
 
-  // Resample to n_poses + 1 states equally spaced along the path (state-space arc length).
-  std::vector<double> cum(xs.size(), 0.0);
-  for (size_t k = 1; k < xs.size(); ++k) cum[k] = cum[k - 1] + (xs[k] - xs[k - 1]).norm();
-  const double L = cum.back();
+// Images and depths of the resampled poses, each state and each segment between consecutive ones re-checked
+// on the way (the segment check ends on the state, so a state costs one check when the segment is short).
+bool OmplPlanner::FillPlan(Model* model, const std::vector<Vector6d>& dense, const std::vector<Vector6d>& ys,
+                           bool arm, bool reached, const Termination& t, PlanResult* r) const {
   const int N = o_.n_poses;
-  std::vector<Vector6d> dense(N + 1);
-  size_t seg = 0;
-  for (int k = 0; k <= N; ++k) {
-    if (k == 0) {
-      dense[k] = xs.front();
-      continue;
-    }
-    if (k == N) {
-      dense[k] = xs.back();
-      continue;
-    }
-    const double sk = L * k / N;
-    while (seg + 2 < xs.size() && cum[seg + 1] < sk) ++seg;
-    const double len = cum[seg + 1] - cum[seg];
-    const double a = len > 0.0 ? std::clamp((sk - cum[seg]) / len, 0.0, 1.0) : 0.0;
-    dense[k] = xs[seg] + a * (xs[seg + 1] - xs[seg]);
-  }
-
-  // Fill the plan.
-  std::vector<Vector6d> ys = model.PathY(dense);
-  if (reached) {
-    if (!(ys.back().norm() < 1e-8)) {
-      std::ostringstream os;
-      os << "the goal joints do not give the desired pose (||Y|| = " << ys.back().norm() << ")";
-      return finish(Status::kPlanningFailed, os.str());
-    }
-    ys.back().setZero();
-  }
-  // Images and depths of the resampled poses, each state and each segment between consecutive ones re-checked
-  // on the way (the segment check ends on the state, so a state costs one check when the segment is short).
-  r.poses_Y.reserve(N + 1);
-  r.image_px.reserve(N + 1);
-  r.depths.reserve(N + 1);
-  if (arm) r.joints.reserve(N + 1);
-  auto out_of_time = [&](int k, const char* what) {
-    std::ostringstream os;
-    os << "time limit reached while " << what << ": " << k << " of the " << N + 1
-       << " poses kept, the rest not computed";
-    r.final_distance = r.poses_Y.empty() ? r.final_distance : r.poses_Y.back().norm();
-    return finish(Status::kTimeout, os.str());
-  };
-  constexpr int kPosesPerTimeCheck = 64;
-  model.SetTolerancePx(kPlanMarginTolerancePx);
+  r->poses_Y.reserve(N + 1);
+  r->image_px.reserve(N + 1);
+  r->depths.reserve(N + 1);
+  if (arm) r->joints.reserve(N + 1);
+  model->SetTolerancePx(kPlanMarginTolerancePx);
   ImageVec s_prev;
   for (int k = 0; k <= N; ++k) {
-    if (k % kPosesPerTimeCheck == 0 && t.TimeUp()) return out_of_time(k, "re-checking the resampled path");
+    if (k % kPosesPerTimeCheck == 0 && t.TimeUp()) return OutOfTime(r, k, N, "re-checking the resampled path");
     ImageVec s;
     PointVec Z;
     double tv = 0.0;
-    const bool ok = k == 0 ? model.Valid(dense[k], &s, &Z) : model.CheckSegment(dense[k - 1], dense[k], &tv, &s_prev, &s, &Z);
-    if (!ok && !model.Valid(dense[k])) {
-      return finish(Status::kPlanningFailed, "resampled pose " + std::to_string(k) + " is invalid: " + model.WhyInvalid(dense[k]));
+    const bool ok = k == 0 ? model->Valid(dense[k], &s, &Z) : model->CheckSegment(dense[k - 1], dense[k], &tv, &s_prev, &s, &Z);
+    if (!ok && !model->Valid(dense[k])) {
+      return Stop(r, Status::kPlanningFailed, "resampled pose " + std::to_string(k) + " is invalid: " + model->WhyInvalid(dense[k]));
     }
     if (!ok) {
-      return finish(Status::kPlanningFailed, "the motion between resampled poses " + std::to_string(k - 1) + " and " +
-                                               std::to_string(k) + " is invalid");
+      return Stop(r, Status::kPlanningFailed, "the motion between resampled poses " + std::to_string(k - 1) + " and " +
+                                                  std::to_string(k) + " is invalid");
     }
     s_prev = s;
-    if (k == N && reached) model.image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
-    r.poses_Y.push_back(ys[k]);
-    r.image_px.push_back(s);
-    r.depths.push_back(Z);
-    if (arm) r.joints.push_back(dense[k]);
-    r.force_attractive.push_back(Vector6d::Zero());
-    r.force_visibility.push_back(Vector6d::Zero());
-    r.force_joints.push_back(Vector6d::Zero());
+    if (k == N && reached) model->image().Image(Vector6d::Zero(), &s, &Z, kMinDepthM);
+    r->poses_Y.push_back(ys[k]);
+    r->image_px.push_back(s);
+    r->depths.push_back(Z);
+    if (arm) r->joints.push_back(dense[k]);
+    r->force_attractive.push_back(Vector6d::Zero());
+    r->force_visibility.push_back(Vector6d::Zero());
+    r->force_joints.push_back(Vector6d::Zero());
   }
-  r.final_distance = r.poses_Y.back().norm();
-  if (joints_by_10) {
-    // Unknown target with an arm: q_k by eq. (10), dq = J^{-1}(q) M(Y, dhat*) dY from q_initial, along the
-    // resampled path; every q_k must stay inside the joint limits shrunk by joint_margin and J regular.
-    const RobotModel& robot = *problem.robot;
-    const Joints qmin = robot.q_min(), qmax = robot.q_max();
-    const Joints qlo = qmin + o_.joint_margin * (qmax - qmin), qhi = qmax - o_.joint_margin * (qmax - qmin);
-    const double scale = model.image().TranslationScale();
-    Joints q = problem.q_initial;
-    r.joints.clear();
-    r.joints.reserve(N + 1);
-    for (int k = 0; k <= N; ++k) {
-      if (k % kPosesPerTimeCheck == 0 && t.TimeUp()) {
-        for (auto* v : {&r.poses_Y, &r.force_attractive, &r.force_visibility, &r.force_joints}) v->resize(k);
-        r.image_px.resize(k);
-        r.depths.resize(k);
-        return out_of_time(k, "following the path with the joints by eq. (10)");
-      }
-      for (int i = 0; i < 6; ++i) {
-        if (!(q(i) >= qlo(i) && q(i) <= qhi(i))) {
-          std::ostringstream os;
-          os << "joint path by eq. (10): at pose " << k << " joint " << i + 1 << " = " << q(i) << " is outside ["
-             << qlo(i) << ", " << qhi(i) << "] (the limits shrunk by joint_margin = " << o_.joint_margin << ")";
-          return finish(Status::kPlanningFailed, os.str());
-        }
-      }
-      r.joints.push_back(q);
-      if (k == N) break;
-      const JacobianLu lu(robot.CameraJacobian(q));  // core/joint_path.h
-      if (!lu.WellConditioned(o_.min_jacobian_ratio)) {
-        std::ostringstream os;
-        os << "joint path by eq. (10): the arm is near-singular at pose " << k << " (|det J| / prod ||J_i|| < "
-           << o_.min_jacobian_ratio << ")";
-        return finish(Status::kPlanningFailed, os.str());
-      }
-      const Joints dq = lu.Solve(ApplyM(ys[k], ys[k + 1] - ys[k], scale));
-      if (!dq.allFinite()) return finish(Status::kPlanningFailed, "joint path by eq. (10): non-finite joint step");
-      q += dq;
+  r->final_distance = r->poses_Y.back().norm();
+  return true;
+}
+
+// Unknown target with an arm: q_k by eq. (10), dq = J^{-1}(q) M(Y, dhat*) dY from q_initial, along the
+// resampled path; every q_k must stay inside the joint limits shrunk by joint_margin and J regular.
+bool OmplPlanner::FollowJointsBy10(const PlanningProblem& problem, const Model& model, const std::vector<Vector6d>& ys,
+                                   const Termination& t, PlanResult* r) const {
+  const int N = o_.n_poses;
+  const RobotModel& robot = *problem.robot;
+  const Joints qmin = robot.q_min(), qmax = robot.q_max();
+  const Joints qlo = qmin + o_.joint_margin * (qmax - qmin), qhi = qmax - o_.joint_margin * (qmax - qmin);
+  const double scale = model.image().TranslationScale();
+  Joints q = problem.q_initial;
+  r->joints.clear();
+  r->joints.reserve(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    if (k % kPosesPerTimeCheck == 0 && t.TimeUp()) {
+      for (auto* v : {&r->poses_Y, &r->force_attractive, &r->force_visibility, &r->force_joints}) v->resize(k);
+      r->image_px.resize(k);
+      r->depths.resize(k);
+      return OutOfTime(r, k, N, "following the path with the joints by eq. (10)");
     }
+    for (int i = 0; i < 6; ++i) {
+      if (!(q(i) >= qlo(i) && q(i) <= qhi(i))) {
+        std::ostringstream os;
+        os << "joint path by eq. (10): at pose " << k << " joint " << i + 1 << " = " << q(i) << " is outside ["
+           << qlo(i) << ", " << qhi(i) << "] (the limits shrunk by joint_margin = " << o_.joint_margin << ")";
+        return Stop(r, Status::kPlanningFailed, os.str());
+      }
+    }
+    r->joints.push_back(q);
+    if (k == N) break;
+    const JacobianLu lu(robot.CameraJacobian(q));  // core/joint_path.h
+    if (!lu.WellConditioned(o_.min_jacobian_ratio)) {
+      std::ostringstream os;
+      os << "joint path by eq. (10): the arm is near-singular at pose " << k << " (|det J| / prod ||J_i|| < "
+         << o_.min_jacobian_ratio << ")";
+      return Stop(r, Status::kPlanningFailed, os.str());
+    }
+    const Joints dq = lu.Solve(ApplyM(ys[k], ys[k + 1] - ys[k], scale));
+    if (!dq.allFinite()) return Stop(r, Status::kPlanningFailed, "joint path by eq. (10): non-finite joint step");
+    q += dq;
   }
-  if (!reached) {
-    std::ostringstream os;
-    os << (exact ? "OMPL reported an exact solution that does not end on the goal"
-                 : "OMPL found an approximate solution only")
-       << ": it ends at ||Y|| = " << r.final_distance << " from the goal";
-    if (arm) os << " (joint-space distance " << (xs.back() - x_goal).norm() << ")";
-    return finish(Status::kNotConverged, os.str());
-  }
-  return finish(Status::kSuccess, "");
+  return true;
 }
 
 // RRT*, PRM* and BIT* are anytime planners that use their whole time budget: the path depends on how many
