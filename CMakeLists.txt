@@ -190,6 +190,7 @@ add_library(vsplan_core
   core/options.cc
   core/planner.cc
   core/spline.cc
+  core/scaled_scene.cc
   core/control.cc
   core/sim.cc
   core/metrics.cc
@@ -215,17 +216,17 @@ add_library(vsplan_planners
   planners/classic/classic.cc
   planners/register_all.cc
 )
-target_link_libraries(vsplan_planners PUBLIC vsplan_core vsplan_estimators PRIVATE vsplan_ompl_planners vsplan_nlopt_planners)
+target_link_libraries(vsplan_planners PUBLIC vsplan_core PRIVATE vsplan_ompl_planners vsplan_nlopt_planners)
 
 # OMPL and NLopt are linked only by their planner folders. planners/common/: what both share (the image model).
 add_library(vsplan_planner_common STATIC planners/common/image_model.cc)
-target_link_libraries(vsplan_planner_common PUBLIC vsplan_core vsplan_estimators)
+target_link_libraries(vsplan_planner_common PUBLIC vsplan_core)
 target_compile_options(vsplan_planner_common PRIVATE ${VSPLAN_WARNINGS})
 add_library(vsplan_ompl_planners STATIC planners/ompl/ompl_planners.cc planners/ompl/ompl_messages.cc)
-target_link_libraries(vsplan_ompl_planners PUBLIC vsplan_core vsplan_planner_common vsplan_estimators PRIVATE vsplan::ompl)
+target_link_libraries(vsplan_ompl_planners PUBLIC vsplan_core vsplan_planner_common PRIVATE vsplan::ompl)
 target_compile_options(vsplan_ompl_planners PRIVATE ${VSPLAN_WARNINGS})
 add_library(vsplan_nlopt_planners STATIC planners/nlopt/nlopt_planners.cc planners/nlopt/trajectory_model.cc)
-target_link_libraries(vsplan_nlopt_planners PUBLIC vsplan_core vsplan_planner_common vsplan_estimators PRIVATE vsplan::nlopt)
+target_link_libraries(vsplan_nlopt_planners PUBLIC vsplan_core vsplan_planner_common PRIVATE vsplan::nlopt)
 target_compile_options(vsplan_nlopt_planners PRIVATE ${VSPLAN_WARNINGS})
 
 # estimators/: pose, homography, fundamental matrix and scaled reconstruction (OpenCV + Ceres inside only).

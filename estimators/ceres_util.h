@@ -7,7 +7,7 @@
 
 #include <ceres/ceres.h>
 
-#include "estimators/estimate_status.h"
+#include "core/estimate_status.h"
 
 namespace vsplan {
 namespace estimators_internal {

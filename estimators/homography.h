@@ -15,7 +15,7 @@
 
 #include "core/camera.h"
 #include "core/types.h"
-#include "estimators/estimate_status.h"
+#include "core/estimate_status.h"
 
 namespace vsplan {
 

@@ -12,8 +12,9 @@
 #include <string>
 
 #include "core/camera.h"
+#include "core/scaled_scene.h"
 #include "core/types.h"
-#include "estimators/estimate_status.h"
+#include "core/estimate_status.h"
 #include "estimators/homography.h"
 
 namespace vsplan {
@@ -93,26 +94,8 @@ EstimateStatus DepthRatiosOffPlane(const Camera& cam, const Eigen::Matrix3d& R_k
                                    const ImageVec& s_k_px, const ImageVec& s_desired_px, PointVec* rho,
                                    std::string* message = nullptr);
 
-// ---- Image of the points at a scaled pose (eq. 22-24), for the planner ----
-
-// What (22)-(24) need, computed once: the desired image in normalised coordinates and the per-point ratios.
-struct ScaledScene {
-  Camera cam;  // A (the estimated intrinsics)
-  Eigen::Vector3d n_star = Eigen::Vector3d::UnitZ();
-  Points3 m_desired;         // m*_j = A^{-1} p*_j, 3 x n
-  PointVec ratios;           // d(M_j, Pi) / Z*_j (0 on Pi)
-  PointVec inv_rho_desired;  // d* / Z*_j = n*^T m*_j - ratio_j (> 0)
-};
-
-// Checks sizes, finiteness and Z*_j > 0 (d* / Z*_j > 0). Allocation-free (bounded Eigen types).
-EstimateStatus MakeScaledScene(const Camera& cam, const Eigen::Vector3d& n_star, const ImageVec& s_desired_px,
-                               const PointVec& ratios, ScaledScene* scene, std::string* message = nullptr);
-
-// s_k = image of the points at the scaled pose (R_k, t_dk) by (24), mu p_k = G_k p* + ratio A R_k^T t_dk, and
-// optionally rho_k^j = Z_k^j / d*. Computed as A^{-1} times (24): Z_k/Z* m_k = R_k^T (m* - t_dk d*/Z*).
-// kBehindCamera (s_k still filled, finite) when a point is at Z_k <= 0. No heap allocation.
-EstimateStatus PredictImage(const ScaledScene& scene, const Eigen::Matrix3d& R_k, const Eigen::Vector3d& t_dk,
-                            ImageVec* s_k_px, PointVec* rho_k = nullptr);
+// ---- Image of the points at a scaled pose (eq. 22-24): ScaledScene, MakeScaledScene, PredictImage are in
+// core/scaled_scene.h (the model the planners use) ----
 
 // ---- Non-planar target: one consistent scaled reconstruction (issue 16) ----
 //

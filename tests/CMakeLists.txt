@@ -57,6 +57,9 @@ add_test(NAME plugin.BuildInstallAndLoad
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(plugin.BuildInstallAndLoad PROPERTIES TIMEOUT 300)
 
+# Issue 14: core <- estimators <- planners/pipeline <- bench; planners include no estimator (core/scaled_scene.h).
+add_test(NAME build.LayeringOfTheSources COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
+
 # Issue 10: no binary exports an Eigen template instance for libompl.so to bind to (CMakeLists.txt, visibility).
 add_test(NAME build.NoEigenSymbolIsExported
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:vsplan> $<TARGET_FILE:ompl_test>

@@ -18,7 +18,7 @@
 #include "core/camera.h"
 #include "core/geometry.h"
 #include "core/scenario.h"
-#include "estimators/estimate_status.h"
+#include "core/estimate_status.h"
 #include "estimators/homography.h"
 #include "estimators/pose.h"
 #include "estimators/reconstruction.h"

@@ -2,7 +2,7 @@
 
 #include <memory>
 
-#include "estimators/reconstruction.h"
+#include "core/scaled_scene.h"
 
 namespace vsplan {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/planner.h"
-#include "estimators/reconstruction.h"
+#include "core/scaled_scene.h"
 
 namespace vsplan {
 

@@ -8,7 +8,7 @@
 
 #include "core/joint_path.h"
 #include "core/planner.h"
-#include "estimators/reconstruction.h"
+#include "core/scaled_scene.h"
 
 namespace vsplan {
 
