@@ -10,8 +10,10 @@ scenarios:
   - file: ../scenarios/paper/known_planar.yaml
   - file: ../scenarios/paper/joint_limits.yaml
 planners:
-  - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 gradient (plans joint_limits under 50 % error)
-    grid: {repulsion: [pseudo_inverse, gradient]}
+  - name: potential_field          # .g1 the paper's exact form (pseudo-inverse forces), .g2 gradient forces; both
+                                   # without the default's escape and joint-band fade, so the timing laws play the
+                                   # paper's paths (plans joint_limits under 50 % error with .g2)
+    grid: {repulsion: [pseudo_inverse, gradient], escape: [raise_gains], joint_fade_radius: [0]}
 variants:
   - name: paper
     set: {planner.poses: from_images}
