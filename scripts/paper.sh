@@ -20,11 +20,17 @@ run() {  # run SCENARIO PLANNER LABEL [--set k=v ...]
 }
 # The OMPL and NLopt planners' hard image margin min_margin_px is set to the scenarios' potential-field band
 # (alpha_px 40): two different guarantees, docs/planner_options.md.
+# potential_field runs its default (docs/potential_field.md: gradient forces, joint-band fade, hybrid_rrtconnect
+# escape); paper_form is the paper's exact method (pseudo-inverse forces, the paper's gain-raising escape, no fade).
+PAPER_FORM=(--set planner.options.repulsion=pseudo_inverse --set planner.options.escape=raise_gains
+            --set planner.options.joint_fade_radius=0)
 for p in potential_field straight_line ibvs_classic pbvs; do run known_planar "$p" "$p"; done
+run known_planar potential_field paper_form "${PAPER_FORM[@]}"
+run joint_limits potential_field paper_form "${PAPER_FORM[@]}"
 for p in ompl_rrtconnect nlopt_slsqp; do run known_planar "$p" "$p" --set planner.options.min_margin_px=40; done
 for p in potential_field straight_line; do run joint_limits "$p" "$p"; done
 for p in ompl_rrtconnect nlopt_slsqp; do run joint_limits "$p" "$p" --set planner.options.min_margin_px=40; done
-run joint_limits potential_field visibility_only --set planner.options.chi=0
+run joint_limits potential_field visibility_only "${PAPER_FORM[@]}" --set planner.options.chi=0  # Figs. 20-21
 run joint_limits potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility
 run known_planar potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility
 run fig10 ibvs_classic ibvs_classic-error0 --set estimated_camera.error_percent=0
@@ -33,7 +39,7 @@ run fig10 image_line image_line-error40
 for v in correct coarse bad; do
   for t in planar nonplanar; do
     run "unknown_${t}_$v" potential_field potential_field
-    run "unknown_${t}_$v" potential_field pseudo_inverse --set planner.options.repulsion=pseudo_inverse
+    run "unknown_${t}_$v" potential_field paper_form "${PAPER_FORM[@]}"
   done
 done
 python3 scripts/summarise.py "$OUT" > "$OUT/summary.md"
