@@ -6,19 +6,25 @@
 name: paper
 description: "Paper scenarios x planners, nominal and err20 (20% intrinsic error, 0.5 px noise)"
 seed: 1
+# A scenario item's `options` go to each planner of the suite that has the key: min_margin_px, the hard image
+# margin of the OMPL and NLopt planners, is set to the scenario's potential-field band alpha_px (40 px, 35 px for
+# the non-planar targets; fig10 keeps the default 20 px). The two are different guarantees (docs/planner_options.md):
+# the band is where the repulsion acts, the margin a constraint on every planned point.
 scenarios:
   - file: ../scenarios/paper/fig10.yaml
-  - file: ../scenarios/paper/joint_limits.yaml
-  - file: ../scenarios/paper/known_planar.yaml
-  - file: ../scenarios/paper/unknown_planar_correct.yaml
-  - file: ../scenarios/paper/unknown_planar_coarse.yaml
-  - file: ../scenarios/paper/unknown_planar_bad.yaml
-  - file: ../scenarios/paper/unknown_nonplanar_correct.yaml
-  - file: ../scenarios/paper/unknown_nonplanar_coarse.yaml
-  - file: ../scenarios/paper/unknown_nonplanar_bad.yaml
+  - {file: ../scenarios/paper/joint_limits.yaml, options: {min_margin_px: 40}}
+  - {file: ../scenarios/paper/known_planar.yaml, options: {min_margin_px: 40}}
+  - {file: ../scenarios/paper/unknown_planar_correct.yaml, options: {min_margin_px: 40}}
+  - {file: ../scenarios/paper/unknown_planar_coarse.yaml, options: {min_margin_px: 40}}
+  - {file: ../scenarios/paper/unknown_planar_bad.yaml, options: {min_margin_px: 40}}
+  - {file: ../scenarios/paper/unknown_nonplanar_correct.yaml, options: {min_margin_px: 35}}
+  - {file: ../scenarios/paper/unknown_nonplanar_coarse.yaml, options: {min_margin_px: 35}}
+  - {file: ../scenarios/paper/unknown_nonplanar_bad.yaml, options: {min_margin_px: 35}}
 planners:
-  - name: potential_field          # .g1 the paper's pseudo-inverse forces, .g2 gradient, .g3 gradient_visibility
-    grid: {repulsion: [pseudo_inverse, gradient, gradient_visibility]}
+  - name: potential_field          # the default configuration (gradient, joint_fade_radius 2, escape hybrid_rrtconnect)
+  - name: potential_field          # .g1 the paper's exact form (pseudo-inverse forces, no fade, raise_gains),
+                                   # .g2 gradient, .g3 gradient_visibility (no fade, no escape)
+    grid: {repulsion: [pseudo_inverse, gradient, gradient_visibility], escape: [raise_gains], joint_fade_radius: [0]}
   - name: straight_line
   - name: ibvs_classic
   - name: pbvs
