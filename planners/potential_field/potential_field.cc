@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -693,6 +694,226 @@ std::string Fmt(double x) {
   return os.str();
 }
 
+// Escape switch_repulsion: the pseudo-inverse force is not the gradient of any potential and can stall away
+// from the goal where the gradient of V_Y + gamma V_s + chi V_q still points somewhere; the stalled path is
+// dropped and the whole plan is made again with the gradient form (every step of it is checked as any other: a
+// success keeps every point inside the image and every joint within its limits).
+PlanResult SwitchRepulsion(const PlanningProblem& problem, const Termination& termination,
+                           const PotentialFieldOptions& options, const PlanResult& first) {
+  PotentialFieldOptions other = options;
+  other.repulsion = Repulsion::kGradient;
+  PlanResult second = Descend(problem, termination, other);
+  second.escapes += first.escapes + 1;
+  second.iterations += first.iterations;
+  std::ostringstream os;
+  os << "route: repulsion gradient (escape switch_repulsion after " << ToString(options.repulsion)
+     << " ended in local_minimum: " << first.message << ")";
+  if (!second.message.empty()) os << "; " << second.message;
+  second.message = os.str();
+  second.plan_time_ms = 1e3 * termination.ElapsedS();
+  return second;
+}
+
+// What the escapes from a stalled first descent share (random_walk, virtual_goal, hybrid_rrtconnect).
+struct EscapeRun {
+  const PlanningProblem& problem;
+  const Termination& termination_in;  // the caller's: the sampling planner gets what is left of it
+  const Termination& termination;     // started by Solve, shared by every descent
+  const PotentialFieldOptions& options;
+  const PlanResult& first;  // the stalled first descent
+  Vector6d Y0;              // the start
+  double eps;               // the step of every leg
+  std::string why;          // how the first descent ended, quoted by every message
+
+  // r with `route` before its message and the time spent so far.
+  PlanResult Done(PlanResult r, const std::string& route) const {
+    r.message = route + (r.message.empty() ? "" : "; " + r.message);
+    r.plan_time_ms = 1e3 * termination.ElapsedS();
+    return r;
+  }
+};
+
+// hybrid_rrtconnect: the sampling planner's margins, loosened to the start's own (it refuses a point nearer
+// than its alpha_px to the border, a joint nearer than joint_margin to a limit), which the descent does not
+// need.
+struct SamplingMargins {
+  double alpha_px = 0.0;
+  double joint_margin = 0.0;
+};
+
+SamplingMargins HybridMargins(const PlanningProblem& problem, const PotentialFieldOptions& options) {
+  double margin_px = problem.camera.MinMarginPx(problem.initial_image_px);
+  margin_px = std::min(margin_px, problem.camera.MinMarginPx(problem.desired_image_px));
+  SamplingMargins m;
+  m.alpha_px = std::max(1e-3, std::min(options.alpha_px, 0.9 * margin_px));
+  m.joint_margin =
+      problem.robot ? std::max(0.0, std::min(0.02, 0.9 * problem.robot->MinJointMargin(problem.q_initial))) : 0.0;
+  return m;
+}
+
+// hybrid_rrtconnect: a sampled path from the start by ompl_rrtconnect (from the registry), in the time left.
+// Returns the escape's result when it ends here (no sampling planner, or no sampled path), else nothing, with
+// the path in *sampled.
+std::optional<PlanResult> SamplePath(const EscapeRun& run, const Registry* registry, const SamplingMargins& m,
+                                     PlanResult* sampled) {
+  const PlannerSpec* spec = registry ? registry->Find("ompl_rrtconnect") : nullptr;
+  if (spec == nullptr) {
+    return run.Done(run.first, "hybrid_rrtconnect: no ompl_rrtconnect in the registry after " + run.why);
+  }
+  Options o;
+  o.Set("n_poses", std::to_string(run.options.n_poses));
+  o.Set("seed", std::to_string(run.options.seed));
+  o.Set("min_margin_px", Fmt(m.alpha_px));  // the sampling planner's hard margin (docs/planner_options.md)
+  if (run.problem.robot != nullptr) o.Set("joint_margin", Fmt(m.joint_margin));
+  std::string error;
+  std::unique_ptr<Planner> rrt = registry->Create("ompl_rrtconnect", o, &error);
+  if (!rrt) return run.Done(run.first, "hybrid_rrtconnect: " + error);
+  Termination rest = run.termination_in;
+  rest.max_time_s = run.termination_in.max_time_s - run.termination.ElapsedS();
+  *sampled = rrt->Solve(run.problem, rest);
+  if (sampled->status != Status::kSuccess || sampled->poses_Y.size() < 2) {
+    PlanResult r = run.first;
+    r.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + std::string(ToString(sampled->status)) + " (" +
+                sampled->message + ") after " + run.why;
+    r.plan_time_ms = 1e3 * run.termination.ElapsedS();
+    return r;
+  }
+  return std::nullopt;
+}
+
+// Re-smoothing: descents from waypoint to waypoint (the last one is Y* = 0), from the start, with the
+// repulsion bands inside the sampled path's clearance (half its alpha_px and joint_margin): the sampled path
+// runs inside the planner's own bands, where their repulsion would push the descent off it. Returns true with
+// the joined path in *path, or false with the leg that failed in *stop.
+bool Resmooth(const EscapeRun& run, const PlanResult& sampled, const SamplingMargins& margins, PlanResult* path,
+              std::string* stop) {
+  PotentialFieldOptions smooth_opt = run.options;
+  smooth_opt.alpha_px = 0.5 * margins.alpha_px;
+  smooth_opt.joint_influence = std::max(1e-3, 0.5 * margins.joint_margin);
+  // The waypoints split the sampled path into hybrid_waypoints pieces of equal length in Y (a joint-space
+  // path, equally spaced in the joints, can make long excursions in Y between two of its poses).
+  const size_t n = sampled.poses_Y.size();
+  std::vector<double> arc(n, 0.0);
+  for (size_t k = 1; k < n; ++k) arc[k] = arc[k - 1] + (sampled.poses_Y[k] - sampled.poses_Y[k - 1]).norm();
+  const int m = run.options.hybrid_waypoints;
+  bool smooth = true;
+  size_t idx = 0;
+  for (int w = 1; w <= m && smooth; ++w) {
+    while (idx + 1 < n && arc[idx] < arc[n - 1] * w / m) ++idx;
+    const Vector6d goal = w == m ? Vector6d::Zero() : sampled.poses_Y[idx];
+    PlanResult leg;
+    if (w == 1) {
+      DescentLeg l;
+      l.Y = run.Y0;
+      l.q = run.problem.q_initial;
+      l.goal = goal;
+      l.eps = run.eps;
+      leg = Descend(run.problem, run.termination, smooth_opt, &l);
+      *path = leg;
+    } else {
+      const DescentLeg l = LegFrom(*path, run.problem, run.eps, goal);
+      leg = Descend(run.problem, run.termination, smooth_opt, &l);
+      *path = Join(*path, leg);
+    }
+    if (leg.status != Status::kSuccess) {
+      smooth = false;
+      *stop = "leg " + std::to_string(w) + " ended in " + ToString(leg.status) + ": " + leg.message;
+    }
+  }
+  return smooth;
+}
+
+// Escape hybrid_rrtconnect: a sampled path from the start, then potential-field descents through its
+// waypoints; when one of them fails, the sampled path itself.
+PlanResult HybridRrtConnect(const EscapeRun& run, const Registry* registry) {
+  const SamplingMargins margins = HybridMargins(run.problem, run.options);
+  PlanResult sampled;
+  if (std::optional<PlanResult> ended = SamplePath(run, registry, margins, &sampled)) return *ended;
+  PlanResult path;
+  std::string stop;
+  if (Resmooth(run, sampled, margins, &path, &stop)) {
+    path.escapes = run.first.escapes + 1;
+    path.message.clear();
+    return run.Done(path, "route: hybrid_rrtconnect, the ompl_rrtconnect path re-smoothed by the potential field "
+                          "through " + std::to_string(run.options.hybrid_waypoints) + " waypoints (after " +
+                          run.why + ")");
+  }
+  sampled.escapes = run.first.escapes + 1;
+  sampled.message.clear();
+  sampled.control = ControlLaw::kTracking;
+  return run.Done(sampled, "route: hybrid_rrtconnect, the ompl_rrtconnect path as sampled (re-smoothing stopped, " +
+                               stop + ") (after " + run.why + ")");
+}
+
+// The intermediate goal W of attempt a from the stalled pose Ys, and the walk's step limit (-1: the usual).
+// Returns false when virtual_goal drew a direction along Ys (the attempt is skipped).
+bool AttemptGoal(const EscapeRun& run, EscapeRng* rng, const Vector6d& Ys, int a, Vector6d* W, long* walk_steps) {
+  const double d = std::max(Ys.norm(), run.eps);
+  *walk_steps = -1;
+  if (run.options.escape == Escape::kRandomWalk) {
+    *W = Ys + run.options.escape_scale * d * rng->Direction();
+    *walk_steps = run.options.n_poses / 2;
+    return true;
+  }
+  Vector6d e = rng->Direction();
+  if (Ys.norm() > 0.0) e -= e.dot(Ys) / Ys.squaredNorm() * Ys;
+  if (!(e.norm() > 1e-9)) return false;
+  *W = 0.5 * Ys + run.options.escape_scale * d * (1.0 + 0.5 * a) * e.normalized();
+  return true;
+}
+
+// random_walk and virtual_goal after every attempt failed: the nearest stalled path (random_walk) or the first
+// descent (virtual_goal), with the status and message of the failure.
+PlanResult NoAttemptReached(const EscapeRun& run, const PlanResult& base) {
+  const Escape escape = run.options.escape;
+  PlanResult out = escape == Escape::kRandomWalk ? base : run.first;
+  out.status = run.first.status == Status::kPlanningFailed && escape == Escape::kVirtualGoal ? run.first.status
+                                                                                             : Status::kLocalMinimum;
+  if (run.termination.TimeUp()) out.status = Status::kTimeout;
+  out.escapes = run.first.escapes + run.options.escape_attempts;
+  out.message = std::string(ToString(escape)) + ": no attempt of " + std::to_string(run.options.escape_attempts) +
+                " reached the goal (nearest ||Y|| = " + Fmt(base.final_distance) + ") after " + run.why;
+  out.plan_time_ms = 1e3 * run.termination.ElapsedS();
+  return out;
+}
+
+// Escapes random_walk and virtual_goal: from the stalled path cut at its pose nearest the goal, a descent to
+// an intermediate goal, then to Y* = 0, at most escape_attempts times.
+PlanResult WalkOrVirtualGoal(const EscapeRun& run) {
+  const Escape escape = run.options.escape;
+  EscapeRng rng(run.options.seed, run.problem);
+  PlanResult base = run.first;
+  CutAtBest(&base);
+  const PlanResult stalled = base;
+  const char* name = ToString(escape);
+  for (int a = 0; a < run.options.escape_attempts && !run.termination.TimeUp(); ++a) {
+    const PlanResult& from = escape == Escape::kRandomWalk ? base : stalled;
+    Vector6d W;
+    long walk_steps = -1;
+    if (!AttemptGoal(run, &rng, from.poses_Y.back(), a, &W, &walk_steps)) continue;
+    const DescentLeg to_w = LegFrom(from, run.problem, run.eps, W, walk_steps);
+    const PlanResult walk = Descend(run.problem, run.termination, run.options, &to_w);
+    if (walk.status == Status::kInvalidInput || walk.status == Status::kTimeout) break;
+    const PlanResult via = Join(from, walk);
+    const DescentLeg to_goal = LegFrom(via, run.problem, run.eps, Vector6d::Zero());
+    const PlanResult home = Descend(run.problem, run.termination, run.options, &to_goal);
+    PlanResult joined = Join(via, home);
+    joined.escapes = run.first.escapes + a + 1;
+    if (home.status == Status::kSuccess) {
+      std::ostringstream os;
+      os << "route: " << name << ", attempt " << a + 1 << " (via Y = [" << W.transpose().format(
+          Eigen::IOFormat(4, Eigen::DontAlignCols, " ", " ")) << "], after " << run.why << ")";
+      joined.message.clear();
+      return run.Done(joined, os.str());
+    }
+    if (escape == Escape::kRandomWalk) {
+      CutAtBest(&joined);
+      if (joined.final_distance < base.final_distance) base = joined;  // RPP keeps the lower minimum
+    }
+  }
+  return NoAttemptReached(run, base);
+}
+
 }  // namespace
 
 PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
@@ -703,162 +924,14 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
   if (escape == Escape::kRaiseGains) return first;
   if (escape == Escape::kSwitchRepulsion) {
     if (first.status != Status::kLocalMinimum || options_.repulsion == Repulsion::kGradient) return first;
-    // Escape switch_repulsion: the pseudo-inverse force is not the gradient of any potential and can stall
-    // away from the goal where the gradient of V_Y + gamma V_s + chi V_q still points somewhere; the stalled
-    // path is dropped and the whole plan is made again with the gradient form (every step of it is checked as
-    // any other: a success keeps every point inside the image and every joint within its limits).
-    PotentialFieldOptions other = options_;
-    other.repulsion = Repulsion::kGradient;
-    PlanResult second = Descend(problem, termination, other);
-    second.escapes += first.escapes + 1;
-    second.iterations += first.iterations;
-    std::ostringstream os;
-    os << "route: repulsion gradient (escape switch_repulsion after " << ToString(options_.repulsion)
-       << " ended in local_minimum: " << first.message << ")";
-    if (!second.message.empty()) os << "; " << second.message;
-    second.message = os.str();
-    second.plan_time_ms = 1e3 * termination.ElapsedS();
-    return second;
+    return SwitchRepulsion(problem, termination, options_, first);
   }
   if (!Escapable(first.status) || first.poses_Y.empty()) return first;
   const Vector6d Y0 = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
-  const double eps = Y0.norm() / options_.n_poses;
-  const std::string why = std::string(ToString(first.status)) + ": " + first.message;
-  auto done = [&](PlanResult r, const std::string& route) {
-    r.message = route + (r.message.empty() ? "" : "; " + r.message);
-    r.plan_time_ms = 1e3 * termination.ElapsedS();
-    return r;
-  };
-
-  if (escape == Escape::kHybridRrtConnect) {
-    // A sampled path from the start, then potential-field descents through its waypoints. The sampling
-    // planner's start checks are loosened to the start's own margins (it refuses a point nearer than its
-    // alpha_px to the border, a joint nearer than joint_margin to a limit), which the descent does not need.
-    const PlannerSpec* spec = registry_ ? registry_->Find("ompl_rrtconnect") : nullptr;
-    if (spec == nullptr) return done(first, "hybrid_rrtconnect: no ompl_rrtconnect in the registry after " + why);
-    Options o;
-    o.Set("n_poses", std::to_string(options_.n_poses));
-    o.Set("seed", std::to_string(options_.seed));
-    double margin_px = problem.camera.MinMarginPx(problem.initial_image_px);
-    margin_px = std::min(margin_px, problem.camera.MinMarginPx(problem.desired_image_px));
-    const double rrt_alpha_px = std::max(1e-3, std::min(options_.alpha_px, 0.9 * margin_px));
-    const double rrt_joint_margin =
-        problem.robot ? std::max(0.0, std::min(0.02, 0.9 * problem.robot->MinJointMargin(problem.q_initial))) : 0.0;
-    o.Set("min_margin_px", Fmt(rrt_alpha_px));  // the sampling planner's hard margin (docs/planner_options.md)
-    if (problem.robot != nullptr) o.Set("joint_margin", Fmt(rrt_joint_margin));
-    std::string error;
-    std::unique_ptr<Planner> rrt = registry_->Create("ompl_rrtconnect", o, &error);
-    if (!rrt) return done(first, "hybrid_rrtconnect: " + error);
-    Termination rest = termination_in;
-    rest.max_time_s = termination_in.max_time_s - termination.ElapsedS();
-    PlanResult sampled = rrt->Solve(problem, rest);
-    if (sampled.status != Status::kSuccess || sampled.poses_Y.size() < 2) {
-      first.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + std::string(ToString(sampled.status)) + " (" +
-                      sampled.message + ") after " + why;
-      first.plan_time_ms = 1e3 * termination.ElapsedS();
-      return first;
-    }
-    // Re-smoothing: descents from waypoint to waypoint (the last one is Y* = 0), from the start, with the
-    // repulsion bands inside the sampled path's clearance (half its alpha_px and joint_margin): the sampled
-    // path runs inside the planner's own bands, where their repulsion would push the descent off it.
-    PotentialFieldOptions smooth_opt = options_;
-    smooth_opt.alpha_px = 0.5 * rrt_alpha_px;
-    smooth_opt.joint_influence = std::max(1e-3, 0.5 * rrt_joint_margin);
-    // The waypoints split the sampled path into hybrid_waypoints pieces of equal length in Y (a joint-space
-    // path, equally spaced in the joints, can make long excursions in Y between two of its poses).
-    const size_t n = sampled.poses_Y.size();
-    std::vector<double> arc(n, 0.0);
-    for (size_t k = 1; k < n; ++k) arc[k] = arc[k - 1] + (sampled.poses_Y[k] - sampled.poses_Y[k - 1]).norm();
-    const int m = options_.hybrid_waypoints;
-    PlanResult path;
-    bool smooth = true;
-    std::string stop;
-    size_t idx = 0;
-    for (int w = 1; w <= m && smooth; ++w) {
-      while (idx + 1 < n && arc[idx] < arc[n - 1] * w / m) ++idx;
-      const Vector6d goal = w == m ? Vector6d::Zero() : sampled.poses_Y[idx];
-      PlanResult leg;
-      if (w == 1) {
-        DescentLeg l;
-        l.Y = Y0;
-        l.q = problem.q_initial;
-        l.goal = goal;
-        l.eps = eps;
-        leg = Descend(problem, termination, smooth_opt, &l);
-        path = leg;
-      } else {
-        const DescentLeg l = LegFrom(path, problem, eps, goal);
-        leg = Descend(problem, termination, smooth_opt, &l);
-        path = Join(path, leg);
-      }
-      if (leg.status != Status::kSuccess) {
-        smooth = false;
-        stop = "leg " + std::to_string(w) + " ended in " + ToString(leg.status) + ": " + leg.message;
-      }
-    }
-    if (smooth) {
-      path.escapes = first.escapes + 1;
-      path.message.clear();
-      return done(path, "route: hybrid_rrtconnect, the ompl_rrtconnect path re-smoothed by the potential field "
-                        "through " + std::to_string(m) + " waypoints (after " + why + ")");
-    }
-    sampled.escapes = first.escapes + 1;
-    sampled.message.clear();
-    sampled.control = ControlLaw::kTracking;
-    return done(sampled, "route: hybrid_rrtconnect, the ompl_rrtconnect path as sampled (re-smoothing stopped, " +
-                             stop + ") (after " + why + ")");
-  }
-
-  // random_walk and virtual_goal: from the stalled path cut at its pose nearest the goal.
-  EscapeRng rng(options_.seed, problem);
-  PlanResult base = first;
-  CutAtBest(&base);
-  const PlanResult stalled = base;
-  const char* name = ToString(escape);
-  for (int a = 0; a < options_.escape_attempts && !termination.TimeUp(); ++a) {
-    const PlanResult& from = escape == Escape::kRandomWalk ? base : stalled;
-    const Vector6d Ys = from.poses_Y.back();
-    const double d = std::max(Ys.norm(), eps);
-    Vector6d W;
-    long walk_steps = -1;
-    if (escape == Escape::kRandomWalk) {
-      W = Ys + options_.escape_scale * d * rng.Direction();
-      walk_steps = options_.n_poses / 2;
-    } else {
-      Vector6d e = rng.Direction();
-      if (Ys.norm() > 0.0) e -= e.dot(Ys) / Ys.squaredNorm() * Ys;
-      if (!(e.norm() > 1e-9)) continue;
-      W = 0.5 * Ys + options_.escape_scale * d * (1.0 + 0.5 * a) * e.normalized();
-    }
-    const DescentLeg to_w = LegFrom(from, problem, eps, W, walk_steps);
-    const PlanResult walk = Descend(problem, termination, options_, &to_w);
-    if (walk.status == Status::kInvalidInput || walk.status == Status::kTimeout) break;
-    const PlanResult via = Join(from, walk);
-    const DescentLeg to_goal = LegFrom(via, problem, eps, Vector6d::Zero());
-    const PlanResult home = Descend(problem, termination, options_, &to_goal);
-    PlanResult joined = Join(via, home);
-    joined.escapes = first.escapes + a + 1;
-    if (home.status == Status::kSuccess) {
-      std::ostringstream os;
-      os << "route: " << name << ", attempt " << a + 1 << " (via Y = [" << W.transpose().format(
-          Eigen::IOFormat(4, Eigen::DontAlignCols, " ", " ")) << "], after " << why << ")";
-      joined.message.clear();
-      return done(joined, os.str());
-    }
-    if (escape == Escape::kRandomWalk) {
-      CutAtBest(&joined);
-      if (joined.final_distance < base.final_distance) base = joined;  // RPP keeps the lower minimum
-    }
-  }
-  PlanResult out = escape == Escape::kRandomWalk ? base : first;
-  out.status = first.status == Status::kPlanningFailed && escape == Escape::kVirtualGoal ? first.status
-                                                                                           : Status::kLocalMinimum;
-  if (termination.TimeUp()) out.status = Status::kTimeout;
-  out.escapes = first.escapes + options_.escape_attempts;
-  out.message = std::string(name) + ": no attempt of " + std::to_string(options_.escape_attempts) +
-                " reached the goal (nearest ||Y|| = " + Fmt(base.final_distance) + ") after " + why;
-  out.plan_time_ms = 1e3 * termination.ElapsedS();
-  return out;
+  const EscapeRun run{problem, termination_in, termination, options_, first, Y0, Y0.norm() / options_.n_poses,
+                      std::string(ToString(first.status)) + ": " + first.message};
+  if (escape == Escape::kHybridRrtConnect) return HybridRrtConnect(run, registry_);
+  return WalkOrVirtualGoal(run);  // random_walk and virtual_goal
 }
 
 namespace {
