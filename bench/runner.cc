@@ -729,10 +729,36 @@ int RunBench(const BenchOptions& o, const Registry& registry, std::ostream& out,
   return code;
 }
 
-int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
-  const auto t0 = Clock::now();
-  const std::string& out_dir = mo.out_dir;
-  const std::vector<std::string>& shard_dirs = mo.shard_dirs;
+namespace {
+
+// What the stages of one `vsplan bench merge` share.
+struct MergeRun {
+  explicit MergeRun(const MergeOptions& options) : mo(options) {}
+  const MergeOptions& mo;
+  Clock::time_point t0 = Clock::now();
+  OutputKind replace_kind = OutputKind::kMerge;  // what --out may replace
+  std::vector<FolderLock> shard_locks;           // a shared lock on every shard, held to the end
+  std::string suite_text, first_manifest, ompl_seed = "0";  // the first shard's
+  std::vector<std::string> sources;                         // every shard's runs.csv
+  std::vector<RowRef> rows;
+  std::vector<std::string> ids;
+  ManifestInfo info;  // the merged folder's manifest
+};
+
+bool ReadWholeFile(const std::string& path, std::string* text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *text = ss.str();
+  return true;
+}
+
+// Shards and --out given; --out is never one of the shards, and replaces only a previous merge (or, with
+// --force, a bench folder).
+int CheckMergeTarget(MergeRun* r, std::ostream& err) {
+  const std::string& out_dir = r->mo.out_dir;
+  const std::vector<std::string>& shard_dirs = r->mo.shard_dirs;
   if (shard_dirs.empty()) {
     err << "vsplan: bench merge: no shard folders given\n";
     return kExitBadInput;
@@ -741,7 +767,6 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
     err << "vsplan: bench merge: --out DIR is required (vsplan bench merge --out DIR SHARD_DIR...)\n";
     return kExitBadInput;
   }
-  // --out is never one of the shards, and replaces only a previous merge (or, with --force, a bench folder).
   {
     std::error_code ec;
     const fs::path target = fs::weakly_canonical(fs::absolute(out_dir, ec), ec);
@@ -753,110 +778,121 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
       }
     }
   }
-  OutputKind replace_kind = OutputKind::kMerge;
-  {
-    OutputKind found;
-    if (mo.force && ReadMarker(AbsolutePath(out_dir), &found, nullptr) && found == OutputKind::kBench) {
-      replace_kind = OutputKind::kBench;
-    }
-    std::string why;
-    if (!CheckOutputTarget(out_dir, replace_kind, &why)) {
-      err << "vsplan: bench merge: " << OneLineMessage(why)
-          << (replace_kind == OutputKind::kMerge && why.find("`vsplan bench`") != std::string::npos
-                  ? " (--force replaces it)"
-                  : "")
-          << '\n';
-      return kExitBadInput;
-    }
+  OutputKind found;
+  if (r->mo.force && ReadMarker(AbsolutePath(out_dir), &found, nullptr) && found == OutputKind::kBench) {
+    r->replace_kind = OutputKind::kBench;
   }
-  // Every shard is read under a shared lock: a shard that a `vsplan bench` is still writing is refused.
-  std::vector<FolderLock> shard_locks(shard_dirs.size());
+  std::string why;
+  if (!CheckOutputTarget(out_dir, r->replace_kind, &why)) {
+    err << "vsplan: bench merge: " << OneLineMessage(why)
+        << (r->replace_kind == OutputKind::kMerge && why.find("`vsplan bench`") != std::string::npos
+                ? " (--force replaces it)"
+                : "")
+        << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+// Every shard is read under a shared lock: a shard that a `vsplan bench` is still writing is refused.
+int LockShards(MergeRun* r, std::ostream& err) {
+  const std::vector<std::string>& shard_dirs = r->mo.shard_dirs;
+  r->shard_locks = std::vector<FolderLock>(shard_dirs.size());
   for (size_t s = 0; s < shard_dirs.size(); ++s) {
     std::string why;
-    if (!shard_locks[s].Acquire(AbsolutePath(shard_dirs[s]), /*exclusive=*/false, &why)) {
+    if (!r->shard_locks[s].Acquire(AbsolutePath(shard_dirs[s]), /*exclusive=*/false, &why)) {
       err << "vsplan: bench merge: " << OneLineMessage(why) << '\n';
       return kExitBadInput;
     }
   }
-  auto slurp = [](const std::string& path, std::string* text) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    *text = ss.str();
-    return true;
-  };
-  // The suite and the manifest facts must agree between the shards.
+  return kExitOk;
+}
+
+// Shard s (s > 0) against the first: the same suite and the same manifest facts.
+int CheckSameSuite(const MergeRun& r, size_t s, const std::string& text, const std::string& manifest,
+                   std::ostream& err) {
   const char* const kSame[] = {"suite", "suite_file", "cases_total", "cases_hash", "plan_time_limit_s", "seeds"};
-  std::string suite_text, first_manifest, ompl_seed = "0";
-  std::vector<std::string> sources;
-  std::vector<RowRef> rows;
-  std::vector<std::string> ids;
-  for (size_t s = 0; s < shard_dirs.size(); ++s) {
-    const std::string dir = AbsolutePath(shard_dirs[s]);
+  const std::string dir = AbsolutePath(r.mo.shard_dirs[s]);
+  if (text != r.suite_text) {
+    err << "vsplan: " << dir << "/suite.yaml: differs from " << AbsolutePath(r.mo.shard_dirs[0])
+        << "/suite.yaml (shards of different suites)\n";
+    return kExitBadInput;
+  }
+  for (const char* key : kSame) {
+    std::string a, b;
+    ManifestValue(r.first_manifest, key, &a);
+    ManifestValue(manifest, key, &b);
+    if (a != b) {
+      err << "vsplan: " << dir << "/manifest.json: " << key << ": " << b << " differs from " << a << " in "
+          << AbsolutePath(r.mo.shard_dirs[0]) << "\n";
+      return kExitBadInput;
+    }
+  }
+  return kExitOk;
+}
+
+// Every shard's suite, manifest and rows (the suite and the manifest facts must agree between the shards).
+int ReadShards(MergeRun* r, std::ostream& err) {
+  for (size_t s = 0; s < r->mo.shard_dirs.size(); ++s) {
+    const std::string dir = AbsolutePath(r->mo.shard_dirs[s]);
     std::string text, manifest;
-    if (!slurp(dir + "/suite.yaml", &text) || !slurp(dir + "/manifest.json", &manifest)) {
+    if (!ReadWholeFile(dir + "/suite.yaml", &text) || !ReadWholeFile(dir + "/manifest.json", &manifest)) {
       err << "vsplan: " << dir << ": not a bench folder (suite.yaml and manifest.json are needed)\n";
       return kExitBadInput;
     }
     if (s == 0) {
-      suite_text = text;
-      first_manifest = manifest;
+      r->suite_text = text;
+      r->first_manifest = manifest;
       std::string v;
-      if (ManifestValue(manifest, "ompl_seed", &v)) ompl_seed = v;
-    } else {
-      if (text != suite_text) {
-        err << "vsplan: " << dir << "/suite.yaml: differs from " << AbsolutePath(shard_dirs[0])
-            << "/suite.yaml (shards of different suites)\n";
-        return kExitBadInput;
-      }
-      for (const char* key : kSame) {
-        std::string a, b;
-        ManifestValue(first_manifest, key, &a);
-        ManifestValue(manifest, key, &b);
-        if (a != b) {
-          err << "vsplan: " << dir << "/manifest.json: " << key << ": " << b << " differs from " << a << " in "
-              << AbsolutePath(shard_dirs[0]) << "\n";
-          return kExitBadInput;
-        }
-      }
+      if (ManifestValue(manifest, "ompl_seed", &v)) r->ompl_seed = v;
+    } else if (CheckSameSuite(*r, s, text, manifest, err) != kExitOk) {
+      return kExitBadInput;
     }
     std::string error;
-    sources.push_back(dir + "/runs.csv");
-    if (!ScanRows(sources.back(), static_cast<int>(s), &rows, &ids, &error)) {
+    r->sources.push_back(dir + "/runs.csv");
+    if (!ScanRows(r->sources.back(), static_cast<int>(s), &r->rows, &r->ids, &error)) {
       err << "vsplan: " << OneLineMessage(error) << '\n';
       return kExitBadInput;
     }
   }
-  // A case id twice is an error (whether or not the rows agree).
-  {
-    std::vector<size_t> order(rows.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rows[a].index < rows[b].index; });
-    std::vector<std::ifstream> in;
-    for (const auto& s : sources) in.emplace_back(s, std::ios::binary);
-    for (size_t k = 1; k < order.size(); ++k) {
-      const RowRef &a = rows[order[k - 1]], &b = rows[order[k]];
-      if (a.index != b.index) continue;
-      std::vector<std::string> ca, cb;
-      CsvSplit(OneLine(ReadRow(in[static_cast<size_t>(a.source)], a)).substr(0, a.length - 1), &ca);
-      CsvSplit(OneLine(ReadRow(in[static_cast<size_t>(b.source)], b)).substr(0, b.length - 1), &cb);
-      const std::vector<std::string> header = RunsHeader();
-      std::string differs;
-      for (size_t c = 0; c < header.size() && c < ca.size() && c < cb.size(); ++c) {
-        if (ca[c] != cb[c] && !IsTimingColumn(header[c])) {
-          differs = header[c];
-          break;
-        }
+  return kExitOk;
+}
+
+// A case id twice is an error (whether or not the rows agree).
+int CheckNoCaseTwice(const MergeRun& r, std::ostream& err) {
+  const std::vector<RowRef>& rows = r.rows;
+  std::vector<size_t> order(rows.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rows[a].index < rows[b].index; });
+  std::vector<std::ifstream> in;
+  for (const auto& s : r.sources) in.emplace_back(s, std::ios::binary);
+  for (size_t k = 1; k < order.size(); ++k) {
+    const RowRef &a = rows[order[k - 1]], &b = rows[order[k]];
+    if (a.index != b.index) continue;
+    std::vector<std::string> ca, cb;
+    CsvSplit(OneLine(ReadRow(in[static_cast<size_t>(a.source)], a)).substr(0, a.length - 1), &ca);
+    CsvSplit(OneLine(ReadRow(in[static_cast<size_t>(b.source)], b)).substr(0, b.length - 1), &cb);
+    const std::vector<std::string> header = RunsHeader();
+    std::string differs;
+    for (size_t c = 0; c < header.size() && c < ca.size() && c < cb.size(); ++c) {
+      if (ca[c] != cb[c] && !IsTimingColumn(header[c])) {
+        differs = header[c];
+        break;
       }
-      err << "vsplan: bench merge: case id '" << ids[order[k]] << "' is in both " << sources[static_cast<size_t>(a.source)]
-          << " and " << sources[static_cast<size_t>(b.source)]
-          << (differs.empty() ? " (same content apart from timing)" : " (different content: column " + differs + ")")
-          << '\n';
-      return kExitBadInput;
     }
+    err << "vsplan: bench merge: case id '" << r.ids[order[k]] << "' is in both "
+        << r.sources[static_cast<size_t>(a.source)] << " and " << r.sources[static_cast<size_t>(b.source)]
+        << (differs.empty() ? " (same content apart from timing)" : " (different content: column " + differs + ")")
+        << '\n';
+    return kExitBadInput;
   }
-  ManifestInfo info;
+  return kExitOk;
+}
+
+// The merged manifest: the first shard's facts, the shards it came from.
+void FillMergedManifest(MergeRun* r) {
+  ManifestInfo& info = r->info;
+  const std::string& first_manifest = r->first_manifest;
   std::string v;
   if (ManifestValue(first_manifest, "cases_hash", &v)) info.cases_hash = JsonUnquote(v);
   if (ManifestValue(first_manifest, "suite", &v)) info.suite_name = JsonUnquote(v);
@@ -870,42 +906,66 @@ int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
     if (b.is_object() && b["time_s"].is_number()) info.budget_time_s = b["time_s"].get<double>();
     if (b.is_object() && b["max_iterations"].is_number()) info.budget_iterations = b["max_iterations"].get<long>();
   }
-  info.suite_text = suite_text;
-  info.ompl_seed = std::strtoull(ompl_seed.c_str(), nullptr, 10);
+  info.suite_text = r->suite_text;
+  info.ompl_seed = std::strtoull(r->ompl_seed.c_str(), nullptr, 10);
   info.shard = "merged";
-  for (const auto& d : shard_dirs) info.merged_from.push_back(AbsolutePath(d));
+  for (const auto& d : r->mo.shard_dirs) info.merged_from.push_back(AbsolutePath(d));
   info.jobs = 0;
   info.started = std::time(nullptr);
-  // Every case of the suite must be there, unless --allow-partial (then the tables and the manifest say so).
-  const long missing = info.cases_total - static_cast<long>(rows.size());
-  if (missing > 0 && !mo.allow_partial) {
-    err << "vsplan: bench merge: " << rows.size() << " of " << info.cases_total << " cases in the shards given ("
+}
+
+// Every case of the suite must be there, unless --allow-partial (then the tables and the manifest say so).
+int CheckComplete(MergeRun* r, std::ostream& err) {
+  const long missing = r->info.cases_total - static_cast<long>(r->rows.size());
+  if (missing > 0 && !r->mo.allow_partial) {
+    err << "vsplan: bench merge: " << r->rows.size() << " of " << r->info.cases_total << " cases in the shards given ("
         << missing << " missing: a shard is missing or incomplete; complete it with --resume, or merge with "
         << "--allow-partial); nothing written\n";
     return kExitBadInput;
   }
-  info.partial = missing > 0;
+  r->info.partial = missing > 0;
+  return kExitOk;
+}
+
+// The merged folder, written as a whole (runs.csv sorted by case, the suite, the derived files) or not at all.
+int WriteMerged(MergeRun* r, std::ostream& out, std::ostream& err) {
   std::string error;
   bool refused = false;
   const bool ok = WriteFolderAtomically(
-      out_dir, OutputKind::kMerge,
+      r->mo.out_dir, OutputKind::kMerge,
       [&](const std::string& dir, std::string* why) {
-        info.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-        return WriteSorted(sources, rows, dir + "/runs.csv", why) &&
-               WriteFileAtomically(dir + "/suite.yaml", suite_text, why) && WriteDerivedFiles(dir, info, why);
+        r->info.wall_time_s = std::chrono::duration<double>(Clock::now() - r->t0).count();
+        return WriteSorted(r->sources, r->rows, dir + "/runs.csv", why) &&
+               WriteFileAtomically(dir + "/suite.yaml", r->suite_text, why) && WriteDerivedFiles(dir, r->info, why);
       },
-      &error, &refused, replace_kind);
+      &error, &refused, r->replace_kind);
   if (!ok) {
     err << "vsplan: " << OneLineMessage(error) << '\n';
     return refused ? kExitBadInput : kExitIoError;
   }
-  if (info.partial) {
-    err << "vsplan: bench merge: warning: " << rows.size() << " of " << info.cases_total
+  if (r->info.partial) {
+    err << "vsplan: bench merge: warning: " << r->rows.size() << " of " << r->info.cases_total
         << " cases merged (--allow-partial)\n";
   }
-  out << "bench merge: " << rows.size() << " cases from " << shard_dirs.size() << " shards: " << AbsolutePath(out_dir)
-      << '\n';
+  out << "bench merge: " << r->rows.size() << " cases from " << r->mo.shard_dirs.size()
+      << " shards: " << AbsolutePath(r->mo.out_dir) << '\n';
   return kExitOk;
+}
+
+}  // namespace
+
+int MergeBench(const MergeOptions& mo, std::ostream& out, std::ostream& err) {
+  MergeRun r(mo);
+  int code = CheckMergeTarget(&r, err);
+  if (code == kExitOk) code = LockShards(&r, err);
+  if (code == kExitOk) code = ReadShards(&r, err);
+  if (code == kExitOk) code = CheckNoCaseTwice(r, err);
+  if (code == kExitOk) {
+    FillMergedManifest(&r);
+    code = CheckComplete(&r, err);
+  }
+  if (code == kExitOk) code = WriteMerged(&r, out, err);
+  return code;
 }
 
 }  // namespace vsplan
