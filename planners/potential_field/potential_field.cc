@@ -720,7 +720,7 @@ struct EscapeRun {
   const Termination& termination_in;  // the caller's: the sampling planner gets what is left of it
   const Termination& termination;     // started by Solve, shared by every descent
   const PotentialFieldOptions& options;
-  const PlanResult& first;  // the stalled first descent
+  PlanResult& first;  // the stalled first descent (Solve's, taken over by an escape that returns it)
   Vector6d Y0;              // the start
   double eps;               // the step of every leg
   std::string why;          // how the first descent ended, quoted by every message
@@ -772,11 +772,10 @@ std::optional<PlanResult> SamplePath(const EscapeRun& run, const Registry* regis
   rest.max_time_s = run.termination_in.max_time_s - run.termination.ElapsedS();
   *sampled = rrt->Solve(run.problem, rest);
   if (sampled->status != Status::kSuccess || sampled->poses_Y.size() < 2) {
-    PlanResult r = run.first;
-    r.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + std::string(ToString(sampled->status)) + " (" +
-                sampled->message + ") after " + run.why;
-    r.plan_time_ms = 1e3 * run.termination.ElapsedS();
-    return r;
+    run.first.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + std::string(ToString(sampled->status)) +
+                        " (" + sampled->message + ") after " + run.why;
+    run.first.plan_time_ms = 1e3 * run.termination.ElapsedS();
+    return std::move(run.first);
   }
   return std::nullopt;
 }
@@ -828,7 +827,7 @@ bool Resmooth(const EscapeRun& run, const PlanResult& sampled, const SamplingMar
 PlanResult HybridRrtConnect(const EscapeRun& run, const Registry* registry) {
   const SamplingMargins margins = HybridMargins(run.problem, run.options);
   PlanResult sampled;
-  if (std::optional<PlanResult> ended = SamplePath(run, registry, margins, &sampled)) return *ended;
+  if (std::optional<PlanResult> ended = SamplePath(run, registry, margins, &sampled)) return std::move(*ended);
   PlanResult path;
   std::string stop;
   if (Resmooth(run, sampled, margins, &path, &stop)) {
