@@ -657,8 +657,8 @@ void CutAtBest(PlanResult* r) {
 
 // `tail` continues `head` from its last pose (tail's first pose is that pose, dropped). Status and message are
 // tail's.
-PlanResult Join(const PlanResult& head, const PlanResult& tail) {
-  PlanResult r = head;
+PlanResult Join(PlanResult head, const PlanResult& tail) {  // head by value: a moved-in path grows in place
+  PlanResult r = std::move(head);
   auto append = [](auto* to, const auto& from) {
     if (from.size() > 1) to->insert(to->end(), from.begin() + 1, from.end());
   };
@@ -671,8 +671,8 @@ PlanResult Join(const PlanResult& head, const PlanResult& tail) {
   append(&r.force_joints, tail.force_joints);
   r.status = tail.status;
   r.message = tail.message;
-  r.iterations = head.iterations + tail.iterations;
-  r.escapes = head.escapes + tail.escapes;
+  r.iterations += tail.iterations;
+  r.escapes += tail.escapes;
   r.final_distance = r.poses_Y.empty() ? tail.final_distance : r.poses_Y.back().norm();
   return r;
 }
@@ -812,7 +812,7 @@ bool Resmooth(const EscapeRun& run, const PlanResult& sampled, const SamplingMar
     } else {
       const DescentLeg l = LegFrom(*path, run.problem, run.eps, goal);
       leg = Descend(run.problem, run.termination, smooth_opt, &l);
-      *path = Join(*path, leg);
+      *path = Join(std::move(*path), leg);  // appended in place: no copy of the path per leg
     }
     if (leg.status != Status::kSuccess) {
       smooth = false;
@@ -833,14 +833,14 @@ PlanResult HybridRrtConnect(const EscapeRun& run, const Registry* registry) {
   if (Resmooth(run, sampled, margins, &path, &stop)) {
     path.escapes = run.first.escapes + 1;
     path.message.clear();
-    return run.Done(path, "route: hybrid_rrtconnect, the ompl_rrtconnect path re-smoothed by the potential field "
+    return run.Done(std::move(path), "route: hybrid_rrtconnect, the ompl_rrtconnect path re-smoothed by the potential field "
                           "through " + std::to_string(run.options.hybrid_waypoints) + " waypoints (after " +
                           run.why + ")");
   }
   sampled.escapes = run.first.escapes + 1;
   sampled.message.clear();
   sampled.control = ControlLaw::kTracking;
-  return run.Done(sampled, "route: hybrid_rrtconnect, the ompl_rrtconnect path as sampled (re-smoothing stopped, " +
+  return run.Done(std::move(sampled), "route: hybrid_rrtconnect, the ompl_rrtconnect path as sampled (re-smoothing stopped, " +
                                stop + ") (after " + run.why + ")");
 }
 
