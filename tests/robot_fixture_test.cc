@@ -139,7 +139,8 @@ TEST(RobotFixture, Viper850DiffersFromVispsOnlyByD6) {
   Pose shift;
   shift.t.z() = visp_d6 - ours_d6;
   double err = 0.0;
-  for (const Sample& s : ReadFixture()["viper850_visp"]) {
+  const auto fixture = ReadFixture();  // a named map: a range-for over ReadFixture()[...] would dangle
+  for (const Sample& s : fixture.at("viper850_visp")) {
     const Pose flange = viper.CameraPose(s.q) * viper.hand_eye().Inverse() * shift;
     err = std::max({err, (flange.R - s.fMe.R).cwiseAbs().maxCoeff(), (flange.t - s.fMe.t).cwiseAbs().maxCoeff()});
   }
