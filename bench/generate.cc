@@ -169,8 +169,8 @@ bool RandomDisplacement(const FamilyConfig& c, long index, Geometry* g, std::str
   for (long k = 0; k < max_draws && !found; ++k) {
     g->initial_t = draw.InBall() * v.at("translation_m");
     g->initial_tu_deg = draw.Direction() * draw.Uniform(0.0, v.at("rotation_deg"));
-    const Pose initial_in_desired = PoseFromDegrees(g->initial_t, g->initial_tu_deg);
-    found = Margin(cam, initial_in_desired.Inverse() * dTo, X) >= margin;
+    const Pose desired_T_initial = PoseFromDegrees(g->initial_t, g->initial_tu_deg);
+    found = Margin(cam, desired_T_initial.Inverse() * dTo, X) >= margin;
   }
   if (!found) {
     *error = "no initial pose with every point " + G(margin) + " px inside the image in " +
@@ -267,9 +267,9 @@ std::string NoDraw(const FamilyConfig& c, long index) {
          " draws (case " + std::to_string(index) + ")";
 }
 
-void SetInitialInDesired(const Pose& initial_in_desired, Geometry* g) {
-  g->initial_t = initial_in_desired.t;
-  g->initial_tu_deg = ThetaUDeg(initial_in_desired.R);
+void SetInitialInDesired(const Pose& desired_T_initial, Geometry* g) {
+  g->initial_t = desired_T_initial.t;
+  g->initial_tu_deg = ThetaUDeg(desired_T_initial.R);
 }
 
 void SetDesired(const Pose& dTo, Geometry* g) {
@@ -285,9 +285,9 @@ bool GivenDisplacement(const FamilyConfig& c, long index, Geometry* g, std::stri
   // The convention of bench/scenarios/paper/known_planar.yaml: theta-u is the initial camera's rotation
   // relative to the desired one, and t the motion from the initial to the desired position, so that the
   // initial camera sits at -t in F*.
-  const Pose initial_in_desired = PoseFromDegrees(-1e-3 * Eigen::Vector3d(v.at("tx_mm"), v.at("ty_mm"), v.at("tz_mm")),
+  const Pose desired_T_initial = PoseFromDegrees(-1e-3 * Eigen::Vector3d(v.at("tx_mm"), v.at("ty_mm"), v.at("tz_mm")),
                                                   Eigen::Vector3d(v.at("rx_deg"), v.at("ry_deg"), v.at("rz_deg")));
-  const Pose i_from_d = initial_in_desired.Inverse();
+  const Pose i_from_d = desired_T_initial.Inverse();
   const int n_lo = static_cast<int>(v.at("points_min")), n_hi = static_cast<int>(v.at("points_max"));
   Draw draw(c.seed, index);
   const Points3 centre = Points3::Zero(3, 1);
@@ -301,7 +301,7 @@ bool GivenDisplacement(const FamilyConfig& c, long index, Geometry* g, std::stri
     const Points3 X = DrawPoints(&draw, n, planar, size);
     if (Margin(cam, dTo, X) < margin || Margin(cam, i_from_d * dTo, X) < margin) continue;
     SetDesired(dTo, g);
-    SetInitialInDesired(initial_in_desired, g);
+    SetInitialInDesired(desired_T_initial, g);
     g->target_yaml = PointsTargetYaml(X);
     if (Loads(c, index, *g)) return true;
   }
@@ -321,10 +321,10 @@ bool LargeRotation(const FamilyConfig& c, long index, Geometry* g, std::string* 
                                     v.at("tilt_deg"));
     const double angle_deg = draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg"));
     const Eigen::Vector3d axis = ConeAxis(&draw, v.at("cone_deg"));
-    const Pose initial_in_desired = PoseFromDegrees(draw.InBall() * v.at("translation_m"), axis * angle_deg);
-    if (Margin(cam, dTo, X) < margin || Margin(cam, initial_in_desired.Inverse() * dTo, X) < margin) continue;
+    const Pose desired_T_initial = PoseFromDegrees(draw.InBall() * v.at("translation_m"), axis * angle_deg);
+    if (Margin(cam, dTo, X) < margin || Margin(cam, desired_T_initial.Inverse() * dTo, X) < margin) continue;
     SetDesired(dTo, g);
-    SetInitialInDesired(initial_in_desired, g);
+    SetInitialInDesired(desired_T_initial, g);
     if (Loads(c, index, *g)) return true;
   }
   *error = NoDraw(c, index);
@@ -340,13 +340,13 @@ bool BorderStart(const FamilyConfig& c, long index, Geometry* g, std::string* er
   for (long k = 0; k < static_cast<long>(v.at("max_draws")); ++k) {
     const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
                                     v.at("tilt_deg"));
-    const Pose initial_in_desired = PoseFromDegrees(
+    const Pose desired_T_initial = PoseFromDegrees(
         draw.InBall() * v.at("translation_m"),
         ConeAxis(&draw, v.at("cone_deg")) * draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg")));
-    const double m0 = Margin(cam, initial_in_desired.Inverse() * dTo, X);
+    const double m0 = Margin(cam, desired_T_initial.Inverse() * dTo, X);
     if (Margin(cam, dTo, X) < v.at("margin_px") || m0 < v.at("band_min_px") || m0 > v.at("band_max_px")) continue;
     SetDesired(dTo, g);
-    SetInitialInDesired(initial_in_desired, g);
+    SetInitialInDesired(desired_T_initial, g);
     if (Loads(c, index, *g)) return true;
   }
   *error = NoDraw(c, index);
@@ -364,18 +364,18 @@ bool UnknownCalibrated(const FamilyConfig& c, long index, Geometry* g, std::stri
     const Points3 X = planar ? PlanarFourPoints(v.at("size_m")) : ThreePlanesNinePoints(v.at("size_m"));
     const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
                                     v.at("tilt_deg"));
-    const Pose initial_in_desired = PoseFromDegrees(
+    const Pose desired_T_initial = PoseFromDegrees(
         draw.InBall() * v.at("translation_m"),
         ConeAxis(&draw, v.at("cone_deg")) * draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg")));
     const double error_percent = draw.Uniform(v.at("error_min_percent"), v.at("error_max_percent"));
     const double log_f = std::log(v.at("d_hat_factor"));
     const double d_hat_scale = std::exp(draw.Uniform(-log_f, log_f));
-    if (Margin(cam, dTo, X) < margin || Margin(cam, initial_in_desired.Inverse() * dTo, X) < margin) continue;
+    if (Margin(cam, dTo, X) < margin || Margin(cam, desired_T_initial.Inverse() * dTo, X) < margin) continue;
     // The true d*: the distance from the desired camera to the plane of points 1-3 (the plane Pi).
     const Eigen::Vector3d p1 = dTo.Apply(X.col(0)), p2 = dTo.Apply(X.col(1)), p3 = dTo.Apply(X.col(2));
     const double d_star = std::abs((p2 - p1).cross(p3 - p1).normalized().dot(p1));
     SetDesired(dTo, g);
-    SetInitialInDesired(initial_in_desired, g);
+    SetInitialInDesired(desired_T_initial, g);
     g->target_yaml = std::string("target:\n  kind: ") + (planar ? "planar4" : "three_planes9") +
                      "\n  size_m: " + G(v.at("size_m")) + "\n  known: false\n  plane_points: [1, 2, 3]\n  d_hat_m: " +
                      G(d_star * d_hat_scale) + "\n";
@@ -390,9 +390,9 @@ bool UnknownCalibrated(const FamilyConfig& c, long index, Geometry* g, std::stri
 // The joint path of the straight camera path Y(s) = (1 - s) Y0 (what straight_line plans: the potential
 // field without repulsion), by eq. (10) in `steps` equal steps from q_initial. False when the Jacobian's
 // Hadamard ratio (as planners/potential_field) falls below min_ratio on the way: a singular path.
-bool StraightJointPath(const RobotModel& robot, const Joints& q_initial, const Pose& initial_in_desired, int steps,
+bool StraightJointPath(const RobotModel& robot, const Joints& q_initial, const Pose& desired_T_initial, int steps,
                        double min_ratio, double* min_margin, Joints* q_end) {
-  const Vector6d Y0 = PoseToY(initial_in_desired);
+  const Vector6d Y0 = PoseToY(desired_T_initial);
   Joints q = q_initial;
   double mm = robot.MinJointMargin(q);
   for (int k = 0; k < steps; ++k) {
@@ -442,15 +442,15 @@ bool ArmWorkspace(const FamilyConfig& c, long index, Geometry* g, std::string* e
                                     v.at("tilt_deg"));
     const double angle_deg = draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg"));
     const Eigen::Vector3d axis = ConeAxis(&draw, v.at("cone_deg"));
-    const Pose initial_in_desired = PoseFromDegrees(draw.InBall() * v.at("translation_m"), axis * angle_deg);
-    const Pose iTo = initial_in_desired.Inverse() * dTo;
+    const Pose desired_T_initial = PoseFromDegrees(draw.InBall() * v.at("translation_m"), axis * angle_deg);
+    const Pose iTo = desired_T_initial.Inverse() * dTo;
     if (Margin(cam, dTo, X) < margin || Margin(cam, iTo, X) < margin) continue;
     Joints q_i;
-    if (!robot.InverseKinematics(robot.CameraPose(q_d) * initial_in_desired, q_d, &q_i)) continue;
+    if (!robot.InverseKinematics(robot.CameraPose(q_d) * desired_T_initial, q_d, &q_i)) continue;
     if (robot.MinJointMargin(q_i) < 0.005) continue;
     double path_margin = 0.0;
     Joints q_end;
-    if (!StraightJointPath(robot, q_i, initial_in_desired, static_cast<int>(v.at("path_steps")),
+    if (!StraightJointPath(robot, q_i, desired_T_initial, static_cast<int>(v.at("path_steps")),
                            v.at("min_jacobian_ratio"), &path_margin, &q_end)) {
       continue;  // a singularity between the two configurations
     }

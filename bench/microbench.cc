@@ -44,7 +44,7 @@ struct StepPieces {
   StepPieces() : sc(Load("joint_limits")), p(MakeProblem(sc)) {
     opt.alpha_px = 200.0;
     opt.joint_influence = 0.45;
-    Y = PoseToY(p.initial_in_desired);
+    Y = PoseToY(p.desired_T_initial);
     ComputeForces(p, opt, Y, p.q_initial, true, true, &ft);
   }
 };

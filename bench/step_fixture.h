@@ -44,7 +44,7 @@ struct StepFixture {
                                      : Repulsion::kPseudoInverse;
     opt.alpha_px = 200.0;
     opt.joint_influence = 0.45;
-    Y0 = PoseToY(p.initial_in_desired);
+    Y0 = PoseToY(p.desired_T_initial);
     Y = Y0;
     q = p.q_initial;
     eps = Y0.norm() / 500;

@@ -73,7 +73,7 @@ bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std
     AppendShortestNumber(r.t_s[k], &row);
     for (int i = 0; i < 2 * n; ++i) put(r.s_px[k](i));
     for (int i = 0; i < 2 * n; ++i) put(r.s_ref_px[k](i));
-    const Vector6d Y = PoseToY(r.camera_in_desired[k]);
+    const Vector6d Y = PoseToY(r.desired_T_camera[k]);
     for (int i = 0; i < 6; ++i) put(Y(i));
     for (int i = 0; i < 6; ++i) put(r.twist[k](i));
     for (int i = 0; i < 6; ++i) put(r.twist_realised[k](i));

@@ -190,15 +190,15 @@ void ComputeMetrics(const PlanResult& plan, const RunRecord* rec, const Camera& 
   }
   out->max_line_deviation_px = dev;
   double len = 0.0, rot = 0.0;
-  for (size_t k = 1; k < rec->camera_in_desired.size(); ++k) {
-    const Pose& a = rec->camera_in_desired[k - 1];
-    const Pose& b = rec->camera_in_desired[k];
+  for (size_t k = 1; k < rec->desired_T_camera.size(); ++k) {
+    const Pose& a = rec->desired_T_camera[k - 1];
+    const Pose& b = rec->desired_T_camera[k];
     len += (b.t - a.t).norm();
     rot += RotationToThetaU(a.R.transpose() * b.R).norm();
   }
   out->camera_path_length_m = len;
   out->camera_rotation_deg = rot * 180.0 / M_PI;
-  const double chord = (rec->camera_in_desired.back().t - rec->camera_in_desired.front().t).norm();
+  const double chord = (rec->desired_T_camera.back().t - rec->desired_T_camera.front().t).norm();
   out->straightness = chord > 1e-9 ? len / chord : kNaN;
 }
 

@@ -46,7 +46,7 @@ bool PlanningProblem::IsValid(bool known_target_only, const std::string& planner
     return false;
   }
   const bool finite = points_target.allFinite() && desired_image_px.allFinite() && initial_image_px.allFinite() &&
-                      desired_T_target.Matrix().allFinite() && initial_in_desired.Matrix().allFinite() &&
+                      desired_T_target.Matrix().allFinite() && desired_T_initial.Matrix().allFinite() &&
                       initial_scaled.Matrix().allFinite() && q_initial.allFinite() &&
                       (robot == nullptr || base_T_desired.Matrix().allFinite());
   if (!finite) {

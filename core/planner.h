@@ -26,7 +26,7 @@ struct PlanningProblem {
   bool target_known = true;      // known target: model points and poses are available
   Points3 points_target;         // model points in F_o, metres (known target)
   Pose desired_T_target;         // *T_o: the target in the desired camera frame (known target)
-  Pose initial_in_desired;       // (R_i, t_i): the initial camera in F*, X* = R_i X_i + t_i
+  Pose desired_T_initial;       // (R_i, t_i): the initial camera in F*, X* = R_i X_i + t_i
   ImageVec initial_image_px;     // measured initial image s_i
   ImageVec desired_image_px;     // measured desired image s*
   const RobotModel* robot = nullptr;  // optional arm (not owned); joint limits and the joint path need it

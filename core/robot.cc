@@ -73,7 +73,7 @@ std::string Num(double x) {
 }  // namespace
 
 RobotModel::RobotModel(std::string name, std::array<DhJoint, 6> joints, Pose flange_T_camera)
-    : name_(std::move(name)), joints_(joints), eMc_(flange_T_camera) {
+    : name_(std::move(name)), joints_(joints), flange_T_camera_(flange_T_camera) {
   for (size_t i = 0; i < 6; ++i) {
     cos_alpha_[i] = std::cos(joints_[i].alpha_rad);
     sin_alpha_[i] = std::sin(joints_[i].alpha_rad);
@@ -93,7 +93,7 @@ Joints RobotModel::q_max() const { return q_max_; }
 Pose RobotModel::CameraPose(const Joints& q) const {
   Pose T;
   for (size_t i = 0; i < 6; ++i) T = T * DhTransform(joints_[i], q(int(i)), cos_alpha_[i], sin_alpha_[i]);
-  return T * eMc_;
+  return T * flange_T_camera_;
 }
 
 // Geometric Jacobian (e.g. Siciliano et al., Robotics, sec. 3.1.3): for joint i, with z_{i-1} and o_{i-1} the
@@ -107,8 +107,8 @@ Pose RobotModel::CameraPose(const Joints& q) const {
 // as Rot_x(alpha), Trans(a, 0, d), Rot_z(theta) (no 4 x 4 or 3 x 3 product; a quarter-turn alpha, the usual DH
 // twist, as a swap of two rows: exact, where cos(pi/2) = 6e-17 in doubles).
 Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
-  Eigen::Matrix3d R = eMc_.R;  // camera pose in DH frame k, from k = 6 down to 0
-  Eigen::Vector3d t = eMc_.t;
+  Eigen::Matrix3d R = flange_T_camera_.R;  // camera pose in DH frame k, from k = 6 down to 0
+  Eigen::Vector3d t = flange_T_camera_.t;
   Matrix6d J;
   for (int k = 5; k >= 0; --k) {
     const DhJoint& j = joints_[static_cast<size_t>(k)];
@@ -265,8 +265,8 @@ bool RobotModel::IsValid(std::string* error) const {
       return fail(who + "q_max must be > q_min, got q_min = " + Num(j.q_min) + ", q_max = " + Num(j.q_max));
     }
   }
-  const Eigen::Matrix3d& R = eMc_.R;
-  if (!R.allFinite() || !eMc_.t.allFinite()) return fail("hand-eye eMc must be finite");
+  const Eigen::Matrix3d& R = flange_T_camera_.R;
+  if (!R.allFinite() || !flange_T_camera_.t.allFinite()) return fail("hand-eye eMc must be finite");
   const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (ortho > 1e-9 || R.determinant() <= 0.0) {
     return fail("hand-eye eMc rotation must be orthonormal with det +1 (|R^T R - I|_max = " + Num(ortho) +
@@ -324,9 +324,9 @@ RobotModel MakeViper850() {
       Revolute(0.0, 0.0, 0.080, 0.0, -6.2832, 6.2832),    // q6: flange roll
   };
   // Camera looking along the flange z axis, 5 cm out along it and 3 cm off-axis along flange y (our choice).
-  Pose eMc;
-  eMc.t = Eigen::Vector3d(0.0, 0.03, 0.05);
-  return RobotModel("viper850", j, eMc);
+  Pose flange_T_camera;
+  flange_T_camera.t = Eigen::Vector3d(0.0, 0.03, 0.05);
+  return RobotModel("viper850", j, flange_T_camera);
 }
 
 // docs/robots.md, "afma6". Limits are the published values ViSP uses for vpAfma6. Base = DH frame 0, which is
@@ -346,10 +346,10 @@ RobotModel MakeAfma6() {
   // Camera optical axis at 45 deg from the flange z axis, in the flange x-z plane, 0.20 m out along the flange
   // z axis: eRc = Rot_y(pi/4), so that at the home q = (0, 0, 0, 0, pi/4, 0) the camera looks along +Z_G
   // (down) while the wrist stays away from its q5 = pi/2 singularity (our choice).
-  Pose eMc;
-  eMc.R = RotY(h / 2.0);
-  eMc.t = Eigen::Vector3d(0.0, 0.0, 0.20);
-  return RobotModel("afma6", j, eMc);
+  Pose flange_T_camera;
+  flange_T_camera.R = RotY(h / 2.0);
+  flange_T_camera.t = Eigen::Vector3d(0.0, 0.0, 0.20);
+  return RobotModel("afma6", j, flange_T_camera);
 }
 
 }  // namespace

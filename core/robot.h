@@ -37,8 +37,8 @@ class RobotModel {
 
   const std::string& name() const { return name_; }
   const std::array<DhJoint, 6>& joints() const { return joints_; }
-  const Pose& hand_eye() const { return eMc_; }
-  void set_hand_eye(const Pose& eMc) { eMc_ = eMc; }
+  const Pose& hand_eye() const { return flange_T_camera_; }
+  void set_hand_eye(const Pose& flange_T_camera) { flange_T_camera_ = flange_T_camera; }
 
   Joints q_min() const;
   Joints q_max() const;
@@ -65,7 +65,7 @@ class RobotModel {
  private:
   std::string name_;
   std::array<DhJoint, 6> joints_{};
-  Pose eMc_;
+  Pose flange_T_camera_;
   // Computed once from joints_ (the planner evaluates the DH transforms and the normalisation every step):
   // cos and sin of each joint's constant alpha, the limits, NormaliseScale().
   std::array<double, 6> cos_alpha_{{1.0, 1.0, 1.0, 1.0, 1.0, 1.0}};

@@ -629,9 +629,9 @@ bool ReadPoses(const YAML::Node& root, Scenario* sc, Reader* rd) {
   Pose initial_pose;
   if (!rd->ReadPose(ini, "initial", &initial_pose)) return false;
   if (frame == "camera_in_desired") {
-    sc->initial_in_desired = initial_pose;
+    sc->desired_T_initial = initial_pose;
   } else if (frame == "target_in_camera") {
-    sc->initial_in_desired = sc->desired_T_target * initial_pose.Inverse();
+    sc->desired_T_initial = sc->desired_T_target * initial_pose.Inverse();
   } else {
     return rd->Fail("initial.frame", "expected camera_in_desired or target_in_camera, got '" + frame + "'");
   }
@@ -647,7 +647,7 @@ bool ReadInitialJoints(const YAML::Node& rb, Scenario* sc, Reader* rd) {
     return rd->Fail("robot.q_initial_rad", "missing required key (or robot.target_in_base)");
   }
   if (seed.IsDefined() && !tib.IsDefined()) return rd->Fail("robot.q_seed_rad", "only used with robot.target_in_base");
-  const Pose initial_T_target = sc->initial_in_desired.Inverse() * sc->desired_T_target;
+  const Pose initial_T_target = sc->desired_T_initial.Inverse() * sc->desired_T_target;
   std::string problem;
   if (qi.IsDefined()) {
     if (!rd->Vector<6>(qi, "robot.q_initial_rad", &sc->q_initial)) return false;
@@ -903,8 +903,8 @@ std::string TargetProblem(const Scenario& sc) {
 // The desired and initial poses: rigid, the target in front of both cameras and spread in both images.
 std::string PosesProblem(const Scenario& sc) {
   if (!PoseIsRigid(sc.desired_T_target)) return At("desired", "not a finite rigid transform");
-  if (!PoseIsRigid(sc.initial_in_desired)) return At("initial", "not a finite rigid transform");
-  const Pose initial_T_target = sc.initial_in_desired.Inverse() * sc.desired_T_target;
+  if (!PoseIsRigid(sc.desired_T_initial)) return At("initial", "not a finite rigid transform");
+  const Pose initial_T_target = sc.desired_T_initial.Inverse() * sc.desired_T_target;
   std::string problem = DepthProblem(sc.desired_T_target, sc.points_target, "desired");
   if (!problem.empty()) return At("desired", problem);
   problem = DepthProblem(initial_T_target, sc.points_target, "initial");
@@ -922,7 +922,7 @@ std::string RobotProblem(const Scenario& sc) {
   problem = JointLimitProblem(sc.robot, sc.q_initial);
   if (!problem.empty()) return At("robot.q_initial_rad", problem);
   if (!PoseIsRigid(sc.base_T_target)) return At("robot", "base_T_target is not a finite rigid transform");
-  const Pose predicted = sc.robot.CameraPose(sc.q_initial) * sc.initial_in_desired.Inverse() * sc.desired_T_target;
+  const Pose predicted = sc.robot.CameraPose(sc.q_initial) * sc.desired_T_initial.Inverse() * sc.desired_T_target;
   const double err = std::max((predicted.t - sc.base_T_target.t).cwiseAbs().maxCoeff(),
                               (predicted.R - sc.base_T_target.R).cwiseAbs().maxCoeff());
   if (!(err <= kConsistencyTol)) {

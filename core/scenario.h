@@ -94,7 +94,7 @@ struct Scenario {
   double d_hat_m = 0.0;
 
   Pose desired_T_target;    // `desired`: the target in the desired camera frame, *T_o
-  Pose initial_in_desired;  // `initial`: the initial camera in the desired camera frame (R_i, t_i)
+  Pose desired_T_initial;  // `initial`: the initial camera in the desired camera frame (R_i, t_i)
 
   bool has_robot = false;   // `robot.model` != none
   RobotModel robot;

@@ -128,7 +128,7 @@ class Loop {
     rec_.t_s.push_back(t);
     rec_.s_px.push_back(s_);
     rec_.s_ref_px.push_back(controller_->ReferenceAt(t));
-    rec_.camera_in_desired.push_back(desired_T_camera_);
+    rec_.desired_T_camera.push_back(desired_T_camera_);
     if (sim_.robot != nullptr) rec_.q.push_back(q_);
     return in_front;
   }
@@ -269,7 +269,7 @@ class Loop {
     ProjectPoints(sim_.camera_true, cTo_hit, sim_.points_target, &s_, &Z_);
     rec_.s_px.push_back(s_);
     rec_.s_ref_px.push_back(controller_->ReferenceAt(t + period_s));
-    rec_.camera_in_desired.push_back(sim_.desired_T_target * cTo_hit.Inverse());
+    rec_.desired_T_camera.push_back(sim_.desired_T_target * cTo_hit.Inverse());
     rec_.q.push_back(q_);
     Stop(Status::kJointLimit, "joint " + std::to_string(joint + 1) + " reached its limit at t = " +
                                   std::to_string(t + period_s) + " s");

@@ -42,7 +42,7 @@ struct RunRecord {
   std::vector<double> t_s;
   std::vector<ImageVec> s_px;       // noiseless true image of each point
   std::vector<ImageVec> s_ref_px;   // reference s*(t) (constant s* for the classical laws)
-  std::vector<Pose> camera_in_desired;
+  std::vector<Pose> desired_T_camera;
   std::vector<Vector6d> twist;      // commanded camera twist (v m/s, w rad/s), camera frame
   std::vector<Vector6d> twist_realised;  // the twist the camera really had over the period (limits, arm)
   double max_twist_error = 0.0;     // max over time of ||commanded - realised|| (m/s and rad/s mixed)

@@ -129,8 +129,8 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
   p.target_known = true;
   p.points_target = sc.points_target;
   p.desired_T_target = sc.desired_T_target;
-  p.initial_in_desired = sc.initial_in_desired;
-  const Pose iTo = sc.initial_in_desired.Inverse() * sc.desired_T_target;
+  p.desired_T_initial = sc.desired_T_initial;
+  const Pose iTo = sc.desired_T_initial.Inverse() * sc.desired_T_target;
   ProjectPoints(sc.camera_true, iTo, sc.points_target, &p.initial_image_px, nullptr);
   ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &p.desired_image_px, nullptr);
   if (sc.noise.sigma_px > 0.0) {
@@ -152,7 +152,7 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
       if (setup_error) *setup_error = "planner.poses: from_images: the desired pose: " + std::string(ToString(ed.status)) + ": " + ed.message;
     } else {
       p.desired_T_target = ed.cTo;
-      p.initial_in_desired = ed.cTo * ei.cTo.Inverse();
+      p.desired_T_initial = ed.cTo * ei.cTo.Inverse();
     }
   }
   if (!sc.target_known) {
@@ -175,37 +175,69 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
   return p;
 }
 
-bool RunScenario(const Scenario& sc, const Registry& registry, const std::string& planner_name, RunOutput* out,
-                 std::string* error) {
-  const std::string name = planner_name.empty() ? sc.planner : planner_name;
-  // planner.options belong to planner.name; another planner keeps only the keys it accepts. A key the file
-  // gave is carried across the swap (and reported in unused_keys when dropped); a key given by --set is for
-  // the planner that runs, so one it does not have is an error.
-  std::vector<std::string> unused = sc.unused_keys;
-  Options options = sc.planner_options;
-  if (name != sc.planner) {
-    options = registry.AcceptedOptions(name, sc.planner_options);
-    const PlannerSpec* spec = registry.Find(name);
-    for (const auto& kv : sc.planner_options.values()) {
-      if (options.Has(kv.first) || spec == nullptr) continue;
-      const bool from_set = std::find(sc.planner_options_set.begin(), sc.planner_options_set.end(), kv.first) !=
-                            sc.planner_options_set.end();
-      if (from_set) {
-        if (error) *error = "--set planner.options." + kv.first + ": " + spec->NoOption(kv.first);
-        return false;
-      }
-      unused.push_back("planner.options." + kv.first);
+namespace {
+
+// The options planner `name` runs with: planner.options belong to planner.name; another planner keeps only the
+// keys it accepts. A key the file gave is carried across the swap (and reported in *unused when dropped); a
+// key given by --set is for the planner that runs, so one it does not have is an error.
+bool OptionsForPlanner(const Scenario& sc, const Registry& registry, const std::string& name, Options* options,
+                       std::vector<std::string>* unused, std::string* error) {
+  *unused = sc.unused_keys;
+  *options = sc.planner_options;
+  if (name == sc.planner) return true;
+  *options = registry.AcceptedOptions(name, sc.planner_options);
+  const PlannerSpec* spec = registry.Find(name);
+  for (const auto& kv : sc.planner_options.values()) {
+    if (options->Has(kv.first) || spec == nullptr) continue;
+    const bool from_set = std::find(sc.planner_options_set.begin(), sc.planner_options_set.end(), kv.first) !=
+                          sc.planner_options_set.end();
+    if (from_set) {
+      if (error) *error = "--set planner.options." + kv.first + ": " + spec->NoOption(kv.first);
+      return false;
     }
+    unused->push_back("planner.options." + kv.first);
   }
-  auto planner = registry.Create(name, options, error);
-  if (!planner) return false;
+  return true;
+}
+
+// One run's state between its stages: the scenario, the output, the costs of the plan, and how a stage that
+// ends the run fills the summary.
+struct RunStages {
+  const Scenario& sc;
+  RunOutput* out;
+  const RobotModel* robot;
+  double plan_wall_ms = 0.0, plan_cpu_ms = 0.0;
+
+  RunSummary& sum() const { return out->summary; }
+
+  // The harness's costs of the plan (docs/metrics.md). Over budget: more CPU time than planner.max_time_s plus
+  // max(10 ms, 5 %) (the tolerance of issue 10).
+  void SetCosts() const {
+    RunSummary& s = sum();
+    s.plan_time_ms = plan_wall_ms;
+    s.plan_cpu_ms = plan_cpu_ms;
+    const double budget_ms = 1e3 * sc.plan_max_time_s;
+    s.over_budget = std::isfinite(budget_ms) && plan_cpu_ms > budget_ms + std::max(10.0, 0.05 * budget_ms) ? 1 : 0;
+  }
+
+  // The metrics of a run that ends before the closed loop, with its status and message.
+  bool EndWithoutLoop(Status status, const std::string& message) const {
+    ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum());
+    SetCosts();
+    sum().status = status;
+    sum().message = message;
+    return true;
+  }
+};
+
+// Plans: the problem from the scenario, Solve under the scenario's limits, timed by the harness (wall and CPU
+// time of this thread, the same way for every planner: the planner's own figure is not what the tables compare).
+void Plan(const Scenario& sc, Planner* planner, RunOutput* out, RunStages* st) {
   std::string setup_error;
   out->problem = MakeProblem(sc, &setup_error);
   Termination term;
   term.max_time_s = sc.plan_max_time_s;
   term.max_iterations = sc.plan_max_iterations;
-  // The harness times Solve itself, wall and CPU time of this thread, the same way for every planner
-  // (docs/metrics.md): the planner's own figure is not what the tables compare.
   const CostClock plan_clock;
   if (setup_error.empty()) {
     out->plan = planner->Solve(out->problem, term);
@@ -214,180 +246,156 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     out->plan.status = Status::kPlanningFailed;
     out->plan.message = setup_error;
   }
-  const double plan_wall_ms = plan_clock.WallMs(), plan_cpu_ms = plan_clock.CpuMs();
+  st->plan_wall_ms = plan_clock.WallMs();
+  st->plan_cpu_ms = plan_clock.CpuMs();
   ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &out->desired_image_true_px, nullptr);
+}
 
-  RunSummary& sum = out->summary;
-  // Over budget: more CPU time than planner.max_time_s plus max(10 ms, 5 %) (the tolerance of issue 10).
-  auto set_costs = [&]() {
-    sum.plan_time_ms = plan_wall_ms;
-    sum.plan_cpu_ms = plan_cpu_ms;
-    const double budget_ms = 1e3 * sc.plan_max_time_s;
-    sum.over_budget = std::isfinite(budget_ms) && plan_cpu_ms > budget_ms + std::max(10.0, 0.05 * budget_ms) ? 1 : 0;
-  };
-  sum.scenario = sc.name;
-  sum.planner = name;
-  sum.options = options.ToString();
-  sum.unused_keys = unused;
-  const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
-  out->simulated = false;
-  if (!out->plan.IsSolutionUsable()) {
-    ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
-    set_costs();
-    sum.status = out->plan.status;
-    sum.message = "plan: " + out->plan.message;
-    return true;
-  }
-
-  ReferenceTrajectory ref;
-  ControllerSetup cs;
-  cs.camera = sc.camera_estimated;
-  cs.gain = sc.control.gain;
-  cs.law = out->plan.control;
-  cs.interaction = out->plan.interaction;
-  cs.feed_forward = sc.control.feed_forward && out->plan.feed_forward;
-  cs.desired_image_px = out->problem.desired_image_px;
+// The controller's setup from the scenario and the plan; "" or why the desired depths are undefined.
+std::string ControllerFor(const Scenario& sc, const RunOutput& out, ControllerSetup* cs) {
+  cs->camera = sc.camera_estimated;
+  cs->gain = sc.control.gain;
+  cs->law = out.plan.control;
+  cs->interaction = out.plan.interaction;
+  cs->feed_forward = sc.control.feed_forward && out.plan.feed_forward;
+  cs->desired_image_px = out.problem.desired_image_px;
   if (sc.target_known) {
-    ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, nullptr, &cs.desired_depth_m);
+    ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, nullptr, &cs->desired_depth_m);
   } else {
     // The controller knows no more than the planner: the desired depths of the reconstruction, rho*_j dhat*
     // (rho* by (19) at the desired pose), and no measured depth along the way.
     ScaledScene scene;
     PointVec rho;
     ImageVec s_star;
-    const PlanningProblem& p = out->problem;
+    const PlanningProblem& p = out.problem;
     if (MakeScaledScene(p.camera, p.n_star, p.desired_image_px, p.plane_ratios, &scene) != EstimateStatus::kOk ||
         PredictImage(scene, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), &s_star, &rho) != EstimateStatus::kOk) {
-      sum.status = Status::kPlanningFailed;
-      sum.message = "unknown target: the desired depths of the reconstruction are undefined";
-      ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
-      return true;
+      return "unknown target: the desired depths of the reconstruction are undefined";
     }
-    cs.desired_depth_m = rho * p.d_hat_m;
-    cs.depth_from_desired = true;
+    cs->desired_depth_m = rho * p.d_hat_m;
+    cs->depth_from_desired = true;
   }
-  cs.points_target = sc.points_target;
-  cs.desired_T_target = sc.desired_T_target;
-  cs.depth_scale = sc.disturbances.depth_scale;
-  cs.depth_bias_m = sc.disturbances.depth_bias_m;
-  double settle = 0.0, max_time = sc.stop.max_time_s > 0.0 ? sc.stop.max_time_s : 60.0;
-  // The work of the run (core/limits.h), in doubles before any conversion and before the reference is
-  // built: a reference of at most kMaxSimSteps knots, a run of at most kMaxSimSteps control periods. More is
-  // invalid input, with the figures.
+  cs->points_target = sc.points_target;
+  cs->desired_T_target = sc.desired_T_target;
+  cs->depth_scale = sc.disturbances.depth_scale;
+  cs->depth_bias_m = sc.disturbances.depth_bias_m;
+  return "";
+}
+
+// The work of the run (core/limits.h), in doubles before any conversion and before the reference is built: a
+// reference of at most kMaxSimSteps knots, a run of at most kMaxSimSteps control periods. "" or what is too
+// much, with the figures; *max_time the run's time limit.
+std::string RunSizeProblem(const Scenario& sc, const PlanResult& plan, ControlLaw law, double* max_time) {
   std::ostringstream too_much;
-  const double knots = std::max<double>(2.0, static_cast<double>(out->plan.image_px.size()));
+  *max_time = sc.stop.max_time_s > 0.0 ? sc.stop.max_time_s : 60.0;
+  const double knots = std::max<double>(2.0, static_cast<double>(plan.image_px.size()));
   const double ref_duration_s = (knots - 1.0) * sc.control.ReferencePeriod();  // BuildReference's spline
-  if (cs.law == ControlLaw::kTracking) max_time = ref_duration_s + sc.stop.extra_time_s;
-  const double periods = std::ceil(max_time / sc.control.period_s);
-  if (cs.law == ControlLaw::kTracking && knots > static_cast<double>(kMaxSimSteps)) {
-    too_much << "the plan has " << out->plan.image_px.size() << " poses, more than the " << kMaxSimSteps
+  if (law == ControlLaw::kTracking) *max_time = ref_duration_s + sc.stop.extra_time_s;
+  const double periods = std::ceil(*max_time / sc.control.period_s);
+  if (law == ControlLaw::kTracking && knots > static_cast<double>(kMaxSimSteps)) {
+    too_much << "the plan has " << plan.image_px.size() << " poses, more than the " << kMaxSimSteps
              << " a reference may have (docs/scenario.md, Limits)";
   } else if (!(periods <= static_cast<double>(kMaxSimSteps))) {
     too_much << "the run would take " << periods << " control periods of control.period_s = " << sc.control.period_s << " s (";
-    if (cs.law == ControlLaw::kTracking) {
+    if (law == ControlLaw::kTracking) {
       too_much << "the reference of " << ref_duration_s << " s + stop.extra_time_s = " << sc.stop.extra_time_s << " s";
     } else {
-      too_much << (sc.stop.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << max_time << " s";
+      too_much << (sc.stop.max_time_s > 0.0 ? "stop.max_time_s = " : "the default stop.max_time_s of ") << *max_time << " s";
     }
     too_much << "), more than the " << kMaxSimSteps << " of one run (docs/scenario.md, Limits)";
   }
-  if (!too_much.str().empty()) {
-    sum.status = Status::kInvalidInput;
-    sum.message = too_much.str();
-    ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
-    return true;
-  }
-  std::string reference_note;
-  if (cs.law == ControlLaw::kTracking) {
-    std::string why;
-    // timing (core/timing.h): uniform at the scenario's period, or at the period the limits require; topp below.
-    double ref_period = sc.control.ReferencePeriod();
-    std::string timing_note;
-    if (!sc.timing.topp && sc.timing.limits.Any() &&
-        !UniformPeriodForLimits(out->plan, sc.control.ReferencePeriod(), sc.target_known ? 1.0 : out->problem.d_hat_m,
-                                sc.timing.limits, &ref_period, &timing_note, &why)) {
-      ref_period = -1.0;  // BuildReference refuses it; the message is why
-    }
-    if (ref_period < 0.0 || !BuildReference(out->plan, ref_period, &ref, &why)) {
-      sum.status = Status::kPlanningFailed;
-      sum.message = why;
-      ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
-      return true;
-    }
-    // timing.law: topp (core/timing.h): the same splines, played at the time-optimal p(t).
-    if (sc.timing.topp && !TimeOptimalLaw(out->plan, sc.control.ReferencePeriod(),
-                                          sc.target_known ? 1.0 : out->problem.d_hat_m, sc.timing.limits,
-                                          &ref.time_law, &timing_note, &why)) {
-      sum.status = Status::kPlanningFailed;
-      sum.message = why;
-      ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
-      return true;
-    }
-    if ((sc.timing.topp || sc.timing.limits.Any()) &&
-        !(ref.duration_s() + sc.stop.extra_time_s <= kMaxSimSteps * sc.control.period_s)) {
-      sum.status = Status::kInvalidInput;
-      sum.message = "timing: the reference takes " + std::to_string(ref.duration_s()) +
-                    " s, more control periods than the " + std::to_string(kMaxSimSteps) +
-                    " of one run (docs/scenario.md, Limits)";
-      ComputeMetrics(out->plan, nullptr, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px, &sum);
-      return true;
-    }
-    if (!timing_note.empty()) reference_note = "timing: " + timing_note.substr(0, timing_note.size() - 2);
-    cs.reference = &ref;
-    // The certificate of the continuous reference (issue 15, docs/metrics.md reference_check).
-    const std::string cert = CertifyReference(ref.image, out->plan.joints, sc.camera_estimated, robot, &sum);
-    if (!cert.empty()) reference_note += (reference_note.empty() ? "" : "; ") + cert;
-    sum.reference_duration_s = ref.duration_s();
-    settle = ref.duration_s();
-    max_time = ref.duration_s() + sc.stop.extra_time_s;
-  }
-  // control.tracker: predictive (issue 15): the visual predictive tracker replaces the feed-forward law.
-  std::unique_ptr<PredictiveTracker> predictive;
-  if (sc.control.tracker_predictive && cs.law == ControlLaw::kTracking) {
-    PredictiveOptions po;
-    po.horizon = sc.control.horizon;
-    po.period_s = sc.control.period_s;
-    po.latency_periods = std::min(sc.disturbances.latency_periods, 16);
-    if (sc.disturbances.max_linear_mps > 0.0) po.max_linear_mps = sc.disturbances.max_linear_mps;
-    if (sc.disturbances.max_angular_radps > 0.0) po.max_angular_radps = sc.disturbances.max_angular_radps;
-    po.effort_weight = sc.control.effort_weight;
-    po.depth_scale = sc.disturbances.depth_scale;
-    po.depth_bias_m = sc.disturbances.depth_bias_m;
-    predictive = std::make_unique<PredictiveTracker>(sc.camera_estimated, &ref, po);
-    cs.tracker = predictive.get();
-  }
-  Controller controller(cs);
-  controller.SetInitialPose(sc.initial_in_desired.Inverse() * sc.desired_T_target);
+  return too_much.str();
+}
 
+// The tracking law's reference s*(t): the splines of the plan under the timing law (core/timing.h: uniform at
+// the scenario's period, or at the period the limits require, or topp), and the certificate of the continuous
+// reference (issue 15, docs/metrics.md reference_check). False (with *status, *why) when the run ends here;
+// else *note is what the row's message adds.
+bool TrackingReference(const Scenario& sc, const RunOutput& out, ReferenceTrajectory* ref, RunSummary* sum,
+                       std::string* note, Status* status, std::string* why) {
+  const double scale = sc.target_known ? 1.0 : out.problem.d_hat_m;
+  *status = Status::kPlanningFailed;
+  double ref_period = sc.control.ReferencePeriod();
+  std::string timing_note;
+  if (!sc.timing.topp && sc.timing.limits.Any() &&
+      !UniformPeriodForLimits(out.plan, sc.control.ReferencePeriod(), scale, sc.timing.limits, &ref_period,
+                              &timing_note, why)) {
+    ref_period = -1.0;  // BuildReference refuses it; the message is why
+  }
+  if (ref_period < 0.0 || !BuildReference(out.plan, ref_period, ref, why)) return false;
+  // timing.law: topp: the same splines, played at the time-optimal p(t).
+  if (sc.timing.topp && !TimeOptimalLaw(out.plan, sc.control.ReferencePeriod(), scale, sc.timing.limits,
+                                        &ref->time_law, &timing_note, why)) {
+    return false;
+  }
+  if ((sc.timing.topp || sc.timing.limits.Any()) &&
+      !(ref->duration_s() + sc.stop.extra_time_s <= kMaxSimSteps * sc.control.period_s)) {
+    *status = Status::kInvalidInput;
+    *why = "timing: the reference takes " + std::to_string(ref->duration_s()) + " s, more control periods than the " +
+           std::to_string(kMaxSimSteps) + " of one run (docs/scenario.md, Limits)";
+    return false;
+  }
+  if (!timing_note.empty()) *note = "timing: " + timing_note.substr(0, timing_note.size() - 2);
+  const RobotModel* robot = sc.has_robot ? &sc.robot : nullptr;
+  const std::string cert = CertifyReference(ref->image, out.plan.joints, sc.camera_estimated, robot, sum);
+  if (!cert.empty()) *note += (note->empty() ? "" : "; ") + cert;
+  sum->reference_duration_s = ref->duration_s();
+  return true;
+}
+
+// control.tracker: predictive (issue 15): the visual predictive tracker that replaces the feed-forward law.
+std::unique_ptr<PredictiveTracker> MakePredictiveTracker(const Scenario& sc, const ReferenceTrajectory* ref) {
+  PredictiveOptions po;
+  po.horizon = sc.control.horizon;
+  po.period_s = sc.control.period_s;
+  po.latency_periods = std::min(sc.disturbances.latency_periods, 16);
+  if (sc.disturbances.max_linear_mps > 0.0) po.max_linear_mps = sc.disturbances.max_linear_mps;
+  if (sc.disturbances.max_angular_radps > 0.0) po.max_angular_radps = sc.disturbances.max_angular_radps;
+  po.effort_weight = sc.control.effort_weight;
+  po.depth_scale = sc.disturbances.depth_scale;
+  po.depth_bias_m = sc.disturbances.depth_bias_m;
+  return std::make_unique<PredictiveTracker>(sc.camera_estimated, ref, po);
+}
+
+// The simulator's setup: the true camera and arm (with the hand-eye error: the arm as it is differs from the
+// model the controller and the planner use, *robot_true), the scenario's sections as they are.
+SimSetup SimulationFor(const Scenario& sc, const RunOutput& out, const RobotModel* robot, RobotModel* robot_true,
+                       double settle_after_s, double time_limit_s) {
   SimSetup sim;
   sim.camera_true = sc.camera_true;
   sim.points_target = sc.points_target;
   sim.desired_T_target = sc.desired_T_target;
-  sim.desired_T_initial = sc.initial_in_desired;
+  sim.desired_T_initial = sc.desired_T_initial;
   sim.robot = robot;
-  // Hand-eye error: the arm as it is differs from the model the controller (and the planner) use.
-  RobotModel robot_true;
   if (robot != nullptr) {
-    robot_true = *robot;
-    robot_true.set_hand_eye(robot->hand_eye() * sc.disturbances.hand_eye_error);
-    sim.robot_true = &robot_true;
+    *robot_true = *robot;
+    robot_true->set_hand_eye(robot->hand_eye() * sc.disturbances.hand_eye_error);
+    sim.robot_true = robot_true;
   }
   sim.base_T_target = sc.base_T_target;
   sim.q_initial = sc.q_initial;
-  sim.desired_image_px = out->desired_image_true_px;
+  sim.desired_image_px = out.desired_image_true_px;
   sim.control = sc.control;
   sim.noise = sc.noise;
   sim.stop = sc.stop;
   sim.disturbances = sc.disturbances;
-  sim.settle_after_s = settle;
-  sim.time_limit_s = max_time;
+  sim.settle_after_s = settle_after_s;
+  sim.time_limit_s = time_limit_s;
+  return sim;
+}
+
+// The closed loop and the run's metrics, costs, status and message.
+void SimulateAndScore(const Scenario& sc, const SimSetup& sim, Controller* controller, const RunStages& st,
+                      const std::string& reference_note) {
+  RunOutput* out = st.out;
+  RunSummary& sum = out->summary;
   const CostClock sim_clock;
-  out->record = Simulate(sim, &controller);
+  out->record = Simulate(sim, controller);
   const double sim_wall_ms = sim_clock.WallMs(), sim_cpu_ms = sim_clock.CpuMs();
   out->simulated = true;
-  ComputeMetrics(out->plan, &out->record, sc.camera_estimated, sc.camera_true, robot, out->desired_image_true_px,
+  ComputeMetrics(out->plan, &out->record, sc.camera_estimated, sc.camera_true, st.robot, out->desired_image_true_px,
                  &sum);
-  set_costs();
+  st.SetCosts();
   sum.sim_time_ms = sim_wall_ms;
   sum.sim_cpu_ms = sim_cpu_ms;
   sum.status = out->record.status;
@@ -396,6 +404,57 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   // message is empty (a success): "plan: ..." as for a refused plan.
   if (sum.message.empty() && !out->plan.message.empty()) sum.message = "plan: " + out->plan.message;
   if (!reference_note.empty()) sum.message += (sum.message.empty() ? "" : "; ") + reference_note;
+}
+
+}  // namespace
+
+// One run, stage by stage: the planner and its options, the plan, the controller, the size of the run, the
+// reference (tracking law), the tracker, the closed loop and its metrics. A stage that ends the run fills the
+// summary with the metrics of what exists (EndWithoutLoop); false only for an error of the caller's input.
+bool RunScenario(const Scenario& sc, const Registry& registry, const std::string& planner_name, RunOutput* out,
+                 std::string* error) {
+  const std::string name = planner_name.empty() ? sc.planner : planner_name;
+  Options options;
+  std::vector<std::string> unused;
+  if (!OptionsForPlanner(sc, registry, name, &options, &unused, error)) return false;
+  auto planner = registry.Create(name, options, error);
+  if (!planner) return false;
+  RunStages st{sc, out, sc.has_robot ? &sc.robot : nullptr};
+  Plan(sc, planner.get(), out, &st);
+  RunSummary& sum = out->summary;
+  sum.scenario = sc.name;
+  sum.planner = name;
+  sum.options = options.ToString();
+  sum.unused_keys = unused;
+  out->simulated = false;
+  if (!out->plan.IsSolutionUsable()) return st.EndWithoutLoop(out->plan.status, "plan: " + out->plan.message);
+
+  ControllerSetup cs;
+  const std::string depth_problem = ControllerFor(sc, *out, &cs);
+  if (!depth_problem.empty()) return st.EndWithoutLoop(Status::kPlanningFailed, depth_problem);
+  double max_time = 0.0, settle = 0.0;
+  const std::string too_much = RunSizeProblem(sc, out->plan, cs.law, &max_time);
+  if (!too_much.empty()) return st.EndWithoutLoop(Status::kInvalidInput, too_much);
+  ReferenceTrajectory ref;
+  std::string reference_note;
+  std::unique_ptr<PredictiveTracker> predictive;
+  if (cs.law == ControlLaw::kTracking) {
+    Status status = Status::kPlanningFailed;
+    std::string why;
+    if (!TrackingReference(sc, *out, &ref, &sum, &reference_note, &status, &why)) return st.EndWithoutLoop(status, why);
+    cs.reference = &ref;
+    settle = ref.duration_s();
+    max_time = ref.duration_s() + sc.stop.extra_time_s;
+    if (sc.control.tracker_predictive) {
+      predictive = MakePredictiveTracker(sc, &ref);
+      cs.tracker = predictive.get();
+    }
+  }
+  Controller controller(cs);
+  controller.SetInitialPose(sc.desired_T_initial.Inverse() * sc.desired_T_target);
+  RobotModel robot_true;
+  const SimSetup sim = SimulationFor(sc, *out, st.robot, &robot_true, settle, max_time);
+  SimulateAndScore(sc, sim, &controller, st, reference_note);
   return true;
 }
 

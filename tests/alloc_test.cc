@@ -34,7 +34,7 @@ TEST(NoHeap, PotentialFieldStepWithBothPotentials) {
   PotentialFieldOptions opt;
   opt.alpha_px = 200.0;  // both repulsions active
   opt.joint_influence = 0.45;
-  Vector6d Y = PoseToY(p.initial_in_desired);
+  Vector6d Y = PoseToY(p.desired_T_initial);
   Joints q = p.q_initial;
   ForceTerms ft;
   ComputeForces(p, opt, Y, q, true, true, &ft);  // warm-up outside the counted region

@@ -1251,7 +1251,7 @@ std::vector<Scenario> HardCases(const std::string& family, int n) {
 
 // The min margin of the target's image in the initial (initial = true) or desired camera, true camera.
 double HardMargin(const Scenario& sc, bool initial) {
-  const Pose cTo = initial ? sc.initial_in_desired.Inverse() * sc.desired_T_target : sc.desired_T_target;
+  const Pose cTo = initial ? sc.desired_T_initial.Inverse() * sc.desired_T_target : sc.desired_T_target;
   ImageVec s;
   PointVec Z;
   EXPECT_TRUE(ProjectPoints(sc.camera_true, cTo, sc.points_target, &s, &Z, 0.05));
@@ -1268,8 +1268,8 @@ TEST(HardFamilies, GivenDisplacementKeepsThePapersDisplacementAndBothImages) {
   ASSERT_TRUE(LoadScenario(SourcePath("bench/scenarios/paper/known_planar.yaml"), {}, &paper, &error)) << error;
   int planar = 0;
   for (const Scenario& sc : cases) {
-    EXPECT_LT((sc.initial_in_desired.t - paper.initial_in_desired.t).norm(), 1e-12) << sc.name;
-    EXPECT_LT((sc.initial_in_desired.R - paper.initial_in_desired.R).norm(), 1e-12) << sc.name;
+    EXPECT_LT((sc.desired_T_initial.t - paper.desired_T_initial.t).norm(), 1e-12) << sc.name;
+    EXPECT_LT((sc.desired_T_initial.R - paper.desired_T_initial.R).norm(), 1e-12) << sc.name;
     EXPECT_GE(sc.points_target.cols(), 4);
     EXPECT_LE(sc.points_target.cols(), 12);
     EXPECT_GE(HardMargin(sc, true), 20.0) << sc.name;
@@ -1282,10 +1282,10 @@ TEST(HardFamilies, GivenDisplacementKeepsThePapersDisplacementAndBothImages) {
 
 TEST(HardFamilies, LargeRotationTurnsByAtLeast90DegreesAboutANearOpticalAxis) {
   for (const Scenario& sc : HardCases("large_rotation", 12)) {
-    const double angle = RotationDeg(sc.initial_in_desired);
+    const double angle = RotationDeg(sc.desired_T_initial);
     EXPECT_GE(angle, 150.0 - 1e-9) << sc.name;  // the default range [150, 180] of [90, 180]
     EXPECT_LE(angle, 180.0 + 1e-9) << sc.name;
-    const Eigen::Vector3d axis = RotationToThetaU(sc.initial_in_desired.R).normalized();
+    const Eigen::Vector3d axis = RotationToThetaU(sc.desired_T_initial.R).normalized();
     EXPECT_GE(std::abs(axis.z()), std::cos(30.0 * 3.14159265358979323846 / 180.0) - 1e-9) << sc.name;
     EXPECT_GE(HardMargin(sc, true), 20.0) << sc.name;
     EXPECT_GE(HardMargin(sc, false), 20.0) << sc.name;
@@ -1296,8 +1296,8 @@ TEST(HardFamilies, LargeRotationTurnsByAtLeast90DegreesAboutANearOpticalAxis) {
     Scenario sc;
     std::string error;
     ASSERT_TRUE(LoadScenarioFromString(HardCase(c, i), "x", {}, &sc, &error)) << error;
-    EXPECT_GE(RotationDeg(sc.initial_in_desired), 90.0 - 1e-9);
-    EXPECT_LE(RotationDeg(sc.initial_in_desired), 100.0 + 1e-9);
+    EXPECT_GE(RotationDeg(sc.desired_T_initial), 90.0 - 1e-9);
+    EXPECT_LE(RotationDeg(sc.desired_T_initial), 100.0 + 1e-9);
   }
 }
 

@@ -49,7 +49,7 @@ TEST(FreeFlyer, ClassicalIbvsMatchesAnIndependentExactIntegration) {
   };
   Eigen::VectorXd s_star, Z_star, s, Z;
   image(Eigen::Matrix4d::Identity(), &s_star, &Z_star);
-  Eigen::Matrix4d P = sc.initial_in_desired.Matrix();
+  Eigen::Matrix4d P = sc.desired_T_initial.Matrix();
   const double lambda = sc.control.gain, T = sc.control.period_s;
   double worst = 0.0;
   for (size_t k = 0; k < out.record.s_px.size(); ++k) {

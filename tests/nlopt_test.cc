@@ -80,7 +80,7 @@ TEST(NloptBSpline, DerivativeMatchesFiniteDifference) {
 TEST(NloptModel, EndsAreExactAndTheCostsAreRight) {
   const Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   const PlanningProblem p = MakeProblem(sc);
-  const Vector6d Yi = PoseToY(p.initial_in_desired);
+  const Vector6d Yi = PoseToY(p.desired_T_initial);
   ModelSettings ms;
   ms.cost = nlopt_traj::PathCost::kEnergy;
   const TrajectoryModel model(p, ms);
@@ -204,7 +204,7 @@ TEST_P(NloptScenario, PlansInsideTheLimitsAndTracks) {
   EXPECT_NE(r.message.find("max violation 0 px"), std::string::npos) << r.message;
   EXPECT_EQ(r.control, ControlLaw::kTracking);
   ASSERT_EQ(r.poses_Y.size(), 501u);
-  EXPECT_EQ(r.poses_Y.front(), PoseToY(out.problem.initial_in_desired));
+  EXPECT_EQ(r.poses_Y.front(), PoseToY(out.problem.desired_T_initial));
   EXPECT_EQ(r.poses_Y.back(), Vector6d::Zero());
   EXPECT_GT(r.iterations, 0);
   const double alpha = 40.0;  // the scenarios' margin, min_margin_px (LoadPaperScenarioWithMargin)
@@ -279,9 +279,9 @@ TEST(NloptPlanner, InfeasibleGoalIsAnHonestFailure) {
   Scenario sc = LoadPaperScenarioWithMargin("known_planar");
   // The target moves 0.2 m to the right in F*, and the initial camera with it, so that the initial image is the
   // scenario's own (every point 42.9 px inside) while a point of the desired image is outside.
-  const Pose iTo = sc.initial_in_desired.Inverse() * sc.desired_T_target;
+  const Pose iTo = sc.desired_T_initial.Inverse() * sc.desired_T_target;
   sc.desired_T_target.t.x() += 0.2;
-  sc.initial_in_desired = sc.desired_T_target * iTo.Inverse();
+  sc.desired_T_initial = sc.desired_T_target * iTo.Inverse();
   const PlanningProblem p = MakeProblem(sc);
   ImageVec sd;
   PointVec Z;
@@ -314,7 +314,7 @@ TEST(NloptPlanner, InitialPointOutsideIsInvalidInput) {
   ASSERT_NE(planner, nullptr) << e;
   ImageVec si;
   PointVec Z;
-  const bool front = ProjectPoints(p.camera, p.initial_in_desired.Inverse() * p.desired_T_target, p.points_target, &si, &Z);
+  const bool front = ProjectPoints(p.camera, p.desired_T_initial.Inverse() * p.desired_T_target, p.points_target, &si, &Z);
   const PlanResult r = planner->Solve(p, Termination{});
   if (!front || p.camera.MinMarginPx(si) <= 0.0) {
     EXPECT_EQ(r.status, Status::kInvalidInput) << r.message;

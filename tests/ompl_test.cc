@@ -70,7 +70,7 @@ void ExpectValidPlan(const PlanningProblem& p, const PlanResult& r, int n_poses,
   EXPECT_TRUE(AllFinite(r));
   EXPECT_EQ(r.poses_Y.back().norm(), 0.0);
   EXPECT_EQ(r.final_distance, 0.0);
-  EXPECT_LT((r.poses_Y.front() - PoseToY(p.initial_in_desired)).norm(), 1e-6);
+  EXPECT_LT((r.poses_Y.front() - PoseToY(p.desired_T_initial)).norm(), 1e-6);
   for (const auto& s : r.image_px) EXPECT_GE(p.camera.MinMarginPx(s), alpha_px);
   for (const auto& z : r.depths) EXPECT_GT(z.minCoeff(), 1e-3);
   // Between consecutive planned poses (a linear step in Y, or in the joints with an arm), finely subdivided,
@@ -214,7 +214,7 @@ TEST(OmplRRTConnect, InfeasibleGoalIsAnHonestFailure) {
 
 TEST(OmplRRTConnect, StartAtTheGoalIsATrivialSuccess) {
   Scenario sc = LoadPaperScenarioWithMargin("known_planar");
-  sc.initial_in_desired = Pose();
+  sc.desired_T_initial = Pose();
   const PlanningProblem p = MakeProblem(sc);
   const PlanResult r = Make("ompl_rrtconnect", OptionsFor(sc, "ompl_rrtconnect"))->Solve(p, Termination());
   ASSERT_EQ(r.status, Status::kSuccess) << r.BriefReport();

@@ -88,7 +88,7 @@ TEST(VisibilityForce, MatchesPseudoInverseOfFiniteDifferenceJacobian) {
   const Scenario sc = LoadPaperScenario("known_planar");
   const PlanningProblem p = MakeProblem(sc);
   const PotentialFieldOptions opt = Opts(sc);
-  const Vector6d Yi = PoseToY(p.initial_in_desired);
+  const Vector6d Yi = PoseToY(p.desired_T_initial);
   int checked = 0;
   for (double a = 0.05; a < 1.0; a += 0.05) {  // poses along the straight path, where points enter the band
     const Vector6d Y = (1.0 - a) * Yi;
@@ -149,7 +149,7 @@ TEST(VisibilityForce, GradientModeIsMinusTheGradientOfVs) {
       ASSERT_TRUE(MakeProblemScene(p, &scene, &e)) << e;
       sp = &scene;
     }
-    const Vector6d Yi = PoseToY(p.target_known ? p.initial_in_desired : p.initial_scaled);
+    const Vector6d Yi = PoseToY(p.target_known ? p.desired_T_initial : p.initial_scaled);
     int checked = 0;
     for (double a = 0.02; a < 1.0; a += 0.02) {
       const Vector6d Y = (1.0 - a) * Yi;
@@ -217,7 +217,7 @@ TEST(PotentialField, GradientVisibilityMixesTheTwoForms) {
   PotentialFieldOptions opt = Opts(sc);
   opt.alpha_px = 200.0;  // both repulsions active at the start
   opt.joint_influence = 0.45;
-  const Vector6d Y = PoseToY(p.initial_in_desired);
+  const Vector6d Y = PoseToY(p.desired_T_initial);
   ForceTerms mixed, grad, pinv;
   opt.repulsion = Repulsion::kGradientVisibility;
   ComputeForces(p, opt, Y, p.q_initial, true, true, &mixed);
@@ -279,7 +279,7 @@ TEST(StraightLine, CameraCentreStaysOnTheSegmentAndPointsLeaveTheImage) {
   ASSERT_NE(planner, nullptr) << e;
   const PlanResult r = planner->Solve(p, Termination{});
   ASSERT_EQ(r.status, Status::kSuccess) << r.message;
-  const Eigen::Vector3d t0 = p.initial_in_desired.t;
+  const Eigen::Vector3d t0 = p.desired_T_initial.t;
   double worst = 0.0, min_margin = 1e9;
   for (size_t k = 0; k < r.poses_Y.size(); ++k) {
     const Eigen::Vector3d t = r.poses_Y[k].head<3>();
@@ -303,7 +303,7 @@ TEST(PotentialField, KnownPlanarSucceedsInsideTheImageWithHonestSteps) {
   ASSERT_NE(planner, nullptr) << e;
   const PlanResult r = planner->Solve(p, Termination{});
   ASSERT_EQ(r.status, Status::kSuccess) << r.message;
-  const double eps = PoseToY(p.initial_in_desired).norm() / Opts(sc).n_poses;
+  const double eps = PoseToY(p.desired_T_initial).norm() / Opts(sc).n_poses;
   for (size_t k = 1; k < r.poses_Y.size(); ++k) {
     ASSERT_LE((r.poses_Y[k] - r.poses_Y[k - 1]).norm(), eps * (1 + 1e-12)) << k;
   }
@@ -323,7 +323,7 @@ TEST(PotentialField, InfeasibleGoalIsAnHonestFailure) {
   Scenario sc = LoadPaperScenario("known_planar");
   // Move the desired target 0.2 m to the right: a point of the desired image is outside the image.
   sc.desired_T_target.t.x() += 0.2;
-  sc.initial_in_desired = Pose::FromThetaU({0.05, 0.0, -0.1}, {0.0, 0.0, 0.2});
+  sc.desired_T_initial = Pose::FromThetaU({0.05, 0.0, -0.1}, {0.0, 0.0, 0.2});
   PlanningProblem p = MakeProblem(sc);
   ImageVec sd;
   PointVec Z;
@@ -346,7 +346,7 @@ TEST(PotentialField, StartAtTheGoalIsASuccessWithOnePose) {
   for (const double d : {0.0, 1e-12, 0.5 * kGoalToleranceY}) {
     for (const char* name : {"potential_field", "straight_line"}) {
       Scenario sc = LoadPaperScenario("known_planar");
-      sc.initial_in_desired = Pose::FromThetaU({d, 0.0, 0.0}, {0.0, 0.0, 0.0});
+      sc.desired_T_initial = Pose::FromThetaU({d, 0.0, 0.0}, {0.0, 0.0, 0.0});
       const PlanningProblem p = MakeProblem(sc);
       std::string e;
       auto planner = BuiltinRegistry().Create(name, name == std::string("straight_line") ? Options{} : sc.planner_options, &e);

@@ -63,11 +63,11 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 }
 
 // The twist transform from the camera frame to the flange frame, for eMc = (R, t).
-Matrix6d FlangeFromCamera(const Pose& eMc) {
+Matrix6d FlangeFromCamera(const Pose& flange_T_camera) {
   Matrix6d V = Matrix6d::Zero();
-  V.topLeftCorner<3, 3>() = eMc.R;
-  V.topRightCorner<3, 3>() = Skew(eMc.t) * eMc.R;
-  V.bottomRightCorner<3, 3>() = eMc.R;
+  V.topLeftCorner<3, 3>() = flange_T_camera.R;
+  V.topRightCorner<3, 3>() = Skew(flange_T_camera.t) * flange_T_camera.R;
+  V.bottomRightCorner<3, 3>() = flange_T_camera.R;
   return V;
 }
 
@@ -78,11 +78,11 @@ struct Errors {
 // The largest differences over the samples: pose (rotation entries and metres), Jacobian entries.
 Errors Compare(const RobotModel& robot, const Pose& f_T_base, const std::vector<Sample>& samples) {
   Errors e;
-  const Pose eMc = robot.hand_eye();
+  const Pose flange_T_camera = robot.hand_eye();
   for (const Sample& s : samples) {
-    const Pose flange = f_T_base * robot.CameraPose(s.q) * eMc.Inverse();
+    const Pose flange = f_T_base * robot.CameraPose(s.q) * flange_T_camera.Inverse();
     e.pose = std::max({e.pose, (flange.R - s.fMe.R).cwiseAbs().maxCoeff(), (flange.t - s.fMe.t).cwiseAbs().maxCoeff()});
-    const Matrix6d J_e = FlangeFromCamera(eMc) * robot.CameraJacobian(s.q);
+    const Matrix6d J_e = FlangeFromCamera(flange_T_camera) * robot.CameraJacobian(s.q);
     e.eJe = std::max(e.eJe, (J_e - s.eJe).cwiseAbs().maxCoeff());
     Matrix6d rot = Matrix6d::Zero();
     rot.topLeftCorner<3, 3>() = flange.R;
@@ -139,7 +139,8 @@ TEST(RobotFixture, Viper850DiffersFromVispsOnlyByD6) {
   Pose shift;
   shift.t.z() = visp_d6 - ours_d6;
   double err = 0.0;
-  for (const Sample& s : ReadFixture()["viper850_visp"]) {
+  const auto fixture = ReadFixture();  // a named map: a range-for over ReadFixture()[...] would dangle
+  for (const Sample& s : fixture.at("viper850_visp")) {
     const Pose flange = viper.CameraPose(s.q) * viper.hand_eye().Inverse() * shift;
     err = std::max({err, (flange.R - s.fMe.R).cwiseAbs().maxCoeff(), (flange.t - s.fMe.t).cwiseAbs().maxCoeff()});
   }

@@ -146,14 +146,14 @@ TEST(RobotValidity, RejectsSwappedOrEqualLimitsNamingTheJoint) {
 
 TEST(RobotValidity, RejectsNonRigidHandEyeAndDefaultModel) {
   RobotModel r = Make("afma6");
-  Pose eMc = r.hand_eye();
-  eMc.R(0, 0) *= 1.01;
-  r.set_hand_eye(eMc);
+  Pose flange_T_camera = r.hand_eye();
+  flange_T_camera.R(0, 0) *= 1.01;
+  r.set_hand_eye(flange_T_camera);
   std::string err;
   EXPECT_FALSE(r.IsValid(&err));
   EXPECT_NE(err.find("hand-eye"), std::string::npos) << err;
-  eMc.R = -Eigen::Matrix3d::Identity();  // orthogonal but a reflection
-  r.set_hand_eye(eMc);
+  flange_T_camera.R = -Eigen::Matrix3d::Identity();  // orthogonal but a reflection
+  r.set_hand_eye(flange_T_camera);
   EXPECT_FALSE(r.IsValid(&err));
   EXPECT_FALSE(RobotModel().IsValid(&err));
 }

@@ -132,8 +132,8 @@ TEST(ScenarioTest, FullScenarioFieldsAreAsWritten) {
   EXPECT_TRUE(sc.desired_T_target.t.isApprox(Eigen::Vector3d(0.01, -0.02, 0.5)));
   EXPECT_LT((RotationToThetaU(sc.desired_T_target.R) - Eigen::Vector3d(10, -20, 30) * kDeg).norm(), 1e-12);
   // translation_mm is millimetres.
-  EXPECT_TRUE(sc.initial_in_desired.t.isApprox(Eigen::Vector3d(0.1, -0.05, 0.02)));
-  EXPECT_LT((RotationToThetaU(sc.initial_in_desired.R) - Eigen::Vector3d(0, 0, 45) * kDeg).norm(), 1e-12);
+  EXPECT_TRUE(sc.desired_T_initial.t.isApprox(Eigen::Vector3d(0.1, -0.05, 0.02)));
+  EXPECT_LT((RotationToThetaU(sc.desired_T_initial.R) - Eigen::Vector3d(0, 0, 45) * kDeg).norm(), 1e-12);
 
   EXPECT_FALSE(sc.has_robot);
   EXPECT_EQ(sc.planner, "my_planner");
@@ -373,12 +373,12 @@ TEST(ScenarioTest, TargetInCameraFrameGivesTheSameInitialPose) {
   std::string error;
   ASSERT_TRUE(Load(yaml("camera_in_desired", initial), &a, &error)) << error;
   ASSERT_TRUE(Load(yaml("target_in_camera", iTo), &b, &error)) << error;
-  ExpectPoseNear(a.initial_in_desired, initial, 1e-12);
-  ExpectPoseNear(b.initial_in_desired, a.initial_in_desired, 1e-12);
+  ExpectPoseNear(a.desired_T_initial, initial, 1e-12);
+  ExpectPoseNear(b.desired_T_initial, a.desired_T_initial, 1e-12);
   // The paper's relation: R_i = *R_o iR_o^T, t_i = -R_i it_o + *t_o.
   const Eigen::Matrix3d Ri = desired.R * iTo.R.transpose();
-  EXPECT_LT((b.initial_in_desired.R - Ri).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((b.initial_in_desired.t - (-Ri * iTo.t + desired.t)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((b.desired_T_initial.R - Ri).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((b.desired_T_initial.t - (-Ri * iTo.t + desired.t)).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 // Joints strictly inside the limits of `robot`, away from the middle.
@@ -401,7 +401,7 @@ TEST(ScenarioTest, RobotWithInitialJoints) {
   EXPECT_EQ(sc.robot.name(), "viper850");
   EXPECT_LT((sc.q_initial - q).cwiseAbs().maxCoeff(), 1e-15);
   // bTo = bTc(q_i) * iT_o.
-  ExpectPoseNear(sc.base_T_target, robot.CameraPose(q) * sc.initial_in_desired.Inverse() * sc.desired_T_target, 1e-12);
+  ExpectPoseNear(sc.base_T_target, robot.CameraPose(q) * sc.desired_T_initial.Inverse() * sc.desired_T_target, 1e-12);
   EXPECT_TRUE(sc.IsValid(&error)) << error;
 }
 
@@ -437,7 +437,7 @@ TEST(ScenarioTest, TargetInBaseSolvedByInverseKinematics) {
   ASSERT_TRUE(Load(std::string(kMinimal) + robot_yaml, &sc, &error)) << error;
   ExpectPoseNear(sc.base_T_target, bTo, 1e-12);
   // The solved joints put the camera at the initial pose: bTc(q) * iT_o = bTo.
-  ExpectPoseNear(robot.CameraPose(sc.q_initial) * sc.initial_in_desired.Inverse() * sc.desired_T_target, bTo, 1e-8);
+  ExpectPoseNear(robot.CameraPose(sc.q_initial) * sc.desired_T_initial.Inverse() * sc.desired_T_target, bTo, 1e-8);
   ExpectPoseNear(robot.CameraPose(sc.q_initial), robot.CameraPose(q), 1e-8);
   EXPECT_TRUE(robot.WithinLimits(sc.q_initial));
 

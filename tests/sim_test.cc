@@ -255,19 +255,19 @@ TEST(PosesFromImages, RecoverTheGivenPosesAndMatchTheMeasuredImages) {
   std::string e;
   const PlanningProblem p = MakeProblem(exact, &e);
   ASSERT_TRUE(e.empty()) << e;
-  EXPECT_LT((p.initial_in_desired.t - exact.initial_in_desired.t).norm(), 1e-8);
-  EXPECT_LT((p.initial_in_desired.R - exact.initial_in_desired.R).norm(), 1e-8);
+  EXPECT_LT((p.desired_T_initial.t - exact.desired_T_initial.t).norm(), 1e-8);
+  EXPECT_LT((p.desired_T_initial.R - exact.desired_T_initial.R).norm(), 1e-8);
   EXPECT_LT((p.desired_T_target.t - exact.desired_T_target.t).norm(), 1e-8);
 
   const Scenario wrong =
       LoadPaperScenario("known_planar", {"planner.poses=from_images", "estimated_camera.error_percent=20"});
   const PlanningProblem q = MakeProblem(wrong, &e);
   ASSERT_TRUE(e.empty()) << e;
-  EXPECT_GT((q.initial_in_desired.t - wrong.initial_in_desired.t).norm(), 1e-3);
+  EXPECT_GT((q.desired_T_initial.t - wrong.desired_T_initial.t).norm(), 1e-3);
   // Four points, six pose parameters and a wrong camera: the fit is not exact. It is at least as good as the
   // true poses seen through the wrong camera, and as good as Gauss-Newton started from the truth.
-  const Pose iTo_true = wrong.initial_in_desired.Inverse() * wrong.desired_T_target;
-  const Pose iTo_est = q.initial_in_desired.Inverse() * q.desired_T_target;
+  const Pose iTo_true = wrong.desired_T_initial.Inverse() * wrong.desired_T_target;
+  const Pose iTo_est = q.desired_T_initial.Inverse() * q.desired_T_target;
   const Points3& X = q.points_target;
   for (int which = 0; which < 2; ++which) {
     const ImageVec& s = which == 0 ? q.initial_image_px : q.desired_image_px;
@@ -390,7 +390,7 @@ TEST(BoundedWork, SimulateRefusesTooLongARun) {
   sim.camera_true = sc.camera_true;
   sim.points_target = sc.points_target;
   sim.desired_T_target = sc.desired_T_target;
-  sim.desired_T_initial = sc.initial_in_desired;
+  sim.desired_T_initial = sc.desired_T_initial;
   sim.control.period_s = 1e-300;
   sim.time_limit_s = 1e10;
   const RunRecord rec = Simulate(sim, &controller);

@@ -34,8 +34,8 @@ TEST(UnknownTarget, TheReconstructionMatchesTheTruthWithCorrectCalibration) {
   ASSERT_TRUE(TruePlane(sc, &n, &d));
   EXPECT_NEAR(d, 0.35, 1e-4);  // the placement in the file is rounded to 0.1 mm and 0.01 deg
   EXPECT_LT((p.n_star - n).norm(), 1e-6);
-  EXPECT_LT((p.initial_scaled.R - sc.initial_in_desired.R).norm(), 1e-6);
-  EXPECT_LT((p.initial_scaled.t - sc.initial_in_desired.t / d).norm(), 1e-6);
+  EXPECT_LT((p.initial_scaled.R - sc.desired_T_initial.R).norm(), 1e-6);
+  EXPECT_LT((p.initial_scaled.t - sc.desired_T_initial.t / d).norm(), 1e-6);
 }
 
 // With the visibility potential alone, (L M)^+ does not depend on d*: neither does the planned image path.
@@ -147,7 +147,7 @@ TEST(UnknownTarget, BaselinesSeeOnlyTheReconstruction) {
   const PlanResult rl = line->Solve(p, Termination{});
   ASSERT_EQ(rl.status, Status::kSuccess) << rl.message;
   PointVec Zi, Zd;
-  ASSERT_TRUE(ProjectPoints(sc.camera_true, sc.initial_in_desired.Inverse() * sc.desired_T_target, sc.points_target,
+  ASSERT_TRUE(ProjectPoints(sc.camera_true, sc.desired_T_initial.Inverse() * sc.desired_T_target, sc.points_target,
                             nullptr, &Zi));
   ASSERT_TRUE(ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, nullptr, &Zd));
   Eigen::Vector3d n;

@@ -29,7 +29,7 @@ class SlerpPlanner final : public Planner {
       r.message = "needs 4 to 32 target points";
       return r;
     }
-    const Vector6d Yi = PoseToY(p.initial_in_desired);
+    const Vector6d Yi = PoseToY(p.desired_T_initial);
     bool in_front = true;
     for (int k = 0; k <= n_poses_; ++k) {
       if (termination.TimeUp()) {

@@ -61,7 +61,7 @@ class ImageLinePlanner final : public Planner {
     PointVec Zi, Zd;
     bool front = false;
     if (p.target_known) {
-      const Pose iTo = p.initial_in_desired.Inverse() * p.desired_T_target;
+      const Pose iTo = p.desired_T_initial.Inverse() * p.desired_T_target;
       front = ProjectPoints(p.camera, iTo, p.points_target, nullptr, &Zi) &&
               ProjectPoints(p.camera, p.desired_T_target, p.points_target, nullptr, &Zd);
     } else {

@@ -11,7 +11,7 @@ bool ImageModel::Init(const PlanningProblem& p, std::string* error) {
   n_ = p.n_points();
   if (known_) {
     scale_ = 1.0;
-    start_ = PoseToY(p.initial_in_desired);
+    start_ = PoseToY(p.desired_T_initial);
     points_desired_.resize(3, n_);
     for (int j = 0; j < n_; ++j) points_desired_.col(j) = p.desired_T_target.Apply(p.points_target.col(j));
     return true;

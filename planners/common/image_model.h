@@ -21,7 +21,7 @@ class ImageModel {
   // is projected as if at that depth, which keeps the image continuous for an optimiser.
   bool Image(const Vector6d& Y, ImageVec* s_px, PointVec* Z_m, double min_depth_m = 1e-6,
              double clamp_depth_m = 0.0) const;
-  // Start of the path: PoseToY(initial_in_desired) (known) or PoseToY(initial_scaled) (unknown).
+  // Start of the path: PoseToY(desired_T_initial) (known) or PoseToY(initial_scaled) (unknown).
   Vector6d StartY() const { return start_; }
   // The translation scale of M(Y) (eq. 20): 1 (known target) or dhat* (unknown).
   double TranslationScale() const { return scale_; }

@@ -542,7 +542,7 @@ PlanResult OmplPlanner::Solve(const PlanningProblem& problem, const Termination&
   }
   r.control = ControlLaw::kTracking;
   if (r.poses_Y.empty()) {
-    r.final_distance = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled).norm();
+    r.final_distance = PoseToY(problem.target_known ? problem.desired_T_initial : problem.initial_scaled).norm();
   }
   r.plan_time_ms = 1e3 * term.ElapsedS();
   return r;
@@ -551,7 +551,7 @@ PlanResult OmplPlanner::Solve(const PlanningProblem& problem, const Termination&
 PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination* term) {
   PlanResult r;  // returned by value at every exit: moved, no copy of a large plan
   r.control = ControlLaw::kTracking;
-  r.final_distance = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled).norm();
+  r.final_distance = PoseToY(problem.target_known ? problem.desired_T_initial : problem.initial_scaled).norm();
   std::string why;
   if (!o_.IsValid(&why)) return Finish(&r, Status::kInvalidInput, "options: " + why);
   if (!ValidateProblem(problem, &why)) return Finish(&r, Status::kInvalidInput, why);

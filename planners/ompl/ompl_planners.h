@@ -10,7 +10,7 @@
 //     base_T_desired^-1 * robot.CameraPose(q).
 //   - without an arm (free-flying camera): Y = [t ; theta-u] (6-D RealVectorStateSpace), box = the bounding box
 //     of the segment [Y_i, 0] enlarged by box_margin on every axis (m for t, rad for theta-u, the mixed norm
-//     of docs/conventions.md). Start Y_i = PoseToY(initial_in_desired), goal Y* = 0.
+//     of docs/conventions.md). Start Y_i = PoseToY(desired_T_initial), goal Y* = 0.
 //   - unknown target (section IV), with or without an arm: the scaled Y = [t / d* ; theta-u] (eq. 20), the same
 //     box around [Y_i, 0] with Y_i = PoseToY(initial_scaled), the image and depths (Z = rho dhat*) predicted by
 //     (22)-(24) (planners/common/image_model.h). With an arm the joints follow the final resampled path by

@@ -425,7 +425,7 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     scene = &scene_storage;
     scale = problem.d_hat_m;
   }
-  Vector6d Y = leg ? leg->Y : PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
+  Vector6d Y = leg ? leg->Y : PoseToY(problem.target_known ? problem.desired_T_initial : problem.initial_scaled);
   const Vector6d goal = leg ? leg->goal : Vector6d::Zero();
   const double eps = leg ? leg->eps : Y.norm() / opt.n_poses;
   long max_steps = std::min<long>(termination.max_iterations, long(opt.max_steps_factor) * opt.n_poses);
@@ -601,7 +601,7 @@ namespace {
 class EscapeRng {
  public:
   EscapeRng(int seed, const PlanningProblem& problem) : state_(0x9e3779b97f4a7c15ULL * std::uint64_t(seed)) {
-    const Vector6d Y0 = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
+    const Vector6d Y0 = PoseToY(problem.target_known ? problem.desired_T_initial : problem.initial_scaled);
     for (int i = 0; i < 6; ++i) {
       std::uint64_t bits;
       std::memcpy(&bits, &Y0(i), sizeof bits);
@@ -926,7 +926,7 @@ PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Te
     return SwitchRepulsion(problem, termination, options_, first);
   }
   if (!Escapable(first.status) || first.poses_Y.empty()) return first;
-  const Vector6d Y0 = PoseToY(problem.target_known ? problem.initial_in_desired : problem.initial_scaled);
+  const Vector6d Y0 = PoseToY(problem.target_known ? problem.desired_T_initial : problem.initial_scaled);
   const EscapeRun run{problem, termination_in, termination, options_, first, Y0, Y0.norm() / options_.n_poses,
                       std::string(ToString(first.status)) + ": " + first.message};
   if (escape == Escape::kHybridRrtConnect) return HybridRrtConnect(run, registry_);
