@@ -1453,6 +1453,63 @@ TEST(HardFamilies, RandomWalkEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscape
 TEST(HardFamilies, VirtualGoalEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(182, "virtual_goal"); }
 TEST(HardFamilies, HybridRrtConnectEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(13, "hybrid_rrtconnect"); }
 
+// A Termination whose callback spins for `spin_us` at every poll: the planner runs as on a machine many times
+// more loaded, with the same draws.
+Termination SlowedTermination(int spin_us) {
+  Termination t;
+  t.cancel = [spin_us] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(spin_us);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+    return false;
+  };
+  return t;
+}
+
+// hybrid_rrtconnect's sampling budget is an iteration count (hybrid_iterations), not the clock: arm_workspace
+// seed 1 case 26, whose ompl_rrtconnect search takes some 10^4 iterations, gives the same plan when every
+// poll of the clock is slowed down (with the former 1 s of wall time the slowed search was cut short).
+TEST(HardFamilies, HybridRrtConnectBudgetDoesNotDependOnTheMachinesSpeed) {
+  const Scenario sc = ArmCase(26);
+  std::string error;
+  const PlanningProblem problem = MakeProblem(sc, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  std::unique_ptr<Planner> pf = BuiltinRegistry().Create("potential_field", Options(), &error);
+  ASSERT_TRUE(pf) << error;
+  const PlanResult fast = pf->Solve(problem, Termination());
+  ASSERT_EQ(fast.status, Status::kSuccess) << fast.message;
+  ASSERT_NE(fast.message.find("route: hybrid_rrtconnect"), std::string::npos) << fast.message;
+  const PlanResult slow = pf->Solve(problem, SlowedTermination(4));
+  EXPECT_EQ(slow.status, fast.status) << slow.message;
+  EXPECT_EQ(slow.message, fast.message);
+  ASSERT_EQ(slow.poses_Y.size(), fast.poses_Y.size());
+  for (size_t k = 0; k < fast.poses_Y.size(); ++k) ASSERT_EQ(slow.poses_Y[k], fast.poses_Y[k]) << "pose " << k;
+}
+
+// ompl_rrtconnect's option iterations: the search stops after that many evaluations of its termination
+// condition, says so, and gives the same path however slow the clock polls are (case 2 needs more).
+TEST(HardFamilies, OmplIterationsOptionIsADeterministicBudget) {
+  const Scenario sc = ArmCase(2);
+  std::string error;
+  const PlanningProblem problem = MakeProblem(sc, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  Options o;
+  o.Set("iterations", "3000");
+  o.Set("time_s", "60");
+  std::unique_ptr<Planner> rrt = BuiltinRegistry().Create("ompl_rrtconnect", o, &error);
+  ASSERT_TRUE(rrt) << error;
+  const PlanResult fast = rrt->Solve(problem, Termination());
+  ASSERT_EQ(fast.status, Status::kNotConverged) << fast.message;
+  EXPECT_NE(fast.message.find("stopped by the iteration budget (3000 evaluations"), std::string::npos) << fast.message;
+  const PlanResult slow = rrt->Solve(problem, SlowedTermination(100));
+  EXPECT_EQ(slow.message, fast.message);
+  ASSERT_EQ(slow.poses_Y.size(), fast.poses_Y.size());
+  for (size_t k = 0; k < fast.poses_Y.size(); ++k) ASSERT_EQ(slow.poses_Y[k], fast.poses_Y[k]) << "pose " << k;
+  o.Set("iterations", "-1");
+  EXPECT_FALSE(BuiltinRegistry().Create("ompl_rrtconnect", o, &error));
+  EXPECT_NE(error.find("iterations"), std::string::npos) << error;
+}
+
 // The invariant of every escape: a success never has a planned point outside the image or a planned joint
 // outside its range, over generated cases of four families (seed 7) and several escape seeds.
 TEST(HardFamilies, NoEscapeSucceedsOutsideTheImageOrTheJointRanges) {

@@ -25,7 +25,6 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -61,7 +60,8 @@ constexpr int kRandomIkSeeds = 48;
 // The keys, bounds and help of every field: Table() below (and docs/planner_options.md).
 struct OmplOptions {
   Algorithm algorithm = Algorithm::kRRTConnect;  // not an option: one registered planner per algorithm
-  double time_s = 1.0;               // s
+  double time_s = 1.0;               // s, wall clock (a safety cap when iterations > 0)
+  int iterations = 0;                // evaluations of the termination condition (0: none, time_s alone)
   int seed = 1;                      // >= 1
   double range = 0.0;                // state units (0: OMPL's default)
   Objective objective = Objective::kLength;
@@ -101,6 +101,9 @@ const OptionTable<OmplOptions>& OmplOptions::Table() {
                 "OMPL solve time (also cut by planner.max_time_s); RRTConnect stops at its first solution")
           .Integer("seed", &P::seed, Bound::AtLeast(1), "",
                    "ompl::RNG::setSeed before the space is built (OMPL ignores 0)")
+          .Integer("iterations", &P::iterations, Bound::AtLeast(0), "evaluations",
+                "deterministic search budget: evaluations of the termination condition (RRTConnect: one per "
+                "iteration), also cut by planner.max_iterations; 0: none, time_s alone")
           .Real("range", &P::range, Bound::AtLeast(0), "state units",
                 "RRT step (0: OMPL's default, 0.2 * maximum extent); the two RRTs only")
           .Choice("objective", &P::objective,
@@ -476,8 +479,26 @@ long Iterations(const og::SimpleSetup& ss, const PlannerHandles& h) {
   return static_cast<long>(pd.numVertices());
 }
 
+// What the search was given and what stopped it.
+struct SearchBudget {
+  double time_s = 0.0;        // wall-clock time it was given
+  long iterations = 0;        // evaluations of the termination condition allowed (0: no iteration budget)
+  long evaluations = 0;       // evaluations done
+  bool by_iterations = false; // the iteration budget stopped it (deterministic), not the clock
+  // "the iteration budget (N evaluations)" or "the time limit (X s, wall clock)": what ended the search.
+  std::string Stop() const {
+    std::ostringstream os;
+    if (by_iterations) {
+      os << "the iteration budget (" << iterations << " evaluations of the termination condition)";
+    } else {
+      os << "the time limit (" << time_s << " s, wall clock: depends on the machine's load)";
+    }
+    return os.str();
+  }
+};
+
 // OMPL's status mapped to the plan's: true when OMPL has a solution (exact or approximate) to take further.
-bool AcceptStatus(const ob::PlannerStatus& status, double budget_s, PlanResult* r) {
+bool AcceptStatus(const ob::PlannerStatus& status, const SearchBudget& budget, PlanResult* r) {
   switch (static_cast<ob::PlannerStatus::StatusType>(status)) {
     case ob::PlannerStatus::EXACT_SOLUTION:
     case ob::PlannerStatus::APPROXIMATE_SOLUTION:
@@ -488,7 +509,7 @@ bool AcceptStatus(const ob::PlannerStatus& status, double budget_s, PlanResult* 
       return Stop(r, Status::kInvalidInput, "OMPL: invalid goal state");
     case ob::PlannerStatus::TIMEOUT: {
       std::ostringstream os;
-      os << "no path found within " << budget_s << " s";
+      os << "no path found within " << budget.Stop();
       return Stop(r, Status::kTimeout, os.str());
     }
     default:
@@ -510,7 +531,7 @@ class OmplPlanner final : public Planner {
   PlannerHandles ConfigureSetup(og::SimpleSetup* ss, const SearchSpace& sp, Model* model) const;
   double PostReserveS(const Model& model, const Vector6d& x_start, const Termination& t) const;
   ob::PlannerStatus RunSearch(og::SimpleSetup* ss, const Termination& t, double search_end_s,
-                              const std::function<bool()>& search_over, double* budget_s) const;
+                              const std::function<bool()>& search_over, SearchBudget* budget) const;
   bool TakePath(og::SimpleSetup* ss, bool exact, const std::function<bool()>& search_over, const Vector6d& x_goal,
                 std::vector<Vector6d>* xs, bool* reached, PlanResult* r) const;
   bool FillPlan(Model* model, const std::vector<Vector6d>& dense, const std::vector<Vector6d>& ys, bool arm,
@@ -578,10 +599,10 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   const Termination& t = *term;
   const double search_end_s = t.max_time_s - PostReserveS(model, sp.x_start, t);  // elapsed time at which the search stops
   const std::function<bool()> search_over = [&t, search_end_s] { return t.ElapsedS() > search_end_s || t.TimeUp(); };
-  double budget_s = 0.0;
-  const ob::PlannerStatus status = RunSearch(&ss, t, search_end_s, search_over, &budget_s);
+  SearchBudget budget;
+  const ob::PlannerStatus status = RunSearch(&ss, t, search_end_s, search_over, &budget);
   r.iterations = Iterations(ss, handles);
-  if (!AcceptStatus(status, budget_s, &r)) return r;
+  if (!AcceptStatus(status, budget, &r)) return r;
   const bool exact = static_cast<ob::PlannerStatus::StatusType>(status) == ob::PlannerStatus::EXACT_SOLUTION;
   std::vector<Vector6d> xs;
   bool reached = false;
@@ -605,6 +626,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
                  : "OMPL found an approximate solution only")
        << ": it ends at ||Y|| = " << r.final_distance << " from the goal";
     if (arm) os << " (joint-space distance " << (xs.back() - sp.x_goal).norm() << ")";
+    if (!exact) os << ", search stopped by " << budget.Stop();
     return Finish(&r, Status::kNotConverged, os.str());
   }
   return Finish(&r, Status::kSuccess, "");
@@ -748,22 +770,27 @@ double OmplPlanner::PostReserveS(const Model& model, const Vector6d& x_start, co
   return post_reserve_s;
 }
 
-// The search, within time_s and the search's share of the Termination (*budget_s: the time it was given).
+// The search, within time_s, the search's share of the Termination and the iteration budget (the option
+// iterations and Termination::max_iterations, the smaller): *budget says what it was given and what stopped it.
 ob::PlannerStatus OmplPlanner::RunSearch(og::SimpleSetup* ss, const Termination& t, double search_end_s,
-                                         const std::function<bool()>& search_over, double* budget_s) const {
-  const double budget = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
-  *budget_s = budget;
-  ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-      ob::timedPlannerTerminationCondition(budget), ob::PlannerTerminationCondition(search_over));
-  // A deterministic budget (planner.max_iterations, a suite's max_iterations): the planner's own iterations,
-  // counted by OMPL as evaluations of the termination condition, so that the same seed gives the same plan
-  // whatever the machine's load (as long as the time limit does not fire first).
-  std::unique_ptr<ob::IterationTerminationCondition> iterations;
-  if (t.max_iterations < std::numeric_limits<long>::max()) {
-    iterations = std::make_unique<ob::IterationTerminationCondition>(
-        static_cast<unsigned int>(std::min<long>(t.max_iterations, std::numeric_limits<unsigned int>::max())));
-    ptc = ob::plannerOrTerminationCondition(ptc, *iterations);
-  }
+                                         const std::function<bool()>& search_over, SearchBudget* budget) const {
+  budget->time_s = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
+  const double deadline_s = t.ElapsedS() + budget->time_s;
+  // A deterministic budget: the planner's own iterations, counted as evaluations of the termination condition
+  // (RRTConnect evaluates it once per iteration), so that the same seed gives the same plan whatever the
+  // machine's load, as long as the clock does not fire first (it then says so: SearchBudget::Stop).
+  long limit = std::numeric_limits<long>::max();
+  if (o_.iterations > 0) limit = o_.iterations;
+  if (t.max_iterations < std::numeric_limits<long>::max()) limit = std::min(limit, t.max_iterations);
+  budget->iterations = limit < std::numeric_limits<long>::max() ? limit : 0;
+  ob::PlannerTerminationCondition ptc([&t, &search_over, deadline_s, limit, budget] {
+    if (budget->evaluations >= limit) {
+      budget->by_iterations = true;
+      return true;
+    }
+    ++budget->evaluations;
+    return t.ElapsedS() > deadline_s || search_over();
+  });
   return ss->solve(ptc);
 }
 

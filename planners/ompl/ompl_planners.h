@@ -53,8 +53,9 @@
 // Options: the table OmplOptions::Table() in ompl_planners.cc (keys, defaults, bounds, units), documented in
 // docs/planner_options.md. OMPL 1.5's seed is process-global: Solve calls of these planners are serialised by a
 // process-wide mutex (the clock starts once it is held); different seeds in parallel threads are not supported
-// by OMPL itself. Termination::max_iterations bounds OMPL's own iterations (evaluations of the termination
-// condition). `iterations` reports RRTstar / BITstar numIterations(), PRMstar milestoneCount(), RRTConnect the
+// by OMPL itself. The option `iterations` and Termination::max_iterations (the smaller) bound OMPL's own
+// iterations, counted as evaluations of the termination condition: a budget that does not depend on the
+// machine's load (time_s is then a safety cap; a message says which of the two stopped the search). `iterations` reports RRTstar / BITstar numIterations(), PRMstar milestoneCount(), RRTConnect the
 // number of tree vertices.
 #pragma once
 

@@ -114,6 +114,10 @@ const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
           .Integer("seed", &P::seed, Bound::AtLeast(1), "", "seeds the escapes (with the problem) and ompl_rrtconnect")
           .Integer("hybrid_waypoints", &P::hybrid_waypoints, Bound::AtLeast(1), "waypoints",
                    "pieces of the sampled path re-smoothed by hybrid_rrtconnect")
+          .Integer("hybrid_iterations", &P::hybrid_iterations, Bound::AtLeast(1), "evaluations",
+                   "hybrid_rrtconnect's deterministic search budget (ompl_rrtconnect's option iterations)")
+          .Real("hybrid_time_cap_s", &P::hybrid_time_cap_s, Bound::Above(0), "s",
+                "wall-clock safety cap of that search (ompl_rrtconnect's time_s); reported when it fires")
           .Real("joint_fade_radius", &P::joint_fade_radius, Bound::AtLeast(0), "Y units (m, rad)",
                 "joint-band fade radius (JointFade); 0 is off, the paper's");
   return table;
@@ -763,6 +767,10 @@ std::optional<PlanResult> SamplePath(const EscapeRun& run, const Registry* regis
   Options o;
   o.Set("n_poses", std::to_string(run.options.n_poses));
   o.Set("seed", std::to_string(run.options.seed));
+  // The search's budget is its iteration count (the same plan whatever the machine's load); the clock is only
+  // a safety cap, and ompl_rrtconnect's message says which of the two stopped it.
+  o.Set("iterations", std::to_string(run.options.hybrid_iterations));
+  o.Set("time_s", Fmt(run.options.hybrid_time_cap_s));
   o.Set("min_margin_px", Fmt(m.alpha_px));  // the sampling planner's hard margin (docs/planner_options.md)
   if (run.problem.robot != nullptr) o.Set("joint_margin", Fmt(m.joint_margin));
   std::string error;
