@@ -159,6 +159,13 @@ class OptionTable {
     }
     return out;
   }
+  // Every row's key and value as `vsplan list planners --verbose` shows it (so that two structs compare by
+  // their option values).
+  std::vector<std::pair<std::string, std::string>> Values(const S& s) const {
+    std::vector<std::pair<std::string, std::string>> v;
+    for (const auto& r : rows_) v.emplace_back(r.info.key, r.show(s));
+    return v;
+  }
   // Every row's bound holds; else false with "KEY must be >= 0, got -1" in *error (the first row that fails).
   bool Check(const S& s, std::string* error) const {
     for (const auto& r : rows_) {

@@ -22,8 +22,7 @@ run() {  # run SCENARIO PLANNER LABEL [--set k=v ...]
 # (alpha_px 40): two different guarantees, docs/planner_options.md.
 # potential_field runs its default (docs/potential_field.md: gradient forces, joint-band fade, hybrid_rrtconnect
 # escape); paper_form is the paper's exact method (pseudo-inverse forces, the paper's gain-raising escape, no fade).
-PAPER_FORM=(--set planner.options.repulsion=pseudo_inverse --set planner.options.escape=raise_gains
-            --set planner.options.joint_fade_radius=0)
+PAPER_FORM=(--set planner.options.preset=paper)  # repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0
 for p in potential_field straight_line ibvs_classic pbvs; do run known_planar "$p" "$p"; done
 run known_planar potential_field paper_form "${PAPER_FORM[@]}"
 run joint_limits potential_field paper_form "${PAPER_FORM[@]}"

@@ -270,6 +270,47 @@ TEST(PotentialFieldOptions, RepulsionIsParsedAndABadValueIsNamed) {
   EXPECT_NE(e.find("transpose"), std::string::npos) << e;
 }
 
+// `preset: paper` is exactly {repulsion: pseudo_inverse, escape: raise_gains, joint_fade_radius: 0} over the
+// defaults; it fixes these three over any other value of them (a scenario file's repulsion: gradient merged
+// under it), every other key applies, and a preset it does not know is named.
+TEST(PotentialFieldOptions, PresetPaperIsTheThreeOptions) {
+  std::string e;
+  Options preset;
+  preset.Set("preset", "paper");
+  Options three;
+  three.Set("repulsion", "pseudo_inverse");
+  three.Set("escape", "raise_gains");
+  three.Set("joint_fade_radius", "0");
+  PotentialFieldOptions a, b;
+  ASSERT_TRUE(PotentialFieldOptions::FromOptions(preset, &a, &e)) << e;
+  ASSERT_TRUE(PotentialFieldOptions::FromOptions(three, &b, &e)) << e;
+  EXPECT_EQ(a.preset, Preset::kPaper);
+  b.preset = Preset::kPaper;  // the one field that records how the values were given
+  EXPECT_EQ(PotentialFieldOptions::Table().Values(a), PotentialFieldOptions::Table().Values(b));
+  EXPECT_NE(PotentialFieldOptions::Table().Values(a), PotentialFieldOptions::Table().Values(PotentialFieldOptions{}));
+  Options layered = preset;
+  layered.Set("repulsion", "gradient");
+  layered.Set("escape", "hybrid_rrtconnect");
+  layered.Set("joint_fade_radius", "2");
+  layered.Set("chi", "0");
+  layered.Set("alpha_px", "40");
+  ASSERT_TRUE(PotentialFieldOptions::FromOptions(layered, &a, &e)) << e;
+  EXPECT_EQ(a.repulsion, Repulsion::kPseudoInverse);
+  EXPECT_EQ(a.escape, Escape::kRaiseGains);
+  EXPECT_EQ(a.joint_fade_radius, 0.0);
+  EXPECT_EQ(a.chi, 0.0);
+  EXPECT_EQ(a.alpha_px, 40.0);
+  Options none;
+  none.Set("preset", "none");
+  ASSERT_TRUE(PotentialFieldOptions::FromOptions(none, &a, &e)) << e;
+  EXPECT_EQ(PotentialFieldOptions::Table().Values(a), PotentialFieldOptions::Table().Values(PotentialFieldOptions{}));
+  Options bad;
+  bad.Set("preset", "ieee");
+  EXPECT_FALSE(PotentialFieldOptions::FromOptions(bad, &a, &e));
+  EXPECT_NE(e.find("option 'preset'"), std::string::npos) << e;
+  EXPECT_NE(e.find("ieee"), std::string::npos) << e;
+}
+
 TEST(StraightLine, CameraCentreStaysOnTheSegmentAndPointsLeaveTheImage) {
   const Scenario sc = LoadPaperScenario("known_planar");
   const PlanningProblem p = MakeProblem(sc);

@@ -74,6 +74,9 @@ const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
   using P = PotentialFieldOptions;
   static const OptionTable<P> table =
       OptionTable<P>()
+          .Choice("preset", &P::preset, {{"none", Preset::kNone}, {"paper", Preset::kPaper}},
+                  "paper: repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0 (the paper's exact "
+                  "form), over any other value of these three; the other keys apply")
           .Real("gamma", &P::gamma, Bound::AtLeast(0), "", "weight of F_s in (7); 0 turns visibility off")
           .Real("chi", &P::chi, Bound::AtLeast(0), "", "weight of F_q in (7); 0 (or no robot) turns joints off")
           .Real("alpha_px", &P::alpha_px, Bound::Above(0), "px",
@@ -127,9 +130,29 @@ bool PotentialFieldOptions::IsValid(std::string* error) const { return Table().C
 
 std::vector<std::string> PotentialFieldOptions::Keys() { return Table().Keys(); }
 
+PotentialFieldOptions PotentialFieldOptions::WithPreset(Preset preset) {
+  PotentialFieldOptions p;
+  p.preset = preset;
+  if (preset == Preset::kPaper) {
+    p.repulsion = Repulsion::kPseudoInverse;
+    p.escape = Escape::kRaiseGains;
+    p.joint_fade_radius = 0.0;
+  }
+  return p;
+}
+
 bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error) {
   PotentialFieldOptions p;
   if (!Table().Read(o, &p, error)) return false;
+  // The preset fixes its three values over whatever else gave them: options arrive merged from layers (a
+  // scenario file's repulsion: gradient under a suite's or --set's preset: paper), and the preset is the
+  // request of the layer on top. Every other key applies.
+  if (p.preset != Preset::kNone) {
+    const PotentialFieldOptions preset = WithPreset(p.preset);
+    p.repulsion = preset.repulsion;
+    p.escape = preset.escape;
+    p.joint_fade_radius = preset.joint_fade_radius;
+  }
   *out = p;
   return true;
 }

@@ -54,7 +54,15 @@ enum class Escape {
 const char* ToString(Escape e);
 bool FromString(const std::string& name, Escape* e);
 
+// A named set of values of three options (repulsion, escape, joint_fade_radius), which it fixes over any other
+// value of them; the other options apply as given.
+enum class Preset {
+  kNone,   // the defaults
+  kPaper   // the paper's exact form: repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0
+};
+
 struct PotentialFieldOptions {
+  Preset preset = Preset::kNone;   // the preset the values were read with (already applied to the fields below)
   double gamma = 1.0;              // weight of the visibility force F_s in (7)
   double chi = 1.0;                // weight of the joint-limit force F_q in (7)
   double alpha_px = 20.0;          // influence distance of the image border, pixels
@@ -83,7 +91,12 @@ struct PotentialFieldOptions {
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
   // as "pseudo_inverse" / "gradient" / "gradient_visibility", escape as "raise_gains" / "switch_repulsion" /
   // "random_walk" / "virtual_goal" / "hybrid_rrtconnect").
+  // `preset: paper` fixes the paper's three values over any value given for them (options arrive merged from
+  // layers: a scenario file's `repulsion: gradient` under a suite's `preset: paper`); every other key applies
+  // (e.g. {preset: paper, chi: 0}).
   static bool FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error);
+  // The defaults with preset p applied.
+  static PotentialFieldOptions WithPreset(Preset p);
   static std::vector<std::string> Keys();
   // The rows every one of the above comes from (core/options.h).
   static const OptionTable<PotentialFieldOptions>& Table();

@@ -8,7 +8,7 @@ scenarios:
 planners:
   - name: potential_field          # the default: repulsion gradient, joint_fade_radius 2, escape hybrid_rrtconnect
   - name: potential_field          # the paper's exact form (docs/potential_field.md)
-    options: {repulsion: pseudo_inverse, escape: raise_gains, joint_fade_radius: 0}
+    options: {preset: paper}  # repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0
   - name: potential_field          # .g1 gradient, .g2 gradient_visibility, no fade, no escape
     grid: {repulsion: [gradient, gradient_visibility], escape: [raise_gains], joint_fade_radius: [0]}
   - name: potential_field          # the paper's form with the switch_repulsion escape

@@ -14,7 +14,8 @@ def fl(x):
 names={'':'pf default (gradient+fade+hybrid)','escape=raise_gains;joint_fade_Y=0;repulsion=pseudo_inverse':'pf paper form',
 'escape=raise_gains;joint_fade_Y=0;repulsion=gradient':'pf gradient','escape=raise_gains;joint_fade_Y=0;repulsion=gradient_visibility':'pf gradient_visibility',
 'escape=switch_repulsion;joint_fade_Y=0;repulsion=pseudo_inverse':'pf paper + switch_repulsion','escape=raise_gains;joint_fade_Y=2;repulsion=gradient':'pf gradient+fade',
-'escape=random_walk;joint_fade_Y=2;repulsion=gradient':'pf gradient+fade+random_walk','escape=virtual_goal;joint_fade_Y=2;repulsion=gradient':'pf gradient+fade+virtual_goal'}
+'escape=random_walk;joint_fade_Y=2;repulsion=gradient':'pf gradient+fade+random_walk','escape=virtual_goal;joint_fade_Y=2;repulsion=gradient':'pf gradient+fade+virtual_goal',
+'preset=paper':'pf paper form'}
 fam=sys.argv[1]
 rows=list(csv.DictReader(open(f'{sys.argv[2] if len(sys.argv) > 2 else __import__("os").path.dirname(__import__("os").path.abspath(__file__))}/{fam}/runs.csv')))
 g=collections.OrderedDict()
