@@ -438,6 +438,9 @@ bool ArmWorkspace(const FamilyConfig& c, long index, Geometry* g, std::string* e
     const int j = std::min(5, static_cast<int>(draw.Unit() * 6));
     const double r = hi(j) - lo(j), u = draw.Uniform(v.at("edge_min_fraction"), edge);
     q_d(j) = draw.Unit() < 0.5 ? lo(j) + u * r : hi(j) - u * r;
+    // Both ends at least joint_margin inside every range: the sampling planners' default joint_margin, so
+    // that no baseline refuses a case for its start or finds no goal configuration in its box.
+    if (robot.MinJointMargin(q_d) < v.at("joint_margin")) continue;
     const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
                                     v.at("tilt_deg"));
     const double angle_deg = draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg"));
@@ -447,7 +450,10 @@ bool ArmWorkspace(const FamilyConfig& c, long index, Geometry* g, std::string* e
     if (Margin(cam, dTo, X) < margin || Margin(cam, iTo, X) < margin) continue;
     Joints q_i;
     if (!robot.InverseKinematics(robot.CameraPose(q_d) * desired_T_initial, q_d, &q_i)) continue;
-    if (robot.MinJointMargin(q_i) < 0.005) continue;
+    if (robot.MinJointMargin(q_i) < v.at("joint_margin")) continue;
+    // q_i and q_d on the same side of every singularity (det J of the same sign): the inverse kinematics from
+    // q_d can land on another branch (wrist flip), and then no regular joint path joins the two.
+    if (robot.CameraJacobian(q_i).determinant() * robot.CameraJacobian(q_d).determinant() <= 0.0) continue;
     double path_margin = 0.0;
     Joints q_end;
     if (!StraightJointPath(robot, q_i, desired_T_initial, static_cast<int>(v.at("path_steps")),
@@ -513,7 +519,7 @@ std::vector<std::pair<std::string, std::string>> FamilyParameterDefaults(const s
     return {{"robot", "0"},           {"size_m", "0.12"},       {"translation_m", "0.1"},
             {"rotation_min_deg", "60"}, {"rotation_max_deg", "150"}, {"cone_deg", "30"}, {"margin_px", "20"},      {"depth_min_m", "0.35"},
             {"depth_max_m", "0.7"},   {"centre_fraction", "0.3"}, {"tilt_deg", "30"},
-            {"edge_min_fraction", "0.1"}, {"edge_fraction", "0.2"}, {"exit_margin", "0.005"},  {"path_steps", "500"},
+            {"edge_min_fraction", "0.1"}, {"edge_fraction", "0.2"}, {"joint_margin", "0.02"}, {"exit_margin", "0.005"},  {"path_steps", "500"},
             {"min_jacobian_ratio", "0.02"}, {"gain", "1"},          {"max_draws", "100000"}, {"width_px", "640"},
             {"height_px", "480"},     {"au", "400"},            {"av", "400"},
             {"u0", "320"},            {"v0", "240"}};

@@ -1420,10 +1420,10 @@ TEST(HardFamilies, SwitchRepulsionEscapeNeverSucceedsOutsideTheImageOrTheJointRa
 // Escapes random_walk, virtual_goal and hybrid_rrtconnect (docs/potential_field.md, "Escapes"): generated
 // cases of the arm_workspace suite (seed 1) that stall with the gradient form and the joint fade and that each
 // escape solves; the route is in the message, and the same case gives the same plan twice.
-Scenario ArmCase(long index) {
+Scenario ArmCase(long index, std::uint64_t seed = 1) {
   FamilyConfig c;
   std::string error;
-  EXPECT_TRUE(MakeFamilyConfig("arm_workspace", 1, 500, {}, &c, &error)) << error;
+  EXPECT_TRUE(MakeFamilyConfig("arm_workspace", seed, 500, {}, &c, &error)) << error;
   Scenario sc;
   EXPECT_TRUE(LoadScenarioFromString(HardCase(c, index), GeneratedCaseName(c, index), {}, &sc, &error)) << error;
   return sc;
@@ -1449,9 +1449,9 @@ void ExpectEscapeSolves(long index, const std::string& escape) {
   EXPECT_EQ(again.plan.message, escaped.plan.message);
 }
 
-TEST(HardFamilies, RandomWalkEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(107, "random_walk"); }
-TEST(HardFamilies, VirtualGoalEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(182, "virtual_goal"); }
-TEST(HardFamilies, HybridRrtConnectEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(13, "hybrid_rrtconnect"); }
+TEST(HardFamilies, RandomWalkEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(394, "random_walk"); }
+TEST(HardFamilies, VirtualGoalEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(394, "virtual_goal"); }
+TEST(HardFamilies, HybridRrtConnectEscapeTurnsAStalledCaseIntoASuccess) { ExpectEscapeSolves(0, "hybrid_rrtconnect"); }
 
 // A Termination whose callback spins for `spin_us` at every poll: the planner runs as on a machine many times
 // more loaded, with the same draws.
@@ -1467,10 +1467,10 @@ Termination SlowedTermination(int spin_us) {
 }
 
 // hybrid_rrtconnect's sampling budget is an iteration count (hybrid_iterations), not the clock: arm_workspace
-// seed 1 case 26, whose ompl_rrtconnect search takes some 10^4 iterations, gives the same plan when every
+// seed 2 case 10, whose ompl_rrtconnect search takes some 10^4 iterations, gives the same plan when every
 // poll of the clock is slowed down (with the former 1 s of wall time the slowed search was cut short).
 TEST(HardFamilies, HybridRrtConnectBudgetDoesNotDependOnTheMachinesSpeed) {
-  const Scenario sc = ArmCase(26);
+  const Scenario sc = ArmCase(10, 2);
   std::string error;
   const PlanningProblem problem = MakeProblem(sc, &error);
   ASSERT_TRUE(error.empty()) << error;
@@ -1479,7 +1479,7 @@ TEST(HardFamilies, HybridRrtConnectBudgetDoesNotDependOnTheMachinesSpeed) {
   const PlanResult fast = pf->Solve(problem, Termination());
   ASSERT_EQ(fast.status, Status::kSuccess) << fast.message;
   ASSERT_NE(fast.message.find("route: hybrid_rrtconnect"), std::string::npos) << fast.message;
-  const PlanResult slow = pf->Solve(problem, SlowedTermination(4));
+  const PlanResult slow = pf->Solve(problem, SlowedTermination(20));
   EXPECT_EQ(slow.status, fast.status) << slow.message;
   EXPECT_EQ(slow.message, fast.message);
   ASSERT_EQ(slow.poses_Y.size(), fast.poses_Y.size());
@@ -1487,9 +1487,9 @@ TEST(HardFamilies, HybridRrtConnectBudgetDoesNotDependOnTheMachinesSpeed) {
 }
 
 // ompl_rrtconnect's option iterations: the search stops after that many evaluations of its termination
-// condition, says so, and gives the same path however slow the clock polls are (case 2 needs more).
+// condition, says so, and gives the same path however slow the clock polls are (seed 2 case 14 needs more).
 TEST(HardFamilies, OmplIterationsOptionIsADeterministicBudget) {
-  const Scenario sc = ArmCase(2);
+  const Scenario sc = ArmCase(14, 2);
   std::string error;
   const PlanningProblem problem = MakeProblem(sc, &error);
   ASSERT_TRUE(error.empty()) << error;

@@ -328,5 +328,56 @@ TEST(OmplPlanners, EachRunsOnKnownPlanarAndReportsAStatus) {
   }
 }
 
+// A desired pose whose in-range configurations are all across a singularity from the start (the former
+// arm_workspace seed 2 case 15, afma6: every inverse-kinematics solution has q5 beyond pi/2, the wrist
+// singularity, while q_initial has q5 = 0.73): no regular joint path exists. The goal choice says so, instead
+// of a search whose path jumped over the singular band between two checked states and was refused at a
+// resampled pose.
+TEST(OmplRrtConnect, RefusesAGoalAcrossASingularityFromTheStart) {
+  const std::string text =
+      "name: arm_workspace_s2_i15\n"
+      "description: \"generated arm_workspace case 15 of seed 2\"\n"
+      "camera:\n"
+      "  width_px: 640\n"
+      "  height_px: 480\n"
+      "  intrinsics: {au: 400, av: 400, auv: 0, u0: 320, v0: 240}\n"
+      "target:\n"
+      "  kind: planar4\n"
+      "  size_m: 0.12\n"
+      "desired:\n"
+      "  translation_m: [0.047932256709866672, -0.0028259015265260849, 0.68352927041738298]\n"
+      "  theta_u_deg: [-0.70062423269799257, 1.2922548028943626, 0.10702677578411912]\n"
+      "initial:\n"
+      "  frame: target_in_camera\n"
+      "  translation_m: [0.19860227242303982, 0.072936539845755183, 0.60875007219524002]\n"
+      "  theta_u_deg: [-15.318332180421013, 16.139189618486263, -74.413801324146974]\n"
+      "robot:\n"
+      "  model: afma6\n"
+      "  q_initial_rad: [0.14805037811665725, -0.21290000568684928, -0.098008337957051134, 0.69292079973131515, 0.72860538254059082, -1.2380192740428801]\n"
+      "planner:\n"
+      "  name: potential_field\n"
+      "control:\n"
+      "  gain: 1\n"
+      "  period_s: 0.04\n"
+      "  feed_forward: true\n"
+      "noise:\n"
+      "  sigma_px: 0\n"
+      "  seed: 1\n"
+      "stop:\n"
+      "  convergence_px: 0.5\n"
+      "  extra_time_s: 20\n"
+      "  max_time_s: 0\n";
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(LoadScenarioFromString(text, "across_singularity", {}, &sc, &error)) << error;
+  const PlanningProblem problem = MakeProblem(sc, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  std::unique_ptr<Planner> rrt = BuiltinRegistry().Create("ompl_rrtconnect", Options(), &error);
+  ASSERT_TRUE(rrt) << error;
+  const PlanResult r = rrt->Solve(problem, Termination());
+  EXPECT_EQ(r.status, Status::kPlanningFailed) << r.message;
+  EXPECT_NE(r.message.find("across a singularity from q_initial"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace vsplan

@@ -174,6 +174,14 @@ class Model {
     if (!arm_) return true;
     return JacobianLu(p_.robot->CameraJacobian(q)).WellConditioned(o_.min_jacobian_ratio);  // core/joint_path.h
   }
+  // The sign of det J(q) with an arm (0 without): it changes only through a singularity, so configurations
+  // of opposite signs are joined by no regular joint path, and a motion whose ends or checked states differ in
+  // sign has crossed one (between two checked states, where the Hadamard ratio test alone cannot see it).
+  int DetSign(const Vector6d& q) const {
+    if (!arm_) return 0;
+    const double d = p_.robot->CameraJacobian(q).determinant();
+    return d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+  }
   // Full validity check; *s (and *Z) receive the image (and the depths) when every point is in front.
   bool Valid(const Vector6d& x, ImageVec* s, PointVec* Z) const {
     if (!InBounds(x) || !Image(x, s, Z)) return false;
@@ -256,10 +264,11 @@ class Model {
     const double dt_min = dt0 * kMinStepFraction;
     double t = 0.0, dt = dt0;
     const int n = p_.n_points();
+    const int sign_a = DetSign(a);
     while (t < 1.0) {
       const double tn = std::min(1.0, t + dt);
       const Vector6d x = tn >= 1.0 ? b : Vector6d(a + tn * (b - a));
-      if (!Valid(x, &s, &Z)) {
+      if (!Valid(x, &s, &Z) || DetSign(x) != sign_a) {  // invalid, or a singularity crossed since t
         *last_valid_t = t;
         return false;
       }
@@ -682,12 +691,27 @@ bool OmplPlanner::FindGoalJoints(const PlanningProblem& problem, const Model& mo
     for (int i = 0; i < 6; ++i) q(i) = std::uniform_real_distribution<double>(lo(i), hi(i))(rng);
     seeds.push_back(q);
   }
+  // Only a solution on the start's side of every singularity (det J of the same sign) can be reached by a
+  // regular path; a solution on the other side (another wrist or elbow branch) is skipped.
+  const int start_sign = model.DetSign(problem.q_initial);
+  int other_side = 0;
   for (const Joints& seed : seeds) {
     Joints q;
     if (robot.InverseKinematics(problem.base_T_desired, seed, &q) && model.Valid(q)) {
+      if (model.DetSign(q) != start_sign) {
+        ++other_side;
+        continue;
+      }
       sp->x_goal = q;
       return true;
     }
+  }
+  if (other_side > 0) {
+    return Stop(r, Status::kPlanningFailed,
+                "every inverse-kinematics solution of the desired pose found inside the joint limits (" +
+                    std::to_string(other_side) + " from " + std::to_string(seeds.size()) +
+                    " seeds) is across a singularity from q_initial (det J of the other sign): no regular joint "
+                    "path reaches it");
   }
   return Stop(r, Status::kPlanningFailed, "no inverse-kinematics solution of the desired pose inside the joint limits "
                                           "(shrunk by joint_margin) and away from singularities, from " +

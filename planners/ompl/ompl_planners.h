@@ -6,7 +6,9 @@
 //   - with an arm (problem.robot != nullptr) and a known target: joint space, a 6-D box = the joint limits shrunk by
 //     joint_margin * (q_max - q_min) on each side. Start q_initial; goal = an inverse-kinematics solution of
 //     base_T_desired (seeds: q_initial, the mid-range, then 48 fixed pseudo-random seeds in the box; the first
-//     solution inside the box and valid is used, else planning_failed). Camera in F*:
+//     solution inside the box, valid, and with det J of the sign of q_initial's is used: a solution across a
+//     singularity, another wrist or elbow branch, is joined to the start by no regular path; else
+//     planning_failed, naming that case). Camera in F*:
 //     base_T_desired^-1 * robot.CameraPose(q).
 //   - without an arm (free-flying camera): Y = [t ; theta-u] (6-D RealVectorStateSpace), box = the bounding box
 //     of the segment [Y_i, 0] enlarged by box_margin on every axis (m for t, rad for theta-u, the mixed norm
@@ -26,7 +28,8 @@
 // (down to 1e-6 of the base step) until no image point moves by more than min_margin_px / 2 between two checked
 // states. A point that is >= min_margin_px inside at every checked state and moves <= min_margin_px / 2 between them
 // cannot cross the border between two checks (to first order in the step), whatever the depth or the arm's
-// lever arm; the fixed 0.002 alone does not ensure this (in joint space 0.002 * extent is ~0.03 rad, which
+// lever arm; with an arm, a motion along which det J changes sign has crossed a singularity (possibly between
+// two checked states, beyond the reach of the Hadamard-ratio test) and is refused; the fixed 0.002 alone does not ensure this (in joint space 0.002 * extent is ~0.03 rad, which
 // moves the viper850's camera image by ~25-40 px).
 //
 // After solving: the path is simplified (option simplify, OMPL's PathSimplifier with the objective, bounded

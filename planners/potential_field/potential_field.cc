@@ -121,6 +121,9 @@ const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
                    "hybrid_rrtconnect's deterministic search budget (ompl_rrtconnect's option iterations)")
           .Real("hybrid_time_cap_s", &P::hybrid_time_cap_s, Bound::Above(0), "s",
                 "wall-clock safety cap of that search (ompl_rrtconnect's time_s); reported when it fires")
+          .Integer("hybrid_attempts", &P::hybrid_attempts, Bound::AtLeast(1), "searches",
+                   "hybrid_rrtconnect's searches (seeds seed, seed + 7919, ...), each with hybrid_iterations, "
+                   "until one gives a valid path")
           .Real("joint_fade_radius", &P::joint_fade_radius, Bound::AtLeast(0), "Y units (m, rad)",
                 "joint-band fade radius (JointFade); 0 is off, the paper's");
   return table;
@@ -778,37 +781,49 @@ SamplingMargins HybridMargins(const PlanningProblem& problem, const PotentialFie
   return m;
 }
 
-// hybrid_rrtconnect: a sampled path from the start by ompl_rrtconnect (from the registry), in the time left.
-// Returns the escape's result when it ends here (no sampling planner, or no sampled path), else nothing, with
-// the path in *sampled.
+// The seed of search `attempt` (0-based) of hybrid_rrtconnect: seed, seed + 7919, ... in OMPL's [1, 2^31 - 1).
+int AttemptSeed(int seed, int attempt) {
+  const long long s = (static_cast<long long>(seed) - 1 + 7919LL * attempt) % 2147483646LL;
+  return static_cast<int>(1 + s);
+}
+
+// hybrid_rrtconnect: a sampled path from the start by ompl_rrtconnect (from the registry), in the time left:
+// up to hybrid_attempts searches, each with its own seed and hybrid_iterations, until one gives a valid path
+// (a search that did not run, e.g. no goal configuration, is not repeated). Returns the escape's result when it
+// ends here (no sampling planner, or no sampled path), else nothing, with the path in *sampled and the attempt
+// (1-based) in *attempt.
 std::optional<PlanResult> SamplePath(const EscapeRun& run, const Registry* registry, const SamplingMargins& m,
-                                     PlanResult* sampled) {
+                                     PlanResult* sampled, int* attempt) {
   const PlannerSpec* spec = registry ? registry->Find("ompl_rrtconnect") : nullptr;
   if (spec == nullptr) {
     return run.Done(run.first, "hybrid_rrtconnect: no ompl_rrtconnect in the registry after " + run.why);
   }
-  Options o;
-  o.Set("n_poses", std::to_string(run.options.n_poses));
-  o.Set("seed", std::to_string(run.options.seed));
-  // The search's budget is its iteration count (the same plan whatever the machine's load); the clock is only
-  // a safety cap, and ompl_rrtconnect's message says which of the two stopped it.
-  o.Set("iterations", std::to_string(run.options.hybrid_iterations));
-  o.Set("time_s", Fmt(run.options.hybrid_time_cap_s));
-  o.Set("min_margin_px", Fmt(m.alpha_px));  // the sampling planner's hard margin (docs/planner_options.md)
-  if (run.problem.robot != nullptr) o.Set("joint_margin", Fmt(m.joint_margin));
-  std::string error;
-  std::unique_ptr<Planner> rrt = registry->Create("ompl_rrtconnect", o, &error);
-  if (!rrt) return run.Done(run.first, "hybrid_rrtconnect: " + error);
-  Termination rest = run.termination_in;
-  rest.max_time_s = run.termination_in.max_time_s - run.termination.ElapsedS();
-  *sampled = rrt->Solve(run.problem, rest);
-  if (sampled->status != Status::kSuccess || sampled->poses_Y.size() < 2) {
-    run.first.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + std::string(ToString(sampled->status)) +
-                        " (" + sampled->message + ") after " + run.why;
-    run.first.plan_time_ms = 1e3 * run.termination.ElapsedS();
-    return std::move(run.first);
+  std::string failures;
+  for (int a = 0; a < run.options.hybrid_attempts; ++a) {
+    Options o;
+    o.Set("n_poses", std::to_string(run.options.n_poses));
+    o.Set("seed", std::to_string(AttemptSeed(run.options.seed, a)));
+    // The search's budget is its iteration count (the same plan whatever the machine's load); the clock is
+    // only a safety cap, and ompl_rrtconnect's message says which of the two stopped it.
+    o.Set("iterations", std::to_string(run.options.hybrid_iterations));
+    o.Set("time_s", Fmt(run.options.hybrid_time_cap_s));
+    o.Set("min_margin_px", Fmt(m.alpha_px));  // the sampling planner's hard margin (docs/planner_options.md)
+    if (run.problem.robot != nullptr) o.Set("joint_margin", Fmt(m.joint_margin));
+    std::string error;
+    std::unique_ptr<Planner> rrt = registry->Create("ompl_rrtconnect", o, &error);
+    if (!rrt) return run.Done(run.first, "hybrid_rrtconnect: " + error);
+    Termination rest = run.termination_in;
+    rest.max_time_s = run.termination_in.max_time_s - run.termination.ElapsedS();
+    *sampled = rrt->Solve(run.problem, rest);
+    *attempt = a + 1;
+    if (sampled->status == Status::kSuccess && sampled->poses_Y.size() >= 2) return std::nullopt;
+    failures += (a ? "; " : "") + std::string(ToString(sampled->status)) + " (" + sampled->message + ")";
+    const bool searched = sampled->iterations > 0;
+    if (!searched || sampled->status == Status::kInvalidInput || run.termination.TimeUp()) break;
   }
-  return std::nullopt;
+  run.first.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + failures + " after " + run.why;
+  run.first.plan_time_ms = 1e3 * run.termination.ElapsedS();
+  return std::move(run.first);
 }
 
 // Re-smoothing: descents from waypoint to waypoint (the last one is Y* = 0), from the start, with the
@@ -858,20 +873,23 @@ bool Resmooth(const EscapeRun& run, const PlanResult& sampled, const SamplingMar
 PlanResult HybridRrtConnect(const EscapeRun& run, const Registry* registry) {
   const SamplingMargins margins = HybridMargins(run.problem, run.options);
   PlanResult sampled;
-  if (std::optional<PlanResult> ended = SamplePath(run, registry, margins, &sampled)) return std::move(*ended);
+  int attempt = 1;
+  if (std::optional<PlanResult> ended = SamplePath(run, registry, margins, &sampled, &attempt)) return std::move(*ended);
+  const std::string search = attempt > 1 ? " (search " + std::to_string(attempt) + ")" : "";
   PlanResult path;
   std::string stop;
   if (Resmooth(run, sampled, margins, &path, &stop)) {
     path.escapes = run.first.escapes + 1;
     path.message.clear();
-    return run.Done(std::move(path), "route: hybrid_rrtconnect, the ompl_rrtconnect path re-smoothed by the potential field "
-                          "through " + std::to_string(run.options.hybrid_waypoints) + " waypoints (after " +
+    return run.Done(std::move(path), "route: hybrid_rrtconnect, the ompl_rrtconnect path" + search +
+                          " re-smoothed by the potential field through " + std::to_string(run.options.hybrid_waypoints) + " waypoints (after " +
                           run.why + ")");
   }
   sampled.escapes = run.first.escapes + 1;
   sampled.message.clear();
   sampled.control = ControlLaw::kTracking;
-  return run.Done(std::move(sampled), "route: hybrid_rrtconnect, the ompl_rrtconnect path as sampled (re-smoothing stopped, " +
+  return run.Done(std::move(sampled), "route: hybrid_rrtconnect, the ompl_rrtconnect path" + search +
+                                   " as sampled (re-smoothing stopped, " +
                                stop + ") (after " + run.why + ")");
 }
 

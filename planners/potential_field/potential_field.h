@@ -85,6 +85,8 @@ struct PotentialFieldOptions {
   int hybrid_iterations = 300000;  // hybrid_rrtconnect's search budget: evaluations of ompl_rrtconnect's
                                    // termination condition (one per RRTConnect iteration): deterministic
   double hybrid_time_cap_s = 20.0;  // s, wall clock: a safety cap on that search only (reported when it fires)
+  int hybrid_attempts = 1;         // searches of hybrid_rrtconnect, each with its own seed and hybrid_iterations,
+                                   // until one gives a valid path
   double joint_fade_radius = 2.0;  // Y units; > 0: the joint force is scaled by JointFade (0: off, the paper's)
 
   bool IsValid(std::string* error) const;
