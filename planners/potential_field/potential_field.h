@@ -82,7 +82,7 @@ struct PotentialFieldOptions {
   double escape_scale = 0.5;       // walk length / intermediate-goal offset as a fraction of ||Y_stall||
   int seed = 1;                    // >= 1; with the problem, seeds the escapes' generator (and ompl_rrtconnect's)
   int hybrid_waypoints = 128;      // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
-  int hybrid_iterations = 300000;  // hybrid_rrtconnect's search budget: evaluations of ompl_rrtconnect's
+  int hybrid_iterations = 1000000;  // hybrid_rrtconnect's search budget: evaluations of ompl_rrtconnect's
                                    // termination condition (one per RRTConnect iteration): deterministic
   double hybrid_time_cap_s = 20.0;  // s, wall clock: a safety cap on that search only (reported when it fires)
   int hybrid_attempts = 1;         // searches of hybrid_rrtconnect, each with its own seed and hybrid_iterations,
