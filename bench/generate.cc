@@ -73,6 +73,12 @@ std::string G(double v) {
 
 std::string Vec(const Eigen::Vector3d& v) { return "[" + G(v.x()) + ", " + G(v.y()) + ", " + G(v.z()) + "]"; }
 
+std::string JointsYaml(const Joints& q) {
+  std::string s = "[";
+  for (int i = 0; i < 6; ++i) s += (i ? ", " : "") + G(q(i));
+  return s + "]";
+}
+
 
 Camera MakeCamera(const FamilyConfig& c) {
   Camera cam;
@@ -101,11 +107,20 @@ double Margin(const Camera& cam, const Pose& cTo, const Points3& X) {
 
 struct Geometry {
   Eigen::Vector3d desired_t, desired_tu_deg, initial_t, initial_tu_deg;
-  // The hard families (below) fill these in; empty: the planar4 target of size_m, frame camera_in_desired.
-  std::string target_yaml;     // the whole `target:` section
-  std::string initial_frame = "camera_in_desired";
-  std::string extra_yaml;      // further sections (robot, estimated_camera), complete lines
-  std::string control_extra;   // further `control:` keys, complete lines indented by two spaces
+  // The hard families (below) fill these in; by default the planar4 target of size_m, frame camera_in_desired.
+  // Both forms of a case are made from these fields: the scenario text (ScenarioYaml) and the Scenario itself
+  // (ScenarioOf, what the text loads as, bit for bit).
+  std::string target_kind = "planar4";  // target.kind: planar4 | three_planes9 (of size_m) | points
+  Points3 target_points;                // kind points: target.points_m
+  bool target_known = true;             // false: target.known false, plane_points [1, 2, 3] and d_hat_m
+  double d_hat_m = 0.0;
+  bool initial_target_in_camera = false;  // initial.frame: target_in_camera (else camera_in_desired)
+  bool has_error_percent = false;       // estimated_camera.error_percent
+  double error_percent = 0.0;
+  std::string robot_model;              // robot.model and q_initial_rad (empty: no robot)
+  Joints q_initial = Joints::Zero();
+  bool has_reference_period = false;    // control.reference_period_s
+  double reference_period_s = 0.0;
   double gain = 1.0;           // control.gain
 };
 
@@ -121,20 +136,74 @@ std::string ScenarioYaml(const FamilyConfig& c, long index, const Geometry& g) {
   os << "camera:\n  width_px: " << cam.width_px << "\n  height_px: " << cam.height_px << "\n";
   os << "  intrinsics: {au: " << G(cam.au) << ", av: " << G(cam.av) << ", auv: 0, u0: " << G(cam.u0)
      << ", v0: " << G(cam.v0) << "}\n";
-  if (g.target_yaml.empty()) {
-    os << "target:\n  kind: planar4\n  size_m: " << G(c.values.at("size_m")) << "\n";
+  if (g.target_kind == "points") {
+    os << "target:\n  kind: points\n  points_m: [";
+    for (int i = 0; i < g.target_points.cols(); ++i) os << (i ? ", " : "") << Vec(g.target_points.col(i));
+    os << "]\n";
   } else {
-    os << g.target_yaml;
+    os << "target:\n  kind: " << g.target_kind << "\n  size_m: " << G(c.values.at("size_m")) << "\n";
+    if (!g.target_known) os << "  known: false\n  plane_points: [1, 2, 3]\n  d_hat_m: " << G(g.d_hat_m) << "\n";
   }
   os << "desired:\n  translation_m: " << Vec(g.desired_t) << "\n  theta_u_deg: " << Vec(g.desired_tu_deg) << "\n";
-  os << "initial:\n  frame: " << g.initial_frame << "\n  translation_m: " << Vec(g.initial_t)
-     << "\n  theta_u_deg: " << Vec(g.initial_tu_deg) << "\n";
-  os << g.extra_yaml;
+  os << "initial:\n  frame: " << (g.initial_target_in_camera ? "target_in_camera" : "camera_in_desired")
+     << "\n  translation_m: " << Vec(g.initial_t) << "\n  theta_u_deg: " << Vec(g.initial_tu_deg) << "\n";
+  if (!g.robot_model.empty()) os << "robot:\n  model: " << g.robot_model << "\n  q_initial_rad: " << JointsYaml(g.q_initial) << "\n";
+  if (g.has_error_percent) os << "estimated_camera:\n  error_percent: " << G(g.error_percent) << "\n";
   os << "planner:\n  name: potential_field\n";
-  os << "control:\n  gain: " << G(g.gain) << "\n  period_s: 0.04\n  feed_forward: true\n" << g.control_extra;
+  os << "control:\n  gain: " << G(g.gain) << "\n  period_s: 0.04\n  feed_forward: true\n";
+  if (g.has_reference_period) os << "  reference_period_s: " << G(g.reference_period_s) << "\n";
   os << "noise:\n  sigma_px: 0\n  seed: 1\n";
   os << "stop:\n  convergence_px: 0.5\n  extra_time_s: 20\n  max_time_s: 0\n";
   return os.str();
+}
+
+// The Scenario that LoadScenarioFromString reads from ScenarioYaml(c, index, g), built without the text: the
+// same fields from the same doubles (the text writes them with %.17g, which reads back exactly), with the
+// reader's computations (PoseFromDegrees is its pose, the frames and base_T_target as it derives them), then the
+// loader's semantic checks (Scenario::IsValid). False with *error (IsValid's "KEY: problem") when it refuses.
+bool ScenarioOf(const FamilyConfig& c, long index, const Geometry& g, const std::string& source, Scenario* out,
+                std::string* error) {
+  Scenario sc;
+  sc.source = source;
+  sc.name = GeneratedCaseName(c, index);
+  sc.description = "generated " + c.family + " case " + std::to_string(index) + " of seed " + std::to_string(c.seed);
+  sc.camera_true = MakeCamera(c);
+  sc.camera_estimated = g.has_error_percent ? sc.camera_true.WithError(g.error_percent) : sc.camera_true;
+  sc.target_kind = g.target_kind;
+  sc.points_target = g.target_kind == "points"          ? g.target_points
+                     : g.target_kind == "three_planes9" ? ThreePlanesNinePoints(c.values.at("size_m"))
+                                                        : PlanarFourPoints(c.values.at("size_m"));
+  if (!g.target_known) {
+    sc.target_known = false;
+    sc.plane_points = {{0, 1, 2}};
+    sc.d_hat_m = g.d_hat_m;
+  }
+  sc.desired_T_target = PoseFromDegrees(g.desired_t, g.desired_tu_deg);
+  const Pose initial_pose = PoseFromDegrees(g.initial_t, g.initial_tu_deg);
+  sc.desired_T_initial = g.initial_target_in_camera ? sc.desired_T_target * initial_pose.Inverse() : initial_pose;
+  if (!g.robot_model.empty()) {
+    if (!MakeRobot(g.robot_model, &sc.robot)) {
+      *error = "robot.model: unknown robot '" + g.robot_model + "'";
+      return false;
+    }
+    sc.has_robot = true;
+    sc.q_initial = g.q_initial;
+    const Pose initial_T_target = sc.desired_T_initial.Inverse() * sc.desired_T_target;
+    sc.base_T_target = sc.robot.CameraPose(sc.q_initial) * initial_T_target;
+  }
+  sc.planner = "potential_field";
+  sc.control.gain = g.gain;
+  sc.control.period_s = 0.04;
+  sc.control.feed_forward = true;
+  if (g.has_reference_period) sc.control.reference_period_s = g.reference_period_s;
+  sc.noise.sigma_px = 0.0;
+  sc.noise.seed = 1;
+  sc.stop.convergence_px = 0.5;
+  sc.stop.extra_time_s = 20.0;
+  sc.stop.max_time_s = 0.0;
+  if (!sc.IsValid(error)) return false;
+  *out = std::move(sc);
+  return true;
 }
 
 bool RandomDisplacement(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
@@ -238,12 +307,6 @@ Points3 DrawPoints(Draw* draw, int n, bool planar, double size_m) {
   }
 }
 
-std::string PointsTargetYaml(const Points3& X) {
-  std::string s = "target:\n  kind: points\n  points_m: [";
-  for (int i = 0; i < X.cols(); ++i) s += (i ? ", " : "") + Vec(X.col(i));
-  return s + "]\n";
-}
-
 // A rotation of angle_deg about an axis drawn uniformly in the cone of half-angle cone_deg around the optical
 // axis +z or, with probability 1/2, around -z (both senses of turning).
 Eigen::Vector3d ConeAxis(Draw* draw, double cone_deg) {
@@ -254,12 +317,13 @@ Eigen::Vector3d ConeAxis(Draw* draw, double cone_deg) {
   return sign * Eigen::Vector3d(sin_a * std::cos(phi), sin_a * std::sin(phi), cos_a);
 }
 
-// The case text loads (LoadScenarioFromString): the last check of every hard family, so that a draw the
-// loader would refuse (an image spread too small, a point too close) is redrawn instead of shipped.
+// The case loads (the loader's checks, on the Scenario its text reads as: ScenarioOf): the last check of every
+// hard family, so that a draw the loader would refuse (an image spread too small, a point too close) is redrawn
+// instead of shipped.
 bool Loads(const FamilyConfig& c, long index, const Geometry& g) {
   Scenario sc;
   std::string error;
-  return LoadScenarioFromString(ScenarioYaml(c, index, g), GeneratedCaseName(c, index), {}, &sc, &error);
+  return ScenarioOf(c, index, g, GeneratedCaseName(c, index), &sc, &error);
 }
 
 std::string NoDraw(const FamilyConfig& c, long index) {
@@ -302,7 +366,8 @@ bool GivenDisplacement(const FamilyConfig& c, long index, Geometry* g, std::stri
     if (Margin(cam, dTo, X) < margin || Margin(cam, i_from_d * dTo, X) < margin) continue;
     SetDesired(dTo, g);
     SetInitialInDesired(desired_T_initial, g);
-    g->target_yaml = PointsTargetYaml(X);
+    g->target_kind = "points";
+    g->target_points = X;
     if (Loads(c, index, *g)) return true;
   }
   *error = NoDraw(c, index);
@@ -376,11 +441,13 @@ bool UnknownCalibrated(const FamilyConfig& c, long index, Geometry* g, std::stri
     const double d_star = std::abs((p2 - p1).cross(p3 - p1).normalized().dot(p1));
     SetDesired(dTo, g);
     SetInitialInDesired(desired_T_initial, g);
-    g->target_yaml = std::string("target:\n  kind: ") + (planar ? "planar4" : "three_planes9") +
-                     "\n  size_m: " + G(v.at("size_m")) + "\n  known: false\n  plane_points: [1, 2, 3]\n  d_hat_m: " +
-                     G(d_star * d_hat_scale) + "\n";
-    g->extra_yaml = "estimated_camera:\n  error_percent: " + G(error_percent) + "\n";
-    g->control_extra = "  reference_period_s: " + G(v.at("reference_period_s")) + "\n";
+    g->target_kind = planar ? "planar4" : "three_planes9";
+    g->target_known = false;
+    g->d_hat_m = d_star * d_hat_scale;
+    g->has_error_percent = true;
+    g->error_percent = error_percent;
+    g->has_reference_period = true;
+    g->reference_period_s = v.at("reference_period_s");
     if (Loads(c, index, *g)) return true;
   }
   *error = NoDraw(c, index);
@@ -405,12 +472,6 @@ bool StraightJointPath(const RobotModel& robot, const Joints& q_initial, const P
   *min_margin = mm;
   *q_end = q;
   return true;
-}
-
-std::string JointsYaml(const Joints& q) {
-  std::string s = "[";
-  for (int i = 0; i < 6; ++i) s += (i ? ", " : "") + G(q(i));
-  return s + "]";
 }
 
 bool ArmWorkspace(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
@@ -456,10 +517,11 @@ bool ArmWorkspace(const FamilyConfig& c, long index, Geometry* g, std::string* e
     }
     if (path_margin > -v.at("exit_margin")) continue;  // the straight path must leave a joint range clearly
     SetDesired(dTo, g);
-    g->initial_frame = "target_in_camera";
+    g->initial_target_in_camera = true;
     g->initial_t = iTo.t;
     g->initial_tu_deg = ThetaUDeg(iTo.R);
-    g->extra_yaml = "robot:\n  model: " + model + "\n  q_initial_rad: " + JointsYaml(q_i) + "\n";
+    g->robot_model = model;
+    g->q_initial = q_i;
     if (Loads(c, index, *g)) return true;
   }
   *error = NoDraw(c, index);
@@ -633,12 +695,14 @@ std::string GeneratedCaseName(const FamilyConfig& config, long index) {
   return config.family + "_s" + std::to_string(config.seed) + "_i" + std::to_string(index);
 }
 
-bool GenerateCaseYaml(const FamilyConfig& config, long index, std::string* yaml, std::string* error) {
+namespace {
+
+// The geometry of case `index` (GenerateCaseYaml, GenerateCaseScenario).
+bool GenerateGeometry(const FamilyConfig& config, long index, Geometry* g, std::string* error) {
   if (index < 0 || index >= config.count) {
     *error = "index: must be in [0, " + std::to_string(config.count - 1) + "], got " + std::to_string(index);
     return false;
   }
-  Geometry g;
   using Generator = bool (*)(const FamilyConfig&, long, Geometry*, std::string*);
   const std::pair<const char*, Generator> generators[] = {
       {"random_displacement", RandomDisplacement}, {"optical_axis_rotation", OpticalAxisRotation},
@@ -649,10 +713,30 @@ bool GenerateCaseYaml(const FamilyConfig& config, long index, std::string* yaml,
   for (const auto& kv : generators) {
     if (config.family == kv.first) generate = kv.second;
   }
-  const bool ok = generate != nullptr ? generate(config, index, &g, error)
-                                      : (*error = "family: unknown family '" + config.family + "'", false);
-  if (!ok) return false;
+  return generate != nullptr ? generate(config, index, g, error)
+                             : (*error = "family: unknown family '" + config.family + "'", false);
+}
+
+}  // namespace
+
+bool GenerateCaseYaml(const FamilyConfig& config, long index, std::string* yaml, std::string* error) {
+  Geometry g;
+  if (!GenerateGeometry(config, index, &g, error)) return false;
   *yaml = ScenarioYaml(config, index, g);
+  return true;
+}
+
+bool GenerateCaseScenario(const FamilyConfig& config, long index, const std::string& source, Scenario* scenario,
+                          std::string* error, bool* refused) {
+  if (refused != nullptr) *refused = false;
+  Geometry g;
+  if (!GenerateGeometry(config, index, &g, error)) return false;
+  std::string problem;
+  if (!ScenarioOf(config, index, g, source, scenario, &problem)) {
+    *error = OneLineMessage(source + ": " + problem);
+    if (refused != nullptr) *refused = true;
+    return false;
+  }
   return true;
 }
 

@@ -14,6 +14,8 @@
 
 namespace vsplan {
 
+struct Scenario;
+
 // The family names: random_displacement, optical_axis_rotation.
 std::vector<std::string> FamilyNames();
 
@@ -45,5 +47,12 @@ std::string GeneratedCaseName(const FamilyConfig& config, long index);
 // with %.17g. Returns false with *error when the index is out of range or no draw satisfied the margins
 // within max_draws tries.
 bool GenerateCaseYaml(const FamilyConfig& config, long index, std::string* yaml, std::string* error);
+
+// Case `index` as the Scenario that LoadScenarioFromString(yaml, source, {}) reads from GenerateCaseYaml's text,
+// bit for bit (tests/bench_test.cc, GeneratedScenarioIsTheLoadedText), without writing or parsing the text:
+// what a suite's workers run. Same failures as GenerateCaseYaml; a scenario the loader's checks refuse
+// (Scenario::IsValid) fails with "SOURCE: KEY: problem" (LoadScenarioFromString's message) and *refused set.
+bool GenerateCaseScenario(const FamilyConfig& config, long index, const std::string& source, Scenario* scenario,
+                          std::string* error, bool* refused = nullptr);
 
 }  // namespace vsplan

@@ -437,6 +437,17 @@ bool LoadInstance(const Suite& suite, int item, long instance, int variant, Scen
   const SuiteScenario& s = suite.scenarios[static_cast<size_t>(item)];
   const SuiteVariant& v = suite.variants[static_cast<size_t>(variant)];
   std::string text = s.text, source = s.path, problem;
+  if (s.is_family && v.overrides.empty()) {
+    // The case built directly (the Scenario its text loads as, bench/generate.h): no text written and parsed.
+    source = GeneratedCaseName(s.family, instance) + ".yaml";
+    bool refused = false;
+    if (!GenerateCaseScenario(s.family, instance, source, sc, &problem, &refused)) {
+      *error = suite.path + ": " + Item("scenarios", static_cast<size_t>(item)) +
+               (refused ? " with variant '" + v.name + "'" : std::string()) + ": " + problem;
+      return false;
+    }
+    return true;
+  }
   if (s.is_family) {
     if (!GenerateCaseYaml(s.family, instance, &text, &problem)) {
       *error = suite.path + ": " + Item("scenarios", static_cast<size_t>(item)) + ": " + problem;
