@@ -57,7 +57,13 @@ bool WriteOmplLogs(const std::string& dir, const ManifestInfo& info, const Runs&
         if (k >= 0 && std::isfinite(r->m[static_cast<size_t>(k)])) total_s += r->m[static_cast<size_t>(k)] / 1e3;
       }
     }
+    // Written as it is formatted, in pieces of about 64 KB: the log of a large suite is never whole in memory.
+    AtomicFile file(dir + "/" + OmplLogName(runs.groups[g]));
     std::ostringstream os;
+    const auto flush = [&file, &os] {
+      file.Write(os.str());
+      os.str("");
+    };
     os << "vsplan version " << Token(std::string(VersionNumber()) + "+" + GitDescribe()) << "\n";
     os << "Experiment " << Token(info.suite_name + "/" + runs.groups[g]) << "\n";
     os << "4 experiment properties\n";
@@ -106,12 +112,14 @@ bool WriteOmplLogs(const std::string& dir, const ManifestInfo& info, const Runs&
            << (r->plan_status == Status::kSuccess && r->plan_ok ? 1 : 0) << "; " << status_index << "; "
            << (r->status == Status::kSuccess ? 1 : 0) << "; " << r->variant << "; " << r->repetition << "; "
            << r->index << "; " << r->seed << "; ";
-        for (double v : r->m) os << Num(v) << "; ";
+        for (size_t k = 0; k < runs.metric_names.size(); ++k) os << Num(r->m[k]) << "; ";
         os << "\n";
+        if (os.tellp() > (1 << 16)) flush();
       }
       os << ".\n";
     }
-    if (!WriteFileAtomically(dir + "/" + OmplLogName(runs.groups[g]), os.str(), error)) return false;
+    flush();
+    if (!file.Commit(error)) return false;
   }
   return true;
 }

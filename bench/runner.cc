@@ -140,6 +140,7 @@ struct RowRef {
 };
 
 // Scans the rows of a runs.csv (complete lines only; a partial last line is skipped). Checks the header.
+// *ids (when given) receives the case ids.
 bool ScanRows(const std::string& path, int source, std::vector<RowRef>* rows, std::vector<std::string>* ids,
               std::string* error) {
   std::ifstream in(path, std::ios::binary);
@@ -173,7 +174,7 @@ bool ScanRows(const std::string& path, int source, std::vector<RowRef>* rows, st
       return false;
     }
     rows->push_back({index, source, at, line.size() + 1});
-    ids->push_back(cells[0]);
+    if (ids != nullptr) ids->push_back(cells[0]);
   }
   return true;
 }
@@ -629,11 +630,12 @@ int RunCases(BenchRun* r, std::ostream& err) {
 int WriteResults(BenchRun* r, std::ostream& out, std::ostream& err) {
   const BenchOptions& o = r->o;
   std::vector<RowRef> rows;
-  std::vector<std::string> ids;
   std::string error;
-  if (!ScanRows(r->runs, 0, &rows, &ids, &error) || !WriteSorted({r->runs}, rows, r->runs, &error)) {
+  if (!ScanRows(r->runs, 0, &rows, nullptr, &error) || !WriteSorted({r->runs}, rows, r->runs, &error)) {
     return Fail(err, kExitIoError, error);
   }
+  const size_t n_rows = rows.size();
+  std::vector<RowRef>().swap(rows);  // not kept while the derived files are made
   ManifestInfo info;
   info.suite_name = r->suite.name;
   info.suite_file = AbsolutePath(r->suite.path);
@@ -660,7 +662,7 @@ int WriteResults(BenchRun* r, std::ostream& out, std::ostream& err) {
   const double wall = std::chrono::duration<double>(Clock::now() - r->t0).count();
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.1f", wall > 0 ? r->finished / wall : 0.0);
-  out << "bench " << r->suite.name << ": " << rows.size() << "/" << r->shard_size << " cases in runs.csv ("
+  out << "bench " << r->suite.name << ": " << n_rows << "/" << r->shard_size << " cases in runs.csv ("
       << r->finished << " run now on " << r->jobs << " jobs in " << std::lround(wall * 10) / 10.0 << " s, " << rate
       << " cases/s" << (o.shard_count > 1 ? ", shard " + info.shard : std::string()) << "): " << r->dir << '\n';
   return kExitOk;

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <unordered_map>
 
 #include "bench/csv.h"
 #include "bench/suite.h"
@@ -63,7 +64,22 @@ bool ReadRuns(const std::string& path, Runs* runs, std::string* error) {
     metric_cols.push_back(c);
     runs->metric_names.push_back(m.name);
   }
-  std::map<std::string, int> g_at, v_at, c_at, i_at;
+  {
+    // The rows counted first (newlines after the header), so that the arrays are allocated once, exactly.
+    std::ifstream count(path, std::ios::binary);
+    std::vector<char> buf(1 << 16);
+    long lines = 0;
+    while (count.read(buf.data(), static_cast<std::streamsize>(buf.size())) || count.gcount() > 0) {
+      lines += std::count(buf.data(), buf.data() + count.gcount(), '\n');
+    }
+    const size_t n = static_cast<size_t>(std::max(0L, lines - 1));
+    runs->rows.reserve(n);
+    runs->values.reserve(n * metric_cols.size());
+  }
+  std::map<std::string, int> g_at, v_at, c_at;
+  std::unordered_map<std::string, int> i_at;  // while reading only: (scenario, variant, repetition) -> instance
+  std::string instance;
+  const size_t M = metric_cols.size();
   long k = 0;
   while (std::getline(in, line)) {
     ++k;
@@ -82,8 +98,8 @@ bool ReadRuns(const std::string& path, Runs* runs, std::string* error) {
       runs->config_options.push_back(cells[c_options]);
     }
     // A problem instance: the same scenario, variant and repetition across planner configurations.
-    r.scenario = cells[c_scenario];
-    r.instance = Intern(&runs->instances, &i_at, cells[c_scenario] + '\n' + cells[c_variant] + '\n' + cells[c_rep]);
+    instance = cells[c_scenario] + '\n' + cells[c_variant] + '\n' + cells[c_rep];
+    r.instance = i_at.emplace(instance, static_cast<int>(i_at.size())).first->second;
     r.index = CaseIndexFromId(cells[c_id]);
     r.repetition = std::atol(cells[c_rep].c_str());
     r.seed = std::strtoull(cells[c_seed].c_str(), nullptr, 10);
@@ -92,13 +108,16 @@ bool ReadRuns(const std::string& path, Runs* runs, std::string* error) {
       return false;
     }
     r.plan_ok = cells[c_plan_check] == "ok" || cells[c_plan_check] == "none";
+    r.m = nullptr;
     for (int c : metric_cols) {
       double v = NAN;
       if (!ParseCell(cells[c], &v)) v = NAN;
-      r.m.push_back(v);
+      runs->values.push_back(v);
     }
-    runs->rows.push_back(std::move(r));
+    runs->rows.push_back(r);
   }
+  runs->n_instances = static_cast<long>(i_at.size());
+  for (size_t i = 0; i < runs->rows.size(); ++i) runs->rows[i].m = runs->values.data() + i * M;
   return true;
 }
 

@@ -53,12 +53,19 @@ std::string MdEscape(const std::string& s) {
   return o;
 }
 
+// The finite values of one metric over a cell's successful runs: their number and quartiles (NaN for none).
+struct MetricStats {
+  long n = 0;
+  double q25 = NAN, q50 = NAN, q75 = NAN;
+};
+
 // One cell of the tables: (scenario group, variant, planner configuration).
 struct Cell {
   int group, variant, config;
   long n = 0, refused = 0, success = 0, plan_success = 0, over_budget = 0;
   std::map<Status, long> statuses;
-  std::vector<std::vector<double>> success_values;  // per metric, over the successful runs, sorted
+  std::vector<MetricStats> stats;  // per metric, over the successful runs
+  std::vector<int> success_rows;   // while the cells are made: the rows of the successful runs
 };
 
 // The metrics of table.md / table.tex, in order, with their column titles.
@@ -74,12 +81,11 @@ std::string Arrow(const MetricSpec* m) {
                                                      : "";
 }
 
-// "median [q25, q75]" of sorted values ("-" for none, the value alone for one).
-std::string MedianIqr(const std::vector<double>& v) {
-  if (v.empty()) return "-";
-  if (v.size() == 1) return Num(v[0], "%.4g");
-  return Num(Quantile(v, 0.5), "%.4g") + " [" + Num(Quantile(v, 0.25), "%.4g") + ", " +
-         Num(Quantile(v, 0.75), "%.4g") + "]";
+// "median [q25, q75]" ("-" for no value, the value alone for one).
+std::string MedianIqr(const MetricStats& v) {
+  if (v.n == 0) return "-";
+  if (v.n == 1) return Num(v.q50, "%.4g");
+  return Num(v.q50, "%.4g") + " [" + Num(v.q25, "%.4g") + ", " + Num(v.q75, "%.4g") + "]";
 }
 
 std::string Percent(double x) { return Num(100.0 * x, "%.1f"); }
@@ -104,7 +110,8 @@ int MetricIndex(const Runs& runs, const std::string& name) {
 
 double Rate(long k, long n) { return n > 0 ? static_cast<double>(k) / static_cast<double>(n) : NAN; }
 
-// The cells, in suite order (group, then variant, then configuration), their metrics sorted.
+// The cells, in suite order (group, then variant, then configuration), with their metrics' quartiles: each
+// (cell, metric) sorted in turn in one scratch vector, so that no cell keeps a copy of its values.
 std::vector<Cell> MakeCells(const Runs& runs) {
   const size_t M = runs.metric_names.size();
   const int over_budget = MetricIndex(runs, "over_budget");
@@ -119,7 +126,6 @@ std::vector<Cell> MakeCells(const Runs& runs) {
       c.group = r.group;
       c.variant = r.variant;
       c.config = r.config;
-      c.success_values.resize(M);
       cells.push_back(std::move(c));
     }
     Cell& c = cells[it->second];
@@ -133,15 +139,24 @@ std::vector<Cell> MakeCells(const Runs& runs) {
     c.plan_success += r.plan_status == Status::kSuccess && r.plan_ok;
     if (r.status != Status::kSuccess) continue;
     ++c.success;
-    for (size_t k = 0; k < M; ++k) {
-      if (std::isfinite(r.m[k])) c.success_values[k].push_back(r.m[k]);
-    }
+    c.success_rows.push_back(static_cast<int>(&r - runs.rows.data()));
   }
   std::stable_sort(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) {
     return std::make_tuple(a.group, a.variant, a.config) < std::make_tuple(b.group, b.variant, b.config);
   });
+  std::vector<double> v;
   for (Cell& c : cells) {
-    for (auto& v : c.success_values) std::sort(v.begin(), v.end());
+    c.stats.resize(M);
+    for (size_t k = 0; k < M; ++k) {
+      v.clear();
+      for (int i : c.success_rows) {
+        const double x = runs.rows[static_cast<size_t>(i)].m[k];
+        if (std::isfinite(x)) v.push_back(x);
+      }
+      std::sort(v.begin(), v.end());
+      c.stats[k] = {static_cast<long>(v.size()), Quantile(v, 0.25), Quantile(v, 0.5), Quantile(v, 0.75)};
+    }
+    std::vector<int>().swap(c.success_rows);
   }
   return cells;
 }
@@ -166,9 +181,8 @@ std::string SummaryCsv(const Runs& runs, const std::vector<Cell>& cells) {
       const auto it = c.statuses.find(s);
       os << ',' << (it == c.statuses.end() ? 0 : it->second);
     }
-    for (const auto& v : c.success_values) {
-      os << ',' << v.size() << ',' << Num(Quantile(v, 0.5)) << ',' << Num(Quantile(v, 0.25)) << ','
-         << Num(Quantile(v, 0.75));
+    for (const MetricStats& v : c.stats) {
+      os << ',' << v.n << ',' << Num(v.q50) << ',' << Num(v.q25) << ',' << Num(v.q75);
     }
     os << '\n';
   }
@@ -204,11 +218,14 @@ std::string TableMdHead(const Runs& runs, const ManifestInfo& info) {
 
 // The head of one scenario group's table in table.md and table.tex.
 void WriteGroupHead(const Runs& runs, int group, std::ostream& md, std::ostream& tex) {
-  std::set<int> inst;
+  std::vector<bool> seen(static_cast<size_t>(runs.n_instances));
+  long n_instances = 0;
   for (const auto& r : runs.rows) {
-    if (r.group == group) inst.insert(r.instance);
+    if (r.group == group && !seen[static_cast<size_t>(r.instance)]) {
+      seen[static_cast<size_t>(r.instance)] = true;
+      ++n_instances;
+    }
   }
-  const long n_instances = static_cast<long>(inst.size());
   md << "\n## " << MdEscape(runs.groups[group]) << " (" << n_instances << " problem instance"
      << (n_instances == 1 ? "" : "s") << ")\n\n";
   md << "| Variant | Planner | Options | n | refused | Success [95 % CI] | Other outcomes |";
@@ -254,7 +271,7 @@ void WriteCellRow(const Runs& runs, const Cell& c, std::ostream& md, std::ostrea
                         : std::string("-"));
   for (const char* m : kTableMetrics) {
     const int k = MetricIndex(runs, m);
-    const std::string v = k < 0 ? "-" : MedianIqr(c.success_values[static_cast<size_t>(k)]);
+    const std::string v = k < 0 ? "-" : MedianIqr(c.stats[static_cast<size_t>(k)]);
     md << ' ' << v << " |";
     tex << " & " << TexEscape(v);
   }
@@ -347,10 +364,18 @@ std::string PairedCsv(const Runs& runs) {
   return os.str();
 }
 
+// Text formatted into `os` goes to `file` in pieces of about 64 KB (Flush), so that a large file is never whole
+// in memory.
+void Flush(std::ostringstream* os, AtomicFile* file, bool force = false) {
+  if (!force && os->tellp() < (1 << 16)) return;
+  file->Write(os->str());
+  os->str("");
+}
+
 // profiles.csv: performance profiles over every problem instance of the suite (a refused or failed run is an
 // infinite cost).
-std::string ProfilesCsv(const Runs& runs) {
-  const size_t P = runs.instances.size(), S = runs.configs.size();
+void ProfilesCsv(const Runs& runs, AtomicFile* file) {
+  const size_t P = static_cast<size_t>(runs.n_instances), S = runs.configs.size();
   std::ostringstream os;
   os << "metric,planner,tau,rho\n";
   for (const ProfileMetric& pm : kProfileMetrics) {
@@ -372,15 +397,16 @@ std::string ProfilesCsv(const Runs& runs) {
       for (const ProfileStep& st : profiles[s]) {
         os << pm.metric << (pm.invert ? "_inverted" : "") << ',' << CsvCell(runs.configs[s]) << ',' << Num(st.tau)
            << ',' << Num(st.rho) << '\n';
+        Flush(&os, file);
       }
     }
   }
-  return os.str();
+  Flush(&os, file, true);
 }
 
 // anytime.csv: the fraction of instances solved within a plan time.
-std::string AnytimeCsv(const Runs& runs) {
-  const size_t P = runs.instances.size(), S = runs.configs.size();
+void AnytimeCsv(const Runs& runs, AtomicFile* file) {
+  const size_t P = static_cast<size_t>(runs.n_instances), S = runs.configs.size();
   std::ostringstream any;
   any << "planner,plan_time_ms,fraction_solved\n";
   const int t = MetricIndex(runs, "plan_time_ms");
@@ -397,9 +423,10 @@ std::string AnytimeCsv(const Runs& runs) {
     for (size_t i = 0; i < times.size(); ++i) {
       if (i + 1 < times.size() && times[i + 1] == times[i]) continue;
       any << CsvCell(runs.configs[s]) << ',' << Num(times[i]) << ',' << Num(static_cast<double>(i + 1) / P) << '\n';
+      Flush(&any, file);
     }
   }
-  return any.str();
+  Flush(&any, file, true);
 }
 
 }  // namespace
@@ -407,17 +434,21 @@ std::string AnytimeCsv(const Runs& runs) {
 bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::string* error) {
   Runs runs;
   if (!ReadRuns(dir + "/runs.csv", &runs, error)) return false;
-  const std::vector<Cell> cells = MakeCells(runs);
-  std::string md, tex;
-  MakeTables(runs, cells, info, &md, &tex);
-  const std::pair<const char*, std::string> files[] = {{"summary.csv", SummaryCsv(runs, cells)},
-                                                       {"table.md", md},
-                                                       {"table.tex", tex},
-                                                       {"paired.csv", PairedCsv(runs)},
-                                                       {"profiles.csv", ProfilesCsv(runs)},
-                                                       {"anytime.csv", AnytimeCsv(runs)}};
-  for (const auto& f : files) {
-    if (!WriteFileAtomically(dir + "/" + f.first, f.second, error)) return false;
+  {
+    const std::vector<Cell> cells = MakeCells(runs);
+    std::string md, tex;
+    MakeTables(runs, cells, info, &md, &tex);
+    if (!WriteFileAtomically(dir + "/summary.csv", SummaryCsv(runs, cells), error) ||
+        !WriteFileAtomically(dir + "/table.md", md, error) || !WriteFileAtomically(dir + "/table.tex", tex, error) ||
+        !WriteFileAtomically(dir + "/paired.csv", PairedCsv(runs), error)) {
+      return false;
+    }
+  }
+  for (const auto& [name, write] : {std::pair<const char*, void (*)(const Runs&, AtomicFile*)>{"profiles.csv", ProfilesCsv},
+                                    {"anytime.csv", AnytimeCsv}}) {
+    AtomicFile file(dir + "/" + name);
+    write(runs, &file);
+    if (!file.Commit(error)) return false;
   }
   if (!WriteOmplLogs(dir, info, runs, error)) return false;
   return WriteManifest(dir, info, static_cast<long>(runs.rows.size()), error);

@@ -4,6 +4,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <type_traits>
+#include <unistd.h>
 #include <limits>
 #include <random>
 #include <string>
@@ -11,6 +16,8 @@
 #include <gtest/gtest.h>
 
 #include "bench/csv.h"
+#include "bench/runner.h"
+#include "bench/runs_table.h"
 #include "core/metrics.h"
 #include "core/planner.h"
 #include "core/scenario.h"
@@ -119,6 +126,37 @@ TEST(CsvNumber, RunsRowMetricsAreExact) {
     ASSERT_TRUE(std::isfinite(values[k])) << names[k];
     EXPECT_EQ(Bits(Parse(cell)), Bits(values[k])) << names[k] << " = " << cell;
   }
+}
+
+// runs.csv read back for the derived files keeps no heap of its own per row (the summary of 1k and 10k cases
+// takes about the same memory): a row is trivially copyable (no string, no vector), the metrics one flat array
+// allocated once for the rows counted, and the instances only counted.
+TEST(RunsTable, RowsKeepNoHeapOfTheirOwn) {
+  static_assert(std::is_trivially_copyable<Runs::Row>::value, "a row of the runs table owns no heap memory");
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("vsplan-runs-table-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string suite = (dir / "s.yaml").string();
+  std::ofstream(suite) << "name: s\nscenarios:\n  - family: random_displacement\n    count: 30\n"
+                          "planners:\n  - name: ibvs_classic\n  - name: potential_field\n";
+  BenchOptions o;
+  o.suite_path = suite;
+  o.out_dir = (dir / "out").string();
+  o.jobs = 2;
+  std::ostringstream out, err;
+  ASSERT_EQ(RunBench(o, BuiltinRegistry(), out, err), 0) << err.str();
+  Runs runs;
+  std::string error;
+  ASSERT_TRUE(ReadRuns(o.out_dir + "/runs.csv", &runs, &error)) << error;
+  const size_t M = runs.metric_names.size();
+  ASSERT_EQ(runs.rows.size(), 60u);
+  EXPECT_EQ(runs.rows.capacity(), runs.rows.size());
+  EXPECT_EQ(runs.values.size(), 60u * M);
+  EXPECT_EQ(runs.values.capacity(), runs.values.size());
+  EXPECT_EQ(runs.n_instances, 30);
+  for (size_t i = 0; i < runs.rows.size(); ++i) EXPECT_EQ(runs.rows[i].m, runs.values.data() + i * M);
+  fs::remove_all(dir);
 }
 
 }  // namespace
