@@ -1,7 +1,9 @@
 #include "bench/csv.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <system_error>
 
 #include "core/metrics.h"
 #include "core/text.h"
@@ -13,6 +15,19 @@ std::string CsvNumber(double v) { return ShortestNumber(v); }
 std::string CsvNumber(double v, const char* fmt) {
   if (!std::isfinite(v)) return "";
   char buf[40];
+  // "%.Ng" and "%.Nf" (every format the tables use) by std::to_chars, which the standard defines as printf's
+  // output in the C locale, several times faster (the OMPL logs write every metric of every run so); any
+  // other format by snprintf.
+  if (fmt[0] == '%' && fmt[1] == '.' && fmt[2] >= '0' && fmt[2] <= '9') {
+    int precision = fmt[2] - '0';
+    size_t k = 3;
+    if (fmt[k] >= '0' && fmt[k] <= '9') precision = 10 * precision + (fmt[k++] - '0');
+    if ((fmt[k] == 'g' || fmt[k] == 'f') && fmt[k + 1] == '\0') {
+      const auto r = std::to_chars(buf, buf + sizeof buf, v,
+                                   fmt[k] == 'g' ? std::chars_format::general : std::chars_format::fixed, precision);
+      if (r.ec == std::errc()) return std::string(buf, r.ptr);
+    }
+  }
   std::snprintf(buf, sizeof buf, fmt, v);
   return buf;
 }
@@ -28,34 +43,47 @@ std::string CsvCell(const std::string& s) {
 }
 
 bool CsvSplit(const std::string& line, std::vector<std::string>* cells) {
-  cells->clear();
-  std::string cur;
-  bool quoted = false, was_quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"') {
-        if (i + 1 < line.size() && line[i + 1] == '"') {
-          cur += '"';
-          ++i;
-        } else {
-          quoted = false;
-        }
-      } else {
-        cur += c;
-      }
-    } else if (c == '"' && cur.empty() && !was_quoted) {
-      quoted = was_quoted = true;
-    } else if (c == ',') {
-      cells->push_back(cur);
+  // The cells are assigned into the strings already in *cells (their capacity reused from line to line); an
+  // unquoted cell is one copy of the text up to the next comma.
+  size_t n = 0, i = 0;
+  const size_t len = line.size();
+  for (;;) {
+    if (n == cells->size()) cells->emplace_back();
+    std::string& cur = (*cells)[n++];
+    if (i < len && line[i] == '"') {
+      // A quoted cell: "" is a quote inside it; after the closing quote the text up to the comma is kept as
+      // it is (a quote there included).
       cur.clear();
-      was_quoted = false;
+      bool quoted = true;
+      for (++i; i < len; ++i) {
+        const char c = line[i];
+        if (quoted && c == '"') {
+          if (i + 1 < len && line[i + 1] == '"') {
+            cur += '"';
+            ++i;
+          } else {
+            quoted = false;
+          }
+        } else if (!quoted && c == ',') {
+          break;
+        } else {
+          cur += c;
+        }
+      }
+      if (quoted) {
+        cells->resize(n);
+        return false;
+      }
     } else {
-      cur += c;
+      const size_t comma = line.find(',', i);
+      const size_t stop = comma == std::string::npos ? len : comma;
+      cur.assign(line, i, stop - i);
+      i = stop;
     }
+    if (i >= len) break;
+    ++i;  // the comma
   }
-  if (quoted) return false;
-  cells->push_back(cur);
+  cells->resize(n);
   return true;
 }
 

@@ -1,6 +1,7 @@
 #include "bench/runs_table.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -17,6 +18,10 @@ namespace {
 
 bool ParseCell(const std::string& s, double* v) {
   if (s.empty()) return false;
+  // std::from_chars (correctly rounded, as strtod) for the numbers the writers produce; strtod for anything
+  // else (a sign, spaces, hexadecimal, a value out of range), so that every cell reads as before.
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), *v);
+  if (r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(*v)) return true;
   char* e = nullptr;
   *v = std::strtod(s.c_str(), &e);
   return e != s.c_str() && *e == '\0' && std::isfinite(*v);

@@ -128,6 +128,81 @@ TEST(CsvNumber, RunsRowMetricsAreExact) {
   }
 }
 
+// CsvSplit as it was written first (character by character), the reference for the faster one.
+bool ReferenceCsvSplit(const std::string& line, std::vector<std::string>* cells) {
+  cells->clear();
+  std::string cur;
+  bool quoted = false, was_quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
+          cur += '"';
+          ++i;
+        } else {
+          quoted = false;
+        }
+      } else {
+        cur += c;
+      }
+    } else if (c == '"' && cur.empty() && !was_quoted) {
+      quoted = was_quoted = true;
+    } else if (c == ',') {
+      cells->push_back(cur);
+      cur.clear();
+      was_quoted = false;
+    } else {
+      cur += c;
+    }
+  }
+  if (quoted) return false;
+  cells->push_back(cur);
+  return true;
+}
+
+// The splitter that reuses its cells' strings gives the reference's cells on every line, odd quoting included
+// (random lines over a small alphabet, the cells vector carried from line to line as the readers do).
+TEST(CsvSplit, SameCellsAsTheReferenceOnRandomLines) {
+  std::mt19937_64 rng(13);
+  const char alphabet[] = {'a', 'b', ',', '"', ' ', 'x', ',', '"'};
+  std::vector<std::string> cells, expected;
+  for (int t = 0; t < 200000; ++t) {
+    std::string line(rng() % 12, ' ');
+    for (char& c : line) c = alphabet[rng() % sizeof alphabet];
+    const bool ok = ReferenceCsvSplit(line, &expected);
+    ASSERT_EQ(CsvSplit(line, &cells), ok) << line;
+    if (ok) {
+      ASSERT_EQ(cells, expected) << line;
+    }
+  }
+  for (const std::string& line : {std::string(""), std::string(","), std::string("\"\""), std::string("\"a,b\",c"),
+                                  std::string("a\"b,\"\"\"\",\"\"x\"")}) {
+    ASSERT_TRUE(ReferenceCsvSplit(line, &expected));
+    ASSERT_TRUE(CsvSplit(line, &cells));
+    EXPECT_EQ(cells, expected) << line;
+  }
+}
+
+// The tables' formats ("%.Ng", "%.Nf", written by std::to_chars) print exactly what snprintf prints.
+TEST(CsvNumber, TableFormatsAreSnprintfs) {
+  std::mt19937_64 rng(17);
+  for (int t = 0; t < 200000; ++t) {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    if (t % 2 == 1) v = std::ldexp(static_cast<double>(rng() >> 11), static_cast<int>(rng() % 80) - 60) * ((rng() & 1) ? -1 : 1);
+    if (t % 7 == 0) v = std::round(v * 1e4) / 1e4;  // ties and trailing zeros
+    if (!std::isfinite(v)) continue;
+    for (const char* fmt : {"%.10g", "%.4g", "%.1f", "%.3g", "%.12g", "%.2f"}) {
+      char buf[512];
+      std::snprintf(buf, sizeof buf, fmt, v);
+      if (std::strlen(buf) >= 40) continue;  // CsvNumber's buffer: the tables never print such numbers
+      ASSERT_EQ(CsvNumber(v, fmt), buf) << fmt << " of " << v;
+    }
+  }
+}
+
 // runs.csv read back for the derived files keeps no heap of its own per row (the summary of 1k and 10k cases
 // takes about the same memory): a row is trivially copyable (no string, no vector), the metrics one flat array
 // allocated once for the rows counted, and the instances only counted.
