@@ -8,6 +8,7 @@
 #include <iterator>
 #include <map>
 #include <set>
+#include <thread>
 #include <sstream>
 #include <tuple>
 #include <utility>
@@ -429,11 +430,8 @@ void AnytimeCsv(const Runs& runs, AtomicFile* file) {
   Flush(&any, file, true);
 }
 
-}  // namespace
-
-bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::string* error) {
-  Runs runs;
-  if (!ReadRuns(dir + "/runs.csv", &runs, error)) return false;
+// summary.csv, table.md, table.tex, paired.csv, profiles.csv and anytime.csv.
+bool WriteTables(const std::string& dir, const ManifestInfo& info, const Runs& runs, std::string* error) {
   {
     const std::vector<Cell> cells = MakeCells(runs);
     std::string md, tex;
@@ -450,7 +448,32 @@ bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::st
     write(runs, &file);
     if (!file.Commit(error)) return false;
   }
-  if (!WriteOmplLogs(dir, info, runs, error)) return false;
+  return true;
+}
+
+}  // namespace
+
+bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::string* error) {
+  Runs runs;
+  if (!ReadRuns(dir + "/runs.csv", &runs, error)) return false;
+  // The OMPL logs (every metric of every run) are formatted on a second thread while the tables are made, when
+  // the run had several jobs; the files are the same either way, and an error of the tables is reported first.
+  bool ompl_ok = true;
+  std::string ompl_error;
+  const auto ompl = [&] { ompl_ok = WriteOmplLogs(dir, info, runs, &ompl_error); };
+  std::thread ompl_thread;
+  if (info.jobs > 1) ompl_thread = std::thread(ompl);
+  const bool tables_ok = WriteTables(dir, info, runs, error);
+  if (ompl_thread.joinable()) {
+    ompl_thread.join();
+  } else if (tables_ok) {
+    ompl();
+  }
+  if (!tables_ok) return false;
+  if (!ompl_ok) {
+    *error = ompl_error;
+    return false;
+  }
   return WriteManifest(dir, info, static_cast<long>(runs.rows.size()), error);
 }
 
