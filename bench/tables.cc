@@ -302,20 +302,30 @@ void MakeTables(const Runs& runs, const std::vector<Cell>& cells, const Manifest
   *tex_text = tex.str();
 }
 
-// The rows of one (group, variant): instance -> configuration -> row.
-using InstanceRows = std::map<int, std::map<int, const Runs::Row*>>;
+// The rows of one (group, variant), sorted by instance then configuration (a flat list: no map node per run).
+using InstanceRows = std::vector<const Runs::Row*>;
+
+// The row of configuration c among the rows [from, to) of one instance (the last one, if twice); null if none.
+const Runs::Row* RowOf(const InstanceRows& rows, size_t from, size_t to, int c) {
+  const Runs::Row* found = nullptr;
+  for (size_t i = from; i < to; ++i) {
+    if (rows[i]->config == c) found = rows[i];
+  }
+  return found;
+}
 
 // One row of paired.csv: configurations a and b on the instances of one (group, variant) that neither refused.
 void WritePairRow(const Runs& runs, std::pair<int, int> group_variant, const InstanceRows& rows, int a, int b,
                   std::ostream& os) {
   long instances = 0, both = 0, a_only = 0, b_only = 0, neither = 0;
   std::vector<std::vector<double>> va(std::size(kTableMetrics)), vb(std::size(kTableMetrics));
-  for (const auto& inst : rows) {
-    const auto ia = inst.second.find(a), ib = inst.second.find(b);
-    if (ia == inst.second.end() || ib == inst.second.end()) continue;
-    if (ia->second->status == Status::kInvalidInput || ib->second->status == Status::kInvalidInput) continue;
+  for (size_t from = 0, to = 0; from < rows.size(); from = to) {
+    while (to < rows.size() && rows[to]->instance == rows[from]->instance) ++to;
+    const Runs::Row *ra = RowOf(rows, from, to, a), *rb = RowOf(rows, from, to, b);
+    if (ra == nullptr || rb == nullptr) continue;
+    if (ra->status == Status::kInvalidInput || rb->status == Status::kInvalidInput) continue;
     ++instances;
-    const bool sa = ia->second->status == Status::kSuccess, sb = ib->second->status == Status::kSuccess;
+    const bool sa = ra->status == Status::kSuccess, sb = rb->status == Status::kSuccess;
     both += sa && sb;
     a_only += sa && !sb;
     b_only += sb && !sa;
@@ -324,7 +334,7 @@ void WritePairRow(const Runs& runs, std::pair<int, int> group_variant, const Ins
     for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
       const int m = MetricIndex(runs, kTableMetrics[k]);
       if (m < 0) continue;
-      const double x = ia->second->m[static_cast<size_t>(m)], y = ib->second->m[static_cast<size_t>(m)];
+      const double x = ra->m[static_cast<size_t>(m)], y = rb->m[static_cast<size_t>(m)];
       if (std::isfinite(x) && std::isfinite(y)) {
         va[k].push_back(x);
         vb[k].push_back(y);
@@ -349,16 +359,23 @@ std::string PairedCsv(const Runs& runs) {
   os << "scenario_group,variant,planner_a,planner_b,instances,both_success,a_only,b_only,neither";
   for (const char* m : kTableMetrics) os << ',' << m << "_median_a," << m << "_median_b";
   os << '\n';
-  std::map<std::pair<int, int>, InstanceRows> by;
-  for (const auto& r : runs.rows) by[{r.group, r.variant}][r.instance][r.config] = &r;
-  for (const auto& gv : by) {
+  InstanceRows sorted;
+  sorted.reserve(runs.rows.size());
+  for (const auto& r : runs.rows) sorted.push_back(&r);
+  std::stable_sort(sorted.begin(), sorted.end(), [](const Runs::Row* x, const Runs::Row* y) {
+    return std::make_tuple(x->group, x->variant, x->instance, x->config) <
+           std::make_tuple(y->group, y->variant, y->instance, y->config);
+  });
+  InstanceRows rows;
+  for (size_t from = 0, to = 0; from < sorted.size(); from = to) {
+    const std::pair<int, int> gv(sorted[from]->group, sorted[from]->variant);
+    while (to < sorted.size() && std::make_pair(sorted[to]->group, sorted[to]->variant) == gv) ++to;
+    rows.assign(sorted.begin() + static_cast<long>(from), sorted.begin() + static_cast<long>(to));
     std::set<int> configs;
-    for (const auto& inst : gv.second) {
-      for (const auto& kv : inst.second) configs.insert(kv.first);
-    }
+    for (const Runs::Row* r : rows) configs.insert(r->config);
     for (int a : configs) {
       for (int b : configs) {
-        if (b > a) WritePairRow(runs, gv.first, gv.second, a, b, os);
+        if (b > a) WritePairRow(runs, gv, rows, a, b, os);
       }
     }
   }
