@@ -1,4 +1,5 @@
 #include "bench/generate.h"
+#include "bench/seed_seq.h"
 
 #include <cmath>
 #include <cstdio>
@@ -40,8 +41,9 @@ class Draw {
  public:
   Draw(std::uint64_t seed, long index) {
     const std::uint64_t i = static_cast<std::uint64_t>(index);
-    std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                      static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i >> 32)};
+    // std::seed_seq{these four words}, computed faster (bench/seed_seq.h; the same state).
+    FixedSeedSeq<4> seq({static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                         static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i >> 32)});
     rng_.seed(seq);
   }
   double Unit() { return static_cast<double>(rng_() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)

@@ -4,12 +4,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "bench/generate.h"
+#include "bench/seed_seq.h"
 #include "bench/suite.h"
 #include "core/planner.h"
 #include "core/scenario.h"
@@ -127,6 +129,31 @@ void ExpectDirectIsLoaded(const std::string& family, std::uint64_t seed, long n,
     ASSERT_TRUE(GenerateCaseScenario(c, i, source, &direct, &error)) << family << " " << i << ": " << error;
     const std::string a = Bits(loaded), b = Bits(direct);
     ASSERT_TRUE(a == b) << family << " seed " << seed << " case " << i << ":\n" << FirstDifference(a, b) << "\n" << yaml;
+  }
+}
+
+// The generators' seed sequence gives std::seed_seq's words for every output length (the 624 of a
+// std::mt19937_64 above all), and so the same engine state and draws.
+TEST(FixedSeedSeq, SameWordsAsStdSeedSeq) {
+  std::mt19937_64 rng(5);
+  std::vector<std::uint32_t> a, b;
+  for (int t = 0; t < 3000; ++t) {
+    const std::array<std::uint32_t, 4> v = {static_cast<std::uint32_t>(rng()), static_cast<std::uint32_t>(rng()),
+                                            static_cast<std::uint32_t>(t % 3 == 0 ? 0 : rng()),
+                                            static_cast<std::uint32_t>(t % 2 == 0 ? 0 : rng())};
+    const std::size_t n = t < 700 ? static_cast<std::size_t>(t) : 624;
+    a.assign(n, 0);
+    b.assign(n, 0);
+    std::seed_seq reference(v.begin(), v.end());
+    reference.generate(a.begin(), a.end());
+    FixedSeedSeq<4>(v).generate(b.begin(), b.end());
+    ASSERT_EQ(a, b) << "n = " << n << ", t = " << t;
+    if (n == 624) {
+      std::seed_seq r2(v.begin(), v.end());
+      FixedSeedSeq<4> f2(v);
+      std::mt19937_64 e1(r2), e2(f2);
+      for (int k = 0; k < 700; ++k) ASSERT_EQ(e1(), e2());
+    }
   }
 }
 
