@@ -1,7 +1,7 @@
 // std::seed_seq's generate() over a fixed number of input words, computed as the standard specifies
 // ([rand.util.seedseq]) with running indices instead of the five `% n` per output word that libstdc++ computes:
-// the same words, several times faster. Seeding a std::mt19937_64 from it (624 words) was half the cost of
-// generating a case of the random families (bench/generate.cc).
+// the same words. Seeding the std::mt19937_64 of a generated case (bench/generate.cc, 624 words) so takes about
+// 45,000 instructions instead of 68,000 (callgrind), out of about 135,000 for the whole random_displacement case.
 #pragma once
 
 #include <algorithm>
