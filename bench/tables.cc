@@ -478,11 +478,16 @@ bool WriteDerivedFiles(const std::string& dir, const ManifestInfo& info, std::st
   bool ompl_ok = true;
   std::string ompl_error;
   const auto ompl = [&] { ompl_ok = WriteOmplLogs(dir, info, runs, &ompl_error); };
-  std::thread ompl_thread;
-  if (info.jobs > 1) ompl_thread = std::thread(ompl);
+  struct Joined {  // joined on every path out, an exception of the tables included
+    std::thread thread;
+    ~Joined() {
+      if (thread.joinable()) thread.join();
+    }
+  } ompl_thread;
+  if (info.jobs > 1) ompl_thread.thread = std::thread(ompl);
   const bool tables_ok = WriteTables(dir, info, runs, error);
-  if (ompl_thread.joinable()) {
-    ompl_thread.join();
+  if (ompl_thread.thread.joinable()) {
+    ompl_thread.thread.join();
   } else if (tables_ok) {
     ompl();
   }
