@@ -307,6 +307,16 @@ if(VSPLAN_BUILD_BENCHMARKS)
   target_link_libraries(vsplan_perf_probe PRIVATE vsplan_pipeline)
   target_compile_definitions(vsplan_perf_probe PRIVATE VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(vsplan_perf_probe PRIVATE ${VSPLAN_WARNINGS})
+  # The IBVS control step against ViSP's vpServo::computeControlLaw (docs/performance.md), only where ViSP
+  # is installed: libvisp-dev is optional and not in scripts/deps.sh.
+  find_package(VISP QUIET COMPONENTS visp_core visp_visual_features visp_vs)
+  if(VISP_FOUND)
+    add_executable(vsplan_visp_bench bench/visp_bench.cc)
+    target_include_directories(vsplan_visp_bench SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+    target_link_libraries(vsplan_visp_bench PRIVATE vsplan_pipeline benchmark::benchmark ${VISP_LIBRARIES})
+    target_compile_definitions(vsplan_visp_bench PRIVATE VSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_compile_options(vsplan_visp_bench PRIVATE ${VSPLAN_WARNINGS})
+  endif()
 endif()
 
 # Issue 15: one step of the predictive tracker against one step of the feed-forward tracking law.
