@@ -57,8 +57,12 @@ struct StepFixture {
     const Vector6d Yn = Y + eps * F / F.norm();
     Joints dq = Joints::Zero();
     if (p.robot != nullptr) {  // as the planner: J factored once (or reused), M(Y) from the forces' trigonometry
-      const JacobianLu lu = ft.has_J_lu ? ft.J_lu : JacobianLu(ft.has_J ? ft.J_q : p.robot->CameraJacobian(q));
-      if (lu.WellConditioned(opt.min_jacobian_ratio)) dq = lu.Solve(ApplyM(ft.trig, ft.R, Yn - Y, 1.0));
+      const JacobianLu* lu = &ft.J_lu;
+      if (!ft.has_J_lu) {
+        lu_.Factor(ft.has_J ? ft.J_q : p.robot->CameraJacobian(q));
+        lu = &lu_;
+      }
+      if (lu->WellConditioned(opt.min_jacobian_ratio)) dq = lu->Solve(ApplyM(ft.trig, ft.R, Yn - Y, 1.0));
     }
     sink_ += dq(0);
     const bool active = ft.V_s > 0.0 && (p.robot == nullptr || ft.V_q > 0.0);
@@ -71,6 +75,7 @@ struct StepFixture {
 
  private:
   double sink_ = 0.0;
+  JacobianLu lu_;
 };
 
 }  // namespace bench_fixture

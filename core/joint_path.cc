@@ -22,7 +22,7 @@ double TreeDot(const double* a, const double* x) {
 // divide the column below it by the pivot, rank-1 update of the trailing block. (The last step, K = 5, has
 // nothing to do.)
 template <int K>
-void Factor(double (&lu)[6][6], int (&perm)[5], double* sign) {
+void FactorStep(double (&lu)[6][6], int (&perm)[5], double* sign) {
   int p = K;
   double biggest = std::abs(lu[K][K]);
   for (int i = K + 1; i < 6; ++i) {
@@ -42,7 +42,7 @@ void Factor(double (&lu)[6][6], int (&perm)[5], double* sign) {
   for (int i = K + 1; i < 6; ++i) {
     for (int j = K + 1; j < 6; ++j) lu[i][j] -= lu[i][K] * lu[K][j];
   }
-  if constexpr (K < 4) Factor<K + 1>(lu, perm, sign);
+  if constexpr (K < 4) FactorStep<K + 1>(lu, perm, sign);
 }
 
 template <int I>
@@ -59,13 +59,14 @@ void Backward(const double (&lu)[6][6], double* x) {  // upper: x_I = (x_I - sum
 
 }  // namespace
 
-JacobianLu::JacobianLu(const Matrix6d& J) {
+void JacobianLu::Factor(const Matrix6d& J) {
+  col_norms2_ = 1.0;
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) lu_[i][j] = J(i, j);
   }
   for (int j = 0; j < 6; ++j) col_norms2_ *= J.col(j).squaredNorm();
   double sign = 1.0;
-  Factor<0>(lu_, perm_, &sign);
+  FactorStep<0>(lu_, perm_, &sign);
   // Eigen's product order for the determinant.
   det_ = sign * ((lu_[0][0] * (lu_[1][1] * lu_[2][2])) * (lu_[3][3] * (lu_[4][4] * lu_[5][5])));
 }

@@ -16,7 +16,9 @@ namespace vsplan {
 class JacobianLu {
  public:
   JacobianLu() = default;  // the identity
-  explicit JacobianLu(const Matrix6d& J);
+  explicit JacobianLu(const Matrix6d& J) { Factor(J); }
+  // Factors J in place (the planner's step keeps one factor in its force buffer: no 330-byte copy).
+  void Factor(const Matrix6d& J);
   // Hadamard's ratio |det J| / prod_i ||J_i|| (0 when a column is zero or the ratio is not finite).
   double Ratio() const;
   // Ratio() >= min_ratio, tested on squares (no square roots): false also for a non-finite J.

@@ -107,67 +107,106 @@ Pose RobotModel::CameraPose(const Joints& q) const {
 // as Rot_x(alpha), Trans(a, 0, d), Rot_z(theta) (no 4 x 4 or 3 x 3 product; a quarter-turn alpha, the usual DH
 // twist, as a swap of two rows: exact, where cos(pi/2) = 6e-17 in doubles).
 Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
-  Eigen::Matrix3d R = flange_T_camera_.R;  // camera pose in DH frame k, from k = 6 down to 0
-  Eigen::Vector3d t = flange_T_camera_.t;
+  // (R, t) in scalars, so that they stay in registers across joints (as Eigen objects they went through the
+  // stack, with partial stores followed by wide loads that stalled); the arithmetic is the same, operation for
+  // operation, as the Eigen form it replaced (R^T t summed as (r0 t0 + r1 t1) + r2 t2), so J is bit-identical.
+  const Eigen::Matrix3d& R0 = flange_T_camera_.R;  // camera pose in DH frame k, from k = 6 down to 0
+  double r00 = R0(0, 0), r01 = R0(0, 1), r02 = R0(0, 2);
+  double r10 = R0(1, 0), r11 = R0(1, 1), r12 = R0(1, 2);
+  double r20 = R0(2, 0), r21 = R0(2, 1), r22 = R0(2, 2);
+  double tx = flange_T_camera_.t.x(), ty = flange_T_camera_.t.y(), tz = flange_T_camera_.t.z();
+  // Every joint's sin and cos first: six independent libm calls, not one per link of the serial recursion.
+  double ct[6], st[6];
+  for (int k = 0; k < 6; ++k) {
+    const DhJoint& j = joints_[static_cast<size_t>(k)];
+    const double theta = j.type == JointType::kRevolute ? q(k) + j.theta_rad : j.theta_rad;
+    ct[k] = std::cos(theta);
+    st[k] = std::sin(theta);
+  }
   Matrix6d J;
   for (int k = 5; k >= 0; --k) {
     const DhJoint& j = joints_[static_cast<size_t>(k)];
     const bool revolute = j.type == JointType::kRevolute;
-    const double theta = revolute ? q(k) + j.theta_rad : j.theta_rad;
     const double d = revolute ? j.d_m : q(k) + j.d_m;
     const double ca = cos_alpha_[static_cast<size_t>(k)], sa = sin_alpha_[static_cast<size_t>(k)];
-    const double ct = std::cos(theta), st = std::sin(theta);
+    const double c = ct[k], s = st[k];
     // Rot_x(alpha): rows 1 and 2 (a swap with a sign for the usual quarter turns, nothing for alpha = 0).
     double t1, t2;
     switch (alpha_kind_[static_cast<size_t>(k)]) {
       case 0:
-        t1 = t.y();
-        t2 = t.z();
+        t1 = ty;
+        t2 = tz;
         break;
-      case 1:  // (y, z) -> (-z, y)
-        for (int c = 0; c < 3; ++c) {
-          const double r1 = R(1, c);
-          R(1, c) = -R(2, c);
-          R(2, c) = r1;
-        }
-        t1 = -t.z();
-        t2 = t.y();
+      case 1: {  // (y, z) -> (-z, y)
+        const double a0 = r10, a1 = r11, a2 = r12;
+        r10 = -r20;
+        r11 = -r21;
+        r12 = -r22;
+        r20 = a0;
+        r21 = a1;
+        r22 = a2;
+        t1 = -tz;
+        t2 = ty;
         break;
-      case -1:  // (y, z) -> (z, -y)
-        for (int c = 0; c < 3; ++c) {
-          const double r1 = R(1, c);
-          R(1, c) = R(2, c);
-          R(2, c) = -r1;
-        }
-        t1 = t.z();
-        t2 = -t.y();
+      }
+      case -1: {  // (y, z) -> (z, -y)
+        const double a0 = r10, a1 = r11, a2 = r12;
+        r10 = r20;
+        r11 = r21;
+        r12 = r22;
+        r20 = -a0;
+        r21 = -a1;
+        r22 = -a2;
+        t1 = tz;
+        t2 = -ty;
         break;
-      default:
-        for (int c = 0; c < 3; ++c) {
-          const double r1 = R(1, c), r2 = R(2, c);
-          R(1, c) = ca * r1 - sa * r2;
-          R(2, c) = sa * r1 + ca * r2;
-        }
-        t1 = ca * t.y() - sa * t.z();
-        t2 = sa * t.y() + ca * t.z();
+      }
+      default: {
+        const double a0 = r10, a1 = r11, a2 = r12;
+        r10 = ca * a0 - sa * r20;
+        r11 = ca * a1 - sa * r21;
+        r12 = ca * a2 - sa * r22;
+        r20 = sa * a0 + ca * r20;
+        r21 = sa * a1 + ca * r21;
+        r22 = sa * a2 + ca * r22;
+        t1 = ca * ty - sa * tz;
+        t2 = sa * ty + ca * tz;
+      }
     }
     // Trans_z(d) Trans_x(a), then Rot_z(theta): rows 0 and 1.
-    const double t0 = t.x() + j.a_m;
+    const double t0 = tx + j.a_m;
     t2 += d;
-    for (int c = 0; c < 3; ++c) {
-      const double r0 = R(0, c), r1 = R(1, c);
-      R(0, c) = ct * r0 - st * r1;
-      R(1, c) = st * r0 + ct * r1;
+    {
+      const double b0 = r00, b1 = r01, b2 = r02;
+      r00 = c * b0 - s * r10;
+      r01 = c * b1 - s * r11;
+      r02 = c * b2 - s * r12;
+      r10 = s * b0 + c * r10;
+      r11 = s * b1 + c * r11;
+      r12 = s * b2 + c * r12;
     }
-    t << ct * t0 - st * t1, st * t0 + ct * t1, t2;
-    // Column k: joint k turns about (or slides along) z of DH frame k, in which (R, t) is now the camera pose.
-    const Eigen::Vector3d z = R.row(2).transpose();
+    tx = c * t0 - s * t1;
+    ty = s * t0 + c * t1;
+    tz = t2;
+    // Column k: joint k turns about (or slides along) z of DH frame k, in which (R, t) is now the camera pose:
+    // z = row 2 of R, and for a revolute joint v = z x (R^T t).
     if (revolute) {
-      J.block<3, 1>(0, k) = z.cross(R.transpose() * t);
-      J.block<3, 1>(3, k) = z;
+      const double p0 = (r00 * tx + r10 * ty) + r20 * tz;
+      const double p1 = (r01 * tx + r11 * ty) + r21 * tz;
+      const double p2 = (r02 * tx + r12 * ty) + r22 * tz;
+      J(0, k) = r21 * p2 - r22 * p1;
+      J(1, k) = r22 * p0 - r20 * p2;
+      J(2, k) = r20 * p1 - r21 * p0;
+      J(3, k) = r20;
+      J(4, k) = r21;
+      J(5, k) = r22;
     } else {
-      J.block<3, 1>(0, k) = z;
-      J.block<3, 1>(3, k).setZero();
+      J(0, k) = r20;
+      J(1, k) = r21;
+      J(2, k) = r22;
+      J(3, k) = 0.0;
+      J(4, k) = 0.0;
+      J(5, k) = 0.0;
     }
   }
   return J;

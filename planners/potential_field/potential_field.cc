@@ -333,7 +333,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         if (joint_gradient) {
           // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q. The factor of J is kept for
           // the joint step from this pose.
-          out->J_lu = JacobianLu(out->J_q);
+          out->J_lu.Factor(out->J_q);
           out->has_J_lu = true;
           const Vector6d x = out->J_lu.SolveTransposed(grad.cwiseProduct(D));
           if (x.allFinite()) {
@@ -497,6 +497,7 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   }
   double best = (Y - goal).norm();
   double window_start_best = best;
+  JacobianLu lu_storage;  // the joint step's factor when the joint force did not factor J
   long window_start = 0;
 
   for (long k = 0;; ++k) {
@@ -547,17 +548,22 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     bool accepted = false;
     // Joint path (10): q_{k+1} = q_k + J^{-1}(q_k) M(Y_k) (Y_{k+1} - Y_k), J factored once for every halving
     // (and not again when the joint force already did), M(Y_k) from one evaluation of the pose's trigonometry.
-    JacobianLu lu;
+    const JacobianLu* lu = nullptr;  // the joint force's factor, or this step's (no copy of either)
     if (has_robot) {
-      lu = ft.has_J_lu ? ft.J_lu : JacobianLu(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q));
-      if (!lu.WellConditioned(opt.min_jacobian_ratio)) {
+      if (ft.has_J_lu) {
+        lu = &ft.J_lu;
+      } else {
+        lu_storage.Factor(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q));
+        lu = &lu_storage;
+      }
+      if (!lu->WellConditioned(opt.min_jacobian_ratio)) {
         return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm at ||Y|| = " +
                                                    std::to_string(Y.norm()));
       }
     }
     for (int h = 0; h <= opt.max_step_halvings; ++h, step *= 0.5) {
       Ynext = Y + step * F / Fn;
-      if (has_robot) qnext = q + lu.Solve(ApplyM(ft.trig, ft.R, Ynext - Y, scale));
+      if (has_robot) qnext = q + lu->Solve(ApplyM(ft.trig, ft.R, Ynext - Y, scale));
       ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext, scene);
       const bool image_ok = !use_vis || (fnext.in_front && fnext.inside);
       const bool joints_ok = !use_joints || fnext.ok;  // ok is false once a joint is at or beyond its limit
