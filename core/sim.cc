@@ -106,12 +106,30 @@ class Loop {
     }
     n_steps_ = static_cast<long long>(steps);
     frame_every_ = std::max(1LL, static_cast<long long>(frames));
+    Reserve();
     // How far the controller's goal is from the true desired image: beyond the success tolerance, the run
     // cannot succeed by converging (a reference planned with a wrong camera model ends there).
     if (sim_.desired_image_px.size() == goal_.size()) {
       goal_offset_px_ = MaxPointDistancePx(goal_, sim_.desired_image_px);
     }
     return true;
+  }
+
+  // Room in the record for the run as it is expected to go (settled a little after the end of the reference:
+  // a quarter more, and 64 periods), never more than the time limit allows; a longer run grows the vectors
+  // geometrically. Without it every vector grew by doubling, copying its samples (the images are 520-byte
+  // objects) and handing the old blocks back, which the next run faulted in again.
+  void Reserve() {
+    const double expected = std::ceil(sim_.settle_after_s / sim_.control.period_s);
+    const long long n = std::min(n_steps_, static_cast<long long>(expected + 0.25 * expected) + 64) + 2;
+    rec_.t_s.reserve(static_cast<size_t>(n));
+    rec_.s_px.reserve(static_cast<size_t>(n));
+    rec_.s_ref_px.reserve(static_cast<size_t>(n));
+    rec_.desired_T_camera.reserve(static_cast<size_t>(n));
+    rec_.twist.reserve(static_cast<size_t>(n));
+    rec_.twist_realised.reserve(static_cast<size_t>(n));
+    if (sim_.robot != nullptr) rec_.q.reserve(static_cast<size_t>(n));
+    captures_.reserve(static_cast<size_t>(std::min(n, d_.latency_periods / frame_every_ + 2)));
   }
 
   // The camera pose from the arm's joints (or the free-flying state), its true image, one sample of the

@@ -20,13 +20,13 @@ bool NaturalCubicSpline::Fit(double dt_s, const Eigen::MatrixXd& samples, std::s
   dt_ = dt_s;
   y_ = samples;
   const int N = static_cast<int>(samples.rows());
-  m2_ = Eigen::MatrixXd::Zero(N, samples.cols());
+  m2_ = Rows::Zero(N, samples.cols());
   if (N == 2) return true;
   // Uniform knots: M_{k-1} + 4 M_k + M_{k+1} = 6 / h^2 (y_{k+1} - 2 y_k + y_{k-1}), k = 1..N-2, M_0 = M_{N-1} = 0.
   // Thomas algorithm; the matrix is the same for every column.
   const int n = N - 2;
   Eigen::VectorXd c(n);
-  Eigen::MatrixXd d(n, samples.cols());
+  Rows d(n, samples.cols());
   const double s = 6.0 / (dt_s * dt_s);
   for (int i = 0; i < n; ++i) d.row(i) = s * (y_.row(i + 2) - 2.0 * y_.row(i + 1) + y_.row(i));
   c(0) = 1.0 / 4.0;

@@ -27,8 +27,11 @@ class NaturalCubicSpline {
 
  private:
   double dt_ = 1.0;
-  Eigen::MatrixXd y_;    // samples, N x D
-  Eigen::MatrixXd m2_;   // second derivatives at the knots, N x D (0 at both ends: natural)
+  // Row-major: Evaluate reads one row (a knot, every component) of each; column-major put the D components of
+  // a knot N doubles apart, one cache line (and often one page) each.
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Rows y_;    // samples, N x D
+  Rows m2_;   // second derivatives at the knots, N x D (0 at both ends: natural)
 };
 
 }  // namespace vsplan

@@ -10,6 +10,7 @@
 
 #include "core/control.h"
 #include "core/interaction.h"
+#include "core/sim.h"
 #include "pipeline/run.h"
 #include "planners/potential_field/potential_field.h"
 #include "test_util.h"
@@ -105,6 +106,55 @@ TEST(NoHeap, PotentialFieldPlanAllocatesNothingPerPose) {
   ASSERT_GT(poses[1], poses[0] + 400);
   EXPECT_EQ(counts[1], counts[0]) << poses[0] << " vs " << poses[1] << " poses";
   EXPECT_LE(counts[0], 16);  // 7 recorded vectors and a few strings, not one per pose
+}
+
+// The closed loop of a tracking run allocates a fixed number of blocks (its record, reserved once for the run
+// it expects: the reference and a little settling), none per control period: a reference twice as long costs no
+// more allocations. Free-flying camera, no noise; a warm-up run first.
+TEST(NoHeap, ClosedLoopAllocatesNothingPerStep) {
+  const Scenario sc = testing_util::LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  long counts[2] = {0, 0};
+  size_t steps[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    Options o = sc.planner_options;
+    o.Set("n_poses", k == 0 ? "500" : "1000");
+    auto planner = BuiltinRegistry().Create("potential_field", o, &e);
+    ASSERT_NE(planner, nullptr) << e;
+    const PlanResult plan = planner->Solve(p, Termination{});
+    ASSERT_TRUE(plan.IsSolutionUsable()) << plan.message;
+    ReferenceTrajectory ref;
+    ASSERT_TRUE(BuildReference(plan, sc.control.period_s, &ref, &e)) << e;
+    ControllerSetup cs;
+    cs.camera = sc.camera_estimated;
+    cs.gain = sc.control.gain;
+    cs.reference = &ref;
+    SimSetup sim;
+    sim.camera_true = sc.camera_true;
+    sim.points_target = sc.points_target;
+    sim.desired_T_target = sc.desired_T_target;
+    sim.desired_T_initial = sc.desired_T_initial;
+    sim.desired_image_px = p.desired_image_px;
+    sim.control = sc.control;
+    sim.stop = sc.stop;
+    sim.settle_after_s = ref.duration_s();
+    sim.time_limit_s = ref.duration_s() + 10.0;
+    Controller warm(cs);
+    ASSERT_EQ(Simulate(sim, &warm).status, Status::kSuccess);
+    Controller c(cs);
+    g_mallocs = 0;
+    g_counting = true;
+    const RunRecord rec = Simulate(sim, &c);
+    g_counting = false;
+    ASSERT_EQ(rec.status, Status::kSuccess) << rec.message;
+    counts[k] = g_mallocs.load();
+    steps[k] = rec.t_s.size();
+    EXPECT_LE(rec.s_px.capacity(), 2 * rec.s_px.size());
+  }
+  ASSERT_GT(steps[1], steps[0] + 300);
+  EXPECT_EQ(counts[1], counts[0]) << steps[0] << " vs " << steps[1] << " steps";
+  EXPECT_LE(counts[0], 12);  // the 6 recorded vectors, the captures and the message, not one per step
 }
 
 TEST(NoHeap, TrackingControlStep) {
