@@ -106,7 +106,7 @@ Pose RobotModel::CameraPose(const Joints& q) const {
 // R_{k-1}^T e_z (row 2 of R_{k-1}) and p - o_{k-1} is R_{k-1}^T t_{k-1}. One sin/cos per joint, and A_k applied
 // as Rot_x(alpha), Trans(a, 0, d), Rot_z(theta) (no 4 x 4 or 3 x 3 product; a quarter-turn alpha, the usual DH
 // twist, as a swap of two rows: exact, where cos(pi/2) = 6e-17 in doubles).
-Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
+void RobotModel::CameraJacobian(const Joints& q, Matrix6d* J_out) const {
   // (R, t) in scalars, so that they stay in registers across joints (as Eigen objects they went through the
   // stack, with partial stores followed by wide loads that stalled); the arithmetic is the same, operation for
   // operation, as the Eigen form it replaced (R^T t summed as (r0 t0 + r1 t1) + r2 t2), so J is bit-identical.
@@ -123,7 +123,7 @@ Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
     ct[k] = std::cos(theta);
     st[k] = std::sin(theta);
   }
-  Matrix6d J;
+  Matrix6d& J = *J_out;
   for (int k = 5; k >= 0; --k) {
     const DhJoint& j = joints_[static_cast<size_t>(k)];
     const bool revolute = j.type == JointType::kRevolute;
@@ -209,7 +209,6 @@ Matrix6d RobotModel::CameraJacobian(const Joints& q) const {
       J(5, k) = 0.0;
     }
   }
-  return J;
 }
 
 Joints RobotModel::Normalise(const Joints& q) const {

@@ -46,7 +46,13 @@ class RobotModel {
   // Pose of the camera in the robot base frame: X_base = bTc X_c.
   Pose CameraPose(const Joints& q) const;
   // 6 x 6 Jacobian J with Tc = J qdot, the camera twist (v, w) expressed in the camera frame.
-  Matrix6d CameraJacobian(const Joints& q) const;
+  Matrix6d CameraJacobian(const Joints& q) const {
+    Matrix6d J;
+    CameraJacobian(q, &J);
+    return J;
+  }
+  // The same, written into *J (the planner's step fills its force buffer without a 288-byte copy).
+  void CameraJacobian(const Joints& q, Matrix6d* J_out) const;
 
   // q' = (2 q - q_max - q_min) / (q_max - q_min), in [-1, 1] inside the limits.
   Joints Normalise(const Joints& q) const;

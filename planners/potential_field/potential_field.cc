@@ -288,14 +288,21 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         if (vis_gradient && gu == 0.0 && gv == 0.0) continue;  // a point outside the band adds nothing
         const double x = xs[j], y = ys[j], iz = 1.0 / out->Z_m(j);
         // The rows of the normalised point's interaction (PointInteraction), then L' = diag(1/hu, 1/hv) a Lm.
+        // Element by element in scalars (the same operations as the row expressions au l0 + auv l1, av l1 and
+        // Ltg += g l^T): built as Eigen rows they went through the stack and stalled the loads that followed.
         const double xy = x * y;
-        NormalEquations::Row l0, l1;
-        l0 << -iz, 0.0, x * iz, xy, -(1.0 + x * x), y;
-        l1 << 0.0, -iz, y * iz, 1.0 + y * y, -xy, -x;
-        const NormalEquations::Row l_u = au * l0 + auv * l1, l_v = av * l1;
+        const double l0[6] = {-iz, 0.0, x * iz, xy, -(1.0 + x * x), y};
+        const double l1[6] = {0.0, -iz, y * iz, 1.0 + y * y, -xy, -x};
+        NormalEquations::Row l_u, l_v;
+        for (int i = 0; i < 6; ++i) {
+          l_u(i) = au * l0[i] + auv * l1[i];
+          l_v(i) = av * l1[i];
+        }
         if (vis_gradient) {
-          Ltg_u += gu * l_u.transpose();
-          Ltg_v += gv * l_v.transpose();
+          for (int i = 0; i < 6; ++i) {
+            Ltg_u(i) += gu * l_u(i);
+            Ltg_v(i) += gv * l_v(i);
+          }
         } else {
           ne.Add(l_u, gu);
           ne.Add(l_v, gv);
@@ -327,7 +334,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
       if (out->V_q > 0.0) {
         // F_q = -(dq'/dY)^+ grad V_q with dq'/dY = D J^{-1} M (eq. 12 in normalised joints q' = D q + c):
         // its inverse is M^{-1} J D^{-1}.
-        out->J_q = robot.CameraJacobian(q);
+        robot.CameraJacobian(q, &out->J_q);
         out->has_J = true;
         const Vector6d D = robot.NormaliseScale();
         if (joint_gradient) {
