@@ -288,14 +288,21 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         if (vis_gradient && gu == 0.0 && gv == 0.0) continue;  // a point outside the band adds nothing
         const double x = xs[j], y = ys[j], iz = 1.0 / out->Z_m(j);
         // The rows of the normalised point's interaction (PointInteraction), then L' = diag(1/hu, 1/hv) a Lm.
+        // Element by element in scalars (the same operations as the row expressions au l0 + auv l1, av l1 and
+        // Ltg += g l^T): built as Eigen rows they went through the stack and stalled the loads that followed.
         const double xy = x * y;
-        NormalEquations::Row l0, l1;
-        l0 << -iz, 0.0, x * iz, xy, -(1.0 + x * x), y;
-        l1 << 0.0, -iz, y * iz, 1.0 + y * y, -xy, -x;
-        const NormalEquations::Row l_u = au * l0 + auv * l1, l_v = av * l1;
+        const double l0[6] = {-iz, 0.0, x * iz, xy, -(1.0 + x * x), y};
+        const double l1[6] = {0.0, -iz, y * iz, 1.0 + y * y, -xy, -x};
+        NormalEquations::Row l_u, l_v;
+        for (int i = 0; i < 6; ++i) {
+          l_u(i) = au * l0[i] + auv * l1[i];
+          l_v(i) = av * l1[i];
+        }
         if (vis_gradient) {
-          Ltg_u += gu * l_u.transpose();
-          Ltg_v += gv * l_v.transpose();
+          for (int i = 0; i < 6; ++i) {
+            Ltg_u(i) += gu * l_u(i);
+            Ltg_v(i) += gv * l_v(i);
+          }
         } else {
           ne.Add(l_u, gu);
           ne.Add(l_v, gv);
@@ -327,13 +334,13 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
       if (out->V_q > 0.0) {
         // F_q = -(dq'/dY)^+ grad V_q with dq'/dY = D J^{-1} M (eq. 12 in normalised joints q' = D q + c):
         // its inverse is M^{-1} J D^{-1}.
-        out->J_q = robot.CameraJacobian(q);
+        robot.CameraJacobian(q, &out->J_q);
         out->has_J = true;
         const Vector6d D = robot.NormaliseScale();
         if (joint_gradient) {
           // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q. The factor of J is kept for
           // the joint step from this pose.
-          out->J_lu = JacobianLu(out->J_q);
+          out->J_lu.Factor(out->J_q);
           out->has_J_lu = true;
           const Vector6d x = out->J_lu.SolveTransposed(grad.cwiseProduct(D));
           if (x.allFinite()) {
@@ -497,6 +504,7 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   }
   double best = (Y - goal).norm();
   double window_start_best = best;
+  JacobianLu lu_storage;  // the joint step's factor when the joint force did not factor J
   long window_start = 0;
 
   for (long k = 0;; ++k) {
@@ -547,17 +555,22 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     bool accepted = false;
     // Joint path (10): q_{k+1} = q_k + J^{-1}(q_k) M(Y_k) (Y_{k+1} - Y_k), J factored once for every halving
     // (and not again when the joint force already did), M(Y_k) from one evaluation of the pose's trigonometry.
-    JacobianLu lu;
+    const JacobianLu* lu = nullptr;  // the joint force's factor, or this step's (no copy of either)
     if (has_robot) {
-      lu = ft.has_J_lu ? ft.J_lu : JacobianLu(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q));
-      if (!lu.WellConditioned(opt.min_jacobian_ratio)) {
+      if (ft.has_J_lu) {
+        lu = &ft.J_lu;
+      } else {
+        lu_storage.Factor(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q));
+        lu = &lu_storage;
+      }
+      if (!lu->WellConditioned(opt.min_jacobian_ratio)) {
         return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm at ||Y|| = " +
                                                    std::to_string(Y.norm()));
       }
     }
     for (int h = 0; h <= opt.max_step_halvings; ++h, step *= 0.5) {
       Ynext = Y + step * F / Fn;
-      if (has_robot) qnext = q + lu.Solve(ApplyM(ft.trig, ft.R, Ynext - Y, scale));
+      if (has_robot) qnext = q + lu->Solve(ApplyM(ft.trig, ft.R, Ynext - Y, scale));
       ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext, scene);
       const bool image_ok = !use_vis || (fnext.in_front && fnext.inside);
       const bool joints_ok = !use_joints || fnext.ok;  // ok is false once a joint is at or beyond its limit
