@@ -17,6 +17,9 @@ namespace {
 std::mutex g_mutex;
 std::shared_ptr<spdlog::logger> g_logger;
 std::atomic<int> g_level{static_cast<int>(LogLevel::kOff)};
+// Set once by ForwardLogTo (in a module, before its first message), then only read.
+LogHost g_host;
+std::atomic<bool> g_forwarded{false};
 
 spdlog::level::level_enum SpdLevel(LogLevel l) {
   switch (l) {
@@ -84,14 +87,21 @@ void SetLogSink(std::ostream* os, LogLevel level) {
   g_level = static_cast<int>(level);
 }
 
-LogLevel CurrentLogLevel() { return static_cast<LogLevel>(g_level.load(std::memory_order_relaxed)); }
+LogLevel CurrentLogLevel() {
+  if (g_forwarded.load(std::memory_order_acquire)) return g_host.current_level();
+  return static_cast<LogLevel>(g_level.load(std::memory_order_relaxed));
+}
 
 bool LogEnabled(LogLevel level) {
-  return level != LogLevel::kOff && static_cast<int>(level) >= g_level.load(std::memory_order_relaxed);
+  return level != LogLevel::kOff && static_cast<int>(level) >= static_cast<int>(CurrentLogLevel());
 }
 
 void Log(LogLevel level, const std::string& message) {
   if (!LogEnabled(level)) return;
+  if (g_forwarded.load(std::memory_order_acquire)) {
+    g_host.log(level, message);
+    return;
+  }
   std::shared_ptr<spdlog::logger> logger;
   {
     std::lock_guard<std::mutex> lock(g_mutex);
@@ -103,6 +113,19 @@ void Log(LogLevel level, const std::string& message) {
   for (char c : message) line += (c == '\n' || c == '\r') ? ' ' : c;
   while (!line.empty() && line.back() == ' ') line.pop_back();
   logger->log(spdlog::source_loc{}, SpdLevel(level), spdlog::string_view_t(line.data(), line.size()));
+}
+
+LogHost ThisLogHost() {
+  LogHost h;
+  h.current_level = &CurrentLogLevel;
+  h.log = &Log;
+  return h;
+}
+
+void ForwardLogTo(const LogHost& host) {
+  if (host.current_level == nullptr || host.log == nullptr || g_forwarded.load(std::memory_order_acquire)) return;
+  g_host = host;
+  g_forwarded.store(true, std::memory_order_release);
 }
 
 }  // namespace vsplan

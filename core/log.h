@@ -29,6 +29,16 @@ inline void LogInfo(const std::string& message) { Log(LogLevel::kInfo, message);
 inline void LogWarn(const std::string& message) { Log(LogLevel::kWarn, message); }
 inline void LogDebug(const std::string& message) { Log(LogLevel::kDebug, message); }
 
+// A module or plugin (core/plugin.h) holds a copy of this file of its own, whose sink nobody sets: the loader
+// hands it the host's functions, and from then on its CurrentLogLevel, LogEnabled and Log go through them, so
+// that its messages (OMPL's among them) land where the application's do, at the level the application set.
+struct LogHost {
+  LogLevel (*current_level)() = nullptr;
+  void (*log)(LogLevel level, const std::string& message) = nullptr;
+};
+LogHost ThisLogHost();                   // this copy's own functions
+void ForwardLogTo(const LogHost& host);  // call once, before the first message; ignored if a function is null
+
 // Sets the sink for its lifetime, then sends messages nowhere again.
 class LogSinkScope {
  public:
