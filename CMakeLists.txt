@@ -219,20 +219,50 @@ add_library(vsplan_planners
   planners/classic/predictive.cc
   planners/register_all.cc
 )
-target_link_libraries(vsplan_planners PUBLIC vsplan_core PRIVATE vsplan_ompl_planners vsplan_nlopt_planners vsplan::nlopt)
+# NLopt here only for the predictive tracker (planners/classic/predictive.cc); the NLopt planners are a module.
+target_link_libraries(vsplan_planners PUBLIC vsplan_core PRIVATE vsplan_planner_specs vsplan::nlopt)
 
-# OMPL and NLopt are linked only by their planner folders. planners/common/: what both share (the image model).
+# The OMPL and NLopt families are modules (issue 13, core/plugin.h): libvsplan_ompl.so and libvsplan_nlopt.so,
+# dlopen()ed by the registry on the first use of one of their planners, so that a process which does not use
+# them does not load and relocate OMPL (+ Boost) at start-up. The host declares their planners from
+# vsplan_planner_specs (names, option tables, capabilities; neither library's headers). OMPL and NLopt are
+# linked only by their planner folders. planners/common/: what both share (the image model).
+add_library(vsplan_planner_specs STATIC planners/ompl/ompl_options.cc planners/nlopt/nlopt_options.cc)
+target_link_libraries(vsplan_planner_specs PUBLIC vsplan_core)
+target_compile_options(vsplan_planner_specs PRIVATE ${VSPLAN_WARNINGS})
 add_library(vsplan_planner_common STATIC planners/common/image_model.cc)
 target_link_libraries(vsplan_planner_common PUBLIC vsplan_core)
 target_compile_options(vsplan_planner_common PRIVATE ${VSPLAN_WARNINGS})
 add_library(vsplan_ompl_planners STATIC planners/ompl/ompl_planners.cc planners/ompl/ompl_messages.cc)
-target_link_libraries(vsplan_ompl_planners PUBLIC vsplan_core vsplan_planner_common PRIVATE vsplan::ompl)
+target_link_libraries(vsplan_ompl_planners PUBLIC vsplan_core vsplan_planner_common vsplan_planner_specs PRIVATE vsplan::ompl)
 target_compile_options(vsplan_ompl_planners PRIVATE ${VSPLAN_WARNINGS})
 add_library(vsplan_nlopt_planners STATIC planners/nlopt/nlopt_planners.cc planners/nlopt/trajectory_model.cc)
-target_link_libraries(vsplan_nlopt_planners PUBLIC vsplan_core vsplan_planner_common PRIVATE vsplan::nlopt)
+target_link_libraries(vsplan_nlopt_planners PUBLIC vsplan_core vsplan_planner_common vsplan_planner_specs PRIVATE vsplan::nlopt)
 target_compile_options(vsplan_nlopt_planners PRIVATE ${VSPLAN_WARNINGS})
+set_target_properties(vsplan_planner_specs vsplan_planner_common vsplan_ompl_planners vsplan_nlopt_planners
+  PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Where the modules are built (the build tree's module folder, searched last) and installed (relative to the
+# executable, searched first): core/plugin.cc.
+set(VSPLAN_BUILD_MODULE_DIR "${CMAKE_BINARY_DIR}/lib/vsplan")
+include(GNUInstallDirs)
+file(RELATIVE_PATH VSPLAN_MODULE_RELDIR "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"
+  "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/vsplan")
+set_property(SOURCE core/plugin.cc APPEND PROPERTY COMPILE_DEFINITIONS
+  VSPLAN_MODULE_RELDIR="${VSPLAN_MODULE_RELDIR}" VSPLAN_BUILD_MODULE_DIR="${VSPLAN_BUILD_MODULE_DIR}")
+set(VSPLAN_MODULES vsplan_ompl vsplan_nlopt)
+add_library(vsplan_ompl MODULE planners/ompl/ompl_module.cc)
+target_link_libraries(vsplan_ompl PRIVATE vsplan_ompl_planners)
+add_library(vsplan_nlopt MODULE planners/nlopt/nlopt_module.cc)
+target_link_libraries(vsplan_nlopt PRIVATE vsplan_nlopt_planners)
+foreach(_m IN LISTS VSPLAN_MODULES)
+  set_target_properties(${_m} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${VSPLAN_BUILD_MODULE_DIR}")
+  target_compile_options(${_m} PRIVATE ${VSPLAN_WARNINGS})
+endforeach()
+# Whatever links the planners gets the modules built (tests, benchmarks, the command line).
+add_dependencies(vsplan_planners vsplan_ompl vsplan_nlopt)
 
-# estimators/: pose, homography, fundamental matrix and scaled reconstruction (OpenCV + Ceres inside only).
+# estimators/: pose, homography, fundamental matrix and scaled reconstruction (OpenCV + Ceres inside only), as a
+# static library ...
 add_library(vsplan_estimators STATIC
   estimators/pose.cc
   estimators/homography.cc
@@ -240,12 +270,22 @@ add_library(vsplan_estimators STATIC
 )
 target_link_libraries(vsplan_estimators PUBLIC vsplan_core PRIVATE vsplan::ceres vsplan::opencv)
 target_compile_options(vsplan_estimators PRIVATE ${VSPLAN_WARNINGS})
+set_target_properties(vsplan_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# ... and as the module libvsplan_estimators.so, which the run pipeline loads on first use (issue 13,
+# estimators/estimators_module.h); the static library serves the estimators' own tests and benchmarks.
+add_library(vsplan_estimators_module MODULE estimators/estimators_module.cc)
+target_link_libraries(vsplan_estimators_module PRIVATE vsplan_estimators)
+set_target_properties(vsplan_estimators_module PROPERTIES OUTPUT_NAME vsplan_estimators
+  LIBRARY_OUTPUT_DIRECTORY "${VSPLAN_BUILD_MODULE_DIR}")
+target_compile_options(vsplan_estimators_module PRIVATE ${VSPLAN_WARNINGS})
+list(APPEND VSPLAN_MODULES vsplan_estimators_module)
 target_compile_options(vsplan_planners PRIVATE ${VSPLAN_WARNINGS})
 
 # The run pipeline (scenario -> problem -> plan -> closed loop -> metrics): above core, planners and
 # estimators, since an unknown target's problem comes from the estimators.
 add_library(vsplan_pipeline STATIC pipeline/run.cc)
-target_link_libraries(vsplan_pipeline PUBLIC vsplan_planners vsplan_estimators)
+target_link_libraries(vsplan_pipeline PUBLIC vsplan_planners)
+add_dependencies(vsplan_pipeline vsplan_estimators_module)
 target_compile_options(vsplan_pipeline PRIVATE ${VSPLAN_WARNINGS})
 
 # Provenance compiled into the binary (manifest.json, `vsplan --version`): the library versions and flags at
@@ -332,6 +372,7 @@ install(TARGETS vsplan_core EXPORT vsplanTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vsplan)
 install(DIRECTORY core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vsplan/core FILES_MATCHING PATTERN "*.h")
 install(TARGETS vsplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${VSPLAN_MODULES} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vsplan)
 install(EXPORT vsplanTargets NAMESPACE vsplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsplan)
 configure_package_config_file(cmake/vsplanConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/vsplanConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsplan)

@@ -15,10 +15,9 @@
 #include "core/certificate.h"
 #include "core/control.h"
 #include "core/limits.h"
-#include "estimators/homography.h"
+#include "core/plugin.h"
+#include "estimators/estimators_module.h"
 #include "planners/classic/predictive.h"
-#include "estimators/pose.h"
-#include "estimators/reconstruction.h"
 
 namespace vsplan {
 
@@ -63,8 +62,17 @@ bool TruePlane(const Scenario& sc, Eigen::Vector3d* n_star, double* d_star_m) {
 
 namespace {
 
+// The estimators (OpenCV, Ceres) are a module, loaded by the first scenario that needs one (estimators_module.h).
+const EstimatorsApi* Estimators(std::string* error) {
+  void* entry = ModuleSymbol(kEstimatorsModule, kEstimatorsEntryPoint, error);
+  if (entry == nullptr) return nullptr;
+  const EstimatorsApi* api = reinterpret_cast<EstimatorsEntry>(entry)(kEstimatorsApiVersion);
+  if (api == nullptr) *error = ModuleFileName(kEstimatorsModule) + ": another version of the estimators' table";
+  return api;
+}
+
 // Section IV: the scaled Euclidean reconstruction from the initial and desired images.
-bool ReconstructUnknownTarget(const Scenario& sc, PlanningProblem* p, std::string* why) {
+bool ReconstructUnknownTarget(const Scenario& sc, const EstimatorsApi& est, PlanningProblem* p, std::string* why) {
   const int n = static_cast<int>(sc.points_target.cols());
   bool planar = true;
   {
@@ -81,7 +89,7 @@ bool ReconstructUnknownTarget(const Scenario& sc, PlanningProblem* p, std::strin
     // One consistent reconstruction: the decomposition constrained to the epipole of F, then a bundle
     // adjustment of the scaled structure with the estimated intrinsics (estimators/reconstruction.h, issue 16).
     NonPlanarReconstruction r;
-    if (!ReconstructNonPlanar(p->camera, p->initial_image_px, p->desired_image_px, sc.plane_points,
+    if (!est.reconstruct_non_planar(p->camera, p->initial_image_px, p->desired_image_px, sc.plane_points,
                               NonPlanarOptions{}, &r) &&
         r.status != EstimateStatus::kNotConverged) {
       *why = std::string("non-planar reconstruction: ") + ToString(r.status) + ": " + r.message;
@@ -95,21 +103,21 @@ bool ReconstructUnknownTarget(const Scenario& sc, PlanningProblem* p, std::strin
   Eigen::Matrix3d G;
   {
     HomographyEstimate h;
-    if (!EstimateHomography(p->camera, p->initial_image_px, p->desired_image_px, hopt, &h)) {
+    if (!est.estimate_homography(p->camera, p->initial_image_px, p->desired_image_px, hopt, &h)) {
       *why = std::string("homography: ") + ToString(h.status) + ": " + h.message;
       return false;
     }
     G = h.G;
   }
   HomographyDecomposition dec;
-  if (!DecomposeHomography(p->camera, G, p->initial_image_px, p->desired_image_px, DecompositionOptions{}, &dec)) {
+  if (!est.decompose_homography(p->camera, G, p->initial_image_px, p->desired_image_px, DecompositionOptions{}, &dec)) {
     *why = std::string("homography decomposition: ") + ToString(dec.status) + ": " + dec.message;
     return false;
   }
   PointVec ratios;
   std::string msg;
   const EstimateStatus st =
-      PlaneDistanceRatios(p->camera, dec.R, dec.t_d, dec.n, p->initial_image_px, p->desired_image_px, &ratios, &msg);
+      est.plane_distance_ratios(p->camera, dec.R, dec.t_d, dec.n, p->initial_image_px, p->desired_image_px, &ratios, &msg);
   if (st != EstimateStatus::kOk) {
     *why = std::string("ratios (25): ") + ToString(st) + ": " + msg;
     return false;
@@ -146,9 +154,13 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
     // With a wrong camera they differ from the truth, but their images match the measurements.
     PoseEstimate ei, ed;
     const PoseOptions popt;
-    if (!EstimatePose(p.camera, sc.points_target, p.initial_image_px, popt, &ei)) {
+    std::string error;
+    const EstimatorsApi* est = Estimators(&error);
+    if (est == nullptr) {
+      if (setup_error) *setup_error = "planner.poses: from_images: " + error;
+    } else if (!est->estimate_pose(p.camera, sc.points_target, p.initial_image_px, popt, &ei)) {
       if (setup_error) *setup_error = "planner.poses: from_images: the initial pose: " + std::string(ToString(ei.status)) + ": " + ei.message;
-    } else if (!EstimatePose(p.camera, sc.points_target, p.desired_image_px, popt, &ed)) {
+    } else if (!est->estimate_pose(p.camera, sc.points_target, p.desired_image_px, popt, &ed)) {
       if (setup_error) *setup_error = "planner.poses: from_images: the desired pose: " + std::string(ToString(ed.status)) + ": " + ed.message;
     } else {
       p.desired_T_target = ed.cTo;
@@ -161,7 +173,8 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
     TruePlane(sc, &n_true, &d_true);
     p.d_hat_m = sc.d_hat_m > 0.0 ? sc.d_hat_m : d_true;
     std::string why;
-    if (!ReconstructUnknownTarget(sc, &p, &why) && setup_error && setup_error->empty()) {
+    const EstimatorsApi* est = Estimators(&why);
+    if ((est == nullptr || !ReconstructUnknownTarget(sc, *est, &p, &why)) && setup_error && setup_error->empty()) {
       *setup_error = "unknown target: " + why;
     }
     p.target_known = false;
@@ -417,6 +430,11 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   Options options;
   std::vector<std::string> unused;
   if (!OptionsForPlanner(sc, registry, name, &options, &unused, error)) return false;
+  // A scenario that needs the estimators needs their module: its absence is the installation's fault, not the run's.
+  if ((sc.poses_from_images || !sc.target_known) && Estimators(error) == nullptr) {
+    *error = "the estimators (planner.poses: from_images, or an unknown target): " + *error;
+    return false;
+  }
   auto planner = registry.Create(name, options, error);
   if (!planner) return false;
   RunStages st{sc, out, sc.has_robot ? &sc.robot : nullptr};

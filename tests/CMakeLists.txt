@@ -29,9 +29,14 @@ vsplan_test(cli_test)
 add_dependencies(cli_test vsplan)
 vsplan_test(estimators_test)
 target_link_libraries(estimators_test PRIVATE vsplan_estimators)
+# These two call estimators directly too (the pipeline reaches them through the module, issue 13).
+target_link_libraries(sim_test PRIVATE vsplan_estimators)
+target_link_libraries(unknown_target_test PRIVATE vsplan_estimators)
 vsplan_test(nlopt_test)
+target_link_libraries(nlopt_test PRIVATE vsplan_nlopt_planners)  # its trajectory model, tested directly
 vsplan_test(ompl_test)
 vsplan_test(options_test)
+vsplan_test(module_test)
 vsplan_test(bench_test)
 vsplan_test(csv_test)
 vsplan_test(runner_test)
@@ -66,7 +71,8 @@ add_test(NAME build.LayeringOfTheSources COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 # Issue 10: no binary exports an Eigen template instance for libompl.so to bind to (CMakeLists.txt, visibility).
 add_test(NAME build.NoEigenSymbolIsExported
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:vsplan> $<TARGET_FILE:ompl_test>
-          $<TARGET_FILE:conformance_test>)
+          $<TARGET_FILE:conformance_test> $<TARGET_FILE:vsplan_ompl> $<TARGET_FILE:vsplan_nlopt>
+          $<TARGET_FILE:vsplan_estimators_module>)
 
 # ViSP's Viper 850 and Afma6 models as committed data (tests/visp_fixture/visp_robots.txt), compared with
 # vsplan's by robot_fixture_test without ViSP. The generator is built only where ViSP is installed

@@ -41,8 +41,9 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Result Vsplan(const std::string& args) {
-    const std::string cmd = std::string(VSPLAN_BINARY) + " " + args + " > " + (dir_ / "stdout").string() + " 2> " +
+  // `env`: variables for the command, e.g. "VSPLAN_MODULE_DIR=/x".
+  Result Vsplan(const std::string& args, const std::string& env = "") {
+    const std::string cmd = (env.empty() ? "" : env + " ") + std::string(VSPLAN_BINARY) + " " + args + " > " + (dir_ / "stdout").string() + " 2> " +
                             (dir_ / "stderr").string();
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(dir_ / "stdout"), Slurp(dir_ / "stderr")};
@@ -204,6 +205,46 @@ TEST_F(Cli, ListPlanners) {
   std::istringstream names(r.out);
   std::string name;
   while (std::getline(names, name)) EXPECT_NE(doc.find("`" + name + "`"), std::string::npos) << name << " in docs/cli.md";
+}
+
+// Issue 13: the OMPL and NLopt planners and the estimators are modules, loaded on first use (core/plugin.h).
+// With VSPLAN_MODULE_DIR naming an empty folder no module can be found: what needs none works as before.
+TEST_F(Cli, ListingAndAKnownTargetRunLoadNoModule) {
+  const std::string none = "VSPLAN_MODULE_DIR=" + (dir_ / "no_modules").string();
+  fs::create_directories(dir_ / "no_modules");
+  const Result with = Vsplan("list planners --verbose");
+  const Result without = Vsplan("list planners --verbose", none);
+  EXPECT_EQ(without.code, 0) << without.err;
+  EXPECT_EQ(without.out, with.out);  // every planner, its description and options, declared without its code
+  for (const char* n : {"ompl_rrtconnect\t", "ompl_bitstar\t", "nlopt_slsqp\t", "nlopt_cobyla\t"}) {
+    EXPECT_NE(without.out.find(n), std::string::npos) << n;
+  }
+  const Result run = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                                " --out " + (dir_ / "out").string(),
+                            none);
+  EXPECT_EQ(run.code, 0) << run.err;
+}
+
+// A missing module: one line naming the file, exit 2, nothing written (not a crash).
+TEST_F(Cli, AMissingModuleIsOneLineNamingTheFile) {
+  const std::string none = "VSPLAN_MODULE_DIR=" + (dir_ / "no_modules").string();
+  const fs::path ompl = Variant("ompl", "name: potential_field\n  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 500}",
+                                "name: ompl_rrtconnect");
+  const fs::path nlopt = Variant("nlopt", "name: potential_field\n  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 500}",
+                                 "name: nlopt_slsqp");
+  const fs::path unknown = testing_util::SourcePath("bench/scenarios/paper/unknown_planar_correct.yaml");
+  for (const auto& [scenario, file] : {std::pair{ompl, "libvsplan_ompl.so"}, std::pair{nlopt, "libvsplan_nlopt.so"},
+                                       std::pair{unknown, "libvsplan_estimators.so"}}) {
+    const fs::path out = dir_ / "out";
+    const Result r = Vsplan("run " + scenario.string() + " --out " + out.string(), none);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(scenario.string()), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(Vsplan("run " + scenario.string() + " --out " + out.string()).code, 0) << scenario;  // found normally
+    fs::remove_all(out);
+  }
 }
 
 TEST_F(Cli, RunWritesTheThreeFiles) {

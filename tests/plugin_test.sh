@@ -13,6 +13,19 @@ cmake -S "$src/examples/planner_plugin" -B "$work/plugin" -DCMAKE_PREFIX_PATH="$
 cmake --build "$work/plugin" -j1 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
 lib="$work/plugin/libvsplan_example_planner.so"
 vs="$work/prefix/bin/vsplan"
+# Issue 13: the installed vsplan loads its own modules, from ../lib/vsplan beside it (not the build tree's).
+for m in ompl nlopt estimators; do
+  [ -f "$work/prefix/lib/vsplan/libvsplan_$m.so" ] || { echo "module $m not installed"; ls -R "$work/prefix"; exit 1; }
+done
+sed 's/^  name: potential_field$/  name: ompl_rrtconnect/; s/^  options: {gamma: 1, chi: 1, alpha_px: 40, n_poses: 500}$/  options: {n_poses: 50}/' \
+  "$src/bench/scenarios/paper/known_planar.yaml" > "$work/ompl.yaml"
+for sc in "$work/ompl.yaml" "$src/bench/scenarios/paper/unknown_planar_correct.yaml"; do
+  LD_DEBUG=files "$vs" run "$sc" --out "$work/mod_run" > /dev/null 2> "$work/ld.log" || { tail "$work/ld.log"; exit 1; }
+  grep -q "file=$work/prefix/bin/../lib/vsplan/libvsplan_.*\.so .*dynamically loaded" "$work/ld.log" ||
+    { echo "the installed vsplan did not load its installed module for $sc"; grep 'file=.*vsplan' "$work/ld.log"; exit 1; }
+  grep -q "file=$build/lib/vsplan/" "$work/ld.log" && { echo "the installed vsplan loaded a module of the build tree"; exit 1; }
+  rm -rf "$work/mod_run"
+done
 "$vs" --plugin "$lib" list planners | grep -qx example_slerp || { echo "example_slerp not listed"; exit 1; }
 "$vs" list planners | grep -qx example_slerp && { echo "listed without the plugin"; exit 1; }
 "$vs" --plugin "$lib" run "$src/bench/scenarios/paper/fig10.yaml" --planner example_slerp --out "$work/run" > /dev/null

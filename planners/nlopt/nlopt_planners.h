@@ -50,6 +50,7 @@
 // message gives both). Deterministic: no randomness; only a binding time limit can change the result.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,13 @@ struct NloptPlannerOptions {
   static const OptionTable<NloptPlannerOptions>& Table();  // the rows the above come from (core/options.h)
 };
 
+const char* NloptAlgorithmName(NloptAlgorithm a);  // "nlopt_slsqp", "nlopt_cobyla"
+
+// Adds the two planners' specs (names, descriptions, the option table, capabilities) to `registry`, the
+// factory of each made by `factory(algorithm)`: nlopt_options.cc, no NLopt header, so that the host declares
+// them (planners/register_all.cc) and loads the code, the module vsplan_nlopt, on first use (issue 13).
+void AddNloptSpecs(Registry* registry, const std::function<PlannerFactory(NloptAlgorithm)>& factory);
+// The same specs with the code itself as their factories (nlopt_planners.cc, in the module).
 void RegisterNlopt(Registry* registry);
 
 }  // namespace vsplan

@@ -6,6 +6,7 @@
 #include "core/metrics.h"
 #include "planners/common/image_model.h"
 #include "planners/ompl/ompl_messages.h"
+#include "planners/ompl/ompl_options.h"
 
 #include <algorithm>
 #include <chrono>
@@ -49,8 +50,10 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-enum class Algorithm { kRRTConnect, kRRTstar, kPRMstar, kBITstar };
-enum class Objective { kLength, kLengthClearance };
+using ompl_family::Algorithm;
+using ompl_family::AlgorithmName;
+using ompl_family::Objective;
+using ompl_family::OmplOptions;
 
 constexpr double kMinDepthM = 1e-3;         // a point is in front when Z > 1e-3 m
 constexpr double kBaseResolution = 0.002;   // base motion-check step, fraction of the maximum extent
@@ -58,71 +61,6 @@ constexpr double kMinStepFraction = 1e-6;   // smallest halved step, fraction of
 constexpr double kClearanceOffset = 0.05;   // c + 0.05 in the clearance cost 1 / (c + 0.05)
 constexpr int kRandomIkSeeds = 48;
 
-// The keys, bounds and help of every field: Table() below (and docs/planner_options.md).
-struct OmplOptions {
-  Algorithm algorithm = Algorithm::kRRTConnect;  // not an option: one registered planner per algorithm
-  double time_s = 1.0;               // s
-  int seed = 1;                      // >= 1
-  double range = 0.0;                // state units (0: OMPL's default)
-  Objective objective = Objective::kLength;
-  double clearance_weight = 0.1;     // length_clearance only
-  bool simplify = true;
-  int n_poses = 500;                 // the plan has n_poses + 1 poses
-  double min_margin_px = 20.0;            // px, hard margin of every point to the image border
-  double joint_margin = 0.02;        // fraction of each joint's range
-  double box_margin = 0.5;           // m (translation) or rad (theta-u)
-  double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i||
-
-  bool IsValid(std::string* error) const;
-  // The keys that algorithm a does not have (range belongs to the two RRTs only).
-  static std::vector<std::string> Without(Algorithm a) {
-    if (a == Algorithm::kRRTConnect || a == Algorithm::kRRTstar) return {};
-    return {"range"};
-  }
-  static const OptionTable<OmplOptions>& Table();
-  static bool FromOptions(Algorithm a, const Options& o, OmplOptions* out, std::string* error) {
-    OmplOptions p;
-    p.algorithm = a;
-    if (!Table().Read(o, &p, error)) return false;
-    *out = p;
-    return true;
-  }
-};
-
-// The image margin was called alpha_px, like potential_field's band; a swap carried one into the other.
-constexpr const char* kAlphaPxRenamed =
-    "renamed min_margin_px (a hard margin here; alpha_px is potential_field's repulsion band, docs/planner_options.md)";
-
-const OptionTable<OmplOptions>& OmplOptions::Table() {
-  using P = OmplOptions;
-  static const OptionTable<P> table =
-      OptionTable<P>()
-          .Real("time_s", &P::time_s, Bound::Above(0), "s",
-                "OMPL solve time (also cut by planner.max_time_s); RRTConnect stops at its first solution")
-          .Integer("seed", &P::seed, Bound::AtLeast(1), "",
-                   "ompl::RNG::setSeed before the space is built (OMPL ignores 0)")
-          .Real("range", &P::range, Bound::AtLeast(0), "state units",
-                "RRT step (0: OMPL's default, 0.2 * maximum extent); the two RRTs only")
-          .Choice("objective", &P::objective,
-                  {{"length", Objective::kLength}, {"length_clearance", Objective::kLengthClearance}},
-                  "path length, or length + clearance_weight * integral of 1 / (c + 0.05)")
-          .Real("clearance_weight", &P::clearance_weight, Bound::AtLeast(0), "",
-                "weight of the clearance term (length_clearance only)")
-          .Flag("simplify", &P::simplify, "simplify the path before resampling")
-          .Integer("n_poses", &P::n_poses, Bound::AtLeast(2), "poses", "the plan has n_poses + 1 poses")
-          .Real("min_margin_px", &P::min_margin_px, Bound::Above(0), "px",
-                "minimum distance of every point to the image border")
-          .Real("joint_margin", &P::joint_margin, Bound::In(0, 0.5, false, true), "fraction of range",
-                "removed from each joint's range at both ends (arm only)")
-          .Real("box_margin", &P::box_margin, Bound::Above(0), "m or rad",
-                "enlargement of the Y box on every axis (free flyer, unknown target)")
-          .Real("min_jacobian_ratio", &P::min_jacobian_ratio, Bound::In(0, 1, false, true), "",
-                "singularity threshold on |det J| / prod ||J_i|| (arm only)")
-          .Retired("alpha_px", kAlphaPxRenamed);
-  return table;
-}
-
-bool OmplOptions::IsValid(std::string* error) const { return Table().Check(*this, error); }
 
 // ---------------------------------------------------------------------------------------------------------
 // The geometry of one problem, independent of OMPL: a state x is Y (free flyer, or any unknown target: the
@@ -380,16 +318,6 @@ bool ValidateProblem(const PlanningProblem& p, std::string* why) {
 std::mutex& OmplMutex() {
   static std::mutex m;
   return m;
-}
-
-const char* AlgorithmName(Algorithm a) {
-  switch (a) {
-    case Algorithm::kRRTConnect: return "ompl_rrtconnect";
-    case Algorithm::kRRTstar: return "ompl_rrtstar";
-    case Algorithm::kPRMstar: return "ompl_prmstar";
-    case Algorithm::kBITstar: return "ompl_bitstar";
-  }
-  return "ompl";
 }
 
 // The ends and bounds of the search: joint space (arm) or Y (free camera).
@@ -873,32 +801,16 @@ bool OmplPlanner::FollowJointsBy10(const PlanningProblem& problem, const Model& 
   return true;
 }
 
-// RRT*, PRM* and BIT* are anytime planners that use their whole time budget: the path depends on how many
-// iterations fit in it, so they are not deterministic. RRTConnect stops at its first solution.
-PlannerCapabilities Capabilities(Algorithm a) {
-  PlannerCapabilities c;
-  c.deterministic = a == Algorithm::kRRTConnect;
-  return c;
-}
-
-void Add(Registry* registry, Algorithm a, const char* description) {
-  registry->Add(PlannerSpec::WithOptions(AlgorithmName(a), description, OmplOptions::Table().Info(OmplOptions::Without(a)),
-                            [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
-                              OmplOptions p;
-                              if (!OmplOptions::FromOptions(a, o, &p, error)) return nullptr;
-                              return std::make_unique<OmplPlanner>(p);
-                            },
-                            Capabilities(a), OmplOptions::Table().retired()));
-}
-
 }  // namespace
 
 void RegisterOmpl(Registry* registry) {
-  Add(registry, Algorithm::kRRTConnect,
-      "OMPL RRTConnect in joint space (arm) or in Y (free camera); points kept min_margin_px inside the image");
-  Add(registry, Algorithm::kRRTstar, "OMPL RRT* (anytime, uses all of time_s), same spaces and constraints");
-  Add(registry, Algorithm::kPRMstar, "OMPL PRM* (anytime, uses all of time_s), same spaces and constraints");
-  Add(registry, Algorithm::kBITstar, "OMPL BIT* (anytime, uses all of time_s), same spaces and constraints");
+  ompl_family::AddSpecs(registry, [](Algorithm a) -> PlannerFactory {
+    return [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
+      OmplOptions p;
+      if (!OmplOptions::FromOptions(a, o, &p, error)) return nullptr;
+      return std::make_unique<OmplPlanner>(p);
+    };
+  });
 }
 
 }  // namespace vsplan

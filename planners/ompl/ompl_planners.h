@@ -1,6 +1,7 @@
 // OMPL sampling planners behind the common interface (issue 4): ompl_rrtconnect, ompl_rrtstar, ompl_prmstar,
 // ompl_bitstar (ompl::geometric::RRTConnect, RRTstar, PRMstar, BITstar, OMPL 1.5). OMPL headers stay inside
-// planners/ompl/*.cc; this header only registers the planners.
+// planners/ompl/ompl_planners.cc and ompl_messages.cc (the module vsplan_ompl); the names, options and
+// capabilities are in ompl_options.h, without OMPL, for the host's registry (issue 13).
 //
 // Known or unknown target (like potential_field). Two configuration spaces:
 //   - with an arm (problem.robot != nullptr) and a known target: joint space, a 6-D box = the joint limits shrunk by
@@ -50,7 +51,7 @@
 // against the problem) -> invalid_input; IK failure, CRASH / ABORT / an exception, an invalid resampled path
 // -> planning_failed. OMPL's console output is silenced (LOG_NONE and no output handler).
 //
-// Options: the table OmplOptions::Table() in ompl_planners.cc (keys, defaults, bounds, units), documented in
+// Options: the table OmplOptions::Table() in ompl_options.cc (keys, defaults, bounds, units), documented in
 // docs/planner_options.md. OMPL 1.5's seed is process-global: Solve calls of these planners are serialised by a
 // process-wide mutex (the clock starts once it is held); different seeds in parallel threads are not supported
 // by OMPL itself. Termination::max_iterations bounds OMPL's own iterations (evaluations of the termination
@@ -62,6 +63,8 @@
 
 namespace vsplan {
 
+// The four planners with the code itself as their factories (in the module; the host declares them from
+// ompl_family::AddSpecs and loads the module on first use).
 void RegisterOmpl(Registry* registry);
 
 }  // namespace vsplan
