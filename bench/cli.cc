@@ -433,8 +433,8 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   if (!LogLevelOf(a, &log_level, err)) return kExitBadInput;
   const LogSinkScope log_scope(&err, log_level);
 
-  const std::vector<std::string> builtin_names = BuiltinRegistry().Names();
   Registry registry = MakeBuiltinRegistry();  // built once, the plugins' planners added, passed down
+  const std::vector<std::string> builtin_names = registry.Names();  // before any plugin's (not a second registry)
   for (const auto& path : a.plugins) {
     std::string why;
     if (!LoadPlugin(path, &registry, &why)) {
