@@ -184,6 +184,20 @@ bool LogLevelOf(const CliArgs& a, LogLevel* level, std::ostream& err) {
   return true;
 }
 
+// What a planner promises (PlannerCapabilities), as `list planners --verbose` prints it.
+std::string Promises(const PlannerCapabilities& c) {
+  std::string p;
+  const auto add = [&p](bool on, const char* what) {
+    if (on) p += (p.empty() ? "" : ", ") + std::string(what);
+  };
+  add(c.plans_path, "plans a path");
+  add(c.keeps_visibility, "keeps visibility");
+  add(c.keeps_joint_limits, "keeps joint limits");
+  add(c.deterministic, "deterministic");
+  add(c.unknown_target, "unknown target");
+  return p.empty() ? "nothing" : p;
+}
+
 int RunList(const CliArgs& a, const Registry& registry, std::ostream& out) {
   for (const auto& name : registry.Names()) {
     out << name;
@@ -195,6 +209,7 @@ int RunList(const CliArgs& a, const Registry& registry, std::ostream& out) {
         out << "\n  " << o.key << " = " << o.default_value << (o.unit.empty() ? "" : " " + o.unit) << "  ("
             << o.allowed << ")  " << o.help;
       }
+      out << "\n  promises: " << Promises(s->capabilities);
     }
     out << '\n';
   }

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/log.h"
+#include "core/planner.h"
 #include "test_util.h"
 
 namespace vsplan {
@@ -205,6 +206,22 @@ TEST_F(Cli, ListPlanners) {
   std::istringstream names(r.out);
   std::string name;
   while (std::getline(names, name)) EXPECT_NE(doc.find("`" + name + "`"), std::string::npos) << name << " in docs/cli.md";
+}
+
+// --verbose says what each planner promises (its PlannerCapabilities), module planners included.
+TEST_F(Cli, ListPlannersVerboseSaysWhatEachPromises) {
+  const Result r = Vsplan("list planners --verbose");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto promises = [&r](const std::string& name) {
+    const size_t at = r.out.find(name + "\t");
+    const size_t line = r.out.find("\n  promises: ", at);
+    return at == std::string::npos || line == std::string::npos ? std::string()
+                                                              : r.out.substr(line + 13, r.out.find('\n', line + 1) - line - 13);
+  };
+  EXPECT_EQ(promises("ompl_rrtconnect"), "plans a path, keeps visibility, keeps joint limits, deterministic, unknown target");
+  EXPECT_EQ(promises("ompl_rrtstar"), "plans a path, keeps visibility, keeps joint limits, unknown target");
+  EXPECT_EQ(promises("nlopt_slsqp"), promises("ompl_rrtconnect"));
+  for (const auto& name : BuiltinRegistry().Names()) EXPECT_FALSE(promises(name).empty()) << name;
 }
 
 // Issue 13: the OMPL and NLopt planners and the estimators are modules, loaded on first use (core/plugin.h).
