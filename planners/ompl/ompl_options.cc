@@ -25,6 +25,9 @@ const OptionTable<OmplOptions>& OmplOptions::Table() {
                 "OMPL solve time (also cut by planner.max_time_s); RRTConnect stops at its first solution")
           .Integer("seed", &P::seed, Bound::AtLeast(1), "",
                    "ompl::RNG::setSeed before the space is built (OMPL ignores 0)")
+          .Integer("iterations", &P::iterations, Bound::AtLeast(0), "evaluations",
+                "deterministic search budget: evaluations of the termination condition (RRTConnect: one per "
+                "iteration), also cut by planner.max_iterations; 0: none, time_s alone")
           .Real("range", &P::range, Bound::AtLeast(0), "state units",
                 "RRT step (0: OMPL's default, 0.2 * maximum extent); the two RRTs only")
           .Choice("objective", &P::objective,

@@ -20,7 +20,8 @@ const char* AlgorithmName(Algorithm a);
 // The keys, bounds and help of every field: Table() in ompl_options.cc (and docs/planner_options.md).
 struct OmplOptions {
   Algorithm algorithm = Algorithm::kRRTConnect;  // not an option: one registered planner per algorithm
-  double time_s = 1.0;               // s
+  double time_s = 1.0;               // s, wall clock (a safety cap when iterations > 0)
+  int iterations = 0;                // evaluations of the termination condition (0: none, time_s alone)
   int seed = 1;                      // >= 1
   double range = 0.0;                // state units (0: OMPL's default)
   Objective objective = Objective::kLength;

@@ -26,7 +26,6 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -108,6 +107,14 @@ class Model {
   bool JacobianOk(const Vector6d& q) const {
     if (!arm_) return true;
     return JacobianLu(p_.robot->CameraJacobian(q)).WellConditioned(o_.min_jacobian_ratio);  // core/joint_path.h
+  }
+  // The sign of det J(q) with an arm (0 without): it changes only through a singularity, so configurations
+  // of opposite signs are joined by no regular joint path, and a motion whose ends or checked states differ in
+  // sign has crossed one (between two checked states, where the Hadamard ratio test alone cannot see it).
+  int DetSign(const Vector6d& q) const {
+    if (!arm_) return 0;
+    const double d = p_.robot->CameraJacobian(q).determinant();
+    return d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
   }
   // Full validity check; *s (and *Z) receive the image (and the depths) when every point is in front.
   bool Valid(const Vector6d& x, ImageVec* s, PointVec* Z) const {
@@ -191,10 +198,11 @@ class Model {
     const double dt_min = dt0 * kMinStepFraction;
     double t = 0.0, dt = dt0;
     const int n = p_.n_points();
+    const int sign_a = DetSign(a);
     while (t < 1.0) {
       const double tn = std::min(1.0, t + dt);
       const Vector6d x = tn >= 1.0 ? b : Vector6d(a + tn * (b - a));
-      if (!Valid(x, &s, &Z)) {
+      if (!Valid(x, &s, &Z) || DetSign(x) != sign_a) {  // invalid, or a singularity crossed since t
         *last_valid_t = t;
         return false;
       }
@@ -404,8 +412,26 @@ long Iterations(const og::SimpleSetup& ss, const PlannerHandles& h) {
   return static_cast<long>(pd.numVertices());
 }
 
+// What the search was given and what stopped it.
+struct SearchBudget {
+  double time_s = 0.0;        // wall-clock time it was given
+  long iterations = 0;        // evaluations of the termination condition allowed (0: no iteration budget)
+  long evaluations = 0;       // evaluations done
+  bool by_iterations = false; // the iteration budget stopped it (deterministic), not the clock
+  // "the iteration budget (N evaluations)" or "the time limit (X s, wall clock)": what ended the search.
+  std::string Stop() const {
+    std::ostringstream os;
+    if (by_iterations) {
+      os << "the iteration budget (" << iterations << " evaluations of the termination condition)";
+    } else {
+      os << "the time limit (" << time_s << " s, wall clock: depends on the machine's load)";
+    }
+    return os.str();
+  }
+};
+
 // OMPL's status mapped to the plan's: true when OMPL has a solution (exact or approximate) to take further.
-bool AcceptStatus(const ob::PlannerStatus& status, double budget_s, PlanResult* r) {
+bool AcceptStatus(const ob::PlannerStatus& status, const SearchBudget& budget, PlanResult* r) {
   switch (static_cast<ob::PlannerStatus::StatusType>(status)) {
     case ob::PlannerStatus::EXACT_SOLUTION:
     case ob::PlannerStatus::APPROXIMATE_SOLUTION:
@@ -416,7 +442,7 @@ bool AcceptStatus(const ob::PlannerStatus& status, double budget_s, PlanResult* 
       return Stop(r, Status::kInvalidInput, "OMPL: invalid goal state");
     case ob::PlannerStatus::TIMEOUT: {
       std::ostringstream os;
-      os << "no path found within " << budget_s << " s";
+      os << "no path found within " << budget.Stop();
       return Stop(r, Status::kTimeout, os.str());
     }
     default:
@@ -438,7 +464,7 @@ class OmplPlanner final : public Planner {
   PlannerHandles ConfigureSetup(og::SimpleSetup* ss, const SearchSpace& sp, Model* model) const;
   double PostReserveS(const Model& model, const Vector6d& x_start, const Termination& t) const;
   ob::PlannerStatus RunSearch(og::SimpleSetup* ss, const Termination& t, double search_end_s,
-                              const std::function<bool()>& search_over, double* budget_s) const;
+                              const std::function<bool()>& search_over, SearchBudget* budget) const;
   bool TakePath(og::SimpleSetup* ss, bool exact, const std::function<bool()>& search_over, const Vector6d& x_goal,
                 std::vector<Vector6d>* xs, bool* reached, PlanResult* r) const;
   bool FillPlan(Model* model, const std::vector<Vector6d>& dense, const std::vector<Vector6d>& ys, bool arm,
@@ -506,10 +532,10 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   const Termination& t = *term;
   const double search_end_s = t.max_time_s - PostReserveS(model, sp.x_start, t);  // elapsed time at which the search stops
   const std::function<bool()> search_over = [&t, search_end_s] { return t.ElapsedS() > search_end_s || t.TimeUp(); };
-  double budget_s = 0.0;
-  const ob::PlannerStatus status = RunSearch(&ss, t, search_end_s, search_over, &budget_s);
+  SearchBudget budget;
+  const ob::PlannerStatus status = RunSearch(&ss, t, search_end_s, search_over, &budget);
   r.iterations = Iterations(ss, handles);
-  if (!AcceptStatus(status, budget_s, &r)) return r;
+  if (!AcceptStatus(status, budget, &r)) return r;
   const bool exact = static_cast<ob::PlannerStatus::StatusType>(status) == ob::PlannerStatus::EXACT_SOLUTION;
   std::vector<Vector6d> xs;
   bool reached = false;
@@ -533,6 +559,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
                  : "OMPL found an approximate solution only")
        << ": it ends at ||Y|| = " << r.final_distance << " from the goal";
     if (arm) os << " (joint-space distance " << (xs.back() - sp.x_goal).norm() << ")";
+    if (!exact) os << ", search stopped by " << budget.Stop();
     return Finish(&r, Status::kNotConverged, os.str());
   }
   return Finish(&r, Status::kSuccess, "");
@@ -588,12 +615,27 @@ bool OmplPlanner::FindGoalJoints(const PlanningProblem& problem, const Model& mo
     for (int i = 0; i < 6; ++i) q(i) = std::uniform_real_distribution<double>(lo(i), hi(i))(rng);
     seeds.push_back(q);
   }
+  // Only a solution on the start's side of every singularity (det J of the same sign) can be reached by a
+  // regular path; a solution on the other side (another wrist or elbow branch) is skipped.
+  const int start_sign = model.DetSign(problem.q_initial);
+  int other_side = 0;
   for (const Joints& seed : seeds) {
     Joints q;
     if (robot.InverseKinematics(problem.base_T_desired, seed, &q) && model.Valid(q)) {
+      if (model.DetSign(q) != start_sign) {
+        ++other_side;
+        continue;
+      }
       sp->x_goal = q;
       return true;
     }
+  }
+  if (other_side > 0) {
+    return Stop(r, Status::kPlanningFailed,
+                "every inverse-kinematics solution of the desired pose found inside the joint limits (" +
+                    std::to_string(other_side) + " from " + std::to_string(seeds.size()) +
+                    " seeds) is across a singularity from q_initial (det J of the other sign): no regular joint "
+                    "path reaches it");
   }
   return Stop(r, Status::kPlanningFailed, "no inverse-kinematics solution of the desired pose inside the joint limits "
                                           "(shrunk by joint_margin) and away from singularities, from " +
@@ -676,22 +718,27 @@ double OmplPlanner::PostReserveS(const Model& model, const Vector6d& x_start, co
   return post_reserve_s;
 }
 
-// The search, within time_s and the search's share of the Termination (*budget_s: the time it was given).
+// The search, within time_s, the search's share of the Termination and the iteration budget (the option
+// iterations and Termination::max_iterations, the smaller): *budget says what it was given and what stopped it.
 ob::PlannerStatus OmplPlanner::RunSearch(og::SimpleSetup* ss, const Termination& t, double search_end_s,
-                                         const std::function<bool()>& search_over, double* budget_s) const {
-  const double budget = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
-  *budget_s = budget;
-  ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-      ob::timedPlannerTerminationCondition(budget), ob::PlannerTerminationCondition(search_over));
-  // A deterministic budget (planner.max_iterations, a suite's max_iterations): the planner's own iterations,
-  // counted by OMPL as evaluations of the termination condition, so that the same seed gives the same plan
-  // whatever the machine's load (as long as the time limit does not fire first).
-  std::unique_ptr<ob::IterationTerminationCondition> iterations;
-  if (t.max_iterations < std::numeric_limits<long>::max()) {
-    iterations = std::make_unique<ob::IterationTerminationCondition>(
-        static_cast<unsigned int>(std::min<long>(t.max_iterations, std::numeric_limits<unsigned int>::max())));
-    ptc = ob::plannerOrTerminationCondition(ptc, *iterations);
-  }
+                                         const std::function<bool()>& search_over, SearchBudget* budget) const {
+  budget->time_s = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
+  const double deadline_s = t.ElapsedS() + budget->time_s;
+  // A deterministic budget: the planner's own iterations, counted as evaluations of the termination condition
+  // (RRTConnect evaluates it once per iteration), so that the same seed gives the same plan whatever the
+  // machine's load, as long as the clock does not fire first (it then says so: SearchBudget::Stop).
+  long limit = std::numeric_limits<long>::max();
+  if (o_.iterations > 0) limit = o_.iterations;
+  if (t.max_iterations < std::numeric_limits<long>::max()) limit = std::min(limit, t.max_iterations);
+  budget->iterations = limit < std::numeric_limits<long>::max() ? limit : 0;
+  ob::PlannerTerminationCondition ptc([&t, &search_over, deadline_s, limit, budget] {
+    if (budget->evaluations >= limit) {
+      budget->by_iterations = true;
+      return true;
+    }
+    ++budget->evaluations;
+    return t.ElapsedS() > deadline_s || search_over();
+  });
   return ss->solve(ptc);
 }
 

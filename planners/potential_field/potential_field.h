@@ -54,7 +54,15 @@ enum class Escape {
 const char* ToString(Escape e);
 bool FromString(const std::string& name, Escape* e);
 
+// A named set of values of three options (repulsion, escape, joint_fade_radius), which it fixes over any other
+// value of them; the other options apply as given.
+enum class Preset {
+  kNone,   // the defaults
+  kPaper   // the paper's exact form: repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0
+};
+
 struct PotentialFieldOptions {
+  Preset preset = Preset::kNone;   // the preset the values were read with (already applied to the fields below)
   double gamma = 1.0;              // weight of the visibility force F_s in (7)
   double chi = 1.0;                // weight of the joint-limit force F_q in (7)
   double alpha_px = 20.0;          // influence distance of the image border, pixels
@@ -74,13 +82,23 @@ struct PotentialFieldOptions {
   double escape_scale = 0.5;       // walk length / intermediate-goal offset as a fraction of ||Y_stall||
   int seed = 1;                    // >= 1; with the problem, seeds the escapes' generator (and ompl_rrtconnect's)
   int hybrid_waypoints = 128;      // waypoints of the sampled path re-smoothed by hybrid_rrtconnect
+  int hybrid_iterations = 300000;  // hybrid_rrtconnect's search budget: evaluations of ompl_rrtconnect's
+                                   // termination condition (one per RRTConnect iteration): deterministic
+  double hybrid_time_cap_s = 20.0;  // s, wall clock: a safety cap on that search only (reported when it fires)
+  int hybrid_attempts = 1;         // searches of hybrid_rrtconnect, each with its own seed and hybrid_iterations,
+                                   // until one gives a valid path
   double joint_fade_radius = 2.0;  // Y units; > 0: the joint force is scaled by JointFade (0: off, the paper's)
 
   bool IsValid(std::string* error) const;
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
   // as "pseudo_inverse" / "gradient" / "gradient_visibility", escape as "raise_gains" / "switch_repulsion" /
   // "random_walk" / "virtual_goal" / "hybrid_rrtconnect").
+  // `preset: paper` fixes the paper's three values over any value given for them (options arrive merged from
+  // layers: a scenario file's `repulsion: gradient` under a suite's `preset: paper`); every other key applies
+  // (e.g. {preset: paper, chi: 0}).
   static bool FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error);
+  // The defaults with preset p applied.
+  static PotentialFieldOptions WithPreset(Preset p);
   static std::vector<std::string> Keys();
   // The rows every one of the above comes from (core/options.h).
   static const OptionTable<PotentialFieldOptions>& Table();
