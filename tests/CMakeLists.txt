@@ -29,10 +29,16 @@ vsplan_test(cli_test)
 add_dependencies(cli_test vsplan)
 vsplan_test(estimators_test)
 target_link_libraries(estimators_test PRIVATE vsplan_estimators)
+# These two call estimators directly too (the pipeline reaches them through the module, issue 13).
+target_link_libraries(sim_test PRIVATE vsplan_estimators)
+target_link_libraries(unknown_target_test PRIVATE vsplan_estimators)
 vsplan_test(nlopt_test)
+target_link_libraries(nlopt_test PRIVATE vsplan_nlopt_planners)  # its trajectory model, tested directly
 vsplan_test(ompl_test)
 vsplan_test(options_test)
+vsplan_test(module_test)
 vsplan_test(bench_test)
+vsplan_test(generate_test)
 vsplan_test(csv_test)
 vsplan_test(runner_test)
 vsplan_test(docs_test)
@@ -66,7 +72,8 @@ add_test(NAME build.LayeringOfTheSources COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 # Issue 10: no binary exports an Eigen template instance for libompl.so to bind to (CMakeLists.txt, visibility).
 add_test(NAME build.NoEigenSymbolIsExported
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:vsplan> $<TARGET_FILE:ompl_test>
-          $<TARGET_FILE:conformance_test>)
+          $<TARGET_FILE:conformance_test> $<TARGET_FILE:vsplan_ompl> $<TARGET_FILE:vsplan_nlopt>
+          $<TARGET_FILE:vsplan_estimators_module>)
 
 # ViSP's Viper 850 and Afma6 models as committed data (tests/visp_fixture/visp_robots.txt), compared with
 # vsplan's by robot_fixture_test without ViSP. The generator is built only where ViSP is installed
@@ -77,4 +84,11 @@ if(VISP_FOUND)
   target_include_directories(visp_robot_fixture SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
   target_link_libraries(visp_robot_fixture PRIVATE ${VISP_LIBRARIES})
   target_compile_options(visp_robot_fixture PRIVATE ${VSPLAN_WARNINGS})
+endif()
+# vsplan's classical IBVS step against ViSP's vpServo::computeControlLaw on the same inputs (bench/visp_compare.h).
+find_package(VISP QUIET COMPONENTS visp_core visp_visual_features visp_vs)
+if(VISP_FOUND)
+  vsplan_test(visp_control_test)
+  target_include_directories(visp_control_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(visp_control_test PRIVATE ${VISP_LIBRARIES})
 endif()
