@@ -1,4 +1,4 @@
-# Hard family arm_workspace (docs/bench.md, "The hard families"): 500 generated cases x the planners that matter (13 configurations).
+# Hard family arm_workspace (docs/bench.md, "The hard families"): 500 generated cases x the planners that matter.
 # Run: vsplan bench bench/suites/hard/arm_workspace.yaml --out DIR --jobs 2
 name: hard_arm_workspace
 description: "Hard family arm_workspace, 500 cases"
@@ -15,9 +15,8 @@ planners:
     options: {repulsion: pseudo_inverse, escape: switch_repulsion, joint_fade_radius: 0}
   - name: potential_field          # gradient with the joint fade: .g1 no escape, .g2 random_walk, .g3 virtual_goal
     grid: {repulsion: [gradient], joint_fade_radius: [2], escape: [raise_gains, random_walk, virtual_goal]}
-  - name: ompl_rrtconnect          # its defaults: time_s 1 s of wall clock (depends on the machine's load)
-  - name: ompl_rrtconnect          # the budget of potential_field's hybrid search: deterministic
-    options: {iterations: 1000000, time_s: 20}
+  - name: ompl_rrtconnect          # the budget of potential_field's hybrid search, deterministic (its default,
+    options: {iterations: 1000000, time_s: 20}  # time_s 1 s of wall clock, depends on the machine's load)
   - name: nlopt_slsqp
   - name: ibvs_classic
   - name: pbvs
