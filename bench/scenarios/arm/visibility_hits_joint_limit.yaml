@@ -1,6 +1,6 @@
 # Visibility alone acts and still drives a joint into its limit (the paper's section VII-E, Figs. 20-21), on the
-# afma6 arm: case 83 of the generated family arm_workspace, seed 3 (`vsplan generate arm_workspace --seed 3
-# --index 83` writes the same numbers). joint_limits.yaml does not show this: its image margin stays above the
+# afma6 arm: case 83 of the generated family arm_workspace, seed 3, as the family was before its joint_margin and
+# same-side checks (docs/bench.md; `vsplan generate arm_workspace --seed 3 --index 83` wrote these numbers then). joint_limits.yaml does not show this: its image margin stays above the
 # band, so its visibility-only path is the straight one. Here (alpha_px 40; tests/bench_test.cc,
 # ArmScenarios.VisibilityAloneActsAndStillHitsAJointLimit):
 #   straight_line                          -> a point leaves the image (planned margin -13.0 px) and joint 4
