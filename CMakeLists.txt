@@ -217,6 +217,7 @@ add_library(vsplan_planners
   planners/potential_field/potential_field.cc
   planners/classic/classic.cc
   planners/classic/predictive.cc
+  planners/classic/broyden.cc
   planners/register_all.cc
 )
 target_link_libraries(vsplan_planners PUBLIC vsplan_core PRIVATE vsplan_ompl_planners vsplan_nlopt_planners vsplan::nlopt)

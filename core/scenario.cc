@@ -374,7 +374,11 @@ const Key<ControlSettings> kControlKeys[] = {
     // the tracker and its two options (issue 15, planners/classic/predictive.h)
     Choice("tracker", &ControlSettings::tracker_predictive, "feed_forward", "predictive"),
     Integer("horizon", &ControlSettings::horizon, 1, 50),
-    Number("effort_weight", &ControlSettings::effort_weight, Bound::kNonNegative)};
+    Number("effort_weight", &ControlSettings::effort_weight, Bound::kNonNegative),
+    // the Broyden-corrected interaction matrix of the feed-forward law (issue 12, planners/classic/broyden.h)
+    Choice("jacobian", &ControlSettings::jacobian_broyden, "model", "broyden"),
+    Number("broyden_rate", &ControlSettings::broyden_rate, Bound::kPositive),
+    Number("broyden_min_motion_px", &ControlSettings::broyden_min_motion_px, Bound::kNonNegative)};
 const Key<NoiseSettings> kNoiseKeys[] = {Number("sigma_px", &NoiseSettings::sigma_px, Bound::kNonNegative),
                                          Seed("seed", &NoiseSettings::seed),
                                          Flag("quantise", &NoiseSettings::quantise)};
@@ -987,9 +991,29 @@ std::string DisturbancesProblem(const Disturbances& d) {
   return "";
 }
 
+// control.jacobian: broyden pairs each new image with the twist commanded since the last one: it needs an image
+// every period without latency, and it corrects the feed-forward law (the predictive tracker has its own model).
+std::string BroydenProblem(const Scenario& sc) {
+  if (sc.control.broyden_rate > 1.0) {
+    return At("control.broyden_rate", "must be in (0, 1], got " + Num(sc.control.broyden_rate));
+  }
+  if (!sc.control.jacobian_broyden) return "";
+  if (sc.control.tracker_predictive) {
+    return At("control.jacobian",
+              "broyden corrects the feed_forward tracker; control.tracker: predictive has its own model");
+  }
+  if (sc.disturbances.latency_periods > 0) {
+    return At("control.jacobian", "broyden needs current images; disturbances.latency_periods must be 0");
+  }
+  if (sc.disturbances.frame_period_s > 1.5 * sc.control.period_s) {  // rounded to more than one period
+    return At("control.jacobian", "broyden needs an image every period; disturbances.frame_period_s must be at most control.period_s");
+  }
+  return "";
+}
+
 // The bounds of the sections the loop consumes (their key tables, and the disturbances).
 std::string SectionsProblem(const Scenario& sc) {
-  for (const std::string& p : {SectionBoundProblem("control", kControlKeys, sc.control),
+  for (const std::string& p : {SectionBoundProblem("control", kControlKeys, sc.control), BroydenProblem(sc),
                                SectionBoundProblem("noise", kNoiseKeys, sc.noise),
                                SectionBoundProblem("stop", kStopKeys, sc.stop), DisturbancesProblem(sc.disturbances)}) {
     if (!p.empty()) return p;

@@ -50,6 +50,12 @@ struct ControlSettings {
   bool tracker_predictive = false;
   int horizon = 5;              // `control.horizon`: N, the twists the predictive tracker optimises each period
   double effort_weight = 1.0;   // `control.effort_weight`: mu, its weight on the change of twist
+  // `control.jacobian` (issue 12): model (default, the paper's Lhat) or broyden (Lhat plus a correction learned
+  // from the image motion, planners/classic/broyden.h), with `control.broyden_rate` (in (0, 1]) and
+  // `control.broyden_min_motion_px` (predicted image motion of a baseline before each update, px; 0: each period).
+  bool jacobian_broyden = false;
+  double broyden_rate = 0.5;
+  double broyden_min_motion_px = 5.0;
   double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }
 };
 

@@ -16,6 +16,7 @@
 #include "core/control.h"
 #include "core/limits.h"
 #include "estimators/homography.h"
+#include "planners/classic/broyden.h"
 #include "planners/classic/predictive.h"
 #include "estimators/pose.h"
 #include "estimators/reconstruction.h"
@@ -357,6 +358,20 @@ std::unique_ptr<PredictiveTracker> MakePredictiveTracker(const Scenario& sc, con
   return std::make_unique<PredictiveTracker>(sc.camera_estimated, ref, po);
 }
 
+// control.jacobian: broyden (issue 12): the feed-forward law with the Broyden-corrected interaction matrix.
+std::unique_ptr<BroydenTracker> MakeBroydenTracker(const Scenario& sc, const ControllerSetup& cs,
+                                                   const ReferenceTrajectory* ref) {
+  BroydenOptions bo;
+  bo.gain = cs.gain;
+  bo.feed_forward = cs.feed_forward;
+  bo.rate = sc.control.broyden_rate;
+  bo.min_motion_px = sc.control.broyden_min_motion_px;
+  bo.ramp_s = sc.control.ramp_s;
+  bo.depth_scale = cs.depth_scale;
+  bo.depth_bias_m = cs.depth_bias_m;
+  return std::make_unique<BroydenTracker>(cs.camera, ref, bo);
+}
+
 // The simulator's setup: the true camera and arm (with the hand-eye error: the arm as it is differs from the
 // model the controller and the planner use, *robot_true), the scenario's sections as they are.
 SimSetup SimulationFor(const Scenario& sc, const RunOutput& out, const RobotModel* robot, RobotModel* robot_true,
@@ -438,6 +453,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   ReferenceTrajectory ref;
   std::string reference_note;
   std::unique_ptr<PredictiveTracker> predictive;
+  std::unique_ptr<BroydenTracker> broyden;
   if (cs.law == ControlLaw::kTracking) {
     Status status = Status::kPlanningFailed;
     std::string why;
@@ -448,6 +464,9 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
     if (sc.control.tracker_predictive) {
       predictive = MakePredictiveTracker(sc, &ref);
       cs.tracker = predictive.get();
+    } else if (sc.control.jacobian_broyden) {
+      broyden = MakeBroydenTracker(sc, cs, &ref);
+      cs.tracker = broyden.get();
     }
   }
   Controller controller(cs);
