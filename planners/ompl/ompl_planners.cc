@@ -6,6 +6,7 @@
 #include "core/metrics.h"
 #include "planners/common/image_model.h"
 #include "planners/ompl/ompl_messages.h"
+#include "planners/ompl/ompl_options.h"
 
 #include <algorithm>
 #include <chrono>
@@ -25,7 +26,6 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -49,8 +49,10 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-enum class Algorithm { kRRTConnect, kRRTstar, kPRMstar, kBITstar };
-enum class Objective { kLength, kLengthClearance };
+using ompl_family::Algorithm;
+using ompl_family::AlgorithmName;
+using ompl_family::Objective;
+using ompl_family::OmplOptions;
 
 constexpr double kMinDepthM = 1e-3;         // a point is in front when Z > 1e-3 m
 constexpr double kBaseResolution = 0.002;   // base motion-check step, fraction of the maximum extent
@@ -58,71 +60,6 @@ constexpr double kMinStepFraction = 1e-6;   // smallest halved step, fraction of
 constexpr double kClearanceOffset = 0.05;   // c + 0.05 in the clearance cost 1 / (c + 0.05)
 constexpr int kRandomIkSeeds = 48;
 
-// The keys, bounds and help of every field: Table() below (and docs/planner_options.md).
-struct OmplOptions {
-  Algorithm algorithm = Algorithm::kRRTConnect;  // not an option: one registered planner per algorithm
-  double time_s = 1.0;               // s
-  int seed = 1;                      // >= 1
-  double range = 0.0;                // state units (0: OMPL's default)
-  Objective objective = Objective::kLength;
-  double clearance_weight = 0.1;     // length_clearance only
-  bool simplify = true;
-  int n_poses = 500;                 // the plan has n_poses + 1 poses
-  double min_margin_px = 20.0;            // px, hard margin of every point to the image border
-  double joint_margin = 0.02;        // fraction of each joint's range
-  double box_margin = 0.5;           // m (translation) or rad (theta-u)
-  double min_jacobian_ratio = 5e-3;  // |det J| / prod ||J_i||
-
-  bool IsValid(std::string* error) const;
-  // The keys that algorithm a does not have (range belongs to the two RRTs only).
-  static std::vector<std::string> Without(Algorithm a) {
-    if (a == Algorithm::kRRTConnect || a == Algorithm::kRRTstar) return {};
-    return {"range"};
-  }
-  static const OptionTable<OmplOptions>& Table();
-  static bool FromOptions(Algorithm a, const Options& o, OmplOptions* out, std::string* error) {
-    OmplOptions p;
-    p.algorithm = a;
-    if (!Table().Read(o, &p, error)) return false;
-    *out = p;
-    return true;
-  }
-};
-
-// The image margin was called alpha_px, like potential_field's band; a swap carried one into the other.
-constexpr const char* kAlphaPxRenamed =
-    "renamed min_margin_px (a hard margin here; alpha_px is potential_field's repulsion band, docs/planner_options.md)";
-
-const OptionTable<OmplOptions>& OmplOptions::Table() {
-  using P = OmplOptions;
-  static const OptionTable<P> table =
-      OptionTable<P>()
-          .Real("time_s", &P::time_s, Bound::Above(0), "s",
-                "OMPL solve time (also cut by planner.max_time_s); RRTConnect stops at its first solution")
-          .Integer("seed", &P::seed, Bound::AtLeast(1), "",
-                   "ompl::RNG::setSeed before the space is built (OMPL ignores 0)")
-          .Real("range", &P::range, Bound::AtLeast(0), "state units",
-                "RRT step (0: OMPL's default, 0.2 * maximum extent); the two RRTs only")
-          .Choice("objective", &P::objective,
-                  {{"length", Objective::kLength}, {"length_clearance", Objective::kLengthClearance}},
-                  "path length, or length + clearance_weight * integral of 1 / (c + 0.05)")
-          .Real("clearance_weight", &P::clearance_weight, Bound::AtLeast(0), "",
-                "weight of the clearance term (length_clearance only)")
-          .Flag("simplify", &P::simplify, "simplify the path before resampling")
-          .Integer("n_poses", &P::n_poses, Bound::AtLeast(2), "poses", "the plan has n_poses + 1 poses")
-          .Real("min_margin_px", &P::min_margin_px, Bound::Above(0), "px",
-                "minimum distance of every point to the image border")
-          .Real("joint_margin", &P::joint_margin, Bound::In(0, 0.5, false, true), "fraction of range",
-                "removed from each joint's range at both ends (arm only)")
-          .Real("box_margin", &P::box_margin, Bound::Above(0), "m or rad",
-                "enlargement of the Y box on every axis (free flyer, unknown target)")
-          .Real("min_jacobian_ratio", &P::min_jacobian_ratio, Bound::In(0, 1, false, true), "",
-                "singularity threshold on |det J| / prod ||J_i|| (arm only)")
-          .Retired("alpha_px", kAlphaPxRenamed);
-  return table;
-}
-
-bool OmplOptions::IsValid(std::string* error) const { return Table().Check(*this, error); }
 
 // ---------------------------------------------------------------------------------------------------------
 // The geometry of one problem, independent of OMPL: a state x is Y (free flyer, or any unknown target: the
@@ -170,6 +107,14 @@ class Model {
   bool JacobianOk(const Vector6d& q) const {
     if (!arm_) return true;
     return JacobianLu(p_.robot->CameraJacobian(q)).WellConditioned(o_.min_jacobian_ratio);  // core/joint_path.h
+  }
+  // The sign of det J(q) with an arm (0 without): it changes only through a singularity, so configurations
+  // of opposite signs are joined by no regular joint path, and a motion whose ends or checked states differ in
+  // sign has crossed one (between two checked states, where the Hadamard ratio test alone cannot see it).
+  int DetSign(const Vector6d& q) const {
+    if (!arm_) return 0;
+    const double d = p_.robot->CameraJacobian(q).determinant();
+    return d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
   }
   // Full validity check; *s (and *Z) receive the image (and the depths) when every point is in front.
   bool Valid(const Vector6d& x, ImageVec* s, PointVec* Z) const {
@@ -253,10 +198,11 @@ class Model {
     const double dt_min = dt0 * kMinStepFraction;
     double t = 0.0, dt = dt0;
     const int n = p_.n_points();
+    const int sign_a = DetSign(a);
     while (t < 1.0) {
       const double tn = std::min(1.0, t + dt);
       const Vector6d x = tn >= 1.0 ? b : Vector6d(a + tn * (b - a));
-      if (!Valid(x, &s, &Z)) {
+      if (!Valid(x, &s, &Z) || DetSign(x) != sign_a) {  // invalid, or a singularity crossed since t
         *last_valid_t = t;
         return false;
       }
@@ -382,16 +328,6 @@ std::mutex& OmplMutex() {
   return m;
 }
 
-const char* AlgorithmName(Algorithm a) {
-  switch (a) {
-    case Algorithm::kRRTConnect: return "ompl_rrtconnect";
-    case Algorithm::kRRTstar: return "ompl_rrtstar";
-    case Algorithm::kPRMstar: return "ompl_prmstar";
-    case Algorithm::kBITstar: return "ompl_bitstar";
-  }
-  return "ompl";
-}
-
 // The ends and bounds of the search: joint space (arm) or Y (free camera).
 struct SearchSpace {
   Vector6d x_start, x_goal, lo, hi;
@@ -476,8 +412,26 @@ long Iterations(const og::SimpleSetup& ss, const PlannerHandles& h) {
   return static_cast<long>(pd.numVertices());
 }
 
+// What the search was given and what stopped it.
+struct SearchBudget {
+  double time_s = 0.0;        // wall-clock time it was given
+  long iterations = 0;        // evaluations of the termination condition allowed (0: no iteration budget)
+  long evaluations = 0;       // evaluations done
+  bool by_iterations = false; // the iteration budget stopped it (deterministic), not the clock
+  // "the iteration budget (N evaluations)" or "the time limit (X s, wall clock)": what ended the search.
+  std::string Stop() const {
+    std::ostringstream os;
+    if (by_iterations) {
+      os << "the iteration budget (" << iterations << " evaluations of the termination condition)";
+    } else {
+      os << "the time limit (" << time_s << " s, wall clock: depends on the machine's load)";
+    }
+    return os.str();
+  }
+};
+
 // OMPL's status mapped to the plan's: true when OMPL has a solution (exact or approximate) to take further.
-bool AcceptStatus(const ob::PlannerStatus& status, double budget_s, PlanResult* r) {
+bool AcceptStatus(const ob::PlannerStatus& status, const SearchBudget& budget, PlanResult* r) {
   switch (static_cast<ob::PlannerStatus::StatusType>(status)) {
     case ob::PlannerStatus::EXACT_SOLUTION:
     case ob::PlannerStatus::APPROXIMATE_SOLUTION:
@@ -488,7 +442,7 @@ bool AcceptStatus(const ob::PlannerStatus& status, double budget_s, PlanResult* 
       return Stop(r, Status::kInvalidInput, "OMPL: invalid goal state");
     case ob::PlannerStatus::TIMEOUT: {
       std::ostringstream os;
-      os << "no path found within " << budget_s << " s";
+      os << "no path found within " << budget.Stop();
       return Stop(r, Status::kTimeout, os.str());
     }
     default:
@@ -510,7 +464,7 @@ class OmplPlanner final : public Planner {
   PlannerHandles ConfigureSetup(og::SimpleSetup* ss, const SearchSpace& sp, Model* model) const;
   double PostReserveS(const Model& model, const Vector6d& x_start, const Termination& t) const;
   ob::PlannerStatus RunSearch(og::SimpleSetup* ss, const Termination& t, double search_end_s,
-                              const std::function<bool()>& search_over, double* budget_s) const;
+                              const std::function<bool()>& search_over, SearchBudget* budget) const;
   bool TakePath(og::SimpleSetup* ss, bool exact, const std::function<bool()>& search_over, const Vector6d& x_goal,
                 std::vector<Vector6d>* xs, bool* reached, PlanResult* r) const;
   bool FillPlan(Model* model, const std::vector<Vector6d>& dense, const std::vector<Vector6d>& ys, bool arm,
@@ -578,10 +532,10 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   const Termination& t = *term;
   const double search_end_s = t.max_time_s - PostReserveS(model, sp.x_start, t);  // elapsed time at which the search stops
   const std::function<bool()> search_over = [&t, search_end_s] { return t.ElapsedS() > search_end_s || t.TimeUp(); };
-  double budget_s = 0.0;
-  const ob::PlannerStatus status = RunSearch(&ss, t, search_end_s, search_over, &budget_s);
+  SearchBudget budget;
+  const ob::PlannerStatus status = RunSearch(&ss, t, search_end_s, search_over, &budget);
   r.iterations = Iterations(ss, handles);
-  if (!AcceptStatus(status, budget_s, &r)) return r;
+  if (!AcceptStatus(status, budget, &r)) return r;
   const bool exact = static_cast<ob::PlannerStatus::StatusType>(status) == ob::PlannerStatus::EXACT_SOLUTION;
   std::vector<Vector6d> xs;
   bool reached = false;
@@ -605,6 +559,7 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
                  : "OMPL found an approximate solution only")
        << ": it ends at ||Y|| = " << r.final_distance << " from the goal";
     if (arm) os << " (joint-space distance " << (xs.back() - sp.x_goal).norm() << ")";
+    if (!exact) os << ", search stopped by " << budget.Stop();
     return Finish(&r, Status::kNotConverged, os.str());
   }
   return Finish(&r, Status::kSuccess, "");
@@ -660,12 +615,27 @@ bool OmplPlanner::FindGoalJoints(const PlanningProblem& problem, const Model& mo
     for (int i = 0; i < 6; ++i) q(i) = std::uniform_real_distribution<double>(lo(i), hi(i))(rng);
     seeds.push_back(q);
   }
+  // Only a solution on the start's side of every singularity (det J of the same sign) can be reached by a
+  // regular path; a solution on the other side (another wrist or elbow branch) is skipped.
+  const int start_sign = model.DetSign(problem.q_initial);
+  int other_side = 0;
   for (const Joints& seed : seeds) {
     Joints q;
     if (robot.InverseKinematics(problem.base_T_desired, seed, &q) && model.Valid(q)) {
+      if (model.DetSign(q) != start_sign) {
+        ++other_side;
+        continue;
+      }
       sp->x_goal = q;
       return true;
     }
+  }
+  if (other_side > 0) {
+    return Stop(r, Status::kPlanningFailed,
+                "every inverse-kinematics solution of the desired pose found inside the joint limits (" +
+                    std::to_string(other_side) + " from " + std::to_string(seeds.size()) +
+                    " seeds) is across a singularity from q_initial (det J of the other sign): no regular joint "
+                    "path reaches it");
   }
   return Stop(r, Status::kPlanningFailed, "no inverse-kinematics solution of the desired pose inside the joint limits "
                                           "(shrunk by joint_margin) and away from singularities, from " +
@@ -748,22 +718,27 @@ double OmplPlanner::PostReserveS(const Model& model, const Vector6d& x_start, co
   return post_reserve_s;
 }
 
-// The search, within time_s and the search's share of the Termination (*budget_s: the time it was given).
+// The search, within time_s, the search's share of the Termination and the iteration budget (the option
+// iterations and Termination::max_iterations, the smaller): *budget says what it was given and what stopped it.
 ob::PlannerStatus OmplPlanner::RunSearch(og::SimpleSetup* ss, const Termination& t, double search_end_s,
-                                         const std::function<bool()>& search_over, double* budget_s) const {
-  const double budget = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
-  *budget_s = budget;
-  ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-      ob::timedPlannerTerminationCondition(budget), ob::PlannerTerminationCondition(search_over));
-  // A deterministic budget (planner.max_iterations, a suite's max_iterations): the planner's own iterations,
-  // counted by OMPL as evaluations of the termination condition, so that the same seed gives the same plan
-  // whatever the machine's load (as long as the time limit does not fire first).
-  std::unique_ptr<ob::IterationTerminationCondition> iterations;
-  if (t.max_iterations < std::numeric_limits<long>::max()) {
-    iterations = std::make_unique<ob::IterationTerminationCondition>(
-        static_cast<unsigned int>(std::min<long>(t.max_iterations, std::numeric_limits<unsigned int>::max())));
-    ptc = ob::plannerOrTerminationCondition(ptc, *iterations);
-  }
+                                         const std::function<bool()>& search_over, SearchBudget* budget) const {
+  budget->time_s = std::min(o_.time_s, std::max(0.0, search_end_s - t.ElapsedS()));
+  const double deadline_s = t.ElapsedS() + budget->time_s;
+  // A deterministic budget: the planner's own iterations, counted as evaluations of the termination condition
+  // (RRTConnect evaluates it once per iteration), so that the same seed gives the same plan whatever the
+  // machine's load, as long as the clock does not fire first (it then says so: SearchBudget::Stop).
+  long limit = std::numeric_limits<long>::max();
+  if (o_.iterations > 0) limit = o_.iterations;
+  if (t.max_iterations < std::numeric_limits<long>::max()) limit = std::min(limit, t.max_iterations);
+  budget->iterations = limit < std::numeric_limits<long>::max() ? limit : 0;
+  ob::PlannerTerminationCondition ptc([&t, &search_over, deadline_s, limit, budget] {
+    if (budget->evaluations >= limit) {
+      budget->by_iterations = true;
+      return true;
+    }
+    ++budget->evaluations;
+    return t.ElapsedS() > deadline_s || search_over();
+  });
   return ss->solve(ptc);
 }
 
@@ -873,32 +848,16 @@ bool OmplPlanner::FollowJointsBy10(const PlanningProblem& problem, const Model& 
   return true;
 }
 
-// RRT*, PRM* and BIT* are anytime planners that use their whole time budget: the path depends on how many
-// iterations fit in it, so they are not deterministic. RRTConnect stops at its first solution.
-PlannerCapabilities Capabilities(Algorithm a) {
-  PlannerCapabilities c;
-  c.deterministic = a == Algorithm::kRRTConnect;
-  return c;
-}
-
-void Add(Registry* registry, Algorithm a, const char* description) {
-  registry->Add(PlannerSpec::WithOptions(AlgorithmName(a), description, OmplOptions::Table().Info(OmplOptions::Without(a)),
-                            [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
-                              OmplOptions p;
-                              if (!OmplOptions::FromOptions(a, o, &p, error)) return nullptr;
-                              return std::make_unique<OmplPlanner>(p);
-                            },
-                            Capabilities(a), OmplOptions::Table().retired()));
-}
-
 }  // namespace
 
 void RegisterOmpl(Registry* registry) {
-  Add(registry, Algorithm::kRRTConnect,
-      "OMPL RRTConnect in joint space (arm) or in Y (free camera); points kept min_margin_px inside the image");
-  Add(registry, Algorithm::kRRTstar, "OMPL RRT* (anytime, uses all of time_s), same spaces and constraints");
-  Add(registry, Algorithm::kPRMstar, "OMPL PRM* (anytime, uses all of time_s), same spaces and constraints");
-  Add(registry, Algorithm::kBITstar, "OMPL BIT* (anytime, uses all of time_s), same spaces and constraints");
+  ompl_family::AddSpecs(registry, [](Algorithm a) -> PlannerFactory {
+    return [a](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
+      OmplOptions p;
+      if (!OmplOptions::FromOptions(a, o, &p, error)) return nullptr;
+      return std::make_unique<OmplPlanner>(p);
+    };
+  });
 }
 
 }  // namespace vsplan

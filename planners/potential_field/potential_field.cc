@@ -74,6 +74,9 @@ const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
   using P = PotentialFieldOptions;
   static const OptionTable<P> table =
       OptionTable<P>()
+          .Choice("preset", &P::preset, {{"none", Preset::kNone}, {"paper", Preset::kPaper}},
+                  "paper: repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0 (the paper's exact "
+                  "form), over any other value of these three; the other keys apply")
           .Real("gamma", &P::gamma, Bound::AtLeast(0), "", "weight of F_s in (7); 0 turns visibility off")
           .Real("chi", &P::chi, Bound::AtLeast(0), "", "weight of F_q in (7); 0 (or no robot) turns joints off")
           .Real("alpha_px", &P::alpha_px, Bound::Above(0), "px",
@@ -114,6 +117,13 @@ const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
           .Integer("seed", &P::seed, Bound::AtLeast(1), "", "seeds the escapes (with the problem) and ompl_rrtconnect")
           .Integer("hybrid_waypoints", &P::hybrid_waypoints, Bound::AtLeast(1), "waypoints",
                    "pieces of the sampled path re-smoothed by hybrid_rrtconnect")
+          .Integer("hybrid_iterations", &P::hybrid_iterations, Bound::AtLeast(1), "evaluations",
+                   "hybrid_rrtconnect's deterministic search budget (ompl_rrtconnect's option iterations)")
+          .Real("hybrid_time_cap_s", &P::hybrid_time_cap_s, Bound::Above(0), "s",
+                "wall-clock safety cap of that search (ompl_rrtconnect's time_s); reported when it fires")
+          .Integer("hybrid_attempts", &P::hybrid_attempts, Bound::AtLeast(1), "searches",
+                   "hybrid_rrtconnect's searches (seeds seed, seed + 7919, ...), each with hybrid_iterations, "
+                   "until one gives a valid path")
           .Real("joint_fade_radius", &P::joint_fade_radius, Bound::AtLeast(0), "Y units (m, rad)",
                 "joint-band fade radius (JointFade); 0 is off, the paper's");
   return table;
@@ -123,9 +133,29 @@ bool PotentialFieldOptions::IsValid(std::string* error) const { return Table().C
 
 std::vector<std::string> PotentialFieldOptions::Keys() { return Table().Keys(); }
 
+PotentialFieldOptions PotentialFieldOptions::WithPreset(Preset preset) {
+  PotentialFieldOptions p;
+  p.preset = preset;
+  if (preset == Preset::kPaper) {
+    p.repulsion = Repulsion::kPseudoInverse;
+    p.escape = Escape::kRaiseGains;
+    p.joint_fade_radius = 0.0;
+  }
+  return p;
+}
+
 bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions* out, std::string* error) {
   PotentialFieldOptions p;
   if (!Table().Read(o, &p, error)) return false;
+  // The preset fixes its three values over whatever else gave them: options arrive merged from layers (a
+  // scenario file's repulsion: gradient under a suite's or --set's preset: paper), and the preset is the
+  // request of the layer on top. Every other key applies.
+  if (p.preset != Preset::kNone) {
+    const PotentialFieldOptions preset = WithPreset(p.preset);
+    p.repulsion = preset.repulsion;
+    p.escape = preset.escape;
+    p.joint_fade_radius = preset.joint_fade_radius;
+  }
   *out = p;
   return true;
 }
@@ -288,14 +318,21 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         if (vis_gradient && gu == 0.0 && gv == 0.0) continue;  // a point outside the band adds nothing
         const double x = xs[j], y = ys[j], iz = 1.0 / out->Z_m(j);
         // The rows of the normalised point's interaction (PointInteraction), then L' = diag(1/hu, 1/hv) a Lm.
+        // Element by element in scalars (the same operations as the row expressions au l0 + auv l1, av l1 and
+        // Ltg += g l^T): built as Eigen rows they went through the stack and stalled the loads that followed.
         const double xy = x * y;
-        NormalEquations::Row l0, l1;
-        l0 << -iz, 0.0, x * iz, xy, -(1.0 + x * x), y;
-        l1 << 0.0, -iz, y * iz, 1.0 + y * y, -xy, -x;
-        const NormalEquations::Row l_u = au * l0 + auv * l1, l_v = av * l1;
+        const double l0[6] = {-iz, 0.0, x * iz, xy, -(1.0 + x * x), y};
+        const double l1[6] = {0.0, -iz, y * iz, 1.0 + y * y, -xy, -x};
+        NormalEquations::Row l_u, l_v;
+        for (int i = 0; i < 6; ++i) {
+          l_u(i) = au * l0[i] + auv * l1[i];
+          l_v(i) = av * l1[i];
+        }
         if (vis_gradient) {
-          Ltg_u += gu * l_u.transpose();
-          Ltg_v += gv * l_v.transpose();
+          for (int i = 0; i < 6; ++i) {
+            Ltg_u(i) += gu * l_u(i);
+            Ltg_v(i) += gv * l_v(i);
+          }
         } else {
           ne.Add(l_u, gu);
           ne.Add(l_v, gv);
@@ -327,13 +364,13 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
       if (out->V_q > 0.0) {
         // F_q = -(dq'/dY)^+ grad V_q with dq'/dY = D J^{-1} M (eq. 12 in normalised joints q' = D q + c):
         // its inverse is M^{-1} J D^{-1}.
-        out->J_q = robot.CameraJacobian(q);
+        robot.CameraJacobian(q, &out->J_q);
         out->has_J = true;
         const Vector6d D = robot.NormaliseScale();
         if (joint_gradient) {
           // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q. The factor of J is kept for
           // the joint step from this pose.
-          out->J_lu = JacobianLu(out->J_q);
+          out->J_lu.Factor(out->J_q);
           out->has_J_lu = true;
           const Vector6d x = out->J_lu.SolveTransposed(grad.cwiseProduct(D));
           if (x.allFinite()) {
@@ -497,6 +534,7 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   }
   double best = (Y - goal).norm();
   double window_start_best = best;
+  JacobianLu lu_storage;  // the joint step's factor when the joint force did not factor J
   long window_start = 0;
 
   for (long k = 0;; ++k) {
@@ -547,17 +585,22 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
     bool accepted = false;
     // Joint path (10): q_{k+1} = q_k + J^{-1}(q_k) M(Y_k) (Y_{k+1} - Y_k), J factored once for every halving
     // (and not again when the joint force already did), M(Y_k) from one evaluation of the pose's trigonometry.
-    JacobianLu lu;
+    const JacobianLu* lu = nullptr;  // the joint force's factor, or this step's (no copy of either)
     if (has_robot) {
-      lu = ft.has_J_lu ? ft.J_lu : JacobianLu(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q));
-      if (!lu.WellConditioned(opt.min_jacobian_ratio)) {
+      if (ft.has_J_lu) {
+        lu = &ft.J_lu;
+      } else {
+        lu_storage.Factor(ft.has_J ? ft.J_q : problem.robot->CameraJacobian(q));
+        lu = &lu_storage;
+      }
+      if (!lu->WellConditioned(opt.min_jacobian_ratio)) {
         return finish(Status::kPlanningFailed, "the joint path meets a singularity of the arm at ||Y|| = " +
                                                    std::to_string(Y.norm()));
       }
     }
     for (int h = 0; h <= opt.max_step_halvings; ++h, step *= 0.5) {
       Ynext = Y + step * F / Fn;
-      if (has_robot) qnext = q + lu.Solve(ApplyM(ft.trig, ft.R, Ynext - Y, scale));
+      if (has_robot) qnext = q + lu->Solve(ApplyM(ft.trig, ft.R, Ynext - Y, scale));
       ComputeForces(problem, opt, Ynext, qnext, use_vis, use_joints, &fnext, scene);
       const bool image_ok = !use_vis || (fnext.in_front && fnext.inside);
       const bool joints_ok = !use_joints || fnext.ok;  // ok is false once a joint is at or beyond its limit
@@ -751,33 +794,49 @@ SamplingMargins HybridMargins(const PlanningProblem& problem, const PotentialFie
   return m;
 }
 
-// hybrid_rrtconnect: a sampled path from the start by ompl_rrtconnect (from the registry), in the time left.
-// Returns the escape's result when it ends here (no sampling planner, or no sampled path), else nothing, with
-// the path in *sampled.
+// The seed of search `attempt` (0-based) of hybrid_rrtconnect: seed, seed + 7919, ... in OMPL's [1, 2^31 - 1).
+int AttemptSeed(int seed, int attempt) {
+  const long long s = (static_cast<long long>(seed) - 1 + 7919LL * attempt) % 2147483646LL;
+  return static_cast<int>(1 + s);
+}
+
+// hybrid_rrtconnect: a sampled path from the start by ompl_rrtconnect (from the registry), in the time left:
+// up to hybrid_attempts searches, each with its own seed and hybrid_iterations, until one gives a valid path
+// (a search that did not run, e.g. no goal configuration, is not repeated). Returns the escape's result when it
+// ends here (no sampling planner, or no sampled path), else nothing, with the path in *sampled and the attempt
+// (1-based) in *attempt.
 std::optional<PlanResult> SamplePath(const EscapeRun& run, const Registry* registry, const SamplingMargins& m,
-                                     PlanResult* sampled) {
+                                     PlanResult* sampled, int* attempt) {
   const PlannerSpec* spec = registry ? registry->Find("ompl_rrtconnect") : nullptr;
   if (spec == nullptr) {
     return run.Done(run.first, "hybrid_rrtconnect: no ompl_rrtconnect in the registry after " + run.why);
   }
-  Options o;
-  o.Set("n_poses", std::to_string(run.options.n_poses));
-  o.Set("seed", std::to_string(run.options.seed));
-  o.Set("min_margin_px", Fmt(m.alpha_px));  // the sampling planner's hard margin (docs/planner_options.md)
-  if (run.problem.robot != nullptr) o.Set("joint_margin", Fmt(m.joint_margin));
-  std::string error;
-  std::unique_ptr<Planner> rrt = registry->Create("ompl_rrtconnect", o, &error);
-  if (!rrt) return run.Done(run.first, "hybrid_rrtconnect: " + error);
-  Termination rest = run.termination_in;
-  rest.max_time_s = run.termination_in.max_time_s - run.termination.ElapsedS();
-  *sampled = rrt->Solve(run.problem, rest);
-  if (sampled->status != Status::kSuccess || sampled->poses_Y.size() < 2) {
-    run.first.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + std::string(ToString(sampled->status)) +
-                        " (" + sampled->message + ") after " + run.why;
-    run.first.plan_time_ms = 1e3 * run.termination.ElapsedS();
-    return std::move(run.first);
+  std::string failures;
+  for (int a = 0; a < run.options.hybrid_attempts; ++a) {
+    Options o;
+    o.Set("n_poses", std::to_string(run.options.n_poses));
+    o.Set("seed", std::to_string(AttemptSeed(run.options.seed, a)));
+    // The search's budget is its iteration count (the same plan whatever the machine's load); the clock is
+    // only a safety cap, and ompl_rrtconnect's message says which of the two stopped it.
+    o.Set("iterations", std::to_string(run.options.hybrid_iterations));
+    o.Set("time_s", Fmt(run.options.hybrid_time_cap_s));
+    o.Set("min_margin_px", Fmt(m.alpha_px));  // the sampling planner's hard margin (docs/planner_options.md)
+    if (run.problem.robot != nullptr) o.Set("joint_margin", Fmt(m.joint_margin));
+    std::string error;
+    std::unique_ptr<Planner> rrt = registry->Create("ompl_rrtconnect", o, &error);
+    if (!rrt) return run.Done(run.first, "hybrid_rrtconnect: " + error);
+    Termination rest = run.termination_in;
+    rest.max_time_s = run.termination_in.max_time_s - run.termination.ElapsedS();
+    *sampled = rrt->Solve(run.problem, rest);
+    *attempt = a + 1;
+    if (sampled->status == Status::kSuccess && sampled->poses_Y.size() >= 2) return std::nullopt;
+    failures += (a ? "; " : "") + std::string(ToString(sampled->status)) + " (" + sampled->message + ")";
+    const bool searched = sampled->iterations > 0;
+    if (!searched || sampled->status == Status::kInvalidInput || run.termination.TimeUp()) break;
   }
-  return std::nullopt;
+  run.first.message = "hybrid_rrtconnect: ompl_rrtconnect ended in " + failures + " after " + run.why;
+  run.first.plan_time_ms = 1e3 * run.termination.ElapsedS();
+  return std::move(run.first);
 }
 
 // Re-smoothing: descents from waypoint to waypoint (the last one is Y* = 0), from the start, with the
@@ -827,20 +886,23 @@ bool Resmooth(const EscapeRun& run, const PlanResult& sampled, const SamplingMar
 PlanResult HybridRrtConnect(const EscapeRun& run, const Registry* registry) {
   const SamplingMargins margins = HybridMargins(run.problem, run.options);
   PlanResult sampled;
-  if (std::optional<PlanResult> ended = SamplePath(run, registry, margins, &sampled)) return std::move(*ended);
+  int attempt = 1;
+  if (std::optional<PlanResult> ended = SamplePath(run, registry, margins, &sampled, &attempt)) return std::move(*ended);
+  const std::string search = attempt > 1 ? " (search " + std::to_string(attempt) + ")" : "";
   PlanResult path;
   std::string stop;
   if (Resmooth(run, sampled, margins, &path, &stop)) {
     path.escapes = run.first.escapes + 1;
     path.message.clear();
-    return run.Done(std::move(path), "route: hybrid_rrtconnect, the ompl_rrtconnect path re-smoothed by the potential field "
-                          "through " + std::to_string(run.options.hybrid_waypoints) + " waypoints (after " +
+    return run.Done(std::move(path), "route: hybrid_rrtconnect, the ompl_rrtconnect path" + search +
+                          " re-smoothed by the potential field through " + std::to_string(run.options.hybrid_waypoints) + " waypoints (after " +
                           run.why + ")");
   }
   sampled.escapes = run.first.escapes + 1;
   sampled.message.clear();
   sampled.control = ControlLaw::kTracking;
-  return run.Done(std::move(sampled), "route: hybrid_rrtconnect, the ompl_rrtconnect path as sampled (re-smoothing stopped, " +
+  return run.Done(std::move(sampled), "route: hybrid_rrtconnect, the ompl_rrtconnect path" + search +
+                                   " as sampled (re-smoothing stopped, " +
                                stop + ") (after " + run.why + ")");
 }
 
