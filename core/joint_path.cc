@@ -3,6 +3,13 @@
 #include <cmath>
 #include <utility>
 
+// GCC only (clang has no optimize attribute, and vectorises this loop differently).
+#if defined(__GNUC__) && !defined(__clang__)
+#define VSPLAN_NO_AUTOVECTORIZE __attribute__((optimize("no-tree-vectorize")))
+#else
+#define VSPLAN_NO_AUTOVECTORIZE
+#endif
+
 namespace vsplan {
 
 namespace {
@@ -21,8 +28,11 @@ double TreeDot(const double* a, const double* x) {
 // Step K of Eigen's unblocked LU: pivot on the first largest |entry| of column K at or below the diagonal,
 // divide the column below it by the pivot, rank-1 update of the trailing block. (The last step, K = 5, has
 // nothing to do.)
+// Not vectorised: the trailing update of step K + 1 starts one column later than that of step K, so paired loads
+// would straddle the previous step's paired stores and stall on every row (the arithmetic is elementwise: the
+// same either way).
 template <int K>
-void FactorStep(double (&lu)[6][6], int (&perm)[5], double* sign) {
+VSPLAN_NO_AUTOVECTORIZE void FactorStep(double (&lu)[6][6], int (&perm)[5], double* sign) {
   int p = K;
   double biggest = std::abs(lu[K][K]);
   for (int i = K + 1; i < 6; ++i) {
@@ -59,7 +69,7 @@ void Backward(const double (&lu)[6][6], double* x) {  // upper: x_I = (x_I - sum
 
 }  // namespace
 
-void JacobianLu::Factor(const Matrix6d& J) {
+VSPLAN_NO_AUTOVECTORIZE void JacobianLu::Factor(const Matrix6d& J) {
   col_norms2_ = 1.0;
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) lu_[i][j] = J(i, j);
