@@ -2,6 +2,8 @@
 //   vsplan_perf_probe steps REPULSION ARM N   N potential-field steps (bench/step_fixture.h); under
 //                                             callgrind, instructions per step = (Ir(2N) - Ir(N)) / N
 //   vsplan_perf_probe plans N                 N plans of known_planar (BM_PotentialFieldPlan500's work)
+//   vsplan_perf_probe runs N                  N runs of known_planar (BM_RunKnownPlanar's work: plan, spline,
+//                                             closed loop, metrics)
 //   vsplan_perf_probe cold_plan               thread CPU time of the first plan of known_planar in this process
 //   vsplan_perf_probe cold_run                thread CPU time of the first run (plan + spline + closed loop +
 //                                             metrics) of known_planar in this process
@@ -24,7 +26,7 @@ double ThreadCpuMs() {
 }
 
 int Usage() {
-  std::fprintf(stderr, "usage: vsplan_perf_probe steps REPULSION(0-2) ARM(0|1) N | plans N | cold_plan | cold_run\n");
+  std::fprintf(stderr, "usage: vsplan_perf_probe steps REPULSION(0-2) ARM(0|1) N | plans N | runs N | cold_plan | cold_run\n");
   return 2;
 }
 
@@ -48,6 +50,22 @@ int Main(int argc, char** argv) {
     size_t poses = 0;
     for (long k = 0; k < n; ++k) poses += planner->Solve(p, Termination{}).poses_Y.size();
     std::printf("%ld plans, %zu poses\n", n, poses);
+    return 0;
+  }
+  if (what == "runs" && argc == 3) {
+    const Scenario sc = bench_fixture::Load("known_planar");
+    const long n = std::atol(argv[2]);
+    size_t steps = 0;
+    for (long k = 0; k < n; ++k) {
+      RunOutput out;
+      std::string e;
+      if (!RunScenario(sc, BuiltinRegistry(), "", &out, &e)) {
+        std::fprintf(stderr, "%s\n", e.c_str());
+        return 1;
+      }
+      steps += out.record.t_s.size();
+    }
+    std::printf("%ld runs, %zu loop steps\n", n, steps);
     return 0;
   }
   if (what == "cold_plan" && argc == 2) {
