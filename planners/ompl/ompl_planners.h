@@ -1,12 +1,15 @@
 // OMPL sampling planners behind the common interface (issue 4): ompl_rrtconnect, ompl_rrtstar, ompl_prmstar,
 // ompl_bitstar (ompl::geometric::RRTConnect, RRTstar, PRMstar, BITstar, OMPL 1.5). OMPL headers stay inside
-// planners/ompl/*.cc; this header only registers the planners.
+// planners/ompl/ompl_planners.cc and ompl_messages.cc (the module vsplan_ompl); the names, options and
+// capabilities are in ompl_options.h, without OMPL, for the host's registry (issue 13).
 //
 // Known or unknown target (like potential_field). Two configuration spaces:
 //   - with an arm (problem.robot != nullptr) and a known target: joint space, a 6-D box = the joint limits shrunk by
 //     joint_margin * (q_max - q_min) on each side. Start q_initial; goal = an inverse-kinematics solution of
 //     base_T_desired (seeds: q_initial, the mid-range, then 48 fixed pseudo-random seeds in the box; the first
-//     solution inside the box and valid is used, else planning_failed). Camera in F*:
+//     solution inside the box, valid, and with det J of the sign of q_initial's is used: a solution across a
+//     singularity, another wrist or elbow branch, is joined to the start by no regular path; else
+//     planning_failed, naming that case). Camera in F*:
 //     base_T_desired^-1 * robot.CameraPose(q).
 //   - without an arm (free-flying camera): Y = [t ; theta-u] (6-D RealVectorStateSpace), box = the bounding box
 //     of the segment [Y_i, 0] enlarged by box_margin on every axis (m for t, rad for theta-u, the mixed norm
@@ -26,7 +29,8 @@
 // (down to 1e-6 of the base step) until no image point moves by more than min_margin_px / 2 between two checked
 // states. A point that is >= min_margin_px inside at every checked state and moves <= min_margin_px / 2 between them
 // cannot cross the border between two checks (to first order in the step), whatever the depth or the arm's
-// lever arm; the fixed 0.002 alone does not ensure this (in joint space 0.002 * extent is ~0.03 rad, which
+// lever arm; with an arm, a motion along which det J changes sign has crossed a singularity (possibly between
+// two checked states, beyond the reach of the Hadamard-ratio test) and is refused; the fixed 0.002 alone does not ensure this (in joint space 0.002 * extent is ~0.03 rad, which
 // moves the viper850's camera image by ~25-40 px).
 //
 // After solving: the path is simplified (option simplify, OMPL's PathSimplifier with the objective, bounded
@@ -50,11 +54,12 @@
 // against the problem) -> invalid_input; IK failure, CRASH / ABORT / an exception, an invalid resampled path
 // -> planning_failed. OMPL's console output is silenced (LOG_NONE and no output handler).
 //
-// Options: the table OmplOptions::Table() in ompl_planners.cc (keys, defaults, bounds, units), documented in
+// Options: the table OmplOptions::Table() in ompl_options.cc (keys, defaults, bounds, units), documented in
 // docs/planner_options.md. OMPL 1.5's seed is process-global: Solve calls of these planners are serialised by a
 // process-wide mutex (the clock starts once it is held); different seeds in parallel threads are not supported
-// by OMPL itself. Termination::max_iterations bounds OMPL's own iterations (evaluations of the termination
-// condition). `iterations` reports RRTstar / BITstar numIterations(), PRMstar milestoneCount(), RRTConnect the
+// by OMPL itself. The option `iterations` and Termination::max_iterations (the smaller) bound OMPL's own
+// iterations, counted as evaluations of the termination condition: a budget that does not depend on the
+// machine's load (time_s is then a safety cap; a message says which of the two stopped the search). `iterations` reports RRTstar / BITstar numIterations(), PRMstar milestoneCount(), RRTConnect the
 // number of tree vertices.
 #pragma once
 
@@ -62,6 +67,8 @@
 
 namespace vsplan {
 
+// The four planners with the code itself as their factories (in the module; the host declares them from
+// ompl_family::AddSpecs and loads the module on first use).
 void RegisterOmpl(Registry* registry);
 
 }  // namespace vsplan
