@@ -217,6 +217,7 @@ add_library(vsplan_planners
   planners/potential_field/potential_field.cc
   planners/classic/classic.cc
   planners/classic/predictive.cc
+  planners/classic/broyden.cc
   planners/register_all.cc
 )
 # NLopt here only for the predictive tracker (planners/classic/predictive.cc); the NLopt planners are a module.
