@@ -104,7 +104,7 @@ bool ReadRuns(const std::string& path, Runs* runs, std::string* error) {
     }
     // A problem instance: the same scenario, variant and repetition across planner configurations.
     instance = cells[c_scenario] + '\n' + cells[c_variant] + '\n' + cells[c_rep];
-    r.instance = i_at.emplace(instance, static_cast<int>(i_at.size())).first->second;
+    r.instance = i_at.try_emplace(instance, static_cast<int>(i_at.size())).first->second;
     r.index = CaseIndexFromId(cells[c_id]);
     r.repetition = std::atol(cells[c_rep].c_str());
     r.seed = std::strtoull(cells[c_seed].c_str(), nullptr, 10);
