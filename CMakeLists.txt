@@ -349,7 +349,11 @@ if(VSPLAN_BUILD_BENCHMARKS)
   target_compile_options(vsplan_perf_probe PRIVATE ${VSPLAN_WARNINGS})
   # The IBVS control step against ViSP's vpServo::computeControlLaw (docs/performance.md), only where ViSP
   # is installed: libvisp-dev is optional and not in scripts/deps.sh.
+  # ViSP's config appends -fopenmp (and -fPIC) to CMAKE_CXX_FLAGS, which CMake applies to every target of this
+  # folder: Eigen then went parallel, and vsplan loaded libgomp at start-up (issue 13). Its flags are not ours.
+  set(_vsplan_cxx_flags "${CMAKE_CXX_FLAGS}")
   find_package(VISP QUIET COMPONENTS visp_core visp_visual_features visp_vs)
+  set(CMAKE_CXX_FLAGS "${_vsplan_cxx_flags}")
   if(VISP_FOUND)
     add_executable(vsplan_visp_bench bench/visp_bench.cc)
     target_include_directories(vsplan_visp_bench SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})

@@ -69,6 +69,10 @@ set_tests_properties(plugin.BuildInstallAndLoad PROPERTIES TIMEOUT 300)
 # Issue 14: core <- estimators <- planners/pipeline <- bench; planners include no estimator (core/scaled_scene.h).
 add_test(NAME build.LayeringOfTheSources COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
 
+# Issue 13: vsplan loads no heavy library at start-up (they are in the modules, loaded on first use).
+add_test(NAME build.VsplanLoadsNoHeavyLibraryAtStartUp
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/startup_libraries_test.sh $<TARGET_FILE:vsplan>)
+
 # Issue 10: no binary exports an Eigen template instance for libompl.so to bind to (CMakeLists.txt, visibility).
 add_test(NAME build.NoEigenSymbolIsExported
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:vsplan> $<TARGET_FILE:ompl_test>
@@ -78,7 +82,9 @@ add_test(NAME build.NoEigenSymbolIsExported
 # ViSP's Viper 850 and Afma6 models as committed data (tests/visp_fixture/visp_robots.txt), compared with
 # vsplan's by robot_fixture_test without ViSP. The generator is built only where ViSP is installed
 # (libvisp-dev, not a dependency of vsplan); regenerate with: visp_robot_fixture > tests/visp_fixture/visp_robots.txt
+set(_vsplan_cxx_flags "${CMAKE_CXX_FLAGS}")  # ViSP's config appends -fopenmp -fPIC to every target's flags
 find_package(VISP QUIET COMPONENTS visp_core visp_robot)
+set(CMAKE_CXX_FLAGS "${_vsplan_cxx_flags}")
 if(VISP_FOUND)
   add_executable(visp_robot_fixture visp_fixture/visp_robot_fixture.cc)
   target_include_directories(visp_robot_fixture SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
@@ -86,7 +92,9 @@ if(VISP_FOUND)
   target_compile_options(visp_robot_fixture PRIVATE ${VSPLAN_WARNINGS})
 endif()
 # vsplan's classical IBVS step against ViSP's vpServo::computeControlLaw on the same inputs (bench/visp_compare.h).
+set(_vsplan_cxx_flags "${CMAKE_CXX_FLAGS}")  # ViSP's config appends -fopenmp -fPIC to every target's flags
 find_package(VISP QUIET COMPONENTS visp_core visp_visual_features visp_vs)
+set(CMAKE_CXX_FLAGS "${_vsplan_cxx_flags}")
 if(VISP_FOUND)
   vsplan_test(visp_control_test)
   target_include_directories(visp_control_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
