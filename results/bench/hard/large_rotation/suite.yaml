@@ -6,15 +6,15 @@ seed: 1
 scenarios:
   - {family: large_rotation, count: 500, seed: 1}
 planners:
-  - name: potential_field          # the default: repulsion gradient, joint_fade_Y 2, escape hybrid_rrtconnect
+  - name: potential_field          # the default: repulsion gradient, joint_fade_radius 2, escape hybrid_rrtconnect
   - name: potential_field          # the paper's exact form (docs/potential_field.md)
-    options: {repulsion: pseudo_inverse, escape: raise_gains, joint_fade_Y: 0}
+    options: {preset: paper}  # repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0
   - name: potential_field          # .g1 gradient, .g2 gradient_visibility, no fade, no escape
-    grid: {repulsion: [gradient, gradient_visibility], escape: [raise_gains], joint_fade_Y: [0]}
+    grid: {repulsion: [gradient, gradient_visibility], escape: [raise_gains], joint_fade_radius: [0]}
   - name: potential_field          # the paper's form with the switch_repulsion escape
-    options: {repulsion: pseudo_inverse, escape: switch_repulsion, joint_fade_Y: 0}
+    options: {repulsion: pseudo_inverse, escape: switch_repulsion, joint_fade_radius: 0}
   - name: potential_field          # gradient with the joint fade: .g1 no escape, .g2 random_walk, .g3 virtual_goal
-    grid: {repulsion: [gradient], joint_fade_Y: [2], escape: [raise_gains, random_walk, virtual_goal]}
+    grid: {repulsion: [gradient], joint_fade_radius: [2], escape: [raise_gains, random_walk, virtual_goal]}
   - name: ompl_rrtconnect
   - name: nlopt_slsqp
   - name: ibvs_classic
