@@ -22,9 +22,10 @@ scenarios:
   - {file: ../scenarios/paper/unknown_nonplanar_bad.yaml, options: {min_margin_px: 35}}
 planners:
   - name: potential_field          # the default configuration (gradient, joint_fade_radius 2, escape hybrid_rrtconnect)
-  - name: potential_field          # .g1 the paper's exact form (pseudo-inverse forces, no fade, raise_gains),
-                                   # .g2 gradient, .g3 gradient_visibility (no fade, no escape)
-    grid: {repulsion: [pseudo_inverse, gradient, gradient_visibility], escape: [raise_gains], joint_fade_radius: [0]}
+  - name: potential_field          # the paper's exact form (pseudo-inverse forces, no fade, raise_gains)
+    options: {preset: paper}
+  - name: potential_field          # .g1 gradient, .g2 gradient_visibility (no fade, no escape)
+    grid: {repulsion: [gradient, gradient_visibility], escape: [raise_gains], joint_fade_radius: [0]}
   - name: straight_line
   - name: ibvs_classic
   - name: pbvs
