@@ -691,6 +691,10 @@ PlannerHandles OmplPlanner::ConfigureSetup(og::SimpleSetup* ss, const SearchSpac
       break;
     case Algorithm::kBITstar:
       h.bitstar = std::make_shared<og::BITstar>(si);
+      // BIT*'s pruning (after a better solution) runs without looking at the termination condition: measured
+      // 10-16 ms past it on unknown_nonplanar_bad (the conformance check HonoursAShortTimeLimit failed on about
+      // half of its runs once the state checks got faster). Off, the search stops within the Termination.
+      h.bitstar->setPruning(false);
       ss->setPlanner(h.bitstar);
       break;
   }
