@@ -646,8 +646,8 @@ bool RunAndKill(const std::vector<std::string>& args, const fs::path& runs, int 
     ::execv(VSPLAN_BINARY, argv.data());
     ::_exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  for (;;) {
+  // Polls 1 ms apart, at most 60,000 of them (at least a minute): a bound on a hung child, not on its speed.
+  for (int poll = 0; poll < 60000; ++poll) {
     const std::string text = Slurp(runs);
     if (std::count(text.begin(), text.end(), '\n') >= rows + 1) break;
     int status = 0;
@@ -655,7 +655,6 @@ bool RunAndKill(const std::vector<std::string>& args, const fs::path& runs, int 
       *why = "vsplan bench ended before it could be killed";
       return false;
     }
-    if (std::chrono::steady_clock::now() > deadline) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ::kill(pid, SIGKILL);
