@@ -76,6 +76,11 @@ bool LdltStep(double (&A)[6][6], double (&inv_d)[6]) {
 // LDLT without pivoting of the accumulated lower triangle. The pivots of an unpivoted LDLT of a positive
 // semi-definite matrix are its successive Schur complements, so a (numerically) rank-deficient L^T L shows a
 // pivot that is tiny against the largest, as with Eigen::LDLT's diagonal pivoting.
+// Not auto-vectorised (GCC only): paired loads of y and inv_d right after the scalar stores of the elimination
+// stalled on store forwarding; the arithmetic is elementwise, the same either way.
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-vectorize")))
+#endif
 bool NormalEquations::Solve(Vector6d* x) const {
   double A[6][6];
   double y[6];

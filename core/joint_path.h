@@ -11,14 +11,21 @@
 
 namespace vsplan {
 
-// LU with partial pivoting of a 6 x 6 robot Jacobian (Eigen::PartialPivLU's operations in the same order,
-// unrolled for the fixed size), factored once and used for the singularity test, J^{-1} b and J^{-T} b.
+// LU with partial pivoting of a 6 x 6 robot Jacobian (Eigen::PartialPivLU's pivoting, unrolled for the fixed
+// size), factored once and used for the singularity test, J^{-1} b and J^{-T} b. One division per pivot: the
+// column below a pivot and the triangular solves multiply by its reciprocal (Eigen divides: the results differ
+// from Eigen's by rounding, and the solves have no serial chain of divisions).
 class JacobianLu {
  public:
   JacobianLu() = default;  // the identity
   explicit JacobianLu(const Matrix6d& J) { Factor(J); }
   // Factors J in place (the planner's step keeps one factor in its force buffer: no 330-byte copy).
   void Factor(const Matrix6d& J);
+  // The same for J = robot.CameraJacobian(q, &J, &wrist_to_camera) of an arm with a block structure (core/robot.h):
+  // J^{-1} from two 3 x 3 inverses (adjugate over determinant) instead of the 6 x 6 LU, for the same
+  // Ratio(), WellConditioned(), Solve() and SolveTransposed() within rounding (tests/potential_field_test.cc,
+  // JacobianLu.*). wrist_to_camera is read for kSphericalWrist only; kGeneral is Factor(J).
+  void Factor(const Matrix6d& J, JacobianStructure structure, const Eigen::Vector3d& wrist_to_camera);
   // Hadamard's ratio |det J| / prod_i ||J_i|| (0 when a column is zero or the ratio is not finite).
   double Ratio() const;
   // Ratio() >= min_ratio, tested on squares (no square roots): false also for a non-finite J.
@@ -27,11 +34,21 @@ class JacobianLu {
   Vector6d SolveTransposed(const Vector6d& b) const;  // J^{-T} b
 
  private:
+  Vector6d SolveBlocks(const Vector6d& b) const;
+  Vector6d SolveTransposedBlocks(const Vector6d& b) const;
   double lu_[6][6] = {{1, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0},
                       {0, 0, 0, 1, 0, 0}, {0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 1}};
-  int perm_[5] = {0, 1, 2, 3, 4};  // step K swapped rows K and perm_[K]
+  double inv_diag_[6] = {1, 1, 1, 1, 1, 1};  // 1 / U_ii
+  int row_[6] = {0, 1, 2, 3, 4, 5};          // row i of P J is row row_[i] of J (the row swaps composed)
+  int pos_[6] = {0, 1, 2, 3, 4, 5};          // its inverse: row j of J is row pos_[j] of P J
   double det_ = 1.0;
   double col_norms2_ = 1.0;  // prod_i ||J_i||^2
+  // The block form: with T = [[I, [r]x], [0, I]] (r = wrist_to_camera; T = I for kPrismaticBase) and
+  // T J = [[A, X], [B, W]] with X = 0 (kSphericalWrist) or B = 0 (kPrismaticBase): A^{-1}, W^{-1} and the
+  // off-diagonal block (B or X), row-major.
+  JacobianStructure structure_ = JacobianStructure::kGeneral;
+  double a_inv_[3][3] = {}, w_inv_[3][3] = {}, off_[3][3] = {};
+  double r_[3] = {};
 };
 
 // M(Y) dY of eq. (10)/(20) applied as its two 3 x 3 blocks, s R^T dY_t and Jr(theta-u) dY_w, from the pose's

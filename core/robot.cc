@@ -83,6 +83,14 @@ RobotModel::RobotModel(std::string name, std::array<DhJoint, 6> joints, Pose fla
     q_max_(int(i)) = joints_[i].q_max;
   }
   normalise_scale_ = (2.0 * Vector6d::Ones()).cwiseQuotient(q_max_ - q_min_);
+  auto prismatic = [this](int i) { return joints_[static_cast<size_t>(i)].type == JointType::kPrismatic; };
+  if (prismatic(0) && prismatic(1) && prismatic(2)) {
+    structure_ = JacobianStructure::kPrismaticBase;
+  } else if (!prismatic(3) && !prismatic(4) && !prismatic(5) && joints_[3].a_m == 0.0 && joints_[4].a_m == 0.0 &&
+             joints_[4].d_m == 0.0) {
+    // Axis 4 passes through o_4 = o_3 + d_4 z_3 (a_4 = 0), axes 5 and 6 through o_4 = o_5 (a_5 = d_5 = 0).
+    structure_ = JacobianStructure::kSphericalWrist;
+  }
 }
 
 Joints RobotModel::q_min() const { return q_min_; }
@@ -106,7 +114,7 @@ Pose RobotModel::CameraPose(const Joints& q) const {
 // R_{k-1}^T e_z (row 2 of R_{k-1}) and p - o_{k-1} is R_{k-1}^T t_{k-1}. One sin/cos per joint, and A_k applied
 // as Rot_x(alpha), Trans(a, 0, d), Rot_z(theta) (no 4 x 4 or 3 x 3 product; a quarter-turn alpha, the usual DH
 // twist, as a swap of two rows: exact, where cos(pi/2) = 6e-17 in doubles).
-void RobotModel::CameraJacobian(const Joints& q, Matrix6d* J_out) const {
+void RobotModel::CameraJacobian(const Joints& q, Matrix6d* J_out, Eigen::Vector3d* wrist_to_camera) const {
   // (R, t) in scalars, so that they stay in registers across joints (as Eigen objects they went through the
   // stack, with partial stores followed by wide loads that stalled); the arithmetic is the same, operation for
   // operation, as the Eigen form it replaced (R^T t summed as (r0 t0 + r1 t1) + r2 t2), so J is bit-identical.
@@ -194,6 +202,7 @@ void RobotModel::CameraJacobian(const Joints& q, Matrix6d* J_out) const {
       const double p0 = (r00 * tx + r10 * ty) + r20 * tz;
       const double p1 = (r01 * tx + r11 * ty) + r21 * tz;
       const double p2 = (r02 * tx + r12 * ty) + r22 * tz;
+      if (k == 4 && wrist_to_camera != nullptr) *wrist_to_camera = Eigen::Vector3d(p0, p1, p2);  // camera - o_4
       J(0, k) = r21 * p2 - r22 * p1;
       J(1, k) = r22 * p0 - r20 * p2;
       J(2, k) = r20 * p1 - r21 * p0;

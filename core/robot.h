@@ -29,6 +29,12 @@ struct DhJoint {
 
 using Joints = Vector6d;
 
+// Block structure of an arm's camera-frame Jacobian that lets J^{-1} be two 3 x 3 inverses (core/joint_path.h):
+// kPrismaticBase: joints 1-3 prismatic, so their angular rows are exactly zero, J = [[P, X], [0, W]];
+// kSphericalWrist: joints 4-6 revolute about axes through one point c (DH a_4 = a_5 = d_5 = 0), so with the
+// reference point moved from the camera to c the wrist columns' linear part vanishes, [[A, 0], [B, W]].
+enum class JacobianStructure { kGeneral, kPrismaticBase, kSphericalWrist };
+
 // A 6-DOF eye-in-hand arm. The camera frame is reached as base -> (6 DH joints) -> flange -> hand-eye eMc.
 class RobotModel {
  public:
@@ -52,7 +58,9 @@ class RobotModel {
     return J;
   }
   // The same, written into *J (the planner's step fills its force buffer without a 288-byte copy).
-  void CameraJacobian(const Joints& q, Matrix6d* J_out) const;
+  // wrist_to_camera (if given, for kSphericalWrist): the camera origin minus the wrist centre, in the camera frame.
+  void CameraJacobian(const Joints& q, Matrix6d* J_out, Eigen::Vector3d* wrist_to_camera = nullptr) const;
+  JacobianStructure jacobian_structure() const { return structure_; }
 
   // q' = (2 q - q_max - q_min) / (q_max - q_min), in [-1, 1] inside the limits.
   Joints Normalise(const Joints& q) const;
@@ -80,6 +88,7 @@ class RobotModel {
   // (alpha = +-pi/2 to 1e-12 rad, taken as exact), 2 any other angle.
   std::array<int, 6> alpha_kind_{{2, 2, 2, 2, 2, 2}};
   Joints q_min_ = Joints::Zero(), q_max_ = Joints::Zero();
+  JacobianStructure structure_ = JacobianStructure::kGeneral;
   Vector6d normalise_scale_ = (2.0 * Vector6d::Ones()).cwiseQuotient(Joints::Zero());
 };
 

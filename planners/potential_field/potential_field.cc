@@ -185,8 +185,23 @@ double BarrierPotential(Barrier kind, const Vec& f, const Vec& b, Vec* grad) {
   }
   // Product form (the paper's): V = -v^2 log P. dv/df_i uses the product of the other factors (prefix and
   // suffix products, no division), so it stays finite when one factor is exactly zero.
-  double logP = 0.0;
-  for (int i = 0; i < n; ++i) logP += std::log(1.0 - f(i) * f(i));
+  // log P as the log of products of up to 16 factors (one libm call for the usual 8 or 6 features, not one per
+  // feature): each factor 1 - f_i^2 is >= 2^-52 for |f_i| < 1, so 16 of them stay above 2^-832 (no underflow).
+  // A factor <= 0 (|f_i| >= 1: outside the box) gives -inf or NaN as the sum of the logs would.
+  Vec g(n);
+  double logP = 0.0, chunk = 1.0;
+  for (int i = 0; i < n; ++i) {
+    g(i) = 1.0 - f(i) * f(i);
+    if (g(i) > 0.0) {
+      chunk *= g(i);
+    } else {
+      chunk = g(i) == 0.0 && chunk >= 0.0 ? 0.0 : -1.0;  // log: -inf, or NaN for a negative (or NaN) factor
+    }
+    if (i % 16 == 15 || i == n - 1) {
+      logP += std::log(chunk);
+      chunk = 1.0;
+    }
+  }
   Vec prefix(n), suffix(n);
   double acc = 1.0;
   for (int i = 0; i < n; ++i) {
@@ -201,7 +216,7 @@ double BarrierPotential(Barrier kind, const Vec& f, const Vec& b, Vec* grad) {
   }
   for (int i = 0; i < n; ++i) {
     const double dv = 2.0 * f(i) * prefix(i) * suffix(i);
-    const double dlogP = -2.0 * f(i) / (1.0 - f(i) * f(i));
+    const double dlogP = -2.0 * f(i) / g(i);
     (*grad)(i) = -2.0 * v * dv * logP - v * v * dlogP;
   }
   return -v * v * logP;
@@ -361,17 +376,26 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
     if (inside_limits) {
       Vector6d grad;
       out->V_q = BarrierPotential(opt.barrier, qn, b, &grad);
+      // An arm with a block-structured Jacobian (core/robot.h) gets J and its two 3 x 3 inverses here in every
+      // case, for the joint step from this pose (cheaper than the 6 x 6 LU the step would do otherwise).
+      const JacobianStructure structure = robot.jacobian_structure();
+      const bool blocks = structure != JacobianStructure::kGeneral;
+      if (out->V_q > 0.0 || blocks) {
+        Eigen::Vector3d wrist_to_camera;
+        robot.CameraJacobian(q, &out->J_q, &wrist_to_camera);
+        out->has_J = true;
+        if (blocks || joint_gradient) {
+          out->J_lu.Factor(out->J_q, structure, wrist_to_camera);
+          out->has_J_lu = true;
+        }
+      }
       if (out->V_q > 0.0) {
         // F_q = -(dq'/dY)^+ grad V_q with dq'/dY = D J^{-1} M (eq. 12 in normalised joints q' = D q + c):
         // its inverse is M^{-1} J D^{-1}.
-        robot.CameraJacobian(q, &out->J_q);
-        out->has_J = true;
         const Vector6d D = robot.NormaliseScale();
         if (joint_gradient) {
           // F_q = -(D J^{-1} M)^T grad V_q = -M^T J^{-T} D grad V_q = -grad_Y V_q. The factor of J is kept for
           // the joint step from this pose.
-          out->J_lu.Factor(out->J_q);
-          out->has_J_lu = true;
           const Vector6d x = out->J_lu.SolveTransposed(grad.cwiseProduct(D));
           if (x.allFinite()) {
             out->joints = minus_Mt(x);
