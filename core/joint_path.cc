@@ -25,18 +25,18 @@ double TreeDot(const double* a, const double* x) {
   }
 }
 
-// Step K of Eigen's unblocked LU: pivot on the first largest |entry| of column K at or below the diagonal,
-// scale the column below it by the pivot's reciprocal (kept for the solves), rank-1 update of the trailing
-// block. (The last step, K = 5, has only its reciprocal to take.)
+// Step K of Eigen's unblocked LU: pivot on the first largest |entry| of column K at or below the diagonal (the
+// swap recorded in row), divide the column below it by the pivot, rank-1 update of the trailing block. (The
+// last step, K = 5, has nothing to do.)
 // Not vectorised: the trailing update of step K + 1 starts one column later than that of step K, so paired loads
 // would straddle the previous step's paired stores and stall on every row (the arithmetic is elementwise: the
 // same either way).
 template <int K>
-VSPLAN_NO_AUTOVECTORIZE void FactorStep(double (&lu)[6][6], int (&row)[6], double (&inv_diag)[6], double* sign) {
+VSPLAN_NO_AUTOVECTORIZE void FactorStep(double (&lu)[6][6], int (&row)[6], double* sign) {
   if constexpr (K == 5) {
+    (void)lu;
     (void)row;
     (void)sign;
-    inv_diag[5] = 1.0 / lu[5][5];
   } else {
     int p = K;
     double biggest = std::abs(lu[K][K]);
@@ -51,15 +51,13 @@ VSPLAN_NO_AUTOVECTORIZE void FactorStep(double (&lu)[6][6], int (&row)[6], doubl
       std::swap(row[K], row[p]);
       *sign = -*sign;
     }
-    const double inv = 1.0 / lu[K][K];  // inf for a zero column: the factor is singular (det 0)
-    inv_diag[K] = inv;
     if (biggest != 0.0) {
-      for (int i = K + 1; i < 6; ++i) lu[i][K] *= inv;
+      for (int i = K + 1; i < 6; ++i) lu[i][K] /= lu[K][K];
     }
     for (int i = K + 1; i < 6; ++i) {
       for (int j = K + 1; j < 6; ++j) lu[i][j] -= lu[i][K] * lu[K][j];
     }
-    FactorStep<K + 1>(lu, row, inv_diag, sign);
+    FactorStep<K + 1>(lu, row, sign);
   }
 }
 
@@ -69,10 +67,10 @@ void Forward(const double (&lu)[6][6], double* x) {  // unit lower: x_I -= sum_{
   if constexpr (I < 5) Forward<I + 1>(lu, x);
 }
 template <int I>
-void Backward(const double (&lu)[6][6], const double (&inv_diag)[6], double* x) {  // upper, U_II^{-1} kept
+void Backward(const double (&lu)[6][6], double* x) {  // upper: x_I = (x_I - sum_{j > I} U_Ij x_j) / U_II
   if constexpr (I < 5) x[I] -= TreeDot<5 - I>(lu[I] + I + 1, x + I + 1);
-  x[I] *= inv_diag[I];
-  if constexpr (I > 0) Backward<I - 1>(lu, inv_diag, x);
+  x[I] /= lu[I][I];
+  if constexpr (I > 0) Backward<I - 1>(lu, x);
 }
 
 // inv = a^{-1} as its adjugate over its determinant (one division); returns the determinant (inv is not finite
@@ -156,7 +154,7 @@ VSPLAN_NO_AUTOVECTORIZE void JacobianLu::Factor(const Matrix6d& J) {
   col_norms2_ = norms2;
   for (int i = 0; i < 6; ++i) row_[i] = i;
   double sign = 1.0;
-  FactorStep<0>(lu_, row_, inv_diag_, &sign);
+  FactorStep<0>(lu_, row_, &sign);
   for (int i = 0; i < 6; ++i) pos_[row_[i]] = i;
   // Eigen's product order for the determinant.
   det_ = sign * ((lu_[0][0] * (lu_[1][1] * lu_[2][2])) * (lu_[3][3] * (lu_[4][4] * lu_[5][5])));
@@ -178,7 +176,7 @@ Vector6d JacobianLu::Solve(const Vector6d& b) const {
   double x[6];
   for (int k = 0; k < 6; ++k) x[k] = b(row_[k]);
   Forward<1>(lu_, x);
-  Backward<5>(lu_, inv_diag_, x);
+  Backward<5>(lu_, x);
   Vector6d out;
   for (int k = 0; k < 6; ++k) out(k) = x[k];
   return out;
@@ -191,7 +189,7 @@ Vector6d JacobianLu::SolveTransposed(const Vector6d& b) const {
   for (int k = 0; k < 6; ++k) x[k] = b(k);
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < i; ++j) x[i] -= lu_[j][i] * x[j];
-    x[i] *= inv_diag_[i];
+    x[i] /= lu_[i][i];
   }
   for (int i = 4; i >= 0; --i) {
     for (int j = i + 1; j < 6; ++j) x[i] -= lu_[j][i] * x[j];

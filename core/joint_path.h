@@ -12,9 +12,8 @@
 namespace vsplan {
 
 // LU with partial pivoting of a 6 x 6 robot Jacobian (Eigen::PartialPivLU's pivoting, unrolled for the fixed
-// size), factored once and used for the singularity test, J^{-1} b and J^{-T} b. One division per pivot: the
-// column below a pivot and the triangular solves multiply by its reciprocal (Eigen divides: the results differ
-// from Eigen's by rounding, and the solves have no serial chain of divisions).
+// size, the same operations in the same order: bit-identical), factored once and used for the singularity
+// test, J^{-1} b and J^{-T} b.
 class JacobianLu {
  public:
   JacobianLu() = default;  // the identity
@@ -38,7 +37,6 @@ class JacobianLu {
   Vector6d SolveTransposedBlocks(const Vector6d& b) const;
   double lu_[6][6] = {{1, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0},
                       {0, 0, 0, 1, 0, 0}, {0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 1}};
-  double inv_diag_[6] = {1, 1, 1, 1, 1, 1};  // 1 / U_ii
   int row_[6] = {0, 1, 2, 3, 4, 5};          // row i of P J is row row_[i] of J (the row swaps composed)
   int pos_[6] = {0, 1, 2, 3, 4, 5};          // its inverse: row j of J is row pos_[j] of P J
   double det_ = 1.0;

@@ -123,7 +123,7 @@ TEST(JacobianLu, BlockFactorDetectsTheWristSingularitiesAsTheLuDoes) {
   }
 }
 
-// The LU with reciprocal pivots against Eigen's PartialPivLU (which divides) on random general matrices, and the
+// The LU against Eigen's PartialPivLU on random general matrices, and the
 // permutation applied to the right-hand side (Solve) and to the result (SolveTransposed).
 TEST(JacobianLu, AgreesWithEigenOnGeneralMatrices) {
   std::mt19937_64 rng(3);
