@@ -185,23 +185,8 @@ double BarrierPotential(Barrier kind, const Vec& f, const Vec& b, Vec* grad) {
   }
   // Product form (the paper's): V = -v^2 log P. dv/df_i uses the product of the other factors (prefix and
   // suffix products, no division), so it stays finite when one factor is exactly zero.
-  // log P as the log of products of up to 16 factors (one libm call for the usual 8 or 6 features, not one per
-  // feature): each factor 1 - f_i^2 is >= 2^-52 for |f_i| < 1, so 16 of them stay above 2^-832 (no underflow).
-  // A factor <= 0 (|f_i| >= 1: outside the box) gives -inf or NaN as the sum of the logs would.
-  Vec g(n);
-  double logP = 0.0, chunk = 1.0;
-  for (int i = 0; i < n; ++i) {
-    g(i) = 1.0 - f(i) * f(i);
-    if (g(i) > 0.0) {
-      chunk *= g(i);
-    } else {
-      chunk = g(i) == 0.0 && chunk >= 0.0 ? 0.0 : -1.0;  // log: -inf, or NaN for a negative (or NaN) factor
-    }
-    if (i % 16 == 15 || i == n - 1) {
-      logP += std::log(chunk);
-      chunk = 1.0;
-    }
-  }
+  double logP = 0.0;
+  for (int i = 0; i < n; ++i) logP += std::log(1.0 - f(i) * f(i));
   Vec prefix(n), suffix(n);
   double acc = 1.0;
   for (int i = 0; i < n; ++i) {
@@ -216,7 +201,7 @@ double BarrierPotential(Barrier kind, const Vec& f, const Vec& b, Vec* grad) {
   }
   for (int i = 0; i < n; ++i) {
     const double dv = 2.0 * f(i) * prefix(i) * suffix(i);
-    const double dlogP = -2.0 * f(i) / g(i);
+    const double dlogP = -2.0 * f(i) / (1.0 - f(i) * f(i));
     (*grad)(i) = -2.0 * v * dv * logP - v * v * dlogP;
   }
   return -v * v * logP;
