@@ -25,40 +25,34 @@ double TreeDot(const double* a, const double* x) {
   }
 }
 
-// Step K of Eigen's unblocked LU: pivot on the first largest |entry| of column K at or below the diagonal (the
-// swap recorded in row), divide the column below it by the pivot, rank-1 update of the trailing block. (The
-// last step, K = 5, has nothing to do.)
+// Step K of Eigen's unblocked LU: pivot on the first largest |entry| of column K at or below the diagonal,
+// divide the column below it by the pivot, rank-1 update of the trailing block. (The last step, K = 5, has
+// nothing to do.)
 // Not vectorised: the trailing update of step K + 1 starts one column later than that of step K, so paired loads
 // would straddle the previous step's paired stores and stall on every row (the arithmetic is elementwise: the
 // same either way).
 template <int K>
-VSPLAN_NO_AUTOVECTORIZE void FactorStep(double (&lu)[6][6], int (&row)[6], double* sign) {
-  if constexpr (K == 5) {
-    (void)lu;
-    (void)row;
-    (void)sign;
-  } else {
-    int p = K;
-    double biggest = std::abs(lu[K][K]);
-    for (int i = K + 1; i < 6; ++i) {
-      if (std::abs(lu[i][K]) > biggest) {
-        biggest = std::abs(lu[i][K]);
-        p = i;
-      }
+VSPLAN_NO_AUTOVECTORIZE void FactorStep(double (&lu)[6][6], int (&perm)[5], double* sign) {
+  int p = K;
+  double biggest = std::abs(lu[K][K]);
+  for (int i = K + 1; i < 6; ++i) {
+    if (std::abs(lu[i][K]) > biggest) {
+      biggest = std::abs(lu[i][K]);
+      p = i;
     }
-    if (p != K && biggest != 0.0) {
+  }
+  perm[K] = p;
+  if (biggest != 0.0) {
+    if (p != K) {
       for (int j = 0; j < 6; ++j) std::swap(lu[K][j], lu[p][j]);
-      std::swap(row[K], row[p]);
       *sign = -*sign;
     }
-    if (biggest != 0.0) {
-      for (int i = K + 1; i < 6; ++i) lu[i][K] /= lu[K][K];
-    }
-    for (int i = K + 1; i < 6; ++i) {
-      for (int j = K + 1; j < 6; ++j) lu[i][j] -= lu[i][K] * lu[K][j];
-    }
-    FactorStep<K + 1>(lu, row, sign);
+    for (int i = K + 1; i < 6; ++i) lu[i][K] /= lu[K][K];
   }
+  for (int i = K + 1; i < 6; ++i) {
+    for (int j = K + 1; j < 6; ++j) lu[i][j] -= lu[i][K] * lu[K][j];
+  }
+  if constexpr (K < 4) FactorStep<K + 1>(lu, perm, sign);
 }
 
 template <int I>
@@ -75,30 +69,34 @@ void Backward(const double (&lu)[6][6], double* x) {  // upper: x_I = (x_I - sum
 
 // inv = a^{-1} as its adjugate over its determinant (one division); returns the determinant (inv is not finite
 // when it is 0).
-double Inverse3(const double (&a)[3][3], double (&inv)[3][3]) {
+template <int R0, int C0>
+double Inverse3(const double (&a)[3][3], double (&m)[6][6]) {
+  auto inv = [&m](int i, int j) -> double& { return m[R0 + i][C0 + j]; };
   const double c00 = a[1][1] * a[2][2] - a[1][2] * a[2][1];
   const double c01 = a[1][2] * a[2][0] - a[1][0] * a[2][2];
   const double c02 = a[1][0] * a[2][1] - a[1][1] * a[2][0];
   const double det = a[0][0] * c00 + a[0][1] * c01 + a[0][2] * c02;
   const double id = 1.0 / det;
-  inv[0][0] = c00 * id;
-  inv[1][0] = c01 * id;
-  inv[2][0] = c02 * id;
-  inv[0][1] = (a[0][2] * a[2][1] - a[0][1] * a[2][2]) * id;
-  inv[1][1] = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) * id;
-  inv[2][1] = (a[0][1] * a[2][0] - a[0][0] * a[2][1]) * id;
-  inv[0][2] = (a[0][1] * a[1][2] - a[0][2] * a[1][1]) * id;
-  inv[1][2] = (a[0][2] * a[1][0] - a[0][0] * a[1][2]) * id;
-  inv[2][2] = (a[0][0] * a[1][1] - a[0][1] * a[1][0]) * id;
+  inv(0, 0) = c00 * id;
+  inv(1, 0) = c01 * id;
+  inv(2, 0) = c02 * id;
+  inv(0, 1) = (a[0][2] * a[2][1] - a[0][1] * a[2][2]) * id;
+  inv(1, 1) = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) * id;
+  inv(2, 1) = (a[0][1] * a[2][0] - a[0][0] * a[2][1]) * id;
+  inv(0, 2) = (a[0][1] * a[1][2] - a[0][2] * a[1][1]) * id;
+  inv(1, 2) = (a[0][2] * a[1][0] - a[0][0] * a[1][2]) * id;
+  inv(2, 2) = (a[0][0] * a[1][1] - a[0][1] * a[1][0]) * id;
   return det;
 }
 
-// y = m x and y = m^T x for a row-major 3 x 3 m.
-inline void Mul3(const double (&m)[3][3], const double* x, double* y) {
-  for (int i = 0; i < 3; ++i) y[i] = (m[i][0] * x[0] + m[i][1] * x[1]) + m[i][2] * x[2];
+// y = m x and y = m^T x for the 3 x 3 block of a 6 x 6 array at row R0, column C0.
+template <int R0, int C0>
+inline void Mul3(const double (&a)[6][6], const double* x, double* y) {
+  for (int i = 0; i < 3; ++i) y[i] = (a[R0 + i][C0] * x[0] + a[R0 + i][C0 + 1] * x[1]) + a[R0 + i][C0 + 2] * x[2];
 }
-inline void MulT3(const double (&m)[3][3], const double* x, double* y) {
-  for (int i = 0; i < 3; ++i) y[i] = (m[0][i] * x[0] + m[1][i] * x[1]) + m[2][i] * x[2];
+template <int R0, int C0>
+inline void MulT3(const double (&a)[6][6], const double* x, double* y) {
+  for (int i = 0; i < 3; ++i) y[i] = (a[R0][C0 + i] * x[0] + a[R0 + 1][C0 + i] * x[1]) + a[R0 + 2][C0 + i] * x[2];
 }
 inline void Cross(const double* a, const double* b, double* c) {
   c[0] = a[1] * b[2] - a[2] * b[1];
@@ -126,22 +124,23 @@ void JacobianLu::Factor(const Matrix6d& J, JacobianStructure structure, const Ei
   }
   if (structure == JacobianStructure::kSphericalWrist) {
     // T J: the linear rows become the twist at the wrist centre, v + r x w; they vanish in the wrist columns.
-    for (int k = 0; k < 3; ++k) r_[k] = wrist_to_camera(k);
+    const double r[3] = {wrist_to_camera(0), wrist_to_camera(1), wrist_to_camera(2)};
+    for (int k = 0; k < 3; ++k) lu_[k][3] = r[k];
     for (int j = 0; j < 3; ++j) {
       const double wj[3] = {J(3, j), J(4, j), J(5, j)};
       double rw[3];
-      Cross(r_, wj, rw);
+      Cross(r, wj, rw);
       for (int i = 0; i < 3; ++i) {
         a[i][j] += rw[i];
-        off_[i][j] = wj[i];  // B
+        lu_[3 + i][j] = wj[i];  // B
       }
     }
   } else {
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) off_[i][j] = J(i, 3 + j);  // X
+      for (int j = 0; j < 3; ++j) lu_[3 + i][j] = J(i, 3 + j);  // X
     }
   }
-  det_ = Inverse3(a, a_inv_) * Inverse3(w, w_inv_);  // det T = 1
+  det_ = Inverse3<0, 0>(a, lu_) * Inverse3<3, 3>(w, lu_);  // det T = 1
 }
 
 VSPLAN_NO_AUTOVECTORIZE void JacobianLu::Factor(const Matrix6d& J) {
@@ -152,10 +151,8 @@ VSPLAN_NO_AUTOVECTORIZE void JacobianLu::Factor(const Matrix6d& J) {
   }
   for (int j = 0; j < 6; ++j) norms2 *= J.col(j).squaredNorm();
   col_norms2_ = norms2;
-  for (int i = 0; i < 6; ++i) row_[i] = i;
   double sign = 1.0;
-  FactorStep<0>(lu_, row_, &sign);
-  for (int i = 0; i < 6; ++i) pos_[row_[i]] = i;
+  FactorStep<0>(lu_, perm_, &sign);
   // Eigen's product order for the determinant.
   det_ = sign * ((lu_[0][0] * (lu_[1][1] * lu_[2][2])) * (lu_[3][3] * (lu_[4][4] * lu_[5][5])));
 }
@@ -169,17 +166,16 @@ bool JacobianLu::WellConditioned(double min_ratio) const {
   return det_ * det_ >= (min_ratio * min_ratio) * col_norms2_;  // false for NaN
 }
 
-// A^{-1} b: b read in the pivots' row order, then the unit-lower and the upper triangular solves (row by row,
-// as Eigen's unrolled solver for a fixed-size vector). Fixed indices throughout, so x stays in registers.
+// A^{-1} b: the row swaps, then the unit-lower and the upper triangular solves (row by row, as Eigen's
+// unrolled solver for a fixed-size vector).
 Vector6d JacobianLu::Solve(const Vector6d& b) const {
   if (structure_ != JacobianStructure::kGeneral) return SolveBlocks(b);
   double x[6];
-  for (int k = 0; k < 6; ++k) x[k] = b(row_[k]);
+  for (int k = 0; k < 6; ++k) x[k] = b(k);
+  for (int k = 0; k < 5; ++k) std::swap(x[k], x[perm_[k]]);
   Forward<1>(lu_, x);
   Backward<5>(lu_, x);
-  Vector6d out;
-  for (int k = 0; k < 6; ++k) out(k) = x[k];
-  return out;
+  return Eigen::Map<const Vector6d>(x);
 }
 
 // J = P^T L U, so J^T x = b is U^T z = b (forward), L^T w = z (backward, unit diagonal), x = P^T w.
@@ -194,9 +190,8 @@ Vector6d JacobianLu::SolveTransposed(const Vector6d& b) const {
   for (int i = 4; i >= 0; --i) {
     for (int j = i + 1; j < 6; ++j) x[i] -= lu_[j][i] * x[j];
   }
-  Vector6d out;
-  for (int k = 0; k < 6; ++k) out(k) = x[pos_[k]];
-  return out;
+  for (int k = 4; k >= 0; --k) std::swap(x[k], x[perm_[k]]);
+  return Eigen::Map<const Vector6d>(x);
 }
 
 // J dq = b is (T J) dq = T b.
@@ -204,18 +199,19 @@ Vector6d JacobianLu::SolveBlocks(const Vector6d& b) const {
   const double bt[3] = {b(0), b(1), b(2)}, bb[3] = {b(3), b(4), b(5)};
   double c[3], top[3], bot[3], o[3];
   if (structure_ == JacobianStructure::kSphericalWrist) {  // [[A, 0], [B, W]] dq = (b_t + r x b_w, b_w)
+    const double r[3] = {lu_[0][3], lu_[1][3], lu_[2][3]};
     double rb[3];
-    Cross(r_, bb, rb);
+    Cross(r, bb, rb);
     for (int i = 0; i < 3; ++i) c[i] = bt[i] + rb[i];
-    Mul3(a_inv_, c, top);
-    Mul3(off_, top, o);
+    Mul3<0, 0>(lu_, c, top);
+    Mul3<3, 0>(lu_, top, o);
     for (int i = 0; i < 3; ++i) c[i] = bb[i] - o[i];
-    Mul3(w_inv_, c, bot);
+    Mul3<3, 3>(lu_, c, bot);
   } else {  // [[A, X], [0, W]] dq = b
-    Mul3(w_inv_, bb, bot);
-    Mul3(off_, bot, o);
+    Mul3<3, 3>(lu_, bb, bot);
+    Mul3<3, 0>(lu_, bot, o);
     for (int i = 0; i < 3; ++i) c[i] = bt[i] - o[i];
-    Mul3(a_inv_, c, top);
+    Mul3<0, 0>(lu_, c, top);
   }
   Vector6d out;
   out << top[0], top[1], top[2], bot[0], bot[1], bot[2];
@@ -227,18 +223,19 @@ Vector6d JacobianLu::SolveTransposedBlocks(const Vector6d& b) const {
   const double bt[3] = {b(0), b(1), b(2)}, bb[3] = {b(3), b(4), b(5)};
   double c[3], top[3], bot[3], o[3];
   if (structure_ == JacobianStructure::kSphericalWrist) {  // [[A^T, B^T], [0, W^T]] y = b, x = (y_t, y_w - r x y_t)
-    MulT3(w_inv_, bb, bot);
-    MulT3(off_, bot, o);
+    MulT3<3, 3>(lu_, bb, bot);
+    MulT3<3, 0>(lu_, bot, o);
     for (int i = 0; i < 3; ++i) c[i] = bt[i] - o[i];
-    MulT3(a_inv_, c, top);
+    MulT3<0, 0>(lu_, c, top);
+    const double r[3] = {lu_[0][3], lu_[1][3], lu_[2][3]};
     double ry[3];
-    Cross(r_, top, ry);
+    Cross(r, top, ry);
     for (int i = 0; i < 3; ++i) bot[i] -= ry[i];
   } else {  // [[A^T, 0], [X^T, W^T]] x = b
-    MulT3(a_inv_, bt, top);
-    MulT3(off_, top, o);
+    MulT3<0, 0>(lu_, bt, top);
+    MulT3<3, 0>(lu_, top, o);
     for (int i = 0; i < 3; ++i) c[i] = bb[i] - o[i];
-    MulT3(w_inv_, c, bot);
+    MulT3<3, 3>(lu_, c, bot);
   }
   Vector6d out;
   out << top[0], top[1], top[2], bot[0], bot[1], bot[2];

@@ -37,16 +37,14 @@ class JacobianLu {
   Vector6d SolveTransposedBlocks(const Vector6d& b) const;
   double lu_[6][6] = {{1, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0},
                       {0, 0, 0, 1, 0, 0}, {0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 1}};
-  int row_[6] = {0, 1, 2, 3, 4, 5};          // row i of P J is row row_[i] of J (the row swaps composed)
-  int pos_[6] = {0, 1, 2, 3, 4, 5};          // its inverse: row j of J is row pos_[j] of P J
+  int perm_[5] = {0, 1, 2, 3, 4};  // step K swapped rows K and perm_[K]
   double det_ = 1.0;
   double col_norms2_ = 1.0;  // prod_i ||J_i||^2
-  // The block form: with T = [[I, [r]x], [0, I]] (r = wrist_to_camera; T = I for kPrismaticBase) and
-  // T J = [[A, X], [B, W]] with X = 0 (kSphericalWrist) or B = 0 (kPrismaticBase): A^{-1}, W^{-1} and the
-  // off-diagonal block (B or X), row-major.
+  // The block form, with T = [[I, [r]x], [0, I]] (r = wrist_to_camera; T = I for kPrismaticBase) and
+  // T J = [[A, X], [B, W]] where X = 0 (kSphericalWrist) or B = 0 (kPrismaticBase), kept in lu_: A^{-1} in
+  // rows 0-2, columns 0-2, W^{-1} in rows 3-5, columns 3-5, the off-diagonal block (B or X) in rows 3-5,
+  // columns 0-2, r in rows 0-2 of column 3 (no larger object to build for the LU's users).
   JacobianStructure structure_ = JacobianStructure::kGeneral;
-  double a_inv_[3][3] = {}, w_inv_[3][3] = {}, off_[3][3] = {};
-  double r_[3] = {};
 };
 
 // M(Y) dY of eq. (10)/(20) applied as its two 3 x 3 blocks, s R^T dY_t and Jr(theta-u) dY_w, from the pose's
