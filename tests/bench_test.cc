@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -1538,6 +1539,136 @@ TEST(HardFamilies, NoEscapeSucceedsOutsideTheImageOrTheJointRanges) {
   }
   EXPECT_GT(successes, 0);
   EXPECT_GT(escaped, 0);
+}
+
+// Joint-space attraction (docs/potential_field.md, "Joint-space attraction"): the three forces are minus the
+// gradients in x = q' of V_x = 1/2 ||x - x*||^2, V_s (the image barrier through L' J D^{-1}) and V_q, checked
+// against central differences on an arm_workspace case with both bands wide enough to act at the start.
+TEST(HardFamilies, JointAttractionForcesAreMinusTheGradientsInTheNormalisedJoints) {
+  const Scenario sc = ArmCase(0);
+  std::string error;
+  const PlanningProblem p = MakeProblem(sc, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  PotentialFieldOptions opt;
+  opt.alpha_px = 200.0;        // every point in the image band at the start
+  opt.joint_influence = 0.45;  // every joint in its band
+  const Pose desired_T_base = p.base_T_desired.Inverse();
+  const RobotModel& robot = *p.robot;
+  Joints x_goal;
+  ASSERT_TRUE(JointGoal(p, opt, &x_goal, &error)) << error;
+  x_goal = robot.Normalise(x_goal);
+  const Joints q = p.q_initial;
+  JointForceTerms at;
+  ComputeJointForces(p, opt, desired_T_base, q, x_goal, true, true, &at);
+  ASSERT_GT(at.V_s, 0.0);
+  ASSERT_GT(at.V_q, 0.0);
+  const Vector6d D = robot.NormaliseScale();
+  const double h = 1e-6;
+  Vector6d grad_att, grad_s, grad_q;
+  for (int i = 0; i < 6; ++i) {
+    Joints dq = Joints::Zero();
+    dq(i) = h / D(i);  // a step of h in x_i
+    JointForceTerms plus, minus;
+    ComputeJointForces(p, opt, desired_T_base, q + dq, x_goal, true, true, &plus);
+    ComputeJointForces(p, opt, desired_T_base, q - dq, x_goal, true, true, &minus);
+    const Joints xp = robot.Normalise(q + dq), xm = robot.Normalise(q - dq);
+    grad_att(i) = (0.5 * (xp - x_goal).squaredNorm() - 0.5 * (xm - x_goal).squaredNorm()) / (2 * h);
+    grad_s(i) = (plus.V_s - minus.V_s) / (2 * h);
+    grad_q(i) = (plus.V_q - minus.V_q) / (2 * h);
+  }
+  EXPECT_LT((at.attractive + grad_att).norm(), 1e-6 * grad_att.norm());
+  EXPECT_LT((at.visibility + grad_s).norm(), 1e-5 * grad_s.norm()) << at.visibility.transpose() << " / " << -grad_s.transpose();
+  EXPECT_LT((at.joints + grad_q).norm(), 1e-5 * grad_q.norm()) << at.joints.transpose() << " / " << -grad_q.transpose();
+  // The goal configuration gives the desired pose and lies on the start's side of every singularity.
+  Joints q_goal;
+  ASSERT_TRUE(JointGoal(p, opt, &q_goal, &error)) << error;
+  EXPECT_LT(PoseToY(desired_T_base * robot.CameraPose(q_goal)).norm(), 1e-8);
+  EXPECT_GT(robot.CameraJacobian(q_goal).determinant() * robot.CameraJacobian(p.q_initial).determinant(), 0.0);
+}
+
+// Case 0 of the shipped arm_workspace suite (seed 1): the pose descent (gradient, fade, no escape) stalls against
+// the joint wall; the joint descent alone reaches the goal, keeps every planned point inside the image and every
+// planned joint inside its range, and gives the same plan twice.
+TEST(HardFamilies, JointAttractionSolvesACaseThePoseDescentStallsOn) {
+  const Scenario sc = ArmCase(0);
+  const RunOutput stalled = HardRun(sc, {{"attraction", "pose"}, {"escape", "raise_gains"}});
+  ASSERT_NE(stalled.plan.status, Status::kSuccess) << stalled.plan.message;
+  const std::vector<std::pair<std::string, std::string>> joint = {{"attraction", "joint"}, {"escape", "raise_gains"}};
+  const RunOutput solved = HardRun(sc, joint);
+  ASSERT_EQ(solved.plan.status, Status::kSuccess) << solved.plan.message;
+  EXPECT_EQ(solved.summary.status, Status::kSuccess) << solved.summary.message;
+  EXPECT_NE(solved.plan.message.find("route: joint descent"), std::string::npos) << solved.plan.message;
+  EXPECT_GE(solved.summary.planned_min_margin_px, 0.0);
+  EXPECT_GE(solved.summary.planned_min_joint_margin, 0.0);
+  EXPECT_EQ(solved.plan.poses_Y.back(), Vector6d::Zero());
+  ASSERT_EQ(solved.plan.joints.size(), solved.plan.poses_Y.size());
+  // The recorded poses are those of the recorded joints (forward kinematics), theta-u continuous.
+  std::string error;
+  const Pose desired_T_base = MakeProblem(sc, &error).base_T_desired.Inverse();
+  for (size_t k = 0; k + 1 < solved.plan.poses_Y.size(); ++k) {
+    const Pose a = desired_T_base * sc.robot.CameraPose(solved.plan.joints[k]);
+    const Pose b = YToPose(solved.plan.poses_Y[k]);
+    ASSERT_LT((a.t - b.t).norm() + (a.R - b.R).norm(), 1e-9) << "pose " << k;
+    ASSERT_LT((solved.plan.poses_Y[k + 1] - solved.plan.poses_Y[k]).tail<3>().norm(), 0.5) << "pose " << k;
+  }
+  // The default (attraction auto) is the joint descent on this case.
+  EXPECT_EQ(HardRun(sc, {{"escape", "raise_gains"}}).plan.message, solved.plan.message);
+  const RunOutput again = HardRun(sc, joint);
+  ASSERT_EQ(again.plan.poses_Y.size(), solved.plan.poses_Y.size());
+  for (size_t k = 0; k < solved.plan.poses_Y.size(); ++k) {
+    ASSERT_EQ(again.plan.poses_Y[k], solved.plan.poses_Y[k]) << "pose " << k;
+    ASSERT_EQ(again.plan.joints[k], solved.plan.joints[k]) << "pose " << k;
+  }
+}
+
+// The invariant over many seeded cases (seed 7, the first 40, both arms): a joint-descent success never has a
+// planned point outside the image or a planned joint outside its range; a failure is one of the escapable
+// statuses (never an exception, never invalid_input).
+TEST(HardFamilies, JointAttractionNeverSucceedsOutsideTheImageOrTheJointRanges) {
+  const int n = 40;
+  const FamilyConfig c = HardFamily("arm_workspace", n);
+  int successes = 0;
+  for (int i = 0; i < n; ++i) {
+    Scenario sc;
+    std::string error;
+    ASSERT_TRUE(LoadScenarioFromString(HardCase(c, i), GeneratedCaseName(c, i), {}, &sc, &error)) << error;
+    const RunOutput out = HardRun(sc, {{"attraction", "joint"}, {"escape", "raise_gains"}});
+    EXPECT_NE(out.plan.status, Status::kInvalidInput) << sc.name << ": " << out.plan.message;
+    if (out.plan.status != Status::kSuccess) continue;
+    ++successes;
+    EXPECT_GE(out.summary.planned_min_margin_px, 0.0) << sc.name;
+    EXPECT_GE(out.summary.planned_min_joint_margin, 0.0) << sc.name;
+    for (const Joints& q : out.plan.joints) ASSERT_TRUE(sc.robot.WithinLimits(q)) << sc.name;
+  }
+  EXPECT_GE(successes, n / 2);
+}
+
+// attraction auto is the pose descent wherever the joint one does not apply: no arm (the same plan as
+// attraction: pose, bit for bit), chi = 0 (the paper's visibility-only run), and preset: paper.
+TEST(HardFamilies, AutoAttractionIsThePoseDescentWithoutAnArm) {
+  const FamilyConfig c = HardFamily("given_displacement", 3);
+  for (int i = 0; i < 3; ++i) {
+    Scenario sc;
+    std::string error;
+    ASSERT_TRUE(LoadScenarioFromString(HardCase(c, i), GeneratedCaseName(c, i), {}, &sc, &error)) << error;
+    const RunOutput a = HardRun(sc, {{"escape", "raise_gains"}});
+    const RunOutput b = HardRun(sc, {{"escape", "raise_gains"}, {"attraction", "pose"}});
+    EXPECT_EQ(a.plan.status, b.plan.status);
+    EXPECT_EQ(a.plan.message, b.plan.message);
+    ASSERT_EQ(a.plan.poses_Y.size(), b.plan.poses_Y.size());
+    for (size_t k = 0; k < a.plan.poses_Y.size(); ++k) ASSERT_EQ(a.plan.poses_Y[k], b.plan.poses_Y[k]) << "pose " << k;
+  }
+  const Scenario arm = ArmCase(0);
+  std::string error;
+  const PlanningProblem p = MakeProblem(arm, &error);
+  PotentialFieldOptions o;
+  EXPECT_TRUE(UsesJointAttraction(o, p));
+  o.chi = 0.0;
+  EXPECT_FALSE(UsesJointAttraction(o, p));
+  EXPECT_FALSE(UsesJointAttraction(PotentialFieldOptions::WithPreset(Preset::kPaper), p));
+  PlanningProblem free = p;
+  free.robot = nullptr;
+  EXPECT_FALSE(UsesJointAttraction(PotentialFieldOptions{}, free));
 }
 
 // bench/scenarios/arm/visibility_hits_joint_limit.yaml (the paper's Figs. 20-21): the straight path leaves the

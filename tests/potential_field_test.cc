@@ -237,6 +237,7 @@ TEST(PotentialField, GradientVisibilityMixesTheTwoForms) {
     o.Set("repulsion", mode);
     o.Set("escape", "raise_gains");  // the forms alone, without an escape or the joint fade
     o.Set("joint_fade_radius", "0");
+    o.Set("attraction", "pose");  // the pose descent's forms (the joint descent has only the gradient form)
     auto planner = BuiltinRegistry().Create("potential_field", o, &e);
     ASSERT_NE(planner, nullptr) << e;
     const PlanResult r = planner->Solve(p, Termination{});
@@ -273,7 +274,7 @@ TEST(PotentialFieldOptions, RepulsionIsParsedAndABadValueIsNamed) {
 // `preset: paper` is exactly {repulsion: pseudo_inverse, escape: raise_gains, joint_fade_radius: 0} over the
 // defaults; it fixes these three over any other value of them (a scenario file's repulsion: gradient merged
 // under it), every other key applies, and a preset it does not know is named.
-TEST(PotentialFieldOptions, PresetPaperIsTheThreeOptions) {
+TEST(PotentialFieldOptions, PresetPaperIsTheFourOptions) {
   std::string e;
   Options preset;
   preset.Set("preset", "paper");
@@ -281,6 +282,7 @@ TEST(PotentialFieldOptions, PresetPaperIsTheThreeOptions) {
   three.Set("repulsion", "pseudo_inverse");
   three.Set("escape", "raise_gains");
   three.Set("joint_fade_radius", "0");
+  three.Set("attraction", "pose");
   PotentialFieldOptions a, b;
   ASSERT_TRUE(PotentialFieldOptions::FromOptions(preset, &a, &e)) << e;
   ASSERT_TRUE(PotentialFieldOptions::FromOptions(three, &b, &e)) << e;
@@ -292,12 +294,14 @@ TEST(PotentialFieldOptions, PresetPaperIsTheThreeOptions) {
   layered.Set("repulsion", "gradient");
   layered.Set("escape", "hybrid_rrtconnect");
   layered.Set("joint_fade_radius", "2");
+  layered.Set("attraction", "joint");
   layered.Set("chi", "0");
   layered.Set("alpha_px", "40");
   ASSERT_TRUE(PotentialFieldOptions::FromOptions(layered, &a, &e)) << e;
   EXPECT_EQ(a.repulsion, Repulsion::kPseudoInverse);
   EXPECT_EQ(a.escape, Escape::kRaiseGains);
   EXPECT_EQ(a.joint_fade_radius, 0.0);
+  EXPECT_EQ(a.attraction, Attraction::kPose);
   EXPECT_EQ(a.chi, 0.0);
   EXPECT_EQ(a.alpha_px, 40.0);
   Options none;

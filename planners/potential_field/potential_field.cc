@@ -5,8 +5,11 @@
 #include <cstdint>
 #include <cstring>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <utility>
+
+#include <Eigen/LU>
 
 #include "core/interaction.h"
 #include "core/joint_path.h"
@@ -57,6 +60,25 @@ bool FromString(const std::string& name, Escape* e) {
   return false;
 }
 
+const char* ToString(Attraction a) {
+  switch (a) {
+    case Attraction::kPose: return "pose";
+    case Attraction::kJoint: return "joint";
+    case Attraction::kAuto: break;
+  }
+  return "auto";
+}
+
+bool FromString(const std::string& name, Attraction* a) {
+  for (Attraction c : {Attraction::kAuto, Attraction::kPose, Attraction::kJoint}) {
+    if (name == ToString(c)) {
+      *a = c;
+      return true;
+    }
+  }
+  return false;
+}
+
 const char* ToString(Barrier b) { return b == Barrier::kProduct ? "product" : "per_feature"; }
 
 bool FromString(const std::string& name, Barrier* b) {
@@ -75,8 +97,8 @@ const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
   static const OptionTable<P> table =
       OptionTable<P>()
           .Choice("preset", &P::preset, {{"none", Preset::kNone}, {"paper", Preset::kPaper}},
-                  "paper: repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0 (the paper's exact "
-                  "form), over any other value of these three; the other keys apply")
+                  "paper: repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0, attraction pose (the "
+                  "paper's exact form), over any other value of these four; the other keys apply")
           .Real("gamma", &P::gamma, Bound::AtLeast(0), "", "weight of F_s in (7); 0 turns visibility off")
           .Real("chi", &P::chi, Bound::AtLeast(0), "", "weight of F_q in (7); 0 (or no robot) turns joints off")
           .Real("alpha_px", &P::alpha_px, Bound::Above(0), "px",
@@ -125,7 +147,11 @@ const OptionTable<PotentialFieldOptions>& PotentialFieldOptions::Table() {
                    "hybrid_rrtconnect's searches (seeds seed, seed + 7919, ...), each with hybrid_iterations, "
                    "until one gives a valid path")
           .Real("joint_fade_radius", &P::joint_fade_radius, Bound::AtLeast(0), "Y units (m, rad)",
-                "joint-band fade radius (JointFade); 0 is off, the paper's");
+                "joint-band fade radius (JointFade); 0 is off, the paper's")
+          .Choice("attraction", &P::attraction,
+                  {{"auto", Attraction::kAuto}, {"pose", Attraction::kPose}, {"joint", Attraction::kJoint}},
+                  "pose: the paper's V_Y = ||Y||^2 / 2; joint: ||q' - q'*||^2 / 2 in the normalised joints (an arm "
+                  "and a known target); auto: joint when the problem has both and chi > 0");
   return table;
 }
 
@@ -140,6 +166,7 @@ PotentialFieldOptions PotentialFieldOptions::WithPreset(Preset preset) {
     p.repulsion = Repulsion::kPseudoInverse;
     p.escape = Escape::kRaiseGains;
     p.joint_fade_radius = 0.0;
+    p.attraction = Attraction::kPose;
   }
   return p;
 }
@@ -155,6 +182,7 @@ bool PotentialFieldOptions::FromOptions(const Options& o, PotentialFieldOptions*
     p.repulsion = preset.repulsion;
     p.escape = preset.escape;
     p.joint_fade_radius = preset.joint_fade_radius;
+    p.attraction = preset.attraction;
   }
   *out = p;
   return true;
@@ -977,10 +1005,369 @@ PlanResult WalkOrVirtualGoal(const EscapeRun& run) {
 
 }  // namespace
 
+// ---------------------------------------------------------------------------------------------------------
+// Joint-space attraction (docs/potential_field.md, "Joint-space attraction"): the state is x = q', attracted to
+// x* by V_x = 1/2 ||x - x*||^2; the image barrier is mapped to x through ds = L' Tc, Tc = J dq, dq = D^{-1} dx
+// (transposes only: the forces are minus one gradient), the joint barrier acts on x directly. The joint box is
+// convex, so the attraction alone never leaves it; what remains is visibility and the arm's singularities.
+void ComputeJointForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Pose& desired_T_base,
+                        const Joints& q, const Joints& x_goal, bool want_visibility, bool want_joints,
+                        JointForceTerms* out) {
+  const RobotModel& robot = *problem.robot;
+  const Camera& cam = problem.camera;
+  const int n = problem.n_points();
+  const Joints x = robot.Normalise(q);
+  out->camera_in_desired = desired_T_base * robot.CameraPose(q);
+  robot.CameraJacobian(q, &out->J);
+  out->J_lu.Factor(out->J);
+  const Pose kTo = out->camera_in_desired.Inverse() * problem.desired_T_target;
+  out->s_px.resize(2 * n);
+  out->Z_m.resize(n);
+  double xs[kMaxPoints], ys[kMaxPoints];
+  bool in_front = true;
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Vector3d X = kTo.Apply(problem.points_target.col(j));
+    if (X.z() <= 1e-6) in_front = false;  // ProjectPoints' min_depth_m, as ComputeForces
+    const double u = X.x() / X.z(), v = X.y() / X.z();
+    out->s_px(2 * j) = cam.au * u + cam.auv * v + cam.u0;
+    out->s_px(2 * j + 1) = cam.av * v + cam.v0;
+    out->Z_m(j) = X.z();
+    xs[j] = u;
+    ys[j] = v;
+  }
+  out->in_front = in_front;
+  const double hu = 0.5 * cam.width_px, hv = 0.5 * cam.height_px;
+  const double ihu = 1.0 / hu, ihv = 1.0 / hv;
+  ImageVec f(2 * n);
+  bool inside = true;
+  for (int j = 0; j < n; ++j) {
+    f(2 * j) = (out->s_px(2 * j) - hu) * ihu;
+    f(2 * j + 1) = (out->s_px(2 * j + 1) - hv) * ihv;
+    inside = inside && std::abs(f(2 * j)) < 1.0 && std::abs(f(2 * j + 1)) < 1.0;
+  }
+  out->inside = inside;
+  bool within = true;
+  for (int i = 0; i < 6; ++i) within = within && std::abs(x(i)) < 1.0;
+  out->within_limits = within;
+  out->attractive = -(x - x_goal);
+  out->visibility.setZero();
+  out->joints.setZero();
+  out->V_s = out->V_q = 0.0;
+
+  if (want_visibility && in_front && inside) {
+    ImageVec b(2 * n), grad(2 * n);
+    const double bu = 1.0 - opt.alpha_px / hu, bv = 1.0 - opt.alpha_px / hv;
+    for (int j = 0; j < n; ++j) {
+      b(2 * j) = bu;
+      b(2 * j + 1) = bv;
+    }
+    out->V_s = BarrierPotential(opt.barrier, f, b, &grad);
+    if (out->V_s > 0.0) {
+      // g = L'^T grad_f V_s, the gradient of V_s in the camera twist (L' = the point interaction with its u rows
+      // divided by W/2 and its v rows by H/2, as ComputeForces); then grad_x V_s = D^{-1} J^T g.
+      Vector6d g = Vector6d::Zero();
+      const double au = cam.au * ihu, auv = cam.auv * ihu, av = cam.av * ihv;
+      for (int j = 0; j < n; ++j) {
+        const double gu = grad(2 * j), gv = grad(2 * j + 1);
+        if (gu == 0.0 && gv == 0.0) continue;
+        const double u = xs[j], v = ys[j], iz = 1.0 / out->Z_m(j), uv = u * v;
+        const double l0[6] = {-iz, 0.0, u * iz, uv, -(1.0 + u * u), v};
+        const double l1[6] = {0.0, -iz, v * iz, 1.0 + v * v, -uv, -u};
+        for (int i = 0; i < 6; ++i) g(i) += gu * (au * l0[i] + auv * l1[i]) + gv * (av * l1[i]);
+      }
+      out->visibility = -(out->J.transpose() * g).cwiseQuotient(robot.NormaliseScale());
+    }
+  }
+  if (want_joints && within) {
+    const Vector6d b = Vector6d::Constant(1.0 - 2.0 * opt.joint_influence);
+    Vector6d grad;
+    out->V_q = BarrierPotential(opt.barrier, x, b, &grad);
+    if (out->V_q > 0.0) out->joints = -grad;
+  }
+}
+
+bool UsesJointAttraction(const PotentialFieldOptions& options, const PlanningProblem& problem) {
+  if (problem.robot == nullptr || !problem.target_known) return false;
+  if (options.attraction == Attraction::kJoint) return true;
+  return options.attraction == Attraction::kAuto && options.chi > 0.0;
+}
+
+namespace {
+int DetSign(const Matrix6d& J) {
+  const double d = J.determinant();
+  return d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+}
+}  // namespace
+
+bool JointGoal(const PlanningProblem& problem, const PotentialFieldOptions& options, Joints* q_goal, std::string* why) {
+  const RobotModel& robot = *problem.robot;
+  const Joints lo = robot.q_min(), hi = robot.q_max();
+  std::vector<Joints> seeds = {problem.q_initial, 0.5 * (lo + hi)};
+  std::mt19937_64 rng(20020501);  // fixed, as ompl_rrtconnect's: the goal does not depend on the `seed` option
+  for (int k = 0; k < 48; ++k) {
+    Joints s;
+    for (int i = 0; i < 6; ++i) s(i) = std::uniform_real_distribution<double>(lo(i), hi(i))(rng);
+    seeds.push_back(s);
+  }
+  const int start_sign = DetSign(robot.CameraJacobian(problem.q_initial));
+  int other_side = 0;
+  for (const Joints& seed : seeds) {
+    Joints q;
+    if (!robot.InverseKinematics(problem.base_T_desired, seed, &q) || !(robot.MinJointMargin(q) > 0.0)) continue;
+    const Matrix6d J = robot.CameraJacobian(q);
+    if (!JacobianLu(J).WellConditioned(options.min_jacobian_ratio)) continue;
+    if (DetSign(J) != start_sign) {
+      ++other_side;
+      continue;
+    }
+    // The same pose at q +- 2 pi k: the turn of each revolute joint nearest the start (a range wider than
+    // 2 pi holds more than one).
+    constexpr double kTwoPi = 6.283185307179586;
+    for (int i = 0; i < 6; ++i) {
+      if (robot.joints()[static_cast<size_t>(i)].type != JointType::kRevolute) continue;
+      for (int k = -2; k <= 2; ++k) {
+        const double c = q(i) + kTwoPi * k;
+        if (c > lo(i) && c < hi(i) && std::abs(c - problem.q_initial(i)) < std::abs(q(i) - problem.q_initial(i))) {
+          q(i) = c;
+        }
+      }
+    }
+    *q_goal = q;
+    return true;
+  }
+  std::ostringstream os;
+  os << "no inverse-kinematics solution of the desired pose inside the joint limits, regular and on the start's "
+        "side of every singularity, from "
+     << seeds.size() << " seeds";
+  if (other_side > 0) os << " (" << other_side << " across a singularity)";
+  *why = os.str();
+  return false;
+}
+
+namespace {
+
+// theta-u made continuous along a path, from its end backwards (PoseToY gives theta in [0, pi]; a path that
+// turns through pi would jump to the opposite axis): the end keeps its value (Y* = 0 after a success).
+void UnwrapThetaU(std::vector<Vector6d>* ys) {
+  constexpr double kTwoPi = 6.283185307179586;
+  for (size_t k = ys->size(); k-- > 1;) {
+    const Eigen::Vector3d next = (*ys)[k].tail<3>();
+    const Eigen::Vector3d tu = (*ys)[k - 1].tail<3>();
+    const double th = tu.norm();
+    if (th < 1e-9) continue;
+    const Eigen::Vector3d axis = tu / th;
+    Eigen::Vector3d best = tu;
+    for (int turns = -2; turns <= 2; ++turns) {
+      if (turns == 0) continue;
+      const Eigen::Vector3d c = (th + kTwoPi * turns) * axis;
+      if ((c - next).norm() < (best - next).norm()) best = c;
+    }
+    (*ys)[k - 1].tail<3>() = best;
+  }
+}
+
+// The joint-space descent: transition (1) in x = q' with the step eps = ||x_0 - x*|| / n_poses, every step
+// checked (every point in front and strictly inside the image, every joint strictly inside its range, the arm
+// regular and on the start's side of every singularity) and halved while it is not; the stall test and the
+// paper's gain raise as Descend. The plan has the camera poses Y_k = PoseToY(camera in F*), the images, the
+// depths and q_k, so every check after planning applies unchanged; the forces it stores are in x units.
+PlanResult DescendJoints(const PlanningProblem& problem, const Termination& termination,
+                         const PotentialFieldOptions& options) {
+  PlanResult r;
+  r.control = ControlLaw::kTracking;
+  std::string why;
+  if (!ValidateProblem(problem, &why)) {
+    r.status = Status::kInvalidInput;
+    r.message = why;
+    return r;
+  }
+  const Vector6d Y0 = PoseToY(problem.desired_T_initial);
+  if (Y0.norm() <= kGoalToleranceY) return Descend(problem, termination, options);  // the goal: one pose
+  PotentialFieldOptions opt = options;
+  const RobotModel& robot = *problem.robot;
+  const bool use_vis = opt.gamma > 0.0, use_joints = opt.chi > 0.0;
+  auto finish = [&](Status s, std::string msg) {
+    UnwrapThetaU(&r.poses_Y);
+    r.status = s;
+    r.message = s == Status::kSuccess ? std::move(msg) : "attraction joint: " + msg;
+    r.final_distance = r.poses_Y.empty() ? Y0.norm() : r.poses_Y.back().norm();
+    r.plan_time_ms = 1e3 * termination.ElapsedS();
+    return std::move(r);
+  };
+  Joints q_goal;
+  if (!JointGoal(problem, opt, &q_goal, &why)) return finish(Status::kPlanningFailed, why);
+  const Joints x_goal = robot.Normalise(q_goal);
+  const Pose desired_T_base = problem.base_T_desired.Inverse();
+
+  // Goals inside a band (as Descend): the band is narrowed so that the goal sits on its edge, where the barrier
+  // and its gradient vanish, and the total force vanishes at the goal only.
+  std::string note;
+  ForceTerms goal_image;
+  ComputeForces(problem, opt, Vector6d::Zero(), problem.q_initial, false, false, &goal_image);
+  if (use_vis) {
+    const double goal_margin_px = problem.camera.MinMarginPx(goal_image.s_px);
+    if (goal_image.in_front && goal_margin_px > 0.0 && goal_margin_px < opt.alpha_px) {
+      std::ostringstream os;
+      os << "alpha_px lowered from " << opt.alpha_px << " to " << goal_margin_px
+         << " px, the margin of the desired image; ";
+      note += os.str();
+      opt.alpha_px = goal_margin_px;
+    }
+  }
+  const double goal_edge = x_goal.cwiseAbs().maxCoeff();
+  if (use_joints && goal_edge > 1.0 - 2.0 * opt.joint_influence) {
+    const double influence = 0.5 * (1.0 - goal_edge);
+    std::ostringstream os;
+    os << "joint_influence lowered from " << opt.joint_influence << " to " << influence
+       << ", the margin of the goal configuration; ";
+    note += os.str();
+    opt.joint_influence = influence;
+  }
+
+  long max_steps = std::min<long>(termination.max_iterations, long(opt.max_steps_factor) * opt.n_poses);
+  const size_t cap = static_cast<size_t>(std::min<long>(max_steps, long(opt.n_poses) + opt.n_poses / 4)) + 2;
+  for (auto* v : {&r.poses_Y, &r.force_attractive, &r.force_visibility, &r.force_joints, &r.joints}) v->reserve(cap);
+  r.image_px.reserve(cap);
+  r.depths.reserve(cap);
+  JointForceTerms buffers[2];
+  JointForceTerms* ftp = &buffers[0];
+  JointForceTerms* fnextp = &buffers[1];
+  auto record = [&](const Joints& qk, const JointForceTerms& f) {
+    r.poses_Y.push_back(PoseToY(f.camera_in_desired));
+    r.image_px.push_back(f.s_px);
+    r.depths.push_back(f.Z_m);
+    r.force_attractive.push_back(f.attractive);
+    r.force_visibility.push_back(f.visibility);
+    r.force_joints.push_back(f.joints);
+    r.joints.push_back(qk);
+  };
+
+  Joints q = problem.q_initial;
+  ComputeJointForces(problem, opt, desired_T_base, q, x_goal, use_vis, use_joints, ftp);
+  if (use_vis && !(ftp->in_front && ftp->inside)) {
+    record(q, *ftp);
+    return finish(Status::kInvalidInput, "a target point is outside the initial image or behind the camera");
+  }
+  if (!ftp->within_limits) {
+    record(q, *ftp);
+    return finish(Status::kPlanningFailed, "a joint is at or beyond its limit at the start");
+  }
+  if (!ftp->J_lu.WellConditioned(opt.min_jacobian_ratio)) {
+    record(q, *ftp);
+    return finish(Status::kPlanningFailed, "the arm is singular at the start");
+  }
+  const int start_sign = DetSign(ftp->J);
+  Joints x = robot.Normalise(q);
+  const double eps = (x - x_goal).norm() / opt.n_poses;
+  const Vector6d D = robot.NormaliseScale();
+  double gamma = opt.gamma, chi = opt.chi;
+  // A step moves no image point by more than half the band (the poses are what the spline and the checks see:
+  // a longer jump could zigzag across the band and the spline between two poses leave the image).
+  const double max_step_px = 0.5 * opt.alpha_px;
+  double best = (x - x_goal).norm();
+  double window_start_best = best;
+  long window_start = 0;
+  double px_per_x = 0.0, accepted_moved_px = 0.0, window_travel = 0.0;
+  for (long k = 0;; ++k) {
+    const JointForceTerms& ft = *ftp;
+    record(q, ft);
+    r.iterations = k;
+    if ((x - x_goal).norm() <= eps * (1.0 + 1e-9)) {
+      // Last step: onto q* exactly, checked as any other; its pose is Y* = 0 (to the inverse kinematics'
+      // 1e-10) and is recorded as such, with the desired image.
+      ComputeJointForces(problem, opt, desired_T_base, q_goal, x_goal, use_vis, use_joints, fnextp);
+      const bool ok = (!use_vis || (fnextp->in_front && fnextp->inside)) && fnextp->within_limits &&
+                      fnextp->J_lu.WellConditioned(opt.min_jacobian_ratio) && DetSign(fnextp->J) == start_sign;
+      if (!ok) return finish(Status::kPlanningFailed, "the last step onto the goal configuration is not valid");
+      const double residual = PoseToY(fnextp->camera_in_desired).norm();
+      if (!(residual < 1e-8)) {
+        return finish(Status::kPlanningFailed, "the goal configuration does not give the desired pose (||Y|| = " +
+                                                   std::to_string(residual) + ")");
+      }
+      record(q_goal, *fnextp);
+      r.poses_Y.back().setZero();
+      r.image_px.back() = goal_image.s_px;
+      r.depths.back() = goal_image.Z_m;
+      r.iterations = k + 1;
+      return finish(Status::kSuccess, "route: joint descent (attraction joint" +
+                                          (note.empty() ? "" : "; " + note.substr(0, note.size() - 2)) + ")");
+    }
+    if (k >= max_steps) {
+      return finish(Status::kNotConverged, "iteration limit " + std::to_string(max_steps) +
+                                               " reached at ||q' - q'*|| = " + std::to_string((x - x_goal).norm()));
+    }
+    if (termination.TimeUp()) return finish(Status::kTimeout, "time limit reached");
+    const Vector6d F = ft.attractive + gamma * ft.visibility + chi * ft.joints;
+    const double Fn = F.norm();
+    if (!(Fn > 1e-12)) {
+      return finish(Status::kLocalMinimum,
+                    "total force vanished at ||q' - q'*|| = " + std::to_string((x - x_goal).norm()));
+    }
+    // The image motion of the last step predicts this one's (px per unit of x): a step that would move a point
+    // by more than max_step_px starts shorter, so that it is evaluated once.
+    double step = px_per_x > 0.0 ? std::min(eps, 0.9 * max_step_px / px_per_x) : eps;
+    Joints qnext = q;
+    const char* refused = "";
+    bool accepted = false;
+    for (int h = 0; h <= opt.max_step_halvings; ++h, step *= 0.5) {
+      qnext = q + (step / Fn) * F.cwiseQuotient(D);
+      ComputeJointForces(problem, opt, desired_T_base, qnext, x_goal, use_vis, use_joints, fnextp);
+      double moved_px = 0.0;
+      for (int j = 0; j < problem.n_points(); ++j) {
+        moved_px = std::max(moved_px, (fnextp->s_px.segment<2>(2 * j) - ft.s_px.segment<2>(2 * j)).norm());
+      }
+      if (use_vis && !(fnextp->in_front && fnextp->inside)) {
+        refused = "a point would leave the image";
+      } else if (moved_px > max_step_px && h < opt.max_step_halvings) {
+        refused = "an image point would move too far";
+        step *= 2.0 * std::max(0.05, 0.9 * max_step_px / moved_px);  // then halved by the loop
+      } else if (!fnextp->within_limits) {
+        refused = "a joint would leave its range";
+      } else if (!fnextp->J_lu.WellConditioned(opt.min_jacobian_ratio) || DetSign(fnextp->J) != start_sign) {
+        refused = "the joint path meets a singularity of the arm";
+      } else {
+        accepted = true;
+        accepted_moved_px = moved_px;
+        break;
+      }
+    }
+    if (!accepted) {
+      return finish(Status::kPlanningFailed, std::string("no step is valid (") + refused + ") at ||q' - q'*|| = " +
+                                                 std::to_string((x - x_goal).norm()));
+    }
+    px_per_x = accepted_moved_px / step;
+    window_travel += step;
+    q = qnext;
+    x = robot.Normalise(q);
+    std::swap(ftp, fnextp);
+    best = std::min(best, (x - x_goal).norm());
+    if (k + 1 - window_start >= opt.stall_window) {
+      const double gained = window_start_best - best;
+      // Free motion would have gained the window's travel (its steps are shortened where the image moves fast).
+      if (gained < opt.stall_progress * window_travel) {
+        if (r.escapes >= opt.max_escapes || (!use_vis && !use_joints)) {
+          return finish(Status::kLocalMinimum, "no progress over " + std::to_string(opt.stall_window) +
+                                                   " steps at ||q' - q'*|| = " + std::to_string((x - x_goal).norm()) +
+                                                   " after " + std::to_string(r.escapes) + " escapes");
+        }
+        ++r.escapes;
+        gamma *= opt.escape_factor;
+        chi *= opt.escape_factor;
+      }
+      window_start = k + 1;
+      window_start_best = best;
+      window_travel = 0.0;
+    }
+  }
+}
+
+}  // namespace
+
 PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
   Termination termination = termination_in;
   termination.Start();
-  PlanResult first = Descend(problem, termination, options_);
+  PlanResult first = UsesJointAttraction(options_, problem) ? DescendJoints(problem, termination, options_)
+                                                             : Descend(problem, termination, options_);
   const Escape escape = options_.escape;
   if (escape == Escape::kRaiseGains) return first;
   if (escape == Escape::kSwitchRepulsion) {
@@ -1017,12 +1404,13 @@ void RegisterPotentialField(Registry* registry) {
       }));
   registry->Add(PlannerSpec::WithOptions(
       "straight_line", "The potential field with both repulsions off (gamma = chi = 0): a straight camera path",
-      PotentialFieldOptions::Table().Info({"gamma", "chi"}),
+      PotentialFieldOptions::Table().Info({"gamma", "chi", "attraction"}),
       [](const Options& o, std::string* error) -> std::unique_ptr<Planner> {
         PotentialFieldOptions p;
         if (!PotentialFieldOptions::FromOptions(o, &p, error)) return nullptr;
         p.gamma = 0.0;
         p.chi = 0.0;
+        p.attraction = Attraction::kPose;  // the straight camera path
         return std::make_unique<PotentialFieldPlanner>("straight_line", p);
       },
       StraightLineCapabilities()));

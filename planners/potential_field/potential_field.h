@@ -54,11 +54,23 @@ enum class Escape {
 const char* ToString(Escape e);
 bool FromString(const std::string& name, Escape* e);
 
+// What attracts the path to the goal (docs/potential_field.md, "Joint-space attraction").
+enum class Attraction {
+  kAuto,   // kJoint when the problem has an arm, a known target and chi > 0; else kPose
+  kPose,   // the paper's (11): V_Y = 1/2 ||Y||^2 in the camera pose Y (the straight camera path)
+  kJoint   // V = 1/2 ||q' - q'*||^2 in the normalised joints (q* an inverse-kinematics solution of the desired
+           // pose), the repulsions mapped to the joints through the arm's Jacobian; needs an arm and a known
+           // target (else kPose)
+};
+const char* ToString(Attraction a);
+bool FromString(const std::string& name, Attraction* a);
+
 // A named set of values of three options (repulsion, escape, joint_fade_radius), which it fixes over any other
 // value of them; the other options apply as given.
 enum class Preset {
   kNone,   // the defaults
-  kPaper   // the paper's exact form: repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0
+  kPaper   // the paper's exact form: repulsion pseudo_inverse, escape raise_gains, joint_fade_radius 0,
+           // attraction pose
 };
 
 struct PotentialFieldOptions {
@@ -88,6 +100,7 @@ struct PotentialFieldOptions {
   int hybrid_attempts = 1;         // searches of hybrid_rrtconnect, each with its own seed and hybrid_iterations,
                                    // until one gives a valid path
   double joint_fade_radius = 2.0;  // Y units; > 0: the joint force is scaled by JointFade (0: off, the paper's)
+  Attraction attraction = Attraction::kAuto;  // see Attraction (the paper's: kPose)
 
   bool IsValid(std::string* error) const;
   // Reads the options by name (the keys are the field names, barrier as "product" / "per_feature", repulsion
@@ -167,6 +180,39 @@ bool MakeProblemScene(const PlanningProblem& problem, ScaledScene* scene, std::s
 // |det J| / prod ||J_i|| below min_ratio).
 bool JointStep(const Matrix6d& J, const Vector6d& Y, const Vector6d& dY, double min_ratio, Joints* dq,
                double translation_scale = 1.0);
+
+// Joint-space attraction (docs/potential_field.md, "Joint-space attraction"). The state is x = q' (the normalised
+// joints, RobotModel::Normalise), attracted to x* = q'*; the forces are minus the gradients in x of
+// V_x = 1/2 ||x - x*||^2, V_s (the image barrier, mapped through ds/dx = L' J D^{-1}) and V_q (the joint barrier,
+// directly in x), so that F = F_x + gamma F_s + chi F_q is minus the gradient of one scalar potential.
+struct JointForceTerms {
+  Pose camera_in_desired;  // the camera pose in F* at q: Y = PoseToY(camera_in_desired)
+  ImageVec s_px;           // image (estimated camera)
+  PointVec Z_m;            // depths
+  Matrix6d J = Matrix6d::Zero();  // CameraJacobian(q)
+  JacobianLu J_lu;                // its factor: the singularity test (Hadamard ratio) and det J's sign
+  Vector6d attractive = Vector6d::Zero();  // -(x - x*)
+  Vector6d visibility = Vector6d::Zero();  // -grad_x V_s = -D^{-1} J^T L'^T grad_f V_s
+  Vector6d joints = Vector6d::Zero();      // -grad_x V_q
+  double V_s = 0.0, V_q = 0.0;
+  bool in_front = true;       // every point in front of the camera
+  bool inside = true;         // every point strictly inside the image
+  bool within_limits = true;  // every |q'| < 1
+};
+// The forces at q for the known-target problem with an arm; desired_T_base = problem.base_T_desired^{-1}.
+// alpha_px and joint_influence are the options' (the planner narrows them to the goal's margins first).
+void ComputeJointForces(const PlanningProblem& problem, const PotentialFieldOptions& opt, const Pose& desired_T_base,
+                        const Joints& q, const Joints& x_goal, bool want_visibility, bool want_joints,
+                        JointForceTerms* out);
+// True when the planner with these options descends in the joints (attraction joint, or auto with chi > 0):
+// the problem has an arm and a known target.
+bool UsesJointAttraction(const PotentialFieldOptions& options, const PlanningProblem& problem);
+// The goal configuration q* of the joint-space attraction: the first inverse-kinematics solution of the desired
+// pose (seeds q_initial, the middle of the ranges, then 48 from a fixed generator, as ompl_rrtconnect) inside
+// the limits, regular (Hadamard ratio >= min_jacobian_ratio) and on the start's side of every singularity (det J
+// of the same sign); each revolute joint then taken at the turn (q +- 2 pi k inside its range) nearest q_initial.
+// False with *why when there is none.
+bool JointGoal(const PlanningProblem& problem, const PotentialFieldOptions& options, Joints* q_goal, std::string* why);
 
 void RegisterPotentialField(Registry* registry);
 
