@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -377,6 +378,64 @@ TEST(OmplRrtConnect, RefusesAGoalAcrossASingularityFromTheStart) {
   const PlanResult r = rrt->Solve(problem, Termination());
   EXPECT_EQ(r.status, Status::kPlanningFailed) << r.message;
   EXPECT_NE(r.message.find("across a singularity from q_initial"), std::string::npos) << r.message;
+}
+
+// arm_workspace case 440 of seed 1 (`vsplan generate arm_workspace --index 440`), planner seed 792384329
+// (its row in results/bench/hard/arm_workspace: the suite derives the seed from the row): the simplified path's
+// resampled pose 108 was 19.989 px from the border (min_margin_px 20), between two states the search had
+// checked at 20 px or more, and the re-check refused the path (planning_failed). The search keeps 0.5 px
+// more than the margin (kSearchPadPx), so its resampled poses clear the margin.
+TEST(OmplRrtConnect, ResampledPathKeepsTheMarginBetweenCheckedStates) {
+  const std::string text =
+      "name: arm_workspace_s1_i440\n"
+      "description: \"generated arm_workspace case 440 of seed 1\"\n"
+      "camera:\n"
+      "  width_px: 640\n"
+      "  height_px: 480\n"
+      "  intrinsics: {au: 400, av: 400, auv: 0, u0: 320, v0: 240}\n"
+      "target:\n"
+      "  kind: planar4\n"
+      "  size_m: 0.12\n"
+      "desired:\n"
+      "  translation_m: [0.072458235044410554, -0.04788630279835264, 0.35093534266054915]\n"
+      "  theta_u_deg: [-10.333027600482094, 4.6940435539157823, -12.629202629221854]\n"
+      "initial:\n"
+      "  frame: target_in_camera\n"
+      "  translation_m: [0.10128088528958504, 0.019212365499966751, 0.30307296839040643]\n"
+      "  theta_u_deg: [15.591012983578027, 3.1042844027795122, 82.854108416090483]\n"
+      "robot:\n"
+      "  model: viper850\n"
+      "  q_initial_rad: [-2.4325760467699253, -0.43146430958750637, 0.3669209439679556, -2.6625692148176681, -0.75551332159994011, -3.5899066460370248]\n"
+      "planner:\n"
+      "  name: potential_field\n"
+      "control:\n"
+      "  gain: 1\n"
+      "  period_s: 0.04\n"
+      "  feed_forward: true\n"
+      "noise:\n"
+      "  sigma_px: 0\n"
+      "  seed: 1\n"
+      "stop:\n"
+      "  convergence_px: 0.5\n"
+      "  extra_time_s: 20\n"
+      "  max_time_s: 0\n"
+;
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(LoadScenarioFromString(text, "arm_workspace_s1_i440", {}, &sc, &error)) << error;
+  const PlanningProblem problem = MakeProblem(sc, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  Options o;
+  o.Set("iterations", "1000000");  // a deterministic budget: the same plan whatever the machine's load
+  o.Set("time_s", "20");
+  o.Set("seed", "792384329");
+  std::unique_ptr<Planner> rrt = BuiltinRegistry().Create("ompl_rrtconnect", o, &error);
+  ASSERT_TRUE(rrt) << error;
+  const PlanResult r = rrt->Solve(problem, Termination());
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  double min_margin = std::numeric_limits<double>::infinity();
+  for (const auto& s : r.image_px) min_margin = std::min(min_margin, problem.camera.MinMarginPx(s));
+  EXPECT_GE(min_margin, 20.0);
 }
 
 }  // namespace

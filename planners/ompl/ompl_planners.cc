@@ -59,6 +59,7 @@ constexpr double kBaseResolution = 0.002;   // base motion-check step, fraction 
 constexpr double kMinStepFraction = 1e-6;   // smallest halved step, fraction of the base step
 constexpr double kClearanceOffset = 0.05;   // c + 0.05 in the clearance cost 1 / (c + 0.05)
 constexpr int kRandomIkSeeds = 48;
+constexpr double kSearchPadPx = 0.5;        // extra image clearance of the search's state checks (Model)
 
 
 // ---------------------------------------------------------------------------------------------------------
@@ -69,7 +70,16 @@ class Model {
   // The margin the re-check of the resampled path allows below min_margin_px: the one plan-check tolerance of
   // core/metrics.h (kPlanMarginTolerancePx), so that an interpolated pose 0.003 px inside the band does not
   // turn a valid search result into planning_failed. The search itself uses 0.
-  void SetTolerancePx(double t) { tolerance_px_ = t; }
+  void SetTolerancePx(double t) {
+    tolerance_px_ = t;
+    pad_px_ = 0.0;
+  }
+  // The extra clearance the search keeps beyond min_margin_px (kSearchPadPx, or less when an end of the
+  // search is nearer the margin than that; never negative). The search checks states only (motions at
+  // states at most min_margin_px / 2 of image motion apart), and a resampled pose between two checked states
+  // can dip a few hundredths of a pixel below a margin the checked states just clear: measured 0.011 to 0.035
+  // px on arm_workspace (seed 1 cases 92, 440, 448), which made the re-check refuse a valid search result.
+  void SetSearchPadPx(double pad) { pad_px_ = std::max(0.0, pad); }
   Model(const PlanningProblem& p, const OmplOptions& o)
       : p_(p), o_(o), arm_(p.robot != nullptr && p.target_known) {
     if (arm_) desired_T_base_ = p.base_T_desired.Inverse();
@@ -119,7 +129,7 @@ class Model {
   // Full validity check; *s (and *Z) receive the image (and the depths) when every point is in front.
   bool Valid(const Vector6d& x, ImageVec* s, PointVec* Z) const {
     if (!InBounds(x) || !Image(x, s, Z)) return false;
-    return p_.camera.MinMarginPx(*s) >= o_.min_margin_px - tolerance_px_ && JacobianOk(x);
+    return p_.camera.MinMarginPx(*s) >= o_.min_margin_px - tolerance_px_ + pad_px_ && JacobianOk(x);
   }
   bool Valid(const Vector6d& x, ImageVec* s) const {
     PointVec Z;
@@ -159,8 +169,9 @@ class Model {
       }
     } else if (!Image(x, &s, &Z)) {
       os << "a point is behind the camera (Z <= " << kMinDepthM << " m)";
-    } else if (p_.camera.MinMarginPx(s) < o_.min_margin_px - tolerance_px_) {
+    } else if (p_.camera.MinMarginPx(s) < o_.min_margin_px - tolerance_px_ + pad_px_) {
       os << "a point is " << p_.camera.MinMarginPx(s) << " px from the image border, min_margin_px = " << o_.min_margin_px;
+      if (pad_px_ > 0.0) os << " (the search keeps " << pad_px_ << " px more)";
     } else if (!JacobianOk(x)) {
       os << "the arm is at a singularity (|det J| / prod ||J_i|| < " << o_.min_jacobian_ratio << ")";
     } else {
@@ -251,6 +262,7 @@ class Model {
 
  private:
   double tolerance_px_ = 0.0;
+  double pad_px_ = 0.0;
   const PlanningProblem& p_;
   OmplOptions o_;
   bool arm_;
@@ -525,6 +537,9 @@ PlanResult OmplPlanner::SolveLocked(const PlanningProblem& problem, Termination*
   // simplifier). OMPL 1.5 reseeds its global seed generator on every call (the "already started" error it
   // logs is silenced).
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(o_.seed));
+
+  // The ends were checked without the pad; the search keeps it, less where an end is nearer the margin.
+  model.SetSearchPadPx(std::min({kSearchPadPx, model.ClearancePx(sp.x_start), model.ClearancePx(sp.x_goal)}));
 
   og::SimpleSetup ss(BoundedSpace(sp.lo, sp.hi));
   const PlannerHandles handles = ConfigureSetup(&ss, sp, &model);
