@@ -30,7 +30,7 @@ for p in ompl_rrtconnect nlopt_slsqp; do run known_planar "$p" "$p" --set planne
 for p in potential_field straight_line; do run joint_limits "$p" "$p"; done
 for p in ompl_rrtconnect nlopt_slsqp; do run joint_limits "$p" "$p" --set planner.options.min_margin_px=40; done
 run joint_limits potential_field visibility_only "${PAPER_FORM[@]}" --set planner.options.chi=0  # Figs. 20-21
-run joint_limits potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility
+run joint_limits potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility --set planner.options.attraction=pose  # the pose descent's form
 run known_planar potential_field gradient_visibility --set planner.options.repulsion=gradient_visibility
 run fig10 ibvs_classic ibvs_classic-error0 --set estimated_camera.error_percent=0
 run fig10 ibvs_classic ibvs_classic-error40

@@ -1638,7 +1638,13 @@ TEST(HardFamilies, JointAttractionNeverSucceedsOutsideTheImageOrTheJointRanges) 
     ++successes;
     EXPECT_GE(out.summary.planned_min_margin_px, 0.0) << sc.name;
     EXPECT_GE(out.summary.planned_min_joint_margin, 0.0) << sc.name;
-    for (const Joints& q : out.plan.joints) ASSERT_TRUE(sc.robot.WithinLimits(q)) << sc.name;
+    // Every planned configuration within the limits and on the start's side of every singularity (the full
+    // determinant at every pose; the planner computes it only where the Hadamard ratio is below 0.1).
+    const double start_det = sc.robot.CameraJacobian(sc.q_initial).determinant();
+    for (const Joints& q : out.plan.joints) {
+      ASSERT_TRUE(sc.robot.WithinLimits(q)) << sc.name;
+      ASSERT_GT(sc.robot.CameraJacobian(q).determinant() * start_det, 0.0) << sc.name;
+    }
   }
   EXPECT_GE(successes, n / 2);
 }

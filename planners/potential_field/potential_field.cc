@@ -1097,6 +1097,18 @@ int DetSign(const Matrix6d& J) {
   const double d = J.determinant();
   return d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
 }
+
+// A regular configuration (Hadamard ratio >= min_ratio) on the side `sign` of every singularity. det J changes sign
+// only through 0: between two poses one step apart (at most eps = ||x_0 - x*|| / n_poses) the sign can differ
+// only if the ratio falls from one end's value to 0 and rises to the other's within the step, a change of at
+// least kSignCheckRatio when either end is above it; the determinant (a second LU, a fifth of a step's work) is
+// computed only below it. Tested against the full check
+// at every pose of every success (HardFamilies.JointAttractionNeverSucceedsOutsideTheImageOrTheJointRanges).
+constexpr double kSignCheckRatio = 0.1;
+bool RegularOnSide(const JointForceTerms& f, double min_ratio, int sign) {
+  if (!f.J_lu.WellConditioned(min_ratio)) return false;
+  return f.J_lu.WellConditioned(kSignCheckRatio) || DetSign(f.J) == sign;
+}
 }  // namespace
 
 bool JointGoal(const PlanningProblem& problem, const PotentialFieldOptions& options, Joints* q_goal, std::string* why) {
@@ -1277,7 +1289,7 @@ PlanResult DescendJoints(const PlanningProblem& problem, const Termination& term
       // 1e-10) and is recorded as such, with the desired image.
       ComputeJointForces(problem, opt, desired_T_base, q_goal, x_goal, use_vis, use_joints, fnextp);
       const bool ok = (!use_vis || (fnextp->in_front && fnextp->inside)) && fnextp->within_limits &&
-                      fnextp->J_lu.WellConditioned(opt.min_jacobian_ratio) && DetSign(fnextp->J) == start_sign;
+                      RegularOnSide(*fnextp, opt.min_jacobian_ratio, start_sign);
       if (!ok) return finish(Status::kPlanningFailed, "the last step onto the goal configuration is not valid");
       const double residual = PoseToY(fnextp->camera_in_desired).norm();
       if (!(residual < 1e-8)) {
@@ -1323,7 +1335,7 @@ PlanResult DescendJoints(const PlanningProblem& problem, const Termination& term
         step *= 2.0 * std::max(0.05, 0.9 * max_step_px / moved_px);  // then halved by the loop
       } else if (!fnextp->within_limits) {
         refused = "a joint would leave its range";
-      } else if (!fnextp->J_lu.WellConditioned(opt.min_jacobian_ratio) || DetSign(fnextp->J) != start_sign) {
+      } else if (!RegularOnSide(*fnextp, opt.min_jacobian_ratio, start_sign)) {
         refused = "the joint path meets a singularity of the arm";
       } else {
         accepted = true;
