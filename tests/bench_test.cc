@@ -1405,7 +1405,8 @@ TEST(HardFamilies, SwitchRepulsionEscapeNeverSucceedsOutsideTheImageOrTheJointRa
       Scenario sc;
       std::string error;
       ASSERT_TRUE(LoadScenarioFromString(HardCase(c, i), GeneratedCaseName(c, i), {}, &sc, &error)) << error;
-      const RunOutput out = HardRun(sc, {{"repulsion", "pseudo_inverse"}, {"escape", "switch_repulsion"}});
+      const RunOutput out =
+          HardRun(sc, {{"attraction", "pose"}, {"repulsion", "pseudo_inverse"}, {"escape", "switch_repulsion"}});
       if (out.plan.status != Status::kSuccess) continue;
       ++successes;
       EXPECT_GE(out.summary.planned_min_margin_px, 0.0) << sc.name;
@@ -1431,8 +1432,9 @@ Scenario ArmCase(long index, std::uint64_t seed = 1) {
 
 void ExpectEscapeSolves(long index, const std::string& escape) {
   const Scenario sc = ArmCase(index);
+  // The pose descent's stall (the joint descent, the default with an arm, solves these cases by itself).
   const std::vector<std::pair<std::string, std::string>> base = {
-      {"repulsion", "gradient"}, {"joint_fade_radius", "2"}, {"escape", "raise_gains"}};
+      {"attraction", "pose"}, {"repulsion", "gradient"}, {"joint_fade_radius", "2"}, {"escape", "raise_gains"}};
   const RunOutput stalled = HardRun(sc, base);
   ASSERT_NE(stalled.plan.status, Status::kSuccess) << sc.name << ": " << stalled.plan.message;
   auto with = base;
@@ -1474,7 +1476,9 @@ TEST(HardFamilies, HybridRrtConnectBudgetDoesNotDependOnTheMachinesSpeed) {
   std::string error;
   const PlanningProblem problem = MakeProblem(sc, &error);
   ASSERT_TRUE(error.empty()) << error;
-  std::unique_ptr<Planner> pf = BuiltinRegistry().Create("potential_field", Options(), &error);
+  Options pose;
+  pose.Set("attraction", "pose");  // the pose descent stalls here and the hybrid plans (the joint descent does not)
+  std::unique_ptr<Planner> pf = BuiltinRegistry().Create("potential_field", pose, &error);
   ASSERT_TRUE(pf) << error;
   const PlanResult fast = pf->Solve(problem, Termination());
   ASSERT_EQ(fast.status, Status::kSuccess) << fast.message;
@@ -1524,8 +1528,8 @@ TEST(HardFamilies, NoEscapeSucceedsOutsideTheImageOrTheJointRanges) {
       for (const std::string escape : {"random_walk", "virtual_goal", "hybrid_rrtconnect"}) {
         for (const std::string repulsion : {"pseudo_inverse", "gradient"}) {
           const std::string seed = std::to_string(1 + (i % 3));
-          const RunOutput out =
-              HardRun(sc, {{"repulsion", repulsion}, {"escape", escape}, {"seed", seed}, {"joint_fade_radius", "2"}});
+          const RunOutput out = HardRun(sc, {{"attraction", "pose"}, {"repulsion", repulsion}, {"escape", escape},
+                                             {"seed", seed}, {"joint_fade_radius", "2"}});  // the pose descent's escapes
           if (out.plan.status != Status::kSuccess) continue;
           ++successes;
           escaped += out.plan.message.find("route: ") != std::string::npos ? 1 : 0;
@@ -1619,6 +1623,30 @@ TEST(HardFamilies, JointAttractionSolvesACaseThePoseDescentStallsOn) {
     ASSERT_EQ(again.plan.poses_Y[k], solved.plan.poses_Y[k]) << "pose " << k;
     ASSERT_EQ(again.plan.joints[k], solved.plan.joints[k]) << "pose " << k;
   }
+}
+
+// Case 46 of the shipped arm_workspace suite (seed 1, viper850): the descent towards the goal configuration
+// nearest the start stalls; the same goal pose at another turn of the flange roll (joint 6's range is 4 pi) is
+// reached, and the route says so.
+TEST(HardFamilies, JointAttractionTriesTheOtherTurnsOfTheGoal) {
+  const Scenario sc = ArmCase(46);
+  ASSERT_EQ(sc.robot.name(), "viper850");
+  const RunOutput out = HardRun(sc, {{"attraction", "joint"}, {"escape", "raise_gains"}});
+  ASSERT_EQ(out.plan.status, Status::kSuccess) << out.plan.message;
+  EXPECT_NE(out.plan.message.find("goal turn 2"), std::string::npos) << out.plan.message;
+  std::string error;
+  const PlanningProblem p = MakeProblem(sc, &error);
+  Joints nearest;
+  ASSERT_TRUE(JointGoal(p, PotentialFieldOptions{}, &nearest, &error)) << error;
+  const Joints reached = out.plan.joints.back();
+  EXPECT_GT((reached - nearest).norm(), 6.0);  // another turn of a joint ...
+  for (int i = 0; i < 6; ++i) {  // ... and only that: every joint the same up to multiples of 2 pi
+    const double turns = (reached(i) - nearest(i)) / 6.283185307179586;
+    EXPECT_LT(std::abs(turns - std::round(turns)), 1e-9) << "joint " << i + 1;
+  }
+  EXPECT_EQ(out.plan.poses_Y.back(), Vector6d::Zero());
+  EXPECT_GE(out.summary.planned_min_margin_px, 0.0);
+  EXPECT_GE(out.summary.planned_min_joint_margin, 0.0);
 }
 
 // The invariant over many seeded cases (seed 7, the first 40, both arms): a joint-descent success never has a

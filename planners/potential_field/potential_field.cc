@@ -1184,7 +1184,7 @@ void UnwrapThetaU(std::vector<Vector6d>* ys) {
 // paper's gain raise as Descend. The plan has the camera poses Y_k = PoseToY(camera in F*), the images, the
 // depths and q_k, so every check after planning applies unchanged; the forces it stores are in x units.
 PlanResult DescendJoints(const PlanningProblem& problem, const Termination& termination,
-                         const PotentialFieldOptions& options) {
+                         const PotentialFieldOptions& options, const Joints* goal = nullptr) {
   PlanResult r;
   r.control = ControlLaw::kTracking;
   std::string why;
@@ -1207,7 +1207,11 @@ PlanResult DescendJoints(const PlanningProblem& problem, const Termination& term
     return std::move(r);
   };
   Joints q_goal;
-  if (!JointGoal(problem, opt, &q_goal, &why)) return finish(Status::kPlanningFailed, why);
+  if (goal != nullptr) {
+    q_goal = *goal;
+  } else if (!JointGoal(problem, opt, &q_goal, &why)) {
+    return finish(Status::kPlanningFailed, why);
+  }
   const Joints x_goal = robot.Normalise(q_goal);
   const Pose desired_T_base = problem.base_T_desired.Inverse();
 
@@ -1373,12 +1377,75 @@ PlanResult DescendJoints(const PlanningProblem& problem, const Termination& term
   }
 }
 
+// The same goal pose at other turns of the revolute joints whose range is wider than 2 pi (viper850's joints 4
+// and 6): q* + 2 pi k inside the ranges, the nearest to q_initial (in x) first, at most kMaxGoalTurns.
+constexpr int kMaxGoalTurns = 4;
+std::vector<Joints> GoalTurns(const RobotModel& robot, const Joints& q_goal, const Joints& q_initial) {
+  constexpr double kTwoPi = 6.283185307179586;
+  const Joints lo = robot.q_min(), hi = robot.q_max();
+  std::vector<Joints> out = {q_goal};
+  for (int i = 0; i < 6; ++i) {
+    if (robot.joints()[static_cast<size_t>(i)].type != JointType::kRevolute) continue;
+    const size_t n = out.size();
+    for (int k = -2; k <= 2; ++k) {
+      const double c = q_goal(i) + kTwoPi * k;
+      if (k == 0 || !(c > lo(i) && c < hi(i))) continue;
+      for (size_t m = 0; m < n; ++m) {
+        Joints q = out[m];
+        q(i) = c;
+        out.push_back(q);
+      }
+    }
+  }
+  const Joints x0 = robot.Normalise(q_initial);
+  std::stable_sort(out.begin(), out.end(), [&](const Joints& a, const Joints& b) {
+    return (robot.Normalise(a) - x0).squaredNorm() < (robot.Normalise(b) - x0).squaredNorm();
+  });
+  if (out.size() > static_cast<size_t>(kMaxGoalTurns)) out.resize(kMaxGoalTurns);
+  return out;
+}
+
+// The joint descent towards q* and, when it fails (a stall, a singularity), towards the other turns of q*
+// (GoalTurns): a turn of the forearm roll undone by the flange roll is a motion the camera hardly sees. The
+// first descent's failure is what an escape then starts from.
+PlanResult PlanJoints(const PlanningProblem& problem, const Termination& termination,
+                      const PotentialFieldOptions& options) {
+  std::string why;
+  Joints q_goal;
+  if (!ValidateProblem(problem, &why) || PoseToY(problem.desired_T_initial).norm() <= kGoalToleranceY ||
+      !JointGoal(problem, options, &q_goal, &why)) {
+    return DescendJoints(problem, termination, options);  // reports it
+  }
+  const std::vector<Joints> turns = GoalTurns(*problem.robot, q_goal, problem.q_initial);
+  PlanResult first;
+  long iterations = 0;
+  for (size_t c = 0; c < turns.size(); ++c) {
+    PlanResult r = DescendJoints(problem, termination, options, &turns[c]);
+    iterations += r.iterations;
+    if (r.status == Status::kSuccess) {
+      if (c > 0) {
+        r.message.insert(r.message.size() - 1, "; goal turn " + std::to_string(c + 1) + " of " +
+                                                   std::to_string(turns.size()) + ", the nearer ones failed");
+      }
+      r.iterations = iterations;
+      r.plan_time_ms = 1e3 * termination.ElapsedS();
+      return r;
+    }
+    if (!Escapable(r.status)) return r;
+    if (c == 0) first = std::move(r);
+  }
+  if (turns.size() > 1) first.message += " (and at " + std::to_string(turns.size() - 1) + " other turns of the goal)";
+  first.iterations = iterations;
+  first.plan_time_ms = 1e3 * termination.ElapsedS();
+  return first;
+}
+
 }  // namespace
 
 PlanResult PotentialFieldPlanner::Solve(const PlanningProblem& problem, const Termination& termination_in) {
   Termination termination = termination_in;
   termination.Start();
-  PlanResult first = UsesJointAttraction(options_, problem) ? DescendJoints(problem, termination, options_)
+  PlanResult first = UsesJointAttraction(options_, problem) ? PlanJoints(problem, termination, options_)
                                                              : Descend(problem, termination, options_);
   const Escape escape = options_.escape;
   if (escape == Escape::kRaiseGains) return first;
