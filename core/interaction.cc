@@ -19,9 +19,91 @@ void StackedInteraction(const Camera& cam, const ImageVec& s, const PointVec& Z,
   }
 }
 
+namespace {
+
+// L^T L and L^T b, summed in the order Eigen 3.4 sums `L.transpose() * L` and `L.transpose() * b` for these
+// types with SSE2 packets of two doubles (the x86-64 baseline), so that the results are the same bit for bit:
+// for 8 or more rows Eigen's general matrix product (the gebp kernel with mr = nr = 4: every entry summed over
+// the rows in order, except rows 4-5 x columns 0-3, which the one-packet micro kernel sums in two chains,
+// even and odd rows over the first multiple of 8, then added, then the remaining rows), and for L^T b its
+// coefficient-wise product (a vectorised sum in two packets: rows k mod 4 in four chains over the first
+// multiple of 4, chains 0 + 2 and 1 + 3, the next pair of rows, then the two lanes). Without the packing and
+// blocking of the general product this is about 5 times faster (tests/camera_test.cc checks the bits against
+// Eigen's expressions). Fewer than 8 rows: Eigen's expressions as they are.
+void NormalMatrix(const InteractionMat& L, Matrix6d* LtL) {
+  const int K = static_cast<int>(L.rows());
+  const int K8 = K & ~7;
+  // Rows outer, the 36 sums inner (independent chains, each in its own order); c[j][i] is entry (i, j).
+  double c[6][6] = {}, d[4][2] = {};  // d: the odd rows of entries (4..5, 0..3)
+  for (int k = 0; k < K8; k += 2) {
+    double a[6], b[6];
+    for (int i = 0; i < 6; ++i) {
+      a[i] = L(k, i);
+      b[i] = L(k + 1, i);
+    }
+    for (int j = 0; j < 6; ++j) {
+      for (int i = 0; i < 6; ++i) {
+        c[j][i] += a[i] * a[j];
+        if (i >= 4 && j < 4) {
+          d[j][i - 4] += b[i] * b[j];
+        } else {
+          c[j][i] += b[i] * b[j];
+        }
+      }
+    }
+  }
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 4; i < 6; ++i) c[j][i] += d[j][i - 4];
+  }
+  for (int k = K8; k < K; ++k) {
+    double a[6];
+    for (int i = 0; i < 6; ++i) a[i] = L(k, i);
+    for (int j = 0; j < 6; ++j) {
+      for (int i = 0; i < 6; ++i) c[j][i] += a[i] * a[j];
+    }
+  }
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i < 6; ++i) (*LtL)(i, j) = c[j][i] + 0.0;  // Eigen adds the sums to the zeroed result
+  }
+}
+
+void NormalRhs(const InteractionMat& L, const ImageVec& b, Vector6d* Ltb) {
+  const int K = static_cast<int>(L.rows());
+  const int K4 = K & ~3;
+  // Rows outer, the 6 x 4 chains inner.
+  double a[6][4];
+  for (int i = 0; i < 6; ++i) {
+    for (int r = 0; r < 4; ++r) a[i][r] = L(r, i) * b(r);
+  }
+  for (int k = 4; k < K4; k += 4) {
+    for (int i = 0; i < 6; ++i) {
+      for (int r = 0; r < 4; ++r) a[i][r] += L(k + r, i) * b(k + r);
+    }
+  }
+  for (int i = 0; i < 6; ++i) {
+    double a0 = a[i][0] + a[i][2], a1 = a[i][1] + a[i][3];
+    if (K - K4 >= 2) {
+      a0 += L(K4, i) * b(K4);
+      a1 += L(K4 + 1, i) * b(K4 + 1);
+    }
+    double s = a0 + a1;
+    for (int k = K4 + 2; k < K; ++k) s += L(k, i) * b(k);
+    (*Ltb)(i) = s;
+  }
+}
+
+}  // namespace
+
 bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x) {
-  const Matrix6d LtL = L.transpose() * L;
-  const Vector6d Ltb = L.transpose() * b;
+  Matrix6d LtL;
+  Vector6d Ltb;
+  if (L.rows() >= 8 && b.size() == L.rows()) {
+    NormalMatrix(L, &LtL);
+    NormalRhs(L, b, &Ltb);
+  } else {
+    LtL = L.transpose() * L;
+    Ltb = L.transpose() * b;
+  }
   Eigen::LDLT<Matrix6d> ldlt(LtL);
   if (ldlt.info() == Eigen::Success) {
     // Fast path while the normal equations are well conditioned: smallest pivot relative to the largest.

@@ -1,10 +1,13 @@
 #include "core/camera.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -166,6 +169,64 @@ TEST(Interaction, PseudoInverseSolveFastPathAgreesWithTheRankRevealingPath) {
     ASSERT_TRUE(RankRevealingSolve(L, b, &slow));
     ASSERT_LT((fast - slow).norm(), 1e-8 * std::max(1.0, slow.norm())) << "trial " << trial;
   }
+}
+
+// PseudoInverseSolve forms L^T L and L^T b by its own loops, in the order of Eigen 3.4's products with SSE2
+// packets (interaction.cc): the same bits as Eigen's `L.transpose() * L` and `L.transpose() * b`, so every
+// closed-loop result is unchanged. Checked on interaction matrices of 1 to 32 points and on random matrices
+// whose entries span six decades (where any other order of summation shows).
+TEST(Interaction, PseudoInverseSolveFormsTheNormalEquationsBitForBitAsEigen) {
+#if !EIGEN_VERSION_AT_LEAST(3, 4, 0) || EIGEN_VERSION_AT_LEAST(3, 4, 90)
+  GTEST_SKIP() << "the order of summation is Eigen 3.4's";
+#endif
+  if (Eigen::internal::packet_traits<double>::size != 2) GTEST_SKIP() << "the order of summation is SSE2's";
+  auto eigen_solve = [](const InteractionMat& L, const ImageVec& b, Vector6d* x) {
+    const Matrix6d LtL = L.transpose() * L;
+    const Vector6d Ltb = L.transpose() * b;
+    Eigen::LDLT<Matrix6d> ldlt(LtL);
+    if (ldlt.info() == Eigen::Success) {
+      const auto d = ldlt.vectorD().cwiseAbs();
+      if (d.minCoeff() > kNormalEquationsMinPivotRatio * d.maxCoeff()) {
+        *x = ldlt.solve(Ltb);
+        if (x->allFinite()) return true;
+      }
+    }
+    return RankRevealingSolve(L, b, x);
+  };
+  const Camera c = SkewedCamera();
+  std::mt19937_64 rng(97);
+  std::uniform_real_distribution<double> U(-0.3, 0.3), Zd(0.5, 2.0), B(-3.0, 3.0);
+  std::normal_distribution<double> G(0.0, 1.0);
+  long compared = 0;
+  for (int trial = 0; trial < 3200; ++trial) {
+    const int n = 1 + trial % 32;
+    InteractionMat L;
+    ImageVec b(2 * n);
+    if (trial % 2 == 0) {
+      Points3 X(3, n);
+      for (int j = 0; j < n; ++j) X.col(j) << U(rng), U(rng), Zd(rng);
+      ImageVec s;
+      PointVec Z;
+      ASSERT_TRUE(ProjectPoints(c, Pose{}, X, &s, &Z));
+      StackedInteraction(c, s, Z, &L);
+    } else {
+      L.resize(2 * n, 6);
+      for (int i = 0; i < 2 * n; ++i) {
+        for (int j = 0; j < 6; ++j) L(i, j) = G(rng) * std::pow(10.0, static_cast<int>(rng() % 6) - 2);
+      }
+    }
+    for (int i = 0; i < 2 * n; ++i) b(i) = B(rng) * std::pow(10.0, static_cast<int>(rng() % 4) - 1);
+    Vector6d ours = Vector6d::Zero(), eigen = Vector6d::Zero();
+    const bool ok = PseudoInverseSolve(L, b, &ours);
+    ASSERT_EQ(ok, eigen_solve(L, b, &eigen)) << "trial " << trial;
+    if (!ok) continue;
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_EQ(std::memcmp(&ours(i), &eigen(i), sizeof(double)), 0)
+          << "trial " << trial << " (" << n << " points), component " << i << ": " << ours(i) << " vs " << eigen(i);
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 3000);  // all but the 200 of 1 or 2 points (fewer than 6 rows: refused by both)
 }
 
 // NormalEquations (the planner's row-by-row L^T L, fixed-size LDLT) against PseudoInverseSolve over seeded random
