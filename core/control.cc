@@ -67,12 +67,10 @@ bool Controller::Compute(double t_s, const ImageVec& s_measured, const PointVec&
     case ControlLaw::kTracking: {
       if (c.tracker != nullptr) return c.tracker->Compute(t_s, s_measured, twist);  // control.tracker
       // e = Lhat^+ (s - s*(t)), Tc = -lambda e + Lhat^+ ds*/dt, Lhat = L(s*(t), Z*(t)) (section VI).
-      ImageVec s_ref, ds_ref;
-      PointVec Z_ref;
-      c.reference->Evaluate(t_s, &s_ref, &ds_ref, &Z_ref);
-      StackedInteraction(c.camera, s_ref, disturb(Z_ref), &L);
-      ImageVec b = -c.gain * (s_measured - s_ref);
-      if (c.feed_forward) b += ds_ref;
+      const ReferenceSample& ref = TrackingReferenceAt(t_s);
+      StackedInteraction(c.camera, ref.s, disturb(ref.Z), &L);
+      ImageVec b = -c.gain * (s_measured - ref.s);
+      if (c.feed_forward) b += ref.ds;
       return PseudoInverseSolve(L, b, twist);
     }
     case ControlLaw::kIbvsConstant: {
@@ -109,9 +107,23 @@ ImageVec Controller::GoalImage() const {
 
 ImageVec Controller::ReferenceAt(double t_s) const {
   if (setup_.law != ControlLaw::kTracking) return setup_.desired_image_px;
-  ImageVec s;
-  setup_.reference->Evaluate(t_s, &s, nullptr, nullptr);
-  return s;
+  if (setup_.tracker != nullptr) {  // the tracker's law reads the reference itself: s*(t) alone
+    ImageVec s;
+    setup_.reference->Evaluate(t_s, &s, nullptr, nullptr);
+    return s;
+  }
+  return TrackingReferenceAt(t_s).s;
+}
+
+// The same values as separate evaluations (a spline's value does not depend on whether its derivative is asked
+// for). A NaN t never equals the cached one: it is evaluated every time.
+const Controller::ReferenceSample& Controller::TrackingReferenceAt(double t_s) const {
+  if (!(reference_.valid && reference_.t_s == t_s)) {
+    setup_.reference->Evaluate(t_s, &reference_.s, &reference_.ds, &reference_.Z);
+    reference_.t_s = t_s;
+    reference_.valid = true;
+  }
+  return reference_;
 }
 
 }  // namespace vsplan

@@ -38,7 +38,7 @@ struct ControllerSetup {
   ControlLaw law = ControlLaw::kTracking;
   InteractionAt interaction = InteractionAt::kCurrent;
   bool feed_forward = true;
-  const ReferenceTrajectory* reference = nullptr;  // tracking law
+  const ReferenceTrajectory* reference = nullptr;  // tracking law (not owned; not changed while in use)
   ImageVec desired_image_px;   // constant reference s* (classical laws)
   PointVec desired_depth_m;    // Z* at the desired pose (Lhat at the desired features)
   Points3 points_target;       // known model (PBVS)
@@ -67,8 +67,20 @@ class Controller {
   ImageVec ReferenceAt(double t_s) const;
 
  private:
+  // The tracking law's s*(t), ds*/dt and Z*(t) at the last t asked for: the closed loop asks for the reference
+  // of a period (ReferenceAt, for its record) and then the twist at the same t (Compute), which evaluates the
+  // splines once for both.
+  struct ReferenceSample {
+    bool valid = false;
+    double t_s = 0.0;
+    ImageVec s, ds;
+    PointVec Z;
+  };
+  const ReferenceSample& TrackingReferenceAt(double t_s) const;
+
   ControllerSetup setup_;
   Pose cTo_estimate_;
+  mutable ReferenceSample reference_;
 };
 
 }  // namespace vsplan
