@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include <Eigen/Cholesky>
@@ -27,47 +28,57 @@ namespace {
 // the rows in order, except rows 4-5 x columns 0-3, which the one-packet micro kernel sums in two chains,
 // even and odd rows over the first multiple of 8, then added, then the remaining rows), and for L^T b its
 // coefficient-wise product (a vectorised sum in two packets: rows k mod 4 in four chains over the first
-// multiple of 4, chains 0 + 2 and 1 + 3, the next pair of rows, then the two lanes). Without the packing and
-// blocking of the general product this is about 5 times faster (tests/camera_test.cc checks the bits against
-// Eigen's expressions). Fewer than 8 rows: Eigen's expressions as they are.
-void NormalMatrix(const InteractionMat& L, Matrix6d* LtL) {
+// multiple of 4, chains 0 + 2 and 1 + 3, the next pair of rows, then the two lanes), without the packing and
+// blocking of the general product. tests/camera_test.cc checks the solution's bits against Eigen's
+// expressions. Fewer than 8 rows: Eigen's expressions as they are.
+void NormalMatrix(const InteractionMat& L, double (&c)[6][6]) {
   const int K = static_cast<int>(L.rows());
   const int K8 = K & ~7;
-  // Rows outer, the 36 sums inner (independent chains, each in its own order); c[j][i] is entry (i, j).
-  double c[6][6] = {}, d[4][2] = {};  // d: the odd rows of entries (4..5, 0..3)
+  // Only the lower triangle (LDLT reads no other entry), rows outer and the 21 sums inner (independent chains,
+  // each in its own order). c[j][i] is entry (i >= j, j); e[j][i - 4] the odd rows of entries (4..5, 0..3).
+  double e[4][2] = {};
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i < 6; ++i) c[j][i] = 0.0;
+  }
   for (int k = 0; k < K8; k += 2) {
     double a[6], b[6];
     for (int i = 0; i < 6; ++i) {
       a[i] = L(k, i);
       b[i] = L(k + 1, i);
     }
-    for (int j = 0; j < 6; ++j) {
-      for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      for (int i = j; i < 4; ++i) {
         c[j][i] += a[i] * a[j];
-        if (i >= 4 && j < 4) {
-          d[j][i - 4] += b[i] * b[j];
-        } else {
-          c[j][i] += b[i] * b[j];
-        }
+        c[j][i] += b[i] * b[j];
+      }
+      for (int i = 4; i < 6; ++i) {
+        c[j][i] += a[i] * a[j];
+        e[j][i - 4] += b[i] * b[j];
+      }
+    }
+    for (int j = 4; j < 6; ++j) {
+      for (int i = j; i < 6; ++i) {
+        c[j][i] += a[i] * a[j];
+        c[j][i] += b[i] * b[j];
       }
     }
   }
   for (int j = 0; j < 4; ++j) {
-    for (int i = 4; i < 6; ++i) c[j][i] += d[j][i - 4];
+    for (int i = 4; i < 6; ++i) c[j][i] += e[j][i - 4];
   }
   for (int k = K8; k < K; ++k) {
     double a[6];
     for (int i = 0; i < 6; ++i) a[i] = L(k, i);
     for (int j = 0; j < 6; ++j) {
-      for (int i = 0; i < 6; ++i) c[j][i] += a[i] * a[j];
+      for (int i = j; i < 6; ++i) c[j][i] += a[i] * a[j];
     }
   }
   for (int j = 0; j < 6; ++j) {
-    for (int i = 0; i < 6; ++i) (*LtL)(i, j) = c[j][i] + 0.0;  // Eigen adds the sums to the zeroed result
+    for (int i = j; i < 6; ++i) c[j][i] += 0.0;  // Eigen adds the sums to the zeroed result
   }
 }
 
-void NormalRhs(const InteractionMat& L, const ImageVec& b, Vector6d* Ltb) {
+void NormalRhs(const InteractionMat& L, const ImageVec& b, double (&Ltb)[6]) {
   const int K = static_cast<int>(L.rows());
   const int K4 = K & ~3;
   // Rows outer, the 6 x 4 chains inner.
@@ -88,25 +99,138 @@ void NormalRhs(const InteractionMat& L, const ImageVec& b, Vector6d* Ltb) {
     }
     double s = a0 + a1;
     for (int k = K4 + 2; k < K; ++k) s += L(k, i) * b(k);
-    (*Ltb)(i) = s;
+    Ltb[i] = s;
   }
 }
+
+// Eigen 3.4's LDLT<Matrix6d> (diagonal pivoting, lower triangle) and its solve, written out for the 6 x 6 case
+// with the same operations in the same order: the same factor, the same success test and the same solution, bit
+// for bit (tests/camera_test.cc), without the general code's dynamic-size blocks and products. a_[c][r] is
+// entry (r, c), column-major as in Eigen; only the lower triangle is read.
+class PivotedLdlt6 {
+ public:
+  // Factors the lower triangle of A; false where Eigen's info() is not Success.
+  bool Factor(const double (&A)[6][6]) {
+    for (int c = 0; c < 6; ++c) {
+      for (int r = c; r < 6; ++r) a_[c][r] = A[c][r];
+    }
+    bool found_zero_pivot = false, ok = true;
+    double temp[6];
+    for (int k = 0; k < 6; ++k) {
+      // The largest diagonal entry of the trailing corner (the first of equal ones) becomes the pivot.
+      int big = k;
+      double big_abs = std::abs(a(k, k));
+      for (int i = k + 1; i < 6; ++i) {
+        if (std::abs(a(i, i)) > big_abs) {
+          big_abs = std::abs(a(i, i));
+          big = i;
+        }
+      }
+      t_[k] = big;
+      if (big != k) {  // the symmetric swap of k and big, within the lower triangle
+        for (int j = 0; j < k; ++j) std::swap(a(k, j), a(big, j));
+        for (int i = big + 1; i < 6; ++i) std::swap(a(i, k), a(i, big));
+        std::swap(a(k, k), a(big, big));
+        for (int i = k + 1; i < big; ++i) std::swap(a(i, k), a(big, i));
+      }
+      if (k > 0) {
+        for (int i = 0; i < k; ++i) temp[i] = a(i, i) * a(k, i);
+        double dot = a(k, 0) * temp[0];  // A10 * temp: a strided row, summed in order
+        for (int i = 1; i < k; ++i) dot += a(k, i) * temp[i];
+        a(k, k) -= dot;
+        for (int r = k + 1; r < 6; ++r) {  // A21 -= A20 * temp: Eigen's matrix-vector kernel, from 0
+          double c = 0.0;
+          for (int i = 0; i < k; ++i) c += a(r, i) * temp[i];
+          a(r, k) = a(r, k) + -1.0 * c;
+        }
+      }
+      const double akk = a(k, k);
+      const bool pivot_is_valid = std::abs(akk) > 0.0;
+      if (k == 0 && !pivot_is_valid) {  // a zero diagonal: Eigen stops here
+        for (int j = 0; j < 6; ++j) {
+          t_[j] = j;
+          for (int i = j + 1; i < 6; ++i) ok = ok && a(i, j) == 0.0;
+        }
+        return ok;
+      }
+      if (k < 5 && pivot_is_valid) {
+        for (int r = k + 1; r < 6; ++r) a(r, k) /= akk;
+      } else if (k < 5) {
+        for (int r = k + 1; r < 6; ++r) ok = ok && a(r, k) == 0.0;
+      }
+      if (found_zero_pivot && pivot_is_valid) {
+        ok = false;
+      } else if (!pivot_is_valid) {
+        found_zero_pivot = true;
+      }
+    }
+    return ok;
+  }
+
+  double d(int i) const { return a_[i][i]; }
+
+  // x = A^-1 b as LDLT::solve: P, the unit lower solve (rows as Eigen's unrolled sums of strided rows, pairwise),
+  // D^-1 (0 where |d| <= DBL_MIN), the unit upper solve (rows of L^T contiguous: sums in packets of two, then the
+  // remainder), P^T.
+  void Solve(const double (&b)[6], Vector6d* out) const {
+    double x[6];
+    for (int i = 0; i < 6; ++i) x[i] = b[i];
+    for (int k = 0; k < 6; ++k) std::swap(x[k], x[t_[k]]);
+    auto l = [&](int i, int j) { return a_[j][i] * x[j]; };  // L(i, j) x_j
+    x[1] -= l(1, 0);
+    x[2] -= l(2, 0) + l(2, 1);
+    x[3] -= l(3, 0) + (l(3, 1) + l(3, 2));
+    x[4] -= (l(4, 0) + l(4, 1)) + (l(4, 2) + l(4, 3));
+    x[5] -= (l(5, 0) + l(5, 1)) + (l(5, 2) + (l(5, 3) + l(5, 4)));
+    for (int i = 0; i < 6; ++i) {
+      if (std::abs(a_[i][i]) > std::numeric_limits<double>::min()) {
+        x[i] /= a_[i][i];
+      } else {
+        x[i] = 0.0;
+      }
+    }
+    auto u = [&](int i, int j) { return a_[i][j] * x[j]; };  // L^T(i, j) x_j = L(j, i) x_j
+    x[4] -= u(4, 5);
+    x[3] -= u(3, 4) + u(3, 5);
+    x[2] -= (u(2, 3) + u(2, 4)) + u(2, 5);
+    x[1] -= (u(1, 2) + u(1, 4)) + (u(1, 3) + u(1, 5));
+    x[0] -= ((u(0, 1) + u(0, 3)) + (u(0, 2) + u(0, 4))) + u(0, 5);
+    for (int k = 5; k >= 0; --k) std::swap(x[k], x[t_[k]]);
+    for (int i = 0; i < 6; ++i) (*out)(i) = x[i];
+  }
+
+ private:
+  double& a(int r, int c) { return a_[c][r]; }
+  double a_[6][6];
+  int t_[6];
+};
 
 }  // namespace
 
 bool PseudoInverseSolve(const InteractionMat& L, const ImageVec& b, Vector6d* x) {
-  Matrix6d LtL;
-  Vector6d Ltb;
   if (L.rows() >= 8 && b.size() == L.rows()) {
-    NormalMatrix(L, &LtL);
-    NormalRhs(L, b, &Ltb);
-  } else {
-    LtL = L.transpose() * L;
-    Ltb = L.transpose() * b;
+    double LtL[6][6], Ltb[6];
+    NormalMatrix(L, LtL);
+    NormalRhs(L, b, Ltb);
+    PivotedLdlt6 ldlt;
+    if (ldlt.Factor(LtL)) {
+      // Fast path while the normal equations are well conditioned: smallest pivot relative to the largest.
+      double dmin = std::abs(ldlt.d(0)), dmax = dmin;
+      for (int i = 1; i < 6; ++i) {
+        dmin = std::min(dmin, std::abs(ldlt.d(i)));
+        dmax = std::max(dmax, std::abs(ldlt.d(i)));
+      }
+      if (dmin > kNormalEquationsMinPivotRatio * dmax) {
+        ldlt.Solve(Ltb, x);
+        if (x->allFinite()) return true;
+      }
+    }
+    return RankRevealingSolve(L, b, x);
   }
+  const Matrix6d LtL = L.transpose() * L;
+  const Vector6d Ltb = L.transpose() * b;
   Eigen::LDLT<Matrix6d> ldlt(LtL);
   if (ldlt.info() == Eigen::Success) {
-    // Fast path while the normal equations are well conditioned: smallest pivot relative to the largest.
     const auto d = ldlt.vectorD().cwiseAbs();
     if (d.minCoeff() > kNormalEquationsMinPivotRatio * d.maxCoeff()) {
       *x = ldlt.solve(Ltb);

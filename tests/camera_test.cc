@@ -172,9 +172,10 @@ TEST(Interaction, PseudoInverseSolveFastPathAgreesWithTheRankRevealingPath) {
 }
 
 // PseudoInverseSolve forms L^T L and L^T b by its own loops, in the order of Eigen 3.4's products with SSE2
-// packets (interaction.cc): the same bits as Eigen's `L.transpose() * L` and `L.transpose() * b`, so every
-// closed-loop result is unchanged. Checked on interaction matrices of 1 to 32 points and on random matrices
-// whose entries span six decades (where any other order of summation shows).
+// packets, and factors and solves them as Eigen's LDLT<Matrix6d> does (interaction.cc): the same bits as
+// Eigen's expressions, so every closed-loop result is unchanged. Checked on interaction matrices of 1 to 32
+// points and on random matrices whose entries span six decades (where any other order of summation shows),
+// some with a column scaled down (pivoting, the rank-revealing fallback).
 TEST(Interaction, PseudoInverseSolveFormsTheNormalEquationsBitForBitAsEigen) {
 #if !EIGEN_VERSION_AT_LEAST(3, 4, 0) || EIGEN_VERSION_AT_LEAST(3, 4, 90)
   GTEST_SKIP() << "the order of summation is Eigen 3.4's";
@@ -215,6 +216,7 @@ TEST(Interaction, PseudoInverseSolveFormsTheNormalEquationsBitForBitAsEigen) {
         for (int j = 0; j < 6; ++j) L(i, j) = G(rng) * std::pow(10.0, static_cast<int>(rng() % 6) - 2);
       }
     }
+    if (trial % 5 == 1) L.col(trial % 6) *= 1e-5;  // ill-conditioned: pivoting, and the rank-revealing path
     for (int i = 0; i < 2 * n; ++i) b(i) = B(rng) * std::pow(10.0, static_cast<int>(rng() % 4) - 1);
     Vector6d ours = Vector6d::Zero(), eigen = Vector6d::Zero();
     const bool ok = PseudoInverseSolve(L, b, &ours);
