@@ -28,12 +28,16 @@ bool BuildReference(const PlanResult& plan, double period_s, ReferenceTrajectory
   // A plan of one pose (the start is the goal) is a constant reference: the sample twice.
   const int N = std::max(M, 2);
   const int d = static_cast<int>(plan.image_px[0].size());
-  Eigen::MatrixXd S(N, d), Z(N, d / 2);
-  for (int k = 0; k < N; ++k) {
-    S.row(k) = plan.image_px[std::min(k, M - 1)].transpose();
-    Z.row(k) = plan.depths[std::min(k, M - 1)].transpose();
-  }
-  return ref->image.Fit(period_s, S, error) && ref->depth.Fit(period_s, Z, error);
+  // Written straight into the splines' storage (reused when *ref is refitted).
+  auto image_row = [&](int k, double* row) {
+    const ImageVec& s = plan.image_px[std::min(k, M - 1)];
+    for (int j = 0; j < d; ++j) row[j] = s(j);
+  };
+  auto depth_row = [&](int k, double* row) {
+    const PointVec& Z = plan.depths[std::min(k, M - 1)];
+    for (int j = 0; j < d / 2; ++j) row[j] = Z(j);
+  };
+  return ref->image.FitRows(period_s, N, d, image_row, error) && ref->depth.FitRows(period_s, N, d / 2, depth_row, error);
 }
 
 bool RefinePoseGaussNewton(const Camera& cam, const Points3& X_o, const ImageVec& s_px, Pose* cTo,

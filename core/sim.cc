@@ -40,6 +40,20 @@ Joints LimitJoints(const Joints& x, double a, bool clip) {
 
 }  // namespace
 
+void RunRecord::Clear() {
+  status = Status::kNotConverged;
+  message.clear();
+  t_s.clear();
+  s_px.clear();
+  s_ref_px.clear();
+  desired_T_camera.clear();
+  twist.clear();
+  twist_realised.clear();
+  max_twist_error = 0.0;
+  q.clear();
+  sim_time_ms = 0.0;
+}
+
 double NoiseAllowancePx(double noise_sigma_px, bool quantise) {
   return 5.0 * std::max(0.0, noise_sigma_px) + (quantise ? 0.5 * std::sqrt(2.0) : 0.0);
 }
@@ -64,8 +78,9 @@ double MaxPointDistancePx(const ImageVec& a, const ImageVec& b) {
 // calls Stop, which closes the record with a zero-twist sample and returns true.
 class Loop {
  public:
-  Loop(const SimSetup& sim, Controller* controller)
-      : sim_(sim),
+  Loop(const SimSetup& sim, Controller* controller, RunRecord* record)
+      : rec_(*record),
+        sim_(sim),
         d_(sim.disturbances),
         controller_(controller),
         robot_true_(sim.robot_true != nullptr ? sim.robot_true : sim.robot),
@@ -73,10 +88,12 @@ class Loop {
         rng_(sim.noise.seed),
         goal_(controller->GoalImage()),
         q_(sim.q_initial),
-        desired_T_camera_(sim.desired_T_initial) {}
+        desired_T_camera_(sim.desired_T_initial) {
+    rec_.Clear();
+  }
 
-  RunRecord Run() {
-    if (!WorkIsBounded()) return std::move(rec_);
+  void Run() {
+    if (!WorkIsBounded()) return;
     for (long long k = 0;; ++k) {
       const double t = static_cast<double>(k) * sim_.control.period_s;
       const bool in_front = Observe(t);
@@ -86,7 +103,6 @@ class Loop {
       Capture(k);
       if (!Command(k, t) || !Move(t)) break;
     }
-    return std::move(rec_);
   }
 
  private:
@@ -312,6 +328,7 @@ class Loop {
     PointVec Z;  // true depths at the capture
   };
 
+  RunRecord& rec_;
   const SimSetup& sim_;
   const Disturbances& d_;
   Controller* controller_;
@@ -322,7 +339,6 @@ class Loop {
   const ImageVec goal_;
   long long n_steps_ = 0, frame_every_ = 1;
   double goal_offset_px_ = 0.0;
-  RunRecord rec_;
   // The state: joints (arm) or the camera pose in F* (free-flying), the last joint velocities and applied
   // twist (acceleration limits), the images taken and not yet superseded (in capture order).
   Joints q_;
@@ -340,6 +356,12 @@ class Loop {
 
 }  // namespace
 
-RunRecord Simulate(const SimSetup& sim, Controller* controller) { return Loop(sim, controller).Run(); }
+void Simulate(const SimSetup& sim, Controller* controller, RunRecord* record) { Loop(sim, controller, record).Run(); }
+
+RunRecord Simulate(const SimSetup& sim, Controller* controller) {
+  RunRecord record;
+  Simulate(sim, controller, &record);
+  return record;
+}
 
 }  // namespace vsplan

@@ -48,6 +48,9 @@ struct RunRecord {
   double max_twist_error = 0.0;     // max over time of ||commanded - realised|| (m/s and rad/s mixed)
   std::vector<Joints> q;            // joints (empty for a free-flying camera)
   double sim_time_ms = 0.0;
+
+  // Back to a fresh record, keeping the vectors' storage (the next run into it allocates nothing for them).
+  void Clear();
 };
 
 // The allowance for pixel noise in the success test (px): 5 noise.sigma_px (a point's offset between the measured
@@ -63,5 +66,9 @@ double SuccessTolerancePx(const SimSetup& setup);
 // beyond the success tolerance from the true desired image) or the wall-clock limit (timeout). A setup whose
 // time limit is more than kMaxSimSteps control periods (core/limits.h) is invalid_input, not run.
 RunRecord Simulate(const SimSetup& setup, Controller* controller);
+// The same into *record, cleared first: a caller that runs many loops (one record per worker) reuses its
+// storage, so that a loop no longer than the longest before allocates nothing for its record and touches no
+// new page.
+void Simulate(const SimSetup& setup, Controller* controller, RunRecord* record);
 
 }  // namespace vsplan

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -10,11 +11,26 @@ namespace vsplan {
 
 class NaturalCubicSpline {
  public:
-  // samples: N x D, row k is the value at t_k = k * dt_s. Needs N >= 2 and dt_s > 0; false with *error otherwise.
+  // samples: N x D, row k is the value at t_k = k * dt_s. Needs N >= 2 and dt_s > 0; false with *error otherwise
+  // (the spline is then empty).
   bool Fit(double dt_s, const Eigen::MatrixXd& samples, std::string* error);
+  // The same with the samples written in place: row(k, values) writes the D values of row k (k = 0..N-1) into
+  // the spline's own storage, which a refit reuses (no allocation once the spline has held N x D samples).
+  template <typename RowFn>
+  bool FitRows(double dt_s, int N, int D, RowFn&& row, std::string* error) {
+    if (!CheckKnots(dt_s, N, error)) {
+      Resize(0, 0);
+      return false;
+    }
+    Resize(N, D);
+    for (int k = 0; k < N; ++k) row(k, &y_[static_cast<size_t>(k) * static_cast<size_t>(D)]);
+    return Solve(dt_s, error);
+  }
+  // Back to an empty spline (dim() 0, no sample), keeping the storage.
+  void Clear() { Resize(0, 0); }
 
-  int dim() const { return static_cast<int>(y_.cols()); }
-  int n_samples() const { return static_cast<int>(y_.rows()); }
+  int dim() const { return D_; }
+  int n_samples() const { return N_; }
   double dt() const { return dt_; }
   double duration() const { return dt_ * (n_samples() - 1); }
 
@@ -26,12 +42,19 @@ class NaturalCubicSpline {
   void SegmentCoefficients(int k, int j, double c[4]) const;
 
  private:
+  static bool CheckKnots(double dt_s, int N, std::string* error);
+  void Resize(int N, int D);
+  bool Solve(double dt_s, std::string* error);  // the second derivatives, once y_ holds the samples
+  double y(int k, int j) const { return y_[static_cast<size_t>(k) * D_ + j]; }
+  double m2(int k, int j) const { return m2_[static_cast<size_t>(k) * D_ + j]; }
+
   double dt_ = 1.0;
-  // Row-major: Evaluate reads one row (a knot, every component) of each; column-major put the D components of
-  // a knot N doubles apart, one cache line (and often one page) each.
-  using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Rows y_;    // samples, N x D
-  Rows m2_;   // second derivatives at the knots, N x D (0 at both ends: natural)
+  int N_ = 0, D_ = 0;
+  // Row-major N x D tables (Evaluate reads one row, a knot, of each), in vectors so that a refit of another
+  // size keeps their storage.
+  std::vector<double> y_;    // samples
+  std::vector<double> m2_;   // second derivatives at the knots (0 at both ends: natural)
+  std::vector<double> c_;    // the Thomas sweep's factors (scratch of Solve)
 };
 
 }  // namespace vsplan

@@ -418,7 +418,7 @@ void SimulateAndScore(const Scenario& sc, const SimSetup& sim, Controller* contr
   RunOutput* out = st.out;
   RunSummary& sum = out->summary;
   const CostClock sim_clock;
-  out->record = Simulate(sim, controller);
+  Simulate(sim, controller, &out->record);
   const double sim_wall_ms = sim_clock.WallMs(), sim_cpu_ms = sim_clock.CpuMs();
   out->simulated = true;
   ComputeMetrics(out->plan, &out->record, sc.camera_estimated, sc.camera_true, st.robot, out->desired_image_true_px,
@@ -453,6 +453,12 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   auto planner = registry.Create(name, options, error);
   if (!planner) return false;
   RunStages st{sc, out, sc.has_robot ? &sc.robot : nullptr};
+  // What a previous run left in *out: cleared, the storage kept.
+  out->record.Clear();
+  out->reference.image.Clear();
+  out->reference.depth.Clear();
+  out->reference.time_law = TimeLaw{};
+  out->summary = RunSummary{};
   Plan(sc, planner.get(), out, &st);
   RunSummary& sum = out->summary;
   sum.scenario = sc.name;
@@ -468,7 +474,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   double max_time = 0.0, settle = 0.0;
   const std::string too_much = RunSizeProblem(sc, out->plan, cs.law, &max_time);
   if (!too_much.empty()) return st.EndWithoutLoop(Status::kInvalidInput, too_much);
-  ReferenceTrajectory ref;
+  ReferenceTrajectory& ref = out->reference;
   std::string reference_note;
   std::unique_ptr<PredictiveTracker> predictive;
   std::unique_ptr<BroydenTracker> broyden;

@@ -11,11 +11,15 @@
 
 namespace vsplan {
 
+// One run's results. A caller that runs many scenarios may pass the same RunOutput to every RunScenario (one
+// per worker): the closed loop's record and the reference splines are then refilled in their storage instead of
+// being allocated (and page-faulted in) again for every run.
 struct RunOutput {
   PlanningProblem problem;
   PlanResult plan;
   bool simulated = false;   // false when the plan was not usable
-  RunRecord record;
+  RunRecord record;         // empty (RunRecord::Clear) when the run ended before the closed loop
+  ReferenceTrajectory reference;  // the tracking law's s*(t) and Z*(t); empty splines for the other laws
   RunSummary summary;
   ImageVec desired_image_true_px;
 };

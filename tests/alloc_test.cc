@@ -157,6 +157,78 @@ TEST(NoHeap, ClosedLoopAllocatesNothingPerStep) {
   EXPECT_LE(counts[0], 12);  // the 6 recorded vectors, the captures and the message, not one per step
 }
 
+// A worker that keeps one RunOutput for its runs (pipeline/run.h) refills the closed loop's record and the
+// reference splines in their storage: a second run allocates none of them (the plan's few vectors remain), and
+// gives the same results as a run into a fresh RunOutput.
+TEST(NoHeap, WarmRunReusesItsRecordAndReference) {
+  const Scenario sc = testing_util::LoadPaperScenario("known_planar");
+  std::string e;
+  auto counted_run = [&](RunOutput* out) {
+    g_mallocs = 0;
+    g_counting = true;
+    const bool ok = RunScenario(sc, BuiltinRegistry(), "", out, &e);
+    g_counting = false;
+    EXPECT_TRUE(ok) << e;
+    return g_mallocs.load();
+  };
+  RunOutput warm, fresh;
+  counted_run(&warm);
+  const long warm_count = counted_run(&warm);
+  const long fresh_count = counted_run(&fresh);
+  ASSERT_EQ(warm.summary.status, Status::kSuccess) << warm.summary.message;
+  ASSERT_EQ(fresh.summary.status, Status::kSuccess) << fresh.summary.message;
+  // The record's six vectors, and the sample and second-derivative tables of the image and depth splines.
+  EXPECT_LE(warm_count, fresh_count - 10) << warm_count << " vs " << fresh_count;
+  ASSERT_EQ(warm.record.t_s.size(), fresh.record.t_s.size());
+  for (size_t k = 0; k < warm.record.t_s.size(); ++k) {
+    ASSERT_EQ(warm.record.s_px[k], fresh.record.s_px[k]) << k;
+    ASSERT_EQ(warm.record.s_ref_px[k], fresh.record.s_ref_px[k]) << k;
+    ASSERT_EQ(warm.record.twist[k], fresh.record.twist[k]) << k;
+  }
+  EXPECT_EQ(warm.summary.final_error_px, fresh.summary.final_error_px);
+  EXPECT_EQ(warm.summary.reference_min_margin_px, fresh.summary.reference_min_margin_px);
+}
+
+// The closed loop into a record that already held as long a run allocates only its list of captured images.
+TEST(NoHeap, ClosedLoopIntoAWarmRecordAllocatesOnlyItsCaptures) {
+  const Scenario sc = testing_util::LoadPaperScenario("known_planar");
+  const PlanningProblem p = MakeProblem(sc);
+  std::string e;
+  auto planner = BuiltinRegistry().Create("potential_field", sc.planner_options, &e);
+  ASSERT_NE(planner, nullptr) << e;
+  const PlanResult plan = planner->Solve(p, Termination{});
+  ASSERT_TRUE(plan.IsSolutionUsable()) << plan.message;
+  ReferenceTrajectory ref;
+  ASSERT_TRUE(BuildReference(plan, sc.control.period_s, &ref, &e)) << e;
+  ControllerSetup cs;
+  cs.camera = sc.camera_estimated;
+  cs.gain = sc.control.gain;
+  cs.reference = &ref;
+  SimSetup sim;
+  sim.camera_true = sc.camera_true;
+  sim.points_target = sc.points_target;
+  sim.desired_T_target = sc.desired_T_target;
+  sim.desired_T_initial = sc.desired_T_initial;
+  sim.desired_image_px = p.desired_image_px;
+  sim.control = sc.control;
+  sim.stop = sc.stop;
+  sim.settle_after_s = ref.duration_s();
+  sim.time_limit_s = ref.duration_s() + 10.0;
+  RunRecord rec;
+  Controller first(cs);
+  Simulate(sim, &first, &rec);
+  ASSERT_EQ(rec.status, Status::kSuccess) << rec.message;
+  const size_t steps = rec.t_s.size();
+  Controller c(cs);
+  g_mallocs = 0;
+  g_counting = true;
+  Simulate(sim, &c, &rec);
+  g_counting = false;
+  ASSERT_EQ(rec.status, Status::kSuccess) << rec.message;
+  EXPECT_EQ(rec.t_s.size(), steps);
+  EXPECT_EQ(g_mallocs.load(), 1);  // the captures (a vector of the loop)
+}
+
 TEST(NoHeap, TrackingControlStep) {
   const Scenario sc = testing_util::LoadPaperScenario("known_planar");
   const PlanningProblem p = MakeProblem(sc);
