@@ -33,6 +33,35 @@ int QuadraticRoots(double a, double b, double c, double r[2]) {
   return 2;
 }
 
+// QuadraticRoots' roots that lie in (0, h): the same values, in the same order, without the divisions whose
+// quotient cannot be there. A quotient of operands of opposite signs is <= 0 (or NaN), and one whose numerator
+// exceeds 4 fl(h |den|) (a normal number, so within half an ulp of h |den|) is above 2 h; either way the
+// caller's test r > 0 && r < h would have refused it.
+int QuadraticRootsInside(double a, double b, double c, double h, double r[2]) {
+  const double scale = std::max({std::abs(a), std::abs(b), std::abs(c)});
+  if (!(scale > 0.0)) return 0;
+  int n = 0;
+  auto quotient = [&](double num, double den) {
+    if (std::signbit(num) != std::signbit(den)) return;
+    const double h_den = h * std::abs(den);
+    if (h_den >= std::numeric_limits<double>::min() && std::abs(num) > 4.0 * h_den) return;
+    const double v = num / den;
+    if (v > 0.0 && v < h) r[n++] = v;
+  };
+  if (std::abs(a) <= 1e-14 * scale) {
+    if (b == 0.0) return 0;
+    quotient(-c, b);
+    return n;
+  }
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0.0) return 0;
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  if (q == 0.0) return 0;  // a double root at 0: not inside
+  quotient(q, a);
+  quotient(c, q);
+  return n;
+}
+
 // Extreme values of one component over the whole spline, and where they are.
 struct Extremes {
   double lo, hi, t_lo, t_hi;
@@ -52,10 +81,8 @@ Extremes ComponentExtremes(const NaturalCubicSpline& sp, int j) {
     visit(Cubic(c, 0.0), t0);
     visit(Cubic(c, h), t0 + h);
     double r[2];
-    const int nr = QuadraticRoots(3.0 * c[3], 2.0 * c[2], c[1], r);
-    for (int i = 0; i < nr; ++i) {
-      if (r[i] > 0.0 && r[i] < h) visit(Cubic(c, r[i]), t0 + r[i]);
-    }
+    const int nr = QuadraticRootsInside(3.0 * c[3], 2.0 * c[2], c[1], h, r);
+    for (int i = 0; i < nr; ++i) visit(Cubic(c, r[i]), t0 + r[i]);
   }
   return e;
 }

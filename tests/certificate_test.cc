@@ -1,6 +1,8 @@
 #include "core/certificate.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -64,6 +66,99 @@ TEST(Certificate, SegmentRangeMatchesDenseSamplingOnRandomSplines) {
     }
   }
   EXPECT_GT(segments, 100);
+}
+
+// The spline's extremes as the certificate first computed them: every root of the derivative by the stable
+// quadratic formula, then those inside the segment. ComponentExtremes now skips the divisions whose quotient
+// cannot be inside; the extremes and where they are must stay the same bit for bit.
+void ExtremesWithEveryRoot(const NaturalCubicSpline& sp, int j, double* lo, double* hi, double* t_lo) {
+  *lo = std::numeric_limits<double>::infinity();
+  *hi = -*lo;
+  const double h = sp.dt();
+  auto cubic = [](const double c[4], double tau) { return ((c[3] * tau + c[2]) * tau + c[1]) * tau + c[0]; };
+  auto visit = [&](double v, double t) {
+    if (v < *lo) {
+      *lo = v;
+      *t_lo = t;
+    }
+    if (v > *hi) *hi = v;
+  };
+  for (int k = 0; k + 1 < sp.n_samples(); ++k) {
+    double c[4];
+    sp.SegmentCoefficients(k, j, c);
+    visit(cubic(c, 0.0), k * h);
+    visit(cubic(c, h), k * h + h);
+    const double a = 3.0 * c[3], b = 2.0 * c[2], cc = c[1];
+    const double scale = std::max({std::abs(a), std::abs(b), std::abs(cc)});
+    double r[2];
+    int nr = 0;
+    if (!(scale > 0.0)) {
+      nr = 0;
+    } else if (std::abs(a) <= 1e-14 * scale) {
+      if (b != 0.0) r[nr++] = -cc / b;
+    } else {
+      const double disc = b * b - 4.0 * a * cc;
+      if (disc >= 0.0) {
+        const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+        if (q == 0.0) {
+          r[nr++] = 0.0;
+        } else {
+          r[nr++] = q / a;
+          r[nr++] = cc / q;
+        }
+      }
+    }
+    for (int i = 0; i < nr; ++i) {
+      if (r[i] > 0.0 && r[i] < h) visit(cubic(c, r[i]), k * h + r[i]);
+    }
+  }
+}
+
+TEST(Certificate, ExtremesAreThoseOfEveryRootBitForBit) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  long segments = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int N = 2 + trial % 60, D = 1 + trial % 3;
+    const double dt = trial % 2 == 0 ? 0.04 : 1e-3 * (1 + trial % 7);
+    Eigen::MatrixXd S(N, D);
+    for (int k = 0; k < N; ++k) {
+      for (int j = 0; j < D; ++j) {
+        // Smooth (extrema near knots and mid-segment), wild, and flat stretches (zero derivatives).
+        const double smooth = 300.0 * std::sin(0.3 * k + j + 0.1 * trial) + 320.0;
+        S(k, j) = trial % 3 == 0 ? smooth : trial % 3 == 1 ? 640.0 * (0.5 + 0.5 * U(rng)) : std::round(smooth / 50.0) * 50.0;
+      }
+    }
+    NaturalCubicSpline sp;
+    ASSERT_TRUE(sp.Fit(dt, S, nullptr));
+    for (int j = 0; j < D; ++j) {
+      double lo, hi, ref_lo, ref_hi, ref_t_lo = 0.0;
+      SplineRange(sp, j, &lo, &hi);
+      ExtremesWithEveryRoot(sp, j, &ref_lo, &ref_hi, &ref_t_lo);
+      ASSERT_EQ(std::memcmp(&lo, &ref_lo, sizeof lo), 0) << "trial " << trial << " component " << j;
+      ASSERT_EQ(std::memcmp(&hi, &ref_hi, sizeof hi), 0) << "trial " << trial << " component " << j;
+    }
+    if (D >= 2) {  // where: the time of the smallest margin (an image of D / 2 points in a 640 x 640 image)
+      Camera cam;
+      cam.width_px = 640;
+      cam.height_px = 640;
+      const CurveMinimum m = ReferenceMinMarginPx(sp, cam);
+      double best = std::numeric_limits<double>::infinity(), best_t = 0.0;
+      for (int j = 0; j < D; ++j) {
+        double lo, hi, t_lo = 0.0;
+        ExtremesWithEveryRoot(sp, j, &lo, &hi, &t_lo);
+        if (lo < best) {
+          best = lo;
+          best_t = t_lo;
+        }
+      }
+      if (m.value == best) {
+        EXPECT_EQ(m.t_s, best_t) << "trial " << trial;
+      }
+    }
+    segments += (N - 1) * D;
+  }
+  EXPECT_GT(segments, 10000);
 }
 
 TEST(Certificate, SegmentCoefficientsReproduceEvaluate) {
