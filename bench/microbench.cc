@@ -160,3 +160,29 @@ BENCHMARK(BM_TrackingControlStep);
 }  // namespace vsplan
 
 BENCHMARK_MAIN();
+
+// Issue 13 (warm): appended here to keep clear of the step benchmarks above.
+namespace vsplan {
+namespace {
+
+// BM_RunKnownPlanar with one RunOutput for every run, as a worker that runs many scenarios keeps it
+// (pipeline/run.h): the closed loop's record and the reference splines are refilled in their storage.
+void BM_RunKnownPlanarWorkspace(benchmark::State& state) {
+  const Scenario sc = Load("known_planar");
+  RunOutput out;
+  long steps = 0;
+  for (auto _ : state) {
+    std::string e;
+    if (!RunScenario(sc, BuiltinRegistry(), "", &out, &e)) {
+      state.SkipWithError(e.c_str());
+      break;
+    }
+    steps = static_cast<long>(out.record.t_s.size());
+    benchmark::DoNotOptimize(out.summary);
+  }
+  state.counters["loop_steps"] = steps;
+}
+BENCHMARK(BM_RunKnownPlanarWorkspace)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace vsplan
