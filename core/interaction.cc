@@ -22,7 +22,7 @@ void StackedInteraction(const Camera& cam, const ImageVec& s, const PointVec& Z,
 
 namespace {
 
-// L^T L and L^T b, summed in the order Eigen 3.4 sums `L.transpose() * L` and `L.transpose() * b` for these
+// L^T L (its lower triangle) and L^T b, summed in the order Eigen 3.4 sums `L.transpose() * L` and `L.transpose() * b` for these
 // types with SSE2 packets of two doubles (the x86-64 baseline), so that the results are the same bit for bit:
 // for 8 or more rows Eigen's general matrix product (the gebp kernel with mr = nr = 4: every entry summed over
 // the rows in order, except rows 4-5 x columns 0-3, which the one-packet micro kernel sums in two chains,
@@ -31,50 +31,45 @@ namespace {
 // multiple of 4, chains 0 + 2 and 1 + 3, the next pair of rows, then the two lanes), without the packing and
 // blocking of the general product. tests/camera_test.cc checks the solution's bits against Eigen's
 // expressions. Fewer than 8 rows: Eigen's expressions as they are.
-void NormalMatrix(const InteractionMat& L, double (&c)[6][6]) {
+void NormalMatrix(const InteractionMat& L, double (&out)[6][6]) {
   const int K = static_cast<int>(L.rows());
   const int K8 = K & ~7;
-  // Only the lower triangle (LDLT reads no other entry), rows outer and the 21 sums inner (independent chains,
-  // each in its own order). c[j][i] is entry (i >= j, j); e[j][i - 4] the odd rows of entries (4..5, 0..3).
-  double e[4][2] = {};
+  // Rows outer; inner, the entries (i, j) of column j in pairs i = (0, 1), (2, 3), (4, 5) of two-double vectors
+  // (each lane its own sum, in its own order; the upper entries are computed and not used). c[j][p] holds
+  // entries (2p, j) and (2p + 1, j); e[j] the odd rows of entries (4..5, j < 4).
+  typedef double Pair __attribute__((vector_size(16)));
+  Pair c[6][3], e[4];
   for (int j = 0; j < 6; ++j) {
-    for (int i = 0; i < 6; ++i) c[j][i] = 0.0;
+    for (int p = 0; p < 3; ++p) c[j][p] = Pair{0.0, 0.0};
   }
+  for (int j = 0; j < 4; ++j) e[j] = Pair{0.0, 0.0};
   for (int k = 0; k < K8; k += 2) {
-    double a[6], b[6];
-    for (int i = 0; i < 6; ++i) {
-      a[i] = L(k, i);
-      b[i] = L(k + 1, i);
+    Pair a[3], b[3];
+    for (int p = 0; p < 3; ++p) {
+      a[p] = Pair{L(k, 2 * p), L(k, 2 * p + 1)};
+      b[p] = Pair{L(k + 1, 2 * p), L(k + 1, 2 * p + 1)};
     }
-    for (int j = 0; j < 4; ++j) {
-      for (int i = j; i < 4; ++i) {
-        c[j][i] += a[i] * a[j];
-        c[j][i] += b[i] * b[j];
-      }
-      for (int i = 4; i < 6; ++i) {
-        c[j][i] += a[i] * a[j];
-        e[j][i - 4] += b[i] * b[j];
-      }
-    }
-    for (int j = 4; j < 6; ++j) {
-      for (int i = j; i < 6; ++i) {
-        c[j][i] += a[i] * a[j];
-        c[j][i] += b[i] * b[j];
-      }
-    }
-  }
-  for (int j = 0; j < 4; ++j) {
-    for (int i = 4; i < 6; ++i) c[j][i] += e[j][i - 4];
-  }
-  for (int k = K8; k < K; ++k) {
-    double a[6];
-    for (int i = 0; i < 6; ++i) a[i] = L(k, i);
     for (int j = 0; j < 6; ++j) {
-      for (int i = j; i < 6; ++i) c[j][i] += a[i] * a[j];
+      const double aj = L(k, j), bj = L(k + 1, j);
+      for (int p = 0; p < 3; ++p) {
+        c[j][p] += a[p] * aj;
+        if (p == 2 && j < 4) {
+          e[j] += b[p] * bj;
+        } else {
+          c[j][p] += b[p] * bj;
+        }
+      }
+    }
+  }
+  for (int j = 0; j < 4; ++j) c[j][2] += e[j];
+  for (int k = K8; k < K; ++k) {
+    for (int j = 0; j < 6; ++j) {
+      const double aj = L(k, j);
+      for (int p = 0; p < 3; ++p) c[j][p] += Pair{L(k, 2 * p), L(k, 2 * p + 1)} * aj;
     }
   }
   for (int j = 0; j < 6; ++j) {
-    for (int i = j; i < 6; ++i) c[j][i] += 0.0;  // Eigen adds the sums to the zeroed result
+    for (int i = j; i < 6; ++i) out[j][i] = c[j][i / 2][i % 2] + 0.0;  // Eigen adds the sums to the zeroed result
   }
 }
 
@@ -114,57 +109,7 @@ class PivotedLdlt6 {
     for (int c = 0; c < 6; ++c) {
       for (int r = c; r < 6; ++r) a_[c][r] = A[c][r];
     }
-    bool found_zero_pivot = false, ok = true;
-    double temp[6];
-    for (int k = 0; k < 6; ++k) {
-      // The largest diagonal entry of the trailing corner (the first of equal ones) becomes the pivot.
-      int big = k;
-      double big_abs = std::abs(a(k, k));
-      for (int i = k + 1; i < 6; ++i) {
-        if (std::abs(a(i, i)) > big_abs) {
-          big_abs = std::abs(a(i, i));
-          big = i;
-        }
-      }
-      t_[k] = big;
-      if (big != k) {  // the symmetric swap of k and big, within the lower triangle
-        for (int j = 0; j < k; ++j) std::swap(a(k, j), a(big, j));
-        for (int i = big + 1; i < 6; ++i) std::swap(a(i, k), a(i, big));
-        std::swap(a(k, k), a(big, big));
-        for (int i = k + 1; i < big; ++i) std::swap(a(i, k), a(big, i));
-      }
-      if (k > 0) {
-        for (int i = 0; i < k; ++i) temp[i] = a(i, i) * a(k, i);
-        double dot = a(k, 0) * temp[0];  // A10 * temp: a strided row, summed in order
-        for (int i = 1; i < k; ++i) dot += a(k, i) * temp[i];
-        a(k, k) -= dot;
-        for (int r = k + 1; r < 6; ++r) {  // A21 -= A20 * temp: Eigen's matrix-vector kernel, from 0
-          double c = 0.0;
-          for (int i = 0; i < k; ++i) c += a(r, i) * temp[i];
-          a(r, k) = a(r, k) + -1.0 * c;
-        }
-      }
-      const double akk = a(k, k);
-      const bool pivot_is_valid = std::abs(akk) > 0.0;
-      if (k == 0 && !pivot_is_valid) {  // a zero diagonal: Eigen stops here
-        for (int j = 0; j < 6; ++j) {
-          t_[j] = j;
-          for (int i = j + 1; i < 6; ++i) ok = ok && a(i, j) == 0.0;
-        }
-        return ok;
-      }
-      if (k < 5 && pivot_is_valid) {
-        for (int r = k + 1; r < 6; ++r) a(r, k) /= akk;
-      } else if (k < 5) {
-        for (int r = k + 1; r < 6; ++r) ok = ok && a(r, k) == 0.0;
-      }
-      if (found_zero_pivot && pivot_is_valid) {
-        ok = false;
-      } else if (!pivot_is_valid) {
-        found_zero_pivot = true;
-      }
-    }
-    return ok;
+    return Step<0>(false, true);
   }
 
   double d(int i) const { return a_[i][i]; }
@@ -200,6 +145,63 @@ class PivotedLdlt6 {
   }
 
  private:
+  // Column K of the factor (unrolled at compile time: the loops have constant bounds but for the pivot's swap).
+  template <int K>
+  bool Step(bool found_zero_pivot, bool ok) {
+    // The largest diagonal entry of the trailing corner (the first of equal ones) becomes the pivot.
+    int big = K;
+    double big_abs = std::abs(a(K, K));
+    for (int i = K + 1; i < 6; ++i) {
+      if (std::abs(a(i, i)) > big_abs) {
+        big_abs = std::abs(a(i, i));
+        big = i;
+      }
+    }
+    t_[K] = big;
+    if (big != K) {  // the symmetric swap of K and big, within the lower triangle
+      for (int j = 0; j < K; ++j) std::swap(a(K, j), a(big, j));
+      for (int i = big + 1; i < 6; ++i) std::swap(a(i, K), a(i, big));
+      std::swap(a(K, K), a(big, big));
+      for (int i = K + 1; i < big; ++i) std::swap(a(i, K), a(big, i));
+    }
+    if constexpr (K > 0) {
+      double temp[K];
+      for (int i = 0; i < K; ++i) temp[i] = a(i, i) * a(K, i);
+      double dot = a(K, 0) * temp[0];  // A10 * temp: a strided row, summed in order
+      for (int i = 1; i < K; ++i) dot += a(K, i) * temp[i];
+      a(K, K) -= dot;
+      for (int r = K + 1; r < 6; ++r) {  // A21 -= A20 * temp: Eigen's matrix-vector kernel, from 0
+        double c = 0.0;
+        for (int i = 0; i < K; ++i) c += a(r, i) * temp[i];
+        a(r, K) = a(r, K) + -1.0 * c;
+      }
+    }
+    const double akk = a(K, K);
+    const bool pivot_is_valid = std::abs(akk) > 0.0;
+    if (K == 0 && !pivot_is_valid) {  // a zero diagonal: Eigen stops here
+      for (int j = 0; j < 6; ++j) {
+        t_[j] = j;
+        for (int i = j + 1; i < 6; ++i) ok = ok && a(i, j) == 0.0;
+      }
+      return ok;
+    }
+    if (pivot_is_valid) {
+      for (int r = K + 1; r < 6; ++r) a(r, K) /= akk;
+    } else {
+      for (int r = K + 1; r < 6; ++r) ok = ok && a(r, K) == 0.0;
+    }
+    if (found_zero_pivot && pivot_is_valid) {
+      ok = false;
+    } else if (!pivot_is_valid) {
+      found_zero_pivot = true;
+    }
+    if constexpr (K < 5) {
+      return Step<K + 1>(found_zero_pivot, ok);
+    } else {
+      return ok;
+    }
+  }
+
   double& a(int r, int c) { return a_[c][r]; }
   double a_[6][6];
   int t_[6];
