@@ -489,20 +489,19 @@ int OpenRuns(BenchRun* r, std::ostream& err) {
   return kExitOk;
 }
 
-// One case, from its index to its runs.csv line: the worker builds (generates, parses) the scenario itself.
-int RunCase(const BenchRun& r, long index, std::string* line, std::string* error) {
+// One case, from its index to its runs.csv line: the worker builds (generates, parses) the scenario itself and
+// runs it into its own RunOutput, whose buffers the next case reuses (pipeline/run.h).
+int RunCase(const BenchRun& r, long index, RunOutput* result, std::string* line, std::string* error) {
   const BenchCase c = CaseAt(r.suite, index);
   const std::string id = CaseId(r.suite, c);
   Scenario sc;
   CaseSeeds seeds;
   if (!BuildCaseScenario(r.suite, c, r.registry, &sc, error, &seeds)) return kExitBadInput;
-  RunSummary summary;
   {
-    RunOutput result;  // one per worker at a time: only the summary is kept
     bool ok = false;
     std::string e;
     try {
-      ok = RunScenario(sc, r.registry, "", &result, &e);
+      ok = RunScenario(sc, r.registry, "", result, &e);
     } catch (const std::exception& ex) {
       e = std::string("exception: ") + ex.what();
     }
@@ -510,9 +509,8 @@ int RunCase(const BenchRun& r, long index, std::string* line, std::string* error
       *error = r.o.suite_path + ": case " + id + ": planner: " + e;
       return kExitBadInput;
     }
-    summary = result.summary;
   }
-  *line = FormatRow(id, r.suite, c, seeds, sc, summary);
+  *line = FormatRow(id, r.suite, c, seeds, sc, result->summary);
   return kExitOk;
 }
 
@@ -557,12 +555,13 @@ class CaseWorkers {
 
   void Work() {
     std::string line, e;
+    RunOutput workspace;  // this worker's: only the summary of a case is kept, its buffers serve the next case
     while (!stop_) {
       const long k = static_cast<long>(next_.fetch_add(1));
       if (k >= r_.shard_size) break;
       const long index = r_.first + k * r_.o.shard_count;
       if (r_.done.count(index) != 0) continue;  // in runs.csv already (--resume)
-      const int code = RunCase(r_, index, &line, &e);
+      const int code = RunCase(r_, index, &workspace, &line, &e);
       if (code != kExitOk) return Fail(code, e);
       if (!WriteLine(r_.fd, line, &e)) return Fail(kExitIoError, r_.runs + ": " + e);
       // Wake the syncing thread only when it may be waiting for a first pending row, or for the last one.
