@@ -139,8 +139,9 @@ class Loop {
     const double expected = std::ceil(sim_.settle_after_s / sim_.control.period_s);
     const long long n = std::min(n_steps_, static_cast<long long>(expected + 0.25 * expected) + 64) + 2;
     rec_.t_s.reserve(static_cast<size_t>(n));
-    rec_.s_px.reserve(static_cast<size_t>(n));
-    rec_.s_ref_px.reserve(static_cast<size_t>(n));
+    const int dim = 2 * static_cast<int>(sim_.points_target.cols());
+    rec_.s_px.reserve(static_cast<size_t>(n), dim);
+    rec_.s_ref_px.reserve(static_cast<size_t>(n), dim);
     rec_.desired_T_camera.reserve(static_cast<size_t>(n));
     rec_.twist.reserve(static_cast<size_t>(n));
     rec_.twist_realised.reserve(static_cast<size_t>(n));
