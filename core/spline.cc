@@ -17,12 +17,16 @@ bool NaturalCubicSpline::CheckKnots(double dt_s, int N, std::string* error) {
   return true;
 }
 
+// The tables only grow (their first N x D entries are the spline's), so that a refit of the same size or smaller
+// neither allocates nor zero-fills them.
 void NaturalCubicSpline::Resize(int N, int D) {
   N_ = N;
   D_ = D;
   const size_t size = static_cast<size_t>(N) * static_cast<size_t>(D);
-  y_.resize(size);
-  m2_.resize(size);
+  if (y_.size() < size) {
+    y_.resize(size);
+    m2_.resize(size);
+  }
 }
 
 bool NaturalCubicSpline::Fit(double dt_s, const Eigen::MatrixXd& samples, std::string* error) {
@@ -41,15 +45,18 @@ bool NaturalCubicSpline::Fit(double dt_s, const Eigen::MatrixXd& samples, std::s
 // order, as with a separate table).
 bool NaturalCubicSpline::Solve(double dt_s, std::string* error) {
   const int N = N_, D = D_;
-  for (double v : y_) {
-    if (!std::isfinite(v)) {
+  const size_t size = static_cast<size_t>(N) * static_cast<size_t>(D);
+  for (size_t i = 0; i < size; ++i) {
+    if (!std::isfinite(y_[i])) {
       Resize(0, 0);
       if (error) *error = "spline: non-finite sample";
       return false;
     }
   }
   dt_ = dt_s;
-  std::fill(m2_.begin(), m2_.end(), 0.0);
+  // M_0 = M_{N-1} = 0 (natural); the rows between are all written below.
+  std::fill(m2_.begin(), m2_.begin() + D, 0.0);
+  std::fill(m2_.begin() + static_cast<std::ptrdiff_t>(size - D), m2_.begin() + static_cast<std::ptrdiff_t>(size), 0.0);
   if (N == 2) return true;
   const int n = N - 2;
   c_.resize(static_cast<size_t>(n));

@@ -50,8 +50,8 @@ class NaturalCubicSpline {
 
   double dt_ = 1.0;
   int N_ = 0, D_ = 0;
-  // Row-major N x D tables (Evaluate reads one row, a knot, of each), in vectors so that a refit of another
-  // size keeps their storage.
+  // Row-major N x D tables (Evaluate reads one row, a knot, of each): the first N x D entries of vectors that
+  // a refit of another size reuses.
   std::vector<double> y_;    // samples
   std::vector<double> m2_;   // second derivatives at the knots (0 at both ends: natural)
   std::vector<double> c_;    // the Thomas sweep's factors (scratch of Solve)
