@@ -53,6 +53,9 @@ int QuadraticRootsInside(double a, double b, double c, double h, double r[2]) {
     quotient(-c, b);
     return n;
   }
+  // q = -0.5 (b + copysign(sqrt(disc), b)) has the sign opposite to b's whenever it is not zero: when neither
+  // q / a nor c / q can be positive, there is nothing to find (and no square root to take).
+  if (std::signbit(a) == std::signbit(b) && std::signbit(c) == std::signbit(b)) return 0;
   const double disc = b * b - 4.0 * a * c;
   if (disc < 0.0) return 0;
   const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));

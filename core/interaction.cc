@@ -76,23 +76,24 @@ void NormalMatrix(const InteractionMat& L, double (&out)[6][6]) {
 void NormalRhs(const InteractionMat& L, const ImageVec& b, double (&Ltb)[6]) {
   const int K = static_cast<int>(L.rows());
   const int K4 = K & ~3;
-  // Rows outer, the 6 x 4 chains inner.
-  double a[6][4];
+  // Rows outer; inner, the four chains of each entry as two two-double vectors (rows k, k + 1 and k + 2, k + 3).
+  typedef double Pair __attribute__((vector_size(16)));
+  Pair lo[6], hi[6];
   for (int i = 0; i < 6; ++i) {
-    for (int r = 0; r < 4; ++r) a[i][r] = L(r, i) * b(r);
+    lo[i] = Pair{L(0, i), L(1, i)} * Pair{b(0), b(1)};
+    hi[i] = Pair{L(2, i), L(3, i)} * Pair{b(2), b(3)};
   }
   for (int k = 4; k < K4; k += 4) {
+    const Pair b01{b(k), b(k + 1)}, b23{b(k + 2), b(k + 3)};
     for (int i = 0; i < 6; ++i) {
-      for (int r = 0; r < 4; ++r) a[i][r] += L(k + r, i) * b(k + r);
+      lo[i] += Pair{L(k, i), L(k + 1, i)} * b01;
+      hi[i] += Pair{L(k + 2, i), L(k + 3, i)} * b23;
     }
   }
   for (int i = 0; i < 6; ++i) {
-    double a0 = a[i][0] + a[i][2], a1 = a[i][1] + a[i][3];
-    if (K - K4 >= 2) {
-      a0 += L(K4, i) * b(K4);
-      a1 += L(K4 + 1, i) * b(K4 + 1);
-    }
-    double s = a0 + a1;
+    Pair p = lo[i] + hi[i];  // chains 0 + 2 and 1 + 3
+    if (K - K4 >= 2) p += Pair{L(K4, i), L(K4 + 1, i)} * Pair{b(K4), b(K4 + 1)};
+    double s = p[0] + p[1];
     for (int k = K4 + 2; k < K; ++k) s += L(k, i) * b(k);
     Ltb[i] = s;
   }

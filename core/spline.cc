@@ -110,13 +110,4 @@ void NaturalCubicSpline::Evaluate(double t_s, double* value, double* derivative)
   }
 }
 
-void NaturalCubicSpline::SegmentCoefficients(int k, int j, double c[4]) const {
-  const double h = dt_;
-  const double Mk = m2(k, j), Mk1 = m2(k + 1, j);
-  c[0] = y(k, j);
-  c[1] = (y(k + 1, j) - y(k, j)) / h - h * (2.0 * Mk + Mk1) / 6.0;
-  c[2] = 0.5 * Mk;
-  c[3] = (Mk1 - Mk) / (6.0 * h);
-}
-
 }  // namespace vsplan

@@ -39,7 +39,15 @@ class NaturalCubicSpline {
   void Evaluate(double t_s, double* value, double* derivative) const;
   // Segment k (0 <= k < n_samples() - 1) of component j as a cubic in tau = t - k dt() in [0, dt()]:
   // value = c[0] + c[1] tau + c[2] tau^2 + c[3] tau^3 (what Evaluate computes, core/certificate.h uses it).
-  void SegmentCoefficients(int k, int j, double c[4]) const;
+  // Inline: the certificate calls it for every segment of every component.
+  void SegmentCoefficients(int k, int j, double c[4]) const {
+    const double h = dt_;
+    const double Mk = m2(k, j), Mk1 = m2(k + 1, j);
+    c[0] = y(k, j);
+    c[1] = (y(k + 1, j) - y(k, j)) / h - h * (2.0 * Mk + Mk1) / 6.0;
+    c[2] = 0.5 * Mk;
+    c[3] = (Mk1 - Mk) / (6.0 * h);
+  }
 
  private:
   static bool CheckKnots(double dt_s, int N, std::string* error);
