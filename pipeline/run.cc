@@ -149,6 +149,7 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
     for (int i = 0; i < p.initial_image_px.size(); ++i) p.initial_image_px(i) += g(rng);
     for (int i = 0; i < p.desired_image_px.size(); ++i) p.desired_image_px(i) += g(rng);
   }
+  bool poses_estimated = false;
   if (sc.poses_from_images) {
     // The paper's known-target case: the poses the planner uses are estimated from the measured images with
     // the estimated camera (estimators/pose.h: IPPE / SQPnP / EPnP, then Ceres on the reprojection error).
@@ -166,6 +167,7 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
     } else {
       p.desired_T_target = ed.cTo;
       p.desired_T_initial = ed.cTo * ei.cTo.Inverse();
+      poses_estimated = true;
     }
   }
   if (!sc.target_known) {
@@ -185,6 +187,14 @@ PlanningProblem MakeProblem(const Scenario& sc, std::string* setup_error) {
     p.robot = &sc.robot;
     p.q_initial = sc.q_initial;
     p.base_T_desired = sc.base_T_target * sc.desired_T_target.Inverse();
+    if (poses_estimated) {
+      // What the robot knows: its camera pose at q_initial (the encoders) and the displacement estimated from
+      // the images. F* in the base is then bTc(q_initial) * (desired_T_initial)^-1, so that the planner's
+      // start (the arm at q_initial) shows the image the estimated poses predict; the true F* would put the
+      // start of a joint-space plan off the measured image by the estimation error (51 px at t = 0 on
+      // joint_limits err20).
+      p.base_T_desired = sc.robot.CameraPose(sc.q_initial) * p.desired_T_initial.Inverse();
+    }
   }
   return p;
 }

@@ -283,6 +283,31 @@ TEST(PosesFromImages, RecoverTheGivenPosesAndMatchTheMeasuredImages) {
   EXPECT_EQ(r.status, Status::kSuccess) << r.message;
 }
 
+// With an arm and planner.poses: from_images, F* in the base is what the robot can know: its camera pose at
+// q_initial (forward kinematics) times the estimated displacement, so that the arm at q_initial shows the
+// image the estimated poses predict. With the true F*, a joint-space plan (attraction: joint) started 51 px
+// off the measured image on joint_limits err20 (max tracking error 51 px at t = 0; 6.9 px with this F*).
+TEST(PosesFromImages, WithAnArmTheDesiredFrameFollowsTheEstimatedDisplacement) {
+  const Scenario wrong = LoadPaperScenario(
+      "joint_limits", {"planner.poses=from_images", "estimated_camera.error_percent=20", "noise.sigma_px=0.5"});
+  std::string e;
+  const PlanningProblem p = MakeProblem(wrong, &e);
+  ASSERT_TRUE(e.empty()) << e;
+  ASSERT_NE(p.robot, nullptr);
+  const Pose start = p.base_T_desired * p.desired_T_initial;  // the camera at q_initial, by the estimate
+  const Pose fk = p.robot->CameraPose(p.q_initial);
+  EXPECT_LT((start.t - fk.t).norm(), 1e-12);
+  EXPECT_LT((start.R - fk.R).norm(), 1e-12);
+  // The estimate differs from the truth, so the true F* would not satisfy this.
+  const Pose true_base_T_desired = wrong.base_T_target * wrong.desired_T_target.Inverse();
+  EXPECT_GT((true_base_T_desired.t - p.base_T_desired.t).norm(), 1e-3);
+  // Exact poses (no from_images): the true F*, unchanged.
+  const Scenario nominal = LoadPaperScenario("joint_limits");
+  const PlanningProblem n = MakeProblem(nominal, &e);
+  ASSERT_TRUE(e.empty()) << e;
+  EXPECT_EQ((n.base_T_desired.t - (nominal.base_T_target * nominal.desired_T_target.Inverse()).t).norm(), 0.0);
+}
+
 TEST(Noise, SameSeedSameNumbersOtherSeedOtherNumbers) {
   const std::vector<std::string> base = {"noise.sigma_px=0.5", "noise.seed=7"};
   const RunSummary a = RunIt(LoadPaperScenario("known_planar", base));
