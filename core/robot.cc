@@ -115,6 +115,15 @@ Pose RobotModel::CameraPose(const Joints& q) const {
 // as Rot_x(alpha), Trans(a, 0, d), Rot_z(theta) (no 4 x 4 or 3 x 3 product; a quarter-turn alpha, the usual DH
 // twist, as a swap of two rows: exact, where cos(pi/2) = 6e-17 in doubles).
 void RobotModel::CameraJacobian(const Joints& q, Matrix6d* J_out, Eigen::Vector3d* wrist_to_camera) const {
+  JacobianRecursion(q, J_out, wrist_to_camera, nullptr);
+}
+
+void RobotModel::CameraPoseAndJacobian(const Joints& q, Pose* base_T_camera, Matrix6d* J_out) const {
+  JacobianRecursion(q, J_out, nullptr, base_T_camera);
+}
+
+void RobotModel::JacobianRecursion(const Joints& q, Matrix6d* J_out, Eigen::Vector3d* wrist_to_camera,
+                                   Pose* base_T_camera) const {
   // (R, t) in scalars, so that they stay in registers across joints (as Eigen objects they went through the
   // stack, with partial stores followed by wide loads that stalled); the arithmetic is the same, operation for
   // operation, as the Eigen form it replaced (R^T t summed as (r0 t0 + r1 t1) + r2 t2), so J is bit-identical.
@@ -217,6 +226,10 @@ void RobotModel::CameraJacobian(const Joints& q, Matrix6d* J_out, Eigen::Vector3
       J(4, k) = 0.0;
       J(5, k) = 0.0;
     }
+  }
+  if (base_T_camera != nullptr) {  // after joint 1, (R, t) is the camera pose in the base frame
+    base_T_camera->R << r00, r01, r02, r10, r11, r12, r20, r21, r22;
+    base_T_camera->t = Eigen::Vector3d(tx, ty, tz);
   }
 }
 

@@ -60,6 +60,10 @@ class RobotModel {
   // The same, written into *J (the planner's step fills its force buffer without a 288-byte copy).
   // wrist_to_camera (if given, for kSphericalWrist): the camera origin minus the wrist centre, in the camera frame.
   void CameraJacobian(const Joints& q, Matrix6d* J_out, Eigen::Vector3d* wrist_to_camera = nullptr) const;
+  // The same, and the camera pose in the base (bTc) that its backward recursion ends on, for a caller needing
+  // both: one pass instead of CameraPose's forward products. Equal to CameraPose(q) up to rounding (test
+  // Robot.JacobianRecursionEndsOnTheCameraPose: 1e-12).
+  void CameraPoseAndJacobian(const Joints& q, Pose* base_T_camera, Matrix6d* J_out) const;
   JacobianStructure jacobian_structure() const { return structure_; }
 
   // q' = (2 q - q_max - q_min) / (q_max - q_min), in [-1, 1] inside the limits.
@@ -77,6 +81,7 @@ class RobotModel {
   bool IsValid(std::string* error) const;
 
  private:
+  void JacobianRecursion(const Joints& q, Matrix6d* J_out, Eigen::Vector3d* wrist_to_camera, Pose* base_T_camera) const;
   std::string name_;
   std::array<DhJoint, 6> joints_{};
   Pose flange_T_camera_;

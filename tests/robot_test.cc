@@ -409,4 +409,23 @@ TEST(RobotLimits, MinJointMarginSignAndValue) {
 }
 
 }  // namespace
+// CameraPoseAndJacobian: the Jacobian is CameraJacobian's bit for bit, and the pose its backward recursion ends
+// on is CameraPose's (forward products) up to rounding, on seeded configurations of both arms.
+TEST(Robot, JacobianRecursionEndsOnTheCameraPose) {
+  for (const std::string name : {"viper850", "afma6"}) {
+    const RobotModel r = Make(name);
+    std::mt19937 rng(17);
+    for (int i = 0; i < 500; ++i) {
+      const Joints q = RandomInside(r, &rng);
+      Pose T;
+      Matrix6d J;
+      r.CameraPoseAndJacobian(q, &T, &J);
+      const Pose F = r.CameraPose(q);
+      EXPECT_LT((T.R - F.R).cwiseAbs().maxCoeff(), 1e-12) << name << " " << i;
+      EXPECT_LT((T.t - F.t).cwiseAbs().maxCoeff(), 1e-12) << name << " " << i;
+      EXPECT_EQ((J - r.CameraJacobian(q)).cwiseAbs().maxCoeff(), 0.0) << name << " " << i;
+    }
+  }
+}
+
 }  // namespace vsplan

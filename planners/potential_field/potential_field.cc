@@ -1026,8 +1026,9 @@ void ComputeJointForces(const PlanningProblem& problem, const PotentialFieldOpti
   const Camera& cam = problem.camera;
   const int n = problem.n_points();
   const Joints x = robot.Normalise(q);
-  out->camera_in_desired = desired_T_base * robot.CameraPose(q);
-  robot.CameraJacobian(q, &out->J);
+  Pose base_T_camera;
+  robot.CameraPoseAndJacobian(q, &base_T_camera, &out->J);  // one recursion for the pose and J
+  out->camera_in_desired = desired_T_base * base_T_camera;
   out->J_lu.Factor(out->J);
   const Pose kTo = out->camera_in_desired.Inverse() * problem.desired_T_target;
   out->s_px.resize(2 * n);
