@@ -11,7 +11,7 @@ def q(v,p):
 def fl(x):
     try: return float(x)
     except: return None
-names={'':'pf default (gradient+fade+hybrid)','escape=raise_gains;joint_fade_Y=0;repulsion=pseudo_inverse':'pf paper form',
+names={'':'pf default (attraction auto, gradient+fade+hybrid)','attraction=joint;escape=raise_gains':'pf joint descent alone','attraction=pose':'pf pose descent + hybrid (the former default)','escape=raise_gains;joint_fade_Y=0;repulsion=pseudo_inverse':'pf paper form',
 'escape=raise_gains;joint_fade_Y=0;repulsion=gradient':'pf gradient','escape=raise_gains;joint_fade_Y=0;repulsion=gradient_visibility':'pf gradient_visibility',
 'escape=switch_repulsion;joint_fade_Y=0;repulsion=pseudo_inverse':'pf paper + switch_repulsion','escape=raise_gains;joint_fade_Y=2;repulsion=gradient':'pf gradient+fade',
 'escape=random_walk;joint_fade_Y=2;repulsion=gradient':'pf gradient+fade+random_walk','escape=virtual_goal;joint_fade_Y=2;repulsion=gradient':'pf gradient+fade+virtual_goal',
@@ -19,13 +19,16 @@ names={'':'pf default (gradient+fade+hybrid)','escape=raise_gains;joint_fade_Y=0
 fam=sys.argv[1]
 rows=list(csv.DictReader(open(f'{sys.argv[2] if len(sys.argv) > 2 else __import__("os").path.dirname(__import__("os").path.abspath(__file__))}/{fam}/runs.csv')))
 g=collections.OrderedDict()
-for r in rows: g.setdefault((r['planner'],r['options'].replace('joint_fade_radius','joint_fade_Y')),[]).append(r)  # the option's old and new name
+def key(o):  # the option's old and new name; the pose-descent rows of arm_workspace named like the others
+    o=o.replace('joint_fade_radius','joint_fade_Y')
+    return o[len('attraction=pose;'):] if o.startswith('attraction=pose;') else o
+for r in rows: g.setdefault((r['planner'],key(r['options'])),[]).append(r)
 print(f"### {fam}\n")
-print("| configuration | success [Wilson 95 %] | status counts | plan time ms median [q25, q75] | planned margin px median (min) | tracked margin px median (min) | max tracking error px median (max) |")
+print("| configuration | success [Wilson 95 %] | status counts | plan CPU ms median [q25, q75] | planned margin px median (min) | tracked margin px median (min) | max tracking error px median (max) |")
 print("|---|---|---|---|---|---|---|")
 for (p,o),v in g.items():
     n=len(v); c=collections.Counter(r['status'] for r in v); s=c['success']; lo,hi=wilson(s,n)
-    t=[fl(r['plan_time_ms']) for r in v if fl(r['plan_time_ms']) is not None]
+    t=[fl(r['plan_cpu_ms']) for r in v if fl(r['plan_cpu_ms']) is not None]
     ok=[r for r in v if r['status']=='success']
     pm=[fl(r['planned_min_margin_px']) for r in ok if fl(r['planned_min_margin_px']) is not None]
     tm=[fl(r['tracked_min_margin_px']) for r in ok if fl(r['tracked_min_margin_px']) is not None]

@@ -21,10 +21,12 @@ scenarios:
   - {file: ../scenarios/paper/unknown_nonplanar_coarse.yaml, options: {min_margin_px: 35}}
   - {file: ../scenarios/paper/unknown_nonplanar_bad.yaml, options: {min_margin_px: 35}}
 planners:
-  - name: potential_field          # the default configuration (gradient, joint_fade_radius 2, escape hybrid_rrtconnect)
+  - name: potential_field          # the default configuration (attraction auto, gradient, joint_fade_radius 2, escape
+                                   # hybrid_rrtconnect)
   - name: potential_field          # the paper's exact form (pseudo-inverse forces, no fade, raise_gains)
     options: {preset: paper}
-  - name: potential_field          # .g1 gradient, .g2 gradient_visibility (no fade, no escape)
+  - name: potential_field          # .g1 gradient, .g2 gradient_visibility (no fade, no escape; on joint_limits, an
+                                   # arm, both are the joint descent of attraction auto: docs/potential_field.md)
     grid: {repulsion: [gradient, gradient_visibility], escape: [raise_gains], joint_fade_radius: [0]}
   - name: straight_line
   - name: ibvs_classic

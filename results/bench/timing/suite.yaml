@@ -12,7 +12,8 @@ scenarios:
 planners:
   - name: potential_field          # .g1 the paper's exact form (pseudo-inverse forces), .g2 gradient forces; both
                                    # without the default's escape and joint-band fade, so the timing laws play the
-                                   # paper's paths (plans joint_limits under 50 % error with .g2)
+                                   # paper's paths (plans joint_limits under 50 % error with .g2); on joint_limits
+                                   # (an arm) attraction auto makes both the joint descent (docs/potential_field.md)
     grid: {repulsion: [pseudo_inverse, gradient], escape: [raise_gains], joint_fade_radius: [0]}
 variants:
   - name: paper
