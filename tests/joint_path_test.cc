@@ -3,6 +3,7 @@
 
 #include "core/joint_path.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -124,7 +125,9 @@ TEST(JacobianLu, BlockFactorDetectsTheWristSingularitiesAsTheLuDoes) {
 }
 
 // The LU against Eigen's PartialPivLU on random general matrices, and the
-// permutation applied to the right-hand side (Solve) and to the result (SolveTransposed).
+// permutation applied to the right-hand side (Solve) and to the result (SolveTransposed). The determinant's
+// relative tolerance grows with the condition number, like the solves': case 169 (det 1.9e-6) differs by 7.6e-12
+// relative in the sanitizer build, whose code rounds differently.
 TEST(JacobianLu, AgreesWithEigenOnGeneralMatrices) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -142,7 +145,7 @@ TEST(JacobianLu, AgreesWithEigenOnGeneralMatrices) {
       double p = 1.0;
       for (int j = 0; j < 6; ++j) p *= J.col(j).squaredNorm();
       return p;
-    }()), std::abs(ref.determinant()), 1e-12 * std::abs(ref.determinant())) << c;
+    }()), std::abs(ref.determinant()), std::max(1e-12, scale) * std::abs(ref.determinant())) << c;
   }
 }
 
