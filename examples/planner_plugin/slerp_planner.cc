@@ -31,6 +31,15 @@ class SlerpPlanner final : public Planner {
     }
     const Vector6d Yi = PoseToY(p.desired_T_initial);
     bool in_front = true;
+    // Reserved once: a vector growing by doubling copies all it holds at once (16,384 images at the 16,385th
+    // pose), a pause the time check cannot interrupt (62 ms against a 50 ms limit under the sanitizers).
+    const size_t count = static_cast<size_t>(n_poses_) + 1;
+    r.poses_Y.reserve(count);
+    r.image_px.reserve(count);
+    r.depths.reserve(count);
+    r.force_attractive.reserve(count);
+    r.force_visibility.reserve(count);
+    r.force_joints.reserve(count);
     for (int k = 0; k <= n_poses_; ++k) {
       if (termination.TimeUp()) {
         r.status = Status::kTimeout;
