@@ -30,11 +30,11 @@ bool BuildReference(const PlanResult& plan, double period_s, ReferenceTrajectory
   const int d = static_cast<int>(plan.image_px[0].size());
   // Written straight into the splines' storage (reused when *ref is refitted).
   auto image_row = [&](int k, double* row) {
-    const ImageVec& s = plan.image_px[std::min(k, M - 1)];
+    const Rows::Row s = plan.image_px[std::min(k, M - 1)];
     for (int j = 0; j < d; ++j) row[j] = s(j);
   };
   auto depth_row = [&](int k, double* row) {
-    const PointVec& Z = plan.depths[std::min(k, M - 1)];
+    const Rows::Row Z = plan.depths[std::min(k, M - 1)];
     for (int j = 0; j < d / 2; ++j) row[j] = Z(j);
   };
   return ref->image.FitRows(period_s, N, d, image_row, error) && ref->depth.FitRows(period_s, N, d / 2, depth_row, error);

@@ -14,6 +14,7 @@
 #include "core/geometry.h"
 #include "core/options.h"
 #include "core/robot.h"
+#include "core/rows.h"
 #include "core/status.h"
 #include "core/types.h"
 
@@ -89,8 +90,8 @@ struct PlanResult {
 
   // The discrete path, one entry per pose k = 0..N-1 (empty for the unplanned controllers).
   std::vector<Vector6d> poses_Y;     // Y_k = [t_k ; theta-u_k], camera in F*
-  std::vector<ImageVec> image_px;    // planned s_k (estimated camera)
-  std::vector<PointVec> depths;      // Z_k (known target) or rho_k (unknown target)
+  Rows image_px;                     // planned s_k (estimated camera), one row [u1 v1 ... un vn] per pose
+  Rows depths;                       // Z_k (known target) or rho_k (unknown target), one row of n per pose
   std::vector<Joints> joints;        // q_k by eq. (10), empty without a robot
   std::vector<Vector6d> force_attractive;  // per step: F_Y, F_s, F_q (before gamma, chi)
   std::vector<Vector6d> force_visibility;

@@ -16,7 +16,8 @@
 namespace vsplan {
 
 // 2: PlannerCapabilities gained unknown_target; RobotModel caches its DH trigonometry (another size).
-constexpr int kPluginAbiVersion = 2;
+// 3: PlanResult's image_px and depths are Rows (core/rows.h), flat rows instead of vectors of ImageVec/PointVec.
+constexpr int kPluginAbiVersion = 3;
 constexpr const char* kPluginEntryPoint = "vsplan_register_planners";
 
 using PluginEntry = int (*)(Registry*, int);

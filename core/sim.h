@@ -12,6 +12,7 @@
 
 #include "core/control.h"
 #include "core/robot.h"
+#include "core/rows.h"
 #include "core/scenario.h"
 #include "core/status.h"
 
@@ -40,67 +41,12 @@ struct SimSetup {
   double time_limit_s = 60.0;    // not_converged after this
 };
 
-// The images of a run, one row of dim() doubles [u1 v1 ... un vn] per sample, in one flat vector: a
-// std::vector<ImageVec> took 520 bytes per image whatever the number of points (7 times the memory for 4
-// points, and as many pages to fault in). Read like a vector of images: rows[k], front(), back() and the
-// elements of a range-for are Eigen maps of one row.
-class ImageRows {
- public:
-  using Row = Eigen::Map<const Eigen::VectorXd>;
-  class Iterator {
-   public:
-    Iterator(const ImageRows* rows, size_t k) : rows_(rows), k_(k) {}
-    Row operator*() const { return (*rows_)[k_]; }
-    Iterator& operator++() {
-      ++k_;
-      return *this;
-    }
-    bool operator!=(const Iterator& o) const { return k_ != o.k_; }
-
-   private:
-    const ImageRows* rows_;
-    size_t k_;
-  };
-
-  size_t size() const { return rows_; }
-  bool empty() const { return rows_ == 0; }
-  int dim() const { return dim_; }
-  Row operator[](size_t k) const { return Row(data_.data() + k * static_cast<size_t>(dim_), dim_); }
-  Row front() const { return (*this)[0]; }
-  Row back() const { return (*this)[rows_ - 1]; }
-  Iterator begin() const { return Iterator(this, 0); }
-  Iterator end() const { return Iterator(this, rows_); }
-  // Every row has the size of the first (the same points all along a run; a shorter image is padded with NaN).
-  void push_back(const ImageVec& s) {
-    if (rows_ == 0) dim_ = static_cast<int>(s.size());
-    const int n = std::min(dim_, static_cast<int>(s.size()));
-    data_.insert(data_.end(), s.data(), s.data() + n);
-    if (n < dim_) data_.insert(data_.end(), static_cast<size_t>(dim_ - n), std::numeric_limits<double>::quiet_NaN());
-    ++rows_;
-  }
-  void reserve(size_t rows, int dim) {
-    if (rows_ == 0) dim_ = dim;
-    data_.reserve(rows * static_cast<size_t>(dim_));
-  }
-  size_t capacity() const { return dim_ > 0 ? data_.capacity() / static_cast<size_t>(dim_) : 0; }
-  void clear() {  // keeps the storage
-    data_.clear();
-    rows_ = 0;
-    dim_ = 0;
-  }
-
- private:
-  std::vector<double> data_;
-  size_t rows_ = 0;
-  int dim_ = 0;
-};
-
 struct RunRecord {
   Status status = Status::kNotConverged;
   std::string message;
   std::vector<double> t_s;
-  ImageRows s_px;                   // noiseless true image of each point
-  ImageRows s_ref_px;               // reference s*(t) (constant s* for the classical laws)
+  Rows s_px;                        // noiseless true image of each point, one row [u1 v1 ... un vn] per sample
+  Rows s_ref_px;                    // reference s*(t) (constant s* for the classical laws)
   std::vector<Pose> desired_T_camera;
   std::vector<Vector6d> twist;      // commanded camera twist (v m/s, w rad/s), camera frame
   std::vector<Vector6d> twist_realised;  // the twist the camera really had over the period (limits, arm)

@@ -101,6 +101,7 @@ TEST(NoHeap, PotentialFieldPlanAllocatesNothingPerPose) {
     // Reserved for about the poses it records, not for the iteration limit (20 n_poses): a plan that touches
     // megabytes it never uses pays for them in page faults.
     EXPECT_LE(r.image_px.capacity(), 2 * r.image_px.size());
+    EXPECT_LE(r.depths.capacity(), 2 * r.depths.size());
     EXPECT_LE(r.poses_Y.capacity(), 2 * r.poses_Y.size());
   }
   ASSERT_GT(poses[1], poses[0] + 400);

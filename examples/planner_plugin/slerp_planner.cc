@@ -35,8 +35,8 @@ class SlerpPlanner final : public Planner {
     // pose), a pause the time check cannot interrupt (62 ms against a 50 ms limit under the sanitizers).
     const size_t count = static_cast<size_t>(n_poses_) + 1;
     r.poses_Y.reserve(count);
-    r.image_px.reserve(count);
-    r.depths.reserve(count);
+    r.image_px.reserve(count, 2 * p.n_points());
+    r.depths.reserve(count, p.n_points());
     r.force_attractive.reserve(count);
     r.force_visibility.reserve(count);
     r.force_joints.reserve(count);

@@ -81,6 +81,8 @@ class ImageLinePlanner final : public Planner {
       r.message = "a target point is behind the initial or the desired camera";
       return r;
     }
+    r.image_px.reserve(static_cast<size_t>(n_poses_) + 1, 2 * n);
+    r.depths.reserve(static_cast<size_t>(n_poses_) + 1, n);
     for (int k = 0; k <= n_poses_; ++k) {
       if (k % 1024 == 0 && termination.TimeUp()) {
         r.iterations = k;

@@ -254,8 +254,8 @@ Violation TrajectoryModel::Output(const double* x, int n_poses, PlanResult* r, c
   r->force_visibility.assign(n_poses + 1, Vector6d::Zero());
   r->force_joints.assign(n_poses + 1, Vector6d::Zero());
   r->poses_Y.reserve(n_poses + 1);
-  r->image_px.reserve(n_poses + 1);
-  r->depths.reserve(n_poses + 1);
+  r->image_px.reserve(n_poses + 1, 2 * n_);
+  r->depths.reserve(n_poses + 1, n_);
   const Camera& cam = p_.camera;
   Joints q = p_.q_initial;
   bool broken = false;

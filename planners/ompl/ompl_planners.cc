@@ -792,8 +792,8 @@ bool OmplPlanner::FillPlan(Model* model, const std::vector<Vector6d>& dense, con
                            bool arm, bool reached, const Termination& t, PlanResult* r) const {
   const int N = o_.n_poses;
   r->poses_Y.reserve(N + 1);
-  r->image_px.reserve(N + 1);
-  r->depths.reserve(N + 1);
+  r->image_px.reserve(N + 1, 2 * model->image().n_points());
+  r->depths.reserve(N + 1, model->image().n_points());
   if (arm) r->joints.reserve(N + 1);
   model->SetTolerancePx(kPlanMarginTolerancePx);
   ImageVec s_prev;

@@ -509,8 +509,8 @@ PlanResult Descend(const PlanningProblem& problem, const Termination& terminatio
   // glibc give back, megabytes it never uses.
   const size_t cap = static_cast<size_t>(std::min<long>(max_steps, long(opt.n_poses) + opt.n_poses / 4)) + 2;
   r.poses_Y.reserve(cap);
-  r.image_px.reserve(cap);
-  r.depths.reserve(cap);
+  r.image_px.reserve(cap, 2 * problem.n_points());
+  r.depths.reserve(cap, problem.n_points());
   r.force_attractive.reserve(cap);
   r.force_visibility.reserve(cap);
   r.force_joints.reserve(cap);
@@ -743,8 +743,8 @@ PlanResult Join(PlanResult head, const PlanResult& tail) {  // head by value: a 
     if (from.size() > 1) to->insert(to->end(), from.begin() + 1, from.end());
   };
   append(&r.poses_Y, tail.poses_Y);
-  append(&r.image_px, tail.image_px);
-  append(&r.depths, tail.depths);
+  r.image_px.append(tail.image_px, 1);
+  r.depths.append(tail.depths, 1);
   append(&r.joints, tail.joints);
   append(&r.force_attractive, tail.force_attractive);
   append(&r.force_visibility, tail.force_visibility);
@@ -1253,8 +1253,8 @@ PlanResult DescendJoints(const PlanningProblem& problem, const Termination& term
   long max_steps = std::min<long>(termination.max_iterations, long(opt.max_steps_factor) * opt.n_poses);
   const size_t cap = static_cast<size_t>(std::min<long>(max_steps, long(opt.n_poses) + opt.n_poses / 4)) + 2;
   for (auto* v : {&r.poses_Y, &r.force_attractive, &r.force_visibility, &r.force_joints, &r.joints}) v->reserve(cap);
-  r.image_px.reserve(cap);
-  r.depths.reserve(cap);
+  r.image_px.reserve(cap, 2 * problem.n_points());
+  r.depths.reserve(cap, problem.n_points());
   JointForceTerms buffers[2];
   JointForceTerms* ftp = &buffers[0];
   JointForceTerms* fnextp = &buffers[1];
@@ -1312,8 +1312,8 @@ PlanResult DescendJoints(const PlanningProblem& problem, const Termination& term
       }
       record(q_goal, *fnextp);
       r.poses_Y.back().setZero();
-      r.image_px.back() = goal_image.s_px;
-      r.depths.back() = goal_image.Z_m;
+      r.image_px.mutable_back() = goal_image.s_px;
+      r.depths.mutable_back() = goal_image.Z_m;
       r.iterations = k + 1;
       return finish(Status::kSuccess, "route: joint descent (attraction joint" +
                                           (note.empty() ? "" : "; " + note.substr(0, note.size() - 2)) + ")");
