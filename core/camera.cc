@@ -17,7 +17,7 @@ double Camera::MarginPx(const Eigen::Vector2d& p) const {
   return std::min(std::min(p.x(), width_px - p.x()), std::min(p.y(), height_px - p.y()));
 }
 
-double Camera::MinMarginPx(const ImageVec& s) const {
+double Camera::MinMarginPx(const Eigen::Ref<const Eigen::VectorXd>& s) const {
   double m = std::numeric_limits<double>::infinity();
   for (int j = 0; j < s.size() / 2; ++j) m = std::min(m, MarginPx(s.segment<2>(2 * j)));
   return m;

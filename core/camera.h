@@ -34,8 +34,8 @@ struct Camera {
   }
   // Signed distance, pixels, from p to the nearest image border (negative outside the image).
   double MarginPx(const Eigen::Vector2d& p) const;
-  // The same, minimised over the points of s = [u1 v1 ... un vn].
-  double MinMarginPx(const ImageVec& s) const;
+  // The same, minimised over the points of s = [u1 v1 ... un vn] (an ImageVec, or a row of Rows, without a copy).
+  double MinMarginPx(const Eigen::Ref<const Eigen::VectorXd>& s) const;
   // This camera with every intrinsic parameter (a_u, a_v, a_uv, u0, v0) scaled by (1 + percent/100):
   // the paper's "error of x% on the intrinsic parameters".
   Camera WithError(double percent) const;
