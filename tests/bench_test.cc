@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -1488,6 +1489,73 @@ TEST(HardFamilies, HybridRrtConnectBudgetDoesNotDependOnTheMachinesSpeed) {
   EXPECT_EQ(slow.message, fast.message);
   ASSERT_EQ(slow.poses_Y.size(), fast.poses_Y.size());
   for (size_t k = 0; k < fast.poses_Y.size(); ++k) ASSERT_EQ(slow.poses_Y[k], fast.poses_Y[k]) << "pose " << k;
+}
+
+// hybrid_attempts (default 2, docs/potential_field.md): when the first sampling search gives no valid path, a
+// second one is made with the next seed (seed + 7919), and the route names it. The registry's ompl_rrtconnect
+// is replaced by one that refuses its first search (not_converged after a search) and hands the others to the
+// real planner, on the case ExpectEscapeSolves(0, "hybrid_rrtconnect") solves; with hybrid_attempts 1 the
+// refusal is the result.
+TEST(HardFamilies, HybridRrtConnectMakesASecondSearchWithTheNextSeed) {
+  const Scenario sc = ArmCase(0);
+  std::string error;
+  const PlanningProblem problem = MakeProblem(sc, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  auto seeds = std::make_shared<std::vector<int>>();
+  class RefusesFirst : public Planner {
+   public:
+    RefusesFirst(std::unique_ptr<Planner> real, int seed, std::shared_ptr<std::vector<int>> seeds)
+        : real_(std::move(real)), seed_(seed), seeds_(std::move(seeds)) {}
+    std::string name() const override { return "ompl_rrtconnect"; }
+    PlanResult Solve(const PlanningProblem& p, const Termination& t) override {
+      seeds_->push_back(seed_);
+      if (seeds_->size() > 1) return real_->Solve(p, t);
+      PlanResult r;
+      r.status = Status::kNotConverged;
+      r.message = "refused on purpose";
+      r.iterations = 10;  // a search that ran
+      return r;
+    }
+
+   private:
+    std::unique_ptr<Planner> real_;
+    int seed_;
+    std::shared_ptr<std::vector<int>> seeds_;
+  };
+  const PlannerSpec* real_spec = BuiltinRegistry().Find("ompl_rrtconnect");
+  ASSERT_NE(real_spec, nullptr);
+  Registry reg;
+  RegisterPotentialField(&reg);
+  ASSERT_TRUE(reg.Add(PlannerSpec(
+      "ompl_rrtconnect", "refuses its first search", real_spec->option_keys,
+      [seeds](const Options& o, std::string* e) -> std::unique_ptr<Planner> {
+        int seed = 0;
+        if (!o.GetInt("seed", 1, &seed, e)) return nullptr;
+        std::unique_ptr<Planner> real = BuiltinRegistry().Create("ompl_rrtconnect", o, e);
+        if (!real) return nullptr;
+        return std::make_unique<RefusesFirst>(std::move(real), seed, seeds);
+      })));
+  Options o;  // the pose descent's stall of ExpectEscapeSolves, hybrid_attempts left at its default
+  o.Set("attraction", "pose");
+  o.Set("repulsion", "gradient");
+  o.Set("joint_fade_radius", "2");
+  o.Set("escape", "hybrid_rrtconnect");
+  o.Set("seed", "5");
+  std::unique_ptr<Planner> pf = reg.Create("potential_field", o, &error);
+  ASSERT_TRUE(pf) << error;
+  const PlanResult two = pf->Solve(problem, Termination());
+  EXPECT_EQ(two.status, Status::kSuccess) << two.message;
+  EXPECT_NE(two.message.find("(search 2)"), std::string::npos) << two.message;
+  EXPECT_EQ(*seeds, (std::vector<int>{5, 5 + 7919}));
+
+  seeds->clear();
+  o.Set("hybrid_attempts", "1");
+  pf = reg.Create("potential_field", o, &error);
+  ASSERT_TRUE(pf) << error;
+  const PlanResult one = pf->Solve(problem, Termination());
+  EXPECT_NE(one.status, Status::kSuccess);
+  EXPECT_NE(one.message.find("refused on purpose"), std::string::npos) << one.message;
+  EXPECT_EQ(*seeds, std::vector<int>{5});
 }
 
 // ompl_rrtconnect's option iterations: the search stops after that many evaluations of its termination

@@ -97,8 +97,9 @@ struct PotentialFieldOptions {
   int hybrid_iterations = 1000000;  // hybrid_rrtconnect's search budget: evaluations of ompl_rrtconnect's
                                    // termination condition (one per RRTConnect iteration): deterministic
   double hybrid_time_cap_s = 20.0;  // s, wall clock: a safety cap on that search only (reported when it fires)
-  int hybrid_attempts = 1;         // searches of hybrid_rrtconnect, each with its own seed and hybrid_iterations,
-                                   // until one gives a valid path
+  int hybrid_attempts = 2;         // searches of hybrid_rrtconnect, each with its own seed and hybrid_iterations,
+                                   // until one gives a valid path (2: docs/potential_field.md, measured on
+                                   // arm_workspace seeds 1 and 2)
   double joint_fade_radius = 2.0;  // Y units; > 0: the joint force is scaled by JointFade (0: off, the paper's)
   Attraction attraction = Attraction::kAuto;  // see Attraction (the paper's: kPose)
 
