@@ -102,14 +102,13 @@ class Rows {
     }
   }
   void push_back(const double* v, int size) {
-    if (rows_ == 0) dim_ = size;
-    const int n = std::min(dim_, size);
     const size_t at = used();
-    if (at + static_cast<size_t>(dim_) > capacity_) Reallocate(std::max(at + static_cast<size_t>(dim_), 2 * capacity_));
-    double* row = data_.get() + at;
-    for (int i = 0; i < n; ++i) row[i] = v[i];
-    for (int i = n; i < dim_; ++i) row[i] = std::numeric_limits<double>::quiet_NaN();
-    ++rows_;
+    if (size == dim_ && at + static_cast<size_t>(size) <= capacity_) {  // the common case: a reserved row
+      CopyRow(v, size, data_.get() + at);
+      ++rows_;
+      return;
+    }
+    PushBackGrowing(v, size);
   }
   // Appends rows [first, other.size()) of `other` (which has this one's dim(), or this one is empty).
   void append(const Rows& other, size_t first = 0) {
@@ -142,6 +141,20 @@ class Rows {
 
  private:
   size_t used() const { return rows_ * static_cast<size_t>(dim_); }
+  static void CopyRow(const double* __restrict from, int n, double* __restrict to) {
+    for (int i = 0; i < n; ++i) to[i] = from[i];
+  }
+  // Out of line: the common case above stays small enough to inline into a planner's loop.
+  __attribute__((noinline)) void PushBackGrowing(const double* v, int size) {
+    if (rows_ == 0) dim_ = size;
+    const int n = std::min(dim_, size);
+    const size_t at = used();
+    if (at + static_cast<size_t>(dim_) > capacity_) Reallocate(std::max(at + static_cast<size_t>(dim_), 2 * capacity_));
+    double* row = data_.get() + at;
+    CopyRow(v, n, row);
+    for (int i = n; i < dim_; ++i) row[i] = std::numeric_limits<double>::quiet_NaN();
+    ++rows_;
+  }
   // Storage for `capacity` doubles, not initialised (a row is written when it is added); the rows there are
   // copied over if `keep`.
   void Reallocate(size_t capacity, bool keep = true) {
