@@ -79,6 +79,8 @@ RobotModel::RobotModel(std::string name, std::array<DhJoint, 6> joints, Pose fla
     sin_alpha_[i] = std::sin(joints_[i].alpha_rad);
     const double al = joints_[i].alpha_rad;
     alpha_kind_[i] = al == 0.0 ? 0 : std::abs(al - kPi / 2.0) < 1e-12 ? 1 : std::abs(al + kPi / 2.0) < 1e-12 ? -1 : 2;
+    cos_theta_[i] = std::cos(joints_[i].theta_rad);
+    sin_theta_[i] = std::sin(joints_[i].theta_rad);
     q_min_(int(i)) = joints_[i].q_min;
     q_max_(int(i)) = joints_[i].q_max;
   }
@@ -231,6 +233,108 @@ void RobotModel::JacobianRecursion(const Joints& q, Matrix6d* J_out, Eigen::Vect
     base_T_camera->R << r00, r01, r02, r10, r11, r12, r20, r21, r22;
     base_T_camera->t = Eigen::Vector3d(tx, ty, tz);
   }
+}
+
+// StepJacobian: with p = R^T t the camera origin minus the DH origin o_k in the camera frame, A_k's Rot_x(alpha) and
+// Rot_z(theta), applied to both R and t, leave p unchanged; only Trans(a, 0, d) moves it, by a (row 0 of R) +
+// d (row 2 of R, after Rot_x). Column k needs row 2 and p after Rot_x and the translation: not theta_k, which
+// only the columns below k see.
+namespace {
+
+struct StepChain {
+  double r0[3], r1[3], r2[3];  // rows of R, the camera orientation in the current DH frame
+  double p[3];                 // camera origin minus the frame's origin, in the camera frame
+};
+
+template <int K>
+inline void StepJoint(const std::array<DhJoint, 6>& joints, const std::array<int, 6>& alpha_kind,
+                      const std::array<double, 6>& cos_alpha, const std::array<double, 6>& sin_alpha,
+                      const double (&ct)[6], const double (&st)[6], const Joints& q, StepChain* ch, Matrix6d* J,
+                      Eigen::Vector3d* wrist_to_camera) {
+  const DhJoint& j = joints[K];
+  double* r1 = ch->r1;
+  double* r2 = ch->r2;
+  switch (alpha_kind[K]) {
+    case 0:
+      break;
+    case 1:  // (y, z) -> (-z, y)
+      for (int i = 0; i < 3; ++i) {
+        const double a = r1[i];
+        r1[i] = -r2[i];
+        r2[i] = a;
+      }
+      break;
+    case -1:  // (y, z) -> (z, -y)
+      for (int i = 0; i < 3; ++i) {
+        const double a = r1[i];
+        r1[i] = r2[i];
+        r2[i] = -a;
+      }
+      break;
+    default: {
+      const double ca = cos_alpha[K], sa = sin_alpha[K];
+      for (int i = 0; i < 3; ++i) {
+        const double a = r1[i];
+        r1[i] = ca * a - sa * r2[i];
+        r2[i] = sa * a + ca * r2[i];
+      }
+    }
+  }
+  const bool revolute = j.type == JointType::kRevolute;
+  const double a = j.a_m, d = revolute ? j.d_m : q(K) + j.d_m;
+  double* p = ch->p;
+  for (int i = 0; i < 3; ++i) p[i] += a * ch->r0[i] + d * r2[i];
+  if (K == 4 && wrist_to_camera != nullptr) *wrist_to_camera = Eigen::Vector3d(p[0], p[1], p[2]);  // camera - o_4
+  Matrix6d& Jr = *J;
+  if (revolute) {
+    Jr(0, K) = r2[1] * p[2] - r2[2] * p[1];
+    Jr(1, K) = r2[2] * p[0] - r2[0] * p[2];
+    Jr(2, K) = r2[0] * p[1] - r2[1] * p[0];
+    Jr(3, K) = r2[0];
+    Jr(4, K) = r2[1];
+    Jr(5, K) = r2[2];
+  } else {
+    Jr(0, K) = r2[0];
+    Jr(1, K) = r2[1];
+    Jr(2, K) = r2[2];
+    Jr(3, K) = 0.0;
+    Jr(4, K) = 0.0;
+    Jr(5, K) = 0.0;
+  }
+  if constexpr (K > 0) {
+    const double c = ct[K], s = st[K];  // Rot_z(theta_K): rows 0 and 1
+    for (int i = 0; i < 3; ++i) {
+      const double b = ch->r0[i];
+      ch->r0[i] = c * b - s * r1[i];
+      r1[i] = s * b + c * r1[i];
+    }
+    StepJoint<K - 1>(joints, alpha_kind, cos_alpha, sin_alpha, ct, st, q, ch, J, wrist_to_camera);
+  }
+}
+
+}  // namespace
+
+void RobotModel::StepJacobian(const Joints& q, Matrix6d* J_out, Eigen::Vector3d* wrist_to_camera) const {
+  double ct[6] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0}, st[6] = {};  // theta_0 is not needed
+  for (int k = 1; k < 6; ++k) {
+    const DhJoint& j = joints_[static_cast<size_t>(k)];
+    if (j.type == JointType::kRevolute) {
+      FastSinCos(q(k) + j.theta_rad, &st[k], &ct[k]);
+    } else {
+      ct[k] = cos_theta_[static_cast<size_t>(k)];
+      st[k] = sin_theta_[static_cast<size_t>(k)];
+    }
+  }
+  const Eigen::Matrix3d& R = flange_T_camera_.R;
+  const Eigen::Vector3d& t = flange_T_camera_.t;
+  StepChain ch;
+  for (int i = 0; i < 3; ++i) {
+    ch.r0[i] = R(0, i);
+    ch.r1[i] = R(1, i);
+    ch.r2[i] = R(2, i);
+    ch.p[i] = (R(0, i) * t(0) + R(1, i) * t(1)) + R(2, i) * t(2);
+  }
+  StepJoint<5>(joints_, alpha_kind_, cos_alpha_, sin_alpha_, ct, st, q, &ch, J_out, wrist_to_camera);
 }
 
 Joints RobotModel::Normalise(const Joints& q) const {

@@ -64,6 +64,13 @@ class RobotModel {
   // both: one pass instead of CameraPose's forward products. Equal to CameraPose(q) up to rounding (test
   // Robot.JacobianRecursionEndsOnTheCameraPose: 1e-12).
   void CameraPoseAndJacobian(const Joints& q, Pose* base_T_camera, Matrix6d* J_out) const;
+  // The same J (and wrist_to_camera) for the potential-field step, equal to CameraJacobian's up to rounding
+  // (test Robot.StepJacobianMatchesCameraJacobian: 1e-12) in about half the operations: the camera's offset from
+  // each DH origin updated by a_k and d_k alone (a rotation about z_k or x_k leaves it unchanged), no sin/cos of
+  // joint 1 (J in the camera frame does not depend on it) nor of a prismatic joint's constant theta, and the other
+  // sin/cos by an inline polynomial (FastSinCos, core/geometry.h). Only the potential field's forces use it, so
+  // that OMPL, NLopt, the inverse kinematics and the simulation keep CameraJacobian's bits.
+  void StepJacobian(const Joints& q, Matrix6d* J_out, Eigen::Vector3d* wrist_to_camera = nullptr) const;
   JacobianStructure jacobian_structure() const { return structure_; }
 
   // q' = (2 q - q_max - q_min) / (q_max - q_min), in [-1, 1] inside the limits.
@@ -92,6 +99,9 @@ class RobotModel {
   // alpha of each joint as the Jacobian applies Rot_x(alpha): 0 none (alpha = 0), +1 / -1 a quarter turn
   // (alpha = +-pi/2 to 1e-12 rad, taken as exact), 2 any other angle.
   std::array<int, 6> alpha_kind_{{2, 2, 2, 2, 2, 2}};
+  // cos and sin of a prismatic joint's constant theta (unused for a revolute joint).
+  std::array<double, 6> cos_theta_{{1.0, 1.0, 1.0, 1.0, 1.0, 1.0}};
+  std::array<double, 6> sin_theta_{};
   Joints q_min_ = Joints::Zero(), q_max_ = Joints::Zero();
   JacobianStructure structure_ = JacobianStructure::kGeneral;
   Vector6d normalise_scale_ = (2.0 * Vector6d::Ones()).cwiseQuotient(Joints::Zero());

@@ -1,7 +1,11 @@
 #include "core/geometry.h"
 
 #include <cmath>
+#include <algorithm>
+#include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -144,4 +148,33 @@ TEST(ThetaUTrig, AgreesWithTheSeparateFunctions) {
 }
 
 }  // namespace
+// The inline sin/cos of the robot's step Jacobian against libm: within 2 ulp of 1 (absolute; libm's own error
+// is below an ulp) over the joint angles an arm takes and beyond, at the quadrant boundaries, and through the
+// libm fallback for large and non-finite arguments.
+TEST(Geometry, FastSinCosMatchesLibm) {
+  constexpr double kPi = 3.14159265358979323846;
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> angle(-40.0, 40.0);
+  std::vector<double> xs = {0.0, -0.0, 1e-300, -1e-20, 1.0, kPi / 4, kPi / 2, kPi, 1.5 * kPi, 2 * kPi, -kPi / 2,
+                            99999.0, 1e5, 1.5e5, -3e7, 1e300};
+  for (int k = -30; k <= 30; ++k) {  // next to the multiples of pi/4 (the reduction's switch points)
+    for (double e : {-1e-15, 0.0, 1e-15, 1e-9}) xs.push_back(k * kPi / 4 + e);
+  }
+  for (int i = 0; i < 200000; ++i) xs.push_back(angle(rng));
+  double worst = 0.0;
+  for (double x : xs) {
+    double s, c;
+    FastSinCos(x, &s, &c);
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+    ASSERT_LE(std::abs(s - std::sin(x)), 4.5e-16) << x;
+    ASSERT_LE(std::abs(c - std::cos(x)), 4.5e-16) << x;
+  }
+  double s, c;
+  FastSinCos(std::numeric_limits<double>::quiet_NaN(), &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+  FastSinCos(std::numeric_limits<double>::infinity(), &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+  RecordProperty("worst_abs_error", std::to_string(worst));
+}
+
 }  // namespace vsplan

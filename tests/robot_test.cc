@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -424,6 +425,53 @@ TEST(Robot, JacobianRecursionEndsOnTheCameraPose) {
       EXPECT_LT((T.R - F.R).cwiseAbs().maxCoeff(), 1e-12) << name << " " << i;
       EXPECT_LT((T.t - F.t).cwiseAbs().maxCoeff(), 1e-12) << name << " " << i;
       EXPECT_EQ((J - r.CameraJacobian(q)).cwiseAbs().maxCoeff(), 0.0) << name << " " << i;
+    }
+  }
+}
+
+// The potential-field step's Jacobian (different operations, the same J up to rounding) against CameraJacobian,
+// with the wrist centre it reports, on both arms and on a general arm (alphas that are not quarter turns, a
+// prismatic joint in the middle, offsets everywhere, a rotated hand-eye): seeded random joints inside and far
+// outside the limits, and singular configurations.
+TEST(Robot, StepJacobianMatchesCameraJacobian) {
+  std::vector<RobotModel> arms = {Make("viper850"), Make("afma6")};
+  {
+    std::array<DhJoint, 6> j = arms[0].joints();
+    j[1].alpha_rad = 0.3;
+    j[2].type = JointType::kPrismatic;
+    j[2].d_m = 0.12;
+    j[2].theta_rad = 0.7;
+    j[3].alpha_rad = -1.1;
+    j[4].a_m = 0.02;
+    j[5].theta_rad = -0.4;
+    Pose eMc;
+    eMc.R = Eigen::AngleAxisd(0.8, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
+    eMc.t = Eigen::Vector3d(0.01, -0.04, 0.09);
+    arms.emplace_back("general", j, eMc);
+  }
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> wide(-3.0, 3.0);
+  for (const RobotModel& r : arms) {
+    std::vector<Joints> qs;
+    for (int i = 0; i < 4000; ++i) {
+      Joints q = RandomInside(r, &rng);
+      if (i % 4 == 3) {  // far outside the limits as well: any q gives a Jacobian
+        for (int k = 0; k < 6; ++k) q(k) = wide(rng) * (r.q_max()(k) - r.q_min()(k));
+      }
+      qs.push_back(q);
+    }
+    Joints q = Home(r);  // singular: viper850's wrist (q5 = 0), afma6's (q5 = pi/2), the zero vector
+    q(4) = r.name() == "afma6" ? kPi / 2.0 : 0.0;
+    qs.push_back(q);
+    qs.push_back(Joints::Zero());
+    for (size_t i = 0; i < qs.size(); ++i) {
+      Matrix6d J_ref, J;
+      Eigen::Vector3d c_ref, c;
+      r.CameraJacobian(qs[i], &J_ref, &c_ref);
+      r.StepJacobian(qs[i], &J, &c);
+      const double scale = std::max(1.0, J_ref.cwiseAbs().maxCoeff());
+      ASSERT_LT((J - J_ref).cwiseAbs().maxCoeff(), 1e-12 * scale) << r.name() << " case " << i;
+      ASSERT_LT((c - c_ref).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, c_ref.norm())) << r.name() << " case " << i;
     }
   }
 }

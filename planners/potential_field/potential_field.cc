@@ -395,7 +395,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
       const bool blocks = structure != JacobianStructure::kGeneral;
       if (out->V_q > 0.0 || blocks) {
         Eigen::Vector3d wrist_to_camera;
-        robot.CameraJacobian(q, &out->J_q, &wrist_to_camera);
+        robot.StepJacobian(q, &out->J_q, &wrist_to_camera);
         out->has_J = true;
         if (blocks || joint_gradient) {
           out->J_lu.Factor(out->J_q, structure, wrist_to_camera);
