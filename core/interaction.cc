@@ -290,10 +290,14 @@ bool LdltStep(double (&A)[6][6], double (&inv_d)[6]) {
 #if defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("no-tree-vectorize")))
 #endif
+// The loops are unrolled (GCC's unroll pragma; the same operations in the same order): as loops, their index
+// arithmetic and branches were a third of the instructions.
 bool NormalEquations::Solve(Vector6d* x) const {
   double A[6][6];
   double y[6];
+#pragma GCC unroll 6
   for (int i = 0; i < 6; ++i) {
+#pragma GCC unroll 6
     for (int j = 0; j <= i; ++j) A[i][j] = A_[i][j];
     y[i] = Ltb_[i];
   }
@@ -301,20 +305,31 @@ bool NormalEquations::Solve(Vector6d* x) const {
   if (!LdltStep<0>(A, inv_d)) return false;
   // Reject a (numerically) rank-deficient L: smallest pivot relative to the largest.
   double dmin = A[0][0], dmax = dmin;
+#pragma GCC unroll 6
   for (int k = 1; k < 6; ++k) {
     dmin = std::min(dmin, A[k][k]);
     dmax = std::max(dmax, A[k][k]);
   }
   if (!(dmin > 1e-12 * dmax)) return false;
+#pragma GCC unroll 6
   for (int i = 1; i < 6; ++i) {  // L z = y
+#pragma GCC unroll 6
     for (int j = 0; j < i; ++j) y[i] -= A[i][j] * y[j];
   }
+#pragma GCC unroll 6
   for (int i = 0; i < 6; ++i) y[i] *= inv_d[i];  // D^{-1}
+#pragma GCC unroll 6
   for (int i = 4; i >= 0; --i) {  // L^T x = z
+#pragma GCC unroll 6
     for (int j = i + 1; j < 6; ++j) y[i] -= A[j][i] * y[j];
   }
-  for (int i = 0; i < 6; ++i) (*x)(i) = y[i];
-  return x->allFinite();
+  bool finite = true;
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) {
+    (*x)(i) = y[i];
+    finite = finite && std::isfinite(y[i]);
+  }
+  return finite;
 }
 
 Matrix6d PseudoInverse6(const Matrix6d& A, double tol) {

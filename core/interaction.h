@@ -53,6 +53,21 @@ class NormalEquations {
       Ltb_[i] += b * l(i);
     }
   }
+  // Add(l_u, b_u) then Add(l_v, b_v) of one image point seen by a camera without skew (a_uv = 0), whose rows have
+  // l_u(1) = l_v(0) = 0: the same sums in the same order (bit for bit), without the products with those zeros and
+  // with each entry of the triangle read and written once for both rows.
+  void AddPointNoSkew(const double (&lu)[6], double bu, const double (&lv)[6], double bv) {
+    A_[0][0] += lu[0] * lu[0];
+    A_[1][1] += lv[1] * lv[1];
+    for (int i = 2; i < 6; ++i) {
+      A_[i][0] += lu[i] * lu[0];
+      A_[i][1] += lv[i] * lv[1];
+      for (int j = 2; j <= i; ++j) A_[i][j] = (A_[i][j] + lu[i] * lu[j]) + lv[i] * lv[j];
+    }
+    Ltb_[0] += bu * lu[0];
+    Ltb_[1] += bv * lv[1];
+    for (int i = 2; i < 6; ++i) Ltb_[i] = (Ltb_[i] + bu * lu[i]) + bv * lv[i];
+  }
   // LDLT without pivoting (L^T L is symmetric positive semi-definite). False when the smallest pivot is not
   // above 1e-12 times the largest (a numerically rank-deficient L) or the solution is not finite.
   bool Solve(Vector6d* x) const;

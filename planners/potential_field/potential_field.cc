@@ -338,38 +338,60 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
       // F_s = -(L' M)^+ grad V_s = -M^{-1} L'^+ grad V_s (eq. 14), L' the interaction of f: the rows of
       // L (PointInteraction) divided by W/2 and H/2. L' is never stored: the pseudo-inverse needs only
       // L'^T L' and L'^T grad, the gradient force only L'^T grad, accumulated point by point.
-      NormalEquations ne;
-      Vector6d Ltg_u = Vector6d::Zero(), Ltg_v = Vector6d::Zero();
       const double au = cam.au * ihu, auv = cam.auv * ihu, av = cam.av * ihv;  // a of L, divided by W/2, H/2
-      for (int j = 0; j < n; ++j) {
-        const double gu = grad(2 * j), gv = grad(2 * j + 1);
-        if (vis_gradient && gu == 0.0 && gv == 0.0) continue;  // a point outside the band adds nothing
+      // Without skew (a_uv = 0, the usual camera) l_u = au l0 and l_v = av l1 exactly, and l_u(1) = l_v(0) = 0:
+      // the sums below skip those products (adding them added zeros: the same bits).
+      const bool no_skew = cam.auv == 0.0;
+      // The rows of the normalised point's interaction (PointInteraction), then L' = diag(1/hu, 1/hv) a Lm.
+      // Element by element in scalars (the same operations as the row expressions au l0 + auv l1, av l1 and
+      // Ltg += g l^T): built as Eigen rows they went through the stack and stalled the loads that followed.
+      auto rows = [&](int j, double (&l0)[6], double (&l1)[6]) {
         const double x = xs[j], y = ys[j], iz = 1.0 / out->Z_m(j);
-        // The rows of the normalised point's interaction (PointInteraction), then L' = diag(1/hu, 1/hv) a Lm.
-        // Element by element in scalars (the same operations as the row expressions au l0 + auv l1, av l1 and
-        // Ltg += g l^T): built as Eigen rows they went through the stack and stalled the loads that followed.
         const double xy = x * y;
-        const double l0[6] = {-iz, 0.0, x * iz, xy, -(1.0 + x * x), y};
-        const double l1[6] = {0.0, -iz, y * iz, 1.0 + y * y, -xy, -x};
-        NormalEquations::Row l_u, l_v;
-        for (int i = 0; i < 6; ++i) {
-          l_u(i) = au * l0[i] + auv * l1[i];
-          l_v(i) = av * l1[i];
-        }
-        if (vis_gradient) {
-          for (int i = 0; i < 6; ++i) {
-            Ltg_u(i) += gu * l_u(i);
-            Ltg_v(i) += gv * l_v(i);
-          }
-        } else {
-          ne.Add(l_u, gu);
-          ne.Add(l_v, gv);
-        }
-      }
+        l0[0] = -iz, l0[1] = 0.0, l0[2] = x * iz, l0[3] = xy, l0[4] = -(1.0 + x * x), l0[5] = y;
+        l1[0] = 0.0, l1[1] = -iz, l1[2] = y * iz, l1[3] = 1.0 + y * y, l1[4] = -xy, l1[5] = -x;
+      };
       if (vis_gradient) {
         // F_s = -(L' M)^T grad V_s = -grad_Y V_s.
+        Vector6d Ltg_u = Vector6d::Zero(), Ltg_v = Vector6d::Zero();
+        for (int j = 0; j < n; ++j) {
+          const double gu = grad(2 * j), gv = grad(2 * j + 1);
+          if (gu == 0.0 && gv == 0.0) continue;  // a point outside the band adds nothing
+          double l0[6], l1[6];
+          rows(j, l0, l1);
+          if (no_skew) {
+            Ltg_u(0) += gu * (au * l0[0]);
+            for (int i = 2; i < 6; ++i) Ltg_u(i) += gu * (au * l0[i]);
+            for (int i = 1; i < 6; ++i) Ltg_v(i) += gv * (av * l1[i]);
+          } else {
+            for (int i = 0; i < 6; ++i) {
+              Ltg_u(i) += gu * (au * l0[i] + auv * l1[i]);
+              Ltg_v(i) += gv * (av * l1[i]);
+            }
+          }
+        }
         out->visibility = minus_Mt(Ltg_u + Ltg_v);
       } else {
+        NormalEquations ne;  // (zero-filled here only: 42 doubles)
+        for (int j = 0; j < n; ++j) {
+          const double gu = grad(2 * j), gv = grad(2 * j + 1);
+          double l0[6], l1[6], l_u[6], l_v[6];
+          rows(j, l0, l1);
+          if (no_skew) {
+            for (int i = 0; i < 6; ++i) {
+              l_u[i] = au * l0[i];
+              l_v[i] = av * l1[i];
+            }
+            ne.AddPointNoSkew(l_u, gu, l_v, gv);
+          } else {
+            for (int i = 0; i < 6; ++i) {
+              l_u[i] = au * l0[i] + auv * l1[i];
+              l_v[i] = av * l1[i];
+            }
+            ne.Add(Eigen::Map<const NormalEquations::Row>(l_u), gu);
+            ne.Add(Eigen::Map<const NormalEquations::Row>(l_v), gv);
+          }
+        }
         Vector6d x;
         if (ne.Solve(&x)) {
           out->visibility = minus_Minv(x);
