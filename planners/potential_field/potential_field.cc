@@ -321,7 +321,11 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
   };
   auto minus_Minv = [&](const Vector6d& v) {  // -M^{-1} v
     Vector6d r;
-    r.head<3>() = -((R * v.head<3>()) / scale);
+    if (scale == 1.0) {  // known target: x / 1 = x, without the three divisions
+      r.head<3>() = -(R * v.head<3>());
+    } else {
+      r.head<3>() = -((R * v.head<3>()) / scale);
+    }
     r.tail<3>() = -(Jr_inv * v.tail<3>());
     return r;
   };
@@ -404,7 +408,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 
   if (want_j) {
     const RobotModel& robot = *problem.robot;
-    const Joints qn = robot.Normalise(q);
+    const Joints qn = robot.NormaliseByReciprocal(q);
     const Vector6d b = Vector6d::Constant(1.0 - 2.0 * opt.joint_influence);
     bool inside_limits = true;
     for (int i = 0; i < 6; ++i) inside_limits = inside_limits && std::abs(qn(i)) < 1.0;
@@ -438,7 +442,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
             out->ok = false;
           }
         } else {
-          out->joints = minus_Minv(out->J_q * grad.cwiseQuotient(D));
+          out->joints = minus_Minv(out->J_q * grad.cwiseProduct(robot.HalfRange()));  // D^{-1} = (q_max - q_min) / 2
         }
       }
     } else {
