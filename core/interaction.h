@@ -1,6 +1,8 @@
 // Interaction matrix of image points in pixel coordinates (method.md, "Interaction matrix"): ds/dt = L Tc.
 #pragma once
 
+#include <cstring>
+
 #include <Eigen/Core>
 
 #include "core/camera.h"
@@ -54,25 +56,41 @@ class NormalEquations {
     }
   }
   // Add(l_u, b_u) then Add(l_v, b_v) of one image point seen by a camera without skew (a_uv = 0), whose rows have
-  // l_u(1) = l_v(0) = 0: the same sums in the same order (bit for bit), without the products with those zeros and
-  // with each entry of the triangle read and written once for both rows.
+  // l_u(1) = l_v(0) = 0: the same sums in the same order (bit for bit), without the products with those zeros,
+  // each entry of the triangle read and written once for both rows, two entries per SSE2 operation (lanes are
+  // independent: the same arithmetic as scalars). The 4 x 4 block of rows and columns 2-5 is updated as whole
+  // rows: the three entries above its diagonal that this writes are never read.
   void AddPointNoSkew(const double (&lu)[6], double bu, const double (&lv)[6], double bv) {
+    // Built from scalars (lu and lv were just written as scalars: a paired load of them would stall).
+    const V2 lu23 = {lu[2], lu[3]}, lu45 = {lu[4], lu[5]}, lv23 = {lv[2], lv[3]}, lv45 = {lv[4], lv[5]};
     A_[0][0] += lu[0] * lu[0];
     A_[1][1] += lv[1] * lv[1];
+    const V2 c01 = {lu[0], lv[1]};
     for (int i = 2; i < 6; ++i) {
-      A_[i][0] += lu[i] * lu[0];
-      A_[i][1] += lv[i] * lv[1];
-      for (int j = 2; j <= i; ++j) A_[i][j] = (A_[i][j] + lu[i] * lu[j]) + lv[i] * lv[j];
+      const V2 uv = {lu[i], lv[i]};
+      Store(&A_[i][0], Load(&A_[i][0]) + uv * c01);  // (A_i0 + lu_i lu_0, A_i1 + lv_i lv_1)
+      const V2 ui = {lu[i], lu[i]}, vi = {lv[i], lv[i]};
+      Store(&A_[i][2], (Load(&A_[i][2]) + ui * lu23) + vi * lv23);
+      if (i >= 4) Store(&A_[i][4], (Load(&A_[i][4]) + ui * lu45) + vi * lv45);
     }
-    Ltb_[0] += bu * lu[0];
-    Ltb_[1] += bv * lv[1];
-    for (int i = 2; i < 6; ++i) Ltb_[i] = (Ltb_[i] + bu * lu[i]) + bv * lv[i];
+    const V2 b01 = {bu, bv};
+    Store(Ltb_, Load(Ltb_) + b01 * c01);
+    const V2 bu2 = {bu, bu}, bv2 = {bv, bv};
+    Store(Ltb_ + 2, (Load(Ltb_ + 2) + bu2 * lu23) + bv2 * lv23);
+    Store(Ltb_ + 4, (Load(Ltb_ + 4) + bu2 * lu45) + bv2 * lv45);
   }
   // LDLT without pivoting (L^T L is symmetric positive semi-definite). False when the smallest pivot is not
   // above 1e-12 times the largest (a numerically rank-deficient L) or the solution is not finite.
   bool Solve(Vector6d* x) const;
 
  private:
+  typedef double V2 __attribute__((vector_size(16)));  // GCC and clang vector extension
+  static V2 Load(const double* p) {
+    V2 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  static void Store(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
   double A_[6][6] = {};  // lower triangle of L^T L
   double Ltb_[6] = {};
 };

@@ -355,39 +355,50 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
         l0[0] = -iz, l0[1] = 0.0, l0[2] = x * iz, l0[3] = xy, l0[4] = -(1.0 + x * x), l0[5] = y;
         l1[0] = 0.0, l1[1] = -iz, l1[2] = y * iz, l1[3] = 1.0 + y * y, l1[4] = -xy, l1[5] = -x;
       };
+      // Without skew: l_u = au l0 and l_v = av l1 straight from the scalars (the same products as au * l0[i]; a
+      // vectorised product of the arrays just stored would load them in pairs and stall).
+      auto rows_no_skew = [&](int j, double (&lu)[6], double (&lv)[6]) {
+        const double x = xs[j], y = ys[j], iz = 1.0 / out->Z_m(j);
+        const double xy = x * y;
+        lu[0] = au * -iz, lu[1] = 0.0, lu[2] = au * (x * iz), lu[3] = au * xy, lu[4] = au * -(1.0 + x * x);
+        lu[5] = au * y;
+        lv[0] = 0.0, lv[1] = av * -iz, lv[2] = av * (y * iz), lv[3] = av * (1.0 + y * y), lv[4] = av * -xy;
+        lv[5] = av * -x;
+      };
       if (vis_gradient) {
         // F_s = -(L' M)^T grad V_s = -grad_Y V_s.
-        Vector6d Ltg_u = Vector6d::Zero(), Ltg_v = Vector6d::Zero();
+        // Scalars throughout (Eigen's paired loads of entries just stored one by one would stall).
+        double Ltg_u[6] = {}, Ltg_v[6] = {};
         for (int j = 0; j < n; ++j) {
           const double gu = grad(2 * j), gv = grad(2 * j + 1);
           if (gu == 0.0 && gv == 0.0) continue;  // a point outside the band adds nothing
           double l0[6], l1[6];
-          rows(j, l0, l1);
           if (no_skew) {
-            Ltg_u(0) += gu * (au * l0[0]);
-            for (int i = 2; i < 6; ++i) Ltg_u(i) += gu * (au * l0[i]);
-            for (int i = 1; i < 6; ++i) Ltg_v(i) += gv * (av * l1[i]);
+            rows_no_skew(j, l0, l1);
+            Ltg_u[0] += gu * l0[0];
+            for (int i = 2; i < 6; ++i) Ltg_u[i] += gu * l0[i];
+            for (int i = 1; i < 6; ++i) Ltg_v[i] += gv * l1[i];
           } else {
+            rows(j, l0, l1);
             for (int i = 0; i < 6; ++i) {
-              Ltg_u(i) += gu * (au * l0[i] + auv * l1[i]);
-              Ltg_v(i) += gv * (av * l1[i]);
+              Ltg_u[i] += gu * (au * l0[i] + auv * l1[i]);
+              Ltg_v[i] += gv * (av * l1[i]);
             }
           }
         }
-        out->visibility = minus_Mt(Ltg_u + Ltg_v);
+        Vector6d Ltg;
+        for (int i = 0; i < 6; ++i) Ltg(i) = Ltg_u[i] + Ltg_v[i];
+        out->visibility = minus_Mt(Ltg);
       } else {
         NormalEquations ne;  // (zero-filled here only: 42 doubles)
         for (int j = 0; j < n; ++j) {
           const double gu = grad(2 * j), gv = grad(2 * j + 1);
           double l0[6], l1[6], l_u[6], l_v[6];
-          rows(j, l0, l1);
           if (no_skew) {
-            for (int i = 0; i < 6; ++i) {
-              l_u[i] = au * l0[i];
-              l_v[i] = av * l1[i];
-            }
+            rows_no_skew(j, l_u, l_v);
             ne.AddPointNoSkew(l_u, gu, l_v, gv);
           } else {
+            rows(j, l0, l1);
             for (int i = 0; i < 6; ++i) {
               l_u[i] = au * l0[i] + auv * l1[i];
               l_v[i] = av * l1[i];
