@@ -85,8 +85,6 @@ RobotModel::RobotModel(std::string name, std::array<DhJoint, 6> joints, Pose fla
     q_max_(int(i)) = joints_[i].q_max;
   }
   normalise_scale_ = (2.0 * Vector6d::Ones()).cwiseQuotient(q_max_ - q_min_);
-  inv_range_ = Vector6d::Ones().cwiseQuotient(q_max_ - q_min_);
-  half_range_ = 0.5 * (q_max_ - q_min_);
   auto prismatic = [this](int i) { return joints_[static_cast<size_t>(i)].type == JointType::kPrismatic; };
   if (prismatic(0) && prismatic(1) && prismatic(2)) {
     structure_ = JacobianStructure::kPrismaticBase;

@@ -77,11 +77,6 @@ class RobotModel {
   Joints Normalise(const Joints& q) const;
   // d q' / d q (diagonal).
   Vector6d NormaliseScale() const;
-  // For the potential-field step: Normalise(q) by a product with the reciprocal of q_max - q_min (the same
-  // q' up to rounding, without six divisions), and (q_max - q_min) / 2, the inverse of NormaliseScale() up to
-  // rounding.
-  Joints NormaliseByReciprocal(const Joints& q) const { return (2.0 * q - q_max_ - q_min_).cwiseProduct(inv_range_); }
-  const Vector6d& HalfRange() const { return half_range_; }
   // min over joints of min(q - q_min, q_max - q) / (q_max - q_min): the joint-margin metric.
   double MinJointMargin(const Joints& q) const;
   bool WithinLimits(const Joints& q) const;
@@ -110,8 +105,6 @@ class RobotModel {
   Joints q_min_ = Joints::Zero(), q_max_ = Joints::Zero();
   JacobianStructure structure_ = JacobianStructure::kGeneral;
   Vector6d normalise_scale_ = (2.0 * Vector6d::Ones()).cwiseQuotient(Joints::Zero());
-  Vector6d inv_range_ = Vector6d::Ones().cwiseQuotient(Joints::Zero());  // 1 / (q_max - q_min)
-  Vector6d half_range_ = Vector6d::Zero();                                 // (q_max - q_min) / 2
 };
 
 // Shipped models, documented in docs/robots.md: "viper850" (6R anthropomorphic) and "afma6" (gantry:

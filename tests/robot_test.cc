@@ -476,17 +476,4 @@ TEST(Robot, StepJacobianMatchesCameraJacobian) {
   }
 }
 
-// The step's normalisation by a reciprocal against Normalise, and HalfRange against 1 / NormaliseScale.
-TEST(Robot, NormaliseByReciprocalMatchesNormalise) {
-  for (const std::string name : {"viper850", "afma6"}) {
-    const RobotModel r = Make(name);
-    std::mt19937 rng(5);
-    for (int i = 0; i < 2000; ++i) {
-      const Joints q = RandomInside(r, &rng);
-      EXPECT_LT((r.NormaliseByReciprocal(q) - r.Normalise(q)).cwiseAbs().maxCoeff(), 1e-15) << name << " " << i;
-    }
-    EXPECT_LT((r.HalfRange().cwiseProduct(r.NormaliseScale()) - Vector6d::Ones()).cwiseAbs().maxCoeff(), 1e-15);
-  }
-}
-
 }  // namespace vsplan

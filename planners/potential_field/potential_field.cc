@@ -419,7 +419,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
 
   if (want_j) {
     const RobotModel& robot = *problem.robot;
-    const Joints qn = robot.NormaliseByReciprocal(q);
+    const Joints qn = robot.Normalise(q);
     const Vector6d b = Vector6d::Constant(1.0 - 2.0 * opt.joint_influence);
     bool inside_limits = true;
     for (int i = 0; i < 6; ++i) inside_limits = inside_limits && std::abs(qn(i)) < 1.0;
@@ -453,7 +453,7 @@ void ComputeForces(const PlanningProblem& problem, const PotentialFieldOptions& 
             out->ok = false;
           }
         } else {
-          out->joints = minus_Minv(out->J_q * grad.cwiseProduct(robot.HalfRange()));  // D^{-1} = (q_max - q_min) / 2
+          out->joints = minus_Minv(out->J_q * grad.cwiseQuotient(D));
         }
       }
     } else {
