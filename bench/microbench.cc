@@ -73,6 +73,18 @@ void BM_PotentialFieldRobotJacobian(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(sp.p.robot->CameraJacobian(sp.p.q_initial));
 }
 BENCHMARK(BM_PotentialFieldRobotJacobian);
+// The potential-field step's own Jacobian (RobotModel::StepJacobian, with the wrist centre its block factor needs).
+void BM_PotentialFieldStepJacobian(benchmark::State& state) {
+  StepPieces sp;
+  Matrix6d J;
+  Eigen::Vector3d wrist_to_camera;
+  for (auto _ : state) {
+    sp.p.robot->StepJacobian(sp.p.q_initial, &J, &wrist_to_camera);
+    benchmark::DoNotOptimize(J);
+    benchmark::DoNotOptimize(wrist_to_camera);
+  }
+}
+BENCHMARK(BM_PotentialFieldStepJacobian);
 // The 6 x 6 normal equations of the visibility force (4 points: 8 rows).
 void BM_PotentialFieldNormalEquations(benchmark::State& state) {
   StepPieces sp;
