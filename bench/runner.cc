@@ -559,7 +559,9 @@ class CaseWorkers {
     while (!stop_) {
       const long k = static_cast<long>(next_.fetch_add(1));
       if (k >= r_.shard_size) break;
-      const long index = r_.first + k * r_.o.shard_count;
+      // One shard runs its indices in order; the whole suite runs each instance's configurations in an order
+      // shuffled per instance (ExecutionIndex), so that no configuration always runs after the same neighbour.
+      const long index = r_.o.shard_count == 1 ? ExecutionIndex(r_.suite, k) : r_.first + k * r_.o.shard_count;
       if (r_.done.count(index) != 0) continue;  // in runs.csv already (--resume)
       const int code = RunCase(r_, index, &workspace, &line, &e);
       if (code != kExitOk) return Fail(code, e);

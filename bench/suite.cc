@@ -409,6 +409,25 @@ BenchCase CaseAt(const Suite& suite, long index) {
   return c;
 }
 
+long ExecutionIndex(const Suite& suite, long k) {
+  const long per = PerInstance(suite);
+  const long planners = static_cast<long>(suite.planners.size());
+  if (per <= 0 || planners <= 1) return k;
+  const long instance = k / per, rest = k % per;
+  const long inner = per / planners;  // the variants x repetitions of one planner configuration
+  const long slot = rest / inner, within = rest % inner;
+  // The slot-th element of this instance's shuffled configurations (Fisher-Yates from the back, each swap drawn
+  // from the instance and the position): O(planners) per case.
+  std::vector<long> order(static_cast<size_t>(planners));
+  for (long j = 0; j < planners; ++j) order[static_cast<size_t>(j)] = j;
+  for (long j = planners - 1; j > 0; --j) {
+    const std::uint64_t draw = SeedMix(static_cast<std::uint64_t>(instance), static_cast<std::uint64_t>(j));
+    const long pick = static_cast<long>(draw % static_cast<std::uint64_t>(j + 1));
+    std::swap(order[static_cast<size_t>(j)], order[static_cast<size_t>(pick)]);
+  }
+  return instance * per + order[static_cast<size_t>(slot)] * inner + within;
+}
+
 std::string CaseId(const Suite& suite, const BenchCase& c) {
   const long total = CaseCount(suite);
   int width = 6;

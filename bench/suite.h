@@ -82,6 +82,14 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
 constexpr long kMaxSuiteCases = 1000000000L;
 long CaseCount(const Suite& suite);
 BenchCase CaseAt(const Suite& suite, long index);
+// The index of the k-th case to run when one process runs the whole suite (no shards): each problem instance's
+// cases stay together, and its planner configurations run in an order shuffled per instance (a Fisher-Yates
+// shuffle drawn from SeedMix(instance, j)), so that no configuration always runs right after the same other
+// one. In the file's order a configuration that follows one without a plan (pbvs, ibvs_classic) paid about
+// 15 % more plan time than the same configuration later in the list (given_displacement, 200 cases; a rotated
+// order keeps those neighbours, so it did not help). A bijection of [0, CaseCount); rows and seeds depend on
+// the index only and runs.csv is written sorted by index, so only the timing columns can see the order.
+long ExecutionIndex(const Suite& suite, long k);
 // "000012-known_planar-potential_field-err20-r0": the zero-padded index (6 digits, more for a suite of a
 // million cases or more) then the labels; sorting ids as strings sorts the cases in suite order.
 std::string CaseId(const Suite& suite, const BenchCase& c);

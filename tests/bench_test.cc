@@ -1104,6 +1104,53 @@ TEST(SuiteValidation, HugeFamilyIsValidatedLazily) {
   EXPECT_EQ(sc.name, "random_displacement_s1_i99999999");
 }
 
+// The run order of an unsharded suite (ExecutionIndex): a bijection of the case indices that keeps each
+// problem instance's cases together, runs its planner configurations in an order shuffled per instance (the
+// same order every time), and keeps the variants and repetitions of one configuration in order. Over many
+// instances every configuration runs first, and after each of the others, some of the time.
+TEST(SuiteValidation, ExecutionOrderShufflesThePlannerConfigurationsOfEachInstance) {
+  const std::string text =
+      "name: order\nrepetitions: 2\nscenarios:\n  - {family: random_displacement, count: 299}\n"
+      "  - file: " + SourcePath("bench/scenarios/paper/known_planar.yaml") + "\n"
+      "planners:\n  - name: pbvs\n  - name: ibvs_classic\n  - name: straight_line\n"
+      "variants:\n  - {name: a}\n  - {name: b, set: {planner.max_time_s: 7}}\n";
+  Suite suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuiteFromString(text, "order.yaml", BuiltinRegistry(), &suite, &error)) << error;
+  const long total = CaseCount(suite), per = 3 * 2 * 2;
+  ASSERT_EQ(total, 300 * per);
+  std::set<long> seen;
+  std::map<int, int> first;                  // configuration -> instances it runs first on
+  std::map<std::pair<int, int>, int> after;  // (configuration, the one run just before it) -> count
+  for (long k = 0; k < total; ++k) {
+    const long index = ExecutionIndex(suite, k);
+    ASSERT_EQ(index, ExecutionIndex(suite, k));
+    ASSERT_GE(index, 0);
+    ASSERT_LT(index, total);
+    EXPECT_TRUE(seen.insert(index).second) << "index " << index << " twice";
+    EXPECT_EQ(index / per, k / per) << "case " << k << " left its instance";
+    EXPECT_EQ(index % 4, k % 4) << "case " << k << ": variants and repetitions keep their order";
+    const int planner = CaseAt(suite, index).planner;
+    if (k % per == 0) ++first[planner];
+    if (k % 4 == 0 && k % per != 0) ++after[{planner, CaseAt(suite, ExecutionIndex(suite, k - 1)).planner}];
+  }
+  EXPECT_EQ(seen.size(), static_cast<size_t>(total));
+  for (int p = 0; p < 3; ++p) {
+    EXPECT_GE(first[p], 60) << "configuration " << p;  // 100 expected of 300
+    for (int q = 0; q < 3; ++q) {
+      if (q != p) {
+        EXPECT_GE((after[{p, q}]), 40) << p << " after " << q;  // 100 expected
+      }
+    }
+  }
+  // One planner configuration: the suite order itself.
+  Suite one;
+  ASSERT_TRUE(LoadSuiteFromString("name: one\nscenarios:\n  - {family: random_displacement, count: 5}\n"
+                                  "planners:\n  - name: pbvs\n", "one.yaml", BuiltinRegistry(), &one, &error))
+      << error;
+  for (long k = 0; k < CaseCount(one); ++k) EXPECT_EQ(ExecutionIndex(one, k), k);
+}
+
 // count x planners x variants x repetitions overflowed CaseCount's long product; the total has a maximum.
 TEST(SuiteValidation, CaseCountHasADocumentedMaximum) {
   Suite suite;
