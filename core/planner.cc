@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
 #include <sstream>
 
 #include "core/limits.h"
@@ -54,6 +55,43 @@ bool PlanningProblem::IsValid(bool known_target_only, const std::string& planner
     return false;
   }
   return true;
+}
+
+std::string MalformedPlan(const PlanningProblem& problem, const PlanResult& plan) {
+  // The path's length: its images (image_line plans in the image only, with no pose) or its poses.
+  const size_t poses = std::max(plan.poses_Y.size(), plan.image_px.size());
+  if (poses == 0) {  // a failure's empty path, or an unplanned controller's
+    return plan.IsSolutionUsable() && plan.control == ControlLaw::kTracking ? "a plan for the tracking law with no pose"
+                                                                             : "";
+  }
+  const std::string of = " for a path of " + std::to_string(poses) + " poses";
+  auto rows = [&](const Rows& r, const char* what, int dim) -> std::string {
+    if (r.size() != poses) return std::string(what) + " has " + std::to_string(r.size()) + " rows" + of;
+    if (r.dim() != dim) {
+      return std::string(what) + " rows have " + std::to_string(r.dim()) + " numbers, not " + std::to_string(dim);
+    }
+    const double* d = r.data();
+    for (size_t i = 0; i < poses * static_cast<size_t>(dim); ++i) {
+      if (!std::isfinite(d[i])) {
+        return std::string("a NaN or an infinity in ") + what + " at pose " + std::to_string(i / static_cast<size_t>(dim));
+      }
+    }
+    return "";
+  };
+  auto vectors = [&](const auto& v, const char* what) -> std::string {  // poses_Y, joints: empty or one per pose
+    if (v.empty()) return "";
+    if (v.size() != poses) return std::string(what) + " has " + std::to_string(v.size()) + " rows" + of;
+    for (size_t k = 0; k < poses; ++k) {
+      if (!v[k].allFinite()) return std::string("a NaN or an infinity in ") + what + " at pose " + std::to_string(k);
+    }
+    return "";
+  };
+  const int n = problem.n_points();
+  std::string why = vectors(plan.poses_Y, "poses_Y");
+  if (why.empty()) why = rows(plan.image_px, "image_px", 2 * n);
+  if (why.empty()) why = rows(plan.depths, "depths", n);
+  if (why.empty()) why = vectors(plan.joints, "joints");
+  return why;
 }
 
 std::string PlanResult::BriefReport() const {

@@ -106,6 +106,14 @@ struct PlanResult {
   std::string BriefReport() const;
 };
 
+// Why the path of `plan` cannot drive a run of `problem`, or "" when it can: one row per pose in image_px (2n
+// numbers each) and depths (n), and in poses_Y and joints (6 each) unless they are empty (image_line plans in the
+// image only; a plan without a robot has no joints), all finite; a success for the tracking law has at least one
+// pose. A run takes a planner's path only with this shape (pipeline/run.cc, DropMalformedPath): a
+// plugin that returns rows of the wrong length or a NaN gets `planning_failed` (a failure keeps its status) with
+// this message and no path, not a closed loop or metrics on garbage.
+std::string MalformedPlan(const PlanningProblem& problem, const PlanResult& plan);
+
 class Planner {
  public:
   virtual ~Planner() = default;

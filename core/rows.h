@@ -90,8 +90,10 @@ class Rows {
   const double* data() const { return data_.get(); }
 
   // Every row has the size of the first (the same points all along a path or a run): a shorter vector is padded
-  // with NaN, a longer one cut. A plain vector or a map is copied from where it is; an expression is evaluated
-  // first, into a plain vector of its own bounded size (no heap for ImageVec and PointVec expressions).
+  // with NaN, and a longer one is stored as a row of NaN (cutting it would drop numbers without a trace; a NaN is
+  // what a plan's shape check, MalformedPlan in core/planner.h, refuses). A plain vector or a map is copied from
+  // where it is; an expression is evaluated first, into a plain vector of its own bounded size (no heap for
+  // ImageVec and PointVec expressions).
   template <typename Derived>
   void push_back(const Eigen::DenseBase<Derived>& v) {
     if constexpr ((int(Derived::Flags) & Eigen::DirectAccessBit) != 0 && int(Derived::InnerStrideAtCompileTime) == 1) {
@@ -151,8 +153,9 @@ class Rows {
     const size_t at = used();
     if (at + static_cast<size_t>(dim_) > capacity_) Reallocate(std::max(at + static_cast<size_t>(dim_), 2 * capacity_));
     double* row = data_.get() + at;
-    CopyRow(v, n, row);
-    for (int i = n; i < dim_; ++i) row[i] = std::numeric_limits<double>::quiet_NaN();
+    const int kept = size > dim_ ? 0 : n;  // a longer row: all NaN
+    CopyRow(v, kept, row);
+    for (int i = kept; i < dim_; ++i) row[i] = std::numeric_limits<double>::quiet_NaN();
     ++rows_;
   }
   // Storage for `capacity` doubles, not initialised (a row is written when it is added); the rows there are

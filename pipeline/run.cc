@@ -254,6 +254,27 @@ struct RunStages {
   }
 };
 
+// A path that cannot drive the run (rows of the wrong length, a NaN: MalformedPlan) is dropped before anything
+// reads it, so that neither the metrics nor plan.csv see it: a success becomes `planning_failed`, another status
+// stays, and the message says what was wrong.
+void DropMalformedPath(const PlanningProblem& problem, PlanResult* plan) {
+  const std::string why = MalformedPlan(problem, *plan);
+  if (why.empty()) return;
+  const bool was_success = plan->IsSolutionUsable();
+  plan->poses_Y.clear();
+  plan->image_px.clear();
+  plan->depths.clear();
+  plan->joints.clear();
+  plan->force_attractive.clear();
+  plan->force_visibility.clear();
+  plan->force_joints.clear();
+  std::string message = std::string("the planner returned ") + (was_success ? "success" : ToString(plan->status)) +
+                        " with a malformed path, dropped: " + why;
+  if (!plan->message.empty()) message += "; its message: " + plan->message;
+  plan->message = message;
+  if (was_success) plan->status = Status::kPlanningFailed;
+}
+
 // Plans: the problem from the scenario, Solve under the scenario's limits, timed by the harness (wall and CPU
 // time of this thread, the same way for every planner: the planner's own figure is not what the tables compare).
 void Plan(const Scenario& sc, Planner* planner, RunOutput* out, RunStages* st) {
@@ -272,6 +293,7 @@ void Plan(const Scenario& sc, Planner* planner, RunOutput* out, RunStages* st) {
   }
   st->plan_wall_ms = plan_clock.WallMs();
   st->plan_cpu_ms = plan_clock.CpuMs();
+  DropMalformedPath(out->problem, &out->plan);  // the harness's check, outside the planner's time
   ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &out->desired_image_true_px, nullptr);
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -116,6 +117,70 @@ TEST(ConformanceChecks, ABrokenPromiseFailsAndNamesTheStatus) {
   EXPECT_NE(r.detail.find("known_planar: status timeout, expected success"), std::string::npos) << r.detail;
   EXPECT_EQ(RunConformanceCheck("NoSuchCheck", registry, "gives_up", LoadFromSource).outcome, CheckOutcome::kFailed);
   EXPECT_EQ(RunConformanceCheck("SameInputSamePath", registry, "nobody", LoadFromSource).detail, "no planner 'nobody'");
+}
+
+// A planner (a plugin, typically) whose path has the wrong shape: the run drops the path and says why, instead
+// of running the closed loop or the metrics on it (MalformedPlan, core/planner.h; pipeline/run.cc).
+class MalformedPath : public Planner {
+ public:
+  explicit MalformedPath(int kind) : kind_(kind) {}
+  std::string name() const override { return "malformed"; }
+  PlanResult Solve(const PlanningProblem& p, const Termination&) override {
+    PlanResult r;
+    r.status = kind_ == 4 ? Status::kTimeout : Status::kSuccess;
+    r.message = "as built";
+    const int n = p.n_points();
+    if (kind_ == 3) return r;  // success without a pose
+    for (int k = 0; k < 5; ++k) {
+      r.poses_Y.push_back(Vector6d::Constant(0.01 * (4 - k)));
+      r.image_px.push_back(kind_ == 0 ? ImageVec::Constant(2 * n + 2, 300.0) : ImageVec::Constant(2 * n, 300.0));
+      PointVec z = PointVec::Constant(n, 0.5);
+      if (kind_ == 1 && k == 2) z(1) = std::numeric_limits<double>::quiet_NaN();
+      r.depths.push_back(z);
+      if (kind_ == 2 && k < 3) r.joints.push_back(Joints::Zero());
+    }
+    if (kind_ == 4) r.image_px.push_back(ImageVec::Constant(2 * n, 300.0));  // 6 images, 5 poses and depths
+    return r;
+  }
+
+ private:
+  int kind_;
+};
+
+TEST(MalformedPlan, ARunDropsAPathOfTheWrongShapeAndNamesWhy) {
+  Registry registry;
+  for (int kind = 0; kind < 5; ++kind) {
+    ASSERT_TRUE(registry.Add(PlannerSpec("malformed" + std::to_string(kind), "test", {},
+                                         [kind](const Options&, std::string*) {
+                                           return std::unique_ptr<Planner>(new MalformedPath(kind));
+                                         })));
+  }
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(LoadFromSource("known_planar", &sc, &error)) << error;
+  const char* why[] = {"image_px rows have 10 numbers, not 8", "a NaN or an infinity in depths at pose 2",
+                       "joints has 3 rows for a path of 5 poses", "a plan for the tracking law with no pose",
+                       "poses_Y has 5 rows for a path of 6 poses"};
+  for (int kind = 0; kind < 5; ++kind) {
+    SCOPED_TRACE(kind);
+    RunOutput out;
+    ASSERT_TRUE(RunScenario(sc, registry, "malformed" + std::to_string(kind), &out, &error)) << error;
+    EXPECT_EQ(out.summary.status, kind == 4 ? Status::kTimeout : Status::kPlanningFailed);
+    EXPECT_NE(out.summary.message.find(why[kind]), std::string::npos) << out.summary.message;
+    EXPECT_NE(out.summary.message.find("its message: as built"), std::string::npos) << out.summary.message;
+    EXPECT_FALSE(out.simulated);
+    EXPECT_TRUE(out.plan.poses_Y.empty() && out.plan.image_px.empty() && out.plan.depths.empty());
+    EXPECT_EQ(out.summary.n_poses, 0);
+  }
+  // A well-formed path from a built-in planner passes the same check.
+  PlanningProblem p = MakeProblem(sc);
+  for (const char* name : {"potential_field", "straight_line", "image_line", "ibvs_classic"}) {
+    auto planner = Planners().Create(name, Planners().AcceptedOptions(name, sc.planner_options), &error);
+    ASSERT_TRUE(planner) << error;
+    const PlanResult r = planner->Solve(p, Termination{});
+    ASSERT_TRUE(r.IsSolutionUsable()) << name << ": " << r.message;
+    EXPECT_EQ(MalformedPlan(p, r), "") << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryPlanner, Conformance, ::testing::ValuesIn(Planners().Names()),

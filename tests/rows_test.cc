@@ -44,15 +44,20 @@ TEST(Rows, ReadsLikeAVectorOfVectors) {
   EXPECT_EQ(PointVec(depths[0]), Z);
 }
 
-TEST(Rows, PadsAShortRowWithNaNAndCutsALongOne) {
+// A row of the wrong length leaves a NaN where a number is missing or was dropped, which MalformedPlan refuses
+// (core/planner.h): cutting a longer row would drop its numbers without a trace.
+TEST(Rows, PadsAShortRowWithNaNAndStoresALongOneAsNaN) {
   Rows rows;
   rows.push_back(Image(4, 0.0));
   rows.push_back(Image(3, 5.0));
   rows.push_back(Image(5, 7.0));
-  ASSERT_EQ(rows.size(), 3u);
+  rows.push_back(Image(4, 9.0));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows.dim(), 8);
   EXPECT_EQ(rows[1].head(6), Image(3, 5.0));
   EXPECT_TRUE(std::isnan(rows[1](6)) && std::isnan(rows[1](7)));
-  EXPECT_EQ(ImageVec(rows[2]), Image(5, 7.0).head(8));
+  for (int i = 0; i < 8; ++i) EXPECT_TRUE(std::isnan(rows[2](i))) << i;
+  EXPECT_EQ(ImageVec(rows[3]), Image(4, 9.0));  // the rows after it are whole
 }
 
 TEST(Rows, AppendResizeAndWriteInPlace) {
