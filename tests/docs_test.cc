@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/csv.h"
 #include "bench/suite.h"
 #include "bench/writers.h"
 #include "core/metrics.h"
@@ -35,6 +37,85 @@ std::string Section(const std::string& doc, const std::string& from, const std::
   if (a == std::string::npos) return "";
   const size_t b = doc.find("\n" + until, a + from.size());
   return doc.substr(a, b == std::string::npos ? std::string::npos : b - a);
+}
+
+// Successes per planner of a committed runs.csv: key "planner" for the planner's only configuration of the
+// suite (or its configuration without options, when it has several), "planner:options" for each.
+std::map<std::string, int> CommittedSuccesses(const std::string& runs_csv) {
+  std::ifstream f(SourcePath(runs_csv));
+  std::map<std::string, int> by_config;
+  std::map<std::string, std::set<std::string>> options_of;
+  std::string line;
+  std::vector<std::string> cells;
+  if (!std::getline(f, line) || !CsvSplit(line, &cells)) return {};
+  const auto col = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(cells.begin(), cells.end(), name) - cells.begin());
+  };
+  const size_t planner = col("planner"), options = col("options"), status = col("status"), n = cells.size();
+  while (std::getline(f, line)) {
+    if (!CsvSplit(line, &cells) || cells.size() != n) return {};
+    const std::string config = cells[planner] + ":" + cells[options];
+    options_of[cells[planner]].insert(cells[options]);
+    by_config[config] += cells[status] == "success" ? 1 : 0;
+  }
+  std::map<std::string, int> out = by_config;
+  for (const auto& [p, opts] : options_of) {
+    if (opts.size() == 1) out[p] = by_config[p + ":" + *opts.begin()];
+    else if (opts.count("")) out[p] = by_config[p + ":"];
+  }
+  return out;
+}
+
+// The text with every run of white space (line breaks included) as one space.
+std::string Flat(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const bool space = c == ' ' || c == '\n' || c == '\t';
+    if (space && (out.empty() || out.back() == ' ')) continue;
+    out += space ? ' ' : c;
+  }
+  return out;
+}
+
+// The hard-family success counts that README.md, docs/bench.md and results/bench/hard_seed2026/README.md quote
+// are those of the committed results: a regeneration that moves one fails here until the text follows.
+TEST(Docs, HardFamilyCountsAreTheCommittedResults) {
+  const std::vector<std::string> families = {"given_displacement", "large_rotation", "border_start",
+                                             "unknown_calibrated", "arm_workspace"};
+  std::map<std::string, std::map<std::string, int>> seed1, seed2026;
+  for (const auto& f : families) {
+    seed1[f] = CommittedSuccesses("results/bench/hard/" + f + "/runs.csv");
+    seed2026[f] = CommittedSuccesses("results/bench/hard_seed2026/" + f + "/runs.csv");
+    ASSERT_FALSE(seed1[f].empty() || seed2026[f].empty()) << f;
+  }
+  const auto num = [](int v) { return std::to_string(v); };
+  const std::string readme = Flat(Slurp(SourcePath("README.md")));
+  const auto& uc = seed1["unknown_calibrated"];
+  const auto& aw = seed1["arm_workspace"];
+  for (const std::string& quote :
+       {num(uc.at("potential_field")) + "/500 of unknown_calibrated (OMPL " + num(uc.at("ompl_rrtconnect")) +
+            ", NLopt " + num(uc.at("nlopt_slsqp")),
+        num(aw.at("potential_field")) + "/500 of arm_workspace (OMPL RRTConnect " + num(aw.at("ompl_rrtconnect")) +
+            "/500"}) {
+    EXPECT_NE(readme.find(quote), std::string::npos) << "README.md should say: " << quote;
+  }
+  std::string hold;  // "200, 200, 200, 187 and 192 of 200"
+  for (size_t i = 0; i < families.size(); ++i) {
+    hold += (i == 0 ? "" : i + 1 == families.size() ? " and " : ", ") + num(seed2026[families[i]].at("potential_field"));
+  }
+  EXPECT_NE(readme.find("the rates hold: " + hold + " of 200"), std::string::npos) << hold;
+  const std::string bench = Flat(Slurp(SourcePath("docs/bench.md")));
+  const std::string seed_readme = Flat(Slurp(SourcePath("results/bench/hard_seed2026/README.md")));
+  for (const auto& f : families) {
+    const auto& a = seed1[f];
+    const std::string quote = f + " " + num(a.at("potential_field")) + " / " +
+                              num(a.at("potential_field:preset=paper")) + " / " + num(a.at("ompl_rrtconnect"));
+    EXPECT_NE(bench.find(quote), std::string::npos) << "docs/bench.md should say: " << quote;
+    const auto& b = seed2026[f];
+    const std::string line = "- " + f + " " + num(b.at("potential_field")) + " / " + num(b.at("ompl_rrtconnect")) +
+                             " / " + num(b.at("potential_field:preset=paper")) + " (";
+    EXPECT_NE(seed_readme.find(line), std::string::npos) << "results/bench/hard_seed2026/README.md: " << line;
+  }
 }
 
 // docs/cli.md, `vsplan list planners`: the names it lists are the registry's (plugins aside).
