@@ -1,5 +1,6 @@
 // The docs say what the code does: the lists and tables of docs/ that can be checked against the code are.
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -116,6 +117,56 @@ TEST(Docs, HardFamilyCountsAreTheCommittedResults) {
                              " / " + num(b.at("potential_field:preset=paper")) + " (";
     EXPECT_NE(seed_readme.find(line), std::string::npos) << "results/bench/hard_seed2026/README.md: " << line;
   }
+  // "ibvs_classic: 3.5, 15.5, 18.5, 34.0 and 0.0 % (seed 1: 4.0, 17.8, 14.2, 34.8, 1.0 %)"
+  const auto percents = [&](std::map<std::string, std::map<std::string, int>>& counts, int cases, const char* last) {
+    std::string out;
+    for (size_t i = 0; i < families.size(); ++i) {
+      char cell[16];
+      std::snprintf(cell, sizeof cell, "%.1f", 100.0 * counts[families[i]].at("ibvs_classic") / cases);
+      out += (i == 0 ? "" : i + 1 == families.size() ? last : ", ") + std::string(cell);
+    }
+    return out;
+  };
+  const std::string ibvs = "ibvs_classic: " + percents(seed2026, 200, " and ") + " % (seed 1: " +
+                           percents(seed1, 500, ", ") + " %)";
+  EXPECT_NE(seed_readme.find(ibvs), std::string::npos) << "results/bench/hard_seed2026/README.md should say: " << ibvs;
+}
+
+// The `"status": "..."` of a committed summary.json.
+std::string CommittedStatus(const std::string& summary_json) {
+  const std::string text = Slurp(SourcePath(summary_json));
+  std::smatch m;
+  return std::regex_search(text, m, std::regex("\"status\": \"([a-z_]+)\"")) ? m[1].str() : "";
+}
+
+// README.md's status paragraph on the unknown-target paper runs (results/paper_runs/): which of the four with
+// calibration errors the paper's form loses to a local minimum, and the default succeeding on all six.
+TEST(Docs, ReadmePaperRunStatusesAreTheCommittedOnes) {
+  const std::string readme = Flat(Slurp(SourcePath("README.md")));
+  int default_successes = 0;
+  std::vector<std::string> paper_not_stalled;
+  int paper_stalled = 0;
+  for (const char* target : {"planar", "nonplanar"}) {
+    for (const char* calibration : {"correct", "coarse", "bad"}) {
+      const std::string s = std::string("unknown_") + target + "_" + calibration;
+      const std::string def = CommittedStatus("results/paper_runs/" + s + "/potential_field/summary.json");
+      ASSERT_FALSE(def.empty()) << s;
+      default_successes += def == "success" ? 1 : 0;
+      if (std::string(calibration) == "correct") continue;
+      const std::string paper = CommittedStatus("results/paper_runs/" + s + "/paper_form/summary.json");
+      ASSERT_FALSE(paper.empty()) << s;
+      if (paper == "local_minimum") {
+        ++paper_stalled;
+      } else {
+        paper_not_stalled.push_back(s);
+      }
+    }
+  }
+  EXPECT_EQ(default_successes, 6) << "README.md says the default succeeds on all six";
+  ASSERT_EQ(paper_stalled, 3) << "README.md says three of the four";
+  const std::string quote = "ends in `local_minimum` on three of the four with calibration errors (" +
+                            paper_not_stalled[0] + " succeeds); the default succeeds on all six";
+  EXPECT_NE(readme.find(quote), std::string::npos) << "README.md should say: " << quote;
 }
 
 // docs/cli.md, `vsplan list planners`: the names it lists are the registry's (plugins aside).
