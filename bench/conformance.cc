@@ -65,17 +65,12 @@ class Check {
     Expect(p != nullptr, "cannot create the planner: " + e);
     return p;
   }
-  bool Finite(const PlanResult& r, const std::string& where) {
-    bool ok = true;
-    for (const auto& y : r.poses_Y) ok = ok && y.allFinite();
-    for (const auto& s : r.image_px) ok = ok && s.allFinite();
-    for (const auto& z : r.depths) ok = ok && z.allFinite();
-    for (const auto& q : r.joints) ok = ok && q.allFinite();
-    if (!Expect(ok, where + ": a NaN or an infinity in the plan")) return false;
-    if (r.poses_Y.empty()) return true;
-    return Expect(r.image_px.size() == r.poses_Y.size() && r.depths.size() == r.poses_Y.size(),
-                  where + ": image_px, depths and poses_Y differ in length");
+  // The path as a run would take it (MalformedPlan, core/planner.h: row counts and lengths, no NaN or infinity).
+  bool WellFormed(const PlanningProblem& p, const PlanResult& r, const std::string& where) {
+    const std::string why = MalformedPlan(p, r);
+    return Expect(why.empty(), where + ": " + why);
   }
+
 
  private:
   const Registry& registry_;
@@ -87,7 +82,7 @@ class Check {
 
 std::string Report(const PlanResult& r) { return r.BriefReport(); }
 
-// Solves paper scenario `name` with a 10 s limit; false (recorded) when it cannot or the output is not finite.
+// Solves paper scenario `name` with a 10 s limit; false (recorded) when it cannot or the path is malformed.
 bool SolvePaper(Check* c, const std::string& name, Scenario* sc, PlanningProblem* p, PlanResult* r) {
   if (!c->Load(name, sc) || !c->Problem(*sc, p)) return false;
   auto planner = c->Make(*sc);
@@ -95,7 +90,7 @@ bool SolvePaper(Check* c, const std::string& name, Scenario* sc, PlanningProblem
   Termination term;
   term.max_time_s = 10.0;
   *r = planner->Solve(*p, term);
-  return c->Finite(*r, name);
+  return c->WellFormed(*p, *r, name);
 }
 
 void SolvesThePaperScenariosItPromisesTo(Check* c) {
@@ -173,7 +168,7 @@ void HonoursAShortTimeLimit(Check* c) {
                   ToString(r.status));
     c->Note(line);
     c->Expect(cpu_s <= kLimitS + std::max(0.010, 0.05 * kLimitS), std::string(line) + ": over the limit: " + Report(r));
-    c->Finite(r, name);
+    c->WellFormed(p, r, name);
   }
 }
 
@@ -191,7 +186,7 @@ void InfeasibleProblemIsAnHonestFailure(Check* c) {
   term.max_time_s = 5.0;
   const PlanResult r = planner->Solve(p, term);
   c->Expect(r.status != Status::kSuccess, "status success on a goal outside the image: " + Report(r));
-  c->Finite(r, "known_planar, goal shifted 0.2 m");
+  c->WellFormed(p, r, "known_planar, goal shifted 0.2 m");
 }
 
 void SameInputSamePath(Check* c) {

@@ -101,7 +101,8 @@ class GivesUp final : public Planner {
     PlanResult r;
     r.status = Status::kTimeout;
     r.message = "gave up";
-    r.image_px.push_back(ImageVec::Zero(8));
+    r.image_px.push_back(ImageVec::Zero(8));  // a well-formed one-pose path: the check is about the status
+    r.depths.push_back(PointVec::Constant(4, 1.0));
     return r;
   }
 };

@@ -24,6 +24,11 @@ class SlerpPlanner final : public Planner {
     termination.Start();
     PlanResult r;
     r.control = ControlLaw::kTracking;
+    if (!p.target_known) {  // it projects the target's 3-D points, which an unknown target does not give
+      r.status = Status::kInvalidInput;
+      r.message = "needs a known target (its 3-D points)";
+      return r;
+    }
     if (p.n_points() < 4 || p.n_points() > kMaxPoints) {
       r.status = Status::kInvalidInput;
       r.message = "needs 4 to 32 target points";
@@ -80,6 +85,7 @@ VSPLAN_PLUGIN_EXPORT int vsplan_register_planners(vsplan::Registry* registry, in
   vsplan::PlannerCapabilities caps;
   caps.keeps_visibility = false;  // it plans no repulsion
   caps.keeps_joint_limits = false;
+  caps.unknown_target = false;    // it needs the target's 3-D points
   const bool added = registry->Add(vsplan::PlannerSpec(
       "example_slerp", "Example plugin: straight camera centre, rotation finished early (no repulsion)",
       {"n_poses", "rotation_fraction"},
