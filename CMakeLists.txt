@@ -217,6 +217,8 @@ add_library(vsplan_planners
   planners/potential_field/potential_field.cc
   planners/classic/classic.cc
   planners/classic/predictive.cc
+  planners/classic/adaptive.cc
+  planners/classic/replanning.cc
   planners/classic/broyden.cc
   planners/register_all.cc
 )

@@ -119,12 +119,21 @@ struct Geometry {
   bool initial_target_in_camera = false;  // initial.frame: target_in_camera (else camera_in_desired)
   bool has_error_percent = false;       // estimated_camera.error_percent
   double error_percent = 0.0;
+  bool has_errors_percent = false;      // estimated_camera.errors_percent (au, av, u0, v0; auv 0)
+  Eigen::Vector4d errors_percent = Eigen::Vector4d::Zero();
+  double noise_sigma_px = 0.0;          // noise.sigma_px (its seed: 1 + index)
+  long noise_seed = 1;
   std::string robot_model;              // robot.model and q_initial_rad (empty: no robot)
   Joints q_initial = Joints::Zero();
   bool has_reference_period = false;    // control.reference_period_s
   double reference_period_s = 0.0;
   double gain = 1.0;           // control.gain
 };
+
+// stop.convergence_px: 0.5 px, and 0.5 + 2 sigma with pixel noise: a noisy desired image is matched by no pose
+// to 0.5 px (6 degrees of freedom against 2n noisy coordinates), so the loop would never settle (the paper
+// suite's err20 variant, 0.5 px noise, likewise uses 1.5 px).
+double ConvergencePx(const Geometry& g) { return 0.5 + 2.0 * g.noise_sigma_px; }
 
 std::string ScenarioYaml(const FamilyConfig& c, long index, const Geometry& g) {
   std::ostringstream os;
@@ -151,11 +160,15 @@ std::string ScenarioYaml(const FamilyConfig& c, long index, const Geometry& g) {
      << "\n  translation_m: " << Vec(g.initial_t) << "\n  theta_u_deg: " << Vec(g.initial_tu_deg) << "\n";
   if (!g.robot_model.empty()) os << "robot:\n  model: " << g.robot_model << "\n  q_initial_rad: " << JointsYaml(g.q_initial) << "\n";
   if (g.has_error_percent) os << "estimated_camera:\n  error_percent: " << G(g.error_percent) << "\n";
+  if (g.has_errors_percent) {
+    os << "estimated_camera:\n  errors_percent: {au: " << G(g.errors_percent[0]) << ", av: " << G(g.errors_percent[1])
+       << ", auv: 0, u0: " << G(g.errors_percent[2]) << ", v0: " << G(g.errors_percent[3]) << "}\n";
+  }
   os << "planner:\n  name: potential_field\n";
   os << "control:\n  gain: " << G(g.gain) << "\n  period_s: 0.04\n  feed_forward: true\n";
   if (g.has_reference_period) os << "  reference_period_s: " << G(g.reference_period_s) << "\n";
-  os << "noise:\n  sigma_px: 0\n  seed: 1\n";
-  os << "stop:\n  convergence_px: 0.5\n  extra_time_s: 20\n  max_time_s: 0\n";
+  os << "noise:\n  sigma_px: " << G(g.noise_sigma_px) << "\n  seed: " << g.noise_seed << "\n";
+  os << "stop:\n  convergence_px: " << G(ConvergencePx(g)) << "\n  extra_time_s: 20\n  max_time_s: 0\n";
   return os.str();
 }
 
@@ -171,6 +184,10 @@ bool ScenarioOf(const FamilyConfig& c, long index, const Geometry& g, const std:
   sc.description = "generated " + c.family + " case " + std::to_string(index) + " of seed " + std::to_string(c.seed);
   sc.camera_true = MakeCamera(c);
   sc.camera_estimated = g.has_error_percent ? sc.camera_true.WithError(g.error_percent) : sc.camera_true;
+  if (g.has_errors_percent) {
+    const Eigen::Vector4d& e = g.errors_percent;
+    sc.camera_estimated = sc.camera_true.WithErrors(e[0], e[1], 0.0, e[2], e[3]);
+  }
   sc.target_kind = g.target_kind;
   sc.points_target = g.target_kind == "points"          ? g.target_points
                      : g.target_kind == "three_planes9" ? ThreePlanesNinePoints(c.values.at("size_m"))
@@ -198,9 +215,9 @@ bool ScenarioOf(const FamilyConfig& c, long index, const Geometry& g, const std:
   sc.control.period_s = 0.04;
   sc.control.feed_forward = true;
   if (g.has_reference_period) sc.control.reference_period_s = g.reference_period_s;
-  sc.noise.sigma_px = 0.0;
-  sc.noise.seed = 1;
-  sc.stop.convergence_px = 0.5;
+  sc.noise.sigma_px = g.noise_sigma_px;
+  sc.noise.seed = static_cast<std::uint64_t>(g.noise_seed);
+  sc.stop.convergence_px = ConvergencePx(g);
   sc.stop.extra_time_s = 20.0;
   sc.stop.max_time_s = 0.0;
   if (!sc.IsValid(error)) return false;
@@ -456,6 +473,59 @@ bool UnknownCalibrated(const FamilyConfig& c, long index, Geometry* g, std::stri
   return false;
 }
 
+// Issue 26: the unknown target under large, unequal calibration errors. Each of au, av, u0, v0 is off by a
+// magnitude uniform in [error_min_percent, error_max_percent] with a random sign (the true camera has no skew);
+// dhat* off by a factor in [1/d_hat_factor, d_hat_factor] (log-uniform); the initial camera rotated by
+// [rotation_min_deg, rotation_max_deg] about an axis within cone_deg of the optical axis and moved by a
+// distance uniform in [translation_min_m, translation_max_m] in a direction drawn on the sphere; planar and
+// non-planar targets; in a share noise_fraction of the cases, pixel noise of noise_sigma_px (seed 1 + index).
+bool UnknownUncalibrated(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
+  const auto& v = c.values;
+  g->gain = v.at("gain");
+  const Camera cam = MakeCamera(c);
+  const double margin = v.at("margin_px");
+  if (v.at("error_min_percent") < 0.0 || v.at("error_max_percent") >= 100.0) {
+    *error = "error_min_percent, error_max_percent: magnitudes in [0, 100) (each error gets a random sign), got " +
+             G(v.at("error_min_percent")) + ", " + G(v.at("error_max_percent"));
+    return false;
+  }
+  Draw draw(c.seed, index);
+  for (long k = 0; k < static_cast<long>(v.at("max_draws")); ++k) {
+    const bool planar = draw.Unit() < v.at("planar_fraction");
+    const Points3 X = planar ? PlanarFourPoints(v.at("size_m")) : ThreePlanesNinePoints(v.at("size_m"));
+    const Pose dTo = DrawTargetPose(&draw, cam, v.at("centre_fraction"), v.at("depth_min_m"), v.at("depth_max_m"),
+                                    v.at("tilt_deg"));
+    const Eigen::Vector3d t = draw.Direction() * draw.Uniform(v.at("translation_min_m"), v.at("translation_max_m"));
+    const Pose desired_T_initial = PoseFromDegrees(
+        t, ConeAxis(&draw, v.at("cone_deg")) * draw.Uniform(v.at("rotation_min_deg"), v.at("rotation_max_deg")));
+    Eigen::Vector4d e;
+    for (int i = 0; i < 4; ++i) {
+      const double sign = draw.Unit() < 0.5 ? -1.0 : 1.0;
+      e[i] = sign * draw.Uniform(v.at("error_min_percent"), v.at("error_max_percent"));
+    }
+    const double log_f = std::log(v.at("d_hat_factor"));
+    const double d_hat_scale = std::exp(draw.Uniform(-log_f, log_f));
+    const bool noisy = draw.Unit() < v.at("noise_fraction");
+    if (Margin(cam, dTo, X) < margin || Margin(cam, desired_T_initial.Inverse() * dTo, X) < margin) continue;
+    const Eigen::Vector3d p1 = dTo.Apply(X.col(0)), p2 = dTo.Apply(X.col(1)), p3 = dTo.Apply(X.col(2));
+    const double d_star = std::abs((p2 - p1).cross(p3 - p1).normalized().dot(p1));
+    SetDesired(dTo, g);
+    SetInitialInDesired(desired_T_initial, g);
+    g->target_kind = planar ? "planar4" : "three_planes9";
+    g->target_known = false;
+    g->d_hat_m = d_star * d_hat_scale;
+    g->has_errors_percent = true;
+    g->errors_percent = e;
+    g->noise_sigma_px = noisy ? v.at("noise_sigma_px") : 0.0;
+    g->noise_seed = 1 + index;
+    g->has_reference_period = true;
+    g->reference_period_s = v.at("reference_period_s");
+    if (Loads(c, index, *g)) return true;
+  }
+  *error = NoDraw(c, index);
+  return false;
+}
+
 // The joint path of the straight camera path Y(s) = (1 - s) Y0 (what straight_line plans: the potential
 // field without repulsion), by eq. (10) in `steps` equal steps from q_initial. False when the Jacobian's
 // Hadamard ratio (as planners/potential_field) falls below min_ratio on the way: a singular path.
@@ -540,7 +610,7 @@ bool ArmWorkspace(const FamilyConfig& c, long index, Geometry* g, std::string* e
 
 std::vector<std::string> FamilyNames() {
   return {"random_displacement", "optical_axis_rotation", "given_displacement", "large_rotation",
-          "border_start",        "arm_workspace",          "unknown_calibrated"};
+          "border_start",        "arm_workspace",          "unknown_calibrated", "unknown_uncalibrated"};
 }
 
 std::vector<std::pair<std::string, std::string>> FamilyParameterDefaults(const std::string& family) {
@@ -595,6 +665,15 @@ std::vector<std::pair<std::string, std::string>> FamilyParameterDefaults(const s
                        {"tilt_deg", "15"},             {"error_min_percent", "0"},    {"error_max_percent", "50"},
                        {"d_hat_factor", "2"},          {"reference_period_s", "0.16"}, {"gain", "5"},
                        {"max_draws", "100000"}});
+  }
+  if (family == "unknown_uncalibrated") {
+    return WithCamera({{"size_m", "0.2"},              {"planar_fraction", "0.5"},    {"translation_min_m", "0.3"},
+                       {"translation_max_m", "0.8"},   {"rotation_min_deg", "100"},   {"rotation_max_deg", "180"},
+                       {"cone_deg", "30"},             {"margin_px", "20"},           {"depth_min_m", "0.5"},
+                       {"depth_max_m", "1"},           {"centre_fraction", "0.25"},   {"tilt_deg", "15"},
+                       {"error_min_percent", "10"},    {"error_max_percent", "50"},   {"d_hat_factor", "2"},
+                       {"noise_fraction", "0.3"},      {"noise_sigma_px", "0.5"},     {"reference_period_s", "0.16"},
+                       {"gain", "5"},                  {"max_draws", "100000"}});
   }
   return {};
 }
@@ -670,7 +749,9 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
                           {"reference_period_s", 0, false, 10, false}, {"tx_mm", -1e6, false, 1e6, false},
                           {"ty_mm", -1e6, false, 1e6, false},    {"tz_mm", -1e6, false, 1e6, false},
                           {"rx_deg", -360, false, 360, false},   {"ry_deg", -360, false, 360, false},
-                          {"rz_deg", -360, false, 360, false},   {"gain", 0, true, 1e3, false}};
+                          {"rz_deg", -360, false, 360, false},   {"gain", 0, true, 1e3, false},
+                          {"translation_min_m", 0, false, kInf, false}, {"translation_max_m", 0, false, kInf, false},
+                          {"noise_fraction", 0, false, 1, false}, {"noise_sigma_px", 0, false, 100, false}};
   for (const Bound& b : bounds) {
     const auto it = c.values.find(b.key);
     if (it == c.values.end()) continue;
@@ -688,7 +769,7 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
   const char* ordered[][2] = {{"depth_min_m", "depth_max_m"},           {"rotation_min_deg", "rotation_max_deg"},
                               {"points_min", "points_max"},             {"size_min_m", "size_max_m"},
                               {"band_min_px", "band_max_px"},           {"error_min_percent", "error_max_percent"},
-                              {"edge_min_fraction", "edge_fraction"}};
+                              {"edge_min_fraction", "edge_fraction"},   {"translation_min_m", "translation_max_m"}};
   for (const auto& o : ordered) {
     if (c.values.count(o[0]) && c.values[o[0]] > c.values[o[1]]) {
       *error = std::string(o[0]) + ": must be <= " + o[1];
@@ -716,7 +797,7 @@ bool GenerateGeometry(const FamilyConfig& config, long index, Geometry* g, std::
       {"random_displacement", RandomDisplacement}, {"optical_axis_rotation", OpticalAxisRotation},
       {"given_displacement", GivenDisplacement},   {"large_rotation", LargeRotation},
       {"border_start", BorderStart},               {"arm_workspace", ArmWorkspace},
-      {"unknown_calibrated", UnknownCalibrated}};
+      {"unknown_calibrated", UnknownCalibrated},   {"unknown_uncalibrated", UnknownUncalibrated}};
   Generator generate = nullptr;
   for (const auto& kv : generators) {
     if (config.family == kv.first) generate = kv.second;

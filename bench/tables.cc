@@ -58,6 +58,7 @@ std::string MdEscape(const std::string& s) {
 struct MetricStats {
   long n = 0;
   double q25 = NAN, q50 = NAN, q75 = NAN;
+  double q90 = NAN, max = NAN;  // the tail: a success with a large excursion on the way shows here
 };
 
 // One cell of the tables: (scenario group, variant, planner configuration).
@@ -155,7 +156,8 @@ std::vector<Cell> MakeCells(const Runs& runs) {
         if (std::isfinite(x)) v.push_back(x);
       }
       std::sort(v.begin(), v.end());
-      c.stats[k] = {static_cast<long>(v.size()), Quantile(v, 0.25), Quantile(v, 0.5), Quantile(v, 0.75)};
+      c.stats[k] = {static_cast<long>(v.size()), Quantile(v, 0.25), Quantile(v, 0.5), Quantile(v, 0.75),
+                    Quantile(v, 0.9), v.empty() ? NAN : v.back()};
     }
     std::vector<int>().swap(c.success_rows);
   }
@@ -169,6 +171,7 @@ std::string SummaryCsv(const Runs& runs, const std::vector<Cell>& cells) {
         "plan_success_rate,over_budget";
   for (Status s : AllStatuses()) os << ",status_" << ToString(s);
   for (const auto& m : runs.metric_names) os << ',' << m << "_n," << m << "_median," << m << "_q25," << m << "_q75";
+  for (const auto& m : runs.metric_names) os << ',' << m << "_p90," << m << "_max";
   os << '\n';
   for (const Cell& c : cells) {
     const long evaluated = c.n - c.refused;
@@ -185,6 +188,7 @@ std::string SummaryCsv(const Runs& runs, const std::vector<Cell>& cells) {
     for (const MetricStats& v : c.stats) {
       os << ',' << v.n << ',' << Num(v.q50) << ',' << Num(v.q25) << ',' << Num(v.q75);
     }
+    for (const MetricStats& v : c.stats) os << ',' << Num(v.q90) << ',' << Num(v.max);
     os << '\n';
   }
   return os.str();
@@ -200,7 +204,9 @@ std::string TableMdHead(const Runs& runs, const ManifestInfo& info) {
   }
   md << "One table per scenario (a file) or generated family. n: runs; refused: `invalid_input` (the planner "
         "declined the problem), excluded from the rates. Success: runs with status `success` among the others, "
-        "with its Wilson 95 % interval. Metrics: median [q25, q75] over the successful runs. "
+        "with its Wilson 95 % interval. Tracking error of the successes: the 90th percentile and the largest "
+        "max_tracking_error_px among the successful runs (a success with a large excursion on the way shows there). "
+        "Metrics: median [q25, q75] over the successful runs. "
         "Other outcomes: the counts of every other status, and of the runs over the time budget.\n";
   if (info.budget_iterations > 0) {
     md << "\nBudget: deterministic, every planner got planner.max_iterations = " << info.budget_iterations
@@ -229,23 +235,23 @@ void WriteGroupHead(const Runs& runs, int group, std::ostream& md, std::ostream&
   }
   md << "\n## " << MdEscape(runs.groups[group]) << " (" << n_instances << " problem instance"
      << (n_instances == 1 ? "" : "s") << ")\n\n";
-  md << "| Variant | Planner | Options | n | refused | Success [95 % CI] | Other outcomes |";
-  tex << "% " << TexEscape(runs.groups[group]) << "\n\\begin{tabular}{llrrr";
+  md << "| Variant | Planner | Options | n | refused | Success [95 % CI] | Tracking error of the successes, p90 / max (px) | Other outcomes |";
+  tex << "% " << TexEscape(runs.groups[group]) << "\n\\begin{tabular}{llrrrr";
   for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
     const MetricSpec* s = FindMetricSpec(kTableMetrics[k]);
     md << ' ' << kTableTitles[k] << " (" << (s ? s->unit : "") << ", " << Arrow(s) << ") |";
     tex << 'r';
   }
-  tex << "}\n\\toprule\n\\multicolumn{" << (5 + std::size(kTableMetrics)) << "}{l}{" << TexEscape(runs.groups[group])
+  tex << "}\n\\toprule\n\\multicolumn{" << (6 + std::size(kTableMetrics)) << "}{l}{" << TexEscape(runs.groups[group])
       << "} \\\\\n";
-  tex << "Variant & Planner & $n$ & Refused & Success (\\%)";
+  tex << "Variant & Planner & $n$ & Refused & Success (\\%) & Tracking error p90 / max (px)";
   for (size_t k = 0; k < std::size(kTableMetrics); ++k) {
     const MetricSpec* s = FindMetricSpec(kTableMetrics[k]);
     tex << " & " << kTableTitles[k] << " (" << TexEscape(s ? s->unit : "") << ")"
         << (s && s->direction == Direction::kHigherIsBetter ? " $\\uparrow$" : " $\\downarrow$");
   }
   tex << " \\\\\n\\midrule\n";
-  md << "\n|---|---|---|---:|---:|---:|---|";
+  md << "\n|---|---|---|---:|---:|---:|---:|---|";
   for (size_t k = 0; k < std::size(kTableMetrics); ++k) md << "---:|";
   md << '\n';
 }
@@ -263,13 +269,17 @@ void WriteCellRow(const Runs& runs, const Cell& c, std::ostream& md, std::ostrea
   const std::string success = evaluated > 0 ? Percent(Rate(c.success, evaluated)) + " % [" + Percent(ci.lo) +
                                                   ", " + Percent(ci.hi) + "]"
                                             : "-";
+  const int te = MetricIndex(runs, "max_tracking_error_px");
+  const MetricStats* t = te < 0 ? nullptr : &c.stats[static_cast<size_t>(te)];
+  const std::string tail = t == nullptr || t->n == 0 ? "-" : Num(t->q90, "%.4g") + " / " + Num(t->max, "%.4g");
   md << "| " << MdEscape(runs.variants[c.variant]) << " | " << MdEscape(runs.config_planner[c.config]) << " | "
      << MdEscape(runs.config_options[c.config].empty() ? "-" : runs.config_options[c.config]) << " | " << c.n
-     << " | " << c.refused << " | " << success << " | " << (others.empty() ? "-" : MdEscape(others)) << " |";
+     << " | " << c.refused << " | " << success << " | " << tail << " | " << (others.empty() ? "-" : MdEscape(others)) << " |";
   tex << TexEscape(runs.variants[c.variant]) << " & " << TexEscape(runs.configs[c.config]) << " & " << c.n << " & "
       << c.refused << " & "
       << (evaluated > 0 ? Percent(Rate(c.success, evaluated)) + " [" + Percent(ci.lo) + ", " + Percent(ci.hi) + "]"
-                        : std::string("-"));
+                        : std::string("-"))
+      << " & " << TexEscape(tail);
   for (const char* m : kTableMetrics) {
     const int k = MetricIndex(runs, m);
     const std::string v = k < 0 ? "-" : MedianIqr(c.stats[static_cast<size_t>(k)]);

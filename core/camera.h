@@ -44,6 +44,11 @@ struct Camera {
   bool IsValid(std::string* error) const;
 };
 
+// True when the two cameras have the same five intrinsics (the image size aside).
+inline bool SameIntrinsics(const Camera& a, const Camera& b) {
+  return a.au == b.au && a.av == b.av && a.auv == b.auv && a.u0 == b.u0 && a.v0 == b.v0;
+}
+
 // Image s = [u1 v1 ... un vn] of the points X_o (target frame) seen by a camera with X_c = cTo X_o, and
 // their depths Z_j in the camera. Returns false when a point is at Z <= min_depth_m (behind the camera).
 bool ProjectPoints(const Camera& cam, const Pose& cTo, const Points3& X_o, ImageVec* s, PointVec* Z,

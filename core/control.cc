@@ -9,8 +9,9 @@ namespace vsplan {
 void ReferenceTrajectory::Evaluate(double t_s, ImageVec* s, ImageVec* ds, PointVec* Z) const {
   s->resize(image.dim());
   if (ds) ds->resize(image.dim());
-  double p = t_s, pdot = 1.0;
-  if (time_law.active()) time_law.Map(t_s, &p, &pdot);
+  const double t = t_s - t0_s;
+  double p = t, pdot = 1.0;
+  if (time_law.active()) time_law.Map(t, &p, &pdot);
   image.Evaluate(p, s->data(), ds ? ds->data() : nullptr);
   if (ds && time_law.active()) *ds *= pdot;
   if (Z) {

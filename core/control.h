@@ -20,7 +20,11 @@ struct ReferenceTrajectory {
   // The timing law (core/timing.h): inactive (uniform, the paper's) plays the splines on their own clock;
   // active (topp) plays them at p(t): s*(p(t)), ds*/dp pdot, Z*(p(t)).
   TimeLaw time_law;
-  double duration_s() const { return time_law.active() ? time_law.duration_s() : image.duration(); }
+  // The loop's time at which the splines' clock starts (0; a reference replanned at t_r starts at t_r:
+  // control.replan, planners/classic/replanning.h). Before it the reference holds its first sample.
+  double t0_s = 0.0;
+  // The loop's time at which the reference ends.
+  double duration_s() const { return t0_s + (time_law.active() ? time_law.duration_s() : image.duration()); }
   // s*(t), ds*/dt and Z*(t).
   void Evaluate(double t_s, ImageVec* s, ImageVec* ds, PointVec* Z) const;
 };

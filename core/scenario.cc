@@ -1,6 +1,7 @@
 #include "core/scenario.h"
 #include "core/yaml_util.h"
 #include "core/limits.h"
+#include "core/log.h"
 #include "core/text.h"
 
 #include <yaml-cpp/yaml.h>
@@ -339,26 +340,33 @@ struct Key {
   int S::*integer;           // or an integer in [lo, hi]
   Bound bound;
   Span span;
-  const char* choice[2];     // a flag written as a word: choice[0] sets it false, choice[1] true
+  // a flag written as a word: choice[0] sets it false, choice[1] true; with `integer`, one of up to three
+  // words stored as its index (choice[2] may be null)
+  const char* choice[4];
   int lo, hi;
 };
 
 template <class S>
 Key<S> Number(const char* name, double S::*field, Bound bound, Span span = Span::kNone) {
-  return {name, field, nullptr, nullptr, nullptr, bound, span, {nullptr, nullptr}, 0, 0};
+  return {name, field, nullptr, nullptr, nullptr, bound, span, {nullptr, nullptr, nullptr, nullptr}, 0, 0};
 }
 template <class S>
 Key<S> Flag(const char* name, bool S::*field) {
-  return {name, nullptr, field, nullptr, nullptr, Bound::kNone, Span::kNone, {nullptr, nullptr}, 0, 0};
+  return {name, nullptr, field, nullptr, nullptr, Bound::kNone, Span::kNone, {nullptr, nullptr, nullptr, nullptr}, 0, 0};
 }
 // One of two words, stored as a flag: `if_false` or `if_true`.
 template <class S>
 Key<S> Choice(const char* name, bool S::*field, const char* if_false, const char* if_true) {
-  return {name, nullptr, field, nullptr, nullptr, Bound::kNone, Span::kNone, {if_false, if_true}, 0, 0};
+  return {name, nullptr, field, nullptr, nullptr, Bound::kNone, Span::kNone, {if_false, if_true, nullptr, nullptr}, 0, 0};
+}
+// One of four words, stored as its index 0 to 3.
+template <class S>
+Key<S> Word(const char* name, int S::*field, const char* w0, const char* w1, const char* w2, const char* w3) {
+  return {name, nullptr, nullptr, nullptr, field, Bound::kNone, Span::kNone, {w0, w1, w2, w3}, 0, 3};
 }
 template <class S>
 Key<S> Seed(const char* name, std::uint64_t S::*field) {
-  return {name, nullptr, nullptr, field, nullptr, Bound::kNone, Span::kNone, {nullptr, nullptr}, 0, 0};
+  return {name, nullptr, nullptr, field, nullptr, Bound::kNone, Span::kNone, {nullptr, nullptr, nullptr, nullptr}, 0, 0};
 }
 template <class S>
 Key<S> Integer(const char* name, int S::*field, int lo, int hi) {
@@ -376,9 +384,18 @@ const Key<ControlSettings> kControlKeys[] = {
     Integer("horizon", &ControlSettings::horizon, 1, 50),
     Number("effort_weight", &ControlSettings::effort_weight, Bound::kNonNegative),
     // the Broyden-corrected interaction matrix of the feed-forward law (issue 12, planners/classic/broyden.h)
-    Choice("jacobian", &ControlSettings::jacobian_broyden, "model", "broyden"),
+    // and the on-line estimate of the intrinsics and depth scale (issue 26, planners/classic/adaptive.h)
+    Word("jacobian", &ControlSettings::jacobian, "model", "broyden", "adaptive", "auto"),
     Number("broyden_rate", &ControlSettings::broyden_rate, Bound::kPositive),
-    Number("broyden_min_motion_px", &ControlSettings::broyden_min_motion_px, Bound::kNonNegative)};
+    Number("broyden_min_motion_px", &ControlSettings::broyden_min_motion_px, Bound::kNonNegative),
+    Number("adaptive_min_motion_px", &ControlSettings::adaptive_min_motion_px, Bound::kNonNegative),
+    Number("adaptive_noise_px", &ControlSettings::adaptive_noise_px, Bound::kPositive),
+    Number("adaptive_prior_percent", &ControlSettings::adaptive_prior_percent, Bound::kPositive),
+    // receding-horizon replanning from the current image (issue 26, planners/classic/replanning.h)
+    Choice("replan", &ControlSettings::replan, "off", "on"),
+    Number("replan_error_px", &ControlSettings::replan_error_px, Bound::kPositive),
+    Number("replan_interval_s", &ControlSettings::replan_interval_s, Bound::kNonNegative),
+    Integer("replan_max", &ControlSettings::replan_max, 0, 10000)};
 const Key<NoiseSettings> kNoiseKeys[] = {Number("sigma_px", &NoiseSettings::sigma_px, Bound::kNonNegative),
                                          Seed("seed", &NoiseSettings::seed),
                                          Flag("quantise", &NoiseSettings::quantise)};
@@ -415,6 +432,22 @@ bool ReadChoice(const YAML::Node& v, const std::string& key, const Key<S>& k, bo
   return true;
 }
 
+// One of the words of k.choice into *out (its index).
+template <class S>
+bool ReadWord(const YAML::Node& v, const std::string& key, const Key<S>& k, int* out, Reader* rd) {
+  std::string word;
+  if (!rd->String(v, key, &word)) return false;
+  std::string expected;
+  for (int i = 0; i < 4 && k.choice[i] != nullptr; ++i) {
+    if (word == k.choice[i]) {
+      *out = i;
+      return true;
+    }
+    expected += std::string(expected.empty() ? "" : ", ") + k.choice[i];
+  }
+  return rd->Fail(key, "expected one of " + expected + ", got '" + word + "'");
+}
+
 // Reads the keys of the map `m` (the section `name`, keys already checked) into *out as their rows say.
 template <class S, std::size_t N>
 bool ReadKeys(const YAML::Node& m, const char* name, const Key<S> (&keys)[N], S* out, Reader* rd) {
@@ -424,12 +457,13 @@ bool ReadKeys(const YAML::Node& m, const char* name, const Key<S> (&keys)[N], S*
     const std::string key = Join(name, k.name);
     long long i = 0;
     const bool ok = k.number != nullptr    ? rd->Number(v, key, &(out->*k.number))
+                    : k.choice[0] != nullptr && k.integer != nullptr ? ReadWord(v, key, k, &(out->*k.integer), rd)
                     : k.choice[0] != nullptr ? ReadChoice(v, key, k, &(out->*k.flag), rd)
                     : k.flag != nullptr      ? rd->Bool(v, key, &(out->*k.flag))
                     : k.integer != nullptr   ? rd->Integer(v, key, k.lo, k.hi, &i)
                                              : rd->Unsigned64(v, key, &(out->*k.seed));
     if (!ok) return false;
-    if (k.integer != nullptr) out->*k.integer = static_cast<int>(i);
+    if (k.integer != nullptr && k.choice[0] == nullptr) out->*k.integer = static_cast<int>(i);
   }
   return true;
 }
@@ -717,6 +751,29 @@ bool ReadPlannerOptions(const YAML::Node& opts, Scenario* sc, Reader* rd) {
   return true;
 }
 
+// planner.poses: auto: from the images for a known target seen with a wrong camera (the paper's way), else given.
+void ResolveAutoPoses(Scenario* sc) {
+  sc->poses_from_images = sc->target_known && !SameIntrinsics(sc->camera_true, sc->camera_estimated);
+}
+
+// planner.poses: given with a known target and a calibration error: the plan ends at the estimated camera's image
+// of the desired pose, which is not the measured s*; the loop then settles away from it (goal_missed).
+void WarnGivenPosesWithCalibrationError(const Scenario& sc) {
+  if (!sc.target_known || SameIntrinsics(sc.camera_true, sc.camera_estimated)) return;
+  ImageVec s_true, s_est;
+  if (!ProjectPoints(sc.camera_true, sc.desired_T_target, sc.points_target, &s_true, nullptr) ||
+      !ProjectPoints(sc.camera_estimated, sc.desired_T_target, sc.points_target, &s_est, nullptr)) {
+    return;
+  }
+  double worst = 0.0;
+  for (int j = 0; j < s_true.size() / 2; ++j) worst = std::max(worst, (s_true.segment<2>(2 * j) - s_est.segment<2>(2 * j)).norm());
+  if (worst > sc.stop.convergence_px) {
+    LogWarn(sc.source + ": planner.poses: given with an estimated camera that differs from the true one: the plan ends "
+            "at the estimated camera's image of the desired pose, " + Num(worst) + " px from the measured desired image "
+            "(planner.poses: auto or from_images estimates the poses from the images and ends at it)");
+  }
+}
+
 // `planner` (optional).
 bool ReadPlanner(const YAML::Node& root, Scenario* sc, Reader* rd) {
   const YAML::Node pl = root["planner"];
@@ -725,10 +782,13 @@ bool ReadPlanner(const YAML::Node& root, Scenario* sc, Reader* rd) {
   if (pl["poses"].IsDefined()) {
     std::string src;
     if (!rd->String(pl["poses"], "planner.poses", &src)) return false;
-    if (src != "given" && src != "from_images") {
-      return rd->Fail("planner.poses", "expected given or from_images, got '" + src + "'");
+    if (src != "auto" && src != "given" && src != "from_images") {
+      return rd->Fail("planner.poses", "expected auto, given or from_images, got '" + src + "'");
     }
-    sc->poses_from_images = src == "from_images";
+    if (src != "auto") {
+      sc->poses_from_images = src == "from_images";
+      if (src == "given") WarnGivenPosesWithCalibrationError(*sc);
+    }
   }
   if (pl["name"].IsDefined() && !rd->String(pl["name"], "planner.name", &sc->planner)) return false;
   if (pl["options"].IsDefined() && !ReadPlannerOptions(pl["options"], sc, rd)) return false;
@@ -833,9 +893,10 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
     return false;
   }
   sc->source = source;
+  // planner.poses: auto unless the file says otherwise (ReadPlanner): the estimated camera is read first.
   if (!ReadNameAndDescription(root, source, sc, rd) || !ReadCamera(root, sc, rd) ||
       !ReadEstimatedCamera(root, sc, rd) || !ReadTarget(root, sc, rd) || !ReadPoses(root, sc, rd) ||
-      !ReadRobot(root, sc, rd) || !ReadPlanner(root, sc, rd) ||
+      !ReadRobot(root, sc, rd) || !(ResolveAutoPoses(sc), ReadPlanner(root, sc, rd)) ||
       !ReadSection(root, "control", kControlKeys, &sc->control, rd) ||
       !ReadSection(root, "noise", kNoiseKeys, &sc->noise, rd) ||
       !ReadSection(root, "stop", kStopKeys, &sc->stop, rd) || !ReadDisturbances(root, sc, rd) ||
@@ -997,16 +1058,19 @@ std::string BroydenProblem(const Scenario& sc) {
   if (sc.control.broyden_rate > 1.0) {
     return At("control.broyden_rate", "must be in (0, 1], got " + Num(sc.control.broyden_rate));
   }
-  if (!sc.control.jacobian_broyden) return "";
+  if (sc.control.jacobian == ControlSettings::kJacobianModel || sc.control.jacobian == ControlSettings::kJacobianAuto) {
+    return "";
+  }
+  const std::string law = sc.control.jacobian_broyden() ? "broyden" : "adaptive";
   if (sc.control.tracker_predictive) {
     return At("control.jacobian",
-              "broyden corrects the feed_forward tracker; control.tracker: predictive has its own model");
+              law + " corrects the feed_forward tracker; control.tracker: predictive has its own model");
   }
   if (sc.disturbances.latency_periods > 0) {
-    return At("control.jacobian", "broyden needs current images; disturbances.latency_periods must be 0");
+    return At("control.jacobian", law + " needs current images; disturbances.latency_periods must be 0");
   }
   if (sc.disturbances.frame_period_s > 1.5 * sc.control.period_s) {  // rounded to more than one period
-    return At("control.jacobian", "broyden needs an image every period; disturbances.frame_period_s must be at most control.period_s");
+    return At("control.jacobian", law + " needs an image every period; disturbances.frame_period_s must be at most control.period_s");
   }
   return "";
 }

@@ -53,9 +53,27 @@ struct ControlSettings {
   // `control.jacobian` (issue 12): model (default, the paper's Lhat) or broyden (Lhat plus a correction learned
   // from the image motion, planners/classic/broyden.h), with `control.broyden_rate` (in (0, 1]) and
   // `control.broyden_min_motion_px` (predicted image motion of a baseline before each update, px; 0: each period).
-  bool jacobian_broyden = false;
+  // `control.jacobian: adaptive` (issue 26): the model's form with the intrinsics and the depth scale estimated
+  // on line (planners/classic/adaptive.h), with `control.adaptive_min_motion_px`, `adaptive_noise_px` and
+  // `adaptive_prior_percent`.
+  // The default, auto (3), is adaptive where it applies (the feed_forward tracker, an image every period, no
+  // latency) and model elsewhere; an explicit broyden or adaptive where it does not apply is refused.
+  static constexpr int kJacobianModel = 0, kJacobianBroyden = 1, kJacobianAdaptive = 2, kJacobianAuto = 3;
+  int jacobian = kJacobianAuto;   // issue 26: the default that wins across the families (docs/simulation.md)
   double broyden_rate = 0.5;
   double broyden_min_motion_px = 5.0;
+  double adaptive_min_motion_px = 5.0;
+  double adaptive_noise_px = 1.0;
+  double adaptive_prior_percent = 50.0;
+  // `control.replan` (issue 26): off, or on: a new plan from the current measured image whenever some point is
+  // farther than `control.replan_error_px` from s*(t), at most once per `control.replan_interval_s` and
+  // `control.replan_max` times (planners/classic/replanning.h).
+  bool replan = true;
+  double replan_error_px = 10.0;
+  double replan_interval_s = 1.0;
+  int replan_max = 100;
+  bool jacobian_broyden() const { return jacobian == kJacobianBroyden; }
+  bool jacobian_adaptive() const { return jacobian == kJacobianAdaptive; }
   double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }
 };
 
@@ -117,8 +135,10 @@ struct Scenario {
   std::vector<std::string> unused_keys;
   double plan_max_time_s = 30.0;            // `planner.max_time_s`
   long plan_max_iterations = 1000000;       // `planner.max_iterations`
-  // `planner.poses`: given (default: the planner knows the initial and desired poses) or from_images (they
-  // are estimated from the measured images with the estimated camera, as the paper did).
+  // `planner.poses`: auto (default), given (the planner knows the initial and desired poses of the file) or
+  // from_images (they are estimated from the measured images with the estimated camera, as the paper did).
+  // auto is from_images for a known target whose estimated camera differs from the true one (issue 26: given
+  // poses then make the reference end at the estimated camera's prediction, not at the measured s*), else given.
   bool poses_from_images = false;
 
   ControlSettings control;      // `control`

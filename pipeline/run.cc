@@ -1,5 +1,7 @@
 #include "pipeline/run.h"
 
+#include <cstdio>
+
 #include <time.h>
 
 #include <chrono>
@@ -17,7 +19,9 @@
 #include "core/limits.h"
 #include "core/plugin.h"
 #include "estimators/estimators_module.h"
+#include "planners/classic/adaptive.h"
 #include "planners/classic/broyden.h"
+#include "planners/classic/replanning.h"
 #include "planners/classic/predictive.h"
 
 namespace vsplan {
@@ -353,6 +357,28 @@ std::string RunSizeProblem(const Scenario& sc, const PlanResult& plan, ControlLa
   return too_much.str();
 }
 
+// Issue 26: a known target's plan predicts its images with the estimated camera, so with a calibration error
+// (or noise) its first and last images are not the measured s_i and s*, and a loop that tracks it settles away
+// from s* (goal_missed). The planned images are moved by the two offsets, blended along the path (a smoothstep
+// of k / (N - 1)), so that the reference starts at s_i and ends at s* as measured, as an unknown target's does by
+// construction. Offsets below 1e-9 px are left alone (the exact camera without noise: the run is unchanged).
+// True when the images moved; *largest_px the larger end offset.
+bool AnchorPlanImages(const ImageVec& s_start, const ImageVec& s_end, PlanResult* plan, double* largest_px) {
+  const size_t N = plan->image_px.size();
+  *largest_px = 0.0;
+  if (N == 0 || plan->image_px.dim() != s_start.size() || s_start.size() != s_end.size()) return false;
+  const ImageVec d0 = s_start - ImageVec(plan->image_px.front()), d1 = s_end - ImageVec(plan->image_px.back());
+  *largest_px = std::max(d0.cwiseAbs().maxCoeff(), d1.cwiseAbs().maxCoeff());
+  if (!(*largest_px > 1e-9)) return false;
+  for (size_t k = 0; k < N; ++k) {
+    const double x = N > 1 ? static_cast<double>(k) / static_cast<double>(N - 1) : 1.0;
+    const double w = x * x * (3.0 - 2.0 * x);
+    Rows::MutableRow row = plan->image_px.mutable_row(k);
+    row += (1.0 - w) * d0 + w * d1;
+  }
+  return true;
+}
+
 // The tracking law's reference s*(t): the splines of the plan under the timing law (core/timing.h: uniform at
 // the scenario's period, or at the period the limits require, or topp), and the certificate of the continuous
 // reference (issue 15, docs/metrics.md reference_check). False (with *status, *why) when the run ends here;
@@ -415,6 +441,78 @@ std::unique_ptr<BroydenTracker> MakeBroydenTracker(const Scenario& sc, const Con
   bo.depth_scale = cs.depth_scale;
   bo.depth_bias_m = cs.depth_bias_m;
   return std::make_unique<BroydenTracker>(cs.camera, ref, bo);
+}
+
+// control.jacobian: adaptive (issue 26): the feed-forward law with the intrinsics and depth scale estimated on line.
+std::unique_ptr<AdaptiveTracker> MakeAdaptiveTracker(const Scenario& sc, const ControllerSetup& cs,
+                                                     const ReferenceTrajectory* ref) {
+  AdaptiveOptions ao;
+  ao.gain = cs.gain;
+  ao.feed_forward = cs.feed_forward;
+  ao.min_motion_px = sc.control.adaptive_min_motion_px;
+  ao.noise_px = sc.control.adaptive_noise_px;
+  ao.prior_percent = sc.control.adaptive_prior_percent;
+  ao.ramp_s = sc.control.ramp_s;
+  ao.depth_scale = cs.depth_scale;
+  ao.depth_bias_m = cs.depth_bias_m;
+  return std::make_unique<AdaptiveTracker>(cs.camera, ref, ao);
+}
+
+// control.jacobian: adaptive, or auto (the default) where the adaptive law applies: the feed_forward tracker, an
+// image every control period and no latency (what the on-line estimate pairs; the reader refuses an explicit
+// adaptive otherwise).
+bool AdaptiveApplies(const Scenario& sc) {
+  if (sc.control.jacobian_adaptive()) return true;
+  return sc.control.jacobian == ControlSettings::kJacobianAuto && !sc.control.tracker_predictive &&
+         sc.disturbances.latency_periods == 0 && !(sc.disturbances.frame_period_s > 1.5 * sc.control.period_s);
+}
+
+// control.replan: on (issue 26): a new plan from the current image, by the run's planner, with the camera the law
+// has (the estimated one, or the adaptive tracker's estimate); the reference it gives starts at t and lasts
+// duration_s. The known target's current pose comes from the image (the estimators' pose from points); an
+// unknown target is reconstructed again from the current and the desired image.
+ReplanFunction MakeReplanFunction(const Scenario& sc, const PlanningProblem& base, Planner* planner) {
+  return [&sc, base, planner](double t_s, const ImageVec& s, const Camera& cam, double duration_s,
+                              ReferenceTrajectory* ref, std::string* why) {
+    PlanningProblem p = base;
+    p.camera = cam;
+    p.initial_image_px = s;
+    const EstimatorsApi* est = Estimators(why);
+    if (est == nullptr) return false;
+    if (!sc.target_known) {
+      if (!ReconstructUnknownTarget(sc, *est, &p, why)) return false;
+    } else {
+      PoseEstimate e;
+      if (!est->estimate_pose(cam, sc.points_target, s, PoseOptions{}, &e)) {
+        *why = "the current pose: " + std::string(ToString(e.status)) + ": " + e.message;
+        return false;
+      }
+      p.desired_T_initial = p.desired_T_target * e.cTo.Inverse();
+    }
+    Termination term;
+    term.max_time_s = sc.plan_max_time_s;
+    term.max_iterations = sc.plan_max_iterations;
+    PlanResult plan = planner->Solve(p, term);
+    DropMalformedPath(p, &plan);
+    if (!plan.IsSolutionUsable() || plan.control != ControlLaw::kTracking) {
+      *why = std::string("the new plan: ") + ToString(plan.status) + ": " + plan.message;
+      return false;
+    }
+    double moved = 0.0;
+    if (sc.target_known) AnchorPlanImages(s, base.desired_image_px, &plan, &moved);
+    const double knots = static_cast<double>(std::max<size_t>(2, plan.image_px.size()));
+    ReferenceTrajectory fresh;
+    if (!BuildReference(plan, duration_s / (knots - 1.0), &fresh, why)) return false;
+    fresh.t0_s = t_s;
+    *ref = std::move(fresh);
+    return true;
+  };
+}
+
+// Replanning needs the planner's own problem from an image alone: not with an arm (the tracker does not see the
+// joints) nor with a timing law other than the uniform one.
+bool ReplanApplies(const Scenario& sc) {
+  return sc.control.replan && !sc.has_robot && !sc.timing.topp && !sc.timing.limits.Any();
 }
 
 // The simulator's setup: the true camera and arm (with the hand-eye error: the arm as it is differs from the
@@ -490,6 +588,7 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   out->reference.image.Clear();
   out->reference.depth.Clear();
   out->reference.time_law = TimeLaw{};
+  out->reference.t0_s = 0.0;
   out->summary = RunSummary{};
   Plan(sc, planner.get(), out, &st);
   RunSummary& sum = out->summary;
@@ -510,19 +609,48 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   std::string reference_note;
   std::unique_ptr<PredictiveTracker> predictive;
   std::unique_ptr<BroydenTracker> broyden;
+  std::unique_ptr<AdaptiveTracker> adaptive;
+  std::unique_ptr<ReplanningTracker> replanning;
   if (cs.law == ControlLaw::kTracking) {
     Status status = Status::kPlanningFailed;
     std::string why;
+    double anchored_px = 0.0;
+    const bool anchored = sc.target_known && sc.poses_from_images && out->plan.control == ControlLaw::kTracking &&
+                          AnchorPlanImages(out->problem.initial_image_px, out->problem.desired_image_px, &out->plan,
+                                           &anchored_px);
     if (!TrackingReference(sc, *out, &ref, &sum, &reference_note, &status, &why)) return st.EndWithoutLoop(status, why);
+    if (anchored && anchored_px > sc.stop.convergence_px) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "reference anchored to the measured images (its ends moved by up to %.3g px)", anchored_px);
+      reference_note += (reference_note.empty() ? "" : "; ") + std::string(buf);
+    }
     cs.reference = &ref;
     settle = ref.duration_s();
     max_time = ref.duration_s() + sc.stop.extra_time_s;
     if (sc.control.tracker_predictive) {
       predictive = MakePredictiveTracker(sc, &ref);
       cs.tracker = predictive.get();
-    } else if (sc.control.jacobian_broyden) {
+    } else if (sc.control.jacobian_broyden()) {
       broyden = MakeBroydenTracker(sc, cs, &ref);
       cs.tracker = broyden.get();
+    } else if (AdaptiveApplies(sc)) {
+      adaptive = MakeAdaptiveTracker(sc, cs, &ref);
+      cs.tracker = adaptive.get();
+    }
+    if (ReplanApplies(sc)) {
+      ReplanOptions ro;
+      ro.gain = cs.gain;
+      ro.feed_forward = cs.feed_forward;
+      ro.depth_scale = cs.depth_scale;
+      ro.depth_bias_m = cs.depth_bias_m;
+      ro.error_px = sc.control.replan_error_px;
+      ro.min_interval_s = sc.control.replan_interval_s;
+      ro.max_replans = sc.control.replan_max;
+      std::function<Camera()> camera_now;
+      if (adaptive) camera_now = [a = adaptive.get()] { return a->camera(); };
+      replanning = std::make_unique<ReplanningTracker>(cs.camera, &ref, MakeReplanFunction(sc, out->problem, planner.get()),
+                                                       ro, cs.tracker, std::move(camera_now));
+      cs.tracker = replanning.get();
     }
   }
   Controller controller(cs);
@@ -530,6 +658,13 @@ bool RunScenario(const Scenario& sc, const Registry& registry, const std::string
   RobotModel robot_true;
   const SimSetup sim = SimulationFor(sc, *out, st.robot, &robot_true, settle, max_time);
   SimulateAndScore(sc, sim, &controller, st, reference_note);
+  if (replanning && replanning->replans() + replanning->failed_replans() > 0) {
+    std::string& m = out->summary.message;
+    m += (m.empty() ? "" : "; ") + std::string("replanned ") + std::to_string(replanning->replans()) + " times";
+    if (replanning->failed_replans() > 0) {
+      m += " (" + std::to_string(replanning->failed_replans()) + " failed, the last: " + replanning->last_failure() + ")";
+    }
+  }
   return true;
 }
 

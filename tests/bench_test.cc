@@ -962,7 +962,8 @@ TEST_F(Bench, GeneratedCaseRerunsAlone) {
 TEST_F(Bench, PlannerRefusalIsARowWithInvalidInput) {
   const fs::path suite = Write("refused.yaml", "name: refused\nscenarios:\n  - file: " +
                                                    SourcePath("bench/scenarios/paper/fig10.yaml") +
-                                                   "\nplanners:\n  - name: potential_field\n");
+                                                   "\nplanners:\n  - name: potential_field\n"
+                                                   "variants:\n  - name: given\n    set: {planner.poses: given}\n");
   const fs::path out = RunSuite(suite, "refused", "--jobs 1");
   const std::string runs = Slurp(out / "runs.csv");
   EXPECT_NE(runs.find(",invalid_input,invalid_input,"), std::string::npos) << runs;

@@ -13,8 +13,12 @@
 namespace vsplan {
 namespace {
 
+// The paper's single plan and model matrix unless `sets` says otherwise (the defaults of issue 26 replan and
+// adapt: tests/robust_loop_test.cc).
 Scenario GeneratedCase(const std::string& family, std::uint64_t seed, long index,
-                       const std::vector<std::string>& sets = {}) {
+                       const std::vector<std::string>& extra_sets = {}) {
+  std::vector<std::string> sets = {"control.replan=off", "control.jacobian=model"};
+  sets.insert(sets.end(), extra_sets.begin(), extra_sets.end());
   FamilyConfig c;
   std::string yaml, error;
   EXPECT_TRUE(MakeFamilyConfig(family, seed, index + 1, {}, &c, &error)) << error;
@@ -99,10 +103,19 @@ TEST(BroydenTracker, SucceedsWhereTheModelInteractionMatrixIsUnstable) {
   EXPECT_EQ(out.summary.status, Status::kNotConverged);
 }
 
-// The default is the paper's law: `control.jacobian: model` is the run without the key, bit for bit.
-TEST(BroydenTracker, ModelIsTheDefault) {
-  const RunOutput a = RunCase(GeneratedCase("unknown_calibrated", 1, 3));
-  const RunOutput b = RunCase(GeneratedCase("unknown_calibrated", 1, 3, {"control.jacobian=model"}));
+// The default (issue 26) is the adaptive matrix: `control.jacobian: adaptive` is the run without the key, bit
+// for bit.
+TEST(BroydenTracker, AdaptiveIsTheDefault) {
+  FamilyConfig c;
+  std::string yaml, error;
+  ASSERT_TRUE(MakeFamilyConfig("unknown_calibrated", 1, 4, {}, &c, &error)) << error;
+  ASSERT_TRUE(GenerateCaseYaml(c, 3, &yaml, &error)) << error;
+  Scenario plain, adaptive;
+  ASSERT_TRUE(LoadScenarioFromString(yaml, "t", {}, &plain, &error)) << error;
+  ASSERT_TRUE(LoadScenarioFromString(yaml, "t", {"control.jacobian=adaptive"}, &adaptive, &error)) << error;
+  EXPECT_EQ(plain.control.jacobian, ControlSettings::kJacobianAuto);
+  const RunOutput a = RunCase(plain);
+  const RunOutput b = RunCase(adaptive);
   ASSERT_EQ(a.record.s_px.size(), b.record.s_px.size());
   for (size_t k = 0; k < a.record.s_px.size(); ++k) ASSERT_EQ(a.record.s_px[k], b.record.s_px[k]);
   EXPECT_EQ(a.summary.status, b.summary.status);
@@ -127,7 +140,7 @@ TEST(BroydenTracker, ScenarioRefusesWhatTheUpdateCannotPair) {
   Scenario sc;
   std::string error;
   EXPECT_TRUE(LoadScenario(path, {"control.jacobian=broyden", "control.broyden_rate=1"}, &sc, &error)) << error;
-  EXPECT_TRUE(sc.control.jacobian_broyden);
+  EXPECT_TRUE(sc.control.jacobian_broyden());
 }
 
 }  // namespace

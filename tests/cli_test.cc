@@ -303,8 +303,10 @@ TEST_F(Cli, MalformedYaml) { ExpectBadInput(Variant("malformed", "", "camera: [u
 // the initial image outside it; u0 = -1e6 puts every point outside.
 TEST_F(Cli, PlannerRefusalIsBadInputAndWritesNothing) {
   const std::string fig10 = testing_util::SourcePath("bench/scenarios/paper/fig10.yaml");
+  // With the file's poses the estimated camera (40 % error) predicts the initial image outside the image
+  // (planner.poses: auto estimates them from the images instead, and the plan succeeds).
   ExpectBadInput(fig10, "refuses the problem (invalid_input): a target point is outside the initial image",
-                 "--planner potential_field");
+                 "--planner potential_field --set planner.poses=given -qq");  // -qq: the warning about given poses
   ExpectBadInput(fig10, "invalid_input", "--planner potential_field --set camera.intrinsics.u0=-1e6");
 }
 

@@ -84,8 +84,10 @@ std::string Bits(const Scenario& sc) {
   d("control.gain", c.gain)("control.period_s", c.period_s)("control.reference_period_s", c.reference_period_s);
   d.Int("control.feed_forward", c.feed_forward)("control.ramp_s", c.ramp_s);
   d.Int("control.tracker_predictive", c.tracker_predictive).Int("control.horizon", c.horizon);
-  d("control.effort_weight", c.effort_weight).Int("control.jacobian_broyden", c.jacobian_broyden);
+  d("control.effort_weight", c.effort_weight).Int("control.jacobian", c.jacobian);
   d("control.broyden_rate", c.broyden_rate)("control.broyden_min_motion_px", c.broyden_min_motion_px);
+  d("control.adaptive_min_motion_px", c.adaptive_min_motion_px)("control.adaptive_noise_px", c.adaptive_noise_px);
+  d("control.adaptive_prior_percent", c.adaptive_prior_percent);
   d("noise.sigma_px", sc.noise.sigma_px).Int("noise.seed", static_cast<long long>(sc.noise.seed));
   d.Int("noise.quantise", sc.noise.quantise);
   d("stop.convergence_px", sc.stop.convergence_px)("stop.extra_time_s", sc.stop.extra_time_s);
@@ -172,6 +174,7 @@ TEST(GeneratedScenario, GeneratedScenarioIsTheLoadedText) {
     ExpectDirectIsLoaded("border_start", seed, 40);
     ExpectDirectIsLoaded("arm_workspace", seed, 12);
     ExpectDirectIsLoaded("unknown_calibrated", seed, 40);
+    ExpectDirectIsLoaded("unknown_uncalibrated", seed, 40);
   }
 }
 

@@ -78,12 +78,31 @@ control: {gain: 0.5, period_s: 0.04}
 TEST(HonestSuccess, SettlingAtTheEndOfAWronglyPlannedReferenceIsGoalMissed) {
   Scenario sc;
   std::string e;
-  ASSERT_TRUE(LoadScenarioFromString(kWrongReferenceScenario, "err_success_257px.yaml", {}, &sc, &e)) << e;
+  // planner.poses: given (the file's poses through the wrong camera), the paper's single plan and law.
+  ASSERT_TRUE(LoadScenarioFromString(kWrongReferenceScenario, "err_success_257px.yaml",
+                                     {"planner.poses=given", "control.replan=off", "control.jacobian=model"}, &sc, &e))
+      << e;
   const RunSummary s = RunIt(sc);
   EXPECT_EQ(s.plan_status, Status::kSuccess);
   EXPECT_EQ(s.status, Status::kGoalMissed) << s.message;
   EXPECT_GT(s.final_error_px, 100.0);
   EXPECT_NE(s.message.find("from the true desired image"), std::string::npos) << s.message;
+}
+
+// Issue 26: the same scenario with the defaults (planner.poses: auto estimates the poses from the images, the
+// reference is anchored to the measured s_i and s*) reaches the true desired image.
+TEST(HonestSuccess, KnownTargetWithACalibrationErrorReachesTheMeasuredDesiredImageByDefault) {
+  Scenario sc;
+  std::string e;
+  ASSERT_TRUE(LoadScenarioFromString(kWrongReferenceScenario, "err_success_257px.yaml", {}, &sc, &e)) << e;
+  EXPECT_TRUE(sc.poses_from_images);
+  const RunSummary s = RunIt(sc);
+  EXPECT_EQ(s.status, Status::kSuccess) << s.message;
+  EXPECT_LE(s.final_error_px, sc.stop.convergence_px);
+  // The exact camera keeps the file's poses.
+  Scenario exact;
+  ASSERT_TRUE(LoadScenarioFromString(kWrongReferenceScenario, "t.yaml", {"estimated_camera.error_percent=0"}, &exact, &e));
+  EXPECT_FALSE(exact.poses_from_images);
 }
 
 // Simulate directly: classical IBVS whose goal image (the measured s* it is given) is the true desired image
@@ -135,7 +154,8 @@ TEST(HonestSuccess, TimeLimitWithAGoalAwayFromTheTrueDesiredImageIsGoalMissed) {
 TEST(HonestSuccess, CalibrationErrorAndNoiseWithinTheAllowanceIsASuccess) {
   const Scenario sc = LoadPaperScenario("unknown_planar_correct",
                                         {"estimated_camera.error_percent=20", "noise.sigma_px=0.5",
-                                         "stop.convergence_px=1.5", "planner.poses=from_images"});
+                                         "stop.convergence_px=1.5", "planner.poses=from_images", "control.replan=off",
+                                         "control.jacobian=model"});
   const RunSummary s = RunIt(sc);
   EXPECT_EQ(s.status, Status::kSuccess) << s.message;
   EXPECT_GT(s.final_error_px, sc.stop.convergence_px);
