@@ -101,72 +101,49 @@ bool IsSelfOrParent(const fs::path& a, const fs::path& b) {
   return true;
 }
 
-}  // namespace
-
-bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* error) {
-  if (dir.empty()) {
-    *error = "--out: an empty folder name";
-    return false;
-  }
+// `/`, $HOME, the current folder or one of its parents: never an output, whatever is in it. One line in *why.
+bool IsForbiddenFolder(const fs::path& target, std::string* why) {
   std::error_code ec;
-  const fs::path given(dir);
-  const fs::file_status ls = fs::symlink_status(given, ec);
-  if (ec && ec != std::errc::no_such_file_or_directory) {
-    *error = dir + ": cannot inspect: " + ec.message();
-    return false;
-  }
-  if (!fs::exists(ls)) {
-    // Absent: fine, unless a parent on the way is a file (create_directories reports that later).
-    return true;
-  }
-  if (fs::is_symlink(ls)) {
-    *error = dir + ": is a symbolic link; give the folder itself as --out (refused, nothing changed)";
-    return false;
-  }
-  if (!fs::is_directory(ls)) {
-    *error = dir + ": exists and is not a folder (refused, nothing changed)";
-    return false;
-  }
-  const fs::path target = fs::canonical(given, ec);
-  if (ec) {
-    *error = dir + ": cannot resolve: " + ec.message();
-    return false;
-  }
   const fs::path cwd = fs::canonical(fs::current_path(ec), ec);
   if (!ec && IsSelfOrParent(target, cwd)) {
-    *error = dir + ": is the current folder or one of its parents (refused, nothing changed)";
-    return false;
+    *why = "is the current folder or one of its parents";
+    return true;
   }
   if (target == target.root_path()) {
-    *error = dir + ": is the root folder (refused, nothing changed)";
-    return false;
+    *why = "is the root folder";
+    return true;
   }
   if (const char* home = std::getenv("HOME")) {
     std::error_code hec;
     const fs::path h = fs::canonical(home, hec);
     if (!hec && target == h) {
-      *error = dir + ": is the home folder (refused, nothing changed)";
-      return false;
+      *why = "is the home folder";
+      return true;
     }
   }
-  // An empty folder is fine; otherwise it must be vsplan's, of the same kind, with only vsplan's files.
+  return false;
+}
+
+// An existing folder `target` (named `name` in messages): empty, or vsplan's, of `kind`, with only its files.
+bool CheckFolderContents(const fs::path& target, const std::string& name, OutputKind kind, std::string* error) {
+  std::error_code ec;
   std::vector<std::string> names;
   for (fs::directory_iterator it(target, ec), end; !ec && it != end; it.increment(ec)) {
     names.push_back(it->path().filename().string());
   }
   if (ec) {
-    *error = dir + ": cannot list: " + ec.message();
+    *error = name + ": cannot list: " + ec.message();
     return false;
   }
   if (names.empty()) return true;
   OutputKind found;
   if (!ReadMarker(target.string(), &found, nullptr)) {
-    *error = dir + ": exists and was not written by vsplan (no " + kOutputMarker +
+    *error = name + ": exists and was not written by vsplan (no " + kOutputMarker +
              "); refused, nothing changed: choose a new folder or remove it yourself";
     return false;
   }
   if (found != kind) {
-    *error = dir + ": is the output of `" + CommandName(found) + "`, not of `" + CommandName(kind) +
+    *error = name + ": is the output of `" + CommandName(found) + "`, not of `" + CommandName(kind) +
              "` (refused, nothing changed)";
     return false;
   }
@@ -178,10 +155,77 @@ bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* err
     if (n_foreign++ < 3) foreign += (foreign.empty() ? "" : ", ") + n;
   }
   if (n_foreign > 0) {
-    *error = dir + ": holds " + foreign + (n_foreign > 3 ? " and " + std::to_string(n_foreign - 3) + " more" : "") +
+    *error = name + ": holds " + foreign + (n_foreign > 3 ? " and " + std::to_string(n_foreign - 3) + " more" : "") +
              ", which vsplan did not write (refused, nothing changed)";
     return false;
   }
+  return true;
+}
+
+}  // namespace
+
+std::string ResolveOutputPath(const std::string& dir) {
+  if (dir.empty()) return "";
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(dir, ec);
+  if (ec) return "";
+  fs::path p = fs::weakly_canonical(absolute, ec);
+  if (ec) return "";
+  p = p.lexically_normal();
+  while (p.has_relative_path() && p.filename().empty()) p = p.parent_path();  // "new/" -> "new"
+  return p.string();
+}
+
+bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* error, std::string* resolved) {
+  if (dir.empty()) {
+    *error = "--out: an empty folder name";
+    return false;
+  }
+  std::error_code ec;
+  // A symbolic link given as --out is refused as such (the link, not its target, would be replaced).
+  const fs::file_status given = fs::symlink_status(dir, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
+    *error = dir + ": cannot inspect: " + ec.message();
+    return false;
+  }
+  if (!ec && fs::is_symlink(given)) {
+    *error = dir + ": is a symbolic link; give the folder itself as --out (refused, nothing changed)";
+    return false;
+  }
+  // Every other check is on the folder that would be written: `nothere/..` is the current folder.
+  const std::string path = ResolveOutputPath(dir);
+  if (path.empty()) {
+    *error = dir + ": cannot resolve the path (refused, nothing changed)";
+    return false;
+  }
+  // Messages name `dir`, and the folder it resolves to when that is not plain from `dir`.
+  std::string plain = fs::absolute(dir, ec).lexically_normal().string();
+  while (plain.size() > 1 && plain.back() == '/') plain.pop_back();
+  const std::string name = path == plain ? dir : dir + " (" + path + ")";
+  const fs::path target(path);
+  std::string why;
+  if (IsForbiddenFolder(target, &why)) {
+    *error = name + ": " + why + " (refused, nothing changed)";
+    return false;
+  }
+  const fs::file_status st = fs::symlink_status(target, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
+    *error = name + ": cannot inspect: " + ec.message();
+    return false;
+  }
+  if (!ec && fs::exists(st)) {
+    if (fs::is_symlink(st)) {
+      *error = name + ": is a symbolic link; give the folder itself as --out (refused, nothing changed)";
+      return false;
+    }
+    if (!fs::is_directory(st)) {
+      *error = name + ": exists and is not a folder (refused, nothing changed)";
+      return false;
+    }
+    if (!CheckFolderContents(target, name, kind, error)) return false;
+  }
+  // Absent: fine, unless a parent on the way is a file (create_directories reports that later).
+  if (resolved != nullptr) *resolved = path;
   return true;
 }
 

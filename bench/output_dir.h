@@ -35,10 +35,16 @@ std::string MarkerText(OutputKind kind, const std::string& extra_json = "");
 // Reads DIR/.vsplan-output; false when absent or not a marker. *kind is set on success.
 bool ReadMarker(const std::string& dir, OutputKind* kind, std::string* text);
 
-// May `dir` be used as an output of `kind`? True when it does not exist, is an empty folder, or is a folder of
-// that kind written by vsplan holding only its files. False with one line in *error otherwise (nothing
-// touched). The check resolves `dir` against the current folder.
-bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* error);
+// The folder an output path `dir` denotes, the one that is written: absolute, `.`, `..` and symbolic links
+// resolved on the part that exists (fs::weakly_canonical), no trailing slash. `nothere/..` is the current
+// folder. Empty when it cannot be resolved. Every check of an output folder and every writer of one use it.
+std::string ResolveOutputPath(const std::string& dir);
+
+// May `dir` be used as an output of `kind`? True when ResolveOutputPath(dir) does not exist, is an empty
+// folder, or is a folder of that kind written by vsplan holding only its files; never a symbolic link given as
+// `dir`, `/`, $HOME, the current folder or one of its parents. False with one line in *error otherwise
+// (nothing touched). On success *resolved (if given) receives ResolveOutputPath(dir), the folder to write.
+bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* error, std::string* resolved = nullptr);
 
 // An advisory lock (flock) on DIR/.vsplan-lock, held until the object dies. The holder writes its pid into the
 // file so that a second process can name it.

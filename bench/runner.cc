@@ -403,9 +403,9 @@ int LoadCheckedSuite(BenchRun* r, std::ostream& err) {
 // created, and locked for the whole run (a second process on it is refused and changes nothing).
 int LockFolder(BenchRun* r, FolderLock* lock, std::ostream& err) {
   std::string error;
-  r->dir = AbsolutePath(r->o.out_dir);
+  // The folder written is the folder checked (ResolveOutputPath: `nothere/..` is the current folder, refused).
+  if (!CheckOutputTarget(r->o.out_dir, OutputKind::kBench, &error, &r->dir)) return Fail(err, kExitBadInput, error);
   r->runs = r->dir + "/runs.csv";
-  if (!CheckOutputTarget(r->o.out_dir, OutputKind::kBench, &error)) return Fail(err, kExitBadInput, error);
   std::error_code ec;
   fs::create_directories(r->dir, ec);
   if (ec) return Fail(err, kExitIoError, r->dir + ": cannot create: " + ec.message());
@@ -771,18 +771,16 @@ int CheckMergeTarget(MergeRun* r, std::ostream& err) {
     return kExitBadInput;
   }
   {
-    std::error_code ec;
-    const fs::path target = fs::weakly_canonical(fs::absolute(out_dir, ec), ec);
+    const std::string target = ResolveOutputPath(out_dir);
     for (const auto& d : shard_dirs) {
-      std::error_code e2;
-      if (fs::weakly_canonical(fs::absolute(d, e2), e2) == target) {
+      if (ResolveOutputPath(d) == target) {
         err << "vsplan: bench merge: --out " << OneLineMessage(out_dir) << " is also a shard folder (refused, nothing changed)\n";
         return kExitBadInput;
       }
     }
   }
   OutputKind found;
-  if (r->mo.force && ReadMarker(AbsolutePath(out_dir), &found, nullptr) && found == OutputKind::kBench) {
+  if (r->mo.force && ReadMarker(ResolveOutputPath(out_dir), &found, nullptr) && found == OutputKind::kBench) {
     r->replace_kind = OutputKind::kBench;
   }
   std::string why;
@@ -951,7 +949,7 @@ int WriteMerged(MergeRun* r, std::ostream& out, std::ostream& err) {
         << " cases merged (--allow-partial)\n";
   }
   out << "bench merge: " << r->rows.size() << " cases from " << r->mo.shard_dirs.size()
-      << " shards: " << AbsolutePath(r->mo.out_dir) << '\n';
+      << " shards: " << ResolveOutputPath(r->mo.out_dir) << '\n';
   return kExitOk;
 }
 

@@ -184,14 +184,14 @@ struct SlurmPaths {
 // Checks the output targets and prepares DIR.slurm: new, or one written for the same number of tasks (then
 // only incomplete shards are resubmitted). kExitOk, or the exit code with the message on err.
 int PrepareWorkDir(const SlurmOptions& o, SlurmPaths* p, std::ostream& err) {
-  std::string error;
-  if (!CheckOutputTarget(o.out_dir, OutputKind::kMerge, &error)) {
+  std::string error, out;
+  // The folder the merge will write is the one checked (ResolveOutputPath, bench/output_dir.h).
+  if (!CheckOutputTarget(o.out_dir, OutputKind::kMerge, &error, &out)) {
     err << "vsplan: bench --slurm: " << OneLineMessage(error) << '\n';
     return kExitBadInput;
   }
   std::error_code ec;
-  p->out = fs::absolute(o.out_dir, ec).lexically_normal();
-  if (p->out.filename().empty()) p->out = p->out.parent_path();
+  p->out = out;
   p->work = p->out.string() + ".slurm";
   p->logs = p->work / "logs";
   p->shards = p->work / "shards";

@@ -213,19 +213,15 @@ bool WriteFolderAtomically(const std::string& dir, OutputKind kind,
                            const std::function<bool(const std::string&, std::string*)>& write, std::string* error,
                            bool* refused, OutputKind replace_kind) {
   if (refused != nullptr) *refused = false;
-  // Nothing is moved unless `dir` may be replaced: absent, empty, or a previous vsplan output of this kind.
-  if (!CheckOutputTarget(dir, replace_kind, error)) {
+  // Nothing is moved unless `dir` may be replaced: absent, empty, or a previous vsplan output of this kind. The
+  // folder written is the one checked (ResolveOutputPath: `nothere/..` is the current folder, refused).
+  std::string resolved;
+  if (!CheckOutputTarget(dir, replace_kind, error, &resolved)) {
     if (refused != nullptr) *refused = true;
     return false;
   }
   std::error_code ec;
-  fs::path target = fs::absolute(dir, ec);
-  if (ec) {
-    *error = dir + ": " + ec.message();
-    return false;
-  }
-  target = target.lexically_normal();
-  if (target.filename().empty()) target = target.parent_path();
+  const fs::path target(resolved);
   const fs::path parent = target.parent_path();
   fs::create_directories(parent, ec);
   if (ec) {
@@ -243,7 +239,7 @@ bool WriteFolderAtomically(const std::string& dir, OutputKind kind,
   fs::path old;
   if (existed) {
     // The check again, just before the move (the folder may have changed while we computed).
-    if (!CheckOutputTarget(dir, replace_kind, error)) {
+    if (!CheckOutputTarget(resolved, replace_kind, error)) {
       if (refused != nullptr) *refused = true;
       fs::remove_all(tmp, ec);
       return false;

@@ -845,6 +845,48 @@ TEST_F(Bench, MergeWithAMissingShardFailsUnlessAllowedPartial) {
   EXPECT_EQ(m["partial"], true);
 }
 
+// A suite of one case (known_planar x ibvs_classic): the smallest bench folder.
+fs::path OneCaseSuite(const fs::path& dir) {
+  const fs::path p = dir / "one.yaml";
+  std::ofstream(p) << "name: one\nscenarios:\n  - file: " << SourcePath("bench/scenarios/paper/known_planar.yaml")
+                   << "\nplanners:\n  - name: ibvs_classic\n";
+  return p;
+}
+
+// Issue 25, finding 1: `--out nothere/..` resolves to the current folder, and `new/../..` to its parent; bench,
+// merge and --slurm refuse them as such (they used to write into the folder, or replace it, for want of a
+// check on the path written).
+TEST_F(Bench, OutResolvingToTheCurrentFolderOrAParentIsRefused) {
+  const fs::path x = dir_ / "x";
+  fs::create_directories(x);
+  std::ofstream(x / "table.md") << "my table\n";
+  std::ofstream(x / "suite.yaml") << "my suite\n";
+  const fs::path suite = OneCaseSuite(dir_);
+  const fs::path shard = RunSuite(suite, "shard", "--jobs 1");
+  const std::string s = suite.string();
+  for (const std::string& args : std::vector<std::string>
+       {"bench " + s + " --out nothere/..", "bench " + s + " --out nothere/../ --jobs 1", "bench " + s + " --out new/../..",
+        "bench merge --out nothere/.. " + shard.string(), "bench merge --out new/../.. " + shard.string(),
+        "bench " + s + " --out nothere/.. --slurm 2 --dry-run"}) {
+    const std::string cmd = "cd " + x.string() + " && " + VSPLAN_BINARY + " " + args + " > " +
+                            (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << args;
+    const std::string err = Slurp(dir_ / "stderr");
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+    EXPECT_NE(err.find("is the current folder or one of its parents"), std::string::npos) << args << ": " << err;
+    ASSERT_TRUE(fs::exists(x)) << args;
+    EXPECT_EQ(Slurp(x / "table.md"), "my table\n") << args;
+    EXPECT_EQ(Slurp(x / "suite.yaml"), "my suite\n") << args;
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(x)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    EXPECT_EQ(names, (std::vector<std::string>{"suite.yaml", "table.md"})) << args;
+    EXPECT_TRUE(fs::exists(shard / "runs.csv")) << args;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "x.slurm"));
+}
+
 // `vsplan bench --slurm`, against a stand-in sbatch that records its arguments (the live cluster is
 // scripts/slurm_test.sh): the scripts, the job ids, the dependency, and a resubmission of the incomplete shards.
 TEST_F(Bench, SlurmWritesTheArrayAndTheMergeAndResubmitsOnlyIncompleteShards) {

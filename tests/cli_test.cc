@@ -1,4 +1,6 @@
 // The command line as a user meets it: exit codes, one-line messages, outputs written whole or not at all.
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -157,6 +159,43 @@ TEST_F(Cli, OutReplacesOnlyAPreviousRunOutput) {
   r = Vsplan("run " + sc + " --out " + (dir_ / "b").string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("vsplan bench"), std::string::npos) << r.err;
+}
+
+// Issue 25, finding 1: `--out nothere/..` names a folder that does not exist, but resolves to the current
+// folder, which the replacement used to empty. Every check is on the resolved folder, the one written.
+TEST_F(Cli, OutResolvingToTheCurrentFolderAParentOrHomeIsRefused) {
+  const fs::path x = dir_ / "x";
+  fs::create_directories(x / "thesis");
+  fs::copy_file(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"), x / "s.yaml");
+  std::ofstream(x / "thesis" / "ch1.tex") << "chapter one\n";
+  const fs::path home = dir_ / "home";
+  fs::create_directories(home);
+  std::ofstream(home / ".profile") << "x\n";
+  for (const std::string& out : std::vector<std::string>{"nothere/..", "nothere/../", "new/../..", "a/b/../../.",
+                                                         home.string() + "/nothere/.."}) {
+    const std::string cmd = "cd " + x.string() + " && HOME=" + home.string() + " " + VSPLAN_BINARY +
+                            " run s.yaml --out " + out + " > " + (dir_ / "stdout").string() + " 2> " +
+                            (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+    const std::string err = Slurp(dir_ / "stderr");
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find(out == home.string() + "/nothere/.." ? "home folder" : "current folder or one of its parents"),
+              std::string::npos)
+        << out << ": " << err;
+    EXPECT_EQ(Slurp(x / "thesis" / "ch1.tex"), "chapter one\n") << out;
+    EXPECT_TRUE(fs::exists(x / "s.yaml")) << out;
+    EXPECT_EQ(Slurp(home / ".profile"), "x\n") << out;
+    EXPECT_TRUE(fs::exists(dir_ / "x")) << out;
+  }
+  EXPECT_FALSE(fs::exists(x / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "summary.json"));
+  // A folder through a missing one is the folder itself: a previous run output there is still replaced.
+  ASSERT_EQ(Vsplan("run " + (x / "s.yaml").string() + " --out " + (dir_ / "o").string()).code, 0);
+  const Result again = Vsplan("run " + (x / "s.yaml").string() + " --out " + (dir_ / "o" / "nothere" / "..").string());
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(fs::exists(dir_ / "o" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "nothere"));
 }
 
 // summary.json is valid JSON whatever bytes the scenario's name holds (invalid UTF-8, quotes, control characters).
