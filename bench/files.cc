@@ -12,7 +12,27 @@ namespace vsplan {
 
 namespace fs = std::filesystem;
 
-AtomicFile::AtomicFile(const std::string& path) : path_(path), tmp_(path + ".tmp-" + std::to_string(::getpid())) {
+namespace {
+constexpr const char* kTemporaryTag = ".vsplan-tmp-";
+}  // namespace
+
+std::string TemporaryPath(const std::string& path) { return path + kTemporaryTag + std::to_string(::getpid()); }
+
+long TemporaryOwner(const std::string& name) {
+  const size_t at = name.rfind(kTemporaryTag);
+  if (at == std::string::npos || at == 0) return -1;
+  const std::string pid = name.substr(at + std::strlen(kTemporaryTag));
+  if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stol(pid);
+}
+
+bool IsTemporaryOf(const std::string& name, const std::string& base) {
+  return name.size() > base.size() && name.compare(0, base.size(), base) == 0 &&
+         name.compare(base.size(), std::strlen(kTemporaryTag), kTemporaryTag) == 0 && TemporaryOwner(name) >= 0 &&
+         name.rfind(kTemporaryTag) == base.size();
+}
+
+AtomicFile::AtomicFile(const std::string& path) : path_(path), tmp_(TemporaryPath(path)) {
   f_ = std::fopen(tmp_.c_str(), "wb");
 }
 

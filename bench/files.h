@@ -6,7 +6,17 @@
 
 namespace vsplan {
 
-// A file written under a temporary name (`path.tmp-PID`) and renamed onto `path` by Commit (after fflush and
+// The temporary name of `path` while it is written: `path.vsplan-tmp-PID`, a name no user picks, so that an
+// output folder's check (bench/output_dir.h) never takes a user's file for one of vsplan's temporaries.
+std::string TemporaryPath(const std::string& path);
+
+// True when `name` is `base.vsplan-tmp-PID` (PID: decimal digits), the temporary of file `base`.
+bool IsTemporaryOf(const std::string& name, const std::string& base);
+
+// The PID of a temporary name `X.vsplan-tmp-PID`, or -1 when `name` is not one.
+long TemporaryOwner(const std::string& name);
+
+// A file written under a temporary name (TemporaryPath) and renamed onto `path` by Commit (after fflush and
 // fsync, then an fsync of the folder), so that `path` holds the previous contents or the new ones, never a
 // part. Without Commit the temporary file is removed.
 class AtomicFile {
@@ -29,7 +39,7 @@ class AtomicFile {
 // fsync of a folder (after a rename or a create in it); best effort.
 void SyncFolder(const std::string& dir);
 
-// Writes `text` to `path` through `path.tmp-PID`, fsync and rename.
+// Writes `text` to `path` through TemporaryPath(path), fsync and rename.
 bool WriteFileAtomically(const std::string& path, const std::string& text, std::string* error);
 
 }  // namespace vsplan

@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/files.h"
+
 namespace vsplan {
 
 namespace fs = std::filesystem;
@@ -68,18 +70,34 @@ bool ReadMarker(const std::string& dir, OutputKind* kind, std::string* text) {
 
 namespace {
 
-// True when `name` is one of `kind`'s files, the marker, the lock, or a temporary file of one of them.
+// An OMPL log of a bench folder: ompl_GROUP.log (bench/ompl_log.h).
+bool IsOmplLog(const std::string& name) {
+  return name.size() > 9 && name.rfind("ompl_", 0) == 0 && name.compare(name.size() - 4, 4, ".log") == 0;
+}
+
+bool HasOmplLogs(OutputKind kind) { return kind != OutputKind::kRun && kind != OutputKind::kSlurm; }
+
+}  // namespace
+
+bool IsOwnTemporary(const std::string& name, OutputKind kind) {
+  const long pid = TemporaryOwner(name);
+  if (pid < 0) return false;
+  const std::string base = name.substr(0, name.rfind(".vsplan-tmp-"));
+  if (!IsTemporaryOf(name, base)) return false;
+  if (base == kOutputMarker || (HasOmplLogs(kind) && IsOmplLog(base))) return true;
+  const auto& names = OutputFileNames(kind);
+  return std::find(names.begin(), names.end(), base) != names.end();
+}
+
+namespace {
+
+// True when `name` is one of `kind`'s files, the marker, the lock, or a temporary file of one of them
+// (`NAME.vsplan-tmp-PID` only: `plan.csv.tmp-mine` is a user's file).
 bool IsOwnFile(const std::string& name, OutputKind kind) {
   if (name == kOutputMarker || name == kLockFile) return true;
-  // The OMPL logs of a bench folder: ompl_GROUP.log (bench/ompl_log.h), and their temporary files.
-  if (kind != OutputKind::kRun && kind != OutputKind::kSlurm && name.rfind("ompl_", 0) == 0 &&
-      (name.size() > 9 && (name.compare(name.size() - 4, 4, ".log") == 0 || name.find(".log.tmp-") != std::string::npos))) {
-    return true;
-  }
-  for (const auto& f : OutputFileNames(kind)) {
-    if (name == f || name.rfind(f + ".tmp-", 0) == 0) return true;
-  }
-  return false;
+  if (HasOmplLogs(kind) && IsOmplLog(name)) return true;
+  const auto& names = OutputFileNames(kind);
+  return std::find(names.begin(), names.end(), name) != names.end() || IsOwnTemporary(name, kind);
 }
 
 const char* CommandName(OutputKind kind) {
@@ -226,6 +244,30 @@ bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* err
   }
   // Absent: fine, unless a parent on the way is a file (create_directories reports that later).
   if (resolved != nullptr) *resolved = path;
+  return true;
+}
+
+bool RemoveStaleTemporaries(const std::string& dir, OutputKind kind, std::vector<std::string>* removed,
+                            std::string* error) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code sec;
+    const bool file = fs::is_regular_file(fs::symlink_status(it->path(), sec));
+    if (file && IsOwnTemporary(it->path().filename().string(), kind)) stale.push_back(it->path());
+  }
+  if (ec) {
+    *error = dir + ": cannot list: " + ec.message();
+    return false;
+  }
+  std::sort(stale.begin(), stale.end());
+  for (const fs::path& p : stale) {
+    if (!fs::remove(p, ec) && ec) {
+      *error = p.string() + ": cannot remove a stale temporary file: " + ec.message();
+      return false;
+    }
+    removed->push_back(p.filename().string());
+  }
   return true;
 }
 

@@ -24,8 +24,8 @@ enum class OutputKind {
 
 const char* ToString(OutputKind kind);
 
-// The names a folder of `kind` may hold besides the marker and the lock (temporary files `NAME.tmp-PID`
-// included by the check).
+// The names a folder of `kind` may hold besides the marker and the lock (their temporary files
+// `NAME.vsplan-tmp-PID`, bench/files.h, included by the check).
 const std::vector<std::string>& OutputFileNames(OutputKind kind);
 
 // The marker's text for `kind`: one line of JSON, {"vsplan_output": "run", ...}. `extra_json` (a JSON object's
@@ -45,6 +45,15 @@ std::string ResolveOutputPath(const std::string& dir);
 // `dir`, `/`, $HOME, the current folder or one of its parents. False with one line in *error otherwise
 // (nothing touched). On success *resolved (if given) receives ResolveOutputPath(dir), the folder to write.
 bool CheckOutputTarget(const std::string& dir, OutputKind kind, std::string* error, std::string* resolved = nullptr);
+
+// True when `name` is a temporary file of one of `kind`'s files (`plan.csv.vsplan-tmp-PID`, bench/files.h).
+bool IsOwnTemporary(const std::string& name, OutputKind kind);
+
+// Removes the temporary files of `kind` (IsOwnTemporary) that DIR holds: those of a killed vsplan process.
+// Called with DIR's exclusive lock held (FolderLock), so no live vsplan process is writing them. Returns the
+// names removed; one that cannot be removed is reported in *error (false).
+bool RemoveStaleTemporaries(const std::string& dir, OutputKind kind, std::vector<std::string>* removed,
+                            std::string* error);
 
 // An advisory lock (flock) on DIR/.vsplan-lock, held until the object dies. The holder writes its pid into the
 // file so that a second process can name it.

@@ -410,6 +410,11 @@ int LockFolder(BenchRun* r, FolderLock* lock, std::ostream& err) {
   fs::create_directories(r->dir, ec);
   if (ec) return Fail(err, kExitIoError, r->dir + ": cannot create: " + ec.message());
   if (!lock->Acquire(r->dir, /*exclusive=*/true, &error)) return Fail(err, kExitBadInput, error);
+  // The temporaries of a killed run (runs.csv.vsplan-tmp-PID of a kill during the final sort): nobody else
+  // writes here while the lock is held.
+  std::vector<std::string> stale;
+  if (!RemoveStaleTemporaries(r->dir, OutputKind::kBench, &stale, &error)) return Fail(err, kExitIoError, error);
+  for (const auto& name : stale) LogInfo("bench: " + r->dir + ": removed " + name + " (a temporary of a killed run)");
   std::error_code ec2;
   r->exists = fs::exists(r->runs, ec2);
   if (r->exists && !r->o.resume) {

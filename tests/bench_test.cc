@@ -887,6 +887,30 @@ TEST_F(Bench, OutResolvingToTheCurrentFolderOrAParentIsRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "x.slurm"));
 }
 
+// Issue 25, finding 7: a kill during the final sort left runs.csv.vsplan-tmp-PID (then runs.csv.tmp-PID) behind
+// for good; --resume, holding the folder's lock, removes vsplan's temporaries. A user's file named like the old
+// temporaries is not taken for one: the folder is refused and the file kept.
+TEST_F(Bench, ResumeRemovesTheTemporariesOfAKilledRunAndNoUserFile) {
+  const fs::path suite = OneCaseSuite(dir_);
+  const fs::path out = RunSuite(suite, "o", "--jobs 1");
+  const std::string runs_before = Slurp(out / "runs.csv");
+  const std::vector<std::string> stale = {"runs.csv.vsplan-tmp-999999", "table.md.vsplan-tmp-4",
+                                          "ompl_known_planar.log.vsplan-tmp-77", ".vsplan-output.vsplan-tmp-5"};
+  for (const auto& n : stale) std::ofstream(out / n) << "partial";
+  const Result r = Vsplan("bench " + suite.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const auto& n : stale) EXPECT_FALSE(fs::exists(out / n)) << n;
+  EXPECT_EQ(Slurp(out / "runs.csv"), runs_before);
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find("tmp"), std::string::npos) << e.path();
+  }
+  std::ofstream(out / "runs.csv.tmp-mine") << "mine\n";
+  const Result mine = Vsplan("bench " + suite.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(mine.code, 2) << mine.err;
+  EXPECT_NE(mine.err.find("runs.csv.tmp-mine"), std::string::npos) << mine.err;
+  EXPECT_EQ(Slurp(out / "runs.csv.tmp-mine"), "mine\n");
+}
+
 // `vsplan bench --slurm`, against a stand-in sbatch that records its arguments (the live cluster is
 // scripts/slurm_test.sh): the scripts, the job ids, the dependency, and a resubmission of the incomplete shards.
 TEST_F(Bench, SlurmWritesTheArrayAndTheMergeAndResubmitsOnlyIncompleteShards) {

@@ -198,6 +198,29 @@ TEST_F(Cli, OutResolvingToTheCurrentFolderAParentOrHomeIsRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "o" / "nothere"));
 }
 
+// Issue 25, finding 7: vsplan's temporaries are `NAME.vsplan-tmp-PID`; a user's `plan.csv.tmp-mine` is the
+// user's file, and a run folder holding it is refused, not replaced with the file removed.
+TEST_F(Cli, AUserFileNamedLikeAnOldTemporaryIsNeverRemoved) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const fs::path out = dir_ / "o";
+  ASSERT_EQ(Vsplan("run " + sc + " --planner straight_line --out " + out.string()).code, 0);
+  for (const char* name : {"plan.csv.tmp-mine", "summary.json.tmp-1", "plan.csv.vsplan-tmp-x1"}) {
+    std::ofstream(out / name) << "mine\n";
+    const Result r = Vsplan("run " + sc + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+    EXPECT_EQ(Slurp(out / name), "mine\n") << name;
+    EXPECT_NE(Slurp(out / "summary.json").find("straight_line"), std::string::npos);
+    fs::remove(out / name);
+  }
+  // vsplan's own temporary (a killed run's) is recognised: the folder is replaced.
+  std::ofstream(out / "plan.csv.vsplan-tmp-12345") << "partial";
+  const Result r = Vsplan("run " + sc + " --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "plan.csv.vsplan-tmp-12345"));
+  EXPECT_NE(Slurp(out / "summary.json").find("potential_field"), std::string::npos);
+}
+
 // summary.json is valid JSON whatever bytes the scenario's name holds (invalid UTF-8, quotes, control characters).
 TEST_F(Cli, SummaryJsonIsValidJsonForAnyName) {
   std::string text = Slurp(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"));
