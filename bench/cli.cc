@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@ struct CliArgs {
   MergeOptions merge;  // bench merge
 
   std::string family, generate_out;  // generate
+  bool generate_force = false;
   // --seed and --index are read as text and parsed strictly (CLI11 would wrap -1 and overflow silently).
   std::string generate_seed_text = "1", generate_index_text;
   std::vector<std::string> params;
@@ -147,7 +149,9 @@ CLI::App* DefineGenerate(CLI::App* app, CliArgs* a) {
   generate->add_option("--seed", a->generate_seed_text, "Family seed (default 1)");
   generate->add_option("--index", a->generate_index_text, "Case index, from 0")->required();
   generate->add_option("--param", a->params, "Family parameter key=value (repeatable)");
-  generate->add_option("--out", a->generate_out, "Scenario file to write")->required();
+  generate->add_option("--out", a->generate_out, "Scenario file to write (replaces only a previous output of generate)")
+      ->required();
+  generate->add_flag("--force", a->generate_force, "Replace an existing regular file that generate did not write");
   generate->footer(Footer("vsplan generate random_displacement --seed 7 --index 3 --out case3.yaml", kIoCode));
   return generate;
 }
@@ -282,6 +286,40 @@ bool GenerateParams(const CliArgs& a, long long index, std::vector<std::pair<std
   return true;
 }
 
+// May `vsplan generate --out PATH` replace PATH? Absent: yes. A symbolic link, a FIFO, a device, a folder:
+// never. A regular file: when its first line is a generated case's header (kGeneratedHeader), or with --force.
+bool CheckGenerateTarget(const std::string& path, bool force, std::string* why) {
+  namespace fs = std::filesystem;
+  if (path.empty()) {
+    *why = "--out: an empty file name (give the scenario file to write)";
+    return false;
+  }
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory || (!ec && !fs::exists(st))) {
+    return true;  // absent (a file on the way is reported when the folders are created)
+  }
+  if (ec) {
+    *why = path + ": cannot inspect: " + ec.message() + " (refused, nothing changed)";
+    return false;
+  }
+  if (fs::is_symlink(st) || !fs::is_regular_file(st)) {
+    const char* what = fs::is_symlink(st) ? "a symbolic link" : fs::is_directory(st) ? "a folder"
+                       : fs::is_fifo(st) ? "a FIFO" : fs::is_character_file(st) || fs::is_block_file(st) ? "a device"
+                       : "not a regular file";
+    *why = path + ": is " + what + "; --out replaces only a regular file (refused, nothing changed)";
+    return false;
+  }
+  if (force) return true;
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  std::getline(in, first);
+  if (first.rfind(kGeneratedHeader, 0) == 0) return true;
+  *why = path + ": exists and was not written by vsplan generate (its first line is not '" +
+         std::string(kGeneratedHeader) + "...'); refused, nothing changed (--force replaces it)";
+  return false;
+}
+
 int RunGenerate(const CliArgs& a, std::ostream& out, std::ostream& err) {
   std::uint64_t seed = 1;
   long long index = 0;
@@ -300,6 +338,10 @@ int RunGenerate(const CliArgs& a, std::ostream& out, std::ostream& err) {
   std::string yaml, why;
   if (!GenerateParams(a, index, &kv, &count, &why) || !MakeFamilyConfig(a.family, seed, count, kv, &config, &why) ||
       !GenerateCaseYaml(config, index, &yaml, &why)) {
+    Fail(err, "generate: " + why);
+    return kExitBadInput;
+  }
+  if (!CheckGenerateTarget(a.generate_out, a.generate_force, &why)) {
     Fail(err, "generate: " + why);
     return kExitBadInput;
   }
