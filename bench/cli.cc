@@ -1,7 +1,11 @@
 #include "bench/cli.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <climits>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -458,6 +462,39 @@ int RunRun(const CliArgs& a, const Registry& registry, std::ostream& out, std::o
 }
 
 }  // namespace
+
+bool StandardOutput::Flush() {
+  const char* p = pbase();
+  size_t n = static_cast<size_t>(pptr() - pbase());
+  while (n > 0 && error_ == 0) {
+    const ssize_t w = ::write(1, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      error_ = w < 0 ? errno : EIO;
+      break;
+    }
+    p += w;
+    n -= static_cast<size_t>(w);
+  }
+  setp(buf_, buf_ + sizeof buf_);  // written, or dropped after a failure
+  return error_ == 0;
+}
+
+StandardOutput::int_type StandardOutput::overflow(int_type c) {
+  if (!Flush()) return traits_type::eof();
+  if (!traits_type::eq_int_type(c, traits_type::eof())) {
+    *pptr() = traits_type::to_char_type(c);
+    pbump(1);
+  }
+  return traits_type::not_eof(c);
+}
+
+int FinishStandardOutput(int code, StandardOutput& out, std::ostream& err) {
+  if (out.Flush()) return code;
+  if (code != kExitOk && code != kExitCheckFailed) return code;  // already failed, with its own line
+  err << "vsplan: standard output: write failed: " << std::strerror(out.error()) << '\n';
+  return kExitIoError;
+}
 
 int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"vsplan: path planning for robust image-based visual servoing"};

@@ -279,6 +279,22 @@ TEST_F(Cli, GenerateReplacesOnlyItsOwnOutputAndNeverANonRegularFile) {
   }
 }
 
+// Issue 25, finding 5: a failed write on standard output is exit 3 with one line, not exit 0.
+TEST_F(Cli, AWriteErrorOnStandardOutputIsExit3) {
+  if (!fs::is_character_file("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  for (const std::string& args : std::vector<std::string>{"list planners", "list planners --verbose", "--version",
+                                                          "-q run " + sc + " --out " + (dir_ / "r").string()}) {
+    const std::string cmd = std::string(VSPLAN_BINARY) + " " + args + " > /dev/full 2> " + (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 3) << args;
+    const std::string err = Slurp(dir_ / "stderr");
+    EXPECT_EQ(err, "vsplan: standard output: write failed: No space left on device\n") << args;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "r" / "summary.json"));  // the run's files were written; its result line was not
+  EXPECT_EQ(Vsplan("list planners").code, 0);
+}
+
 // summary.json is valid JSON whatever bytes the scenario's name holds (invalid UTF-8, quotes, control characters).
 TEST_F(Cli, SummaryJsonIsValidJsonForAnyName) {
   std::string text = Slurp(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"));
