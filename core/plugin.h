@@ -26,8 +26,10 @@ using PluginEntry = int (*)(Registry*, int);
 constexpr const char* kLogEntryPoint = "vsplan_attach_log";
 using LogEntry = void (*)(const LogHost*);
 
-// dlopen()s `path` and calls its entry point on `registry`. False with *error naming the file and the problem
-// (not found, no entry point, refused, a planner name already taken). The library stays loaded.
+// dlopen()s `path` and calls its entry point on `registry`. `path` is a file: a name without a slash is the
+// file in the current folder (`p.so` is `./p.so`), never a library found on the search path. False with
+// *error naming the file and the problem (not found, no entry point, refused, a planner name already taken).
+// The library stays loaded.
 bool LoadPlugin(const std::string& path, Registry* registry, std::string* error);
 
 // Built-in modules (issue 13). The heavy planner families (OMPL, NLopt) and the estimators (OpenCV, Ceres) are

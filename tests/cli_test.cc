@@ -295,6 +295,27 @@ TEST_F(Cli, AWriteErrorOnStandardOutputIsExit3) {
   EXPECT_EQ(Vsplan("list planners").code, 0);
 }
 
+// Issue 25, finding 6: `--plugin NAME` without a slash is the file NAME in the current folder, never a library
+// of that name on the search path (`libm.so.6` used to load the system's libm).
+TEST_F(Cli, PluginWithoutASlashIsTheFileInTheCurrentFolder) {
+  const std::string cmd_head = "cd " + dir_.string() + " && " + VSPLAN_BINARY;
+  const auto run = [&](const std::string& args) {
+    const int status = std::system((cmd_head + " " + args + " > /dev/null 2> " + (dir_ / "stderr").string()).c_str());
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", Slurp(dir_ / "stderr")};
+  };
+  Result r = run("--plugin libm.so.6 list planners");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("./libm.so.6: cannot load plugin"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No such file"), std::string::npos) << r.err;
+  // A file of that name in the current folder is the one loaded (here: not a library, so refused naming it).
+  std::ofstream(dir_ / "p.so") << "not a library\n";
+  r = run("--plugin p.so list planners");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("./p.so: cannot load plugin"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("No such file"), std::string::npos) << r.err;
+}
+
 // summary.json is valid JSON whatever bytes the scenario's name holds (invalid UTF-8, quotes, control characters).
 TEST_F(Cli, SummaryJsonIsValidJsonForAnyName) {
   std::string text = Slurp(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"));
