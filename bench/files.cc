@@ -34,6 +34,7 @@ bool IsTemporaryOf(const std::string& name, const std::string& base) {
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path), tmp_(TemporaryPath(path)) {
   f_ = std::fopen(tmp_.c_str(), "wb");
+  if (f_ == nullptr) write_errno_ = errno;
 }
 
 AtomicFile::~AtomicFile() {
@@ -44,7 +45,10 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::Write(const std::string& s) {
-  if (f_ != nullptr && !s.empty() && std::fwrite(s.data(), 1, s.size(), f_) != s.size()) failed_ = true;
+  if (f_ != nullptr && !s.empty() && std::fwrite(s.data(), 1, s.size(), f_) != s.size()) {
+    if (!failed_) write_errno_ = errno;
+    failed_ = true;
+  }
 }
 
 void SyncFolder(const std::string& dir) {
@@ -57,14 +61,22 @@ void SyncFolder(const std::string& dir) {
 
 bool AtomicFile::Commit(std::string* error) {
   if (f_ == nullptr) {
-    *error = path_ + ": cannot open '" + tmp_ + "' for writing: " + std::strerror(errno);
+    *error = path_ + ": cannot open '" + tmp_ + "' for writing: " + std::strerror(write_errno_);
     return false;
   }
+  errno = write_errno_;
   bool ok = !failed_ && std::fflush(f_) == 0 && ::fsync(::fileno(f_)) == 0;
-  ok = std::fclose(f_) == 0 && ok;
+  int e = errno;
+  const bool closed = std::fclose(f_) == 0;
+  if (ok && !closed) e = errno;
+  ok = closed && ok;
   f_ = nullptr;
-  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    *error = path_ + ": write failed: " + std::strerror(errno);
+  if (ok && std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    ok = false;
+    e = errno;
+  }
+  if (!ok) {
+    *error = path_ + ": write failed" + (e != 0 ? std::string(": ") + std::strerror(e) : std::string());
     std::remove(tmp_.c_str());
     return false;
   }

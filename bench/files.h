@@ -34,6 +34,7 @@ class AtomicFile {
   std::string path_, tmp_;
   std::FILE* f_ = nullptr;
   bool failed_ = false;
+  int write_errno_ = 0;  // errno of the failed open or of the first failed write
 };
 
 // fsync of a folder (after a rename or a create in it); best effort.

@@ -153,7 +153,9 @@ bool CheckFolderContents(const fs::path& target, const std::string& name, Output
     *error = name + ": cannot list: " + ec.message();
     return false;
   }
-  if (names.empty()) return true;
+  // Empty; or, for a bench, holding only the lock of a vsplan bench that is creating it (the lock then refuses
+  // this process naming the other, instead of "not written by vsplan").
+  if (names.empty() || (kind == OutputKind::kBench && names.size() == 1 && names[0] == kLockFile)) return true;
   OutputKind found;
   if (!ReadMarker(target.string(), &found, nullptr)) {
     *error = name + ": exists and was not written by vsplan (no " + kOutputMarker +
@@ -275,7 +277,8 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
 }
 
-bool FolderLock::Acquire(const std::string& dir, bool exclusive, std::string* error) {
+bool FolderLock::Acquire(const std::string& dir, bool exclusive, std::string* error, bool* in_use) {
+  if (in_use != nullptr) *in_use = false;
   const std::string path = dir + "/" + kLockFile;
   // A reader opens an existing lock file only: it never creates files in a folder it reads.
   const int fd = exclusive ? ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)
@@ -291,6 +294,7 @@ bool FolderLock::Acquire(const std::string& dir, bool exclusive, std::string* er
     const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
     ::close(fd);
     if (e == EWOULDBLOCK) {
+      if (in_use != nullptr) *in_use = true;
       std::string pid = n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string("?");
       while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
       *error = dir + ": in use by vsplan process " + (pid.empty() ? "?" : pid) + " (lock " + path +

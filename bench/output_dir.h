@@ -66,8 +66,9 @@ class FolderLock {
   FolderLock(FolderLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
 
   // exclusive: a writer (bench run); shared: a reader (a shard being merged). Fails at once, without waiting,
-  // with "DIR: in use by vsplan process PID (lock DIR/.vsplan-lock)" when another process holds it.
-  bool Acquire(const std::string& dir, bool exclusive, std::string* error);
+  // with "DIR: in use by vsplan process PID (lock DIR/.vsplan-lock)" when another process holds it (*in_use
+  // set, if given), or with the system's reason when the lock file cannot be opened or locked.
+  bool Acquire(const std::string& dir, bool exclusive, std::string* error, bool* in_use = nullptr);
   bool held() const { return fd_ >= 0; }
 
  private:

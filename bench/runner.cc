@@ -409,7 +409,11 @@ int LockFolder(BenchRun* r, FolderLock* lock, std::ostream& err) {
   std::error_code ec;
   fs::create_directories(r->dir, ec);
   if (ec) return Fail(err, kExitIoError, r->dir + ": cannot create: " + ec.message());
-  if (!lock->Acquire(r->dir, /*exclusive=*/true, &error)) return Fail(err, kExitBadInput, error);
+  bool in_use = false;
+  // Another vsplan on the folder: bad input (nothing changed); a lock that cannot be created: an I/O error.
+  if (!lock->Acquire(r->dir, /*exclusive=*/true, &error, &in_use)) {
+    return Fail(err, in_use ? kExitBadInput : kExitIoError, error);
+  }
   // The temporaries of a killed run (runs.csv.vsplan-tmp-PID of a kill during the final sort): nobody else
   // writes here while the lock is held.
   std::vector<std::string> stale;

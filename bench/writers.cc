@@ -3,8 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,21 +22,30 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// errno is cleared when a file is opened (Opened), so that a failed write or close names its own reason.
 bool Close(std::ofstream& f, const std::string& path, std::string* error) {
   f.close();
   if (!f) {
-    *error = path + ": write failed";
+    const int e = errno;
+    *error = path + ": write failed" + (e != 0 ? std::string(": ") + std::strerror(e) : std::string());
     return false;
   }
   return true;
 }
 
-bool WriteTextFile(const std::string& path, const std::string& text, std::string* error) {
-  std::ofstream f(path, std::ios::binary);
+bool Opened(const std::ofstream& f, const std::string& path, std::string* error) {
   if (!f) {
-    *error = path + ": cannot open for writing";
+    const int e = errno;
+    *error = path + ": cannot open for writing" + (e != 0 ? std::string(": ") + std::strerror(e) : std::string());
     return false;
   }
+  errno = 0;
+  return true;
+}
+
+bool WriteTextFile(const std::string& path, const std::string& text, std::string* error) {
+  std::ofstream f(path, std::ios::binary);
+  if (!Opened(f, path, error)) return false;
   f << text;
   return Close(f, path, error);
 }
@@ -47,10 +58,7 @@ void PointHeader(std::ostream& os, int n, const char* prefix) {
 
 bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std::string& path, std::string* error) {
   std::ofstream f(path);
-  if (!f) {
-    *error = path + ": cannot open for writing";
-    return false;
-  }
+  if (!Opened(f, path, error)) return false;
   const RunRecord& r = run.record;
   const int n = r.s_px.empty() ? 0 : static_cast<int>(r.s_px[0].size() / 2);
   f << "t_s";
@@ -89,10 +97,7 @@ bool WriteTrajectoryCsv(const RunOutput& run, const RobotModel* robot, const std
 
 bool WritePlanCsv(const RunOutput& run, const RobotModel* robot, const std::string& path, std::string* error) {
   std::ofstream f(path);
-  if (!f) {
-    *error = path + ": cannot open for writing";
-    return false;
-  }
+  if (!Opened(f, path, error)) return false;
   const PlanResult& p = run.plan;
   const int n = p.image_px.empty() ? 0 : static_cast<int>(p.image_px[0].size() / 2);
   f << "k,tx_m,ty_m,tz_m,tux_rad,tuy_rad,tuz_rad";
@@ -170,10 +175,7 @@ bool WriteSummaryJson(const RunSummary& s, const std::string& path, std::string*
   // Options of the scenario that the planner run did not take (a planner swap): listed, never silent.
   j["unused_keys"] = s.unused_keys;
   std::ofstream f(path, std::ios::binary);
-  if (!f) {
-    *error = path + ": cannot open for writing";
-    return false;
-  }
+  if (!Opened(f, path, error)) return false;
   // Invalid UTF-8 in a name (a scenario in another encoding) is written as U+FFFD: the file stays valid JSON.
   f << j.dump(2, ' ', false, Json::error_handler_t::replace) << '\n';
   return Close(f, path, error);

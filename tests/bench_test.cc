@@ -911,6 +911,23 @@ TEST_F(Bench, ResumeRemovesTheTemporariesOfAKilledRunAndNoUserFile) {
   EXPECT_EQ(Slurp(out / "runs.csv.tmp-mine"), "mine\n");
 }
 
+// Issue 25, finding 8: of two fresh `vsplan bench` on one folder, the one that finds the other's lock (and no
+// marker yet) names that process, instead of calling the folder "not written by vsplan".
+TEST_F(Bench, AFolderAnotherBenchIsCreatingNamesThatProcess) {
+  const fs::path out = dir_ / "new";
+  fs::create_directories(out);
+  FolderLock holder;  // this test process plays the bench that just created the folder and locked it
+  std::string why;
+  ASSERT_TRUE(holder.Acquire(out.string(), /*exclusive=*/true, &why)) << why;
+  const Result r = Vsplan("bench " + OneCaseSuite(dir_).string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("in use by vsplan process " + std::to_string(::getpid())), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{".vsplan-lock"});
+}
+
 // `vsplan bench --slurm`, against a stand-in sbatch that records its arguments (the live cluster is
 // scripts/slurm_test.sh): the scripts, the job ids, the dependency, and a resubmission of the incomplete shards.
 TEST_F(Bench, SlurmWritesTheArrayAndTheMergeAndResubmitsOnlyIncompleteShards) {

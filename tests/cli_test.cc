@@ -295,6 +295,20 @@ TEST_F(Cli, AWriteErrorOnStandardOutputIsExit3) {
   EXPECT_EQ(Vsplan("list planners").code, 0);
 }
 
+// Issue 25, finding 8: a file that cannot be written says why (here: the file size limit, EFBIG).
+TEST_F(Cli, AFailedWriteNamesTheSystemsReason) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const fs::path out = dir_ / "r";
+  const std::string cmd = "(trap '' XFSZ; ulimit -f 4; exec " + std::string(VSPLAN_BINARY) + " run " + sc +
+                          " --out " + out.string() + ") > /dev/null 2> " + (dir_ / "stderr").string();
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 3);
+  const std::string err = Slurp(dir_ / "stderr");
+  EXPECT_NE(err.find(": write failed: File too large"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // Issue 25, finding 6: `--plugin NAME` without a slash is the file NAME in the current folder, never a library
 // of that name on the search path (`libm.so.6` used to load the system's libm).
 TEST_F(Cli, PluginWithoutASlashIsTheFileInTheCurrentFolder) {
