@@ -22,6 +22,13 @@ std::string Token(const std::string& s) {
   return o.empty() ? "-" : o;
 }
 
+// The experiment's setup block: the group, and the suite's text referred to (suite.yaml beside the log).
+std::string SetupText(const ManifestInfo& info, const std::string& group) {
+  return "scenario group " + Token(group) + " of the suite in suite.yaml beside this log (" +
+         std::to_string(info.suite_text.size()) + " bytes, cases_hash " +
+         Token(info.cases_hash.empty() ? "-" : info.cases_hash) + ")\n";
+}
+
 }  // namespace
 
 std::string OmplLogName(const std::string& group) {
@@ -73,8 +80,9 @@ bool WriteOmplLogs(const std::string& dir, const ManifestInfo& info, const Runs&
     os << "cases_hash TEXT = " << Token(info.cases_hash.empty() ? "-" : info.cases_hash) << "\n";
     os << "Running on " << Token(Hostname()) << "\n";
     os << "Starting at " << Utc(info.started, "%Y-%b-%d %H:%M:%S") << "\n";
-    os << "<<<|\n" << info.suite_text << (info.suite_text.empty() || info.suite_text.back() == '\n' ? "" : "\n")
-       << "|>>>\n";
+    // The setup block names the suite, whose text is once in the folder (suite.yaml, manifest.json), not in
+    // every log: a suite of N scenario files writes N logs, each of the size of its own group's runs.
+    os << "<<<|\n" << SetupText(info, runs.groups[g]) << "|>>>\n";
     os << "<<<|\n" << CpuModel() << "\n|>>>\n";
     os << info.ompl_seed << " is the random seed\n";
     os << info.plan_time_limit_s << " seconds per run\n";

@@ -928,6 +928,41 @@ TEST_F(Bench, AFolderAnotherBenchIsCreatingNamesThatProcess) {
   EXPECT_EQ(names, std::vector<std::string>{".vsplan-lock"});
 }
 
+// Issue 25, finding 3: every scenario file is a group with its own ompl_GROUP.log, and each log held the whole
+// suite text: output quadratic in the suite. Each log now holds its own experiment only (the suite text is
+// once in the folder, suite.yaml): no log of a suite of many files is larger than the log of that file alone.
+TEST_F(Bench, OmplLogsAreLinearInTheNumberOfScenarioFiles) {
+  const int n = 60;
+  const std::string text = Slurp(SourcePath("bench/scenarios/paper/known_planar.yaml"));
+  fs::create_directories(dir_ / "cases");
+  std::string items;
+  for (int i = 0; i < n; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "c%03d.yaml", i);
+    std::ofstream(dir_ / "cases" / name) << text;
+    items += "  - file: " + (dir_ / "cases" / name).string() + "\n";
+  }
+  const std::string planners = "planners:\n  - name: ibvs_classic\n";
+  const fs::path many = Write("many.yaml", "name: many\nscenarios:\n" + items + planners);
+  const fs::path one = Write("one.yaml", "name: many\nscenarios:\n" + items.substr(0, items.find('\n') + 1) + planners);
+  const fs::path out_many = RunSuite(many, "many", "--jobs 2"), out_one = RunSuite(one, "one", "--jobs 1");
+  const std::vector<fs::path> logs = OmplLogs(out_many), alone = OmplLogs(out_one);
+  ASSERT_EQ(logs.size(), static_cast<size_t>(n));
+  ASSERT_EQ(alone.size(), 1u);
+  const auto size_alone = fs::file_size(alone[0]);
+  const auto suite_size = fs::file_size(out_many / "suite.yaml");
+  ASSERT_GT(suite_size, 4096u) << "the suite text must weigh against one log for this test to tell";
+  std::uintmax_t total = 0;
+  for (const auto& log : logs) {
+    OmplLog parsed;
+    ASSERT_TRUE(ParseOmplLog(Slurp(log), &parsed)) << log;
+    EXPECT_LE(fs::file_size(log), size_alone + 256) << log;  // timing digits and the suite's size may differ
+    EXPECT_EQ(Slurp(log).find(items.substr(0, items.find('\n'))), std::string::npos) << "the suite text in " << log;
+    total += fs::file_size(log);
+  }
+  EXPECT_LE(total, static_cast<std::uintmax_t>(n) * (size_alone + 256));
+}
+
 // `vsplan bench --slurm`, against a stand-in sbatch that records its arguments (the live cluster is
 // scripts/slurm_test.sh): the scripts, the job ids, the dependency, and a resubmission of the incomplete shards.
 TEST_F(Bench, SlurmWritesTheArrayAndTheMergeAndResubmitsOnlyIncompleteShards) {
