@@ -351,9 +351,7 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
     }
   } catch (const YAML::Exception& e) {
     ok = false;
-    const std::string where = e.mark.is_null() ? "" : "line " + std::to_string(e.mark.line + 1) + ", column " +
-                                                          std::to_string(e.mark.column + 1) + ": ";
-    if (error) *error = OneLineMessage(path + ": " + where + "invalid YAML: " + e.msg);
+    if (error) *error = OneLineMessage(path + ": " + YamlErrorText(e));
     return false;
   } catch (const std::exception& e) {
     ok = false;

@@ -13,6 +13,9 @@ constexpr long long kMaxPlanPoses = 100000;
 // Every duration key (control.period_s, control.reference_period_s, stop.extra_time_s, stop.max_time_s,
 // stop.max_wall_s, planner.max_time_s, disturbances.frame_period_s): at most this, about 11.6 days.
 constexpr double kMaxTimeS = 1e6;
+// `noise.sigma_px`: at most this (1e6 px, far beyond any image). Larger, the noise draws overflow to inf
+// (1e308 px: "non-finite input" from the planner, without the key).
+constexpr double kMaxNoiseSigmaPx = 1e6;
 // Default of `stop.max_wall_s`: the wall-clock limit of one simulation (a safety net; a run within
 // kMaxSimSteps takes seconds).
 constexpr double kDefaultMaxWallS = 600.0;

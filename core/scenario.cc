@@ -204,7 +204,7 @@ bool ApplyOverride(YAML::Node* root, const std::string& ov, std::string* err, st
   try {
     value = YAML::Load(ov.substr(eq + 1));
   } catch (const YAML::Exception& e) {
-    *err = name + ": the value is not valid YAML (" + e.msg + ")";
+    *err = name + ": the value is not valid YAML (" + YamlErrorMessage(e) + ")";
     return false;
   }
   if (!root->IsDefined() || root->IsNull()) root->reset(YAML::Node(YAML::NodeType::Map));
@@ -272,6 +272,12 @@ std::string TargetShapeProblem(const Points3& X) {
     for (int k = j + 1; k < n; ++k) extent = std::max(extent, (X.col(j) - X.col(k)).norm());
   }
   if (!(extent > 0.0)) return "all the points coincide";
+  if (!std::isfinite(extent)) {  // the distances overflow: name the coordinate, not "inf m"
+    Eigen::Index row = 0, col = 0;
+    X.cwiseAbs().maxCoeff(&row, &col);
+    return "point " + std::to_string(col + 1) + " has a coordinate of " + Num(X(row, col)) +
+           " m: the target spans more than the " + Num(kMaxTargetExtentM) + " m allowed";
+  }
   if (!(extent <= kMaxTargetExtentM)) {
     return "the target spans " + Num(extent) + " m, more than the " + Num(kMaxTargetExtentM) + " m allowed";
   }
@@ -915,6 +921,15 @@ std::string PosesProblem(const Scenario& sc) {
   if (!problem.empty()) return At("initial", problem);
   problem = ImageSpreadProblem(sc.camera_true, sc.desired_T_target, sc.points_target, "desired");
   if (problem.empty()) problem = ImageSpreadProblem(sc.camera_true, initial_T_target, sc.points_target, "initial");
+  if (problem.empty()) return "";
+  // The camera's skew alone may squeeze the image (auv 1e6 px): then it, not the target, is named.
+  Camera unskewed = sc.camera_true;
+  unskewed.auv = 0.0;
+  if (sc.camera_true.auv != 0.0 && ImageSpreadProblem(unskewed, sc.desired_T_target, sc.points_target, "desired").empty() &&
+      ImageSpreadProblem(unskewed, initial_T_target, sc.points_target, "initial").empty()) {
+    return At("camera.intrinsics.auv", Num(sc.camera_true.auv) + " px: this skew squeezes the target's images: " +
+                                           problem + " (with auv = 0 they are spread enough)");
+  }
   return At(TargetKey(sc), problem);
 }
 
@@ -1012,9 +1027,15 @@ std::string BroydenProblem(const Scenario& sc) {
 }
 
 // The bounds of the sections the loop consumes (their key tables, and the disturbances).
+// `noise.sigma_px` at most kMaxNoiseSigmaPx (core/limits.h): beyond it the draws overflow.
+std::string NoiseProblem(const NoiseSettings& n) {
+  if (!(n.sigma_px > kMaxNoiseSigmaPx)) return "";
+  return "noise.sigma_px: must be <= " + Num(kMaxNoiseSigmaPx) + " px, got " + Num(n.sigma_px);
+}
+
 std::string SectionsProblem(const Scenario& sc) {
   for (const std::string& p : {SectionBoundProblem("control", kControlKeys, sc.control), BroydenProblem(sc),
-                               SectionBoundProblem("noise", kNoiseKeys, sc.noise),
+                               SectionBoundProblem("noise", kNoiseKeys, sc.noise), NoiseProblem(sc.noise),
                                SectionBoundProblem("stop", kStopKeys, sc.stop), DisturbancesProblem(sc.disturbances)}) {
     if (!p.empty()) return p;
   }
@@ -1091,9 +1112,7 @@ bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
     }
   } catch (const YAML::Exception& e) {
     ok = false;
-    err = e.mark.is_null() ? "invalid YAML: " + e.msg
-                           : "line " + std::to_string(e.mark.line + 1) + ", column " +
-                                 std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg;
+    err = YamlErrorText(e);
   } catch (const std::exception& e) {
     ok = false;
     err = std::string("internal error while reading the scenario: ") + e.what();

@@ -5,7 +5,23 @@
 #include <algorithm>
 #include <set>
 
+#include <yaml-cpp/depthguard.h>
+
 namespace vsplan {
+
+std::string YamlErrorMessage(const YAML::Exception& e) {
+  if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e)) {
+    return "nested too deeply: " + std::to_string(deep->depth()) +
+           " levels of lists and maps reached, the parser's limit (yaml-cpp: " + e.msg + ")";
+  }
+  return e.msg;
+}
+
+std::string YamlErrorText(const YAML::Exception& e) {
+  const std::string where = e.mark.is_null() ? "" : "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                                        std::to_string(e.mark.column + 1) + ": ";
+  return where + "invalid YAML: " + YamlErrorMessage(e);
+}
 
 std::string DescribeYaml(const YAML::Node& n) {
   if (!n.IsDefined()) return "nothing";

@@ -14,6 +14,12 @@ std::string DescribeYaml(const YAML::Node& n);
 // "a.b" from "a" and "b" ("b" when the path is empty): key paths in messages.
 std::string JoinKey(const std::string& path, const std::string& key);
 
+// yaml-cpp's message of a parse error, naming the depth when the nesting is too deep (yaml-cpp's
+// DeepRecursion says only "bad file").
+std::string YamlErrorMessage(const YAML::Exception& e);
+// "line L, column C: invalid YAML: MESSAGE" (without the position when yaml-cpp gives none).
+std::string YamlErrorText(const YAML::Exception& e);
+
 // Strict parse of a whole scalar as a finite decimal double (ParseDecimal, core/text.h). Sets *problem.
 bool ParseFiniteDouble(const YAML::Node& n, double* out, std::string* problem);
 

@@ -315,6 +315,20 @@ TEST(ScenarioTest, OtherBounds) {
   ExpectError(Replace(kFull, "options: {gamma: 2,", "options: {gamma: [2],"), {"planner.options.gamma"});
 }
 
+// Issue 25, finding 8: each message names the key and the value that is wrong, not a consequence of it.
+TEST(ScenarioTest, MessagesNameTheKeyAndTheValue) {
+  // Huge noise overflowed the draws: "non-finite input" from the planner, without the key.
+  ExpectError(Replace(kFull, "sigma_px: 0.25", "sigma_px: 1e308"), {"noise.sigma_px: must be <= 1e+06 px, got 1e+308"});
+  // A coordinate of 1e300 m: the distances overflow; "the target spans inf m" named no value.
+  ExpectError(Replace(kFull, "[-0.1, -0.1, 0], [0.1, -0.1, 0]", "[-0.1, -0.1, 0], [1e300, -0.1, 0]"),
+              {"target.points_m: point 2 has a coordinate of 1e+300 m", "more than the 1e+06 m allowed"});
+  // A skew of 1e6 px squeezes the images onto a line: the camera's key, not target.size_m.
+  ExpectError(Replace(kFull, "auv: 1.5", "auv: 1e6"), {"camera.intrinsics.auv: 1e+06 px", "with auv = 0"});
+  // 100,000 nested lists: yaml-cpp says "bad file"; the message says the nesting is too deep.
+  ExpectError("camera: " + std::string(100000, '['), {"invalid YAML: nested too deeply"});
+  ExpectError(kFull, {"nested too deeply"}, {"noise.sigma_px=" + std::string(3000, '[')});
+}
+
 TEST(ScenarioTest, MalformedYamlDoesNotThrow) {
   Scenario sc;
   std::string error;
@@ -556,7 +570,7 @@ TEST(ScenarioTest, DegenerateTargetsAreRejectedWithTheReason) {
   ExpectError(with("[[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [0.1, 0.1, 0]]"),
               {"target.points_m", "points 3 and 4 coincide"});
   ExpectError(kMinimal, {"target.size_m", "degenerate in the desired image", "at least 1 px"}, {"target.size_m=1e-12"});
-  ExpectError(kMinimal, {"target.size_m", "the target spans inf m, more than the 1e+06 m allowed"},
+  ExpectError(kMinimal, {"target.size_m", "has a coordinate of -5e+299 m", "more than the 1e+06 m allowed"},
               {"target.size_m=1e300"});
   // The spread is measured in the image: a target 1 km away is as degenerate as a tiny one.
   ExpectError(kMinimal, {"target.size_m", "degenerate in the desired image"},
