@@ -80,13 +80,13 @@ LoadedModule& LoadLocked(const std::string& module) {
 }  // namespace
 
 bool LoadPlugin(const std::string& given, Registry* registry, std::string* error) {
-  // A name without a slash is the file in the current folder, as a user expects: dlopen would search the
-  // library path for it (`--plugin libm.so.6` loading the system's libm).
-  const std::string path = given.find('/') == std::string::npos ? "./" + given : given;
   if (given.empty()) {
     if (error) *error = "--plugin: an empty path";
     return false;
   }
+  // A name without a slash is the file in the current folder, as a user expects: dlopen would search the
+  // library path for it (`--plugin libm.so.6` loading the system's libm).
+  const std::string path = given.find('/') == std::string::npos ? "./" + given : given;
   void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* why = ::dlerror();
