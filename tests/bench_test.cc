@@ -928,6 +928,19 @@ TEST_F(Bench, AFolderAnotherBenchIsCreatingNamesThatProcess) {
   EXPECT_EQ(names, std::vector<std::string>{".vsplan-lock"});
 }
 
+// Issue 25, finding 8: a lock file that cannot be opened (a read-only folder; here, as the tests may run as
+// root, a folder in the lock file's place) is an I/O error, exit 3 with the system's reason, not bad input.
+TEST_F(Bench, ALockThatCannotBeOpenedIsAnIoError) {
+  const fs::path suite = OneCaseSuite(dir_);
+  const fs::path out = RunSuite(suite, "o", "--jobs 1");
+  fs::remove(out / ".vsplan-lock");
+  fs::create_directory(out / ".vsplan-lock");
+  const Result r = Vsplan("bench " + suite.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find(".vsplan-lock: cannot open: Is a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 // Issue 25, finding 3: every scenario file is a group with its own ompl_GROUP.log, and each log held the whole
 // suite text: output quadratic in the suite. Each log now holds its own experiment only (the suite text is
 // once in the folder, suite.yaml): no log of a suite of many files is larger than the log of that file alone.
