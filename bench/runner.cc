@@ -403,13 +403,22 @@ int LoadCheckedSuite(BenchRun* r, std::ostream& err) {
 // created, and locked for the whole run (a second process on it is refused and changes nothing).
 int LockFolder(BenchRun* r, FolderLock* lock, std::ostream& err) {
   std::string error;
-  r->dir = AbsolutePath(r->o.out_dir);
+  // The folder written is the folder checked (ResolveOutputPath: `nothere/..` is the current folder, refused).
+  if (!CheckOutputTarget(r->o.out_dir, OutputKind::kBench, &error, &r->dir)) return Fail(err, kExitBadInput, error);
   r->runs = r->dir + "/runs.csv";
-  if (!CheckOutputTarget(r->o.out_dir, OutputKind::kBench, &error)) return Fail(err, kExitBadInput, error);
   std::error_code ec;
   fs::create_directories(r->dir, ec);
   if (ec) return Fail(err, kExitIoError, r->dir + ": cannot create: " + ec.message());
-  if (!lock->Acquire(r->dir, /*exclusive=*/true, &error)) return Fail(err, kExitBadInput, error);
+  bool in_use = false;
+  // Another vsplan on the folder: bad input (nothing changed); a lock that cannot be created: an I/O error.
+  if (!lock->Acquire(r->dir, /*exclusive=*/true, &error, &in_use)) {
+    return Fail(err, in_use ? kExitBadInput : kExitIoError, error);
+  }
+  // The temporaries of a killed run (runs.csv.vsplan-tmp-PID of a kill during the final sort): nobody else
+  // writes here while the lock is held.
+  std::vector<std::string> stale;
+  if (!RemoveStaleTemporaries(r->dir, OutputKind::kBench, &stale, &error)) return Fail(err, kExitIoError, error);
+  for (const auto& name : stale) LogInfo("bench: " + r->dir + ": removed " + name + " (a temporary of a killed run)");
   std::error_code ec2;
   r->exists = fs::exists(r->runs, ec2);
   if (r->exists && !r->o.resume) {
@@ -771,18 +780,16 @@ int CheckMergeTarget(MergeRun* r, std::ostream& err) {
     return kExitBadInput;
   }
   {
-    std::error_code ec;
-    const fs::path target = fs::weakly_canonical(fs::absolute(out_dir, ec), ec);
+    const std::string target = ResolveOutputPath(out_dir);
     for (const auto& d : shard_dirs) {
-      std::error_code e2;
-      if (fs::weakly_canonical(fs::absolute(d, e2), e2) == target) {
+      if (ResolveOutputPath(d) == target) {
         err << "vsplan: bench merge: --out " << OneLineMessage(out_dir) << " is also a shard folder (refused, nothing changed)\n";
         return kExitBadInput;
       }
     }
   }
   OutputKind found;
-  if (r->mo.force && ReadMarker(AbsolutePath(out_dir), &found, nullptr) && found == OutputKind::kBench) {
+  if (r->mo.force && ReadMarker(ResolveOutputPath(out_dir), &found, nullptr) && found == OutputKind::kBench) {
     r->replace_kind = OutputKind::kBench;
   }
   std::string why;
@@ -951,7 +958,7 @@ int WriteMerged(MergeRun* r, std::ostream& out, std::ostream& err) {
         << " cases merged (--allow-partial)\n";
   }
   out << "bench merge: " << r->rows.size() << " cases from " << r->mo.shard_dirs.size()
-      << " shards: " << AbsolutePath(r->mo.out_dir) << '\n';
+      << " shards: " << ResolveOutputPath(r->mo.out_dir) << '\n';
   return kExitOk;
 }
 

@@ -845,6 +845,137 @@ TEST_F(Bench, MergeWithAMissingShardFailsUnlessAllowedPartial) {
   EXPECT_EQ(m["partial"], true);
 }
 
+// A suite of one case (known_planar x ibvs_classic): the smallest bench folder.
+fs::path OneCaseSuite(const fs::path& dir) {
+  const fs::path p = dir / "one.yaml";
+  std::ofstream(p) << "name: one\nscenarios:\n  - file: " << SourcePath("bench/scenarios/paper/known_planar.yaml")
+                   << "\nplanners:\n  - name: ibvs_classic\n";
+  return p;
+}
+
+// Issue 25, finding 1: `--out nothere/..` resolves to the current folder, and `new/../..` to its parent; bench,
+// merge and --slurm refuse them as such (they used to write into the folder, or replace it, for want of a
+// check on the path written).
+TEST_F(Bench, OutResolvingToTheCurrentFolderOrAParentIsRefused) {
+  const fs::path x = dir_ / "x";
+  fs::create_directories(x);
+  std::ofstream(x / "table.md") << "my table\n";
+  std::ofstream(x / "suite.yaml") << "my suite\n";
+  const fs::path suite = OneCaseSuite(dir_);
+  const fs::path shard = RunSuite(suite, "shard", "--jobs 1");
+  const std::string s = suite.string();
+  for (const std::string& args : std::vector<std::string>
+       {"bench " + s + " --out nothere/..", "bench " + s + " --out nothere/../ --jobs 1", "bench " + s + " --out new/../..",
+        "bench merge --out nothere/.. " + shard.string(), "bench merge --out new/../.. " + shard.string(),
+        "bench " + s + " --out nothere/.. --slurm 2 --dry-run"}) {
+    const std::string cmd = "cd " + x.string() + " && " + VSPLAN_BINARY + " " + args + " > " +
+                            (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << args;
+    const std::string err = Slurp(dir_ / "stderr");
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+    EXPECT_NE(err.find("is the current folder or one of its parents"), std::string::npos) << args << ": " << err;
+    ASSERT_TRUE(fs::exists(x)) << args;
+    EXPECT_EQ(Slurp(x / "table.md"), "my table\n") << args;
+    EXPECT_EQ(Slurp(x / "suite.yaml"), "my suite\n") << args;
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(x)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    EXPECT_EQ(names, (std::vector<std::string>{"suite.yaml", "table.md"})) << args;
+    EXPECT_TRUE(fs::exists(shard / "runs.csv")) << args;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "x.slurm"));
+}
+
+// Issue 25, finding 7: a kill during the final sort left runs.csv.vsplan-tmp-PID (then runs.csv.tmp-PID) behind
+// for good; --resume, holding the folder's lock, removes vsplan's temporaries. A user's file named like the old
+// temporaries is not taken for one: the folder is refused and the file kept.
+TEST_F(Bench, ResumeRemovesTheTemporariesOfAKilledRunAndNoUserFile) {
+  const fs::path suite = OneCaseSuite(dir_);
+  const fs::path out = RunSuite(suite, "o", "--jobs 1");
+  const std::string runs_before = Slurp(out / "runs.csv");
+  const std::vector<std::string> stale = {"runs.csv.vsplan-tmp-999999", "table.md.vsplan-tmp-4",
+                                          "ompl_known_planar.log.vsplan-tmp-77", ".vsplan-output.vsplan-tmp-5"};
+  for (const auto& n : stale) std::ofstream(out / n) << "partial";
+  const Result r = Vsplan("bench " + suite.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const auto& n : stale) EXPECT_FALSE(fs::exists(out / n)) << n;
+  EXPECT_EQ(Slurp(out / "runs.csv"), runs_before);
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find("tmp"), std::string::npos) << e.path();
+  }
+  std::ofstream(out / "runs.csv.tmp-mine") << "mine\n";
+  const Result mine = Vsplan("bench " + suite.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(mine.code, 2) << mine.err;
+  EXPECT_NE(mine.err.find("runs.csv.tmp-mine"), std::string::npos) << mine.err;
+  EXPECT_EQ(Slurp(out / "runs.csv.tmp-mine"), "mine\n");
+}
+
+// Issue 25, finding 8: of two fresh `vsplan bench` on one folder, the one that finds the other's lock (and no
+// marker yet) names that process, instead of calling the folder "not written by vsplan".
+TEST_F(Bench, AFolderAnotherBenchIsCreatingNamesThatProcess) {
+  const fs::path out = dir_ / "new";
+  fs::create_directories(out);
+  FolderLock holder;  // this test process plays the bench that just created the folder and locked it
+  std::string why;
+  ASSERT_TRUE(holder.Acquire(out.string(), /*exclusive=*/true, &why)) << why;
+  const Result r = Vsplan("bench " + OneCaseSuite(dir_).string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("in use by vsplan process " + std::to_string(::getpid())), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{".vsplan-lock"});
+}
+
+// Issue 25, finding 8: a lock file that cannot be opened (a read-only folder; here, as the tests may run as
+// root, a folder in the lock file's place) is an I/O error, exit 3 with the system's reason, not bad input.
+TEST_F(Bench, ALockThatCannotBeOpenedIsAnIoError) {
+  const fs::path suite = OneCaseSuite(dir_);
+  const fs::path out = RunSuite(suite, "o", "--jobs 1");
+  fs::remove(out / ".vsplan-lock");
+  fs::create_directory(out / ".vsplan-lock");
+  const Result r = Vsplan("bench " + suite.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find(".vsplan-lock: cannot open: Is a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// Issue 25, finding 3: every scenario file is a group with its own ompl_GROUP.log, and each log held the whole
+// suite text: output quadratic in the suite. Each log now holds its own experiment only (the suite text is
+// once in the folder, suite.yaml): no log of a suite of many files is larger than the log of that file alone.
+TEST_F(Bench, OmplLogsAreLinearInTheNumberOfScenarioFiles) {
+  const int n = 60;
+  const std::string text = Slurp(SourcePath("bench/scenarios/paper/known_planar.yaml"));
+  fs::create_directories(dir_ / "cases");
+  std::string items;
+  for (int i = 0; i < n; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "c%03d.yaml", i);
+    std::ofstream(dir_ / "cases" / name) << text;
+    items += "  - file: " + (dir_ / "cases" / name).string() + "\n";
+  }
+  const std::string planners = "planners:\n  - name: ibvs_classic\n";
+  const fs::path many = Write("many.yaml", "name: many\nscenarios:\n" + items + planners);
+  const fs::path one = Write("one.yaml", "name: many\nscenarios:\n" + items.substr(0, items.find('\n') + 1) + planners);
+  const fs::path out_many = RunSuite(many, "many", "--jobs 2"), out_one = RunSuite(one, "one", "--jobs 1");
+  const std::vector<fs::path> logs = OmplLogs(out_many), alone = OmplLogs(out_one);
+  ASSERT_EQ(logs.size(), static_cast<size_t>(n));
+  ASSERT_EQ(alone.size(), 1u);
+  const auto size_alone = fs::file_size(alone[0]);
+  const auto suite_size = fs::file_size(out_many / "suite.yaml");
+  ASSERT_GT(suite_size, 4096u) << "the suite text must weigh against one log for this test to tell";
+  std::uintmax_t total = 0;
+  for (const auto& log : logs) {
+    OmplLog parsed;
+    ASSERT_TRUE(ParseOmplLog(Slurp(log), &parsed)) << log;
+    EXPECT_LE(fs::file_size(log), size_alone + 256) << log;  // timing digits and the suite's size may differ
+    EXPECT_EQ(Slurp(log).find(items.substr(0, items.find('\n'))), std::string::npos) << "the suite text in " << log;
+    total += fs::file_size(log);
+  }
+  EXPECT_LE(total, static_cast<std::uintmax_t>(n) * (size_alone + 256));
+}
+
 // `vsplan bench --slurm`, against a stand-in sbatch that records its arguments (the live cluster is
 // scripts/slurm_test.sh): the scripts, the job ids, the dependency, and a resubmission of the incomplete shards.
 TEST_F(Bench, SlurmWritesTheArrayAndTheMergeAndResubmitsOnlyIncompleteShards) {

@@ -1,4 +1,6 @@
 // The command line as a user meets it: exit codes, one-line messages, outputs written whole or not at all.
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -157,6 +159,175 @@ TEST_F(Cli, OutReplacesOnlyAPreviousRunOutput) {
   r = Vsplan("run " + sc + " --out " + (dir_ / "b").string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("vsplan bench"), std::string::npos) << r.err;
+}
+
+// Issue 25, finding 1: `--out nothere/..` names a folder that does not exist, but resolves to the current
+// folder, which the replacement used to empty. Every check is on the resolved folder, the one written.
+TEST_F(Cli, OutResolvingToTheCurrentFolderAParentOrHomeIsRefused) {
+  const fs::path x = dir_ / "x";
+  fs::create_directories(x / "thesis");
+  fs::copy_file(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"), x / "s.yaml");
+  std::ofstream(x / "thesis" / "ch1.tex") << "chapter one\n";
+  const fs::path home = dir_ / "home";
+  fs::create_directories(home);
+  std::ofstream(home / ".profile") << "x\n";
+  for (const std::string& out : std::vector<std::string>{"nothere/..", "nothere/../", "new/../..", "a/b/../../.",
+                                                         home.string() + "/nothere/.."}) {
+    const std::string cmd = "cd " + x.string() + " && HOME=" + home.string() + " " + VSPLAN_BINARY +
+                            " run s.yaml --out " + out + " > " + (dir_ / "stdout").string() + " 2> " +
+                            (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+    const std::string err = Slurp(dir_ / "stderr");
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find(out == home.string() + "/nothere/.." ? "home folder" : "current folder or one of its parents"),
+              std::string::npos)
+        << out << ": " << err;
+    EXPECT_EQ(Slurp(x / "thesis" / "ch1.tex"), "chapter one\n") << out;
+    EXPECT_TRUE(fs::exists(x / "s.yaml")) << out;
+    EXPECT_EQ(Slurp(home / ".profile"), "x\n") << out;
+    EXPECT_TRUE(fs::exists(dir_ / "x")) << out;
+  }
+  EXPECT_FALSE(fs::exists(x / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "summary.json"));
+  // A folder through a missing one is the folder itself: a previous run output there is still replaced.
+  ASSERT_EQ(Vsplan("run " + (x / "s.yaml").string() + " --out " + (dir_ / "o").string()).code, 0);
+  const Result again = Vsplan("run " + (x / "s.yaml").string() + " --out " + (dir_ / "o" / "nothere" / "..").string());
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(fs::exists(dir_ / "o" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "nothere"));
+}
+
+// Issue 25, finding 7: vsplan's temporaries are `NAME.vsplan-tmp-PID`; a user's `plan.csv.tmp-mine` is the
+// user's file, and a run folder holding it is refused, not replaced with the file removed.
+TEST_F(Cli, AUserFileNamedLikeAnOldTemporaryIsNeverRemoved) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const fs::path out = dir_ / "o";
+  ASSERT_EQ(Vsplan("run " + sc + " --planner straight_line --out " + out.string()).code, 0);
+  for (const char* name : {"plan.csv.tmp-mine", "summary.json.tmp-1", "plan.csv.vsplan-tmp-x1"}) {
+    std::ofstream(out / name) << "mine\n";
+    const Result r = Vsplan("run " + sc + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+    EXPECT_EQ(Slurp(out / name), "mine\n") << name;
+    EXPECT_NE(Slurp(out / "summary.json").find("straight_line"), std::string::npos);
+    fs::remove(out / name);
+  }
+  // vsplan's own temporary (a killed run's) is recognised: the folder is replaced.
+  std::ofstream(out / "plan.csv.vsplan-tmp-12345") << "partial";
+  const Result r = Vsplan("run " + sc + " --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "plan.csv.vsplan-tmp-12345"));
+  EXPECT_NE(Slurp(out / "summary.json").find("potential_field"), std::string::npos);
+}
+
+// Issue 25, finding 2: generate --out replaces a previous output of generate only (its exact header), any other
+// regular file with --force only, and never a symbolic link, a FIFO, a device or a folder.
+TEST_F(Cli, GenerateReplacesOnlyItsOwnOutputAndNeverANonRegularFile) {
+  const std::string gen = "generate random_displacement --seed 7 --index 3 --out ";
+  const fs::path mine = dir_ / "mine.yaml";
+  std::ofstream(mine) << "name: my own scenario\n";
+  Result r = Vsplan(gen + mine.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(mine.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_EQ(Slurp(mine), "name: my own scenario\n");
+  r = Vsplan(gen + mine.string() + " --force");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Slurp(mine).rfind("# Generated by: vsplan generate random_displacement --seed 7 --index 3", 0), 0u);
+  // A previous output is replaced without --force.
+  const fs::path prev = dir_ / "prev.yaml";
+  ASSERT_EQ(Vsplan("generate random_displacement --seed 7 --index 1 --out " + prev.string()).code, 0);
+  r = Vsplan(gen + prev.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Slurp(prev), Slurp(mine));
+  // A symbolic link (to a file of the user's), a FIFO, a folder, a device: refused, even with --force.
+  const fs::path target = dir_ / "target.yaml", link = dir_ / "link.yaml", fifo = dir_ / "fifo", folder = dir_ / "d";
+  std::ofstream(target) << "mine\n";
+  fs::create_symlink(target, link);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  fs::create_directories(folder);
+  std::vector<std::pair<std::string, std::string>> cases = {
+      {link.string(), "symbolic link"}, {fifo.string(), "FIFO"}, {folder.string(), "folder"}};
+  // A device: a node of our own with /dev/null's numbers (as root), never /dev/null itself, so that a regression
+  // run as root replaces the test's node, not the machine's (the old code turned /dev/null into a file).
+  const fs::path device = dir_ / "null_device";
+  const bool have_device = ::mknod(device.c_str(), S_IFCHR | 0666, ::makedev(1, 3)) == 0;
+  if (have_device) cases.emplace_back(device.string(), "device");
+  for (const auto& [path, what] : cases) {
+    for (const char* force : {"", " --force"}) {
+      r = Vsplan(gen + path + force);
+      EXPECT_EQ(r.code, 2) << path << force << ": " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_NE(r.err.find(path + ": is a " + what), std::string::npos) << r.err;
+    }
+  }
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(Slurp(target), "mine\n");
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(fs::is_empty(folder));
+  if (have_device) {
+    EXPECT_TRUE(fs::is_character_file(device));
+  }
+  // An empty --out: one line, exit 2 (was `vsplan: : Invalid argument`, exit 3).
+  r = Vsplan("generate random_displacement --index 0 --out ''");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out: an empty file name"), std::string::npos) << r.err;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find("tmp"), std::string::npos) << "left behind: " << e.path();
+  }
+}
+
+// Issue 25, finding 5: a failed write on standard output is exit 3 with one line, not exit 0.
+TEST_F(Cli, AWriteErrorOnStandardOutputIsExit3) {
+  if (!fs::is_character_file("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  for (const std::string& args : std::vector<std::string>{"list planners", "list planners --verbose", "--version",
+                                                          "-q run " + sc + " --out " + (dir_ / "r").string()}) {
+    const std::string cmd = std::string(VSPLAN_BINARY) + " " + args + " > /dev/full 2> " + (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 3) << args;
+    const std::string err = Slurp(dir_ / "stderr");
+    EXPECT_EQ(err, "vsplan: standard output: write failed: No space left on device\n") << args;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "r" / "summary.json"));  // the run's files were written; its result line was not
+  EXPECT_EQ(Vsplan("list planners").code, 0);
+}
+
+// Issue 25, finding 8: a file that cannot be written says why (here: the file size limit, EFBIG).
+TEST_F(Cli, AFailedWriteNamesTheSystemsReason) {
+  const std::string sc = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const fs::path out = dir_ / "r";
+  const std::string cmd = "(trap '' XFSZ; ulimit -f 4; exec " + std::string(VSPLAN_BINARY) + " run " + sc +
+                          " --out " + out.string() + ") > /dev/null 2> " + (dir_ / "stderr").string();
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 3);
+  const std::string err = Slurp(dir_ / "stderr");
+  EXPECT_NE(err.find(": write failed: File too large"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Issue 25, finding 6: `--plugin NAME` without a slash is the file NAME in the current folder, never a library
+// of that name on the search path (`libm.so.6` used to load the system's libm).
+TEST_F(Cli, PluginWithoutASlashIsTheFileInTheCurrentFolder) {
+  const std::string cmd_head = "cd " + dir_.string() + " && " + VSPLAN_BINARY;
+  const auto run = [&](const std::string& args) {
+    const int status = std::system((cmd_head + " " + args + " > /dev/null 2> " + (dir_ / "stderr").string()).c_str());
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", Slurp(dir_ / "stderr")};
+  };
+  Result r = run("--plugin libm.so.6 list planners");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("./libm.so.6: cannot load plugin"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No such file"), std::string::npos) << r.err;
+  // A file of that name in the current folder is the one loaded (here: not a library, so refused naming it).
+  std::ofstream(dir_ / "p.so") << "not a library\n";
+  r = run("--plugin p.so list planners");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("./p.so: cannot load plugin"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("No such file"), std::string::npos) << r.err;
 }
 
 // summary.json is valid JSON whatever bytes the scenario's name holds (invalid UTF-8, quotes, control characters).
