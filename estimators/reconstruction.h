@@ -59,7 +59,10 @@ struct HomographyDecomposition {
 //     +-(t_d - |t_d|^2 n* / 2) normalised (H^T H = I - n* a^T - a n*^T, a = t_d - |t_d|^2 n* / 2, has exactly
 //     two factorisations), so the default prior (optical axis of F*) is right iff
 //     n*_z > |z-component of that unit vector|: it fails only for displacements close to the normal of Pi.
-//     Tested in tests/estimators_test.cc (Homography.TwinNormalAndWhenTheDefaultPriorPicksTheTruth).
+//     Tested in tests/estimators_test.cc (Homography.TwinNormalAndWhenTheDefaultPriorPicksTheTruth). Nothing
+//     else in the two images separates the twins (both cameras on the same side of Pi is det H > 0, common to
+//     all candidates): over 2000 seeded planar cases of unknown_calibrated's ranges, 1896 are ambiguous and the
+//     prior picks the twin in 84 (Homography.DecompositionBranchOverSeededPlanarCases, issue 26).
 bool DecomposeHomography(const Camera& cam, const Eigen::Matrix3d& G, const ImageVec& s_current_px,
                          const ImageVec& s_desired_px, const DecompositionOptions& opt, HomographyDecomposition* out);
 bool DecomposeHomography(const Camera& cam, const Eigen::Matrix3d& G, const ImageVec& s_current_px,

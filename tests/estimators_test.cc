@@ -519,6 +519,142 @@ TEST(Homography, NormalPriorSelectsTheTwin) {
   EXPECT_GT(seen, 0);
 }
 
+// ---- Issue 26: the decomposition branch over seeded planar cases of the unknown_calibrated family's ranges ----
+
+// A planar case as unknown_calibrated draws one (bench/generate.cc), with the issue's wider ranges: the 640 x 480
+// camera of the family, the square of 4 points (side 0.2 m) at 0.5-1 m in front of F*, its centre within a
+// quarter of the image from the principal point, tilted up to 15 deg; F_i rotated by 0-180 deg about an axis
+// within 30 deg of the optical axis and translated within a ball of 0.8 m; both images at least 20 px inside
+// the image and every point at least 0.05 m in front. Redrawn until it is.
+void MakeFamilyPlanarScene(std::mt19937_64& rng, Scene* sc) {
+  sc->cam = Camera{};
+  sc->cam.width_px = 640;
+  sc->cam.height_px = 480;
+  sc->cam.au = sc->cam.av = 800.0;
+  sc->cam.auv = 0.0;
+  sc->cam.u0 = 320.0;
+  sc->cam.v0 = 240.0;
+  sc->X_o = PlanarFourPoints(0.2);
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    const double Z = U(rng, 0.5, 1.0);
+    const Eigen::Vector2d m = sc->cam.PixelToNormalised(
+        Eigen::Vector2d(320.0 + U(rng, -0.25, 0.25) * 320.0, 240.0 + U(rng, -0.25, 0.25) * 240.0));
+    sc->dTo = Pose{ThetaUToRotation(RandomUnit(rng) * U(rng, 0.0, 15.0 * kDeg)), Vec3(m.x() * Z, m.y() * Z, Z)};
+    const double cos_a = U(rng, std::cos(30.0 * kDeg), 1.0), phi = U(rng, 0.0, 2.0 * kPi);
+    const double sin_a = std::sqrt(1.0 - cos_a * cos_a);
+    const Vec3 axis = (U(rng, 0, 1) < 0.5 ? 1.0 : -1.0) * Vec3(sin_a * std::cos(phi), sin_a * std::sin(phi), cos_a);
+    Vec3 t;
+    do {
+      t = Vec3(U(rng, -1, 1), U(rng, -1, 1), U(rng, -1, 1));
+    } while (t.squaredNorm() > 1.0);
+    sc->kInD = Pose{ThetaUToRotation(axis * U(rng, 0.0, kPi)), 0.8 * t};
+    sc->n = sc->dTo.R.col(2);
+    sc->d = sc->n.dot(sc->dTo.t);
+    if (sc->d < 0.0) {
+      sc->n = -sc->n;
+      sc->d = -sc->d;
+    }
+    if (ProjectPoints(sc->cam, sc->dTo, sc->X_o, &sc->s_des, &sc->Z_des, 0.05) &&
+        ProjectPoints(sc->cam, sc->cTo(), sc->X_o, &sc->s_cur, &sc->Z_cur, 0.05) &&
+        sc->cam.MinMarginPx(sc->s_des) >= 20.0 && sc->cam.MinMarginPx(sc->s_cur) >= 20.0) {
+      return;
+    }
+  }
+  ADD_FAILURE() << "MakeFamilyPlanarScene: no valid configuration";
+}
+
+// The cheirality test of DecomposeHomography (rule 1) derived: a point of Pi seen by F_k at Z_k m_k is
+// X* = R_k Z_k m_k + t_k with n*^T X* = d*, so Z_k = d* (1 - n*^T t_dk) / (n*^T R_k m_k) (eq. 19); in OpenCV's
+// convention (X_k = R_cv X* + t_cv, R_cv = R_k^T, t_cv = -R_k^T t_k) the numerator is d* (1 + n*^T R_cv^T t_cv / d*),
+// the distance of F_k to Pi. Both are checked against the true depths of the point.
+double CheiralityDepthError(const Scene& sc, const Vec3& m_k, double Z_true) {
+  const Vec3 t_d = sc.t_d();
+  const double ours = sc.d * (1.0 - sc.n.dot(t_d)) / sc.n.dot(sc.kInD.R * m_k);
+  const Mat3 R_cv = sc.kInD.R.transpose();
+  const Vec3 t_cv = -R_cv * sc.kInD.t;
+  const double opencv = (sc.d + sc.n.dot(R_cv.transpose() * t_cv)) / (R_cv * sc.n).dot(m_k);
+  return std::max(std::abs(ours - Z_true), std::abs(opencv - Z_true)) / Z_true;
+}
+
+// Every point in front of both cameras for the candidate (R, t_d, n*), computed from the points themselves: X* / d*
+// = m* / (n*^T m*) on Pi (in front of F* iff its z > 0), then X_k / d* = R^T (X* / d* - t_d) (in front of F_k iff
+// its z > 0), and the plane seen from the front by F* (n*_z > 0, rule 2).
+bool PhysicallyValid(const Scene& sc, const HomographyCandidate& c) {
+  if (!(c.n.z() > 0.0)) return false;
+  for (int j = 0; j < sc.s_des.size() / 2; ++j) {
+    const Eigen::Vector2d m = sc.cam.PixelToNormalised(sc.s_des.segment<2>(2 * j));
+    const Vec3 X = Vec3(m.x(), m.y(), 1.0) / c.n.dot(Vec3(m.x(), m.y(), 1.0));
+    if (!(X.z() > 0.0) || !((c.R.transpose() * (X - c.t_d)).z() > 0.0)) return false;
+  }
+  return true;
+}
+
+// With 4 coplanar points and exact data the only wrong branch left is the twofold ambiguity of a plane: two
+// candidates with every point in front of both cameras, both with n*_z > 0, that reproduce G, hence both images,
+// exactly; nothing in the two images separates them, and the normal prior (the most frontal plane for F*) decides.
+// (Both cameras on the same side of Pi does not help: d_k / d* = 1 - n*^T t_dk = det H is the same for every
+// candidate of one H.) Over 2000 seeded cases: the truth is always a candidate and passes rules 1-2; the
+// decomposition says ambiguous exactly when two candidates pass an independent physical test (PhysicallyValid);
+// every unambiguous case is right; every wrong branch (rotation error > 1 deg) is ambiguous, is the twin
+// (normal +-(t_d - |t_d|^2 n* / 2) normalised) and predicts the measured initial image to 1e-6 px. Measured: 1896
+// ambiguous, 84 wrong (4.2 %), up to 29 deg, all where the images cannot tell. Other tie-breaks tried on these
+// ambiguous cases (right in): largest n*_z, the default, 1811; n_k_z of F_k 1726; min / sum of both 1751 / 1791;
+// the lines of sight to the target 1809; the smaller rotation 918, translation 864. Checked to fail: without
+// rule 1 (cheirality) the ambiguity is misreported in 104 cases; with the prior reversed, 1809 wrong.
+TEST(Homography, DecompositionBranchOverSeededPlanarCases) {
+  std::mt19937_64 rng(2601);
+  const int kCases = 2000;
+  int ambiguous = 0, wrong = 0, wrong_unambiguous = 0, wrong_visible = 0;
+  double worst_depth = 0.0, worst_right_deg = 0.0, worst_wrong_deg = 0.0;
+  for (int c = 0; c < kCases; ++c) {
+    Scene sc;
+    MakeFamilyPlanarScene(rng, &sc);
+    for (int j = 0; j < 4; ++j) {
+      const Eigen::Vector2d m = sc.cam.PixelToNormalised(sc.s_cur.segment<2>(2 * j));
+      worst_depth = std::max(worst_depth, CheiralityDepthError(sc, Vec3(m.x(), m.y(), 1.0), sc.Z_cur(j)));
+    }
+    HomographyEstimate h;
+    ASSERT_TRUE(EstimateHomography(sc.cam, sc.s_cur, sc.s_des, HomographyOptions{}, &h)) << c << ": " << h.message;
+    HomographyDecomposition dec;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, h.G, sc.s_cur, sc.s_des, &dec)) << c << ": " << dec.message;
+    int truth = -1;
+    for (int k = 0; k < dec.num_candidates; ++k) {
+      const HomographyCandidate& cd = dec.candidates[k];
+      if (RotationErrorRad(cd.R, sc.kInD.R) < 1e-6 && (cd.n - sc.n).norm() < 1e-6 && (cd.t_d - sc.t_d()).norm() < 1e-6)
+        truth = k;
+    }
+    ASSERT_GE(truth, 0) << "case " << c;
+    EXPECT_TRUE(dec.candidates[truth].in_front && dec.candidates[truth].n.z() > 0.0) << "case " << c;
+    int valid = 0;
+    for (int k = 0; k < dec.num_candidates; ++k) valid += PhysicallyValid(sc, dec.candidates[k]) ? 1 : 0;
+    EXPECT_EQ(dec.ambiguous, valid == 2) << "case " << c << ": " << valid << " valid candidates";
+    EXPECT_TRUE(PhysicallyValid(sc, dec.candidates[dec.selected])) << "case " << c;
+    ambiguous += dec.ambiguous ? 1 : 0;
+    const double err_deg = RotationErrorRad(dec.R, sc.kInD.R) / kDeg;
+    if (!(err_deg > 1.0)) {
+      worst_right_deg = std::max(worst_right_deg, err_deg);
+      continue;
+    }
+    ++wrong;
+    worst_wrong_deg = std::max(worst_wrong_deg, err_deg);
+    wrong_unambiguous += dec.ambiguous ? 0 : 1;
+    double rms = 0.0, mx = 0.0;
+    ASSERT_EQ(ScaledReprojectionErrorPx(sc.cam, dec.n, PointVec::Zero(4), dec.R, dec.t_d, sc.s_cur, sc.s_des, &rms, &mx),
+              EstimateStatus::kOk);
+    wrong_visible += mx < 1e-6 ? 0 : 1;  // a wrong branch the initial image could have excluded
+    const Vec3 twin = TwinNormal(sc.t_d(), sc.n);  // +- (t_d - |t_d|^2 n* / 2) normalised
+    EXPECT_LT(std::min((dec.n - twin).norm(), (dec.n + twin).norm()), 1e-6) << "case " << c;
+  }
+  EXPECT_LT(worst_depth, 1e-9);
+  EXPECT_EQ(wrong_unambiguous, 0);
+  EXPECT_EQ(wrong_visible, 0);
+  EXPECT_LE(wrong, 84);  // the measured count of this seed: a worse tie-break shows here
+  std::printf("  %d seeded planar cases (unknown_calibrated ranges, rotations 0-180 deg, translations 0.8 m): %d "
+              "ambiguous (two candidates pass every physical test); wrong branch (> 1 deg) %d, all ambiguous and "
+              "reproducing both images, up to %.1f deg; right ones within %.1e deg; cheirality depth error %.1e\n",
+              kCases, ambiguous, wrong, worst_wrong_deg, worst_right_deg, worst_depth);
+}
+
 TEST(Homography, NoisyRefinementNeverWorseThanLinear) {
   std::mt19937_64 rng(204);
   std::vector<double> lin, ref;
