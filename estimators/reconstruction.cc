@@ -549,6 +549,139 @@ bool RefineNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVe
   return BundleAdjustInPlace(cam, s_ini, s_des, idx, opt, out);
 }
 
+// The in-front candidates of the unconstrained decomposition of G (the old route), completed with their depths.
+void UnconstrainedStarts(const Camera& cam, const Mat3& G, const ImageVec& s_ini, const ImageVec& s_des,
+                         const std::array<int, 3>& idx, std::vector<Candidate>* starts) {
+  ImageVec pk(6), pd(6);
+  for (int i = 0; i < 3; ++i) {
+    pk.segment<2>(2 * i) = s_ini.segment<2>(2 * idx[i]);
+    pd.segment<2>(2 * i) = s_des.segment<2>(2 * idx[i]);
+  }
+  HomographyDecomposition dec;
+  DecomposeHomography(cam, G, pk, pd, &dec);
+  for (int k = 0; k < dec.num_candidates; ++k) {
+    if (!dec.candidates[k].in_front) continue;
+    Candidate c;
+    c.R = dec.candidates[k].R;
+    c.t_d = dec.candidates[k].t_d;
+    c.n = dec.candidates[k].n;
+    if (CompleteCandidate(cam, s_ini, s_des, idx, &c)) starts->push_back(c);
+  }
+}
+
+// The start of one essential matrix E (m_i^T E m* = 0): the pose of the four (R, +-t) with the most points in
+// front of both cameras (cv::recoverPose, which triangulates them), the plane Pi through the 3 triangulated plane
+// points, t_d = t / d*, then the depths of the other points (CompleteCandidate). False when E gives none.
+bool StartFromEssential(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des, const std::array<int, 3>& idx,
+                        const std::vector<cv::Point2d>& des, const std::vector<cv::Point2d>& ini, const cv::Mat& E,
+                        Candidate* c) {
+  cv::Mat R_cv, t_cv, X;
+  cv::Mat mask = cv::Mat::ones(static_cast<int>(des.size()), 1, CV_8U);
+  if (cv::recoverPose(E, des, ini, cv::Mat::eye(3, 3, CV_64F), R_cv, t_cv, 1e6, mask, X) <= 0) return false;
+  // OpenCV: X_i = R_cv X* + t_cv with |t_cv| = 1; X: 4 x n homogeneous points in F*.
+  Mat3 Rcv;
+  Vec3 tcv;
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) Rcv(r, k) = R_cv.at<double>(r, k);
+    tcv(r) = t_cv.at<double>(r, 0);
+  }
+  Vec3 P[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int r = 0; r < 3; ++r) P[i](r) = X.at<double>(r, idx[i]) / X.at<double>(3, idx[i]);
+  }
+  Vec3 nn = (P[1] - P[0]).cross(P[2] - P[0]);
+  if (!(nn.norm() > 0.0) || !nn.allFinite()) return false;
+  nn.normalize();
+  double d = nn.dot(P[0]);  // Pi: n^T X* = d, d > 0
+  if (d < 0.0) {
+    nn = -nn;
+    d = -d;
+  }
+  if (!(d > 0.0)) return false;
+  c->R = Rcv.transpose();  // ours: X* = R X_i + t, so R = R_cv^T, t = -R_cv^T t_cv
+  c->t_d = -Rcv.transpose() * tcv / d;
+  c->n = nn;
+  return CompleteCandidate(cam, s_ini, s_des, idx, c);
+}
+
+// Starts from the calibrated two-view geometry of all the points, independent of the plane homography: the
+// essential matrix of the normalised points by the 8-point algorithm projected on the essential matrices
+// (singular values 1, 1, 0), and by the 5-point algorithm in RANSAC (cv::findEssentialMat, threshold 1 px; its
+// random generator has a fixed seed, so the result is deterministic). With noise the 8-point F of the
+// fundamental route can put the epipole far from the true one (inside the image for an epipole near infinity):
+// no decomposition constrained to it has the plane points in front (71 of 1474 generated non-planar cases with
+// 0.5 px noise and exact intrinsics were refused so), and its G shares the wrong epipole (from its candidates
+// alone 11 of the 1474 ended more than 3 px off the measured initial image, one 168 deg off). With these starts
+// none is refused and none ends 3 px off. (LMedS is no use here: with 9 points the median of the residuals of a
+// 5-point sample is 0.)
+void EssentialStarts(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des, const std::array<int, 3>& idx,
+                     std::vector<Candidate>* starts) {
+  const int n = static_cast<int>(s_ini.size() / 2);
+  std::vector<cv::Point2d> des(n), ini(n);
+  for (int j = 0; j < n; ++j) {
+    const Vec3 md = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
+    const Vec3 mi = Normalised(cam, s_ini(2 * j), s_ini(2 * j + 1));
+    des[j] = cv::Point2d(md.x(), md.y());
+    ini[j] = cv::Point2d(mi.x(), mi.y());
+  }
+  std::vector<cv::Mat> Es;
+  try {
+    const cv::Mat F8 = cv::findFundamentalMat(des, ini, cv::FM_8POINT);
+    if (F8.rows == 3 && F8.cols == 3) {
+      cv::Mat w, u, vt;
+      cv::SVD::compute(F8, w, u, vt);
+      Es.push_back(u * cv::Mat::diag((cv::Mat_<double>(3, 1) << 1.0, 1.0, 0.0)) * vt);
+    }
+    const cv::Mat E5 = cv::findEssentialMat(des, ini, cv::Mat::eye(3, 3, CV_64F), cv::RANSAC, 0.999, 1.0 / cam.au);
+    for (int b = 0; E5.cols == 3 && b + 3 <= E5.rows; b += 3) Es.push_back(E5.rowRange(b, b + 3).clone());
+    for (const cv::Mat& E : Es) {
+      Candidate c;
+      if (StartFromEssential(cam, s_ini, s_des, idx, des, ini, E, &c)) starts->push_back(c);
+    }
+  } catch (const std::exception&) {
+    // No essential matrix (a degenerate configuration): no start from this route.
+  }
+}
+
+// Step 2 from every start. The first result from a constrained start is the reference (consistent with the
+// epipole of F at its start); a later start replaces it only when it fits better by more than
+// opt.other_start_gain_px: with a short baseline and wrong intrinsics the wrong twin of the structure can fit
+// slightly better. Without a constrained start the best of the others is taken. False (out unchanged but for
+// its status and message) when the bundle adjustment ran from no start.
+bool RefineFromStarts(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des, const std::array<int, 3>& idx,
+                      const NonPlanarOptions& opt, const std::vector<Candidate>& starts, size_t constrained_starts,
+                      NonPlanarReconstruction* out) {
+  NonPlanarReconstruction best_out = *out;
+  bool any = false;
+  for (size_t k = 0; k < starts.size(); ++k) {
+    const Candidate& c = starts[k];
+    NonPlanarReconstruction trial = *out;
+    trial.R = c.R;
+    trial.t_d = c.t_d;
+    trial.n = c.n;
+    trial.ratios = c.ratios;
+    trial.reprojection_rms_px_refined = c.rms;
+    trial.reprojection_max_px_refined = c.max;
+    const bool ok = BundleAdjustInPlace(cam, s_ini, s_des, idx, opt, &trial);
+    if (!ok && trial.status != EstimateStatus::kNotConverged) continue;
+    const bool reference = k < constrained_starts || !any;
+    const double bar = best_out.reprojection_rms_px_refined - (reference ? 0.0 : opt.other_start_gain_px);
+    if (!any || trial.reprojection_rms_px_refined < bar) {
+      best_out = trial;
+      any = true;
+    }
+  }
+  if (!any || !(best_out.reprojection_rms_px_refined <= out->reprojection_rms_px_linear)) {
+    out->status = EstimateStatus::kNotConverged;  // keep the linear step
+    out->message = "the bundle adjustment did not run from any start";
+    return false;
+  }
+  best_out.reprojection_rms_px_linear = out->reprojection_rms_px_linear;
+  best_out.reprojection_max_px_linear = out->reprojection_max_px_linear;
+  *out = best_out;
+  return out->status == EstimateStatus::kOk;
+}
+
 bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const ImageVec& s_des,
                               const std::array<int, 3>& idx, const NonPlanarOptions& opt,
                               NonPlanarReconstruction* out) {
@@ -573,87 +706,39 @@ bool ReconstructNonPlanarImpl(const Camera& cam, const ImageVec& s_ini, const Im
     return false;
   }
   e_hat.normalize();
-  Candidate best;
-  bool found = false;
-  for (double sign : {1.0, -1.0}) {  // the twisted pair
-    Candidate c;
-    if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c) && (!found || c.BetterThan(best))) {
-      best = c;
-      found = true;
-    }
-  }
-  if (!found) {
-    FailNonPlanar(out, EstimateStatus::kBehindCamera,
-                  "no decomposition constrained to the epipole has the plane points in front of both cameras");
-    return false;
-  }
-  out->R = best.R;
-  out->t_d = best.t_d;
-  out->n = best.n;
-  out->ratios = best.ratios;
-  out->reprojection_rms_px_linear = out->reprojection_rms_px_refined = best.rms;
-  out->reprojection_max_px_linear = out->reprojection_max_px_refined = best.max;
-  out->status = EstimateStatus::kOk;
-  if (!opt.refine) return true;
-  // Step 2 from several starts, since the bundle adjustment has local minima under calibration error: the two
-  // constrained candidates and the in-front candidates of the unconstrained decomposition of G (the old route).
+  // The starts: the twisted pair constrained to the epipole (step 1), then the unconstrained decomposition of
+  // G and the essential matrix's pose (starts of step 2 only, unless no constrained candidate exists).
   std::vector<Candidate> starts;
-  size_t other_starts = 0;
   for (double sign : {1.0, -1.0}) {
     Candidate c;
     if (ConstrainedDecomposition(cam, sign * f.H, e_hat, s_ini, s_des, idx, &c)) starts.push_back(c);
   }
-  {
-    ImageVec pk(6), pd(6);
-    for (int i = 0; i < 3; ++i) {
-      pk.segment<2>(2 * i) = s_ini.segment<2>(2 * idx[i]);
-      pd.segment<2>(2 * i) = s_des.segment<2>(2 * idx[i]);
-    }
-    HomographyDecomposition dec;
-    DecomposeHomography(cam, f.G, pk, pd, &dec);
-    other_starts = starts.size();
-    for (int k = 0; k < dec.num_candidates; ++k) {
-      if (!dec.candidates[k].in_front) continue;
-      Candidate c;
-      c.R = dec.candidates[k].R;
-      c.t_d = dec.candidates[k].t_d;
-      c.n = dec.candidates[k].n;
-      if (CompleteCandidate(cam, s_ini, s_des, idx, &c)) starts.push_back(c);
-    }
-    other_starts = starts.size() - other_starts;
-  }
-  // The first result from a constrained start is the reference (consistent with the epipole of F at its start);
-  // a later start replaces it only when it fits better by more than opt.other_start_gain_px: with a short
-  // baseline and wrong intrinsics the wrong twin of the structure can fit slightly better.
-  NonPlanarReconstruction best_out = *out;
-  bool any = false;
-  const size_t constrained_starts = starts.size() - other_starts;
-  for (const Candidate& c : starts) {
-    const bool constrained = static_cast<size_t>(&c - starts.data()) < constrained_starts;
-    NonPlanarReconstruction trial = *out;
-    trial.R = c.R;
-    trial.t_d = c.t_d;
-    trial.n = c.n;
-    trial.ratios = c.ratios;
-    trial.reprojection_rms_px_refined = c.rms;
-    trial.reprojection_max_px_refined = c.max;
-    const bool ok = BundleAdjustInPlace(cam, s_ini, s_des, idx, opt, &trial);
-    if (!ok && trial.status != EstimateStatus::kNotConverged) continue;
-    const double bar = best_out.reprojection_rms_px_refined - (constrained || !any ? 0.0 : opt.other_start_gain_px);
-    if (!any || trial.reprojection_rms_px_refined < bar) {
-      best_out = trial;
-      any = true;
-    }
-  }
-  if (!any || !(best_out.reprojection_rms_px_refined <= out->reprojection_rms_px_linear)) {
-    out->status = EstimateStatus::kNotConverged;  // keep the linear step
-    out->message = "the bundle adjustment did not run from any start";
+  const size_t constrained_starts = starts.size();
+  UnconstrainedStarts(cam, f.G, s_ini, s_des, idx, &starts);
+  EssentialStarts(cam, s_ini, s_des, idx, &starts);
+  // The linear result: the better constrained candidate (fewest clamped points, then the smaller error); when
+  // neither has the plane points in front of both cameras, the better of the other starts.
+  const size_t first = constrained_starts > 0 ? 0 : constrained_starts;
+  const size_t last = constrained_starts > 0 ? constrained_starts : starts.size();
+  if (first == last) {
+    FailNonPlanar(out, EstimateStatus::kBehindCamera,
+                  "no decomposition constrained to the epipole, of the plane homography or of the essential matrix "
+                  "has the plane points in front of both cameras");
     return false;
   }
-  best_out.reprojection_rms_px_linear = out->reprojection_rms_px_linear;
-  best_out.reprojection_max_px_linear = out->reprojection_max_px_linear;
-  *out = best_out;
-  return out->status == EstimateStatus::kOk;
+  size_t best = first;
+  for (size_t k = first + 1; k < last; ++k) {
+    if (starts[k].BetterThan(starts[best])) best = k;
+  }
+  out->R = starts[best].R;
+  out->t_d = starts[best].t_d;
+  out->n = starts[best].n;
+  out->ratios = starts[best].ratios;
+  out->reprojection_rms_px_linear = out->reprojection_rms_px_refined = starts[best].rms;
+  out->reprojection_max_px_linear = out->reprojection_max_px_refined = starts[best].max;
+  out->status = EstimateStatus::kOk;
+  if (!opt.refine) return true;
+  return RefineFromStarts(cam, s_ini, s_des, idx, opt, starts, constrained_starts, out);
 }
 
 }  // namespace

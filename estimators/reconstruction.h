@@ -112,7 +112,8 @@ EstimateStatus DepthRatiosOffPlane(const Camera& cam, const Eigen::Matrix3d& R_k
 //     only the e-hat component), c n* from the 3 plane points by (24), each other point's d*/Z*_j by least squares
 //     on (24) crossed with m_i (a point that would be behind a camera takes the in-front d*/Z* of smallest pixel
 //     error on a log grid); of the twisted pair (both signs of A-hat^{-1} G A-hat) the one with the fewest such
-//     points, then the smaller reprojection error;
+//     points, then the smaller reprojection error; when neither has the plane points in front of both cameras
+//     (with noise F's epipole can be far off), the best of the starts of step 2 below instead of a refusal;
 //  2. refined (opt.refine) by Ceres, from several starts (NonPlanarOptions::other_start_gain_px): a bundle
 //     adjustment of the scaled structure with A-hat held fixed, over (R_i, t_di, n* unit, d*/Z*_j of the
 //     off-plane points), the plane points kept on Pi (d*/Z* = n*^T m*, the gauge d* = 1), each desired ray kept
@@ -125,10 +126,12 @@ EstimateStatus DepthRatiosOffPlane(const Camera& cam, const Eigen::Matrix3d& R_k
 struct NonPlanarOptions {
   bool refine = true;        // run the bundle adjustment after the linear step
   int max_iterations = 200;  // Ceres (Levenberg-Marquardt) iterations
-  // Step 2 runs from the two constrained candidates and from the in-front candidates of the unconstrained
-  // decomposition of G; one of the latter replaces the constrained result only when its RMS is lower by more
-  // than this (px): with a short baseline and wrong intrinsics the wrong twin of the structure can fit slightly
-  // better (measured 0.29 against 0.15 px on a generated case whose closed loop then fails).
+  // Step 2 runs from the two constrained candidates, from the in-front candidates of the unconstrained
+  // decomposition of G and from the pose of the essential matrix of all the points (8-point projected, 5-point
+  // RANSAC; Pi through the 3 triangulated plane points); one of the others replaces the constrained result only
+  // when its RMS is lower by more than this (px): with a short baseline and wrong intrinsics the wrong twin of the
+  // structure can fit slightly better (measured 0.29 against 0.15 px on a generated case whose closed loop then
+  // fails; at 0 the closed loop loses 19 of 500 unknown_calibrated successes, docs/simulation.md, issue 26).
   double other_start_gain_px = 0.5;
   HomographyOptions route;  // the fundamental-matrix route of step 1 (its own refinement on or off)
   bool IsValid(std::string* error) const;

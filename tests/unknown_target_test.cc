@@ -1,9 +1,13 @@
 // The unknown-target mode (issue 3, planner side): planning from the two images only.
 #include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "bench/generate.h"
+#include "core/geometry.h"
 #include "estimators/reconstruction.h"
 #include "pipeline/run.h"
 #include "test_util.h"
@@ -91,6 +95,110 @@ TEST(UnknownTarget, NonPlanarPredictedInitialImageMatchesTheMeasurement) {
     std::printf("%s%s: predicted vs measured initial image, max %.3g px\n", c.scenario,
                 c.sets.empty() ? "" : " (0.5 px noise)", err);
     EXPECT_LT(err, c.bound_px) << c.scenario;
+  }
+}
+
+// ---- Issue 26: the reconstruction of the generated family unknown_calibrated, as a run builds its problem ----
+
+struct FamilyReconstruction {
+  int planar = 0, non_planar = 0;
+  int refused = 0;              // MakeProblem's setup error (a run's planning_failed for every planner)
+  int wrong_planar = 0;         // rotation of initial_scaled > 1 deg from the truth
+  int wrong_planar_visible = 0;  // ... whose predicted initial image is off the measured one (the images could tell)
+  int wrong_non_planar = 0;
+  double worst_non_planar_px = 0.0;  // max over the non-planar cases of PredictedInitialErrorPx
+  std::vector<std::string> refused_names;
+};
+
+// Cases 0..count-1 of unknown_calibrated (seed, params), the images with sigma_px noise.
+FamilyReconstruction ReconstructFamily(std::uint64_t seed, long count,
+                                       const std::vector<std::pair<std::string, std::string>>& params,
+                                       double sigma_px) {
+  FamilyReconstruction r;
+  FamilyConfig cfg;
+  std::string e;
+  EXPECT_TRUE(MakeFamilyConfig("unknown_calibrated", seed, count, params, &cfg, &e)) << e;
+  for (long i = 0; i < count; ++i) {
+    Scenario sc;
+    if (!GenerateCaseScenario(cfg, i, "issue26", &sc, &e)) {
+      ADD_FAILURE() << e;
+      continue;
+    }
+    sc.noise.sigma_px = sigma_px;
+    const bool planar = sc.target_kind == "planar4";
+    (planar ? r.planar : r.non_planar)++;
+    std::string err;
+    const PlanningProblem p = MakeProblem(sc, &err);
+    if (!err.empty()) {
+      ++r.refused;
+      r.refused_names.push_back(sc.name + ": " + err);
+      continue;
+    }
+    const double rot_deg = RotationToThetaU(p.initial_scaled.R.transpose() * sc.desired_T_initial.R).norm() * 180.0 / M_PI;
+    const double pred_px = PredictedInitialErrorPx(p);
+    if (planar && rot_deg > 1.0) {
+      ++r.wrong_planar;
+      r.wrong_planar_visible += pred_px < 1e-6 ? 0 : 1;
+    }
+    if (!planar) {
+      r.wrong_non_planar += rot_deg > 1.0 ? 1 : 0;
+      r.worst_non_planar_px = std::max(r.worst_non_planar_px, pred_px);
+    }
+  }
+  return r;
+}
+
+// Exact intrinsics, no noise, the family's ranges and the issue's wider ones (rotations 100-180 deg, translations
+// 0.8 m), 2 x 1000 cases each: no case refused, every non-planar case reconstructed exactly, and a planar case on
+// the wrong branch only where the twin reproduces both images (the twofold ambiguity of a plane, which the two
+// images cannot resolve: tests/estimators_test.cc, Homography.DecompositionBranchOverSeededPlanarCases). Measured:
+// 4 of 511 and 4 of 513 planar cases (default ranges, seeds 1 and 2), 3 of 511 and 10 of 504 (wider) on the twin.
+TEST(UnknownTarget, GeneratedCasesWithExactIntrinsicsAreReconstructed) {
+  const std::vector<std::pair<std::string, std::string>> exact = {{"error_max_percent", "0"}};
+  std::vector<std::pair<std::string, std::string>> wide = exact;
+  wide.push_back({"rotation_min_deg", "100"});
+  wide.push_back({"translation_m", "0.8"});
+  for (const auto& params : {exact, wide}) {
+    for (std::uint64_t seed : {1u, 2u}) {
+      const FamilyReconstruction r = ReconstructFamily(seed, 1000, params, 0.0);
+      std::printf("unknown_calibrated seed %d%s, exact intrinsics: %d planar (%d on the twin branch), %d non-planar "
+                  "(%d wrong, worst predicted initial image %.1e px), %d refused\n",
+                  static_cast<int>(seed), params.size() > 1 ? " (rotations 100-180 deg, 0.8 m)" : "", r.planar,
+                  r.wrong_planar, r.non_planar, r.wrong_non_planar, r.worst_non_planar_px, r.refused);
+      EXPECT_EQ(r.refused, 0) << (r.refused_names.empty() ? "" : r.refused_names.front());
+      EXPECT_EQ(r.wrong_non_planar, 0);
+      EXPECT_LT(r.worst_non_planar_px, 1e-6);
+      EXPECT_EQ(r.wrong_planar_visible, 0);
+      EXPECT_LE(r.wrong_planar, 10);  // the measured counts (4, 4, 3, 10): a worse tie-break shows here
+    }
+  }
+}
+
+// A non-planar case with a valid reconstruction is not refused (issue 26). Before, with 0.5 px of noise, the
+// 8-point F of the fundamental route put the epipole far from the true one (an epipole near infinity moved into
+// the image), no decomposition constrained to it had the plane points in front of both cameras, and MakeProblem
+// refused the case: 71 of 1474 non-planar cases of seeds 1-3 with exact intrinsics, 73 of 1474 with the family's
+// intrinsic errors; 1 of 976 without noise with intrinsic errors (seed 2, case 254). Now the bundle adjustment also
+// starts from the unconstrained decomposition of G and from the essential matrix (ReconstructNonPlanar): none is
+// refused, and with exact intrinsics the predicted initial image stays within 5 sigma sqrt(2) of the measurement
+// (noise in both images; 2.5 px measured). Checked to fail on the former code: 25 + 21 (exact intrinsics) and
+// 20 + 27 (intrinsic errors) of the cases below refused, and one predicted 5.4 px off.
+TEST(UnknownTarget, GeneratedNonPlanarCasesWithNoiseAreNotRefused) {
+  const double sigma = 0.5;
+  for (bool exact : {true, false}) {
+    std::vector<std::pair<std::string, std::string>> params;
+    if (exact) params.push_back({"error_max_percent", "0"});
+    for (std::uint64_t seed : {1u, 2u}) {
+      const FamilyReconstruction r = ReconstructFamily(seed, 1000, params, sigma);
+      std::printf("unknown_calibrated seed %d, %s, %.1f px noise: %d non-planar, worst predicted initial image %.2f "
+                  "px, %d refused\n",
+                  static_cast<int>(seed), exact ? "exact intrinsics" : "intrinsic errors 0-50 %", sigma, r.non_planar,
+                  r.worst_non_planar_px, r.refused);
+      EXPECT_EQ(r.refused, 0) << (r.refused_names.empty() ? "" : r.refused_names.front());
+      if (exact) {
+        EXPECT_LT(r.worst_non_planar_px, 5.0 * sigma * std::sqrt(2.0));
+      }
+    }
   }
 }
 
