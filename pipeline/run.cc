@@ -367,14 +367,18 @@ bool AnchorPlanImages(const ImageVec& s_start, const ImageVec& s_end, PlanResult
   const size_t N = plan->image_px.size();
   *largest_px = 0.0;
   if (N == 0 || plan->image_px.dim() != s_start.size() || s_start.size() != s_end.size()) return false;
-  const ImageVec d0 = s_start - ImageVec(plan->image_px.front()), d1 = s_end - ImageVec(plan->image_px.back());
-  *largest_px = std::max(d0.cwiseAbs().maxCoeff(), d1.cwiseAbs().maxCoeff());
+  const int dim = static_cast<int>(s_start.size());
+  const Rows::Row first = plan->image_px.front(), last = plan->image_px.back();
+  for (int i = 0; i < dim; ++i) {
+    *largest_px = std::max({*largest_px, std::abs(s_start(i) - first(i)), std::abs(s_end(i) - last(i))});
+  }
   if (!(*largest_px > 1e-9)) return false;
+  const ImageVec d0 = s_start - ImageVec(first), d1 = s_end - ImageVec(last);
   for (size_t k = 0; k < N; ++k) {
     const double x = N > 1 ? static_cast<double>(k) / static_cast<double>(N - 1) : 1.0;
     const double w = x * x * (3.0 - 2.0 * x);
     Rows::MutableRow row = plan->image_px.mutable_row(k);
-    row += (1.0 - w) * d0 + w * d1;
+    for (int i = 0; i < dim; ++i) row(i) += (1.0 - w) * d0(i) + w * d1(i);
   }
   return true;
 }

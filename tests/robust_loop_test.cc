@@ -151,7 +151,7 @@ TEST(AdaptiveTracker, RecoversTheDepthFactorAndKeepsTheTrueIntrinsics) {
 // the plan was inside) and that replanning from the current image saves, alone and with the learned matrices;
 // a success never has a point outside the image.
 TEST(Replanning, TurnsLostCasesIntoSuccessesInsideTheImage) {
-  for (const long index : {21L, 41L, 79L, 82L}) {
+  for (const long index : {21L, 41L, 79L, 80L}) {
     SCOPED_TRACE("unknown_uncalibrated seed 101 case " + std::to_string(index));
     const Scenario base =
         GeneratedCase("unknown_uncalibrated", 101, index, {"control.replan=off", "control.jacobian=model"});
