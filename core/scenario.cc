@@ -401,7 +401,8 @@ const Key<ControlSettings> kControlKeys[] = {
     Choice("replan", &ControlSettings::replan, "off", "on"),
     Number("replan_error_px", &ControlSettings::replan_error_px, Bound::kPositive),
     Number("replan_interval_s", &ControlSettings::replan_interval_s, Bound::kNonNegative),
-    Integer("replan_max", &ControlSettings::replan_max, 0, 10000)};
+    Integer("replan_max", &ControlSettings::replan_max, 0, 10000),
+    Number("replan_time_s", &ControlSettings::replan_time_s, Bound::kPositive, Span::kDuration)};
 const Key<NoiseSettings> kNoiseKeys[] = {Number("sigma_px", &NoiseSettings::sigma_px, Bound::kNonNegative),
                                          Seed("seed", &NoiseSettings::seed),
                                          Flag("quantise", &NoiseSettings::quantise)};

@@ -72,6 +72,7 @@ struct ControlSettings {
   double replan_error_px = 10.0;
   double replan_interval_s = 1.0;
   int replan_max = 100;
+  double replan_time_s = 1.0;   // `control.replan_time_s`: the planner's time budget of one replan, s
   bool jacobian_broyden() const { return jacobian == kJacobianBroyden; }
   bool jacobian_adaptive() const { return jacobian == kJacobianAdaptive; }
   double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }

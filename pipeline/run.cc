@@ -475,9 +475,24 @@ bool AdaptiveApplies(const Scenario& sc) {
 // has (the estimated one, or the adaptive tracker's estimate); the reference it gives starts at t and lasts
 // duration_s. The known target's current pose comes from the image (the estimators' pose from points); an
 // unknown target is reconstructed again from the current and the desired image.
+// The replans share the planner's budget: each gets at most control.replan_time_s and what is left of
+// planner.max_time_s after the replans before it (thread CPU time of the reconstruction and the plan); none is
+// tried once it is spent.
 ReplanFunction MakeReplanFunction(const Scenario& sc, const PlanningProblem& base, Planner* planner) {
-  return [&sc, base, planner](double t_s, const ImageVec& s, const Camera& cam, double duration_s,
-                              ReferenceTrajectory* ref, std::string* why) {
+  auto used_ms = std::make_shared<double>(0.0);
+  return [&sc, base, planner, used_ms](double t_s, const ImageVec& s, const Camera& cam, double duration_s,
+                                       ReferenceTrajectory* ref, std::string* why) {
+    const double left_s = sc.plan_max_time_s - 1e-3 * *used_ms;
+    if (!(left_s > 0.0)) {
+      *why = "the replans used the planner's budget, planner.max_time_s = " + std::to_string(sc.plan_max_time_s) + " s";
+      return false;
+    }
+    const CostClock clock;
+    struct Charge {
+      const CostClock& c;
+      double* used;
+      ~Charge() { *used += c.CpuMs(); }
+    } charge{clock, used_ms.get()};
     PlanningProblem p = base;
     p.camera = cam;
     p.initial_image_px = s;
@@ -494,7 +509,7 @@ ReplanFunction MakeReplanFunction(const Scenario& sc, const PlanningProblem& bas
       p.desired_T_initial = p.desired_T_target * e.cTo.Inverse();
     }
     Termination term;
-    term.max_time_s = sc.plan_max_time_s;
+    term.max_time_s = std::min(left_s, sc.control.replan_time_s);
     term.max_iterations = sc.plan_max_iterations;
     PlanResult plan = planner->Solve(p, term);
     DropMalformedPath(p, &plan);

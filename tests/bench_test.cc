@@ -1538,7 +1538,7 @@ TEST(HardFamilies, ShippedHardSuitesLoad) {
     EXPECT_GE(CaseCount(suite), 500L * 8) << e.path();
     ++suites;
   }
-  EXPECT_EQ(suites, 5);
+  EXPECT_EQ(suites, 6);  // the five of issue 12 and unknown_uncalibrated (issue 26)
 }
 
 // Escape switch_repulsion (planners/potential_field, docs/potential_field.md): case 0 of the shipped

@@ -87,7 +87,9 @@ std::string Bits(const Scenario& sc) {
   d("control.effort_weight", c.effort_weight).Int("control.jacobian", c.jacobian);
   d("control.broyden_rate", c.broyden_rate)("control.broyden_min_motion_px", c.broyden_min_motion_px);
   d("control.adaptive_min_motion_px", c.adaptive_min_motion_px)("control.adaptive_noise_px", c.adaptive_noise_px);
-  d("control.adaptive_prior_percent", c.adaptive_prior_percent);
+  d("control.adaptive_prior_percent", c.adaptive_prior_percent).Int("control.replan", c.replan);
+  d("control.replan_error_px", c.replan_error_px)("control.replan_interval_s", c.replan_interval_s);
+  d.Int("control.replan_max", c.replan_max)("control.replan_time_s", c.replan_time_s);
   d("noise.sigma_px", sc.noise.sigma_px).Int("noise.seed", static_cast<long long>(sc.noise.seed));
   d.Int("noise.quantise", sc.noise.quantise);
   d("stop.convergence_px", sc.stop.convergence_px)("stop.extra_time_s", sc.stop.extra_time_s);
