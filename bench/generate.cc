@@ -437,6 +437,12 @@ bool BorderStart(const FamilyConfig& c, long index, Geometry* g, std::string* er
   return false;
 }
 
+// The true d*: the distance from the desired camera to the plane of points 1-3 (the plane Pi).
+double DistanceToPlane123(const Pose& dTo, const Points3& X) {
+  const Eigen::Vector3d p1 = dTo.Apply(X.col(0)), p2 = dTo.Apply(X.col(1)), p3 = dTo.Apply(X.col(2));
+  return std::abs((p2 - p1).cross(p3 - p1).normalized().dot(p1));
+}
+
 bool UnknownCalibrated(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
   const auto& v = c.values;
   g->gain = v.at("gain");
@@ -455,9 +461,7 @@ bool UnknownCalibrated(const FamilyConfig& c, long index, Geometry* g, std::stri
     const double log_f = std::log(v.at("d_hat_factor"));
     const double d_hat_scale = std::exp(draw.Uniform(-log_f, log_f));
     if (Margin(cam, dTo, X) < margin || Margin(cam, desired_T_initial.Inverse() * dTo, X) < margin) continue;
-    // The true d*: the distance from the desired camera to the plane of points 1-3 (the plane Pi).
-    const Eigen::Vector3d p1 = dTo.Apply(X.col(0)), p2 = dTo.Apply(X.col(1)), p3 = dTo.Apply(X.col(2));
-    const double d_star = std::abs((p2 - p1).cross(p3 - p1).normalized().dot(p1));
+    const double d_star = DistanceToPlane123(dTo, X);
     SetDesired(dTo, g);
     SetInitialInDesired(desired_T_initial, g);
     g->target_kind = planar ? "planar4" : "three_planes9";
@@ -507,8 +511,7 @@ bool UnknownUncalibrated(const FamilyConfig& c, long index, Geometry* g, std::st
     const double d_hat_scale = std::exp(draw.Uniform(-log_f, log_f));
     const bool noisy = draw.Unit() < v.at("noise_fraction");
     if (Margin(cam, dTo, X) < margin || Margin(cam, desired_T_initial.Inverse() * dTo, X) < margin) continue;
-    const Eigen::Vector3d p1 = dTo.Apply(X.col(0)), p2 = dTo.Apply(X.col(1)), p3 = dTo.Apply(X.col(2));
-    const double d_star = std::abs((p2 - p1).cross(p3 - p1).normalized().dot(p1));
+    const double d_star = DistanceToPlane123(dTo, X);
     SetDesired(dTo, g);
     SetInitialInDesired(desired_T_initial, g);
     g->target_kind = planar ? "planar4" : "three_planes9";
