@@ -16,7 +16,7 @@
 namespace vsplan {
 
 // Changes whenever a signature below or a structure they take changes.
-constexpr int kEstimatorsApiVersion = 1;
+constexpr int kEstimatorsApiVersion = 2;
 constexpr const char* kEstimatorsModule = "estimators";               // libvsplan_estimators.so
 constexpr const char* kEstimatorsEntryPoint = "vsplan_estimators_api";
 

@@ -65,6 +65,11 @@ bool FinitePose(const Mat3& R, const Vec3& t, EstimateStatus* st, std::string* m
 
 }  // namespace
 
+namespace {
+bool FitPlanarInFront(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
+                      const std::vector<HomographyCandidate>& starts, HomographyCandidate* best);
+}  // namespace
+
 Mat3 HomographyFromScaledPose(const Camera& cam, const Mat3& R_k, const Vec3& t_dk, const Vec3& n_star) {
   const Mat3 A = cam.K();
   return A * (R_k.transpose() - R_k.transpose() * t_dk * n_star.transpose()) * A.inverse();  // eq. (22)
@@ -149,6 +154,35 @@ bool DecomposeHomography(const Camera& cam, const Mat3& G_any, const ImageVec& s
       best_score = score;
       best = c;
     }
+  }
+  if (best < 0 && opt.fit_in_front) {
+    // Rule 4: with wrong intrinsics A-hat^{-1} G A-hat is no Euclidean homography of the scene, and every exact
+    // factorisation can put a point behind a camera. Then the scaled pose of smallest pixel error in the current
+    // image with every point in front of both cameras (n*_z > 0), fitted from the candidates and from the
+    // plane facing F* (FitPlanarInFront).
+    std::vector<HomographyCandidate> starts;
+    for (int c = 0; c < count; ++c) {
+      for (int variant = 0; variant < 3; ++variant) {
+        HomographyCandidate s = out->candidates[c];
+        if (variant >= 1) s.n = Vec3::UnitZ();
+        if (variant == 2) s.t_d.setZero();
+        starts.push_back(s);
+      }
+    }
+    starts.push_back(HomographyCandidate{});  // R = I, t_d = 0, n* = z
+    HomographyCandidate fit;
+    if (!FitPlanarInFront(cam, s_cur, s_des, starts, &fit)) {
+      return fail(EstimateStatus::kBehindCamera,
+                  "no decomposition candidate has every point in front of both cameras with n*_z > 0, and no "
+                  "scaled pose fitted to the images has");
+    }
+    out->fitted = true;
+    out->fitted_rms_px = fit.transfer_rms_px;
+    out->R = fit.R;
+    out->t_d = fit.t_d;
+    out->n = fit.n;
+    out->status = EstimateStatus::kOk;
+    return true;
   }
   if (best < 0) {
     return fail(EstimateStatus::kBehindCamera,
@@ -434,6 +468,66 @@ bool CompleteCandidate(const Camera& cam, const ImageVec& s_ini, const ImageVec&
   }
   return ScaledReprojectionErrorPx(cam, c->n, c->ratios, c->R, c->t_d, s_ini, s_des, &c->rms, &c->max) ==
          EstimateStatus::kOk;
+}
+
+// Rule 4 of DecomposeHomography: every point on Pi (w = n*^T m*), the pixel error of (22)-(24) in the current
+// image minimised over (R, t_d, n* unit) by Ceres from each start that has every point in front of both cameras
+// (PlanePointResidual rejects a step that puts one behind); the result of smallest RMS that is still in front
+// with n*_z > 0. False when no start is feasible or no result is. best->transfer_rms_px is the fit's RMS, px.
+bool FitPlanarInFront(const Camera& cam, const ImageVec& s_cur, const ImageVec& s_des,
+                      const std::vector<HomographyCandidate>& starts, HomographyCandidate* best) {
+  const int n = static_cast<int>(s_cur.size() / 2);
+  std::vector<Vec3> m_des(n), m_cur(n);
+  for (int j = 0; j < n; ++j) {
+    m_des[j] = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
+    m_cur[j] = Normalised(cam, s_cur(2 * j), s_cur(2 * j + 1));
+  }
+  auto in_front = [&](const Mat3& R, const Vec3& t_d, const Vec3& nn) {
+    if (!(nn.z() > 0.0) || !R.allFinite() || !t_d.allFinite()) return false;
+    for (int j = 0; j < n; ++j) {
+      const double w = nn.dot(m_des[j]);
+      if (!(w > 0.0) || !((R.transpose() * (m_des[j] - t_d * w)).z() > 0.0)) return false;
+    }
+    return true;
+  };
+  PointVec zero = PointVec::Zero(n);
+  double best_rms = std::numeric_limits<double>::infinity();
+  for (const HomographyCandidate& s : starts) {
+    if (!in_front(s.R, s.t_d, s.n)) continue;
+    const Mat3 R0t = s.R.transpose();
+    double delta[3] = {0.0, 0.0, 0.0};
+    double td[3] = {s.t_d.x(), s.t_d.y(), s.t_d.z()};
+    double nn[3] = {s.n.x(), s.n.y(), s.n.z()};
+    try {
+      ceres::Problem problem;
+      for (int j = 0; j < n; ++j) {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PlanePointResidual, 2, 3, 3, 3>(
+                                     new PlanePointResidual(cam, R0t, m_des[j], s_cur.segment<2>(2 * j))),
+                                 nullptr, delta, td, nn);
+      }
+      problem.SetManifold(nn, new ceres::SphereManifold<3>());
+      ceres::Solver::Summary summary;
+      ceres::Solve(estimators_internal::SolverOptions(100), &problem, &summary);
+      if (!summary.IsSolutionUsable()) continue;
+    } catch (...) {
+      continue;
+    }
+    HomographyCandidate c;
+    c.R = (ThetaUToRotation(Vec3(delta[0], delta[1], delta[2])) * R0t).transpose();
+    c.t_d = Vec3(td[0], td[1], td[2]);
+    c.n = Vec3(nn[0], nn[1], nn[2]).normalized();
+    if (!in_front(c.R, c.t_d, c.n)) continue;
+    double rms = 0.0, worst = 0.0;
+    if (ScaledReprojectionErrorPx(cam, c.n, zero, c.R, c.t_d, s_cur, s_des, &rms, &worst) != EstimateStatus::kOk ||
+        !(rms < best_rms)) {
+      continue;
+    }
+    best_rms = rms;
+    c.in_front = true;
+    c.transfer_rms_px = rms;
+    *best = c;
+  }
+  return std::isfinite(best_rms);
 }
 
 void FailNonPlanar(NonPlanarReconstruction* out, EstimateStatus s, const std::string& m) {

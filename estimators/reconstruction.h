@@ -33,6 +33,10 @@ struct DecompositionOptions {
   // Tie-break between physically valid candidates: the largest n* . normal_prior. The default, the optical
   // axis of F*, picks the plane seen most frontally by the desired camera.
   Eigen::Vector3d normal_prior = Eigen::Vector3d::UnitZ();
+  // Rule 4 (below): when no candidate passes rules 1-2, the constrained fit instead of kBehindCamera. The
+  // closed loop's replans turn it off (a replan that fails keeps the current reference, which does better than a
+  // fitted pose there: issue 26, docs/simulation.md).
+  bool fit_in_front = true;
 };
 
 struct HomographyDecomposition {
@@ -44,6 +48,8 @@ struct HomographyDecomposition {
   bool ambiguous = false;  // two candidates passed rules 1-2: the normal prior decided (see below)
   int selected = -1;       // index in candidates
   int num_candidates = 0;  // as returned by OpenCV (1, 2 or 4)
+  bool fitted = false;     // rule 4: no candidate was in front; (R, t_d, n) is the constrained fit (selected -1)
+  double fitted_rms_px = 0.0;  // its pixel RMS in the current image
   std::array<HomographyCandidate, 4> candidates;
 };
 
@@ -63,6 +69,12 @@ struct HomographyDecomposition {
 //     else in the two images separates the twins (both cameras on the same side of Pi is det H > 0, common to
 //     all candidates): over 2000 seeded planar cases of unknown_calibrated's ranges, 1896 are ambiguous and the
 //     prior picks the twin in 84 (Homography.DecompositionBranchOverSeededPlanarCases, issue 26).
+//  4. None left (opt.fit_in_front): with wrong intrinsics A-hat^{-1} G A-hat is no Euclidean homography of the
+//     scene and every exact factorisation can put a point behind a camera (9 of 300 planar cases of
+//     unknown_uncalibrated, seed 101). Then (R, t_d, n*) minimising the pixel error of (22)-(24) in the current
+//     image with every point in front of both cameras and n*_z > 0 (Ceres from each candidate, from each with n* = z
+//     and t_d = 0, and from the identity), fitted = true, selected = -1; kBehindCamera only when no start is
+//     feasible. Never used with the true camera and exact images (the truth passes rules 1-2).
 bool DecomposeHomography(const Camera& cam, const Eigen::Matrix3d& G, const ImageVec& s_current_px,
                          const ImageVec& s_desired_px, const DecompositionOptions& opt, HomographyDecomposition* out);
 bool DecomposeHomography(const Camera& cam, const Eigen::Matrix3d& G, const ImageVec& s_current_px,

@@ -655,6 +655,53 @@ TEST(Homography, DecompositionBranchOverSeededPlanarCases) {
               kCases, ambiguous, wrong, worst_wrong_deg, worst_right_deg, worst_depth);
 }
 
+// Rule 4 (issue 26): with 10-50 % errors on the intrinsics A-hat^{-1} G A-hat is no Euclidean homography of the
+// scene and every exact factorisation can put a point behind a camera; the decomposition then fits the scaled pose
+// of smallest pixel error with every point in front instead of refusing. Over seeded planar cases of the family's
+// ranges under such a camera: none refused, every fitted result has every point in front of both cameras (checked
+// here from the images) with n*_z > 0 and reports its own RMS; some cases need the fit; with the true camera none.
+TEST(Homography, ConstrainedFitWhenNoCandidateIsInFront) {
+  std::mt19937_64 rng(2602);
+  const int kCases = 400;
+  int fitted = 0, fitted_exact = 0;
+  double worst_rms = 0.0;
+  for (int c = 0; c < kCases; ++c) {
+    Scene sc;
+    MakeFamilyPlanarScene(rng, &sc);
+    Camera est = sc.cam;
+    auto off = [&rng]() { return (U(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0) * U(rng, 0.10, 0.50); };
+    est.au *= 1.0 + off();
+    est.av *= 1.0 + off();
+    est.u0 *= 1.0 + off();
+    est.v0 *= 1.0 + off();
+    for (const Camera* cam : {&sc.cam, &est}) {
+      HomographyEstimate h;
+      ASSERT_TRUE(EstimateHomography(*cam, sc.s_cur, sc.s_des, HomographyOptions{}, &h)) << c << ": " << h.message;
+      HomographyDecomposition dec;
+      ASSERT_TRUE(DecomposeHomography(*cam, h.G, sc.s_cur, sc.s_des, &dec)) << "case " << c << ": " << dec.message;
+      if (!dec.fitted) continue;
+      (cam == &est ? fitted : fitted_exact) += 1;
+      EXPECT_EQ(dec.selected, -1);
+      EXPECT_GT(dec.n.z(), 0.0) << "case " << c;
+      for (int j = 0; j < 4; ++j) {
+        const Eigen::Vector2d md = cam->PixelToNormalised(sc.s_des.segment<2>(2 * j));
+        const Vec3 X = Vec3(md.x(), md.y(), 1.0) / dec.n.dot(Vec3(md.x(), md.y(), 1.0));  // X* / d*
+        EXPECT_GT(X.z(), 0.0) << "case " << c << " point " << j;
+        EXPECT_GT((dec.R.transpose() * (X - dec.t_d)).z(), 0.0) << "case " << c << " point " << j;
+      }
+      double rms = 0.0, mx = 0.0;
+      ASSERT_EQ(ScaledReprojectionErrorPx(*cam, dec.n, PointVec::Zero(4), dec.R, dec.t_d, sc.s_cur, sc.s_des, &rms, &mx),
+                EstimateStatus::kOk);
+      EXPECT_NEAR(rms, dec.fitted_rms_px, 1e-9) << "case " << c;
+      worst_rms = std::max(worst_rms, rms);
+    }
+  }
+  EXPECT_EQ(fitted_exact, 0);
+  EXPECT_GT(fitted, 0);
+  std::printf("  %d seeded planar cases under a camera 10-50 %% off: %d fitted (rule 4), their RMS up to %.1f px\n",
+              kCases, fitted, worst_rms);
+}
+
 TEST(Homography, NoisyRefinementNeverWorseThanLinear) {
   std::mt19937_64 rng(204);
   std::vector<double> lin, ref;
