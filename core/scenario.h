@@ -73,6 +73,9 @@ struct ControlSettings {
   double replan_interval_s = 1.0;
   int replan_max = 100;
   double replan_time_s = 1.0;   // `control.replan_time_s`: the planner's time budget of one replan, s
+  // `control.replan_anchor`: a new reference starts at the measured image (the offset of the reconstruction's
+  // prediction blended out along the path, AnchorPlanImages in pipeline/run.cc); off: at the prediction.
+  bool replan_anchor = true;
   bool jacobian_broyden() const { return jacobian == kJacobianBroyden; }
   bool jacobian_adaptive() const { return jacobian == kJacobianAdaptive; }
   double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }

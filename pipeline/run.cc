@@ -77,7 +77,9 @@ const EstimatorsApi* Estimators(std::string* error) {
 }
 
 // Section IV: the scaled Euclidean reconstruction from the initial and desired images.
-bool ReconstructUnknownTarget(const Scenario& sc, const EstimatorsApi& est, PlanningProblem* p, std::string* why) {
+// replanning: from the closed loop's current image (the planar decomposition's rule 4 off, DecompositionOptions).
+bool ReconstructUnknownTarget(const Scenario& sc, const EstimatorsApi& est, PlanningProblem* p, std::string* why,
+                              bool replanning = false) {
   const int n = static_cast<int>(sc.points_target.cols());
   bool planar = true;
   {
@@ -115,7 +117,9 @@ bool ReconstructUnknownTarget(const Scenario& sc, const EstimatorsApi& est, Plan
     G = h.G;
   }
   HomographyDecomposition dec;
-  if (!est.decompose_homography(p->camera, G, p->initial_image_px, p->desired_image_px, DecompositionOptions{}, &dec)) {
+  DecompositionOptions dopt;
+  dopt.fit_in_front = !replanning;
+  if (!est.decompose_homography(p->camera, G, p->initial_image_px, p->desired_image_px, dopt, &dec)) {
     *why = std::string("homography decomposition: ") + ToString(dec.status) + ": " + dec.message;
     return false;
   }
@@ -499,7 +503,7 @@ ReplanFunction MakeReplanFunction(const Scenario& sc, const PlanningProblem& bas
     const EstimatorsApi* est = Estimators(why);
     if (est == nullptr) return false;
     if (!sc.target_known) {
-      if (!ReconstructUnknownTarget(sc, *est, &p, why)) return false;
+      if (!ReconstructUnknownTarget(sc, *est, &p, why, /*replanning=*/true)) return false;
     } else {
       PoseEstimate e;
       if (!est->estimate_pose(cam, sc.points_target, s, PoseOptions{}, &e)) {
@@ -518,7 +522,9 @@ ReplanFunction MakeReplanFunction(const Scenario& sc, const PlanningProblem& bas
       return false;
     }
     double moved = 0.0;
-    if (sc.target_known) AnchorPlanImages(s, base.desired_image_px, &plan, &moved);
+    // The reconstruction's prediction of the current image is off by its residual (tens of px for a non-planar
+    // target under a wrong camera): the new reference starts where the image is.
+    if (sc.control.replan_anchor) AnchorPlanImages(s, base.desired_image_px, &plan, &moved);
     const double knots = static_cast<double>(std::max<size_t>(2, plan.image_px.size()));
     ReferenceTrajectory fresh;
     if (!BuildReference(plan, duration_s / (knots - 1.0), &fresh, why)) return false;

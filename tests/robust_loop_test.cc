@@ -173,6 +173,41 @@ TEST(Replanning, TurnsLostCasesIntoSuccessesInsideTheImage) {
   }
 }
 
+// A new plan's first image is the reconstruction's prediction of the current image, off by its residual under
+// the wrong camera (44 px at a replan of seed 1 case 73, non-planar): control.replan_anchor (on by default)
+// starts the new reference at the measured image. Named cases of the family (seed 101, no noise, non-planar)
+// that the loop loses with the new reference starting at the prediction and wins with it anchored, inside the
+// image.
+TEST(Replanning, AnchoredReplansTurnLostCasesIntoSuccesses) {
+  for (const long index : {35L, 58L, 74L}) {
+    SCOPED_TRACE("unknown_uncalibrated seed 101 case " + std::to_string(index));
+    const Scenario off = GeneratedCase("unknown_uncalibrated", 101, index, {"control.replan_anchor=off"});
+    ASSERT_EQ(off.noise.sigma_px, 0.0);
+    EXPECT_NE(RunCase(off).summary.status, Status::kSuccess);
+    const Scenario sc = GeneratedCase("unknown_uncalibrated", 101, index);
+    EXPECT_TRUE(sc.control.replan_anchor);
+    const RunOutput out = RunCase(sc);
+    EXPECT_EQ(out.summary.status, Status::kSuccess) << out.summary.message;
+    EXPECT_GE(RecordedMinMargin(sc, out), 0.0);
+    EXPECT_LE(out.summary.final_error_px, sc.stop.convergence_px);
+  }
+}
+
+// Planar cases of the family (seed 101, no noise) where no factorisation of the homography has every point in
+// front under the estimated camera: refused as planning_failed before the decomposition's rule 4
+// (estimators/reconstruction.h), planned from the constrained fit and won now, inside the image.
+TEST(Reconstruction, PlanarCasesNoCandidateInFrontArePlannedAndWon) {
+  for (const long index : {6L, 24L, 77L}) {
+    SCOPED_TRACE("unknown_uncalibrated seed 101 case " + std::to_string(index));
+    const Scenario sc = GeneratedCase("unknown_uncalibrated", 101, index);
+    ASSERT_EQ(sc.noise.sigma_px, 0.0);
+    const RunOutput out = RunCase(sc);
+    ASSERT_TRUE(out.plan.IsSolutionUsable()) << out.summary.message;
+    EXPECT_EQ(out.summary.status, Status::kSuccess) << out.summary.message;
+    EXPECT_GE(RecordedMinMargin(sc, out), 0.0);
+  }
+}
+
 // The keys are checked while reading, naming the key; what the learned laws cannot pair is refused.
 TEST(Replanning, ScenarioKeysAreChecked) {
   const std::string path = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
@@ -181,6 +216,7 @@ TEST(Replanning, ScenarioKeysAreChecked) {
       {{"control.replan_error_px=0"}, "control.replan_error_px"},
       {{"control.replan_interval_s=-1"}, "control.replan_interval_s"},
       {{"control.replan_max=-1"}, "control.replan_max"},
+      {{"control.replan_anchor=yes"}, "control.replan_anchor"},
       {{"control.jacobian=learned"}, "control.jacobian"},
       {{"control.adaptive_noise_px=0"}, "control.adaptive_noise_px"},
       {{"control.jacobian=adaptive", "disturbances.latency_periods=2"}, "control.jacobian"},
