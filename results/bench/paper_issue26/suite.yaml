@@ -11,15 +11,15 @@ seed: 1
 # the non-planar targets; fig10 keeps the default 20 px). The two are different guarantees (docs/planner_options.md):
 # the band is where the repulsion acts, the margin a constraint on every planned point.
 scenarios:
-  - file: /work/main/bench/scenarios/paper/fig10.yaml
-  - {file: /work/main/bench/scenarios/paper/joint_limits.yaml, options: {min_margin_px: 40}}
-  - {file: /work/main/bench/scenarios/paper/known_planar.yaml, options: {min_margin_px: 40}}
-  - {file: /work/main/bench/scenarios/paper/unknown_planar_correct.yaml, options: {min_margin_px: 40}}
-  - {file: /work/main/bench/scenarios/paper/unknown_planar_coarse.yaml, options: {min_margin_px: 40}}
-  - {file: /work/main/bench/scenarios/paper/unknown_planar_bad.yaml, options: {min_margin_px: 40}}
-  - {file: /work/main/bench/scenarios/paper/unknown_nonplanar_correct.yaml, options: {min_margin_px: 35}}
-  - {file: /work/main/bench/scenarios/paper/unknown_nonplanar_coarse.yaml, options: {min_margin_px: 35}}
-  - {file: /work/main/bench/scenarios/paper/unknown_nonplanar_bad.yaml, options: {min_margin_px: 35}}
+  - file: ../../bench/scenarios/paper/fig10.yaml
+  - {file: ../../bench/scenarios/paper/joint_limits.yaml, options: {min_margin_px: 40}}
+  - {file: ../../bench/scenarios/paper/known_planar.yaml, options: {min_margin_px: 40}}
+  - {file: ../../bench/scenarios/paper/unknown_planar_correct.yaml, options: {min_margin_px: 40}}
+  - {file: ../../bench/scenarios/paper/unknown_planar_coarse.yaml, options: {min_margin_px: 40}}
+  - {file: ../../bench/scenarios/paper/unknown_planar_bad.yaml, options: {min_margin_px: 40}}
+  - {file: ../../bench/scenarios/paper/unknown_nonplanar_correct.yaml, options: {min_margin_px: 35}}
+  - {file: ../../bench/scenarios/paper/unknown_nonplanar_coarse.yaml, options: {min_margin_px: 35}}
+  - {file: ../../bench/scenarios/paper/unknown_nonplanar_bad.yaml, options: {min_margin_px: 35}}
 planners:
   - name: potential_field          # the default configuration (attraction auto, gradient, joint_fade_radius 2, escape
                                    # hybrid_rrtconnect)
