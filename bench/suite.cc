@@ -1,4 +1,5 @@
 #include "bench/suite.h"
+#include "core/limits.h"
 #include "core/text.h"
 #include "core/yaml_util.h"
 
@@ -28,17 +29,6 @@ std::string Describe(const YAML::Node& n) { return DescribeYaml(n); }
 std::string Item(const std::string& list, size_t i) { return list + "[" + std::to_string(i + 1) + "]"; }
 std::string Join(const std::string& a, const std::string& b) { return JoinKey(a, b); }
 
-bool ReadText(const std::string& path, std::string* text) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return false;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  *text = ss.str();
-  return !in.bad();
-}
-
 // Labels go into case ids: keep [A-Za-z0-9_.+] and replace anything else by '_'.
 std::string Sanitise(const std::string& s) {
   std::string o;
@@ -60,6 +50,7 @@ std::string FlowText(const YAML::Node& n) {
 }
 
 bool ReadScenarios(const YAML::Node& list, const fs::path& base, Reader* rd, Suite* s) {
+  std::uint64_t text_bytes = 0;  // the scenario files' texts read so far
   if (!rd->List(list, "scenarios")) return false;
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node it = list[i];
@@ -85,7 +76,20 @@ bool ReadScenarios(const YAML::Node& list, const fs::path& base, Reader* rd, Sui
       if (file.empty()) return rd->Fail(Join(key, "file"), "must not be empty");
       const fs::path p = fs::path(file).is_absolute() ? fs::path(file) : base / file;
       sc.path = p.lexically_normal().string();
-      if (!ReadText(sc.path, &sc.text)) return rd->Fail(Join(key, "file"), "cannot read '" + sc.path + "'");
+      std::string problem;
+      if (!ReadInputFile(sc.path, InputKind::kScenario, &sc.text, &problem)) {  // its size cap before reading
+        return rd->Fail(Join(key, "file"), "'" + sc.path + "': " + problem);
+      }
+      // Every item's text is kept (a file listed twice, twice): their sum is capped too.
+      std::uint64_t total_cap = 0;
+      if (!MaxSuiteScenarioTextBytes(&total_cap, &problem)) return rd->Fail(Join(key, "file"), problem);
+      text_bytes += sc.text.size();
+      if (text_bytes > total_cap) {
+        return rd->Fail(Join(key, "file"), "the scenario files of the suite reach " + std::to_string(text_bytes) +
+                                               " bytes with '" + sc.path + "', more than the " +
+                                               std::to_string(total_cap / 1048576u) + " MiB allowed together (" +
+                                               kMaxInputEnv + "=N raises it to N MiB)");
+      }
       sc.label = Sanitise(fs::path(sc.path).stem().string());
     } else {
       if (!rd->CheckKeys(it, key, {}, /*allow_others=*/true)) return false;
@@ -288,6 +292,12 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
   Reader rd;
   bool ok = false;
   try {
+    // Depth and scalar sizes on the parser's events, before yaml-cpp builds a tree (core/limits.h).
+    const std::string bound = YamlBoundsProblem(text);
+    if (!bound.empty()) {
+      if (error) *error = OneLineMessage(path + ": " + bound);
+      return false;
+    }
     const YAML::Node root = YAML::Load(text);
     const fs::path base = fs::path(path).parent_path();
     ok = rd.CheckKeys(root, "", {"name", "description", "seed", "repetitions", "time_s", "max_iterations", "scenarios",
@@ -366,9 +376,9 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
 }
 
 bool LoadSuite(const std::string& path, const Registry& registry, Suite* suite, std::string* error) {
-  std::string text;
-  if (!ReadText(path, &text)) {
-    *error = OneLineMessage(path + ": cannot read the file");
+  std::string text, problem;
+  if (!ReadInputFile(path, InputKind::kSuite, &text, &problem)) {  // the size cap before a byte is read
+    *error = OneLineMessage(path + ": " + problem);
     return false;
   }
   return LoadSuiteFromString(text, path, registry, suite, error);

@@ -5,6 +5,24 @@
 
 namespace vsplan {
 
+// Input files (docs/scenario.md, "Limits"; issue 25, finding 4), checked on the open file's size (fstat) before a
+// byte is read: a scenario file at most kMaxScenarioFileMiB, a suite file at most kMaxSuiteFileMiB, and the
+// scenario files one suite reads (each `file:` item, a file listed twice counted twice) at most
+// kMaxSuiteScenarioTextMiB together. yaml-cpp's tree takes about 80 times the text (a 16 MiB scenario file of
+// points: 1.3 GB and 9 s before the point count refused it), so 1 MiB is at most about 0.1 GB and 1 s, and the
+// largest shipped file is 3 KB. The environment variable kMaxInputEnv (a whole number of MiB, 1 to 1048576)
+// replaces both per-file caps; the total is then the larger of kMaxSuiteScenarioTextMiB and that number.
+constexpr long long kMaxScenarioFileMiB = 1;
+constexpr long long kMaxSuiteFileMiB = 16;
+constexpr long long kMaxSuiteScenarioTextMiB = 1024;
+constexpr const char* kMaxInputEnv = "VSPLAN_MAX_INPUT_MB";
+// YAML input (scenario and suite files, --set values): at most this many nested lists and maps (aliases count
+// with the depth of what they name), checked on the parser's events before any tree is built; yaml-cpp's own
+// limit (500) came after building them and said only "bad file". Shipped files nest at most 4 deep.
+constexpr int kMaxYamlDepth = 64;
+// One scalar of YAML input (a key or a value: `description`, `name`, a planner option): at most this many bytes.
+constexpr long long kMaxScalarBytes = 65536;
+
 // Samples of one simulated run: ceil(run time / control.period_s). The record of a run keeps every sample
 // (about 1.3 KB each with the fixed-size image vectors), so this bounds a run to about 260 MB.
 constexpr long long kMaxSimSteps = 200000;

@@ -40,6 +40,9 @@ std::string Join(const std::string& a, const std::string& b) { return JoinKey(a,
 
 std::string Describe(const YAML::Node& n) { return DescribeYaml(n); }
 
+// YamlBoundsProblem refused the text (its message is already kept).
+struct BoundsRefused {};
+
 // The scenario reader: the shared checks of YamlReader, plus lists, matrices, poses and intrinsics.
 class Reader : public YamlReader {
  public:
@@ -203,6 +206,11 @@ bool ApplyOverride(YAML::Node* root, const std::string& ov, std::string* err, st
   }
   YAML::Node value;
   try {
+    const std::string bound = YamlBoundsProblem(ov.substr(eq + 1), static_cast<int>(parts.size()));
+    if (!bound.empty()) {
+      *err = name + ": the value: " + bound;
+      return false;
+    }
     value = YAML::Load(ov.substr(eq + 1));
   } catch (const YAML::Exception& e) {
     *err = name + ": the value is not valid YAML (" + YamlErrorMessage(e) + ")";
@@ -1150,6 +1158,10 @@ bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
   std::string err;
   bool ok = false;
   try {
+    // Depth and scalar sizes on the parser's events, before yaml-cpp builds a tree (core/limits.h); the
+    // message is kept in err.
+    err = YamlBoundsProblem(yaml);
+    if (!err.empty()) throw BoundsRefused();
     YAML::Node root = YAML::Load(yaml);
     ok = true;
     std::vector<std::string> option_keys;
@@ -1175,6 +1187,8 @@ bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
         err = rd.error();
       }
     }
+  } catch (const BoundsRefused&) {
+    ok = false;
   } catch (const YAML::Exception& e) {
     ok = false;
     err = YamlErrorText(e);
@@ -1195,24 +1209,15 @@ bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
 
 bool LoadScenario(const std::string& path, const std::vector<std::string>& overrides, Scenario* out,
                   std::string* error) {
-  std::string text;
+  std::string text, problem;
   bool readable = false;
   try {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(path, ec)) {
-      std::ifstream in(path, std::ios::binary);
-      if (in.is_open()) {
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        readable = !in.bad();
-        text = ss.str();
-      }
-    }
-  } catch (const std::exception&) {
-    readable = false;
+    readable = ReadInputFile(path, InputKind::kScenario, &text, &problem);  // the size cap before a byte is read
+  } catch (const std::exception& e) {
+    problem = std::string("cannot read the file: ") + e.what();
   }
   if (!readable) {
-    if (error) *error = OneLineMessage(path + ": cannot read the file");
+    if (error) *error = OneLineMessage(path + ": " + problem);
     return false;
   }
   return LoadScenarioFromString(text, path, overrides, out, error);

@@ -152,7 +152,8 @@ struct Scenario {
 };
 
 // Parses `path`, applies the overrides ("key.path=value", as given to --set) on the YAML tree before reading
-// it, and validates. On failure returns false and sets *error to one line "FILE: KEY: problem".
+// it, and validates. On failure returns false and sets *error to one line "FILE: KEY: problem". The file's size
+// is capped before it is read and its YAML's depth and scalars before it is parsed (core/limits.h).
 bool LoadScenario(const std::string& path, const std::vector<std::string>& overrides, Scenario* out,
                   std::string* error);
 // The same from YAML text (tests); `source` names it in messages.

@@ -20,6 +20,27 @@ std::string YamlErrorMessage(const YAML::Exception& e);
 // "line L, column C: invalid YAML: MESSAGE" (without the position when yaml-cpp gives none).
 std::string YamlErrorText(const YAML::Exception& e);
 
+// The bounds of YAML input (core/limits.h, docs/scenario.md "Limits"), checked on the parser's events of the first
+// document before any tree is built: at most kMaxYamlDepth nested lists and maps (an alias counts with the depth
+// of the node it names) and kMaxScalarBytes per scalar. "" within them, else one line without the source:
+//   "line 1, column 65: camera[1][1]...: nesting deeper than 64 levels of lists and maps"
+//   "description: a value of 104857600 bytes ('aaaa...'), more than the 65536 bytes (64 KiB) allowed for one scalar"
+// `base_depth`: the levels around the text (a --set value under key.path: the path's length). Invalid YAML
+// throws the YAML::Exception that YAML::Load would.
+std::string YamlBoundsProblem(const std::string& text, int base_depth = 0);
+
+// The size cap of one input file (core/limits.h): the environment variable kMaxInputEnv in MiB when set, else
+// kMaxScenarioFileMiB or kMaxSuiteFileMiB. False with *problem naming the variable when it is malformed.
+enum class InputKind { kScenario, kSuite };
+bool MaxInputBytes(InputKind kind, std::uint64_t* bytes, std::string* problem);
+// The cap of the scenario files one suite reads together (kMaxSuiteScenarioTextMiB, or the variable if larger).
+bool MaxSuiteScenarioTextBytes(std::uint64_t* bytes, std::string* problem);
+// Reads the regular file `path` whole, its size checked against MaxInputBytes(kind) on the open file before
+// reading (and no more than the cap read, should it grow). False with *problem, without the path:
+// "cannot read the file", "cannot read the file: REASON" or
+// "the file is 17825792 bytes, more than the 1 MiB (1048576 bytes) allowed for a scenario file (VSPLAN_MAX_INPUT_MB=N raises it)".
+bool ReadInputFile(const std::string& path, InputKind kind, std::string* text, std::string* problem);
+
 // Strict parse of a whole scalar as a finite decimal double (ParseDecimal, core/text.h). Sets *problem.
 bool ParseFiniteDouble(const YAML::Node& n, double* out, std::string* problem);
 

@@ -32,6 +32,7 @@
 #include "bench/stats.h"
 #include "bench/suite.h"
 #include "bench/tables.h"
+#include "core/limits.h"
 #include "core/metrics.h"
 #include "core/planner.h"
 #include "core/scenario.h"
@@ -1192,6 +1193,52 @@ TEST_F(Bench, BadSuiteInput) {
                               " --shard 0/2");
   EXPECT_EQ(shard.code, 2);
   EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
+}
+
+// Issue 25, finding 4: a suite file is at most 16 MiB and each scenario file it reads at most 1 MiB, checked on
+// their sizes before reading (a 90 MB suite ran into bad_alloc); depth and scalars before parsing.
+TEST_F(Bench, SuiteInputIsBoundedBeforeParsing) {
+  const std::string kp = SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const std::string tail = "scenarios:\n  - file: " + kp + "\nplanners: [{name: pbvs}]\n";
+  const auto padded = [&](const std::string& name, const std::string& text, long long bytes) {
+    const fs::path p = Write(name, text);
+    std::ofstream(p, std::ios::app) << std::string(static_cast<size_t>(bytes - static_cast<long long>(text.size())), '\n');
+    return p;
+  };
+  const fs::path big = padded("big.yaml", "name: big\n" + tail, kMaxSuiteFileMiB * 1048576 + 1);
+  const Result r = Vsplan("bench " + big.string() + " --out " + (dir_ / "o1").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err, "vsplan: " + big.string() + ": the file is 16777217 bytes, more than the 16 MiB (16777216 bytes) "
+                   "allowed for a suite file (VSPLAN_MAX_INPUT_MB=N raises it to N MiB)\n");
+  EXPECT_FALSE(fs::exists(dir_ / "o1"));
+  // A scenario file of the suite: its own cap, under its item's key.
+  const std::string kp_text = Slurp(kp);
+  const fs::path big_scenario = padded("big_scenario.yaml", kp_text, kMaxScenarioFileMiB * 1048576 + 1);
+  Suite suite;
+  std::string error;
+  EXPECT_FALSE(LoadSuiteFromString("name: s\nscenarios:\n  - file: " + big_scenario.string() +
+                                       "\nplanners: [{name: pbvs}]\n",
+                                   (dir_ / "s.yaml").string(), BuiltinRegistry(), &suite, &error));
+  EXPECT_EQ(error, (dir_ / "s.yaml").string() + ": scenarios[1].file: '" + big_scenario.string() +
+                       "': the file is 1048577 bytes, more than the 1 MiB (1048576 bytes) allowed for a scenario file "
+                       "(VSPLAN_MAX_INPUT_MB=N raises it to N MiB)");
+  // The variable replaces the caps.
+  ::setenv("VSPLAN_MAX_INPUT_MB", "2", 1);
+  EXPECT_TRUE(LoadSuiteFromString("name: s\nscenarios:\n  - file: " + big_scenario.string() +
+                                      "\nplanners: [{name: pbvs}]\n",
+                                  (dir_ / "s.yaml").string(), BuiltinRegistry(), &suite, &error))
+      << error;
+  ::unsetenv("VSPLAN_MAX_INPUT_MB");
+  // Depth and scalar sizes.
+  EXPECT_FALSE(LoadSuiteFromString("name: s\n" + tail + "variants: " + std::string(100000, '['), "s.yaml",
+                                   BuiltinRegistry(), &suite, &error));
+  EXPECT_EQ(error.rfind("s.yaml: line ", 0), 0u) << error;
+  EXPECT_NE(error.find(": variants[1][1]"), std::string::npos) << error;
+  EXPECT_NE(error.find("nesting deeper than 64 levels of lists and maps"), std::string::npos) << error;
+  EXPECT_FALSE(LoadSuiteFromString("name: s\ndescription: " + std::string(100000, 'd') + "\n" + tail, "s.yaml",
+                                   BuiltinRegistry(), &suite, &error));
+  EXPECT_EQ(error, "s.yaml: description: a value of 100000 bytes ('dddddddddddddddddddd...'), more than the 65536 "
+                   "bytes (64 KiB) allowed for one scalar");
 }
 
 // The limits and the degenerate-target thresholds refuse no shipped input: every scenario file loads, every

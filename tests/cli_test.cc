@@ -532,6 +532,28 @@ TEST_F(Cli, PlannerSwapRefusesSetOptionsAndReportsFileOptions) {
 }
 
 // A name with a newline or a control character still prints one line.
+// Issue 25, finding 4: `vsplan run` refuses oversized input like any bad input (one line, exit 2, nothing
+// written): a file over 1 MiB before it is read, nesting deeper than 64 and a scalar over 64 KiB before parsing.
+TEST_F(Cli, OversizedInputIsRefusedBeforeParsing) {
+  std::string text = Slurp(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"));
+  const fs::path big = dir_ / "big.yaml";
+  std::ofstream(big) << text << std::string(1048577 - text.size(), '\n');
+  ExpectBadInput(big, "the file is 1048577 bytes, more than the 1 MiB (1048576 bytes) allowed for a scenario file "
+                      "(VSPLAN_MAX_INPUT_MB=N raises it to N MiB)");
+  const Result raised = Vsplan("run " + big.string() + " --planner ibvs_classic --out " + (dir_ / "raised").string(),
+                               "VSPLAN_MAX_INPUT_MB=2");
+  EXPECT_EQ(raised.code, 0) << raised.err;
+  ExpectBadInput(Variant("deep", "", "foo: " + std::string(100000, '[')),
+                 "nesting deeper than 64 levels of lists and maps");
+  ExpectBadInput(Variant("long", "", "description2: " + std::string(100000, 'x')),
+                 "description2: a value of 100000 bytes ('xxxxxxxxxxxxxxxxxxxx...'), more than the 65536 bytes (64 KiB)");
+  const Result bad_env = Vsplan("run " + big.string() + " --out " + (dir_ / "o").string(), "VSPLAN_MAX_INPUT_MB=lots");
+  EXPECT_EQ(bad_env.code, 2);
+  EXPECT_NE(bad_env.err.find("VSPLAN_MAX_INPUT_MB (the size cap of an input file, MiB): "), std::string::npos)
+      << bad_env.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
 TEST_F(Cli, RunLineIsOneLine) {
   const fs::path out = dir_ / "named";
   const Result r = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") +

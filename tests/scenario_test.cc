@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -14,6 +15,7 @@
 
 #include "core/limits.h"
 #include "core/text.h"
+#include "core/yaml_util.h"
 
 namespace vsplan {
 namespace {
@@ -324,9 +326,91 @@ TEST(ScenarioTest, MessagesNameTheKeyAndTheValue) {
               {"target.points_m: point 2 has a coordinate of 1e+300 m", "more than the 1e+06 m allowed"});
   // A skew of 1e6 px squeezes the images onto a line: the camera's key, not target.size_m.
   ExpectError(Replace(kFull, "auv: 1.5", "auv: 1e6"), {"camera.intrinsics.auv: 1e+06 px", "with auv = 0"});
-  // 100,000 nested lists: yaml-cpp says "bad file"; the message says the nesting is too deep.
-  ExpectError("camera: " + std::string(100000, '['), {"invalid YAML: nested too deeply"});
-  ExpectError(kFull, {"nested too deeply"}, {"noise.sigma_px=" + std::string(3000, '[')});
+  // 100,000 nested lists: yaml-cpp says "bad file"; the message says the nesting is too deep (and, since the
+  // bound of issue 25 finding 4, at which depth: InputIsBoundedBeforeParsing).
+  ExpectError("camera: " + std::string(100000, '['), {"nesting deeper than 64 levels"});
+  ExpectError(kFull, {"nesting deeper than 64 levels"}, {"noise.sigma_px=" + std::string(3000, '[')});
+}
+
+// Issue 25, finding 4: input is bounded before it is parsed (core/limits.h): the nesting depth and the scalars on
+// the parser's events, the file's size on the open file, each refused with the key or file, the value and the cap.
+TEST(ScenarioTest, InputIsBoundedBeforeParsing) {
+  // Nesting: 64 levels of lists and maps are read (and then refused for what they are), 65 are not.
+  const auto nested = [](int levels) { return std::string(levels - 1, '[') + std::string(levels - 1, ']'); };
+  EXPECT_EQ(YamlBoundsProblem("a: " + nested(64)), "");
+  const std::string over = YamlBoundsProblem("a: " + nested(65));
+  EXPECT_EQ(over.rfind("line 1, column 67: a[1][1][1]", 0), 0u) << over;
+  EXPECT_NE(over.find("[1][1]...: nesting deeper than 64 levels of lists and maps"), std::string::npos) << over;
+  const std::string deep = YamlBoundsProblem("camera: " + std::string(100000, '['));
+  // Unclosed, each '[' is a list and a map (a possible single-pair key): yaml-cpp's own depth, 64 at column 41.
+  EXPECT_EQ(deep.rfind("line 1, column 41: camera[1][1]", 0), 0u) << deep;
+  EXPECT_NE(deep.find(": nesting deeper than 64 levels of lists and maps"), std::string::npos) << deep;
+  ExpectError("camera: " + std::string(100000, '['),
+              {"bench/case.yaml: line 1, column 41: camera[1]", "nesting deeper than 64 levels of lists and maps"});
+  // An alias counts with the depth of what it names: 40 + 40 levels through *a.
+  const std::string alias = "a: &a " + nested(40) + "\nb: " + std::string(39, '[') + "*a" + std::string(39, ']');
+  EXPECT_NE(YamlBoundsProblem(alias).find("b[1][1]"), std::string::npos) << YamlBoundsProblem(alias);
+  EXPECT_NE(YamlBoundsProblem(alias).find("nesting deeper than 64 levels of lists and maps (through an alias)"),
+            std::string::npos);
+  EXPECT_EQ(YamlBoundsProblem("a: &a " + nested(30) + "\nb: " + std::string(30, '[') + "*a" + std::string(30, ']')), "");
+  // A --set value counts the levels of its key path.
+  ExpectError(kFull, {"--set 'a.b.c=", "the value: line 1, column 62: [1][1]", "nesting deeper than 64 levels"},
+              {"a.b.c=" + nested(63)});
+  Scenario unused;
+  std::string why;
+  EXPECT_FALSE(Load(kFull, &unused, &why, {"a.b.c=" + nested(62)}));  // 64 levels: refused for the unknown key a
+  EXPECT_NE(why.find("a: unknown key"), std::string::npos) << why;
+  // One scalar at most 64 KiB: a 100 MB description was accepted (525 MB of memory).
+  ExpectError(Replace(kFull, "description: every key given", "description: " + std::string(65537, 'x')),
+              {"bench/case.yaml: description: a value of 65537 bytes ('xxxxxxxxxxxxxxxxxxxx...'), more than the 65536 "
+               "bytes (64 KiB) allowed for one scalar"});
+  Scenario sc;
+  std::string error;
+  ASSERT_TRUE(Load(Replace(kFull, "description: every key given", "description: " + std::string(65536, 'x')), &sc,
+                   &error)) << error;
+  EXPECT_EQ(sc.description.size(), 65536u);
+  ExpectError(std::string(kFull) + "? " + std::string(70000, 'k') + "\n: 1\n",
+              {"bench/case.yaml: (top level): a key of 70000 bytes ('kkkkkkkkkkkkkkkkkkkk...')", "65536 bytes (64 KiB)"});
+  ExpectError(Replace(kFull, "mode: fast}", "mode: " + std::string(70000, 'f') + "}"),
+              {"bench/case.yaml: planner.options.mode: a value of 70000 bytes ('ffffffffffffffffffff...')"});
+  // Target points: at most 32 (kMaxPoints), the count in the message.
+  std::string points = "[[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [-0.1, 0.1, 0]";
+  for (int i = 0; i < 4996; ++i) points += ", [0, 0, 0.05]";
+  ExpectError(Replace(kFull, "[[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [-0.1, 0.1, 0], [0, 0, 0.05]]", points + "]"),
+              {"target.points_m: expected 4 to 32 points, got 5000"});
+}
+
+// Issue 25, finding 4: a scenario file is at most 1 MiB (kMaxScenarioFileMiB), checked on its size before a byte is
+// read (a 91 MB file of 4 M points ran 99 s into bad_alloc); VSPLAN_MAX_INPUT_MB replaces the cap.
+TEST(ScenarioTest, FileSizeIsCappedBeforeReading) {
+  const std::string path = ::testing::TempDir() + "scenario_test_big.yaml";
+  {
+    std::ofstream f(path);
+    f << kMinimal;
+    const std::string pad = "# padding                                                                 \n";
+    while (static_cast<long long>(f.tellp()) + static_cast<long long>(pad.size()) <= kMaxScenarioFileMiB * 1048576) f << pad;
+    f << std::string(static_cast<size_t>(kMaxScenarioFileMiB * 1048576 - static_cast<long long>(f.tellp())), '\n');
+  }
+  Scenario sc;
+  std::string error;
+  ::unsetenv(kMaxInputEnv);
+  EXPECT_TRUE(LoadScenario(path, {}, &sc, &error)) << error;  // exactly the cap
+  std::ofstream(path, std::ios::app) << "\n";
+  EXPECT_FALSE(LoadScenario(path, {}, &sc, &error));
+  EXPECT_EQ(error, path + ": the file is 1048577 bytes, more than the 1 MiB (1048576 bytes) allowed for a scenario "
+                          "file (VSPLAN_MAX_INPUT_MB=N raises it to N MiB)");
+  ::setenv(kMaxInputEnv, "2", 1);
+  EXPECT_TRUE(LoadScenario(path, {}, &sc, &error)) << error;
+  ::setenv(kMaxInputEnv, "0x10", 1);
+  EXPECT_FALSE(LoadScenario(path, {}, &sc, &error));
+  EXPECT_EQ(error.rfind(path + ": VSPLAN_MAX_INPUT_MB (the size cap of an input file, MiB): ", 0), 0u) << error;
+  ::unsetenv(kMaxInputEnv);
+  std::remove(path.c_str());
+  // Not a regular file, or missing: the reason.
+  EXPECT_FALSE(LoadScenario(::testing::TempDir(), {}, &sc, &error));
+  EXPECT_NE(error.find(": cannot read the file: not a regular file"), std::string::npos) << error;
+  EXPECT_FALSE(LoadScenario(path, {}, &sc, &error));
+  EXPECT_EQ(error, path + ": cannot read the file: No such file or directory");
 }
 
 TEST(ScenarioTest, MalformedYamlDoesNotThrow) {
