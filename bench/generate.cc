@@ -225,6 +225,9 @@ bool ScenarioOf(const FamilyConfig& c, long index, const Geometry& g, const std:
   return true;
 }
 
+// The end of the message of a case whose draws all failed (max_draws is capped at kMaxDraws, bench/generate.h).
+constexpr const char* kRelaxOrRaise = "relax the family's parameters, or raise max_draws, at most 1000000";
+
 bool RandomDisplacement(const FamilyConfig& c, long index, Geometry* g, std::string* error) {
   const auto& v = c.values;
   const Camera cam = MakeCamera(c);
@@ -246,8 +249,8 @@ bool RandomDisplacement(const FamilyConfig& c, long index, Geometry* g, std::str
     found = Margin(cam, PoseFromDegrees(g->desired_t, g->desired_tu_deg), X) >= margin;
   }
   if (!found) {
-    *error = "no desired pose with every point " + G(margin) + " px inside the image in " +
-             std::to_string(max_draws) + " draws (case " + std::to_string(index) + ")";
+    *error = "case " + std::to_string(index) + ": generation stopped after max_draws = " + std::to_string(max_draws) +
+             " draws: no desired pose had every point " + G(margin) + " px inside the image (" + kRelaxOrRaise + ")";
     return false;
   }
   const Pose dTo = PoseFromDegrees(g->desired_t, g->desired_tu_deg);
@@ -261,8 +264,8 @@ bool RandomDisplacement(const FamilyConfig& c, long index, Geometry* g, std::str
     found = Margin(cam, desired_T_initial.Inverse() * dTo, X) >= margin;
   }
   if (!found) {
-    *error = "no initial pose with every point " + G(margin) + " px inside the image in " +
-             std::to_string(max_draws) + " draws (case " + std::to_string(index) + ")";
+    *error = "case " + std::to_string(index) + ": generation stopped after max_draws = " + std::to_string(max_draws) +
+             " draws: no initial pose had every point " + G(margin) + " px inside the image (" + kRelaxOrRaise + ")";
     return false;
   }
   return true;
@@ -346,8 +349,9 @@ bool Loads(const FamilyConfig& c, long index, const Geometry& g) {
 }
 
 std::string NoDraw(const FamilyConfig& c, long index) {
-  return "no draw satisfied the family's conditions in " + std::to_string(static_cast<long>(c.values.at("max_draws"))) +
-         " draws (case " + std::to_string(index) + ")";
+  return "case " + std::to_string(index) + ": generation stopped after max_draws = " +
+         std::to_string(static_cast<long>(c.values.at("max_draws"))) +
+         " draws: none satisfied the family's conditions (" + kRelaxOrRaise + ")";
 }
 
 void SetInitialInDesired(const Pose& desired_T_initial, Geometry* g) {
@@ -737,7 +741,7 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
                           {"rotation_deg", 0, false, 180, false}, {"margin_px", 0, false, kInf, false},
                           {"depth_min_m", 0, true, kInf, false}, {"depth_max_m", 0, true, kInf, false},
                           {"centre_fraction", 0, false, 1, false}, {"tilt_deg", 0, false, 89, false},
-                          {"max_draws", 1, false, 1e9, true},    {"depth_m", 0, true, kInf, false},
+                          {"max_draws", 1, false, static_cast<double>(kMaxDraws), true},    {"depth_m", 0, true, kInf, false},
                           {"from_deg", -360, false, 360, false}, {"to_deg", -360, false, 360, false},
                           {"rotation_min_deg", 0, false, 180, false}, {"rotation_max_deg", 0, false, 180, false},
                           {"cone_deg", 0, false, 90, false},     {"points_min", 4, false, 32, true},
@@ -765,6 +769,10 @@ bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,
       os << b.key << ": must be " << (b.integer ? "an integer " : "") << (b.strict ? "> " : ">= ") << b.lo;
       if (std::isfinite(b.hi)) os << " and <= " << b.hi;
       os << ", got " << v;
+      if (std::string(b.key) == "max_draws" && v > b.hi) {
+        os << " (the draws of one case are tried one after the other before the case is refused: " << kMaxDraws
+           << " take a few seconds at most, 1e9 took many minutes)";
+      }
       *error = os.str();
       return false;
     }

@@ -34,6 +34,11 @@ struct FamilyConfig {
   std::vector<std::pair<std::string, std::string>> given;
 };
 
+// The most draws a case may try (`max_draws`, docs/bench.md): a case whose draws all fail is an error after them,
+// so that a case either has a draw or says why it stopped within seconds (issue 25, finding 4: 1e9 were allowed,
+// minutes of silent work per case; measured 0.6 to 4 us per failing draw, the most with arm_workspace's Jacobian).
+constexpr long kMaxDraws = 1000000;
+
 // Checks `params` (key -> value text, e.g. from a suite item or `--param k=v`) against the family's keys and
 // fills *out. On failure returns false with *error = "KEY: problem" (KEY is the parameter name, or `family`).
 bool MakeFamilyConfig(const std::string& family, std::uint64_t seed, long count,

@@ -180,6 +180,31 @@ TEST(GeneratedScenario, GeneratedScenarioIsTheLoadedText) {
   }
 }
 
+// Issue 25, finding 4: max_draws is at most kMaxDraws (1e6; up to 1e9 meant minutes of silent work per case before
+// a refusal), and a case whose draws all fail says that it stopped at max_draws and what to change.
+TEST(GeneratedScenario, MaxDrawsIsCappedAndAFailedCaseSaysWhyItStopped) {
+  FamilyConfig c;
+  std::string error;
+  EXPECT_FALSE(MakeFamilyConfig("given_displacement", 1, 1, {{"max_draws", "1e9"}}, &c, &error));
+  EXPECT_EQ(error.rfind("max_draws: must be an integer >= 1 and <= 1e+06, got 1e+09 (the draws of one case are tried "
+                        "one after the other before the case is refused: 1000000 take a few seconds at most, 1e9 took many "
+                        "minutes)",
+                        0),
+            0u)
+      << error;
+  EXPECT_FALSE(MakeFamilyConfig("random_displacement", 1, 1, {{"max_draws", "1000001"}}, &c, &error));
+  EXPECT_TRUE(MakeFamilyConfig("random_displacement", 1, 1, {{"max_draws", "1e6"}}, &c, &error)) << error;
+  std::string yaml;
+  ASSERT_TRUE(MakeFamilyConfig("random_displacement", 1, 3, {{"margin_px", "1000"}, {"max_draws", "10"}}, &c, &error));
+  EXPECT_FALSE(GenerateCaseYaml(c, 2, &yaml, &error));
+  EXPECT_EQ(error, "case 2: generation stopped after max_draws = 10 draws: no desired pose had every point 1000 px "
+                   "inside the image (relax the family's parameters, or raise max_draws, at most 1000000)");
+  ASSERT_TRUE(MakeFamilyConfig("large_rotation", 1, 1, {{"margin_px", "1000"}, {"max_draws", "5"}}, &c, &error));
+  EXPECT_FALSE(GenerateCaseYaml(c, 0, &yaml, &error));
+  EXPECT_EQ(error, "case 0: generation stopped after max_draws = 5 draws: none satisfied the family's conditions "
+                   "(relax the family's parameters, or raise max_draws, at most 1000000)");
+}
+
 TEST(GeneratedScenario, SuiteCaseIsTheLoadedText) {
   // BuildCaseScenario takes the direct path when the variant has no overrides and the text with them: with an
   // override that changes nothing, both give the same case (seeds, planner swap and options included).
