@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -394,15 +396,26 @@ int RunConformance(const CliArgs& a, const Registry& registry, const std::vector
   return failed > 0 ? kExitCheckFailed : kExitOk;
 }
 
+// A metric of the result line: "12.5 px", or "n/a (WHY)" where it does not apply (null in summary.json, the
+// reasons of docs/metrics.md), never "nan px".
+std::string PxOrWhy(double v, const char* why) {
+  if (!std::isfinite(v)) return std::string("n/a (") + why + ")";
+  std::ostringstream os;
+  os << v << " px";
+  return os.str();
+}
+
 // The result line of `vsplan run` (docs/cli.md).
 void PrintRunLine(const Scenario& sc, const RunSummary& s, std::ostream& out) {
+  const bool simulated = std::isfinite(s.tracked_min_margin_px);
   out << OneLineMessage(sc.name) << " " << s.planner << ": " << ToString(s.status) << " (plan " << ToString(s.plan_status)
       << (s.plan_check == PlanCheck::kLeavesImage || s.plan_check == PlanCheck::kJointLimit
               ? std::string(", plan check ") + ToString(s.plan_check)
               : std::string())
-      << ", " << s.n_poses << " poses, planned margin " << s.planned_min_margin_px << " px, tracked margin "
-      << s.tracked_min_margin_px << " px, max tracking error " << s.max_tracking_error_px << " px, final error "
-      << s.final_error_px << " px)";
+      << ", " << s.n_poses << " poses, planned margin " << PxOrWhy(s.planned_min_margin_px, "the plan has no images")
+      << ", tracked margin " << PxOrWhy(s.tracked_min_margin_px, "not simulated") << ", max tracking error "
+      << PxOrWhy(s.max_tracking_error_px, simulated ? "the law follows no reference" : "not simulated")
+      << ", final error " << PxOrWhy(s.final_error_px, "not simulated") << ")";
   if (!s.message.empty()) out << " " << OneLineMessage(s.message);
   out << '\n';
 }

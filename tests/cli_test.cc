@@ -554,6 +554,23 @@ TEST_F(Cli, OversizedInputIsRefusedBeforeParsing) {
   EXPECT_FALSE(fs::exists(dir_ / "o"));
 }
 
+// Issue 25, finding 8: a metric that does not apply prints as n/a with the reason (null in summary.json), not nan.
+TEST_F(Cli, RunLineSaysNotApplicableWhereSummaryHasNull) {
+  const fs::path out = dir_ / "ibvs";
+  const Result r = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                          " --planner ibvs_classic --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", 0 poses, planned margin n/a (the plan has no images), tracked margin "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(" px, max tracking error n/a (the law follows no reference), final error "), std::string::npos)
+      << r.out;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out / "summary.json"));
+  EXPECT_TRUE(j["planned_min_margin_px"].is_null());
+  EXPECT_TRUE(j["max_tracking_error_px"].is_null());
+  EXPECT_TRUE(j["tracked_min_margin_px"].is_number());
+}
+
 TEST_F(Cli, RunLineIsOneLine) {
   const fs::path out = dir_ / "named";
   const Result r = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") +
