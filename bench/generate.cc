@@ -225,6 +225,10 @@ bool ScenarioOf(const FamilyConfig& c, long index, const Geometry& g, const std:
   return true;
 }
 
+// The loader recognises a generated file by the same header (core/scenario.h).
+constexpr bool SameText(const char* a, const char* b) { return *a == *b && (*a == '\0' || SameText(a + 1, b + 1)); }
+static_assert(SameText(kGeneratedHeader, kGeneratedScenarioHeader), "bench/generate.h and core/scenario.h disagree");
+
 // The end of the message of a case whose draws all failed (max_draws is capped at kMaxDraws, bench/generate.h).
 constexpr const char* kRelaxOrRaise = "relax the family's parameters, or raise max_draws, at most 1000000";
 

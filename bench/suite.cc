@@ -1,5 +1,6 @@
 #include "bench/suite.h"
 #include "core/limits.h"
+#include "core/log.h"
 #include "core/text.h"
 #include "core/yaml_util.h"
 
@@ -565,15 +566,22 @@ bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& r
 namespace {
 
 // Checks one (scenario instance, variant): it loads, a planner option it sets belongs to some planner of the
-// suite, every planner of the suite is built on it. *limit_s: its planner.max_time_s.
+// suite, every planner of the suite is built on it. *limit_s: its planner.max_time_s. *warnings: the plausibility
+// warnings of a file item (Scenario::warnings), as "SUITE: scenarios[I] (FILE) with variant 'V': KEY: message".
 bool ValidateInstance(const Suite& suite, const Registry& registry, size_t item, long inst, size_t v,
-                      double* limit_s, std::string* error) {
+                      double* limit_s, std::string* error, std::vector<std::string>* warnings) {
   Scenario loaded;
   if (!LoadInstance(suite, static_cast<int>(item), inst, static_cast<int>(v), &loaded, error)) {
     *error = OneLineMessage(*error);
     return false;
   }
   *limit_s = loaded.plan_max_time_s;
+  if (!suite.scenarios[item].is_family) {
+    for (const std::string& w : loaded.warnings) {
+      warnings->push_back(OneLineMessage(suite.path + ": " + Item("scenarios", item) + " (" + suite.scenarios[item].path +
+                                         ") with variant '" + suite.variants[v].name + "': " + w));
+    }
+  }
   // A planner option that a variant sets and no planner of the suite has is a typo, not a carried key.
   for (const std::string& k : loaded.planner_options_set) {
     bool used = false;
@@ -625,6 +633,7 @@ bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* err
   }
   const long n_variants = static_cast<long>(suite->variants.size());
   std::atomic<long> next{0}, first_bad{n};
+  std::vector<std::vector<std::string>> warnings(static_cast<size_t>(n));  // by check, written in that order
   std::mutex mu;
   std::string bad_error;
   double limit = 0.0;
@@ -637,7 +646,7 @@ bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* err
       double l = 0.0;
       std::string e;
       if (!ValidateInstance(*suite, registry, items[i].first, rest / n_variants, static_cast<size_t>(rest % n_variants),
-                            &l, &e)) {
+                            &l, &e, &warnings[static_cast<size_t>(k)])) {
         std::lock_guard<std::mutex> lock(mu);
         if (k < first_bad.load()) {
           first_bad = k;
@@ -658,6 +667,9 @@ bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* err
   if (first_bad.load() < n) {
     *error = bad_error;
     return false;
+  }
+  for (const auto& ws : warnings) {
+    for (const std::string& w : ws) LogWarn(w);
   }
   suite->plan_time_limit_s = suite->time_s > 0.0 ? suite->time_s : limit;
   return true;

@@ -23,6 +23,17 @@ constexpr int kMaxYamlDepth = 64;
 // One scalar of YAML input (a key or a value: `description`, `name`, a planner option): at most this many bytes.
 constexpr long long kMaxScalarBytes = 65536;
 
+// Plausibility warnings (docs/scenario.md, "Plausibility warnings"): valid, but a unit slip is likelier than an
+// intent; a warning on stderr, not a refusal. control.period_s outside [kPlausiblePeriodMinS, kPlausiblePeriodMaxS]
+// (40 ms written as 40 s); control.gain x control.period_s above kPlausibleGainPeriod (the discrete loop
+// e(k+1) = (1 - lambda T) e(k) overshoots every period above 1 and diverges above 2); a translation (desired,
+// initial, robot.target_in_base, disturbances.hand_eye_error) longer than kPlausibleTranslationM (millimetres
+// written as metres); theta_u_deg that reads as radians (core/scenario.cc, RadiansProblem).
+constexpr double kPlausiblePeriodMinS = 1e-4;
+constexpr double kPlausiblePeriodMaxS = 1.0;
+constexpr double kPlausibleGainPeriod = 1.0;
+constexpr double kPlausibleTranslationM = 20.0;
+
 // Samples of one simulated run: ceil(run time / control.period_s). The record of a run keeps every sample
 // (about 1.3 KB each with the fixed-size image vectors), so this bounds a run to about 260 MB.
 constexpr long long kMaxSimSteps = 200000;

@@ -17,6 +17,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -43,9 +44,54 @@ std::string Describe(const YAML::Node& n) { return DescribeYaml(n); }
 // YamlBoundsProblem refused the text (its message is already kept).
 struct BoundsRefused {};
 
+// A number as written with few digits, as a person types it: at most 5 significant digits, no exponent ("2.8",
+// "-1.57", "3.1416", "45"; not "0.20824441339449887" or "1e-3").
+bool ShortDecimal(const std::string& text) {
+  if (text.size() > 8 || text.find_first_of("eE") != std::string::npos) return false;
+  std::string digits;
+  for (char c : text) {
+    if (std::isdigit(static_cast<unsigned char>(c))) digits += c;
+  }
+  const size_t first = digits.find_first_not_of('0');
+  return first == std::string::npos || digits.size() - first <= 5;
+}
+
+// "2.8" has a fraction, "3", "3.0" and "-0" do not.
+bool HasFraction(const std::string& text) {
+  const size_t dot = text.find('.');
+  return dot != std::string::npos && text.find_first_of("123456789", dot) != std::string::npos;
+}
+
+// The radians rule of theta_u_deg (docs/scenario.md, "Plausibility warnings"): a rotation that is a valid angle
+// in radians (0 < |theta u| <= pi), written as a person types radians (every component a short decimal, one at
+// least with a fraction: 2.8, 1.57, 0.785). Degrees typed by hand are rarely both that small and fractional;
+// machine-written files (%.17g, the generated header) are not checked.
+std::string RadiansProblem(const YAML::Node& tu, const Eigen::Vector3d& deg) {
+  const double angle = deg.norm();
+  if (!(angle > 0.0) || angle > kPi + 5e-4) return "";
+  bool fraction = false;
+  std::string written;
+  for (int i = 0; i < 3; ++i) {
+    const std::string text = tu[i].Scalar();
+    if (!ShortDecimal(text)) return "";
+    fraction = fraction || HasFraction(text);
+    written += (i == 0 ? "[" : ", ") + text;
+  }
+  if (!fraction) return "";
+  std::ostringstream os;
+  os << written << "] is a rotation of " << angle << " deg; read as radians it would be " << std::setprecision(4)
+     << angle * 180.0 / kPi << " deg (the key is in degrees: were radians meant?)";
+  return os.str();
+}
+
 // The scenario reader: the shared checks of YamlReader, plus lists, matrices, poses and intrinsics.
 class Reader : public YamlReader {
  public:
+  // Plausibility warnings found while reading ("KEY: message"), and whether the radians rule applies (not to a
+  // file `vsplan generate` wrote).
+  std::vector<std::string> warnings;
+  bool hand_written = true;
+
   // A list of exactly `count` finite numbers. `where` prefixes the problem ("point 3: ").
   bool Numbers(const YAML::Node& n, const std::string& key, int count, double* out, const std::string& where = "") {
     if (!n.IsDefined() || !n.IsSequence() || static_cast<int>(n.size()) != count) {
@@ -100,6 +146,10 @@ class Reader : public YamlReader {
       t *= 1e-3;
     }
     if (tu.IsDefined() && !Vector<3>(tu, Join(path, "theta_u_deg"), &theta_u_deg)) return false;
+    if (tu.IsDefined() && hand_written && path != "disturbances.hand_eye_error") {  // an error is small by nature
+      const std::string radians = RadiansProblem(tu, theta_u_deg);
+      if (!radians.empty()) warnings.push_back(Join(path, "theta_u_deg") + ": " + radians);
+    }
     *out = Pose::FromThetaU(t, theta_u_deg * (kPi / 180.0));
     return true;
   }
@@ -922,10 +972,41 @@ bool ReadScenario(const YAML::Node& document, const std::string& source, Scenari
   // messages are already "KEY: problem".
   std::string problem;
   if (!sc->IsValid(&problem)) return rd->FailWith(problem);
+  sc->warnings = rd->warnings;
+  for (const std::string& w : PlausibilityWarnings(*sc)) sc->warnings.push_back(w);
   return true;
 }
 
 }  // namespace
+
+std::vector<std::string> PlausibilityWarnings(const Scenario& sc) {
+  std::vector<std::string> out;
+  const double T = sc.control.period_s, gain = sc.control.gain;
+  if (T < kPlausiblePeriodMinS || T > kPlausiblePeriodMaxS) {
+    out.push_back("control.period_s: " + Num(T) + " s is outside the plausible range [" + Num(kPlausiblePeriodMinS) +
+                  ", " + Num(kPlausiblePeriodMaxS) + "] s of a control period (" +
+                  (T > kPlausiblePeriodMaxS ? "milliseconds written as seconds?" : "microseconds written as seconds?") +
+                  ")");
+  }
+  if (gain * T > kPlausibleGainPeriod) {
+    out.push_back("control.gain x control.period_s = " + Num(gain) + " x " + Num(T) + " s = " + Num(gain * T) +
+                  ", above " + Num(kPlausibleGainPeriod) +
+                  ": the discrete loop e(k+1) = (1 - gain T) e(k) overshoots every period above 1 and diverges above 2");
+  }
+  const std::pair<const char*, const Pose*> poses[] = {{"desired", &sc.desired_T_target},
+                                                       {"initial", &sc.desired_T_initial},
+                                                       {"robot.target_in_base", sc.has_robot ? &sc.base_T_target : nullptr},
+                                                       {"disturbances.hand_eye_error", &sc.disturbances.hand_eye_error}};
+  for (const auto& p : poses) {
+    if (p.second == nullptr) continue;
+    const double d = p.second->t.norm();
+    if (d > kPlausibleTranslationM) {
+      out.push_back(std::string(p.first) + ": a translation of " + Num(d) + " m, beyond " + Num(kPlausibleTranslationM) +
+                    " m (a length in millimetres written as metres?)");
+    }
+  }
+  return out;
+}
 
 Points3 PlanarFourPoints(double size_m) {
   const double h = 0.5 * size_m;
@@ -1174,6 +1255,7 @@ bool LoadScenarioFromString(const std::string& yaml, const std::string& source,
     if (ok) {
       Scenario sc;
       Reader rd;
+      rd.hand_written = yaml.rfind(kGeneratedScenarioHeader, 0) != 0;
       ok = ReadScenario(root, source, &sc, &rd);
       for (const std::string& k : option_keys) {
         if (sc.planner_options.Has(k) && std::find(sc.planner_options_set.begin(), sc.planner_options_set.end(), k) ==
@@ -1220,7 +1302,9 @@ bool LoadScenario(const std::string& path, const std::vector<std::string>& overr
     if (error) *error = OneLineMessage(path + ": " + problem);
     return false;
   }
-  return LoadScenarioFromString(text, path, overrides, out, error);
+  if (!LoadScenarioFromString(text, path, overrides, out, error)) return false;
+  for (const std::string& w : out->warnings) LogWarn(OneLineMessage(path + ": " + w));
+  return true;
 }
 
 }  // namespace vsplan

@@ -33,6 +33,7 @@
 #include "bench/suite.h"
 #include "bench/tables.h"
 #include "core/limits.h"
+#include "core/log.h"
 #include "core/metrics.h"
 #include "core/planner.h"
 #include "core/scenario.h"
@@ -1239,6 +1240,32 @@ TEST_F(Bench, SuiteInputIsBoundedBeforeParsing) {
                                    BuiltinRegistry(), &suite, &error));
   EXPECT_EQ(error, "s.yaml: description: a value of 100000 bytes ('dddddddddddddddddddd...'), more than the 65536 "
                    "bytes (64 KiB) allowed for one scalar");
+}
+
+// Issue 25, finding 9: a unit slip in a suite's scenario (its file or a variant) is a warning, once per file item
+// and variant, in suite order; the suite runs as before.
+TEST(SuiteValidation, AUnitSlipIsWarnedOncePerFileItemAndVariant) {
+  const std::string kp = SourcePath("bench/scenarios/paper/known_planar.yaml");
+  Suite suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuiteFromString("name: s\nrepetitions: 3\nscenarios:\n  - file: " + kp +
+                                      "\n  - {family: random_displacement, count: 3}\n"
+                                      "planners: [{name: pbvs}, {name: ibvs_classic}]\n"
+                                      "variants:\n  - name: nominal\n  - name: ms\n    set: {control.period_s: 40}\n",
+                                  "s.yaml", BuiltinRegistry(), &suite, &error))
+      << error;
+  std::ostringstream log;
+  {
+    const LogSinkScope scope(&log, LogLevel::kWarn);
+    ASSERT_TRUE(ValidateSuiteCases(&suite, BuiltinRegistry(), &error, 2)) << error;
+  }
+  const std::string where = "vsplan: warning: s.yaml: scenarios[1] (" + kp + ") with variant 'ms': ";
+  EXPECT_EQ(log.str(), where +
+                           "control.period_s: 40 s is outside the plausible range [0.0001, 1] s of a control period "
+                           "(milliseconds written as seconds?)\n" +
+                           where +
+                           "control.gain x control.period_s = 5 x 40 s = 200, above 1: the discrete loop e(k+1) = "
+                           "(1 - gain T) e(k) overshoots every period above 1 and diverges above 2\n");
 }
 
 // The limits and the degenerate-target thresholds refuse no shipped input: every scenario file loads, every

@@ -571,6 +571,34 @@ TEST_F(Cli, RunLineSaysNotApplicableWhereSummaryHasNull) {
   EXPECT_TRUE(j["tracked_min_margin_px"].is_number());
 }
 
+// Issue 25, finding 9: a unit slip is a warning on stderr, and the run goes on and exits as before.
+TEST_F(Cli, AUnitSlipIsAWarningAndTheRunGoesOn) {
+  const std::string kp = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const fs::path out = dir_ / "slip";
+  const Result r = Vsplan("run " + kp + " --planner ibvs_classic --set control.period_s=40 --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("vsplan: warning: " + kp + ": control.period_s: 40 s is outside the plausible range [0.0001, 1] "
+                       "s of a control period (milliseconds written as seconds?)\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("vsplan: warning: " + kp + ": control.gain x control.period_s = 5 x 40 s = 200, above 1"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  const Result radians = Vsplan("run " + kp + " --planner ibvs_classic --set initial.theta_u_deg=[0,0,2.8] --out " +
+                                (dir_ / "rad").string());
+  EXPECT_EQ(radians.code, 0) << radians.err;
+  EXPECT_NE(radians.err.find("initial.theta_u_deg: [0, 0, 2.8] is a rotation of 2.8 deg; read as radians it would be "
+                             "160.4 deg"),
+            std::string::npos)
+      << radians.err;
+  const Result fine = Vsplan("run " + kp + " --planner ibvs_classic --out " + (dir_ / "fine").string());
+  EXPECT_EQ(fine.code, 0) << fine.err;
+  EXPECT_EQ(fine.err.find("plausible"), std::string::npos) << fine.err;
+  EXPECT_EQ(fine.err.find("radians"), std::string::npos) << fine.err;
+}
+
 TEST_F(Cli, RunLineIsOneLine) {
   const fs::path out = dir_ / "named";
   const Result r = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") +

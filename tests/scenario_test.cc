@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include "core/limits.h"
 #include "core/text.h"
 #include "core/yaml_util.h"
+#include "test_util.h"
 
 namespace vsplan {
 namespace {
@@ -411,6 +413,78 @@ TEST(ScenarioTest, FileSizeIsCappedBeforeReading) {
   EXPECT_NE(error.find(": cannot read the file: not a regular file"), std::string::npos) << error;
   EXPECT_FALSE(LoadScenario(path, {}, &sc, &error));
   EXPECT_EQ(error, path + ": cannot read the file: No such file or directory");
+}
+
+// Issue 25, finding 9: a unit slip is warned about, not refused (Scenario::warnings; docs/scenario.md,
+// "Plausibility warnings"): the scenario loads as before.
+TEST(ScenarioTest, UnitSlipsAreWarnedNotRefused) {
+  const auto warnings = [](const std::string& yaml, const std::vector<std::string>& sets) {
+    Scenario sc;
+    std::string error;
+    EXPECT_TRUE(Load(yaml, &sc, &error, sets)) << error;
+    return sc.warnings;
+  };
+  EXPECT_EQ(warnings(kFull, {}), std::vector<std::string>());
+  // 40 ms written as 40 s: the period, and gain x period far beyond stability.
+  EXPECT_EQ(warnings(kFull, {"control.period_s=40"}),
+            std::vector<std::string>(
+                {"control.period_s: 40 s is outside the plausible range [0.0001, 1] s of a control period (milliseconds "
+                 "written as seconds?)",
+                 "control.gain x control.period_s = 0.7 x 40 s = 28, above 1: the discrete loop e(k+1) = (1 - gain T) "
+                 "e(k) overshoots every period above 1 and diverges above 2"}));
+  EXPECT_EQ(warnings(kFull, {"control.period_s=5e-5", "stop.max_time_s=5"}),
+            std::vector<std::string>({"control.period_s: 5e-05 s is outside the plausible range [0.0001, 1] s of a "
+                                      "control period (microseconds written as seconds?)"}));
+  EXPECT_EQ(warnings(kFull, {"control.gain=60"}).size(), 1u);  // 60 x 0.02 s = 1.2
+  EXPECT_EQ(warnings(kFull, {"control.gain=40"}).size(), 0u);  // 40 x 0.02 s = 0.8
+  // theta-u in radians: 2.8 rad meant, 2.8 deg read.
+  EXPECT_EQ(warnings(kFull, {"initial.theta_u_deg=[0, 0, 2.8]"}),
+            std::vector<std::string>({"initial.theta_u_deg: [0, 0, 2.8] is a rotation of 2.8 deg; read as radians it "
+                                      "would be 160.4 deg (the key is in degrees: were radians meant?)"}));
+  EXPECT_EQ(warnings(kFull, {"desired.theta_u_deg=[0.5, -1.2, 0]"}).size(), 1u);
+  EXPECT_EQ(warnings(kFull, {"initial.theta_u_deg=[0, 0, 1.571]"}).size(), 1u);
+  EXPECT_EQ(warnings(kFull, {"initial.theta_u_deg=[0, 0, 3.1416]"}).size(), 1u);
+  // Not radians: integers, beyond pi, machine-written digits, a vsplan-generated file.
+  EXPECT_EQ(warnings(kFull, {"initial.theta_u_deg=[0, 0, 3]"}).size(), 0u);
+  EXPECT_EQ(warnings(kFull, {"initial.theta_u_deg=[0, 0, 3.5]"}).size(), 0u);
+  EXPECT_EQ(warnings(kFull, {"initial.theta_u_deg=[0, 0, 12.5]"}).size(), 0u);
+  EXPECT_EQ(warnings(kFull, {"desired.theta_u_deg=[-0.89067885061132412, -1.2034772012856416, -0.4818074766858837]"})
+                .size(),
+            0u);
+  EXPECT_EQ(warnings(std::string(kGeneratedScenarioHeader) + "random_displacement --seed 1 --index 0\n" + kFull,
+                     {"initial.theta_u_deg=[0, 0, 2.8]"})
+                .size(),
+            0u);
+  // A length in millimetres written as metres: a translation beyond 20 m.
+  EXPECT_EQ(warnings(kFull, {"initial.translation_mm=[0, 0, -30000]"}),
+            std::vector<std::string>(
+                {"initial: a translation of 30 m, beyond 20 m (a length in millimetres written as metres?)"}));
+  EXPECT_EQ(warnings(kFull, {"initial.translation_mm=[0, 0, -19000]"}).size(), 0u);
+  // The same rules on a scenario built in code.
+  Scenario sc;
+  sc.control.period_s = 2.0;
+  sc.control.gain = 0.1;
+  EXPECT_EQ(PlausibilityWarnings(sc).size(), 1u);
+}
+
+// No shipped scenario file raises a plausibility warning (the rules are meant for slips, not for the paper's cases).
+TEST(ScenarioTest, ShippedScenariosRaiseNoPlausibilityWarning) {
+  int loaded = 0;
+  for (const char* dir : {"bench", "examples", "results"}) {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(testing_util::SourcePath(dir))) {
+      if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
+      std::ifstream f(e.path());
+      std::stringstream text;
+      text << f.rdbuf();
+      if (text.str().find("\ncamera:") == std::string::npos) continue;  // a suite
+      Scenario sc;
+      std::string error;
+      ASSERT_TRUE(LoadScenario(e.path().string(), {}, &sc, &error)) << error;
+      EXPECT_EQ(sc.warnings, std::vector<std::string>()) << e.path();
+      ++loaded;
+    }
+  }
+  EXPECT_GE(loaded, 11);
 }
 
 TEST(ScenarioTest, MalformedYamlDoesNotThrow) {
