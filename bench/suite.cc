@@ -1,4 +1,6 @@
 #include "bench/suite.h"
+#include "core/limits.h"
+#include "core/log.h"
 #include "core/text.h"
 #include "core/yaml_util.h"
 
@@ -28,17 +30,6 @@ std::string Describe(const YAML::Node& n) { return DescribeYaml(n); }
 std::string Item(const std::string& list, size_t i) { return list + "[" + std::to_string(i + 1) + "]"; }
 std::string Join(const std::string& a, const std::string& b) { return JoinKey(a, b); }
 
-bool ReadText(const std::string& path, std::string* text) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return false;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  *text = ss.str();
-  return !in.bad();
-}
-
 // Labels go into case ids: keep [A-Za-z0-9_.+] and replace anything else by '_'.
 std::string Sanitise(const std::string& s) {
   std::string o;
@@ -60,6 +51,7 @@ std::string FlowText(const YAML::Node& n) {
 }
 
 bool ReadScenarios(const YAML::Node& list, const fs::path& base, Reader* rd, Suite* s) {
+  std::uint64_t text_bytes = 0;  // the scenario files' texts read so far
   if (!rd->List(list, "scenarios")) return false;
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node it = list[i];
@@ -85,7 +77,20 @@ bool ReadScenarios(const YAML::Node& list, const fs::path& base, Reader* rd, Sui
       if (file.empty()) return rd->Fail(Join(key, "file"), "must not be empty");
       const fs::path p = fs::path(file).is_absolute() ? fs::path(file) : base / file;
       sc.path = p.lexically_normal().string();
-      if (!ReadText(sc.path, &sc.text)) return rd->Fail(Join(key, "file"), "cannot read '" + sc.path + "'");
+      std::string problem;
+      if (!ReadInputFile(sc.path, InputKind::kScenario, &sc.text, &problem)) {  // its size cap before reading
+        return rd->Fail(Join(key, "file"), "'" + sc.path + "': " + problem);
+      }
+      // Every item's text is kept (a file listed twice, twice): their sum is capped too.
+      std::uint64_t total_cap = 0;
+      if (!MaxSuiteScenarioTextBytes(&total_cap, &problem)) return rd->Fail(Join(key, "file"), problem);
+      text_bytes += sc.text.size();
+      if (text_bytes > total_cap) {
+        return rd->Fail(Join(key, "file"), "the scenario files of the suite reach " + std::to_string(text_bytes) +
+                                               " bytes with '" + sc.path + "', more than the " +
+                                               std::to_string(total_cap / 1048576u) + " MiB allowed together (" +
+                                               kMaxInputEnv + "=N raises it to N MiB)");
+      }
       sc.label = Sanitise(fs::path(sc.path).stem().string());
     } else {
       if (!rd->CheckKeys(it, key, {}, /*allow_others=*/true)) return false;
@@ -288,6 +293,12 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
   Reader rd;
   bool ok = false;
   try {
+    // Depth and scalar sizes on the parser's events, before yaml-cpp builds a tree (core/limits.h).
+    const std::string bound = YamlBoundsProblem(text);
+    if (!bound.empty()) {
+      if (error) *error = OneLineMessage(path + ": " + bound);
+      return false;
+    }
     const YAML::Node root = YAML::Load(text);
     const fs::path base = fs::path(path).parent_path();
     ok = rd.CheckKeys(root, "", {"name", "description", "seed", "repetitions", "time_s", "max_iterations", "scenarios",
@@ -366,9 +377,9 @@ bool LoadSuiteFromString(const std::string& text, const std::string& path, const
 }
 
 bool LoadSuite(const std::string& path, const Registry& registry, Suite* suite, std::string* error) {
-  std::string text;
-  if (!ReadText(path, &text)) {
-    *error = OneLineMessage(path + ": cannot read the file");
+  std::string text, problem;
+  if (!ReadInputFile(path, InputKind::kSuite, &text, &problem)) {  // the size cap before a byte is read
+    *error = OneLineMessage(path + ": " + problem);
     return false;
   }
   return LoadSuiteFromString(text, path, registry, suite, error);
@@ -555,15 +566,22 @@ bool BuildCaseScenario(const Suite& suite, const BenchCase& c, const Registry& r
 namespace {
 
 // Checks one (scenario instance, variant): it loads, a planner option it sets belongs to some planner of the
-// suite, every planner of the suite is built on it. *limit_s: its planner.max_time_s.
+// suite, every planner of the suite is built on it. *limit_s: its planner.max_time_s. *warnings: the plausibility
+// warnings of a file item (Scenario::warnings), as "SUITE: scenarios[I] (FILE) with variant 'V': KEY: message".
 bool ValidateInstance(const Suite& suite, const Registry& registry, size_t item, long inst, size_t v,
-                      double* limit_s, std::string* error) {
+                      double* limit_s, std::string* error, std::vector<std::string>* warnings) {
   Scenario loaded;
   if (!LoadInstance(suite, static_cast<int>(item), inst, static_cast<int>(v), &loaded, error)) {
     *error = OneLineMessage(*error);
     return false;
   }
   *limit_s = loaded.plan_max_time_s;
+  if (!suite.scenarios[item].is_family) {
+    for (const std::string& w : loaded.warnings) {
+      warnings->push_back(OneLineMessage(suite.path + ": " + Item("scenarios", item) + " (" + suite.scenarios[item].path +
+                                         ") with variant '" + suite.variants[v].name + "': " + w));
+    }
+  }
   // A planner option that a variant sets and no planner of the suite has is a typo, not a carried key.
   for (const std::string& k : loaded.planner_options_set) {
     bool used = false;
@@ -615,6 +633,7 @@ bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* err
   }
   const long n_variants = static_cast<long>(suite->variants.size());
   std::atomic<long> next{0}, first_bad{n};
+  std::vector<std::vector<std::string>> warnings(static_cast<size_t>(n));  // by check, written in that order
   std::mutex mu;
   std::string bad_error;
   double limit = 0.0;
@@ -627,7 +646,7 @@ bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* err
       double l = 0.0;
       std::string e;
       if (!ValidateInstance(*suite, registry, items[i].first, rest / n_variants, static_cast<size_t>(rest % n_variants),
-                            &l, &e)) {
+                            &l, &e, &warnings[static_cast<size_t>(k)])) {
         std::lock_guard<std::mutex> lock(mu);
         if (k < first_bad.load()) {
           first_bad = k;
@@ -648,6 +667,9 @@ bool ValidateSuiteCases(Suite* suite, const Registry& registry, std::string* err
   if (first_bad.load() < n) {
     *error = bad_error;
     return false;
+  }
+  for (const auto& ws : warnings) {
+    for (const std::string& w : ws) LogWarn(w);
   }
   suite->plan_time_limit_s = suite->time_s > 0.0 ? suite->time_s : limit;
   return true;

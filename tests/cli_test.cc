@@ -532,6 +532,73 @@ TEST_F(Cli, PlannerSwapRefusesSetOptionsAndReportsFileOptions) {
 }
 
 // A name with a newline or a control character still prints one line.
+// Issue 25, finding 4: `vsplan run` refuses oversized input like any bad input (one line, exit 2, nothing
+// written): a file over 1 MiB before it is read, nesting deeper than 64 and a scalar over 64 KiB before parsing.
+TEST_F(Cli, OversizedInputIsRefusedBeforeParsing) {
+  std::string text = Slurp(testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml"));
+  const fs::path big = dir_ / "big.yaml";
+  std::ofstream(big) << text << std::string(1048577 - text.size(), '\n');
+  ExpectBadInput(big, "the file is 1048577 bytes, more than the 1 MiB (1048576 bytes) allowed for a scenario file "
+                      "(VSPLAN_MAX_INPUT_MB=N raises it to N MiB)");
+  const Result raised = Vsplan("run " + big.string() + " --planner ibvs_classic --out " + (dir_ / "raised").string(),
+                               "VSPLAN_MAX_INPUT_MB=2");
+  EXPECT_EQ(raised.code, 0) << raised.err;
+  ExpectBadInput(Variant("deep", "", "foo: " + std::string(100000, '[')),
+                 "nesting deeper than 64 levels of lists and maps");
+  ExpectBadInput(Variant("long", "", "description2: " + std::string(100000, 'x')),
+                 "description2: a value of 100000 bytes ('xxxxxxxxxxxxxxxxxxxx...'), more than the 65536 bytes (64 KiB)");
+  const Result bad_env = Vsplan("run " + big.string() + " --out " + (dir_ / "o").string(), "VSPLAN_MAX_INPUT_MB=lots");
+  EXPECT_EQ(bad_env.code, 2);
+  EXPECT_NE(bad_env.err.find("VSPLAN_MAX_INPUT_MB (the size cap of an input file, MiB): "), std::string::npos)
+      << bad_env.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
+// Issue 25, finding 8: a metric that does not apply prints as n/a with the reason (null in summary.json), not nan.
+TEST_F(Cli, RunLineSaysNotApplicableWhereSummaryHasNull) {
+  const fs::path out = dir_ / "ibvs";
+  const Result r = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") +
+                          " --planner ibvs_classic --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", 0 poses, planned margin n/a (the plan has no images), tracked margin "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(" px, max tracking error n/a (the law follows no reference), final error "), std::string::npos)
+      << r.out;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out / "summary.json"));
+  EXPECT_TRUE(j["planned_min_margin_px"].is_null());
+  EXPECT_TRUE(j["max_tracking_error_px"].is_null());
+  EXPECT_TRUE(j["tracked_min_margin_px"].is_number());
+}
+
+// Issue 25, finding 9: a unit slip is a warning on stderr, and the run goes on and exits as before.
+TEST_F(Cli, AUnitSlipIsAWarningAndTheRunGoesOn) {
+  const std::string kp = testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml");
+  const fs::path out = dir_ / "slip";
+  const Result r = Vsplan("run " + kp + " --planner ibvs_classic --set control.period_s=40 --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("vsplan: warning: " + kp + ": control.period_s: 40 s is outside the plausible range [0.0001, 1] "
+                       "s of a control period (milliseconds written as seconds?)\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("vsplan: warning: " + kp + ": control.gain x control.period_s = 5 x 40 s = 200, above 1"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  const Result radians = Vsplan("run " + kp + " --planner ibvs_classic --set initial.theta_u_deg=[0,0,2.8] --out " +
+                                (dir_ / "rad").string());
+  EXPECT_EQ(radians.code, 0) << radians.err;
+  EXPECT_NE(radians.err.find("initial.theta_u_deg: [0, 0, 2.8] is a rotation of 2.8 deg; read as radians it would be "
+                             "160.4 deg"),
+            std::string::npos)
+      << radians.err;
+  const Result fine = Vsplan("run " + kp + " --planner ibvs_classic --out " + (dir_ / "fine").string());
+  EXPECT_EQ(fine.code, 0) << fine.err;
+  EXPECT_EQ(fine.err.find("plausible"), std::string::npos) << fine.err;
+  EXPECT_EQ(fine.err.find("radians"), std::string::npos) << fine.err;
+}
+
 TEST_F(Cli, RunLineIsOneLine) {
   const fs::path out = dir_ / "named";
   const Result r = Vsplan("run " + testing_util::SourcePath("bench/scenarios/paper/known_planar.yaml") +
