@@ -461,7 +461,8 @@ const Key<ControlSettings> kControlKeys[] = {
     Number("replan_interval_s", &ControlSettings::replan_interval_s, Bound::kNonNegative),
     Integer("replan_max", &ControlSettings::replan_max, 0, 10000),
     Number("replan_time_s", &ControlSettings::replan_time_s, Bound::kPositive, Span::kDuration),
-    Choice("replan_anchor", &ControlSettings::replan_anchor, "off", "on")};
+    Choice("replan_anchor", &ControlSettings::replan_anchor, "off", "on"),
+    Choice("replan_other_view", &ControlSettings::replan_other_view, "off", "on")};
 const Key<NoiseSettings> kNoiseKeys[] = {Number("sigma_px", &NoiseSettings::sigma_px, Bound::kNonNegative),
                                          Seed("seed", &NoiseSettings::seed),
                                          Flag("quantise", &NoiseSettings::quantise)};

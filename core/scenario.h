@@ -76,6 +76,10 @@ struct ControlSettings {
   // `control.replan_anchor`: a new reference starts at the measured image (the offset of the reconstruction's
   // prediction blended out along the path, AnchorPlanImages in pipeline/run.cc); off: at the prediction.
   bool replan_anchor = true;
+  // `control.replan_other_view`: on: a planar target's replan decides the twofold ambiguity of its decomposition
+  // by the initial image (the normal common to both image pairs); off (default: no measured gain on the families,
+  // docs/simulation.md): by the normal prior alone.
+  bool replan_other_view = false;
   bool jacobian_broyden() const { return jacobian == kJacobianBroyden; }
   bool jacobian_adaptive() const { return jacobian == kJacobianAdaptive; }
   double ReferencePeriod() const { return reference_period_s > 0.0 ? reference_period_s : period_s; }

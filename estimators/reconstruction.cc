@@ -120,8 +120,11 @@ bool DecomposeHomography(const Camera& cam, const Mat3& G_any, const ImageVec& s
     m_des[j] = Normalised(cam, s_des(2 * j), s_des(2 * j + 1));
     m_cur[j] = Normalised(cam, s_cur(2 * j), s_cur(2 * j + 1));
   }
-  int best = -1, valid = 0;
-  double best_score = -2.0;
+  for (const Vec3& c : opt.consistent_with) {
+    if (!c.allFinite()) return fail(EstimateStatus::kInvalidInput, "a normal of the other view must be finite");
+  }
+  int best = -1, best_other = -1, valid = 0;
+  double best_score = -2.0, best_other_score = -2.0;
   for (int c = 0; c < count; ++c) {
     Mat3 Rcv;
     Vec3 tcv, ncv;
@@ -153,6 +156,13 @@ bool DecomposeHomography(const Camera& cam, const Mat3& G_any, const ImageVec& s
     if (score > best_score) {
       best_score = score;
       best = c;
+    }
+    for (const Vec3& other : opt.consistent_with) {
+      const double agree = cand.n.dot(other.normalized());
+      if (agree > best_other_score) {
+        best_other_score = agree;
+        best_other = c;
+      }
     }
   }
   if (best < 0 && opt.fit_in_front) {
@@ -188,8 +198,12 @@ bool DecomposeHomography(const Camera& cam, const Mat3& G_any, const ImageVec& s
     return fail(EstimateStatus::kBehindCamera,
                 "no decomposition candidate has every point in front of both cameras with n*_z > 0");
   }
-  out->selected = best;
   out->ambiguous = valid > 1;
+  if (out->ambiguous && best_other >= 0) {
+    out->decided_by_other_view = true;
+    best = best_other;
+  }
+  out->selected = best;
   out->R = out->candidates[best].R;
   out->t_d = out->candidates[best].t_d;
   out->n = out->candidates[best].n;

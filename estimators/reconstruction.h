@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <vector>
 
 #include "core/camera.h"
 #include "core/scaled_scene.h"
@@ -37,6 +38,11 @@ struct DecompositionOptions {
   // closed loop's replans turn it off (a replan that fails keeps the current reference, which does better than a
   // fitted pose there: issue 26, docs/simulation.md).
   bool fit_in_front = true;
+  // Rule 3 with a third image: the normals n* (in F*) of the candidates that pass rules 1-2 for another image of
+  // the same plane against the same desired image. The true normal is common to the two pairs while each pair's
+  // twin depends on its own displacement, so of two candidates that pass rules 1-2 the one nearest to one of these
+  // is taken (decided_by_other_view) instead of the normal prior. Empty: the prior decides.
+  std::vector<Eigen::Vector3d> consistent_with;
 };
 
 struct HomographyDecomposition {
@@ -46,6 +52,7 @@ struct HomographyDecomposition {
   Eigen::Vector3d t_d = Eigen::Vector3d::Zero();    // selected t_dk
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();     // selected n*
   bool ambiguous = false;  // two candidates passed rules 1-2: the normal prior decided (see below)
+  bool decided_by_other_view = false;  // ambiguous, and opt.consistent_with decided instead of the prior
   int selected = -1;       // index in candidates
   int num_candidates = 0;  // as returned by OpenCV (1, 2 or 4)
   bool fitted = false;     // rule 4: no candidate was in front; (R, t_d, n) is the constrained fit (selected -1)

@@ -78,8 +78,10 @@ const EstimatorsApi* Estimators(std::string* error) {
 
 // Section IV: the scaled Euclidean reconstruction from the initial and desired images.
 // replanning: from the closed loop's current image (the planar decomposition's rule 4 off, DecompositionOptions).
+// other_view: another image of the target (a replan's: the initial one), which decides the planar twofold
+// ambiguity (DecompositionOptions::consistent_with).
 bool ReconstructUnknownTarget(const Scenario& sc, const EstimatorsApi& est, PlanningProblem* p, std::string* why,
-                              bool replanning = false) {
+                              bool replanning = false, const ImageVec* other_view = nullptr) {
   const int n = static_cast<int>(sc.points_target.cols());
   bool planar = true;
   {
@@ -119,6 +121,19 @@ bool ReconstructUnknownTarget(const Scenario& sc, const EstimatorsApi& est, Plan
   HomographyDecomposition dec;
   DecompositionOptions dopt;
   dopt.fit_in_front = !replanning;
+  if (other_view != nullptr && sc.control.replan_other_view) {
+    HomographyEstimate h2;
+    HomographyDecomposition d2;
+    DecompositionOptions o2;
+    o2.fit_in_front = false;
+    if (est.estimate_homography(p->camera, *other_view, p->desired_image_px, hopt, &h2) &&
+        est.decompose_homography(p->camera, h2.G, *other_view, p->desired_image_px, o2, &d2)) {
+      for (int k = 0; k < d2.num_candidates; ++k) {
+        const HomographyCandidate& c = d2.candidates[k];
+        if (c.in_front && c.n.z() > 0.0) dopt.consistent_with.push_back(c.n);
+      }
+    }
+  }
   if (!est.decompose_homography(p->camera, G, p->initial_image_px, p->desired_image_px, dopt, &dec)) {
     *why = std::string("homography decomposition: ") + ToString(dec.status) + ": " + dec.message;
     return false;
@@ -503,7 +518,7 @@ ReplanFunction MakeReplanFunction(const Scenario& sc, const PlanningProblem& bas
     const EstimatorsApi* est = Estimators(why);
     if (est == nullptr) return false;
     if (!sc.target_known) {
-      if (!ReconstructUnknownTarget(sc, *est, &p, why, /*replanning=*/true)) return false;
+      if (!ReconstructUnknownTarget(sc, *est, &p, why, /*replanning=*/true, &base.initial_image_px)) return false;
     } else {
       PoseEstimate e;
       if (!est->estimate_pose(cam, sc.points_target, s, PoseOptions{}, &e)) {

@@ -655,6 +655,51 @@ TEST(Homography, DecompositionBranchOverSeededPlanarCases) {
               kCases, ambiguous, wrong, worst_wrong_deg, worst_right_deg, worst_depth);
 }
 
+// Rule 3 with a third image (DecompositionOptions::consistent_with): the twofold ambiguity that two images
+// cannot decide (above) is decided by a third image of the plane against the same desired image: the true normal
+// is a candidate of both pairs, each twin depends on its pair's displacement. Over 1000 seeded planar cases of the
+// same ranges, the third image half-way along the true displacement: every ambiguous case is decided by it and
+// none takes the twin, where the prior alone takes it in some (so this could fail).
+TEST(Homography, AThirdImageDecidesThePlanarBranch) {
+  std::mt19937_64 rng(2603);
+  const int kCases = 1000;
+  int used = 0, ambiguous = 0, wrong_prior = 0, wrong_other = 0;
+  for (int c = 0; c < kCases; ++c) {
+    Scene sc;
+    MakeFamilyPlanarScene(rng, &sc);
+    const Pose mInD{ThetaUToRotation(0.5 * RotationToThetaU(sc.kInD.R)), 0.5 * sc.kInD.t};
+    ImageVec s_mid;
+    PointVec Z_mid;
+    if (!ProjectPoints(sc.cam, mInD.Inverse() * sc.dTo, sc.X_o, &s_mid, &Z_mid, 0.05)) continue;
+    ++used;
+    HomographyEstimate h0, h1;
+    ASSERT_TRUE(EstimateHomography(sc.cam, sc.s_cur, sc.s_des, HomographyOptions{}, &h0)) << c;
+    ASSERT_TRUE(EstimateHomography(sc.cam, s_mid, sc.s_des, HomographyOptions{}, &h1)) << c;
+    HomographyDecomposition d0, prior, other;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, h0.G, sc.s_cur, sc.s_des, &d0)) << c << ": " << d0.message;
+    DecompositionOptions opt;
+    for (int k = 0; k < d0.num_candidates; ++k) {
+      if (d0.candidates[k].in_front && d0.candidates[k].n.z() > 0.0) opt.consistent_with.push_back(d0.candidates[k].n);
+    }
+    ASSERT_TRUE(DecomposeHomography(sc.cam, h1.G, s_mid, sc.s_des, &prior)) << c << ": " << prior.message;
+    ASSERT_TRUE(DecomposeHomography(sc.cam, h1.G, s_mid, sc.s_des, opt, &other)) << c << ": " << other.message;
+    EXPECT_EQ(other.ambiguous, prior.ambiguous) << "case " << c;
+    EXPECT_EQ(other.decided_by_other_view, other.ambiguous) << "case " << c;
+    EXPECT_FALSE(prior.decided_by_other_view);
+    ambiguous += other.ambiguous ? 1 : 0;
+    auto wrong = [&](const HomographyDecomposition& d) {
+      return RotationErrorRad(d.R, mInD.R) > 1e-6 || (d.n - sc.n).norm() > 1e-6 || (d.t_d - mInD.t / sc.d).norm() > 1e-6;
+    };
+    wrong_prior += wrong(prior) ? 1 : 0;
+    wrong_other += wrong(other) ? 1 : 0;
+  }
+  EXPECT_GT(used, 900);
+  EXPECT_EQ(wrong_other, 0);
+  EXPECT_GT(wrong_prior, 0);
+  std::printf("  %d seeded planar cases with a third image half-way: %d ambiguous; wrong branch with the prior %d, "
+              "with the third image %d\n", used, ambiguous, wrong_prior, wrong_other);
+}
+
 // Rule 4 (issue 26): with 10-50 % errors on the intrinsics A-hat^{-1} G A-hat is no Euclidean homography of the
 // scene and every exact factorisation can put a point behind a camera; the decomposition then fits the scaled pose
 // of smallest pixel error with every point in front instead of refusing. Over seeded planar cases of the family's

@@ -217,6 +217,7 @@ TEST(Replanning, ScenarioKeysAreChecked) {
       {{"control.replan_interval_s=-1"}, "control.replan_interval_s"},
       {{"control.replan_max=-1"}, "control.replan_max"},
       {{"control.replan_anchor=yes"}, "control.replan_anchor"},
+      {{"control.replan_other_view=1"}, "control.replan_other_view"},
       {{"control.jacobian=learned"}, "control.jacobian"},
       {{"control.adaptive_noise_px=0"}, "control.adaptive_noise_px"},
       {{"control.jacobian=adaptive", "disturbances.latency_periods=2"}, "control.jacobian"},
