@@ -96,9 +96,11 @@ void DefineGlobal(CLI::App* app, CliArgs* a) {
 
 CLI::App* DefineList(CLI::App* app, CliArgs* a) {
   auto* list = app->add_subcommand("list", "List registered components");
-  list->add_option("what", a->list_what, "What to list: planners")->required()->check(CLI::IsMember({"planners"}));
-  list->add_flag("--verbose", a->list_verbose, "Add the description and options of each");
-  list->footer(Footer("vsplan list planners --verbose"));
+  list->add_option("what", a->list_what, "What to list: planners, or families (the generated scenario families)")
+      ->required()
+      ->check(CLI::IsMember({"planners", "families"}));
+  list->add_flag("--verbose", a->list_verbose, "Add the description and options (a family's parameters) of each");
+  list->footer(Footer("vsplan list planners --verbose\n  vsplan list families --verbose"));
   return list;
 }
 
@@ -151,7 +153,11 @@ void DefineBench(CLI::App* app, CliArgs* a, Commands* c) {
 // vsplan generate FAMILY --seed S --index I [--param k=v ...] --out case.yaml (docs/bench.md)
 CLI::App* DefineGenerate(CLI::App* app, CliArgs* a) {
   auto* generate = app->add_subcommand("generate", "Write one case of a generated scenario family as a scenario file");
-  generate->add_option("family", a->family, "Family (docs/bench.md, Generated families)")->required();
+  std::string families;
+  for (const std::string& f : FamilyNames()) families += (families.empty() ? "" : ", ") + f;
+  generate->add_option("family", a->family,
+                       "Family: one of " + families + " (vsplan list families --verbose; docs/bench.md, Generated families)")
+      ->required();
   generate->add_option("--seed", a->generate_seed_text, "Family seed (default 1)");
   generate->add_option("--index", a->generate_index_text, "Case index, from 0")->required();
   generate->add_option("--param", a->params, "Family parameter key=value (repeatable)");
@@ -208,7 +214,22 @@ std::string Promises(const PlannerCapabilities& c) {
   return p.empty() ? "nothing" : p;
 }
 
+// vsplan list families: each generated family, its one-line summary and (--verbose) its parameters with
+// their defaults, from the generator's own tables (bench/generate.h).
+int RunListFamilies(const CliArgs& a, std::ostream& out) {
+  for (const std::string& name : FamilyNames()) {
+    out << name;
+    if (a.list_verbose) {
+      out << "\t" << FamilySummary(name) << "\tparameters:";
+      for (const auto& kv : FamilyParameterDefaults(name)) out << "\n  " << kv.first << " = " << kv.second;
+    }
+    out << '\n';
+  }
+  return kExitOk;
+}
+
 int RunList(const CliArgs& a, const Registry& registry, std::ostream& out) {
+  if (a.list_what == "families") return RunListFamilies(a, out);
   for (const auto& name : registry.Names()) {
     out << name;
     if (a.list_verbose) {

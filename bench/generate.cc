@@ -624,6 +624,26 @@ std::vector<std::string> FamilyNames() {
           "border_start",        "arm_workspace",          "unknown_calibrated", "unknown_uncalibrated"};
 }
 
+std::string FamilySummary(const std::string& family) {
+  static const std::pair<const char*, const char*> kSummaries[] = {
+      {"random_displacement", "square target at a random depth and place, a random displacement (bounded translation "
+                              "and rotation)"},
+      {"optical_axis_rotation", "centred target, the camera rotated about its optical axis from from_deg to to_deg "
+                                "(nothing random)"},
+      {"given_displacement", "the paper's 168 deg / 0.64 m displacement from random placements of the target"},
+      {"large_rotation", "a rotation near 180 deg about the optical axis with a translation, the target anywhere"},
+      {"border_start", "the initial image within 10-40 px of the border"},
+      {"arm_workspace", "an eye-in-hand arm (viper850 or afma6) whose straight camera path drives a joint out of "
+                        "its range"},
+      {"unknown_calibrated", "unknown target (reconstructed from the images), intrinsic error up to 50 %, dhat* off"},
+      {"unknown_uncalibrated", "unknown target, each intrinsic 10-50 % off with either sign, dhat* x [0.5, 2], "
+                               "100-180 deg, noise in a share"}};
+  for (const auto& s : kSummaries) {
+    if (family == s.first) return s.second;
+  }
+  return "";
+}
+
 std::vector<std::pair<std::string, std::string>> FamilyParameterDefaults(const std::string& family) {
   if (family == "random_displacement") {
     return WithCamera({{"size_m", "0.2"},

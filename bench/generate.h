@@ -18,6 +18,8 @@ struct Scenario;
 
 // The family names: random_displacement, optical_axis_rotation.
 std::vector<std::string> FamilyNames();
+// One line on what a family draws (docs/bench.md has the whole definition); empty for an unknown name.
+std::string FamilySummary(const std::string& family);
 
 // The parameters a family accepts (besides count and seed), with their default values as text.
 // Empty for an unknown family.

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bench/generate.h"
 #include "core/log.h"
 #include "core/planner.h"
 #include "test_util.h"
@@ -377,6 +378,30 @@ TEST_F(Cli, ListPlanners) {
   std::istringstream names(r.out);
   std::string name;
   while (std::getline(names, name)) EXPECT_NE(doc.find("`" + name + "`"), std::string::npos) << name << " in docs/cli.md";
+}
+
+// vsplan list families: every generated family, in the generator's order; --verbose gives each a summary and
+// the parameters the generator accepts with their defaults; generate --help and docs/cli.md name them all.
+TEST_F(Cli, ListFamilies) {
+  const Result r = Vsplan("list families");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string expected;
+  for (const std::string& f : FamilyNames()) expected += f + "\n";
+  EXPECT_EQ(r.out, expected);
+  const Result v = Vsplan("list families --verbose");
+  ASSERT_EQ(v.code, 0) << v.err;
+  const Result help = Vsplan("generate --help");
+  const std::string doc = Slurp(testing_util::SourcePath("docs/cli.md"));
+  for (const std::string& f : FamilyNames()) {
+    EXPECT_FALSE(FamilySummary(f).empty()) << f;
+    std::string block = f + "\t" + FamilySummary(f) + "\tparameters:";
+    for (const auto& kv : FamilyParameterDefaults(f)) block += "\n  " + kv.first + " = " + kv.second;
+    EXPECT_NE(v.out.find(block + "\n"), std::string::npos) << f;
+    EXPECT_NE(help.out.find(f), std::string::npos) << f << " in generate --help";
+    EXPECT_NE(doc.find("`" + f + "`"), std::string::npos) << f << " in docs/cli.md";
+  }
+  EXPECT_TRUE(FamilySummary("no_such_family").empty());
+  EXPECT_NE(Vsplan("list widgets").code, 0);
 }
 
 // --verbose says what each planner promises (its PlannerCapabilities), module planners included.
