@@ -121,7 +121,7 @@ bool ReconstructUnknownTarget(const Scenario& sc, const EstimatorsApi& est, Plan
   HomographyDecomposition dec;
   DecompositionOptions dopt;
   dopt.fit_in_front = !replanning;
-  if (other_view != nullptr && sc.control.replan_other_view) {
+  if (other_view != nullptr) {
     HomographyEstimate h2;
     HomographyDecomposition d2;
     DecompositionOptions o2;
@@ -518,7 +518,8 @@ ReplanFunction MakeReplanFunction(const Scenario& sc, const PlanningProblem& bas
     const EstimatorsApi* est = Estimators(why);
     if (est == nullptr) return false;
     if (!sc.target_known) {
-      if (!ReconstructUnknownTarget(sc, *est, &p, why, /*replanning=*/true, &base.initial_image_px)) return false;
+      const ImageVec* other_view = sc.control.replan_other_view ? &base.initial_image_px : nullptr;
+      if (!ReconstructUnknownTarget(sc, *est, &p, why, /*replanning=*/true, other_view)) return false;
     } else {
       PoseEstimate e;
       if (!est->estimate_pose(cam, sc.points_target, s, PoseOptions{}, &e)) {
